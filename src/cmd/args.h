@@ -1,0 +1,45 @@
+/*
+ * Argument helpers shared by commands: positional words, KEY=VALUE options, and
+ * "as NAME"; values with units ("100 km", "27:00", "temp=10degC").
+ */
+#ifndef EV_ARGS_H
+#define EV_ARGS_H
+
+#include "session.h"
+#include "units.h"
+
+#define ARGS_MAX 32
+
+struct args {
+	int npos;
+	char *pos[ARGS_MAX];
+	int nkv;
+	char *key[ARGS_MAX];
+	char *val[ARGS_MAX];
+	const char *as;		/* "as NAME", or NULL */
+};
+
+/*
+ * Splits argv[1..] into positionals, KEY=VALUE options (keys must appear in the
+ * "|"-separated list allowed) and "as NAME". Modifies argv's strings (splits at '=').
+ */
+int args_parse(struct session *s, int argc, char **argv, const char *allowed,
+    struct args *a);
+/* The value of option key, or NULL. */
+const char *args_get(const struct args *a, const char *key);
+/*
+ * Reads a quantity starting at positional *i: "100 km" (two words) or "100km" or
+ * "27:00"; advances *i past what it used.
+ */
+int args_quantity(struct session *s, const struct args *a, int *i, enum ev_quantity q,
+    const char *defunit, const char *what, double *si);
+/* An option KEY=VALUE as a quantity; returns 1 if present, 0 if absent, -1 on error. */
+int args_opt_quantity(struct session *s, const struct args *a, const char *key,
+    enum ev_quantity q, const char *defunit, double *si);
+/* An option as an unsigned integer (seed=N, N=...). Same returns. */
+int args_opt_u64(struct session *s, const struct args *a, const char *key,
+    unsigned long long *v);
+/* Parses an unsigned integer word. */
+int args_u64(struct session *s, const char *word, const char *what, unsigned long long *v);
+
+#endif

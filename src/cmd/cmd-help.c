@@ -1,0 +1,131 @@
+/* help: the command and parameter registries, explained. */
+#include <string.h>
+
+#include "cmd.h"
+#include "doc.h"
+
+static void
+help_param(struct session *s, int id)
+{
+	const struct param_def *d = &param_table[id];
+	char buf[1024], range[96];
+
+	params_format(&s->par, id, buf, sizeof buf);
+	sess_out(s, "%s (%s): %s\n", d->name, d->group, d->help);
+	if (d->type == PT_REAL || d->type == PT_INT) {
+		params_range(id, range, sizeof range);
+		sess_out(s, "  range %s, now %s\n", range, buf);
+		if (d->q != Q_NONE && d->q != Q_COUNT) {
+			char units[256];
+
+			units_list_for(d->q, units, sizeof units);
+			sess_out(s, "  units (%s): %s\n", units_quantity_name(d->q), units);
+		}
+	} else if (d->type == PT_CHOICE)
+		sess_out(s, "  one of %s, now %s\n", d->sdef, buf);
+	else
+		sess_out(s, "  now %s\n", buf);
+}
+
+static void
+help_command(struct session *s, const struct cmd_entry *e)
+{
+	char usage[300];
+
+	cmd_usage(e, usage, sizeof usage);
+	sess_out(s, "%s\n  %s\n", usage, e->summary);
+	if (e->help != NULL) {
+		const char *p = e->help;
+
+		while (*p) {
+			size_t n = strcspn(p, "\n");
+
+			sess_out(s, "  %.*s\n", (int)n, p);
+			p += n;
+			if (*p == '\n')
+				p++;
+		}
+	}
+}
+
+static int
+cmd_help_exec(struct session *s, int argc, char **argv)
+{
+	const struct cmd_entry *e;
+	char msg[256];
+	size_t i;
+	int id, any = 0;
+
+	if (argc == 1) {
+		sess_out(s, "commands (help NAME for details; help syntax, help units, help params):\n");
+		for (i = 0; i < cmd_table_len; i++)
+			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
+		return 0;
+	}
+	if (strcmp(argv[1], "syntax") == 0) {
+		sess_out(s, "%s", doc_syntax_text);
+		return 0;
+	}
+	if (strcmp(argv[1], "units") == 0) {
+		for (i = 0; i < Q_QUANTITY_COUNT; i++) {
+			char list[256];
+
+			units_list_for((enum ev_quantity)i, list, sizeof list);
+			sess_out(s, "  %-20s %s\n", units_quantity_name((enum ev_quantity)i), list);
+		}
+		return 0;
+	}
+	if (strcmp(argv[1], "params") == 0) {
+		for (id = 0; id < P__COUNT; id++)
+			sess_out(s, "  %-18s %-10s %s\n", param_table[id].name,
+			    param_table[id].group, param_table[id].help);
+		return 0;
+	}
+	e = cmd_find(argv[1], 0, msg, sizeof msg);
+	if (e != NULL) {
+		help_command(s, e);
+		return 0;
+	}
+	id = param_find(argv[1]);
+	if (id >= 0) {
+		help_param(s, id);
+		return 0;
+	}
+	if (param_group_exists(argv[1])) {
+		sess_out(s, "parameters of group %s:\n", argv[1]);
+		for (id = 0; id < P__COUNT; id++)
+			if (strcmp(param_table[id].group, argv[1]) == 0)
+				sess_out(s, "  %-18s %s\n", param_table[id].name,
+				    param_table[id].help);
+		return 0;
+	}
+	/* Fall back to a search of the summaries (SQLite's .help does this). */
+	for (i = 0; i < cmd_table_len; i++)
+		if (strstr(cmd_table[i]->summary, argv[1]) != NULL) {
+			if (!any)
+				sess_out(s, "commands about \"%s\":\n", argv[1]);
+			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
+			any = 1;
+		}
+	for (id = 0; id < P__COUNT; id++)
+		if (strstr(param_table[id].help, argv[1]) != NULL) {
+			if (!any)
+				sess_out(s, "parameters about \"%s\":\n", argv[1]);
+			sess_out(s, "  %-18s %s\n", param_table[id].name, param_table[id].help);
+			any = 1;
+		}
+	if (!any)
+		return sess_error(s, "no command, parameter or group \"%s\", and no help mentions it",
+		    argv[1]);
+	return 0;
+}
+
+const struct cmd_entry cmd_help_entry = {
+	.name = "help",
+	.usage = "[COMMAND|PARAMETER|GROUP|syntax|units|params|WORD]",
+	.summary = "list commands, or explain one command, parameter or group",
+	.minargs = 0, .maxargs = 1,
+	.complete = { "@topic" },
+	.flags = CMD_NORECORD,
+	.exec = cmd_help_exec,
+};

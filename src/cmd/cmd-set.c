@@ -1,0 +1,106 @@
+/* set, show, reset: the parameter registry at the command line. */
+#include <string.h>
+
+#include "cmd.h"
+
+static int
+cmd_set_exec(struct session *s, int argc, char **argv)
+{
+	struct ev_err err;
+	int id = param_find(argv[1]);
+
+	if (id < 0)
+		return sess_error(s, "unknown parameter \"%s\" (show all lists them)", argv[1]);
+	if (params_set(&s->par, id, argv[2], argc > 3 ? argv[3] : NULL, &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	return 0;
+}
+
+const struct cmd_entry cmd_set_entry = {
+	.name = "set",
+	.usage = "NAME VALUE [UNIT]",
+	.summary = "set a parameter (refused with its valid range when out of bounds)",
+	.help = "VALUE may carry its unit (311kg, 150 km/h, 27:00, 53/16, 95 %); without\n"
+	    "one it is read in the parameter's display unit (see show). A unit of the\n"
+	    "wrong quantity, a malformed number or a value outside the bounds is refused\n"
+	    "and the parameter keeps its value. Tables are quoted: set ocv_curve \"0:3 100:3.4\".",
+	.minargs = 2, .maxargs = 3,
+	.complete = { "@param", "", "@unit" },
+	.exec = cmd_set_exec,
+};
+
+static void
+show_one(struct session *s, int id)
+{
+	char buf[1024];
+
+	params_format(&s->par, id, buf, sizeof buf);
+	sess_out(s, "%s %s\n", param_table[id].name, buf);
+}
+
+/* Runs fn on each parameter selected by word: a name, a group or "all". */
+static int
+select_params(struct session *s, const char *word,
+    void (*fn)(struct session *, int))
+{
+	int i, id, any = 0;
+
+	if (word == NULL || strcmp(word, "all") == 0) {
+		for (i = 0; i < P__COUNT; i++)
+			fn(s, i);
+		return 0;
+	}
+	id = param_find(word);
+	if (id >= 0) {
+		fn(s, id);
+		return 0;
+	}
+	for (i = 0; i < P__COUNT; i++)
+		if (strcmp(param_table[i].group, word) == 0) {
+			fn(s, i);
+			any = 1;
+		}
+	if (!any)
+		return sess_error(s, "\"%s\" is neither a parameter nor a group "
+		    "(show all lists them)", word);
+	return 0;
+}
+
+static int
+cmd_show_exec(struct session *s, int argc, char **argv)
+{
+	return select_params(s, argc > 1 ? argv[1] : NULL, show_one);
+}
+
+const struct cmd_entry cmd_show_entry = {
+	.name = "show",
+	.usage = "[NAME|GROUP|all]",
+	.summary = "print parameters as \"name value unit\"",
+	.help = "Groups: vehicle, road, drivetrain, motor, controller, battery, aux, sim,\n"
+	    "and those of the runs, the Markov model, DTE and plots. Without an argument,\n"
+	    "every parameter.",
+	.minargs = 0, .maxargs = 1,
+	.complete = { "@param @group all" },
+	.exec = cmd_show_exec,
+};
+
+static void
+reset_one(struct session *s, int id)
+{
+	params_reset(&s->par, id);
+}
+
+static int
+cmd_reset_exec(struct session *s, int argc, char **argv)
+{
+	return select_params(s, argc > 1 ? argv[1] : NULL, reset_one);
+}
+
+const struct cmd_entry cmd_reset_entry = {
+	.name = "reset",
+	.usage = "[NAME|GROUP|all]",
+	.summary = "restore parameters to their built-in defaults",
+	.minargs = 0, .maxargs = 1,
+	.complete = { "@param @group all" },
+	.exec = cmd_reset_exec,
+};

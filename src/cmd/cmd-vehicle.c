@@ -1,0 +1,177 @@
+/* vehicle: presets (command scripts in data/vehicles/), load, save, show. */
+#include <dirent.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cmd.h"
+#include "curve.h"
+#include "fileio.h"
+#include "script.h"
+
+/* Resets every vehicle parameter, then runs the preset or file. */
+static int
+load_vehicle(struct session *s, const char *path, const char *name)
+{
+	struct ev_params saved;
+	int i;
+
+	memset(&saved, 0, sizeof saved);
+	params_copy(&saved, &s->par);
+	for (i = 0; i < P__COUNT; i++)
+		if (param_table[i].flags & PF_VEHICLE)
+			params_reset(&s->par, i);
+	if (script_run_file(s, path) != 0) {
+		/* A broken preset leaves the previous vehicle intact. */
+		params_copy(&s->par, &saved);
+		params_free(&saved);
+		if (s->errbuf[0] == '\0')
+			sess_error(s, "%s: failed", path);
+		return -1;
+	}
+	params_free(&saved);
+	free(s->vehicle);
+	s->vehicle = xstrdup(name);
+	return 0;
+}
+
+static int
+list_presets(struct session *s)
+{
+	char *dir = sess_datapath("vehicles");
+	struct dirent **ents;
+	int n, i;
+
+	n = scandir(dir, &ents, NULL, alphasort);
+	if (n < 0) {
+		sess_error(s, "cannot read %s", dir);
+		free(dir);
+		return -1;
+	}
+	for (i = 0; i < n; i++) {
+		size_t len = strlen(ents[i]->d_name);
+
+		if (len > 4 && strcmp(ents[i]->d_name + len - 4, ".evb") == 0)
+			sess_out(s, "%.*s%s\n", (int)(len - 4), ents[i]->d_name,
+			    strncmp(ents[i]->d_name, s->vehicle, len - 4) == 0 &&
+			    s->vehicle[len - 4] == '\0' ? " (in use)" : "");
+		free(ents[i]);
+	}
+	free(ents);
+	free(dir);
+	return 0;
+}
+
+static int
+save_vehicle(struct session *s, const char *path)
+{
+	struct ev_strbuf b = { 0 };
+	struct ev_err err;
+	char buf[1024];
+	int i, rc;
+
+	sb_printf(&b, "# evbench vehicle \"%s\", written by vehicle save.\n"
+	    "# Load with: vehicle load %s\n", s->vehicle, path);
+	for (i = 0; i < P__COUNT; i++) {
+		if (!(param_table[i].flags & PF_VEHICLE))
+			continue;
+		params_format_exact(&s->par, i, buf, sizeof buf);
+		sb_printf(&b, "set %s %s\n", param_table[i].name, buf);
+	}
+	rc = ev_write_atomic(path, b.s, b.n, &err);
+	sb_free(&b);
+	if (rc != 0)
+		return sess_error(s, "%s", err.msg);
+	sess_info(s, "saved %s\n", path);
+	return 0;
+}
+
+/* Derived pack figures, so a user sees what the cell counts imply. */
+static int
+show_vehicle(struct session *s)
+{
+	const struct ev_params *p = &s->par;
+	struct ev_curve c;
+	struct ev_err err;
+	double k = par(p, P_CELLS_SERIES), l = par(p, P_CELLS_PARALLEL);
+	double q = par(p, P_CELL_CAPACITY) * l, vmean, rpack, iw;
+	int i;
+
+	sess_out(s, "vehicle %s\n", s->vehicle);
+	for (i = 0; i < P__COUNT; i++)
+		if (param_table[i].flags & PF_VEHICLE) {
+			char buf[1024];
+
+			params_format(p, i, buf, sizeof buf);
+			sess_out(s, "  %-16s %s\n", param_table[i].name, buf);
+		}
+	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &c, &err) != 0)
+		return sess_error(s, "ocv_curve: %s", err.msg);
+	vmean = ev_curve_mean(&c, 0, 1);
+	rpack = k / l * par(p, P_R_CELL);
+	iw = par(p, P_WHEEL_MASS) * par(p, P_WHEEL_RADIUS) * par(p, P_WHEEL_RADIUS) / 2;
+	sess_out(s, "derived\n");
+	sess_out(s, "  pack_ocv_full    %.4g V\n", k * ev_curve_eval(&c, 1));
+	sess_out(s, "  pack_ocv_50      %.4g V\n", k * ev_curve_eval(&c, 0.5));
+	sess_out(s, "  pack_resistance  %.4g mohm\n", rpack * 1e3);
+	sess_out(s, "  pack_capacity    %.4g Ah\n", q / 3600);
+	sess_out(s, "  pack_energy      %.4g kWh\n", q * k * vmean / 3.6e6);
+	sess_out(s, "  wheel_inertia    %.4g kg*m^2\n", iw);
+	return 0;
+}
+
+static int
+cmd_vehicle_exec(struct session *s, int argc, char **argv)
+{
+	const char *sub = argc > 1 ? argv[1] : "show";
+	char *path, *name, *dot, *slash;
+	int rc;
+
+	if (strcmp(sub, "list") == 0)
+		return list_presets(s);
+	if (strcmp(sub, "show") == 0)
+		return show_vehicle(s);
+	if (argc < 3)
+		return sess_error(s, "usage: vehicle %s %s", sub,
+		    strcmp(sub, "use") == 0 ? "NAME" : "FILE");
+	if (strcmp(sub, "use") == 0) {
+		if (strchr(argv[2], '/') != NULL)
+			return sess_error(s, "\"%s\": a preset name, not a path (vehicle load FILE loads files)",
+			    argv[2]);
+		path = xasprintf("%s/vehicles/%s.evb", sess_datadir(), argv[2]);
+		if (access(path, R_OK) != 0) {
+			free(path);
+			return sess_error(s, "no preset \"%s\" (vehicle list shows them)", argv[2]);
+		}
+		rc = load_vehicle(s, path, argv[2]);
+		free(path);
+		return rc;
+	}
+	if (strcmp(sub, "load") == 0) {
+		slash = strrchr(argv[2], '/');
+		name = xstrdup(slash ? slash + 1 : argv[2]);
+		if ((dot = strrchr(name, '.')) != NULL)
+			*dot = '\0';
+		rc = load_vehicle(s, argv[2], name);
+		free(name);
+		return rc;
+	}
+	if (strcmp(sub, "save") == 0)
+		return save_vehicle(s, argv[2]);
+	return sess_error(s, "unknown sub-command \"%s\"; expected list, use, load, save or show",
+	    sub);
+}
+
+const struct cmd_entry cmd_vehicle_entry = {
+	.name = "vehicle",
+	.usage = "list|use NAME|load FILE|save FILE|show",
+	.summary = "choose, load, save or show the vehicle",
+	.help = "Presets are command scripts in the data folder's vehicles/ (ttzero2011, the\n"
+	    "default, and sedan-ev). use and load first reset every vehicle parameter to\n"
+	    "its default, so a preset is complete by itself; a preset with an error leaves\n"
+	    "the previous vehicle intact. save writes a script that restores every vehicle\n"
+	    "parameter exactly.",
+	.minargs = 0, .maxargs = 2,
+	.complete = { "list|use|load|save|show", "@preset @file" },
+	.exec = cmd_vehicle_exec,
+};

@@ -1,0 +1,121 @@
+/* Documentation generated from the command and parameter registries. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "doc.h"
+
+const char doc_syntax_text[] =
+    "One command per line; ';' separates commands; '#' starts a comment;\n"
+    "\"double quotes\" group words (\\\" and \\\\ inside); a trailing '\\' continues\n"
+    "the line. Values carry optional units: set mass 311 kg, set speed 150 km/h,\n"
+    "size 27:00 (mm:ss), set sprocket 53/16. Options are KEY=VALUE; 'as NAME' keeps\n"
+    "a run under a name. In a script the first error stops it with FILE:LINE.\n";
+
+/* Escapes text for mdoc: a leading '.' or ''' and backslashes. */
+static void
+man_text(FILE *f, const char *t)
+{
+	const char *p;
+
+	for (p = t; *p; p++) {
+		if (*p == '\\')
+			fputs("\\e", f);
+		else if (*p == '.' && p[1] == ' ' && p[2] >= 'A' && p[2] <= 'Z') {
+			/* mdoc wants each sentence on its own line. */
+			fputs(".\n", f);
+			p++;
+		}
+		else if (*p == '\n') {
+			fputc('\n', f);
+			if (p[1] == '.' || p[1] == '\'')
+				fputs("\\&", f);
+		} else
+			fputc(*p, f);
+	}
+}
+
+void
+doc_man_commands(FILE *f)
+{
+	size_t i;
+
+	fputs(".Bl -tag -width Ds\n", f);
+	for (i = 0; i < cmd_table_len; i++) {
+		const struct cmd_entry *e = cmd_table[i];
+
+		fprintf(f, ".It Ic %s", e->name);
+		if (e->usage[0]) {
+			fputs(" Ar \"", f);
+			man_text(f, e->usage);
+			fputs("\"", f);
+		}
+		fputs("\n", f);
+		man_text(f, e->summary);
+		fputs(".\n", f);
+		if (e->help != NULL) {
+			char *h = strdup(e->help), *p;
+
+			for (p = h; *p; p++)
+				if (*p == '\n')
+					*p = ' ';
+			man_text(f, h);
+			fputs("\n", f);
+			free(h);
+		}
+	}
+	fputs(".El\n", f);
+}
+
+void
+doc_man_params(FILE *f)
+{
+	int i;
+
+	fputs(".Bl -tag -width Ds\n", f);
+	for (i = 0; i < P__COUNT; i++) {
+		const struct param_def *d = &param_table[i];
+		struct ev_params p;
+		char def[1024], range[96];
+
+		fprintf(f, ".It Cm %s", d->name);
+		if (d->unit[0] && d->type != PT_CURVE)
+			fprintf(f, " Pq %s", d->unit);
+		fputs("\n", f);
+		man_text(f, d->help);
+		fprintf(f, " (group %s", d->group);
+		memset(&p, 0, sizeof p);
+		params_reset(&p, i);
+		params_format(&p, i, def, sizeof def);
+		free(p.s[i]);
+		if (d->type == PT_REAL || d->type == PT_INT) {
+			params_range(i, range, sizeof range);
+			fprintf(f, "; range %s", range);
+		} else if (d->type == PT_CHOICE)
+			fprintf(f, "; one of %s", d->sdef);
+		fputs("; default ", f);
+		man_text(f, def);
+		fputs(").\n", f);
+	}
+	fputs(".El\n", f);
+}
+
+void
+doc_list_commands(FILE *f)
+{
+	size_t i;
+
+	for (i = 0; i < cmd_table_len; i++)
+		fprintf(f, "%s\t%s\t%s\n", cmd_table[i]->name, cmd_table[i]->usage,
+		    cmd_table[i]->summary);
+}
+
+void
+doc_list_params(FILE *f)
+{
+	int i;
+
+	for (i = 0; i < P__COUNT; i++)
+		fprintf(f, "%s\t%s\t%s\t%s\n", param_table[i].name, param_table[i].group,
+		    param_table[i].unit, param_table[i].help);
+}

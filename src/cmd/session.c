@@ -1,0 +1,142 @@
+/* Session state and output routing. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "session.h"
+
+static void
+default_out(struct session *s, const char *text)
+{
+	(void)s;
+	fputs(text, stdout);
+}
+
+void
+sess_init(struct session *s)
+{
+	memset(s, 0, sizeof *s);
+	params_init(&s->par);
+	s->seed = 1;
+	ev_rng_seed(&s->rng, s->seed);
+	s->vehicle = xstrdup("ttzero2011");
+	s->out = default_out;
+}
+
+void
+sess_free(struct session *s)
+{
+	params_free(&s->par);
+	runs_free(&s->runs);
+	free(s->vehicle);
+	free(s->record_path);
+	sb_free(&s->record);
+}
+
+static void
+vout(struct session *s, const char *fmt, va_list ap)
+{
+	char *p;
+
+	if (vasprintf(&p, fmt, ap) < 0)
+		return;
+	s->out(s, p);
+	free(p);
+}
+
+void
+sess_out(struct session *s, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vout(s, fmt, ap);
+	va_end(ap);
+}
+
+void
+sess_info(struct session *s, const char *fmt, ...)
+{
+	va_list ap;
+
+	if (s->quiet)
+		return;
+	va_start(ap, fmt);
+	vout(s, fmt, ap);
+	va_end(ap);
+}
+
+int
+sess_error(struct session *s, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(s->errbuf, sizeof s->errbuf, fmt, ap);
+	va_end(ap);
+	return -1;
+}
+
+int
+sess_interrupted(const struct session *s)
+{
+	return s->interrupted != NULL && *s->interrupted;
+}
+
+int
+sess_put_run(struct session *s, struct ev_run *r, const char *as_name)
+{
+	if (r->nonfinite > 0) {
+		sess_error(s, "result %s is not a finite number (%d non-finite result%s); "
+		    "the run was not stored", r->nonfinite_name, r->nonfinite,
+		    r->nonfinite == 1 ? "" : "s");
+		run_free(r);
+		return -1;
+	}
+	if (as_name != NULL) {
+		free(r->name);
+		r->name = xstrdup(as_name);
+	}
+	runs_put(&s->runs, r);
+	return 0;
+}
+
+static int
+is_dir(const char *p)
+{
+	struct stat st;
+
+	return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+const char *
+sess_datadir(void)
+{
+	static const char *dir;
+	const char *env;
+
+	if (dir != NULL)
+		return dir;
+	env = getenv("EVBENCH_DATADIR");
+	if (env != NULL && *env != '\0')
+		dir = env;
+	else if (is_dir(EVBENCH_SRCDATADIR "/vehicles"))
+		dir = EVBENCH_SRCDATADIR;
+	else
+		dir = EVBENCH_PKGDATADIR;
+	return dir;
+}
+
+char *
+sess_datapath(const char *rel)
+{
+	return xasprintf("%s/%s", sess_datadir(), rel);
+}
+
+const char *
+sess_title(struct session *s)
+{
+	return s->vehicle ? s->vehicle : "evbench";
+}

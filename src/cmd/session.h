@@ -1,0 +1,82 @@
+/*
+ * A workbench session: parameters, the seeded generator, results, and the state of
+ * each feature area. Commands receive it and write only through sess_out/sess_info/
+ * sess_error, so the REPL, scripts and the dashboard can each route output.
+ */
+#ifndef EV_SESSION_H
+#define EV_SESSION_H
+
+#include <signal.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "params.h"
+#include "results.h"
+#include "rng.h"
+#include "xalloc.h"
+
+/* Feature state, owned by the feature's own files. */
+struct course;
+struct markov_state;
+struct dte_state;
+struct plot_state;
+struct dash_state;
+
+#define SESS_MAX_DEPTH 25
+
+struct session {
+	struct ev_params par;
+	struct ev_rng rng;
+	uint64_t seed;
+	struct ev_runs runs;
+	char *vehicle;		/* name of the preset or file last loaded */
+
+	/* Recording: every successful command, rewritten atomically after each. */
+	char *record_path;
+	struct ev_strbuf record;
+
+	/* Where the command being run came from: "script.evb", line 3. */
+	const char *file;
+	int line;
+	int depth;
+
+	int interactive;	/* reading a terminal: errors do not stop */
+	int quiet;		/* -q: no informational messages */
+	int quit;		/* `quit` was run */
+	int exit_code;
+	volatile sig_atomic_t *interrupted;	/* set by SIGINT; long loops poll it */
+
+	char errbuf[1024];	/* message of the last failed command */
+
+	/* Output sinks; default stdout/stderr. */
+	void (*out)(struct session *, const char *);
+	void *out_arg;
+
+	struct course *course;
+	struct markov_state *markov;
+	struct dte_state *dte;
+	struct plot_state *plot;
+	struct dash_state *dash;
+};
+
+void sess_init(struct session *s);
+void sess_free(struct session *s);
+/* Command output (results, tables). */
+void sess_out(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Informational chatter, silenced by -q. */
+void sess_info(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Records the error message; returns -1 for "return sess_error(...)". */
+int sess_error(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* True once Ctrl-C was pressed during a long command. */
+int sess_interrupted(const struct session *s);
+/* Stores a finished run (numeric guard: refuses one with non-finite results). */
+int sess_put_run(struct session *s, struct ev_run *r, const char *as_name);
+/* Finds the data folder (EVBENCH_DATADIR, the source tree, or the installed copy). */
+const char *sess_datadir(void);
+/* A path under the data folder: "vehicles/ttzero2011.evb". Caller frees. */
+char *sess_datapath(const char *rel);
+
+/* The title plots carry: "ttzero2011, tt-mountain". */
+const char *sess_title(struct session *s);
+
+#endif

@@ -1,0 +1,96 @@
+/*
+ * The parameter registry: one table, built from the params-*.def files, of every
+ * parameter's name, group, type, quantity, display unit, bounds, default and help.
+ * Values are held in SI (struct ev_params) and converted only for display.
+ */
+#ifndef EV_PARAMS_H
+#define EV_PARAMS_H
+
+#include <stddef.h>
+
+#include "err.h"
+#include "units.h"
+
+enum param_type {
+	PT_REAL,
+	PT_INT,
+	PT_BOOL,
+	PT_CHOICE,	/* one of "a|b|c"; stored as the index */
+	PT_STRING,
+	PT_CURVE,	/* a table "x:y x:y ..." in display units */
+};
+
+#define PF_VEHICLE 0x1	/* part of a vehicle: written by `vehicle save` */
+
+struct param_def {
+	const char *name;
+	const char *group;
+	enum param_type type;
+	enum ev_quantity q;
+	const char *unit;
+	double min, max, def;	/* display units */
+	const char *sdef;	/* string default, or choices for PT_CHOICE */
+	int flags;
+	const char *help;
+};
+
+enum param_id {
+#define PARAM(id, ...) P_##id,
+#include "params-base.def"
+#include "params-part1.def"
+#include "params-markov.def"
+#include "params-dte.def"
+#include "params-plot.def"
+#include "params-dash.def"
+#include "params-perf.def"
+#undef PARAM
+	P__COUNT
+};
+
+extern const struct param_def param_table[P__COUNT];
+
+struct ev_params {
+	double v[P__COUNT];	/* SI value; choice index; bool 0/1 */
+	char *s[P__COUNT];	/* PT_STRING and PT_CURVE text */
+};
+
+void params_init(struct ev_params *p);
+void params_reset(struct ev_params *p, int id);
+void params_copy(struct ev_params *dst, const struct ev_params *src);
+void params_free(struct ev_params *p);
+
+/* Index of the parameter called name, or -1. */
+int param_find(const char *name);
+/* True when some parameter is in group. */
+int param_group_exists(const char *group);
+
+/*
+ * Sets parameter id from text (and an optional separate unit word). A value outside
+ * the bounds, of the wrong quantity or malformed is refused and nothing changes.
+ */
+int params_set(struct ev_params *p, int id, const char *value, const char *unit,
+    struct ev_err *err);
+/* Sets from an SI number, with the same bounds check. */
+int params_set_si(struct ev_params *p, int id, double si, struct ev_err *err);
+/* "311 kg", "0.025", "semi-implicit", "\"0:3 100:4\"". */
+void params_format(const struct ev_params *p, int id, char *buf, size_t n);
+/*
+ * Like params_format, but the text converts back to exactly the stored value
+ * (falls back to 17 digits, then to the SI unit): `vehicle save` uses it.
+ */
+void params_format_exact(const struct ev_params *p, int id, char *buf, size_t n);
+/* The value in display units as a bare number (reals and ints). */
+double params_display(const struct ev_params *p, int id);
+/* "[1, 100000] kg" */
+void params_range(int id, char *buf, size_t n);
+/* The i-th choice of a PT_CHOICE parameter (NULL past the end). */
+const char *params_choice(int id, int i, char *buf, size_t n);
+
+/* Shorthand for the SI value of a real or integer parameter. */
+static inline double
+par(const struct ev_params *p, int id)
+{
+	return p->v[id];
+}
+
+#endif

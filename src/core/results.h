@@ -1,0 +1,67 @@
+/*
+ * The results registry. Every run produces a struct ev_run: named scalar results with
+ * units and named series (columns with units). Runs are kept in a struct ev_runs: the
+ * last run, plus earlier ones kept under a name ("run ... as NAME").
+ */
+#ifndef EV_RESULTS_H
+#define EV_RESULTS_H
+
+#include <stddef.h>
+
+#include "err.h"
+
+struct ev_scalar {
+	char *name;
+	char *unit;
+	double v;
+};
+
+struct ev_series {
+	char *name;
+	char *unit;
+	double *v;
+	size_t n, cap;
+};
+
+struct ev_run {
+	char *name;	/* how it is referred to ("fullthrottle", or the `as` name) */
+	char *kind;	/* which command made it */
+	char *title;	/* vehicle, course, run: for plot titles */
+	struct ev_scalar *sc;
+	size_t nsc, capsc;
+	struct ev_series *se;
+	size_t nse, capse;
+	int nonfinite;	/* count of refused non-finite scalars (numeric guard) */
+	char *nonfinite_name;
+};
+
+struct ev_run *run_new(const char *kind, const char *title);
+void run_free(struct ev_run *r);
+/*
+ * Sets (or replaces) scalar name. A non-finite value is refused (-1) and counted in
+ * r->nonfinite so the command can report why: no NaN ever reaches the registry.
+ */
+int run_set(struct ev_run *r, const char *name, double v, const char *unit);
+const struct ev_scalar *run_get(const struct ev_run *r, const char *name);
+/* Creates the series name (or returns the existing one). */
+struct ev_series *run_series(struct ev_run *r, const char *name, const char *unit);
+struct ev_series *run_series_find(const struct ev_run *r, const char *name);
+void series_push(struct ev_series *s, double v);
+void series_reserve(struct ev_series *s, size_t n);
+/* Index of a series (for iteration), or -1. */
+int run_series_index(const struct ev_run *r, const char *name);
+/* Deep copy. */
+struct ev_run *run_dup(const struct ev_run *r);
+
+struct ev_runs {
+	struct ev_run **v;
+	size_t n, cap;
+	struct ev_run *last;
+};
+
+/* Takes ownership; replaces a run of the same name; the run becomes the last. */
+void runs_put(struct ev_runs *rs, struct ev_run *r);
+struct ev_run *runs_find(const struct ev_runs *rs, const char *name);
+void runs_free(struct ev_runs *rs);
+
+#endif

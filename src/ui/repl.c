@@ -1,0 +1,420 @@
+/*
+ * The interactive prompt: GNU readline through its callback interface (so Ctrl-C
+ * clears the line instead of killing the workbench), completion from the command
+ * and parameter registries, and persistent history written atomically.
+ */
+#include <dirent.h>
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/select.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <readline/history.h>
+#include <readline/readline.h>
+
+#include "config.h"
+#include "cmd.h"
+#include "lex.h"
+#include "repl.h"
+#include "script.h"
+
+volatile sig_atomic_t repl_sigint;
+static volatile sig_atomic_t got_winch;
+
+static void
+on_sigint(int sig)
+{
+	(void)sig;
+	repl_sigint = 1;
+}
+
+static void
+on_winch(int sig)
+{
+	(void)sig;
+	got_winch = 1;
+}
+
+void
+repl_signals(void)
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_sigint;	/* no SA_RESTART: select() returns EINTR */
+	sigaction(SIGINT, &sa, NULL);
+	sa.sa_handler = on_winch;
+	sigaction(SIGWINCH, &sa, NULL);
+	/* A dead gnuplot must show up as EPIPE, never kill us. */
+	signal(SIGPIPE, SIG_IGN);
+}
+
+/* ---- completion ---- */
+
+static struct session *cur;
+
+struct cands {
+	char **v;
+	size_t n, cap;
+};
+
+static void
+add(struct cands *c, const char *word, const char *prefix)
+{
+	size_t i;
+
+	if (strncmp(word, prefix, strlen(prefix)) != 0)
+		return;
+	for (i = 0; i < c->n; i++)
+		if (strcmp(c->v[i], word) == 0)
+			return;
+	c->v = xgrow(c->v, &c->cap, c->n + 2, sizeof *c->v);
+	c->v[c->n++] = xstrdup(word);
+	c->v[c->n] = NULL;
+}
+
+/* Adds the basenames (without ext) of the files in data/SUB ending in ext. */
+static void
+add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
+{
+	char *dir = sess_datapath(sub);
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	size_t el = strlen(ext);
+
+	free(dir);
+	if (d == NULL)
+		return;
+	while ((e = readdir(d)) != NULL) {
+		size_t n = strlen(e->d_name);
+
+		if (n > el && strcmp(e->d_name + n - el, ext) == 0) {
+			char *w = xasprintf("%.*s", (int)(n - el), e->d_name);
+
+			add(c, w, prefix);
+			free(w);
+		}
+	}
+	closedir(d);
+}
+
+static void
+add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev,
+    int *use_files)
+{
+	size_t i;
+	int k;
+
+	if (strcmp(kind, "@file") == 0)
+		*use_files = 1;
+	else if (strcmp(kind, "@param") == 0 || strcmp(kind, "@topic") == 0) {
+		for (k = 0; k < P__COUNT; k++)
+			add(c, param_table[k].name, prefix);
+		if (strcmp(kind, "@topic") == 0) {
+			for (i = 0; i < cmd_table_len; i++)
+				add(c, cmd_table[i]->name, prefix);
+			add(c, "syntax", prefix);
+			add(c, "units", prefix);
+			add(c, "params", prefix);
+			add_kind(c, "@group", prefix, prev, use_files);
+		}
+	} else if (strcmp(kind, "@group") == 0) {
+		for (k = 0; k < P__COUNT; k++)
+			add(c, param_table[k].group, prefix);
+	} else if (strcmp(kind, "@value") == 0) {
+		int id = prev ? param_find(prev) : -1;
+		char buf[64];
+
+		if (id >= 0 && param_table[id].type == PT_CHOICE)
+			for (k = 0; params_choice(id, k, buf, sizeof buf); k++)
+				add(c, buf, prefix);
+		else if (id >= 0 && param_table[id].type == PT_BOOL) {
+			add(c, "on", prefix);
+			add(c, "off", prefix);
+		}
+	} else if (strcmp(kind, "@unit") == 0) {
+		const struct ev_unit *u;
+		int id = prev ? param_find(prev) : -1;
+
+		for (i = 0; (u = units_at(i)) != NULL; i++)
+			if (u->name[0] && (id < 0 || u->q == param_table[id].q))
+				add(c, u->name, prefix);
+	} else if (strcmp(kind, "@preset") == 0)
+		add_data(c, "vehicles", ".evb", prefix);
+	else if (strcmp(kind, "@course") == 0) {
+		add_data(c, "courses", ".csv", prefix);
+		add_data(c, "courses", ".gpx", prefix);
+	} else if (strcmp(kind, "@cycle") == 0)
+		add_data(c, "cycles", ".csv", prefix);
+	else if (strcmp(kind, "@run") == 0) {
+		for (i = 0; i < cur->runs.n; i++)
+			add(c, cur->runs.v[i]->name, prefix);
+	} else if (strcmp(kind, "@series") == 0) {
+		if (cur->runs.last)
+			for (i = 0; i < cur->runs.last->nse; i++)
+				add(c, cur->runs.last->se[i].name, prefix);
+	} else if (strcmp(kind, "@result") == 0) {
+		if (cur->runs.last)
+			for (i = 0; i < cur->runs.last->nsc; i++)
+				add(c, cur->runs.last->sc[i].name, prefix);
+	}
+}
+
+/* Adds the candidates of one completion spec: "a|b|c" or "@kind @kind literal". */
+static void
+add_spec(struct cands *c, const char *spec, const char *prefix, const char *prev,
+    int *use_files)
+{
+	char buf[256], *save = NULL, *tok;
+
+	snprintf(buf, sizeof buf, "%s", spec);
+	for (tok = strtok_r(buf, " |", &save); tok; tok = strtok_r(NULL, " |", &save)) {
+		if (tok[0] == '@')
+			add_kind(c, tok, prefix, prev, use_files);
+		else
+			add(c, tok, prefix);
+	}
+}
+
+char **
+repl_candidates(struct session *s, const char *line, int point, int *use_files)
+{
+	struct cands c = { 0 };
+	char *text = xasprintf("%.*s", point, line), *start = text, *p;
+	char *words[64];
+	int nw = 0, inq = 0;
+	const struct cmd_entry *e;
+	char msg[256];
+
+	cur = s;
+	*use_files = 0;
+	/* Only the command after the last unquoted ';' matters. */
+	for (p = text; *p; p++) {
+		if (*p == '"')
+			inq = !inq;
+		else if (*p == ';' && !inq)
+			start = p + 1;
+	}
+	for (p = strtok(start, " \t"); p && nw < 63; p = strtok(NULL, " \t"))
+		words[nw++] = p;
+	/* The word being completed is empty when the line ends in a blank. */
+	if (point == 0 || line[point - 1] == ' ' || line[point - 1] == '\t' ||
+	    line[point - 1] == ';' || nw == 0)
+		words[nw++] = (char *)"";
+	if (nw == 1) {
+		size_t i;
+
+		for (i = 0; i < cmd_table_len; i++)
+			add(&c, cmd_table[i]->name, words[0]);
+	} else if ((e = cmd_find(words[0], 1, msg, sizeof msg)) != NULL) {
+		int pos = nw - 2, last = 0;
+
+		while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
+			last++;
+		if (e->complete[0] != NULL) {
+			const char *spec = e->complete[pos > last ? last : pos];
+
+			if (strcmp(e->name, "set") == 0 && pos == 1)
+				spec = "@value";
+			add_spec(&c, spec, words[nw - 1], nw >= 3 ? words[nw - 2] : NULL,
+			    use_files);
+		}
+	}
+	free(text);
+	return c.v;
+}
+
+static char **cands;
+static size_t cand_i;
+
+static char *
+generator(const char *text, int state)
+{
+	(void)text;
+	if (state == 0)
+		cand_i = 0;
+	if (cands == NULL || cands[cand_i] == NULL)
+		return NULL;
+	return xstrdup(cands[cand_i++]);
+}
+
+static char **
+attempt(const char *text, int start, int end)
+{
+	char **m;
+	int use_files;
+	size_t i;
+
+	(void)start;
+	if (cands) {
+		for (i = 0; cands[i]; i++)
+			free(cands[i]);
+		free(cands);
+	}
+	cands = repl_candidates(cur, rl_line_buffer, end, &use_files);
+	m = rl_completion_matches(text, generator);
+	if (m == NULL && use_files) {
+		rl_attempted_completion_over = 0;	/* readline's file names */
+		return NULL;
+	}
+	rl_attempted_completion_over = 1;
+	return m;
+}
+
+/* ---- history ---- */
+
+static char *
+history_path(void)
+{
+	const char *env = getenv("EVBENCH_HISTFILE"), *x = getenv("XDG_STATE_HOME");
+	const char *home = getenv("HOME");
+	char *dir, *p;
+
+	if (env != NULL)
+		return *env ? xstrdup(env) : NULL;
+	if (x != NULL && *x != '\0')
+		dir = xasprintf("%s/evbench", x);
+	else if (home != NULL && *home != '\0')
+		dir = xasprintf("%s/.local/state/evbench", home);
+	else
+		return NULL;
+	/* mkdir -p */
+	for (p = dir + 1; *p; p++)
+		if (*p == '/') {
+			*p = '\0';
+			mkdir(dir, 0700);
+			*p = '/';
+		}
+	mkdir(dir, 0700);
+	p = xasprintf("%s/history", dir);
+	free(dir);
+	return p;
+}
+
+/* write_history() truncates in place; write a temporary and rename instead. */
+static void
+save_history(const char *path)
+{
+	char *tmp;
+
+	if (path == NULL || strcmp(path, "/dev/null") == 0)
+		return;
+	tmp = xasprintf("%s.tmp.%ld", path, (long)getpid());
+	if (write_history(tmp) == 0 && history_truncate_file(tmp, 2000) == 0)
+		rename(tmp, path);
+	else
+		unlink(tmp);
+	free(tmp);
+}
+
+/* ---- the loop ---- */
+
+static char *line_read;
+static int line_eof;
+
+static void
+on_line(char *line)
+{
+	if (line == NULL)
+		line_eof = 1;
+	else
+		line_read = line;
+	rl_callback_handler_remove();
+}
+
+/* Reads one line; NULL at end of input. Ctrl-C abandons the line being typed. */
+static char *
+read_line(const char *prompt)
+{
+	line_read = NULL;
+	line_eof = 0;
+	rl_callback_handler_install(prompt, on_line);
+	while (line_read == NULL && !line_eof) {
+		fd_set fds;
+		int r;
+
+		FD_ZERO(&fds);
+		FD_SET(fileno(rl_instream ? rl_instream : stdin), &fds);
+		r = select(fileno(rl_instream ? rl_instream : stdin) + 1, &fds, NULL, NULL, NULL);
+		if (r < 0 && errno == EINTR) {
+			if (got_winch) {
+				got_winch = 0;
+				rl_resize_terminal();
+			}
+			if (repl_sigint) {
+				repl_sigint = 0;
+				rl_free_line_state();
+				rl_callback_sigcleanup();
+				rl_crlf();
+				rl_on_new_line();
+				rl_replace_line("", 0);
+				rl_redisplay();
+			}
+			continue;
+		}
+		if (r > 0)
+			rl_callback_read_char();
+	}
+	return line_read;
+}
+
+int
+repl_run(struct session *s)
+{
+	char *hist = history_path(), *line;
+	struct ev_strbuf logical = { 0 };
+
+	cur = s;
+	s->interactive = 1;
+	rl_readline_name = "evbench";
+	rl_attempted_completion_function = attempt;
+	rl_catch_signals = 0;
+	rl_catch_sigwinch = 0;
+	rl_basic_word_break_characters = " \t;\"";
+	rl_completer_quote_characters = "\"";
+	using_history();
+	if (hist)
+		read_history(hist);
+	if (!s->quiet)
+		printf("evbench %s — EV design and distance-to-empty workbench. "
+		    "Type help, or quit.\nvehicle %s (vehicle list shows the presets)\n",
+		    PACKAGE_VERSION, s->vehicle);
+	while (!s->quit) {
+		line = read_line(logical.n ? "...> " : "evbench> ");
+		if (line == NULL) {
+			if (logical.n == 0) {
+				putchar('\n');
+				break;
+			}
+			line = xstrdup("");
+		}
+		if (lex_continues(line)) {
+			char *bs = strrchr(line, '\\');
+
+			*bs = ' ';
+			sb_append(&logical, line, strlen(line));
+			free(line);
+			continue;
+		}
+		sb_append(&logical, line, strlen(line));
+		free(line);
+		if (logical.s[strspn(logical.s, " \t")] != '\0') {
+			add_history(logical.s);
+			repl_sigint = 0;
+			s->line++;
+			script_run_line(s, logical.s);
+			repl_sigint = 0;
+			fflush(stdout);
+		}
+		logical.n = 0;
+		logical.s[0] = '\0';
+	}
+	save_history(hist);
+	free(hist);
+	sb_free(&logical);
+	return s->exit_code;
+}

@@ -1,0 +1,18 @@
+/* The interactive front end: readline prompt, completion, history. */
+#ifndef EV_REPL_H
+#define EV_REPL_H
+
+#include <signal.h>
+
+#include "session.h"
+
+extern volatile sig_atomic_t repl_sigint;
+
+/* Runs the prompt until quit or end of input. Returns the exit status. */
+int repl_run(struct session *s);
+/* Installs SIGINT handling (sets repl_sigint; long commands poll it). */
+void repl_signals(void);
+/* Completion candidates for the text before the cursor (exported for tests). */
+char **repl_candidates(struct session *s, const char *line, int point, int *use_files);
+
+#endif
