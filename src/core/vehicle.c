@@ -1,0 +1,209 @@
+/* Backward-looking vehicle, drivetrain, motor and battery models (thesis Ch. 2, 6.3). */
+#include <math.h>
+#include <string.h>
+
+#include "vehicle.h"
+
+int
+ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *err)
+{
+	memset(v, 0, sizeof *v);
+	v->m = par(p, P_MASS);
+	v->m_w = par(p, P_WHEEL_MASS);
+	v->r_w = par(p, P_WHEEL_RADIUS);
+	v->cda = par(p, P_CDA);
+	v->crr = par(p, P_CRR);
+	v->rho = par(p, P_RHO);
+	v->wind = par(p, P_WIND);
+	v->g = par(p, P_GRAVITY);
+	v->z = par(p, P_SPROCKET);
+	v->eta_d = par(p, P_ETA_D);
+	v->eta_m = par(p, P_ETA_M);
+	v->eta_mc = par(p, P_ETA_MC);
+	v->k_theta = par(p, P_K_THETA);
+	v->k_tau = par(p, P_K_TAU);
+	v->r_m = par(p, P_R_M);
+	v->i_limit = par(p, P_I_LIMIT);
+	v->p_motor_max = par(p, P_P_MOTOR_MAX);
+	v->k_series = par(p, P_CELLS_SERIES);
+	v->l_parallel = par(p, P_CELLS_PARALLEL);
+	v->r_cell = par(p, P_R_CELL);
+	v->r_b = v->k_series / v->l_parallel * v->r_cell;	/* eq. 2.17 */
+	v->q_pack = par(p, P_CELL_CAPACITY) * v->l_parallel;
+	v->soc_min = par(p, P_SOC_MIN);
+	v->regen_eff = par(p, P_REGEN_EFF);
+	v->aux_w = par(p, P_AUX_POWER);
+	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &v->ocv, err) != 0) {
+		ev_err_prefix(err, "ocv_curve");
+		return -1;
+	}
+	if (p->s[P_MOTOR_MAP] != NULL && p->s[P_MOTOR_MAP][0] != '\0')
+		return ev_err_set(err, "motor_map: efficiency maps are not supported yet");
+	return 0;
+}
+
+void
+ev_vehicle_free(struct ev_vehicle *v)
+{
+	(void)v;
+}
+
+double
+ev_pack_ocv(const struct ev_vehicle *v, double soc)
+{
+	return v->k_series * ev_curve_eval(&v->ocv, soc);
+}
+
+double
+ev_pack_energy(const struct ev_vehicle *v, double soc_lo, double soc_hi)
+{
+	return v->q_pack * v->k_series * ev_curve_mean(&v->ocv, soc_lo, soc_hi) *
+	    (soc_hi - soc_lo);
+}
+
+double
+ev_road_force(const struct ev_vehicle *v, double speed, double grade)
+{
+	double beta = atan(grade), va = speed + v->wind;
+
+	/* 1/2 rho CdA (v + w)^2 keeps its sign with a tail wind faster than v. */
+	return 0.5 * v->rho * v->cda * va * fabs(va) +
+	    v->m * v->g * v->crr * cos(beta) + v->m * v->g * sin(beta);
+}
+
+int
+ev_battery_current(double vbn, double rb, double p, double *i_b)
+{
+	double disc;
+
+	if (rb <= 0) {
+		*i_b = p / vbn;
+		return 0;
+	}
+	disc = vbn * vbn - 4 * rb * p;
+	if (disc < 0) {
+		*i_b = vbn / (2 * rb);
+		return -1;
+	}
+	/*
+	 * Eq. 2.19, I = (V - sqrt(V^2 - 4 R P)) / 2R, loses digits when 4RP << V^2;
+	 * the algebraically equal 2P / (V + sqrt(...)) does not.
+	 */
+	*i_b = 2 * p / (vbn + sqrt(disc));
+	return 0;
+}
+
+double
+ev_motor_efficiency(const struct ev_vehicle *v, double tau, double omega,
+    int *outside_map)
+{
+	(void)tau;
+	(void)omega;
+	if (outside_map)
+		*outside_map = 0;
+	return v->eta_m;
+}
+
+void
+ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
+    double soc, double aux_w, struct ev_bstep *o)
+{
+	double beta = atan(grade), va = v + veh->wind, eta_m, p_avail;
+
+	memset(o, 0, sizeof *o);
+	o->p_aero = 0.5 * veh->rho * veh->cda * va * fabs(va) * v;
+	o->p_roll = veh->m * veh->g * veh->crr * cos(beta) * v;
+	o->p_grade = veh->m * veh->g * sin(beta) * v;
+	o->p_inertia = (veh->m + veh->m_w / 2) * a * v;
+	o->f_w = veh->m * a + 0.5 * veh->rho * veh->cda * va * fabs(va) +
+	    veh->m * veh->g * veh->crr * cos(beta) + veh->m * veh->g * sin(beta);
+	o->omega_m = veh->z * v / veh->r_w;					/* 2.13 */
+	o->tau_m = (veh->m_w / 2 * a + o->f_w) * veh->r_w / (veh->z * veh->eta_d);	/* 2.12 */
+	o->p_wheel = o->p_aero + o->p_roll + o->p_grade + o->p_inertia;
+	if (o->p_wheel >= 0) {
+		o->p_motor_out = o->p_wheel / veh->eta_d;
+		eta_m = ev_motor_efficiency(veh, o->tau_m, o->omega_m, &o->outside_map);
+		o->p_elec = o->p_motor_out / (eta_m * veh->eta_mc);		/* 2.15 */
+		o->loss_drive = o->p_motor_out - o->p_wheel;
+		o->loss_motor = o->p_motor_out / eta_m - o->p_motor_out;
+		o->loss_ctrl = o->p_elec - o->p_motor_out / eta_m;
+		if (o->p_motor_out > veh->p_motor_max)
+			o->infeasible = 1;
+	} else {
+		/* Braking: regen_eff of it reaches the battery, the rest is lost. */
+		double r = soc < 1 ? veh->regen_eff : 0;
+
+		o->p_motor_out = o->p_wheel * veh->eta_d;
+		o->p_regen = -o->p_wheel * r;
+		o->p_brake = -o->p_wheel - o->p_regen;
+		o->p_elec = -o->p_regen;
+	}
+	o->p_aux = aux_w;
+	o->p_batt = o->p_elec + aux_w;
+	o->v_bn = ev_pack_ocv(veh, soc);
+	p_avail = o->p_batt;
+	if (ev_battery_current(o->v_bn, veh->r_b, p_avail, &o->i_b) != 0)
+		o->infeasible = 1;
+	o->loss_batt = o->i_b * o->i_b * veh->r_b;
+	o->p_bn = o->v_bn * o->i_b;						/* 2.20 */
+	o->v_b = o->v_bn - o->i_b * veh->r_b;					/* 2.33 */
+}
+
+double
+ev_backward_interval(const struct ev_vehicle *veh, double v0, double v1, double dt,
+    double grade, double soc, double aux_w, struct ev_bstep *out)
+{
+	double vm = 0.5 * (v0 + v1);
+
+	ev_backward_eval(veh, vm, (v1 - v0) / dt, grade, soc, aux_w, out);
+	return vm * dt;
+}
+
+void
+ev_energy_start(struct ev_energy *e, double soc)
+{
+	memset(e, 0, sizeof *e);
+	e->soc = soc;
+	e->p_bn_peak = -INFINITY;
+	e->p_bn_min = INFINITY;
+}
+
+void
+ev_energy_add(struct ev_energy *e, const struct ev_vehicle *veh,
+    const struct ev_bstep *s, double dt, double dx)
+{
+	e->t += dt;
+	e->x += dx;
+	e->e_bn += s->p_bn * dt;
+	e->e_aero += s->p_aero * dt;
+	e->e_roll += s->p_roll * dt;
+	e->e_grade += s->p_grade * dt;
+	e->e_inertia += s->p_inertia * dt;
+	e->e_drive += s->loss_drive * dt;
+	e->e_motor += s->loss_motor * dt;
+	e->e_ctrl += s->loss_ctrl * dt;
+	e->e_brake += s->p_brake * dt;
+	e->e_regen += s->p_regen * dt;
+	e->e_batt += s->loss_batt * dt;
+	e->e_aux += s->p_aux * dt;
+	e->soc -= s->i_b * dt / veh->q_pack;
+	if (s->p_bn > e->p_bn_peak)
+		e->p_bn_peak = s->p_bn;
+	if (s->p_bn < e->p_bn_min)
+		e->p_bn_min = s->p_bn;
+	e->steps++;
+	e->infeasible += s->infeasible;
+	e->outside_map += s->outside_map;
+}
+
+double
+ev_energy_sum(const struct ev_energy *e)
+{
+	/*
+	 * Wheel energy (aero + roll + grade + inertia, braking steps included) plus the
+	 * traction conversion losses, the friction-brake loss, the battery's internal
+	 * loss and the auxiliary load: what the cells delivered.
+	 */
+	return e->e_aero + e->e_roll + e->e_grade + e->e_inertia + e->e_drive +
+	    e->e_motor + e->e_ctrl + e->e_brake + e->e_batt + e->e_aux;
+}

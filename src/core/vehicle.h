@@ -1,0 +1,113 @@
+/*
+ * The vehicle, drivetrain, motor/controller and battery models of thesis Chapter 2
+ * and Section 6.3, for backward-looking (speed in) evaluation. SI units throughout.
+ * struct ev_vehicle is compiled once from the parameter registry so inner loops
+ * never look anything up by name.
+ */
+#ifndef EV_VEHICLE_H
+#define EV_VEHICLE_H
+
+#include "curve.h"
+#include "err.h"
+#include "params.h"
+
+struct ev_motor_map;	/* motormap.c: efficiency over torque x speed */
+
+struct ev_vehicle {
+	/* vehicle and road (eq. 2.2) */
+	double m, m_w, r_w, cda, crr, rho, wind, g;
+	/* drivetrain (2.9-2.13), motor and controller (2.14, 2.22-2.35) */
+	double z, eta_d, eta_m, eta_mc;
+	double k_theta;		/* (rad/s)/V */
+	double k_tau;		/* N m/A */
+	double r_m, i_limit, p_motor_max;
+	const struct ev_motor_map *map;	/* NULL: constant eta_m */
+	/* battery (2.16-2.21) */
+	double k_series, l_parallel, r_cell;
+	double r_b;		/* pack resistance k/l R_c, ohm */
+	double q_pack;		/* pack charge, C */
+	double soc_min;		/* fraction */
+	struct ev_curve ocv;	/* cell OCV (V) over SOC fraction */
+	double regen_eff;	/* wheel-to-battery fraction of braking power */
+	double aux_w;		/* constant auxiliary load, W */
+};
+
+/* Compiles the vehicle from parameters (loads the motor map if one is named). */
+int ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *err);
+void ev_vehicle_free(struct ev_vehicle *v);
+
+/* Open-circuit pack voltage V_bn at state of charge soc (fraction). */
+double ev_pack_ocv(const struct ev_vehicle *v, double soc);
+/* Energy the pack holds between two states of charge, J (= q k integral of OCV). */
+double ev_pack_energy(const struct ev_vehicle *v, double soc_lo, double soc_hi);
+
+/* Road load at steady speed: aero (+wind) + rolling + grade, N (eq. 2.3 with a = 0). */
+double ev_road_force(const struct ev_vehicle *v, double speed, double grade);
+
+/*
+ * Battery current for a power demand p (eq. 2.18-2.19, 6.7-6.8):
+ * V_bn I - I^2 R_b = p. Returns 0, or -1 when the pack cannot deliver p
+ * (p > V_bn^2 / 4 R_b); then *i_b is the current of maximum power, V_bn / 2 R_b.
+ * Negative p (charging) gives a negative current.
+ */
+int ev_battery_current(double vbn, double rb, double p, double *i_b);
+
+/* Motor efficiency at shaft torque tau (N m) and speed omega (rad/s). */
+double ev_motor_efficiency(const struct ev_vehicle *v, double tau, double omega,
+    int *outside_map);
+
+/* One backward-looking evaluation, with its power breakdown (all W). */
+struct ev_bstep {
+	double f_w;		/* wheel force, eq. 2.3 */
+	double tau_m, omega_m;	/* motor torque and speed, eq. 2.12-2.13 */
+	double p_wheel;		/* (m_w/2 a + F_w) v: power at the wheel */
+	double p_aero, p_roll, p_grade, p_inertia;	/* sum to p_wheel */
+	double loss_drive, loss_motor, loss_ctrl;	/* conversion losses (traction) */
+	double p_brake;		/* braking power lost (friction), >= 0 */
+	double p_regen;		/* braking power returned to the battery, >= 0 */
+	double p_motor_out;	/* motor shaft power */
+	double p_elec;		/* power into the controller, eq. 2.15 (< 0 regenerating) */
+	double p_aux;
+	double p_batt;		/* p_elec + p_aux: the battery's terminal power */
+	double loss_batt;	/* I^2 R_b */
+	double p_bn;		/* V_bn I_b: drawn from the cells incl. losses, eq. 2.20 */
+	double i_b, v_bn, v_b;	/* pack current, open-circuit and terminal voltage */
+	int infeasible;		/* battery or motor cannot deliver */
+	int outside_map;	/* motor map was asked outside its table */
+};
+
+/*
+ * Evaluates the models at speed v (m/s), acceleration a (m/s^2), road grade
+ * (rise/run), battery state of charge soc (fraction) and auxiliary load aux_w.
+ * Never produces NaN: an infeasible demand is flagged and clamped.
+ */
+void ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
+    double soc, double aux_w, struct ev_bstep *out);
+
+/*
+ * The step from speed v0 to v1 over dt seconds: evaluated at the mean speed with
+ * a = (v1 - v0) / dt, so the inertia term sums exactly to the change in kinetic
+ * energy. Returns the distance covered, (v0 + v1) / 2 dt.
+ */
+double ev_backward_interval(const struct ev_vehicle *veh, double v0, double v1,
+    double dt, double grade, double soc, double aux_w, struct ev_bstep *out);
+
+/* Running sums of a run: energies (J) and the battery's state. */
+struct ev_energy {
+	double t, x;		/* s, m */
+	double soc;		/* fraction, tracked by charge: dsoc = -I dt / q */
+	double e_bn;		/* energy drawn from the cells, J (eq. 2.21) */
+	double e_aero, e_roll, e_grade, e_inertia;
+	double e_drive, e_motor, e_ctrl, e_brake, e_regen, e_batt, e_aux;
+	double p_bn_peak, p_bn_min;
+	long steps, infeasible, outside_map;
+};
+
+void ev_energy_start(struct ev_energy *e, double soc);
+/* Adds a step of dt seconds covering dx metres. */
+void ev_energy_add(struct ev_energy *e, const struct ev_vehicle *veh,
+    const struct ev_bstep *s, double dt, double dx);
+/* The breakdown terms added up: equals e_bn up to rounding (a test checks 1e-9). */
+double ev_energy_sum(const struct ev_energy *e);
+
+#endif
