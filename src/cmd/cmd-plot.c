@@ -1,0 +1,150 @@
+/* plot: series of a run, or a named recipe for a thesis figure, through gnuplot. */
+#include <ctype.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "plot.h"
+#include "plotscript.h"
+
+#define PLOT_MAX_Y 16
+
+/* The most recent run of the given kind (the last run first). */
+static struct ev_run *
+latest_of_kind(struct session *s, const char *kind)
+{
+	size_t i;
+
+	if (s->runs.last != NULL && strcmp(s->runs.last->kind, kind) == 0)
+		return s->runs.last;
+	for (i = s->runs.n; i-- > 0;)
+		if (strcmp(s->runs.v[i]->kind, kind) == 0)
+			return s->runs.v[i];
+	return NULL;
+}
+
+/* A file name made of a plot's words: "v-p-vs-t". */
+static char *
+file_name(const char *a, const char *b)
+{
+	char *n = b ? xasprintf("%s-%s", a, b) : xstrdup(a), *p;
+
+	for (p = n; *p; p++)
+		if (!isalnum((unsigned char)*p) && *p != '-' && *p != '_' && *p != '.')
+			*p = '_';
+	return n;
+}
+
+static int
+plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
+    const char *to)
+{
+	struct ev_strbuf b = { 0 };
+	struct ev_err err;
+	struct ev_run *r;
+	char *name;
+	int ret;
+
+	if (from != NULL) {
+		r = runs_find(&s->runs, from);
+		if (r == NULL)
+			return sess_error(s, "no run called \"%s\" (runs lists them)", from);
+		if (strcmp(r->kind, rc->kind) != 0)
+			return sess_error(s, "%s: run \"%s\" is a %s run; this plot needs a %s run "
+			    "(try: %s)", rc->name, r->name, r->kind, rc->kind, rc->hint);
+	} else if ((r = latest_of_kind(s, rc->kind)) == NULL)
+		return sess_error(s, "%s: no %s run (try: %s)", rc->name, rc->kind, rc->hint);
+	if (rc->write(&b, r, sess_title(s), &err) != 0) {
+		sb_free(&b);
+		return sess_error(s, "%s: %s", rc->name, err.msg);
+	}
+	name = file_name(rc->name, from);
+	ret = plot_render(s, b.s, to, name);
+	free(name);
+	sb_free(&b);
+	return ret;
+}
+
+static int
+cmd_plot_exec(struct session *s, int argc, char **argv)
+{
+	const char *ys[PLOT_MAX_Y], *x = NULL, *from = NULL, *to = NULL;
+	const struct ps_recipe *rc;
+	struct ev_strbuf b = { 0 }, nm = { 0 };
+	struct ev_err err;
+	struct ev_run *r;
+	int ny = 0, i, ret;
+
+	for (i = 1; i < argc; i++) {
+		const char **slot = strcmp(argv[i], "vs") == 0 ? &x :
+		    strcmp(argv[i], "from") == 0 ? &from : strcmp(argv[i], "to") == 0 ? &to : NULL;
+
+		if (slot != NULL) {
+			if (i + 1 >= argc)
+				return sess_error(s, "\"%s\" needs a %s after it", argv[i],
+				    slot == &to ? "file name" : slot == &from ? "run name" : "series name");
+			if (*slot != NULL)
+				return sess_error(s, "\"%s\" given twice", argv[i]);
+			*slot = argv[++i];
+		} else if (ny == PLOT_MAX_Y)
+			return sess_error(s, "at most %d series in one plot", PLOT_MAX_Y);
+		else
+			ys[ny++] = argv[i];
+	}
+	if (ny == 0)
+		return sess_error(s, "name a series or a recipe; usage: plot Y [Y2 ...] [vs X] "
+		    "[from RUN] [to FILE] or plot RECIPE (help plot lists them)");
+	/* A recipe never takes "vs": "plot energy vs x" plots a series called energy. */
+	if (ny == 1 && x == NULL && (rc = ps_recipe_find(ys[0])) != NULL)
+		return plot_recipe(s, rc, from, to);
+	if (from != NULL) {
+		if ((r = runs_find(&s->runs, from)) == NULL)
+			return sess_error(s, "no run called \"%s\" (runs lists them)", from);
+	} else if ((r = s->runs.last) == NULL)
+		return sess_error(s, "no run yet to plot (import FILE.csv loads one; runs lists them)");
+	if (ps_series_plot(&b, r, ys, ny, x, sess_title(s), &err) != 0) {
+		sb_free(&b);
+		return sess_error(s, "%s", err.msg);
+	}
+	for (i = 0; i < ny; i++)
+		sb_printf(&nm, "%s%s", i ? "-" : "", ys[i]);
+	sb_printf(&nm, "-vs-%s", x ? x : run_series_find(r, "t") ? "t" : r->se[0].name);
+	{
+		char *name = file_name(nm.s, from);
+
+		ret = plot_render(s, b.s, to, name);
+		free(name);
+	}
+	sb_free(&nm);
+	sb_free(&b);
+	return ret;
+}
+
+const struct cmd_entry cmd_plot_entry = {
+	.name = "plot",
+	.usage = "Y [Y2 ...] [vs X] [from RUN] [to FILE] | RECIPE [from RUN] [to FILE]",
+	.summary = "plot series of a run, or a thesis figure, with gnuplot",
+	.help = "Y and X name series of the last run, or of RUN (runs lists them); X defaults\n"
+	    "to t when the run has it, else to its first series. The series must have equal\n"
+	    "lengths; a second unit among the Y series gets the right-hand axis. Axis labels\n"
+	    "carry the units; the title names the vehicle, course and run.\n"
+	    "Recipes (each takes the most recent run of its kind, or RUN):\n"
+	    "  fullthrottle  motor and drag power vs speed, speed vs time (run fullthrottle)\n"
+	    "  energy        cumulative energy bounds and mean vs distance (size)\n"
+	    "  sweep         every result column vs the swept parameter (sweep)\n"
+	    "  profile       generated speed profile by segment (generate)\n"
+	    "  tpm           transition matrices as heat maps (markov build)\n"
+	    "  dte           true and estimated DTE vs distance (dte run)\n"
+	    "  keyon         key-on error histograms (dte study)\n"
+	    "  errcurve      DTE error vs power error, eq. 7.15 (dte errcurve)\n"
+	    "to FILE writes FILE by its extension: .png (pngcairo), .svg or .pdf, sized by\n"
+	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. Without to FILE\n"
+	    "the plot follows plot.terminal: a window when DISPLAY is set (qt, wxt or x11),\n"
+	    "else text in the terminal (dumb), or files named after the plot in plot.dir.\n"
+	    "gnuplot is found through $EVBENCH_GNUPLOT, then PATH; one gnuplot serves the\n"
+	    "session, and a new one is started if it dies. Its error messages are reported.",
+	.minargs = 1, .maxargs = -1,
+	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve",
+	    "@series vs from to @run @file" },
+	.exec = cmd_plot_exec,
+};

@@ -1,0 +1,66 @@
+/*
+ * gnuplot scripts from runs, without gnuplot: the data as inline datablocks
+ * ($name << EOD ... EOD, numbers with %.17g), axis labels with units, titles naming
+ * vehicle, course and run, and the named recipes for the thesis figures. The text
+ * written here carries no terminal or output settings (src/ui/plot.c adds those), so
+ * it can be unit-tested and reused by the dashboard.
+ */
+#ifndef EV_PLOTSCRIPT_H
+#define EV_PLOTSCRIPT_H
+
+#include <stddef.h>
+
+#include "err.h"
+#include "results.h"
+#include "xalloc.h"
+
+/* Appends s as a gnuplot double-quoted string ("...", with \" \\ \n escaped). */
+void ps_quote(struct ev_strbuf *b, const char *s);
+/* "v (km/h)", or just "v" when the series has no unit. Caller frees. */
+char *ps_label(const struct ev_series *s);
+/*
+ * Appends a datablock $name of ncols columns, one row per sample; the series must
+ * have equal lengths. Non-finite values are written as NaN (gnuplot skips them).
+ */
+void ps_datablock(struct ev_strbuf *b, const char *name,
+    const struct ev_series *const *cols, size_t ncols);
+/*
+ * The title of a plot: "what: context (run NAME)", context being the session's
+ * "vehicle, course" or the run's own title when it has one. Caller frees.
+ */
+char *ps_title(const struct ev_run *r, const char *what, const char *context);
+
+/*
+ * Plots series ys[0..ny-1] of run r against series x (NULL: "t" if present, else
+ * the first series). Refuses unknown series, series of different lengths and more
+ * than two different units (the second unit goes on the right-hand axis).
+ */
+int ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *ys,
+    int ny, const char *x, const char *context, struct ev_err *err);
+
+/* A recipe: one thesis figure from one kind of run. */
+struct ps_recipe {
+	const char *name;	/* "energy" */
+	const char *help;	/* what it shows */
+	const char *kind;	/* the run kind it needs ("size") */
+	const char *hint;	/* a command that makes one */
+	int (*write)(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+	    struct ev_err *err);
+};
+
+extern const struct ps_recipe ps_recipes[];
+extern const size_t ps_nrecipes;
+
+/* The recipe called name, or NULL. */
+const struct ps_recipe *ps_recipe_find(const char *name);
+
+/*
+ * Histogram of the finite values of series a and b on common bins: nbins equal bins
+ * (0 picks ceil(sqrt(n)) clamped to [5, 50], n the larger count) from the smallest
+ * to the largest value of either. Allocates *centre, *ca, *cb (counts per bin; the
+ * caller frees them) and returns the number of bins, or -1 when there are no values.
+ */
+int ps_histogram(const struct ev_series *a, const struct ev_series *b, int nbins,
+    double **centre, double **ca, double **cb);
+
+#endif
