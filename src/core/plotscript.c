@@ -187,7 +187,7 @@ unit_eq(const char *a, const char *b)
 static void
 preamble(struct ev_strbuf *b)
 {
-	sb_printf(b, "set grid\nset key top right\nset autoscale fix\nset offsets 0, 0, graph 0.05, graph 0.05\n");
+	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\nset offsets 0, 0, graph 0.05, graph 0.05\n");
 }
 
 /* ---- plot Y ... vs X ---- */

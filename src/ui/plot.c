@@ -1,6 +1,7 @@
 /* The session's gnuplot: spawn, feed, sync, error capture, terminals. */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -199,9 +200,9 @@ enum { X_OK_ = 0, X_DEAD = -1, X_TIMEOUT = -2, X_INTR = -3 };
  */
 static int
 exchange(struct session *s, struct plot_state *ps, const char *data, size_t len,
-    const char *marker, struct ev_strbuf *out, struct ev_strbuf *errs)
+    const char *marker, double timeout, struct ev_strbuf *out, struct ev_strbuf *errs)
 {
-	double deadline = now_s() + par(&s->par, P_PLOT_TIMEOUT);
+	double deadline = now_s() + timeout;
 	size_t done = 0, mlen = strlen(marker), scan = 0;
 	char buf[8192];
 
@@ -319,8 +320,8 @@ fail(struct session *s, struct plot_state *ps, int why, struct ev_strbuf *errs)
 	ps->seq = 0;
 	t = tidy_stderr(errs->s ? errs->s : "");
 	if (why == X_TIMEOUT)
-		snprintf(what, sizeof what, "gnuplot did not answer within %g s (plot.timeout); stopped it",
-		    par(&s->par, P_PLOT_TIMEOUT));
+		snprintf(what, sizeof what, "gnuplot did not answer in time (plot.timeout %g s); "
+		    "stopped it", par(&s->par, P_PLOT_TIMEOUT));
 	else if (why == X_INTR)
 		snprintf(what, sizeof what, "interrupted; stopped gnuplot");
 	else
@@ -406,7 +407,9 @@ spawn(struct session *s, struct plot_state *ps)
 	}
 	free(path);
 	ps->seq = 1;
-	rc = exchange(s, ps, hello_script, strlen(hello_script), "EVBENCH_SYNC 1\n", &o, &es);
+	/* A real gnuplot answers this at once; something else may never answer. */
+	rc = exchange(s, ps, hello_script, strlen(hello_script), "EVBENCH_SYNC 1\n",
+	    fmin(10, par(&s->par, P_PLOT_TIMEOUT)), &o, &es);
 	if (rc != X_OK_) {
 		sb_free(&o);
 		return fail(s, ps, rc, &es);
@@ -576,6 +579,19 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 			return -1;
 	} else if (dest == PLOT_WINDOW && plot_size(s, &w, &h) != 0)
 		return -1;
+	if (ps->pid > 0) {
+		int st;
+
+		/* Killed or crashed since the last plot: say so, and start afresh. */
+		if (waitpid(ps->pid, &st, WNOHANG) == ps->pid) {
+			char what[128];
+
+			ps->pid = 0;
+			reap(ps, 0, NULL);
+			describe_exit(st, what, sizeof what);
+			sess_info(s, "plot: %s since the last plot; starting a new one\n", what);
+		}
+	}
 	if (ps->pid == 0 && spawn(s, ps) != 0)
 		return -1;
 	ps->seq++;
@@ -629,7 +645,7 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	sb_printf(&b, "%s", body);
 	sb_printf(&b, "\nunset multiplot\nunset output\nundefine $*\nprint \"%.*s\"\n",
 	    (int)strlen(marker) - 1, marker);
-	rc = exchange(s, ps, b.s, b.n, marker, &out, &errs);
+	rc = exchange(s, ps, b.s, b.n, marker, par(&s->par, P_PLOT_TIMEOUT), &out, &errs);
 	sb_free(&b);
 	if (rc != X_OK_) {
 		sb_free(&out);
