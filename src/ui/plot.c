@@ -107,6 +107,7 @@ plot_atexit(void)
 	if (exit_ps != NULL) {
 		if (exit_ps->pid > 0)
 			reap(exit_ps, 0, NULL);
+		sb_free(&exit_ps->early);
 		free(exit_ps);
 		exit_ps = NULL;
 	}
@@ -429,7 +430,9 @@ spawn(struct session *s, struct plot_state *ps)
 	ps->version = xasprintf("%.*s", (int)strcspn(hello, " "), hello);
 	ps->terminals = xasprintf(" %s ", hello + strcspn(hello, " "));
 	sb_free(&o);
-	sb_free(&es);
+	/* Start-up messages (a broken ~/.gnuplot, say) go out with the first plot. */
+	sb_free(&ps->early);
+	ps->early = es;
 	if (atof(ps->version) < 5.0) {
 		rc = sess_error(s, "gnuplot %s is too old (inline data needs 5.0 or later)",
 		    ps->version);
@@ -645,6 +648,8 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	sb_printf(&b, "%s", body);
 	sb_printf(&b, "\nunset multiplot\nunset output\nundefine $*\nprint \"%.*s\"\n",
 	    (int)strlen(marker) - 1, marker);
+	errs = ps->early;
+	memset(&ps->early, 0, sizeof ps->early);
 	rc = exchange(s, ps, b.s, b.n, marker, par(&s->par, P_PLOT_TIMEOUT), &out, &errs);
 	sb_free(&b);
 	if (rc != X_OK_) {
@@ -674,6 +679,14 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 		free(t);
 	}
 	if (dest == PLOT_DUMB && out.s != NULL) {
+		char *rp, *wp;
+
+		/* The dumb terminal starts each page with a form feed; a screen wants none. */
+		for (rp = wp = out.s; *rp; rp++)
+			if (*rp != '\f')
+				*wp++ = *rp;
+		*wp = '\0';
+		out.n = (size_t)(wp - out.s);
 		if (out.n > 0 && out.s[out.n - 1] != '\n')
 			sb_append(&out, "\n", 1);
 		if (text != NULL)

@@ -21,6 +21,7 @@ struct plot_state {
 	char *terminals;	/* GPVAL_TERMINALS: " dumb png pngcairo ..." */
 	char *version;		/* GPVAL_VERSION: "5.4" */
 	int windows;		/* window plots opened (each gets its own number) */
+	struct ev_strbuf early;	/* stderr from start-up, reported with the first plot */
 };
 
 /* Where a plot goes. */
