@@ -646,8 +646,9 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	}
 	}
 	sb_printf(&b, "%s", body);
-	sb_printf(&b, "\nunset multiplot\nunset output\nundefine $*\nprint \"%.*s\"\n",
-	    (int)strlen(marker) - 1, marker);
+	/* A window keeps its data: zooming in it replots from the datablocks. */
+	sb_printf(&b, "\nunset multiplot\nunset output\n%sprint \"%.*s\"\n",
+	    dest == PLOT_WINDOW ? "" : "undefine $*\n", (int)strlen(marker) - 1, marker);
 	errs = ps->early;
 	memset(&ps->early, 0, sizeof ps->early);
 	rc = exchange(s, ps, b.s, b.n, marker, par(&s->par, P_PLOT_TIMEOUT), &out, &errs);
