@@ -48,3 +48,6 @@ install-data-local:
 	chmod -R u+w '$(DESTDIR)$(pkgdatadir)'
 uninstall-local:
 	rm -rf '$(DESTDIR)$(pkgdatadir)'
+
+# The test runner leaves its log and summary in the build folder.
+DISTCLEANFILES = tests/test-suite.log tests/summary.txt

@@ -84,6 +84,23 @@ main(int argc, char **argv)
 		} else if (strcmp(a, "--list-params") == 0) {
 			doc_list_params(stdout);
 			return 0;
+		} else if (strcmp(a, "--complete") == 0 && i + 1 < argc) {
+			/* What Tab would offer after this text (for tests and shell tools). */
+			struct session cs;
+			char **c;
+			int usefiles, k;
+
+			sess_init(&cs);
+			c = repl_candidates(&cs, argv[i + 1], (int)strlen(argv[i + 1]), &usefiles);
+			for (k = 0; c && c[k]; k++) {
+				printf("%s\n", c[k]);
+				free(c[k]);
+			}
+			free(c);
+			if (usefiles)
+				printf("(files)\n");
+			sess_free(&cs);
+			return 0;
 		} else if (strcmp(a, "--dump-man") == 0 && i + 1 < argc) {
 			if (strcmp(argv[i + 1], "commands") == 0)
 				doc_man_commands(stdout);

@@ -220,8 +220,11 @@ repl_candidates(struct session *s, const char *line, int point, int *use_files)
 
 			if (strcmp(e->name, "set") == 0 && pos == 1)
 				spec = "@value";
-			add_spec(&c, spec, words[nw - 1], nw >= 3 ? words[nw - 2] : NULL,
-			    use_files);
+			/* For set, the value and unit completions depend on the parameter. */
+			const char *prev = strcmp(e->name, "set") == 0 ? words[1] :
+			    nw >= 3 ? words[nw - 2] : NULL;
+
+			add_spec(&c, spec, words[nw - 1], prev, use_files);
 		}
 	}
 	free(text);
