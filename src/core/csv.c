@@ -68,6 +68,7 @@ ev_csv_parse(const char *text, size_t len, const char *name, struct ev_csv *c,
 				if (comma)
 					*comma = '\0';
 				if (col == CSV_MAX_COLS) {
+					c->ncols = col;
 					free(line);
 					ev_csv_free(c);
 					return ev_err_set(err, "%s:%zu: more than %d columns", name,

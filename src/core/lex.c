@@ -67,6 +67,11 @@ lex_split(const char *line, struct lex_line *out, struct ev_err *err)
 	for (;;) {
 		char c = *p;
 
+		/* An escaped line end is a blank: continuations were joined already. */
+		if (c == '\\' && (p[1] == '\n' || p[1] == '\r')) {
+			c = ' ';
+			p++;
+		}
 		if (c == '\0' || c == '\n' || c == '#' || c == ';' ||
 		    isspace((unsigned char)c)) {
 			if (inword) {
