@@ -5,6 +5,7 @@
 # Exit status 77 from a test means skipped (a tool it needs is missing).
 # Environment: srcdir, builddir, EVBENCH (the program under test).
 srcdir=$(cd "${srcdir:-.}" && pwd)
+mkdir -p "${builddir:-.}"
 builddir=$(cd "${builddir:-.}" && pwd)
 EVBENCH=${EVBENCH:-$builddir/src/evbench}
 export srcdir builddir EVBENCH

@@ -63,9 +63,9 @@ main(int argc, char **argv)
 {
 	struct session s;
 	/* -e texts and files run in command-line order; ecmds[i] NULL means files[i]. */
-	const char **ecmds = xcalloc((size_t)argc + 1, sizeof *ecmds);
+	const char *ecmds[argc + 1];
 	int necmds = 0, interactive = 0, noinit = 0, quiet = 0, i, rc = 0, nfiles = 0, eline = 1;
-	char **files = xcalloc((size_t)argc + 1, sizeof *files);
+	char *files[argc + 1];
 
 	setlocale(LC_ALL, "");
 	setlocale(LC_NUMERIC, "C");	/* every number we print and parse uses '.' */
@@ -181,8 +181,6 @@ main(int argc, char **argv)
 	if (rc == 0)
 		rc = s.exit_code;
 	sess_free(&s);
-	free(files);
-	free(ecmds);
 	fflush(stdout);
 	return rc;
 }

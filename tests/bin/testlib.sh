@@ -3,9 +3,9 @@
 n=0
 fails=0
 ok() { # description (status of the previous command)
-	rc=$?
+	_rc=$?
 	n=$((n + 1))
-	if [ $rc -eq 0 ]; then echo "ok $n - $1"; else echo "not ok $n - $1"; fails=$((fails + 1)); fi
+	if [ $_rc -eq 0 ]; then echo "ok $n - $1"; else echo "not ok $n - $1"; fails=$((fails + 1)); fi
 }
 # same GOT WANT DESCRIPTION
 same() {

@@ -2,6 +2,7 @@
 # the session, Ctrl-C clearing a line, history written to the state folder.
 . "$srcdir/tests/bin/testlib.sh"
 command -v tmux > /dev/null || { echo "# tmux missing"; exit 77; }
+[ -n "${VALGRIND:-}" ] && { echo "# not under valgrind"; exit 77; }
 cd "$TESTTMP" || exit 1
 sock="$TESTTMP/tmux.sock"
 T() { tmux -S "$sock" "$@"; }
