@@ -1,0 +1,343 @@
+/*
+ * The live DTE dashboard: ncurses drawing of the frames of src/core/dashframe.c.
+ * It owns the terminal only between newterm() and endwin(), restores it on q, on
+ * errors and on SIGINT/SIGTERM (handlers only set a flag), and never writes to
+ * stdout or stderr while curses is active.
+ */
+#include <curses.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "dash.h"
+#include "dashframe.h"
+
+#define MIN_W 80
+#define MIN_H 24
+
+int (*dash_plot_hook)(struct session *s, const struct ev_run *run);
+
+static volatile sig_atomic_t stop_flag;
+
+static void
+on_stop(int sig)
+{
+	(void)sig;
+	stop_flag = 1;
+}
+
+enum { C_TITLE = 1, C_TRUE, C_EST, C_GOOD, C_BAD, C_REGEN, C_DIM };
+
+static int colour;
+
+static void
+style_on(int pair, int fallback)
+{
+	if (colour)
+		attron(COLOR_PAIR(pair));
+	else if (fallback)
+		attron(fallback);
+}
+
+static void
+style_off(int pair, int fallback)
+{
+	if (colour)
+		attroff(COLOR_PAIR(pair));
+	else if (fallback)
+		attroff(fallback);
+}
+
+static double
+now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* A horizontal bar of width w for value in [lo, hi]; negative part shown with '<'. */
+static void
+bar(int y, int x, int w, double value, double lo, double hi)
+{
+	int i, zero = (int)lround(-lo / (hi - lo) * w), pos;
+
+	if (!isfinite(value))
+		value = 0;
+	pos = (int)lround((value - lo) / (hi - lo) * w);
+	if (pos < 0)
+		pos = 0;
+	if (pos > w)
+		pos = w;
+	mvaddch(y, x, '[');
+	for (i = 0; i < w; i++) {
+		int fill = (i >= zero && i < pos) || (i < zero && i >= pos);
+
+		if (fill && i < zero)
+			style_on(C_REGEN, A_BOLD);
+		addch(fill ? (i < zero ? '<' : '#') : ' ');
+		if (fill && i < zero)
+			style_off(C_REGEN, A_BOLD);
+	}
+	addch(']');
+}
+
+static void
+draw_gauges(const struct dash_frame *f, int y, int w)
+{
+	int bw = w - 26 > 10 ? w - 26 : 10;	/* bars fill what the labels leave */
+
+	mvprintw(y, 1, "speed      %7.1f km/h ", f->v_kmh);
+	bar(y, 24, bw, f->v_kmh, 0, 160);
+	mvprintw(y + 1, 1, "battery    %7.1f kW   ", f->p_b_kw);
+	bar(y + 1, 24, bw, f->p_b_kw, -40, 100);
+	mvprintw(y + 2, 1, "SOC        %7.1f %%    ", f->soc_pct);
+	bar(y + 2, 24, bw, f->soc_pct, 0, 100);
+	mvprintw(y + 3, 1, "energy     %7.2f kWh used, %.2f kWh left", f->e_used_kwh,
+	    f->e_rem_kwh);
+	mvprintw(y + 4, 1, "distance   %7.2f km   time %02d:%02d:%02d", f->x_km,
+	    (int)(f->t_s / 3600), (int)fmod(f->t_s / 60, 60), (int)fmod(f->t_s, 60));
+	if (isfinite(f->temp_c))
+		mvprintw(y + 5, 1, "ambient    %7.1f degC aux %5.2f kW", f->temp_c,
+		    isfinite(f->p_aux_kw) ? f->p_aux_kw : 0);
+	mvprintw(y + 6, 1, "mode  %-14s  %s", dash_mode_name(f->mode),
+	    dash_segment_name(f->segment));
+}
+
+static void
+draw_estimators(const struct dash_frame *f, int y, int x)
+{
+	int i;
+
+	style_on(C_TRUE, A_BOLD);
+	mvprintw(y, x, "%-10s %7.1f km  (*)", "true DTE", f->dte_true_km);
+	style_off(C_TRUE, A_BOLD);
+	mvprintw(y + 1, x, "%-10s %7s    %8s", "estimator", "DTE", "error");
+	for (i = 0; i < f->nest; i++) {
+		int bad = fabs(f->err_km[i]) > 10;
+
+		if (!f->shown[i])
+			style_on(C_DIM, A_DIM);
+		mvprintw(y + 2 + i, x, "%c %-8s %7.1f km ", '1' + i, f->label[i], f->dte_km[i]);
+		if (f->shown[i])
+			style_on(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
+		printw("%+6.1f km", f->err_km[i]);
+		if (f->shown[i])
+			style_off(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
+		if (!f->shown[i])
+			style_off(C_DIM, A_DIM);
+	}
+}
+
+static void
+draw_chart(const struct dash_model *m, int y, int h, int w)
+{
+	char *cells;
+	double xmax, ymax;
+	int r, c, cw = w - 8;
+
+	if (h < 3 || cw < 10)
+		return;
+	cells = malloc((size_t)cw * (size_t)h);
+	if (cells == NULL)
+		return;
+	dash_chart(m, cw, h, cells, &xmax, &ymax);
+	for (r = 0; r < h; r++) {
+		if (r == 0)
+			mvprintw(y + r, 0, "%5.0f |", ymax);
+		else if (r == h - 1)
+			mvprintw(y + r, 0, "%5.0f |", 0.0);
+		else
+			mvprintw(y + r, 0, "      |");
+		for (c = 0; c < cw; c++) {
+			char ch = cells[r * cw + c];
+
+			if (ch == '*') {
+				style_on(C_TRUE, A_BOLD);
+				addch('*');
+				style_off(C_TRUE, A_BOLD);
+			} else if (ch != '.') {
+				style_on(C_EST, 0);
+				addch((chtype)ch);
+				style_off(C_EST, 0);
+			} else
+				addch(' ');
+		}
+	}
+	mvprintw(y + h, 0, "  km  +0%*s%.0f  DTE (km) vs distance: * true, 1.. estimators",
+	    cw - 12, "", xmax);
+}
+
+static const char *help_lines[] = {
+	"space   pause / resume",
+	"n  ->   one step",
+	"N       one kilometre",
+	"+ -     time scale (1x ... 1000x)",
+	"a       cycle the estimators shown",
+	"p       send the series to gnuplot",
+	"?       this help",
+	"q       back to the prompt (the run is kept)",
+};
+
+static void
+draw_help(void)
+{
+	int i, n = (int)(sizeof help_lines / sizeof help_lines[0]);
+	int y = (LINES - n - 4) / 2, x = (COLS - 44) / 2;
+
+	for (i = -1; i <= n + 1; i++)
+		mvprintw(y + 1 + i, x, "%-44s", "");
+	style_on(C_TITLE, A_REVERSE);
+	mvprintw(y, x, "%-44s", " keys");
+	style_off(C_TITLE, A_REVERSE);
+	for (i = 0; i < n; i++)
+		mvprintw(y + 2 + i, x + 2, "%s", help_lines[i]);
+}
+
+static void
+draw(struct session *s, const struct dash_model *m, const char *msg)
+{
+	struct dash_frame f;
+	int chart_y = 10, left;
+
+	erase();
+	if (COLS < MIN_W || LINES < MIN_H) {
+		mvprintw(0, 0, "terminal too small: %dx%d (the dashboard needs %dx%d)", COLS,
+		    LINES, MIN_W, MIN_H);
+		mvprintw(1, 0, "enlarge it, or press q");
+		refresh();
+		return;
+	}
+	dash_frame_at(m, &f);
+	style_on(C_TITLE, A_REVERSE);
+	mvprintw(0, 0, "%-*s", COLS, "");
+	mvprintw(0, 1, "evbench live DTE  %s  run %s   x%g%s%s", sess_title(s), m->run->name,
+	    f.scale, f.paused ? "  [paused]" : "", f.done ? "  [end of discharge]" : "");
+	style_off(C_TITLE, A_REVERSE);
+	/* Gauges on the left 58 %, estimators beside them: 46 + 34 columns at 80. */
+	left = COLS * 58 / 100;
+	draw_gauges(&f, 2, left);
+	draw_estimators(&f, 2, left + 1);
+	draw_chart(m, chart_y, LINES - chart_y - 3, COLS);
+	mvprintw(LINES - 1, 0, "%s", msg && *msg ? msg :
+	    "space pause  n step  N +1 km  +/- speed  a estimators  p plot  ? help  q quit");
+	if (m->help)
+		draw_help();
+	refresh();
+}
+
+int
+dash_run(struct session *s, const struct ev_run *run)
+{
+	struct sigaction sa, old_int, old_term;
+	struct dash_model m;
+	struct ev_err err;
+	SCREEN *scr;
+	const char *term = getenv("TERM");
+	char msg[160] = "";
+	double last;
+
+	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))
+		return sess_error(s, "the live view needs a terminal (standard input and output); "
+		    "use dte run for a non-interactive discharge");
+	if (term == NULL || *term == '\0' || strcmp(term, "dumb") == 0)
+		return sess_error(s, "the live view needs a capable terminal (TERM is %s); "
+		    "use dte run instead", term && *term ? term : "unset");
+	if (dash_model_init(&m, run, &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	fflush(stdout);
+	scr = newterm(NULL, stdout, stdin);
+	if (scr == NULL)
+		return sess_error(s, "cannot start the terminal (TERM=%s)", term);
+	set_term(scr);
+	cbreak();
+	noecho();
+	nonl();
+	keypad(stdscr, TRUE);
+	intrflush(stdscr, FALSE);
+	curs_set(0);
+	timeout(33);
+	colour = has_colors() && getenv("NO_COLOR") == NULL;
+	if (colour) {
+		start_color();
+		use_default_colors();
+		init_pair(C_TITLE, COLOR_BLACK, COLOR_CYAN);
+		init_pair(C_TRUE, COLOR_YELLOW, -1);
+		init_pair(C_EST, COLOR_CYAN, -1);
+		init_pair(C_GOOD, COLOR_GREEN, -1);
+		init_pair(C_BAD, COLOR_RED, -1);
+		init_pair(C_REGEN, COLOR_GREEN, -1);
+		init_pair(C_DIM, COLOR_BLUE, -1);
+	}
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_stop;
+	stop_flag = 0;
+	sigaction(SIGINT, &sa, &old_int);
+	sigaction(SIGTERM, &sa, &old_term);
+	last = now_s();
+	for (;;) {
+		double t;
+		int ch;
+
+		draw(s, &m, msg);
+		ch = getch();
+		t = now_s();
+		dash_model_advance(&m, t - last);
+		last = t;
+		if (stop_flag)
+			break;
+		if (ch == ERR || ch == KEY_RESIZE)
+			continue;
+		msg[0] = '\0';
+		if (ch == 'q' || ch == 'Q')
+			break;
+		switch (ch) {
+		case ' ':
+			m.paused = !m.paused;
+			break;
+		case 'n':
+		case KEY_RIGHT:
+			dash_model_step(&m);
+			break;
+		case 'N':
+			dash_model_step_km(&m, 1);
+			break;
+		case '+':
+		case '=':
+			dash_model_rescale(&m, 1);
+			break;
+		case '-':
+			dash_model_rescale(&m, -1);
+			break;
+		case 'a':
+			dash_model_cycle_shown(&m);
+			break;
+		case '?':
+		case 'h':
+			m.help = !m.help;
+			break;
+		case 'p':
+			if (dash_plot_hook == NULL)
+				snprintf(msg, sizeof msg, "plotting is not available in this build");
+			else if (dash_plot_hook(s, run) != 0)
+				snprintf(msg, sizeof msg, "plot: %.140s", s->errbuf);
+			else
+				snprintf(msg, sizeof msg, "sent the series to gnuplot");
+			break;
+		default:
+			snprintf(msg, sizeof msg, "unknown key (press ? for help)");
+		}
+	}
+	endwin();
+	delscreen(scr);
+	sigaction(SIGINT, &old_int, NULL);
+	sigaction(SIGTERM, &old_term, NULL);
+	if (stop_flag && s->interrupted)
+		*s->interrupted = 0;
+	return 0;
+}

@@ -1,0 +1,18 @@
+/* The live dashboard-style DTE view (ncurses). */
+#ifndef EV_DASH_H
+#define EV_DASH_H
+
+#include "results.h"
+#include "session.h"
+
+/*
+ * Replays run (a "dte" run: x, dte_true, dte_* and the discharge series) full
+ * screen until q. Refuses, with a message naming `dte run`, when standard input or
+ * output is not a terminal. The run stays the caller's.
+ */
+int dash_run(struct session *s, const struct ev_run *run);
+
+/* Set by the plot module: sends the run's series to gnuplot (the `p` key). */
+extern int (*dash_plot_hook)(struct session *s, const struct ev_run *run);
+
+#endif
