@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "dash.h"
 #include "plot.h"
 #include "plotscript.h"
 
@@ -769,4 +770,48 @@ plot_render_text(struct session *s, const char *body, int cols, int rows,
 {
 	return render(s, body, PLOT_DUMB, NULL, cols < 20 ? 20 : cols, rows < 8 ? 8 : rows,
 	    out);
+}
+
+/*
+ * The dashboard's `p` key: the dte figure of the run on display, in a window when
+ * there is one, else written to plot.dir/dash-RUN.png (or .svg/.pdf following
+ * plot.terminal). Nothing may reach the screen while curses owns it, so the
+ * "wrote" message is held back.
+ */
+static int
+dash_plot(struct session *s, const struct ev_run *run)
+{
+	const struct ps_recipe *rc = ps_recipe_find("dte");
+	struct ev_strbuf b = { 0 };
+	struct ev_err err;
+	struct plot_state *ps = state(s);
+	int ret, quiet = s->quiet, term = (int)par(&s->par, P_PLOT_TERMINAL);
+
+	if (rc->write(&b, run, sess_title(s), &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	s->quiet = 1;
+	if (ps->pid == 0 && spawn(s, ps) != 0)
+		ret = -1;
+	else if (has_display() && window_term(ps) != NULL && (term == 0 || term == 5))
+		ret = render(s, b.s, PLOT_WINDOW, NULL, 0, 0, NULL);
+	else {
+		const char *dir = s->par.s[P_PLOT_DIR];
+		const char *ext = term == 3 ? "svg" : term == 4 ? "pdf" : "png";
+		char *path = xasprintf("%s/dash-%s.%s", dir && *dir ? dir : ".", run->name, ext);
+
+		ret = make_dirs(dir && *dir ? dir : ".") != 0 ?
+		    sess_error(s, "plot.dir %s: %s", dir, strerror(errno)) :
+		    render(s, b.s, PLOT_FILE, path, 0, 0, NULL);
+		free(path);
+	}
+	s->quiet = quiet;
+	sb_free(&b);
+	return ret;
+}
+
+/* The dashboard is built into the same program; hand it the plot function. */
+__attribute__((constructor)) static void
+plot_hook_init(void)
+{
+	dash_plot_hook = dash_plot;
 }
