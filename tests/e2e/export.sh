@@ -79,4 +79,15 @@ out=$(PATH=/nonexistent "$EVBENCH" -n -q -e 'import in.csv; plot v' 2>&1); rc=$?
 same "$rc" 1 "gnuplot not in PATH: exit 1, no signal"
 same "$out" "-e:1: plot: gnuplot not found (install the Debian package gnuplot-nox, or set EVBENCH_GNUPLOT)" "gnuplot not in PATH message"
 [ ! -e v.png ]; ok "nothing written without gnuplot"
+
+# Completion offers the recipes, the plot parameters and their choices.
+same "$("$EVBENCH" -n --complete 'plot e')" "energy
+errcurve" "plot e<Tab>: the recipes"
+same "$("$EVBENCH" -n --complete 'set plot.t')" "plot.terminal
+plot.timeout" "set plot.t<Tab>: the parameters"
+same "$("$EVBENCH" -n --complete 'set plot.terminal ' | tr '\n' ' ')" "auto dumb png svg pdf window " "plot.terminal choices"
+same "$("$EVBENCH" -n --complete 'plot v f')" "from
+(files)" "plot v f<Tab>: from, else file names"
+same "$("$EVBENCH" -n --complete 'export r')" "results
+(files)" "export r<Tab>: results, else file names"
 done_testing
