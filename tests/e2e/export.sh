@@ -75,7 +75,10 @@ same "$(evb -e 'import bad.csv' 2>&1)" "-e:1: import: bad.csv:2: column 2 (b): n
 out=$(EVBENCH_GNUPLOT=/nonexistent evb -e 'import in.csv; plot v to v.png' 2>&1); rc=$?
 same "$rc" 1 "EVBENCH_GNUPLOT=/nonexistent: exit 1, no signal"
 same "$out" "-e:1: plot: gnuplot not found (EVBENCH_GNUPLOT=/nonexistent is not an executable; install the Debian package gnuplot-nox, or set EVBENCH_GNUPLOT)" "EVBENCH_GNUPLOT=/nonexistent message"
-out=$(PATH=/nonexistent "$EVBENCH" -n -q -e 'import in.csv; plot v' 2>&1); rc=$?
+# A PATH without gnuplot (keeping valgrind, which CI may run evbench under).
+mkdir -p nogp
+if p=$(command -v valgrind); then printf '#!/bin/sh\nexec %s "$@"\n' "$p" > nogp/valgrind; chmod +x nogp/valgrind; fi
+out=$(PATH="$PWD/nogp" "$EVBENCH" -n -q -e 'import in.csv; plot v' 2>&1); rc=$?
 same "$rc" 1 "gnuplot not in PATH: exit 1, no signal"
 same "$out" "-e:1: plot: gnuplot not found (install the Debian package gnuplot-nox, or set EVBENCH_GNUPLOT)" "gnuplot not in PATH message"
 [ ! -e v.png ]; ok "nothing written without gnuplot"
