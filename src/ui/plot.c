@@ -213,7 +213,8 @@ exchange(struct session *s, struct plot_state *ps, const char *data, size_t len,
 		int nf = 0, r, i_in = -1, i_out = -1, i_err = -1, st;
 
 		if (out->s != NULL && out->n >= mlen) {
-			char *m = strstr(out->s + scan, marker);
+			/* memmem: a misdirected binary plot on stdout may hold NUL bytes. */
+			char *m = memmem(out->s + scan, out->n - scan, marker, mlen);
 
 			if (m != NULL && done == len) {
 				out->n = (size_t)(m - out->s);
@@ -630,8 +631,23 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 			return sess_error(s, "this gnuplot cannot write %s files (no %s terminal)",
 			    ft[0], ft[1]);
 		}
-		/* Written under a temporary name and renamed once complete. */
+		/*
+		 * Written under a temporary name and renamed once complete. Creating it
+		 * here first reports an unwritable folder as plainly as export does.
+		 */
 		tmp = xasprintf("%s.tmp.%ld", file, (long)getpid());
+		{
+			int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+
+			if (fd < 0) {
+				int e = errno;
+
+				free(tmp);
+				sb_free(&b);
+				return sess_error(s, "%s: %s", file, strerror(e));
+			}
+			close(fd);
+		}
 		if (strcmp(t, "pdfcairo") == 0)
 			sb_printf(&b, "set terminal pdfcairo size %.6gin,%.6gin noenhanced",
 			    w / 96.0, h / 96.0);
