@@ -1,0 +1,110 @@
+/* discharge: one full-battery discharge of the current vehicle (thesis Sec. 6.4). */
+#include <math.h>
+#include <string.h>
+
+#include "args.h"
+#include "cmd.h"
+#include "dte-session.h"
+
+static int
+cmd_discharge_exec(struct session *s, int argc, char **argv)
+{
+	struct args a;
+	struct dte_conf c;
+	struct dte_opts o;
+	struct dte_source_kind sk;
+	struct dte_trace tr;
+	struct ev_run *run;
+	struct ev_err err;
+	struct ev_series *se[10];
+	static const char *const names[10] = { "t", "x", "v", "e_b", "soc", "p_b", "p_aux",
+	    "temp", "idle", "dte_true" };
+	static const char *const units[10] = { "s", "km", "km/h", "kWh", "%", "kW", "kW",
+	    "degC", "1", "km" };
+	double temp, xf, e_kwh;
+	int have_temp, i;
+	uint64_t seed;
+	size_t k;
+
+	if (args_parse(s, argc, argv, "temp|seed", &a) != 0)
+		return -1;
+	if (a.npos > 0)
+		return sess_error(s, "unexpected \"%s\"; usage: discharge [temp=T] [seed=N] [as NAME]",
+		    a.pos[0]);
+	if ((have_temp = args_opt_quantity(s, &a, "temp", Q_TEMP, "degC", &temp)) < 0)
+		return -1;
+	if (have_temp && (temp < -40 || temp > 60))
+		return sess_error(s, "temp=%g degC: expected an ambient temperature in [-40, 60] degC",
+		    temp);
+	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0 ||
+	    dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
+		return -1;
+	memset(&tr, 0, sizeof tr);
+	tr.record = 1;
+	if (dte_actual(&c, &sk, NULL, &o, seed, 0, have_temp ? &temp : NULL, &tr, NULL, NULL,
+	    &err) != 0) {
+		dte_trace_free(&tr);
+		return sess_error(s, "%s", err.msg);
+	}
+	run = run_new("discharge", sess_title(s));
+	for (i = 0; i < 10; i++) {
+		se[i] = run_series(run, names[i], units[i]);
+		series_reserve(se[i], tr.n);
+	}
+	xf = tr.x[tr.n - 1];
+	for (k = 0; k < tr.n; k++) {
+		series_push(se[0], tr.t[k]);
+		series_push(se[1], tr.x[k] / 1e3);
+		series_push(se[2], tr.v_s[k] * 3.6);
+		series_push(se[3], tr.eb[k] / 3.6e6);
+		series_push(se[4], 100 * tr.eb[k] / tr.e0);	/* eq. 7.24 */
+		series_push(se[5], tr.pb_s[k] / 1e3);
+		series_push(se[6], tr.paux_s[k] / 1e3);
+		series_push(se[7], tr.temp);
+		series_push(se[8], k > 0 && tr.idle[k] > tr.idle[k - 1]);
+		series_push(se[9], (xf - tr.x[k]) / 1e3);	/* eq. 7.3 */
+	}
+	e_kwh = tr.en.e_bn / 3.6e6;
+	run_set(run, "seed", (double)seed, "");
+	run_set(run, "temp_degC", tr.temp, "degC");
+	run_set(run, "distance_km", xf / 1e3, "km");
+	run_set(run, "duration_h", tr.t[tr.n - 1] / 3600, "h");
+	run_set(run, "usable_energy_kWh", tr.e0 / 3.6e6, "kWh");
+	run_set(run, "energy_kWh", e_kwh, "kWh");
+	run_set(run, "energy_balance_kWh", (ev_energy_sum(&tr.en) - tr.en.e_bn) / 3.6e6, "kWh");
+	run_set(run, "aux_energy_kWh", tr.en.e_aux / 3.6e6, "kWh");
+	run_set(run, "wh_per_km", e_kwh * 1e6 / xf, "Wh/km");
+	run_set(run, "aux_kW", dte_aux_power(&c, tr.temp) / 1e3, "kW");
+	run_set(run, "v_mean_kmh", xf / tr.t[tr.n - 1] * 3.6, "km/h");
+	run_set(run, "idle_pct", 100 * tr.idle[tr.n - 1] / tr.t[tr.n - 1], "%");
+	if (tr.city_frac >= 0)
+		run_set(run, "city_frac", tr.city_frac, "");
+	run_set(run, "soc_end_pct", 100 * tr.en.soc, "%");
+	run_set(run, "infeasible_steps", (double)tr.infeasible, "");
+	sess_out(s, "discharge at %.1f degC (seed %llu, %s): %.1f km in %.2f h, %.1f Wh/km, "
+	    "aux %.2f kW, idle %.1f %%\n", tr.temp, (unsigned long long)seed, sk.name, xf / 1e3,
+	    tr.t[tr.n - 1] / 3600, e_kwh * 1e6 / xf, dte_aux_power(&c, tr.temp) / 1e3,
+	    100 * tr.idle[tr.n - 1] / tr.t[tr.n - 1]);
+	if (tr.infeasible > 0)
+		sess_info(s, "%ld infeasible steps (the vehicle could not follow the profile)\n",
+		    tr.infeasible);
+	dte_trace_free(&tr);
+	return sess_put_run(s, run, a.as);
+}
+
+const struct cmd_entry cmd_discharge_entry = {
+	.name = "discharge",
+	.usage = "[temp=T] [seed=N] [as NAME]",
+	.summary = "simulate one full-battery discharge of the current vehicle",
+	.help = "Drives the current vehicle (any preset; the DTE work uses vehicle use\n"
+	    "sedan-ev) from 100 % to soc_min along a stochastic 1 Hz profile (a random\n"
+	    "city/highway/aggressive mix per discharge) at a constant ambient temperature\n"
+	    "(default: random in dte.temp_lo..dte.temp_hi). The auxiliary load is aux_power\n"
+	    "+ aux.per_degc |T - aux.t_comfort| (Fig. 6.13). E_b is the energy left in the\n"
+	    "cells, SOC = 100 E_b/E_b(t0) (eq. 7.24), dte_true = x(t_f) - x(t) (eq. 7.3).\n"
+	    "The same seed gives the discharge that dte run seed=N evaluates.\n"
+	    "Series: t, x, v, e_b, soc, p_b, p_aux, temp, idle, dte_true.",
+	.minargs = 0, .maxargs = 4,
+	.complete = { "temp= seed= as" },
+	.exec = cmd_discharge_exec,
+};

@@ -1,0 +1,393 @@
+/* dte: train, save/load, run, study and errcurve of the DTE algorithms (thesis Ch. 7-9). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "args.h"
+#include "cmd.h"
+#include "dte-session.h"
+
+static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
+    "beta_speed" };
+static const char *const coef_unit[DTE_NX] = { "", "1/degC", "1/%", "1/(km/h)" };
+
+static void
+print_model(struct session *s, const struct dte_model *m)
+{
+	static const char *const label[DTE_NX] = { "(intercept)", "dT [degC]",
+	    "dt_idle [%]", "dv [km/h]" };
+	const struct ols_fit *f = &m->fit;
+	int j;
+
+	sess_out(s, "%-14s %12s %12s %10s %10s\n", "coefficient", "estimate", "std error",
+	    "t", "p-value");
+	for (j = 0; j < DTE_NX; j++)
+		sess_out(s, "%-14s %12.6g %12.4g %10.4g %10.3g\n", label[j], f->beta[j],
+		    f->se[j], f->t[j], f->pval[j]);
+	sess_out(s, "observations %d, error df %d, RMSE %.5g, R^2 %.4f (adjusted %.4f)\n",
+	    f->n, f->df, f->rmse, f->r2, f->r2_adj);
+	sess_out(s, "F statistic vs constant model %.5g, p-value %.3g\n", f->f_stat, f->f_p);
+	sess_out(s, "Cook's distance > 3 x mean: %d of %d (%.2f %%)\n", m->cook_outliers, f->n,
+	    100.0 * m->cook_outliers / f->n);
+}
+
+static void
+model_results(struct ev_run *run, const struct dte_model *m)
+{
+	const struct ols_fit *f = &m->fit;
+	char name[64];
+	int j;
+
+	for (j = 0; j < DTE_NX; j++) {
+		run_set(run, coef_name[j], f->beta[j], coef_unit[j]);
+		snprintf(name, sizeof name, "se_%s", coef_name[j]);
+		run_set(run, name, f->se[j], coef_unit[j]);
+		snprintf(name, sizeof name, "t_%s", coef_name[j]);
+		run_set(run, name, f->t[j], "");
+		snprintf(name, sizeof name, "p_%s", coef_name[j]);
+		run_set(run, name, f->pval[j], "");
+	}
+	run_set(run, "r2", f->r2, "");
+	run_set(run, "r2_adj", f->r2_adj, "");
+	run_set(run, "rmse", f->rmse, "");
+	run_set(run, "f_stat", f->f_stat, "");
+	run_set(run, "f_p", f->f_p, "");
+	run_set(run, "cook_outliers", m->cook_outliers, "");
+	run_set(run, "observations", f->n, "");
+	run_set(run, "cond", f->cond, "");
+	run_set(run, "history_wh_per_km", m->hist.e[m->hist.n - 1] /
+	    (m->hist.dx * (m->hist.n - 1)) / 3.6, "Wh/km");
+	run_set(run, "seed", (double)m->seed, "");
+}
+
+static int
+do_train(struct session *s, int n, const double *lo, const double *hi, const char *seedopt,
+    const char *as, int quiet)
+{
+	struct dte_state *st = dte_state_get(s);
+	struct dte_conf c;
+	struct dte_opts o;
+	struct dte_source_kind sk;
+	struct ev_run *run;
+	struct ev_err err;
+	uint64_t seed;
+
+	if (dte_session_seed(s, seedopt, &seed) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	    dte_open_source(s, &sk) != 0)
+		return -1;
+	if (n > 0)
+		o.train_n = n;
+	if (lo) {
+		o.train_lo = *lo;
+		o.train_hi = *hi;
+	}
+	if (o.train_lo > o.train_hi)
+		return sess_error(s, "dte.train_lo is above dte.train_hi");
+	run = run_new("dtetrain", sess_title(s));
+	if (dte_train(&c, &sk, &o, seed, &st->model, run, &err) != 0) {
+		run_free(run);
+		return sess_error(s, "dte train: %s", err.msg);
+	}
+	model_results(run, &st->model);
+	if (!quiet) {
+		sess_out(s, "trained on %d discharges at %g..%g degC (seed %llu, %s source), "
+		    "history %.0f km at %g degC, %.1f Wh/km\n", o.train_n, o.train_lo, o.train_hi,
+		    (unsigned long long)seed, sk.name, o.window / 1e3, o.hist_temp,
+		    run_get(run, "history_wh_per_km")->v);
+		print_model(s, &st->model);
+	}
+	return sess_put_run(s, run, as);
+}
+
+/* dte run and dte study train with the defaults first when there is no model. */
+static int
+ensure_model(struct session *s)
+{
+	struct dte_state *st = dte_state_get(s);
+
+	if (st->model.trained)
+		return 0;
+	sess_info(s, "no trained model: training with the defaults first (dte train)\n");
+	return do_train(s, 0, NULL, NULL, NULL, NULL, 1);
+}
+
+static int
+dte_train_cmd(struct session *s, int argc, char **argv)
+{
+	struct args a;
+	unsigned long long n = 0;
+	double lo, hi;
+	const char *t;
+
+	if (args_parse(s, argc, argv, "temps|seed", &a) != 0)
+		return -1;
+	if (a.npos > 1)
+		return sess_error(s, "usage: dte train [N] [temps=LO:HI] [seed=S] [as NAME]");
+	if (a.npos == 1 && (args_u64(s, a.pos[0], "N (training discharges)", &n) != 0))
+		return -1;
+	if (a.npos == 1 && (n < 1 || n > 100000))
+		return sess_error(s, "N: expected 1 to 100000 training discharges, got %llu", n);
+	if ((t = args_get(&a, "temps")) != NULL && dte_parse_temps(s, t, &lo, &hi) != 0)
+		return -1;
+	return do_train(s, (int)n, t ? &lo : NULL, t ? &hi : NULL, args_get(&a, "seed"), a.as, 0);
+}
+
+static int
+dte_run_cmd(struct session *s, int argc, char **argv)
+{
+	static const char *const third[3] = { "start", "middle", "end" };
+	struct dte_state *st;
+	struct args a;
+	struct dte_conf c;
+	struct dte_opts o;
+	struct dte_source_kind sk;
+	struct dte_trace tr;
+	struct dte_rec rec;
+	struct ev_run *run;
+	struct ev_err err;
+	double temp;
+	int have_temp, j, k;
+	uint64_t seed;
+	char name[64];
+
+	if (args_parse(s, argc, argv, "temp|seed", &a) != 0)
+		return -1;
+	if (a.npos > 0)
+		return sess_error(s, "usage: dte run [temp=T] [seed=N] [as NAME]");
+	if ((have_temp = args_opt_quantity(s, &a, "temp", Q_TEMP, "degC", &temp)) < 0)
+		return -1;
+	if (have_temp && (temp < -40 || temp > 60))
+		return sess_error(s, "temp: expected an ambient temperature in [-40, 60] degC");
+	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0 || ensure_model(s) != 0 ||
+	    dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
+		return -1;
+	st = dte_state_get(s);
+	memset(&tr, 0, sizeof tr);
+	run = run_new("dte", sess_title(s));
+	if (dte_actual(&c, &sk, &st->model, &o, seed, 0, have_temp ? &temp : NULL, &tr, &rec,
+	    run, &err) != 0) {
+		dte_trace_free(&tr);
+		run_free(run);
+		return sess_error(s, "dte run: %s", err.msg);
+	}
+	run_set(run, "seed", (double)seed, "");
+	run_set(run, "temp_degC", rec.temp, "degC");
+	run_set(run, "distance_km", rec.x_f / 1e3, "km");
+	run_set(run, "yhat_keyon", rec.yhat0, "");
+	run_set(run, "dT_keyon", rec.xv.dT, "degC");
+	run_set(run, "didle_keyon", rec.xv.didle, "%");
+	run_set(run, "dv_keyon", rec.xv.dv, "km/h");
+	run_set(run, "keyon_in80", rec.in80, "");
+	run_set(run, "keyon_in95", rec.in95, "");
+	run_set(run, "infeasible_steps", (double)rec.infeasible, "");
+	sess_out(s, "dte run at %.1f degC (seed %llu): true range %.1f km; key-on error (7.9) "
+	    "and mean over/under-estimation (9.1/9.2) by third, km\n", rec.temp,
+	    (unsigned long long)seed, rec.x_f / 1e3);
+	sess_out(s, "%-9s %9s %17s %17s %17s\n", "estimator", "key-on", "start", "middle", "end");
+	for (j = 0; j < DTE_NEST; j++) {
+		snprintf(name, sizeof name, "keyon_err_%s_km", dte_est_name[j]);
+		run_set(run, name, rec.keyon[j] / 1e3, "km");
+		sess_out(s, "%-9s %9.2f", dte_est_name[j], rec.keyon[j] / 1e3);
+		for (k = 0; k < 3; k++) {
+			double ov = rec.n_over[j][k] ? rec.over[j][k] / rec.n_over[j][k] / 1e3 : 0;
+			double un = rec.n_under[j][k] ? rec.under[j][k] / rec.n_under[j][k] / 1e3 : 0;
+
+			snprintf(name, sizeof name, "over_%s_%s_km", dte_est_name[j], third[k]);
+			run_set(run, name, ov, "km");
+			snprintf(name, sizeof name, "under_%s_%s_km", dte_est_name[j], third[k]);
+			run_set(run, name, un, "km");
+			sess_out(s, "  %+7.2f/%+7.2f", ov, un);
+		}
+		sess_out(s, "\n");
+	}
+	{
+		struct ev_series *lo = run_series_find(run, "dte_regr_lo80");
+		struct ev_series *hi = run_series_find(run, "dte_regr_hi80");
+		struct ev_series *rg = run_series_find(run, "dte_regr");
+
+		if (rg && rg->n > 0)
+			sess_out(s, "regression DTE at key-on %.1f km, 80 %% interval %.1f..%.1f km\n",
+			    rg->v[0], lo->v[0], hi->v[0]);
+	}
+	dte_trace_free(&tr);
+	return sess_put_run(s, run, a.as);
+}
+
+static double
+now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int
+dte_study_cmd(struct session *s, int argc, char **argv)
+{
+	struct dte_state *st;
+	struct args a;
+	struct dte_conf c;
+	struct dte_opts o;
+	struct dte_source_kind sk;
+	struct ev_run *run;
+	struct ev_err err;
+	unsigned long long n;
+	const char *t;
+	uint64_t seed;
+	double t0;
+	int j;
+
+	if (args_parse(s, argc, argv, "temps|seed", &a) != 0)
+		return -1;
+	if (a.npos != 1)
+		return sess_error(s, "usage: dte study N [temps=LO:HI] [seed=S] [as NAME]");
+	if (args_u64(s, a.pos[0], "N (discharges)", &n) != 0)
+		return -1;
+	if (n < 2 || n > 100000000ULL)
+		return sess_error(s, "N: expected 2 to 100000000 discharges, got %llu", n);
+	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0)
+		return -1;
+	t0 = now_s();
+	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	    dte_open_source(s, &sk) != 0)
+		return -1;
+	if ((t = args_get(&a, "temps")) != NULL &&
+	    dte_parse_temps(s, t, &o.temp_lo, &o.temp_hi) != 0)
+		return -1;
+	st = dte_state_get(s);
+	run = run_new("dtestudy", sess_title(s));
+	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run,
+	    (volatile int *)s->interrupted, &err) != 0) {
+		run_free(run);
+		return sess_error(s, "dte study: %s", err.msg);
+	}
+	run_set(run, "seed", (double)seed, "");
+	run_set(run, "temp_lo_degC", o.temp_lo, "degC");
+	run_set(run, "temp_hi_degC", o.temp_hi, "degC");
+	sess_out(s, "dte study: %llu discharges at %g..%g degC (seed %llu, %s source)\n", n,
+	    o.temp_lo, o.temp_hi, (unsigned long long)seed, sk.name);
+	sess_out(s, "%-9s %12s %12s %12s %12s %9s\n", "estimator", "key-on mean", "sd",
+	    "|key-on|", "sd", "stranded");
+	for (j = 0; j < DTE_NEST; j++) {
+		char n1[64], n2[64], n3[64], n4[64], n5[64];
+
+		snprintf(n1, sizeof n1, "keyon_err_%s_km", dte_est_name[j]);
+		snprintf(n2, sizeof n2, "keyon_err_sd_%s_km", dte_est_name[j]);
+		snprintf(n3, sizeof n3, "keyon_abs_err_%s_km", dte_est_name[j]);
+		snprintf(n4, sizeof n4, "keyon_abs_err_sd_%s_km", dte_est_name[j]);
+		snprintf(n5, sizeof n5, "strand_share_%s", dte_est_name[j]);
+		sess_out(s, "%-9s %12.2f %12.2f %12.2f %12.2f %8.1f%%\n", dte_est_name[j],
+		    run_get(run, n1)->v, run_get(run, n2)->v, run_get(run, n3)->v,
+		    run_get(run, n4)->v, 100 * run_get(run, n5)->v);
+	}
+	sess_out(s, "regression better in %.1f %% of discharges; paired t-test on |key-on "
+	    "error| p = %.3g; mean reduction (9.3) %.1f %%\n",
+	    100 * run_get(run, "regr_better_frac")->v, run_get(run, "paired_t_p")->v,
+	    run_get(run, "reduction_mean_pct")->v);
+	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
+	    100 * run_get(run, "coverage80")->v, 100 * run_get(run, "coverage95")->v);
+	if (n > o.series_cap)
+		sess_info(s, "per-discharge series kept for the first %zu discharges "
+		    "(dte.series_cap)\n", o.series_cap);
+	sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+	return sess_put_run(s, run, a.as);
+}
+
+static int
+dte_errcurve_cmd(struct session *s, int argc, char **argv)
+{
+	struct args a;
+	struct ev_run *run;
+	struct ev_series *x, *y;
+	int i;
+
+	if (args_parse(s, argc, argv, "", &a) != 0)
+		return -1;
+	if (a.npos > 0)
+		return sess_error(s, "usage: dte errcurve [as NAME]");
+	run = run_new("errcurve", "eq. 7.15");
+	x = run_series(run, "e_pf", "%");
+	y = run_series(run, "e_dte", "%");
+	for (i = -50; i <= 100; i++) {
+		series_push(x, i);
+		series_push(y, 100 * dte_err_frac(i / 100.0));
+	}
+	run_set(run, "e_dte_at_minus30_pct", 100 * dte_err_frac(-0.3), "%");
+	run_set(run, "e_dte_at_plus30_pct", 100 * dte_err_frac(0.3), "%");
+	sess_out(s, "eq. 7.15: p_f underestimated by 30 %% -> DTE error %+.3f %%; "
+	    "overestimated by 30 %% -> %+.3f %%\n", 100 * dte_err_frac(-0.3),
+	    100 * dte_err_frac(0.3));
+	return sess_put_run(s, run, a.as);
+}
+
+static int
+cmd_dte_exec(struct session *s, int argc, char **argv)
+{
+	struct dte_state *st = dte_state_get(s);
+	struct ev_err err;
+	const char *sub = argc > 1 ? argv[1] : "";
+
+	if (strcmp(sub, "train") == 0)
+		return dte_train_cmd(s, argc - 1, argv + 1);
+	if (strcmp(sub, "run") == 0)
+		return dte_run_cmd(s, argc - 1, argv + 1);
+	if (strcmp(sub, "study") == 0)
+		return dte_study_cmd(s, argc - 1, argv + 1);
+	if (strcmp(sub, "errcurve") == 0)
+		return dte_errcurve_cmd(s, argc - 1, argv + 1);
+	if (strcmp(sub, "show") == 0) {
+		if (!st->model.trained)
+			return sess_error(s, "no trained model (dte train or dte load FILE)");
+		print_model(s, &st->model);
+		return 0;
+	}
+	if (strcmp(sub, "save") == 0 || strcmp(sub, "load") == 0) {
+		if (argc != 3)
+			return sess_error(s, "usage: dte %s FILE", sub);
+		if (sub[0] == 's') {
+			if (dte_model_save(&st->model, argv[2], &err) != 0)
+				return sess_error(s, "%s", err.msg);
+			sess_info(s, "saved %s\n", argv[2]);
+			return 0;
+		}
+		if (dte_model_load(&st->model, argv[2], &err) != 0)
+			return sess_error(s, "%s", err.msg);
+		if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
+			sess_info(s, "the model's long-term window is %g km (dte.long_window %g km "
+			    "is used only when training)\n", st->model.window / 1e3,
+			    par(&s->par, P_DTE_LONG_WINDOW) / 1e3);
+		sess_info(s, "loaded %s\n", argv[2]);
+		return 0;
+	}
+	return sess_error(s, "expected a sub-command: train, run, study, errcurve, save, load "
+	    "or show");
+}
+
+const struct cmd_entry cmd_dte_entry = {
+	.name = "dte",
+	.usage = "train [N] [temps=LO:HI] [seed=S]|run [temp=T] [seed=N]|study N "
+	    "[temps=LO:HI] [seed=S]|errcurve|save FILE|load FILE|show",
+	.summary = "train, run and compare the Distance-to-Empty algorithms",
+	.help = "train: the historical dataset (dte.long_window km at dte.hist_temp), then\n"
+	    "N (dte.train_n) training discharges at random temperatures in LO:HI, sampled\n"
+	    "at every 1 % SOC; fits y = p_f/p_long = b0 + b1 dT + b2 dt_idle + b3 dv\n"
+	    "(eqs. 8.16-8.19) by Householder QR and prints the coefficient table (Tables\n"
+	    "8.2-8.3). Series: bin, count (residual histogram), cook.\n"
+	    "run: one actual discharge; every estimator (1 km, running, long-term, blended,\n"
+	    "regression with 80/95 % prediction intervals) versus distance, errors (7.9),\n"
+	    "over/under-estimation by third (9.1-9.2), key-on errors. The regression's\n"
+	    "future temperature, idle share and mean speed are known exactly unless\n"
+	    "dte.noise_temp, dte.noise_idle or dte.noise_speed are set.\n"
+	    "study: N actual discharges at random temperatures (default 0:22); key-on error\n"
+	    "statistics per estimator, paired t-test blend vs regression, reduction (9.3),\n"
+	    "slopes against dT, didle, dv with a test that blend and regression slopes\n"
+	    "differ, interval coverage and stranding risk (overestimate > dte.strand).\n"
+	    "Runs on `threads` threads; results are identical for any thread count.\n"
+	    "run and study train with the defaults first if no model is trained.\n"
+	    "errcurve: eq. 7.15 as a series. save/load: the model as exact text.",
+	.minargs = 1, .maxargs = 6,
+	.complete = { "train|run|study|errcurve|save|load|show", "@file" },
+	.exec = cmd_dte_exec,
+};

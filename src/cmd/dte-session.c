@@ -1,0 +1,132 @@
+/* The dte feature's session state and its speed-source choice. */
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "args.h"
+#include "dte-session.h"
+
+struct dte_state *
+dte_state_get(struct session *s)
+{
+	if (s->dte == NULL)
+		s->dte = xcalloc(1, sizeof *s->dte);
+	return s->dte;
+}
+
+/* The standard cycles of the cycle mix, by class (thesis Sec. 6.2: city, highway, aggressive). */
+static const struct {
+	const char *name;
+	int cls;
+} mix_cycles[] = {
+	{ "udds", DTE_CITY }, { "la92", DTE_CITY }, { "nycc", DTE_CITY },
+	{ "hwfet", DTE_HIGHWAY }, { "us06", DTE_AGGRESSIVE },
+};
+
+static int
+load_mix(struct session *s, struct dte_state *st)
+{
+	const char *dir = s->par.s[P_DTE_CYCLE_DIR];
+	char *d = dir && dir[0] ? xstrdup(dir) : sess_datapath("cycles");
+	struct ev_err err;
+	size_t i;
+
+	if (st->mix_dir && strcmp(st->mix_dir, d) == 0 && st->mix.n > 0) {
+		free(d);
+		st->mix.aggr_max = par(&s->par, P_DTE_AGGR_MAX);
+		return 0;
+	}
+	dte_cyclemix_free(&st->mix);
+	free(st->mix_dir);
+	st->mix_dir = NULL;
+	for (i = 0; i < sizeof mix_cycles / sizeof mix_cycles[0]; i++) {
+		char *path = xasprintf("%s/%s.csv", d, mix_cycles[i].name);
+
+		if (access(path, R_OK) == 0 &&
+		    dte_cyclemix_add(&st->mix, path, mix_cycles[i].name, mix_cycles[i].cls,
+		    &err) != 0) {
+			free(path);
+			free(d);
+			dte_cyclemix_free(&st->mix);
+			return sess_error(s, "%s", err.msg);
+		}
+		free(path);
+	}
+	if (dte_cyclemix_check(&st->mix, &err) != 0) {
+		sess_error(s, "%s in %s (expected udds/la92/nycc.csv and hwfet.csv; "
+		    "set dte.cycle_dir to another folder)", err.msg, d);
+		free(d);
+		dte_cyclemix_free(&st->mix);
+		return -1;
+	}
+	st->mix.aggr_max = par(&s->par, P_DTE_AGGR_MAX);
+	st->mix_dir = d;
+	return 0;
+}
+
+int
+dte_open_source(struct session *s, struct dte_source_kind *sk)
+{
+	struct dte_state *st = dte_state_get(s);
+
+	/* MARKOV: switch to markov_gen_* once the generator lands */
+	if (load_mix(s, st) != 0)
+		return -1;
+	sk->open = dte_cyclemix_open;
+	sk->cfg = &st->mix;
+	sk->name = "cycle mix";
+	return 0;
+}
+
+int
+dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o)
+{
+	struct ev_err err;
+
+	if (dte_conf_init(c, &s->par, &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	dte_opts_init(o, &s->par);
+	if (o->temp_lo > o->temp_hi)
+		return sess_error(s, "dte.temp_lo (%g degC) is above dte.temp_hi (%g degC)",
+		    o->temp_lo, o->temp_hi);
+	return 0;
+}
+
+int
+dte_session_seed(struct session *s, const char *opt, uint64_t *seed)
+{
+	unsigned long long v;
+
+	if (opt != NULL) {
+		if (args_u64(s, opt, "seed", &v) != 0)
+			return -1;
+		*seed = v;
+		return 0;
+	}
+	/* Below 2^31 so the seed prints and stores exactly as a result. */
+	*seed = ev_rng_below(&s->rng, 1ULL << 31);
+	return 0;
+}
+
+int
+dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
+{
+	const char *colon = text[0] ? strchr(text + 1, ':') : NULL;
+	struct ev_err err;
+	char *a;
+
+	if (colon == NULL)
+		return sess_error(s, "temps=%s: expected LO:HI in degC, e.g. temps=0:22", text);
+	a = xasprintf("%.*s", (int)(colon - text), text);
+	if (units_parse(a, NULL, Q_TEMP, "degC", lo, &err) != 0 ||
+	    units_parse(colon + 1, NULL, Q_TEMP, "degC", hi, &err) != 0) {
+		free(a);
+		return sess_error(s, "temps=%s: %s", text, err.msg);
+	}
+	free(a);
+	if (*lo > *hi)
+		return sess_error(s, "temps=%s: LO is above HI", text);
+	if (*lo < -40 || *hi > 60)
+		return sess_error(s, "temps=%s: expected temperatures in [-40, 60] degC", text);
+	return 0;
+}

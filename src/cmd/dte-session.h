@@ -1,0 +1,25 @@
+/* The dte feature's session state: the trained model and the speed source. */
+#ifndef EV_DTE_SESSION_H
+#define EV_DTE_SESSION_H
+
+#include "dte.h"
+#include "session.h"
+
+struct dte_state {
+	struct dte_model model;
+	struct dte_cyclemix mix;
+	char *mix_dir;		/* folder the cycle mix was loaded from */
+};
+
+/* The state, created on first use. */
+struct dte_state *dte_state_get(struct session *s);
+/* The speed source of every discharge command (one place to switch it). */
+int dte_open_source(struct session *s, struct dte_source_kind *sk);
+/* Vehicle/aux configuration and estimator options from the session's parameters. */
+int dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o);
+/* A seed= option, or a fresh seed drawn from the session generator. */
+int dte_session_seed(struct session *s, const char *opt, uint64_t *seed);
+/* Parses "LO:HI" temperatures (degC, or with units on each). */
+int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);
+
+#endif

@@ -1,0 +1,228 @@
+/*
+ * Full-battery discharges and the Distance-to-Empty algorithms of thesis Sec. 6.4
+ * and Chapters 7-9: a discharge driven by any 1 Hz speed source, the conventional
+ * estimators (eqs. 7.19-7.24), the regression estimator (eqs. 8.1-8.22), its
+ * training, and the Monte Carlo comparison of Sec. 9.2 run on a thread pool with
+ * results that do not depend on the thread count.
+ */
+#ifndef EV_DTE_H
+#define EV_DTE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "err.h"
+#include "params.h"
+#include "results.h"
+#include "rng.h"
+#include "stats.h"
+#include "vehicle.h"
+
+/* A 1 Hz speed source: the Markov generator, a cycle mix, a test trace. */
+struct dte_source {
+	double city_frac;	/* share of city driving when the source knows it, else -1 */
+	int (*next)(void *ctx, double *v_mps, int *mode, int *segment,
+	    struct ev_err *err);
+	void (*close)(void *ctx);
+	void *ctx;
+};
+
+/*
+ * How to open one source per discharge from shared read-only data (cycles, a
+ * Markov model). open() may keep the rng pointer; it outlives the source.
+ */
+struct dte_source_kind {
+	int (*open)(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+	    struct ev_err *err);
+	const void *cfg;
+	const char *name;	/* "cycle mix", "markov" */
+};
+
+/* The cycle-mix source: standard cycles concatenated at random. */
+enum { DTE_CITY, DTE_HIGHWAY, DTE_AGGRESSIVE, DTE_NCLASS };
+struct dte_cycle {
+	char *name;
+	double *v;		/* m/s at 1 Hz */
+	size_t n;
+	int cls;
+};
+struct dte_cyclemix {
+	struct dte_cycle *c;
+	int n;
+	size_t cap;
+	double aggr_max;	/* largest share of aggressive cycles, fraction */
+};
+/* Loads a time_s,speed_mps CSV (1 Hz) as a cycle of class cls. */
+int dte_cyclemix_add(struct dte_cyclemix *m, const char *path, const char *name,
+    int cls, struct ev_err *err);
+/* Checks that there is at least one city and one highway cycle. */
+int dte_cyclemix_check(const struct dte_cyclemix *m, struct ev_err *err);
+void dte_cyclemix_free(struct dte_cyclemix *m);
+/* A dte_source_kind.open for a struct dte_cyclemix. */
+int dte_cyclemix_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err);
+
+/* A constant-speed source (tests: constant consumption). cfg is a double, m/s. */
+int dte_const_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err);
+
+/* What a discharge needs besides its source and temperature. */
+struct dte_conf {
+	struct ev_vehicle veh;
+	double aux_base;	/* W: the vehicle's aux_power */
+	double aux_per_degc;	/* W/degC away from aux_t_comfort (Fig. 6.13) */
+	double aux_t_comfort;	/* degC */
+	double idle_v;		/* m/s: below this a sample counts as idle */
+	double max_time;	/* s: a discharge longer than this is refused */
+};
+
+/* Compiles the vehicle and the auxiliary model from the session parameters. */
+int dte_conf_init(struct dte_conf *c, const struct ev_params *p, struct ev_err *err);
+/* Auxiliary power at ambient temperature temp (degC), W. */
+double dte_aux_power(const struct dte_conf *c, double temp);
+
+/*
+ * One discharge, 1 Hz, from full until the usable energy is gone. Cumulative
+ * arrays hold the state at the end of each step; index 0 is the start.
+ * The arrays are a workspace: reused and grown, so memory follows the longest
+ * discharge. The *_s arrays are filled only when recording.
+ */
+struct dte_trace {
+	size_t n, cap;		/* points (steps + 1) */
+	double *t, *x;		/* s, m */
+	double *eb;		/* remaining energy E_b(t), J (eq. 7.24 basis) */
+	double *idle;		/* cumulative idle time, s */
+	double *tint;		/* cumulative integral of temperature, degC s */
+	double *v_s, *pb_s, *paux_s, *socq_s;	/* speed, P_bn, P_aux, charge SOC */
+	int record;
+	double e0;		/* usable energy at the start, J */
+	double temp;		/* ambient, degC */
+	double city_frac;	/* of the source, when it says (else -1) */
+	struct ev_energy en;	/* the vehicle model's accumulators */
+	long infeasible;
+};
+void dte_trace_free(struct dte_trace *tr);
+int dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
+    struct dte_trace *tr, struct ev_err *err);
+
+/* Past driving before the discharges: cumulative sums every dx metres. */
+struct dte_hist {
+	double dx;		/* m */
+	int n;			/* rows; row n-1 is "now" */
+	double *e, *t, *idle, *tint;	/* J, s, s, degC s from row 0 */
+};
+void dte_hist_free(struct dte_hist *h);
+/* Builds a history of length len (m) from the ends of the traces, in order. */
+int dte_hist_build(struct dte_hist *h, const struct dte_trace *const *tr, int ntr,
+    double len, double dx, struct ev_err *err);
+
+/* Estimators, in the order of every per-estimator array. */
+enum { DTE_1KM, DTE_RUNNING, DTE_LONG, DTE_BLEND, DTE_REGR, DTE_NEST };
+extern const char *const dte_est_name[DTE_NEST];	/* "1km", ... "regr" */
+
+#define DTE_NBINS 10	/* SOC bins (of 10 %) for the residual spread */
+#define DTE_NX 4	/* 1, dT, didle, dv */
+
+/* The trained regression model, with the history it was trained against. */
+struct dte_model {
+	int trained;
+	struct ols_fit fit;
+	double window;		/* long-term window, m */
+	double t_ref;		/* reference temperature of eq. 8.16, degC */
+	double s_bin[DTE_NBINS];	/* RMS residual of y per SOC bin */
+	double n_bin[DTE_NBINS];
+	double t80, t95;	/* t quantiles (df = n - p) of the intervals */
+	double cook_mean;
+	int cook_outliers;	/* > 3 x mean (Sec. 8.5) */
+	int n_discharges;
+	double train_lo, train_hi;	/* degC */
+	uint64_t seed;
+	struct dte_hist hist;
+};
+void dte_model_free(struct dte_model *m);
+/* Writes the model as text (exact: %.17g); atomic. */
+int dte_model_save(const struct dte_model *m, const char *path, struct ev_err *err);
+int dte_model_load(struct dte_model *m, const char *path, struct ev_err *err);
+
+/* Settings of the estimators and evaluation (from parameters). */
+struct dte_opts {
+	double window;		/* long-term window, m */
+	double short_window;	/* of the blend, m */
+	double t_ref;		/* degC */
+	double eval_dx;		/* evaluation spacing, m */
+	double noise_temp, noise_idle, noise_speed;	/* sd: degC, % points, m/s */
+	double strand;		/* overestimate that strands a driver, m */
+	double temp_lo, temp_hi;	/* actual discharges, degC */
+	double hist_temp;	/* degC */
+	double train_lo, train_hi;
+	int train_n;
+	int threads;		/* 0: one per core */
+	size_t series_cap;
+};
+void dte_opts_init(struct dte_opts *o, const struct ev_params *p);
+
+/* Stream tags: every discharge draws from its own stream (seed, tag, index). */
+enum { DTE_TAG_HIST = 1, DTE_TAG_TRAIN = 2, DTE_TAG_ACTUAL = 3 };
+void dte_stream(struct ev_rng *r, uint64_t seed, int tag, uint64_t index);
+
+/* Explanatory variables of eqs. 8.16-8.18 (degC, % points, km/h). */
+struct dte_xvars {
+	double dT, didle, dv;
+};
+
+/* Per-discharge result of the evaluation (streamed into the study's sums). */
+struct dte_rec {
+	double temp, x_f;	/* degC, m */
+	struct dte_xvars xv;	/* at key-on, true future */
+	double keyon[DTE_NEST];	/* e_DTE(t0), m (eq. 7.9) */
+	double strand_dist[DTE_NEST];	/* m driven while overestimating by > strand */
+	int strand[DTE_NEST];	/* ever overestimated by > strand */
+	int in80, in95;		/* true DTE inside the interval at key-on */
+	double in80_dist, in95_dist;	/* m driven with the truth inside */
+	double yhat0;		/* regression factor at key-on */
+	long infeasible;
+	/* Eqs. 9.1-9.2 per third (start, middle, end): sums and counts. */
+	double over[DTE_NEST][3], under[DTE_NEST][3];
+	int n_over[DTE_NEST][3], n_under[DTE_NEST][3];
+};
+
+/*
+ * Evaluates every estimator along a finished discharge at every eval_dx metres.
+ * noise (3, may be NULL) is the forecast error of the future temperature, idle
+ * share and mean speed. run (may be NULL) receives the dte series.
+ */
+int dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
+    const struct dte_trace *tr, const double *noise, struct dte_rec *rec,
+    struct ev_run *run, struct ev_err *err);
+
+/* The history (Sec. 8.4): discharges at hist_temp until the window is covered. */
+int dte_make_history(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_opts *o, uint64_t seed, struct dte_hist *h, struct ev_err *err);
+
+/*
+ * Trains: history, then o->train_n discharges at temperatures uniform in
+ * [train_lo, train_hi], samples at every 1 % SOC (eq. 8.22), OLS. run (may be
+ * NULL) receives the residual histogram and Cook's distances.
+ */
+int dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_opts *o, uint64_t seed, struct dte_model *m, struct ev_run *run,
+    struct ev_err *err);
+
+/* One actual discharge (stream seed/ACTUAL/index) with its evaluation. */
+int dte_actual(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_model *m, const struct dte_opts *o, uint64_t seed,
+    uint64_t index, const double *temp, struct dte_trace *tr, struct dte_rec *rec,
+    struct ev_run *run, struct ev_err *err);
+
+/* Monte Carlo study of n actual discharges (Sec. 9.2); results into run. */
+int dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_model *m, const struct dte_opts *o, uint64_t seed, size_t n,
+    struct ev_run *run, volatile int *stop, struct ev_err *err);
+
+/* Eq. 7.15: fractional DTE error from the fractional error in p_f. */
+double dte_err_frac(double e_pf);
+
+/* Resolves threads = 0 to the number of online cores. */
+int dte_threads(int threads);
+
+#endif
