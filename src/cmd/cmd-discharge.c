@@ -47,8 +47,10 @@ cmd_discharge_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "%s", err.msg);
 	}
 	run = run_new("discharge", sess_title(s));
-	for (i = 0; i < 10; i++) {
-		se[i] = run_series(run, names[i], units[i]);
+	for (i = 0; i < 10; i++)
+		run_series(run, names[i], units[i]);
+	for (i = 0; i < 10; i++) {	/* after creating: the array may have moved */
+		se[i] = run_series_find(run, names[i]);
 		series_reserve(se[i], tr.n);
 	}
 	xf = tr.x[tr.n - 1];

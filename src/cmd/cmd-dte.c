@@ -286,6 +286,10 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 	    "error| p = %.3g; mean reduction (9.3) %.1f %%\n",
 	    100 * run_get(run, "regr_better_frac")->v, run_get(run, "paired_t_p")->v,
 	    run_get(run, "reduction_mean_pct")->v);
+	if (run_get(run, "reduction_median_pct"))
+		sess_out(s, "median reduction %.1f %%; reduction of the mean |key-on error| %.1f %%\n",
+		    run_get(run, "reduction_median_pct")->v,
+		    run_get(run, "reduction_of_means_pct")->v);
 	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
 	    100 * run_get(run, "coverage80")->v, 100 * run_get(run, "coverage95")->v);
 	if (n > o.series_cap)
@@ -308,8 +312,10 @@ dte_errcurve_cmd(struct session *s, int argc, char **argv)
 	if (a.npos > 0)
 		return sess_error(s, "usage: dte errcurve [as NAME]");
 	run = run_new("errcurve", "eq. 7.15");
-	x = run_series(run, "e_pf", "%");
-	y = run_series(run, "e_dte", "%");
+	run_series(run, "e_pf", "%");
+	run_series(run, "e_dte", "%");
+	x = run_series_find(run, "e_pf");	/* after both exist: the array may move */
+	y = run_series_find(run, "e_dte");
 	for (i = -50; i <= 100; i++) {
 		series_push(x, i);
 		series_push(y, 100 * dte_err_frac(i / 100.0));

@@ -654,19 +654,32 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	if (run) {
 		char name[64];
 
-		s_x = run_series(run, "x", "km");
-		s_true = run_series(run, "dte_true", "km");
+		run_series(run, "x", "km");
+		run_series(run, "dte_true", "km");
 		for (j = 0; j < DTE_NEST; j++) {
 			snprintf(name, sizeof name, "dte_%s", en[j]);
-			s_est[j] = run_series(run, name, "km");
+			run_series(run, name, "km");
 		}
-		s_lo80 = run_series(run, "dte_regr_lo80", "km");
-		s_hi80 = run_series(run, "dte_regr_hi80", "km");
-		s_lo95 = run_series(run, "dte_regr_lo95", "km");
-		s_hi95 = run_series(run, "dte_regr_hi95", "km");
+		run_series(run, "dte_regr_lo80", "km");
+		run_series(run, "dte_regr_hi80", "km");
+		run_series(run, "dte_regr_lo95", "km");
+		run_series(run, "dte_regr_hi95", "km");
 		for (j = 0; j < DTE_NEST; j++) {
 			snprintf(name, sizeof name, "err_%s", en[j]);
-			s_err[j] = run_series(run, name, "km");
+			run_series(run, name, "km");
+		}
+		/* Creating series may move the array: take the pointers afterwards. */
+		s_x = run_series_find(run, "x");
+		s_true = run_series_find(run, "dte_true");
+		s_lo80 = run_series_find(run, "dte_regr_lo80");
+		s_hi80 = run_series_find(run, "dte_regr_hi80");
+		s_lo95 = run_series_find(run, "dte_regr_lo95");
+		s_hi95 = run_series_find(run, "dte_regr_hi95");
+		for (j = 0; j < DTE_NEST; j++) {
+			snprintf(name, sizeof name, "dte_%s", en[j]);
+			s_est[j] = run_series_find(run, name);
+			snprintf(name, sizeof name, "err_%s", en[j]);
+			s_err[j] = run_series_find(run, name);
 		}
 	}
 	for (k = 0; k < tr->n; k++) {
@@ -1038,11 +1051,15 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 			m->cook_outliers += cook[r] > 3 * m->cook_mean;
 		m->trained = 1;
 		if (run) {
-			struct ev_series *sb = run_series(run, "bin", "1");
-			struct ev_series *sc = run_series(run, "count", "");
-			struct ev_series *sk2 = run_series(run, "cook", "1");
+			struct ev_series *sb, *sc, *sk2;
 			double lo = -4 * m->fit.rmse, wdt = 8 * m->fit.rmse / 40, cnt[40] = { 0 };
 
+			run_series(run, "bin", "1");
+			run_series(run, "count", "");
+			run_series(run, "cook", "1");
+			sb = run_series_find(run, "bin");
+			sc = run_series_find(run, "count");
+			sk2 = run_series_find(run, "cook");
 			for (r = 0; r < n; r++) {
 				int b = wdt > 0 ? (int)floor((resid[r] - lo) / wdt) : 20;
 
@@ -1162,6 +1179,14 @@ study_add(struct study_sums *s, const struct dte_rec *r, struct ev_run *run, siz
 	}
 }
 
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return x < y ? -1 : x > y;
+}
+
 static void
 study_results(const struct study_sums *s, struct ev_run *run)
 {
@@ -1204,6 +1229,23 @@ study_results(const struct study_sums *s, struct ev_run *run)
 	run_set(run, "regr_better_frac", s->better / s->n, "");
 	run_set(run, "reduction_mean_pct", s->reduction.mean, "%");
 	run_set(run, "reduction_sd_pct", st_sd(&s->reduction), "%");
+	/* The mean of eq. 9.3 is dominated by small blend errors: give robust forms too. */
+	if (s->abskeyon[DTE_BLEND].mean > 0)
+		run_set(run, "reduction_of_means_pct", 100 * (s->abskeyon[DTE_REGR].mean -
+		    s->abskeyon[DTE_BLEND].mean) / s->abskeyon[DTE_BLEND].mean, "%");
+	{
+		struct ev_series *rs = run_series_find(run, "reduction_pct");
+
+		if (rs != NULL && (double)rs->n == s->n && rs->n > 0) {
+			double *w = xmalloc(sizeof *w * rs->n);
+
+			memcpy(w, rs->v, sizeof *w * rs->n);
+			qsort(w, rs->n, sizeof *w, cmp_double);
+			run_set(run, "reduction_median_pct", rs->n % 2 ? w[rs->n / 2] :
+			    0.5 * (w[rs->n / 2 - 1] + w[rs->n / 2]), "%");
+			free(w);
+		}
+	}
 	run_set(run, "coverage80", s->in80 / s->n, "");
 	run_set(run, "coverage95", s->in95 / s->n, "");
 	run_set(run, "coverage80_dist", s->dist > 0 ? s->in80_dist / s->dist : 0, "");
