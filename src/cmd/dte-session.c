@@ -6,6 +6,49 @@
 #include "args.h"
 #include "dte-session.h"
 
+/*
+ * MARKOV: defining DTE_USE_MARKOV switches every discharge command to the Markov
+ * generator of Sec. 6.2 (src/core/markov.h) once it is merged. Each discharge opens
+ * its own generator on the shared, read-only model with its own rng stream, so the
+ * thread-count invariance holds as long as markov_gen_* only read the model.
+ */
+/* #define DTE_USE_MARKOV 1 */
+#ifdef DTE_USE_MARKOV
+#include "markov.h"
+#include "markov-session.h"
+
+static int
+markov_next(void *ctx, double *v, int *mode, int *segment, struct ev_err *err)
+{
+	return markov_gen_next(ctx, v, mode, segment, err);
+}
+
+static void
+markov_close(void *ctx)
+{
+	markov_gen_free(ctx);
+}
+
+static int
+markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err)
+{
+	struct markov_gen_opts o;
+	struct markov_gen *g;
+
+	markov_gen_opts_default(&o);
+	o.city_frac = -1;	/* a random city/highway and calm/aggressive mix per discharge */
+	o.calm_frac = -1;
+	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
+		return ev_err_set(err, "the Markov generator could not start a profile");
+	src->ctx = g;
+	src->next = markov_next;
+	src->close = markov_close;
+	src->city_frac = -1;
+	return 0;
+}
+#endif
+
 struct dte_state *
 dte_state_get(struct session *s)
 {
@@ -69,7 +112,21 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 {
 	struct dte_state *st = dte_state_get(s);
 
-	/* MARKOV: switch to markov_gen_* once the generator lands */
+	/* MARKOV: switch to markov_gen_* once the generator lands (DTE_USE_MARKOV above) */
+#ifdef DTE_USE_MARKOV
+	{
+		struct ev_err err;
+		const struct markov_model *mm = markov_session_model(s, &err);
+
+		(void)st;
+		if (mm == NULL)
+			return sess_error(s, "%s", err.msg);
+		sk->open = markov_open;
+		sk->cfg = mm;
+		sk->name = "markov";
+		return 0;
+	}
+#endif
 	if (load_mix(s, st) != 0)
 		return -1;
 	sk->open = dte_cyclemix_open;

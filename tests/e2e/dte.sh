@@ -27,6 +27,9 @@ s1=$(evb -e "$pre; set threads 1; dte load m.dte; dte study 30 seed=7; results")
 s2=$(evb -e "$pre; set threads 2; dte load m.dte; dte study 30 seed=7; results")
 same "$s1" "$s2" "dte study: identical results on 1 and 2 threads"
 contains "$s1" "paired_t_p" "study reports the paired t-test"
+r0=$(evb -e "$pre; dte load m.dte; dte study 30 seed=7; result keyon_abs_err_regr_km" | tail -n 1)
+rn=$(evb -e "$pre; dte load m.dte; set dte.noise_speed 15 km/h; dte study 30 seed=7; result keyon_abs_err_regr_km" | tail -n 1)
+awk -v a="$r0" -v b="$rn" 'BEGIN { exit !(b > a) }'; ok "forecast noise on the future speed raises the regression error ($r0 -> $rn km)"
 contains "$("$EVBENCH" -n -e "$pre; dte study 3 seed=1" 2>&1)" "training with the defaults first" \
     "study trains first when there is no model"
 out=$(evb -e "$pre; dte study 1" 2>&1)
