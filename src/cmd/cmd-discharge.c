@@ -16,11 +16,11 @@ cmd_discharge_exec(struct session *s, int argc, char **argv)
 	struct dte_trace tr;
 	struct ev_run *run;
 	struct ev_err err;
-	struct ev_series *se[10];
-	static const char *const names[10] = { "t", "x", "v", "e_b", "soc", "p_b", "p_aux",
-	    "temp", "idle", "dte_true" };
-	static const char *const units[10] = { "s", "km", "km/h", "kWh", "%", "kW", "kW",
-	    "degC", "1", "km" };
+	struct ev_series *se[12];
+	static const char *const names[12] = { "t", "x", "v", "e_b", "soc", "p_b", "p_aux",
+	    "temp", "idle", "dte_true", "mode", "segment" };
+	static const char *const units[12] = { "s", "km", "km/h", "kWh", "%", "kW", "kW",
+	    "degC", "1", "km", "1", "1" };
 	double temp, xf, e_kwh;
 	int have_temp, i;
 	uint64_t seed;
@@ -47,9 +47,9 @@ cmd_discharge_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "%s", err.msg);
 	}
 	run = run_new("discharge", sess_title(s));
-	for (i = 0; i < 10; i++)
+	for (i = 0; i < 12; i++)
 		run_series(run, names[i], units[i]);
-	for (i = 0; i < 10; i++) {	/* after creating: the array may have moved */
+	for (i = 0; i < 12; i++) {	/* after creating: the array may have moved */
 		se[i] = run_series_find(run, names[i]);
 		series_reserve(se[i], tr.n);
 	}
@@ -65,6 +65,8 @@ cmd_discharge_exec(struct session *s, int argc, char **argv)
 		series_push(se[7], tr.temp);
 		series_push(se[8], k > 0 && tr.idle[k] > tr.idle[k - 1]);
 		series_push(se[9], (xf - tr.x[k]) / 1e3);	/* eq. 7.3 */
+		series_push(se[10], tr.mode_s[k]);
+		series_push(se[11], tr.seg_s[k]);
 	}
 	e_kwh = tr.en.e_bn / 3.6e6;
 	run_set(run, "seed", (double)seed, "");
@@ -105,7 +107,7 @@ const struct cmd_entry cmd_discharge_entry = {
 	    "+ aux.per_degc |T - aux.t_comfort| (Fig. 6.13). E_b is the energy left in the\n"
 	    "cells, SOC = 100 E_b/E_b(t0) (eq. 7.24), dte_true = x(t_f) - x(t) (eq. 7.3).\n"
 	    "The same seed gives the discharge that dte run seed=N evaluates.\n"
-	    "Series: t, x, v, e_b, soc, p_b, p_aux, temp, idle, dte_true.",
+	    "Series: t, x, v, e_b, soc, p_b, p_aux, temp, idle, dte_true, mode, segment.",
 	.minargs = 0, .maxargs = 4,
 	.complete = { "temp= seed= as" },
 	.exec = cmd_discharge_exec,

@@ -22,12 +22,21 @@ print_model(struct session *s, const struct dte_model *m)
 
 	sess_out(s, "%-14s %12s %12s %10s %10s\n", "coefficient", "estimate", "std error",
 	    "t", "p-value");
-	for (j = 0; j < DTE_NX; j++)
-		sess_out(s, "%-14s %12.6g %12.4g %10.4g %10.3g\n", label[j], f->beta[j],
-		    f->se[j], f->t[j], f->pval[j]);
+	for (j = 0; j < DTE_NX; j++) {
+		char pv[32];
+
+		/* A p-value below the double range prints as a bound, not as 0. */
+		if (f->pval[j] < 1e-300)
+			snprintf(pv, sizeof pv, "<1e-300");
+		else
+			snprintf(pv, sizeof pv, "%.3g", f->pval[j]);
+		sess_out(s, "%-14s %12.6g %12.4g %10.4g %10s\n", label[j], f->beta[j],
+		    f->se[j], f->t[j], pv);
+	}
 	sess_out(s, "observations %d, error df %d, RMSE %.5g, R^2 %.4f (adjusted %.4f)\n",
 	    f->n, f->df, f->rmse, f->r2, f->r2_adj);
-	sess_out(s, "F statistic vs constant model %.5g, p-value %.3g\n", f->f_stat, f->f_p);
+	sess_out(s, "F statistic vs constant model %.5g, p-value %s%.3g\n", f->f_stat,
+	    f->f_p < 1e-300 ? "<" : "", f->f_p < 1e-300 ? 1e-300 : f->f_p);
 	sess_out(s, "Cook's distance > 3 x mean: %d of %d (%.2f %%)\n", m->cook_outliers, f->n,
 	    100.0 * m->cook_outliers / f->n);
 }
@@ -164,6 +173,7 @@ dte_run_cmd(struct session *s, int argc, char **argv)
 		return -1;
 	st = dte_state_get(s);
 	memset(&tr, 0, sizeof tr);
+	tr.record = 1;		/* t, v, soc ... beside the estimators, for the dashboard */
 	run = run_new("dte", sess_title(s));
 	if (dte_actual(&c, &sk, &st->model, &o, seed, 0, have_temp ? &temp : NULL, &tr, &rec,
 	    run, &err) != 0) {

@@ -228,6 +228,8 @@ dte_trace_free(struct dte_trace *tr)
 	free(tr->pb_s);
 	free(tr->paux_s);
 	free(tr->socq_s);
+	free(tr->mode_s);
+	free(tr->seg_s);
 	memset(tr, 0, sizeof *tr);
 }
 
@@ -246,6 +248,8 @@ trace_grow(struct dte_trace *tr)
 		tr->pb_s = xrealloc(tr->pb_s, sz);
 		tr->paux_s = xrealloc(tr->paux_s, sz);
 		tr->socq_s = xrealloc(tr->socq_s, sz);
+		tr->mode_s = xrealloc(tr->mode_s, sz);
+		tr->seg_s = xrealloc(tr->seg_s, sz);
 	}
 	tr->cap = cap;
 }
@@ -278,6 +282,8 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 		tr->pb_s[0] = 0;
 		tr->paux_s[0] = aux;
 		tr->socq_s[0] = 1;
+		tr->mode_s[0] = mode;
+		tr->seg_s[0] = seg;
 	}
 	for (k = 1;; k++) {
 		double dx, de, f = 1;
@@ -304,6 +310,8 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 			tr->pb_s[k] = st.p_bn;
 			tr->paux_s[k] = aux;
 			tr->socq_s[k] = tr->en.soc;
+			tr->mode_s[k] = mode;
+			tr->seg_s[k] = seg;
 		}
 		v0 = v1;
 		if (eb <= 0) {
@@ -634,6 +642,12 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	static const char *const en[DTE_NEST] = { "1km", "running", "long", "blend", "regr" };
 	struct ev_series *s_x = NULL, *s_true = NULL, *s_est[DTE_NEST], *s_err[DTE_NEST];
 	struct ev_series *s_lo80 = NULL, *s_hi80 = NULL, *s_lo95 = NULL, *s_hi95 = NULL;
+	enum { NREC = 9 };
+	static const char *const rec_name[NREC] = { "t", "v", "soc", "e_b", "p_b", "p_aux",
+	    "temp", "mode", "segment" };
+	static const char *const rec_unit[NREC] = { "s", "km/h", "%", "kWh", "kW", "kW",
+	    "degC", "1", "1" };
+	struct ev_series *s_rec[NREC];
 	struct evalctx ec;
 	double xf = tr->x[tr->n - 1], next = 0;
 	size_t k;
@@ -668,6 +682,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			snprintf(name, sizeof name, "err_%s", en[j]);
 			run_series(run, name, "km");
 		}
+		if (tr->record)
+			for (j = 0; j < NREC; j++)
+				run_series(run, rec_name[j], rec_unit[j]);
 		/* Creating series may move the array: take the pointers afterwards. */
 		s_x = run_series_find(run, "x");
 		s_true = run_series_find(run, "dte_true");
@@ -675,6 +692,8 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		s_hi80 = run_series_find(run, "dte_regr_hi80");
 		s_lo95 = run_series_find(run, "dte_regr_lo95");
 		s_hi95 = run_series_find(run, "dte_regr_hi95");
+		for (j = 0; tr->record && j < NREC; j++)
+			s_rec[j] = run_series_find(run, rec_name[j]);
 		for (j = 0; j < DTE_NEST; j++) {
 			snprintf(name, sizeof name, "dte_%s", en[j]);
 			s_est[j] = run_series_find(run, name);
@@ -758,6 +777,17 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			series_push(s_hi80, hi80 / 1e3);
 			series_push(s_lo95, lo95 / 1e3);
 			series_push(s_hi95, hi95 / 1e3);
+		}
+		if (run && tr->record) {
+			series_push(s_rec[0], tr->t[k]);
+			series_push(s_rec[1], tr->v_s[k] * 3.6);
+			series_push(s_rec[2], soc);
+			series_push(s_rec[3], e / 3.6e6);
+			series_push(s_rec[4], tr->pb_s[k] / 1e3);
+			series_push(s_rec[5], tr->paux_s[k] / 1e3);
+			series_push(s_rec[6], tr->temp);
+			series_push(s_rec[7], tr->mode_s[k]);
+			series_push(s_rec[8], tr->seg_s[k]);
 		}
 	}
 	return 0;

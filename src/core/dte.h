@@ -94,6 +94,7 @@ struct dte_trace {
 	double *idle;		/* cumulative idle time, s */
 	double *tint;		/* cumulative integral of temperature, degC s */
 	double *v_s, *pb_s, *paux_s, *socq_s;	/* speed, P_bn, P_aux, charge SOC */
+	double *mode_s, *seg_s;	/* the source's driving mode (1-10) and segment (0-3) */
 	int record;
 	double e0;		/* usable energy at the start, J */
 	double temp;		/* ambient, degC */
@@ -189,7 +190,9 @@ struct dte_rec {
 /*
  * Evaluates every estimator along a finished discharge at every eval_dx metres.
  * noise (3, may be NULL) is the forecast error of the future temperature, idle
- * share and mean speed. run (may be NULL) receives the dte series.
+ * share and mean speed. run (may be NULL) receives the dte series, and, when the
+ * trace was recorded, t, v, soc, e_b, p_b, p_aux, temp, mode, segment at the same
+ * points (for the dashboard).
  */
 int dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
     const struct dte_trace *tr, const double *noise, struct dte_rec *rec,
