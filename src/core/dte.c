@@ -1392,7 +1392,8 @@ get_vec(char **p, double *v, int n)
 
 		errno = 0;
 		v[i] = strtod(*p, &end);
-		if (end == *p || errno == ERANGE || !isfinite(v[i]))
+		/* ERANGE on underflow is fine: %.17g of a subnormal reads back exactly. */
+		if (end == *p || !isfinite(v[i]) || (errno == ERANGE && fabs(v[i]) >= 1))
 			return -1;
 		*p = end;
 	}

@@ -23,6 +23,7 @@ evb -e "$pre; dte train 16 temps=0:22 seed=2; dte run seed=3 temp=10; results" |
 evb -e "$pre; dte load m.dte; dte run seed=3 temp=10; results" > b.txt
 cmp -s a.txt b.txt; ok "a saved and loaded model gives the identical dte run"
 contains "$(cat a.txt)" "keyon_err_regr_km" "dte run reports key-on errors"
+evb -e "$pre; dte train 5 seed=1; dte save small.dte; dte load small.dte"; ok "a tiny fit (p-values underflow) still round-trips"
 s1=$(evb -e "$pre; set threads 1; dte load m.dte; dte study 30 seed=7; results")
 s2=$(evb -e "$pre; set threads 2; dte load m.dte; dte study 30 seed=7; results")
 same "$s1" "$s2" "dte study: identical results on 1 and 2 threads"

@@ -200,6 +200,7 @@ main(void)
 	ok(rec.in80 && rec.in95, "truth inside the intervals");
 	dte_model_free(&m);
 
+	dte_trace_free(&tr);
 	/* Fig. 7.3: 210 Wh/km for the long and short past, +30 % from 50 km. */
 	unit_model(&m, 300e3);
 	flat_hist(&m.hist, 300e3, 210 * 3.6);
@@ -305,7 +306,8 @@ main(void)
 	    (int)getpid());
 	ok(dte_model_save(&m, path, &err) == 0, "save model");
 	dte_model_free(&m2);
-	ok(dte_model_load(&m2, path, &err) == 0, "load model: %s", m2.trained ? "" : err.msg);
+	j = dte_model_load(&m2, path, &err);
+	ok(j == 0, "load model");
 	ok(memcmp(&m.fit, &m2.fit, sizeof m.fit) == 0, "fit round-trips exactly");
 	ok(m.hist.n == m2.hist.n && memcmp(m.hist.e, m2.hist.e, sizeof(double) * m.hist.n) == 0,
 	    "history round-trips exactly");
