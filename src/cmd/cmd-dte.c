@@ -300,6 +300,28 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 		sess_out(s, "median reduction %.1f %%; reduction of the mean |key-on error| %.1f %%\n",
 		    run_get(run, "reduction_median_pct")->v,
 		    run_get(run, "reduction_of_means_pct")->v);
+	{
+		static const char *const var[3] = { "temp", "idle", "speed" };
+		static const char *const lab[3] = { "dT [km/degC]", "didle [km/%]",
+		    "dv [km/(km/h)]" };
+		int v;
+
+		sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr",
+		    "p(differ)");
+		for (v = 0; v < 3; v++) {
+			char nb[64], nr[64], np[64];
+			const struct ev_scalar *b, *r, *pp;
+
+			snprintf(nb, sizeof nb, "slope_%s_blend", var[v]);
+			snprintf(nr, sizeof nr, "slope_%s_regr", var[v]);
+			snprintf(np, sizeof np, "slope_diff_p_%s", var[v]);
+			b = run_get(run, nb);
+			r = run_get(run, nr);
+			pp = run_get(run, np);
+			if (b && r && pp)
+				sess_out(s, "  %-21s %10.4g %10.4g %12.3g\n", lab[v], b->v, r->v, pp->v);
+		}
+	}
 	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
 	    100 * run_get(run, "coverage80")->v, 100 * run_get(run, "coverage95")->v);
 	if (n > o.series_cap)
