@@ -225,6 +225,8 @@ units_parse_number(const char *s, double *out, struct ev_err *err)
 		    (p2 && (c < 0 || c >= 60)) || (p2 && strchr(p2, ':')))
 			return ev_err_set(err, "\"%s\" is not a duration: expected mm:ss or h:mm:ss", s);
 		*out = p2 ? a * 3600 + b * 60 + c : a * 60 + b;
+		if (!isfinite(*out))
+			return ev_err_set(err, "\"%s\" is too large", s);
 		return 0;
 	}
 	if (slash != NULL && slash != buf) {
@@ -235,6 +237,8 @@ units_parse_number(const char *s, double *out, struct ev_err *err)
 			if (b == 0)
 				return ev_err_set(err, "\"%s\": division by zero", s);
 			*out = a / b;
+			if (!isfinite(*out))
+				return ev_err_set(err, "\"%s\" is too large", s);
 			return 0;
 		}
 	}

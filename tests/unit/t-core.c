@@ -73,6 +73,8 @@ test_units(void)
 	ok(units_parse("1:75", NULL, Q_TIME, "s", &v, &e) == -1, "units: 1:75 is no duration");
 	ok(units_parse("3", "KW", Q_POWER, "W", &v, &e) == 0 && v == 3000, "units: KW case slip accepted");
 	ok(units_parse("1/0", NULL, Q_NONE, "", &v, &e) == -1, "units: division by zero refused");
+	ok(units_parse("1e308:00", NULL, Q_TIME, "s", &v, &e) == -1, "units: overflowing duration refused");
+	ok(units_parse("1e308/1e-300", NULL, Q_NONE, "", &v, &e) == -1, "units: overflowing ratio refused");
 }
 
 static void
