@@ -1,8 +1,11 @@
 /* Backward-looking vehicle, drivetrain, motor and battery models (thesis Ch. 2, 6.3). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "motormap.h"
 #include "vehicle.h"
+#include "xalloc.h"
 
 int
 ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *err)
@@ -37,15 +40,27 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 		ev_err_prefix(err, "ocv_curve");
 		return -1;
 	}
-	if (p->s[P_MOTOR_MAP] != NULL && p->s[P_MOTOR_MAP][0] != '\0')
-		return ev_err_set(err, "motor_map: efficiency maps are not supported yet");
+	if (p->s[P_MOTOR_MAP] != NULL && p->s[P_MOTOR_MAP][0] != '\0') {
+		struct ev_motor_map *m = xcalloc(1, sizeof *m);
+
+		if (ev_motor_map_load(p->s[P_MOTOR_MAP], m, err) != 0) {
+			free(m);
+			ev_err_prefix(err, "motor_map");
+			return -1;
+		}
+		v->map = m;
+	}
 	return 0;
 }
 
 void
 ev_vehicle_free(struct ev_vehicle *v)
 {
-	(void)v;
+	if (v->map != NULL) {
+		ev_motor_map_free((struct ev_motor_map *)v->map);
+		free((struct ev_motor_map *)v->map);
+		v->map = NULL;
+	}
 }
 
 double
@@ -97,11 +112,18 @@ double
 ev_motor_efficiency(const struct ev_vehicle *v, double tau, double omega,
     int *outside_map)
 {
-	(void)tau;
-	(void)omega;
+	double eta;
+	int rc;
+
 	if (outside_map)
 		*outside_map = 0;
-	return v->eta_m;
+	if (v->map == NULL)
+		return v->eta_m;
+	/* Outside the table the edge value is used and the step is counted. */
+	rc = ev_motor_map_eval(v->map, tau, omega, &eta, NULL);
+	if (rc != 0 && outside_map)
+		*outside_map = 1;
+	return eta;
 }
 
 void
@@ -147,6 +169,55 @@ ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
 	o->loss_batt = o->i_b * o->i_b * veh->r_b;
 	o->p_bn = o->v_bn * o->i_b;						/* 2.20 */
 	o->v_b = o->v_bn - o->i_b * veh->r_b;					/* 2.33 */
+}
+
+void
+ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
+    struct ev_fstep *o)
+{
+	double i_cl, i_vl, p_in;
+
+	memset(o, 0, sizeof *o);
+	o->v_bn = ev_pack_ocv(veh, soc);
+	o->omega_m = veh->z * v / veh->r_w;				/* 2.13 */
+	o->emf = o->omega_m / veh->k_theta;				/* 2.31 */
+	/*
+	 * Voltage-limited (2.35, I_m = I_b): 2.30 gives V_m = eta_mc V_b, so with 2.32
+	 * and 2.33, I = (eta_mc V_bn - E) / (eta_mc R_b + R_m).
+	 */
+	i_vl = (veh->eta_mc * o->v_bn - o->emf) / (veh->eta_mc * veh->r_b + veh->r_m);
+	if (i_vl < 0)
+		i_vl = 0;
+	i_cl = fmin(fmax(s, 0), 1) * veh->i_limit;			/* 2.34 */
+	if (i_cl < i_vl) {
+		o->mode = 1;
+		o->i_m = i_cl;
+		o->v_m = o->emf + i_cl * veh->r_m;			/* 2.32 */
+		p_in = o->v_m * o->i_m / veh->eta_mc;			/* 2.30 */
+		if (ev_battery_current(o->v_bn, veh->r_b, p_in, &o->i_b) != 0) {
+			/* Cannot happen below i_vl; guarded so no NaN can escape. */
+			o->infeasible = 1;
+			o->mode = 2;
+		}
+	}
+	if (o->mode != 1) {
+		o->mode = 2;
+		o->i_m = i_vl;
+		o->i_b = i_vl;
+		o->v_m = o->emf + i_vl * veh->r_m;
+	}
+	o->v_b = o->v_bn - o->i_b * veh->r_b;				/* 2.33 */
+	o->tau_m = veh->k_tau * o->i_m;					/* 2.22 */
+	o->p_motor_out = o->tau_m * o->omega_m;
+	o->f_trac = veh->z * veh->eta_d * o->tau_m / veh->r_w;
+}
+
+double
+ev_forward_accel(const struct ev_vehicle *veh, const struct ev_fstep *f, double v,
+    double grade)
+{
+	/* 2.24: the wheels' inertia (m_w / 2) adds to the mass being accelerated. */
+	return (f->f_trac - ev_road_force(veh, v, grade)) / (veh->m + veh->m_w / 2);
 }
 
 double

@@ -92,6 +92,30 @@ void ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double g
 double ev_backward_interval(const struct ev_vehicle *veh, double v0, double v1,
     double dt, double grade, double soc, double aux_w, struct ev_bstep *out);
 
+/* The forward-looking DC permanent-magnet motor drive at one instant (eqs. 2.27-2.35). */
+struct ev_fstep {
+	double i_m, v_m;	/* motor current and voltage */
+	double i_b, v_b, v_bn;	/* pack current, terminal and open-circuit voltage */
+	double emf;		/* back-EMF omega / K_theta, V (eq. 2.31) */
+	double omega_m, tau_m;	/* eq. 2.13, 2.22 */
+	double p_motor_out;	/* tau omega, W */
+	double f_trac;		/* z eta_d K_tau I_m / r_w: the first term of eq. 2.23, N */
+	int mode;		/* 1 current-limited (2.34), 2 voltage-limited (2.35) */
+	int infeasible;		/* the pack could not supply the current-limited power */
+};
+
+/*
+ * Solves eqs. 2.30, 2.32, 2.33 with 2.34 and again with 2.35 at speed v (m/s),
+ * throttle s in [0, 1] and state of charge soc; takes the smaller motor current
+ * (eq. 2.29). The controller does not regenerate: I_m >= 0.
+ */
+void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
+    struct ev_fstep *o);
+
+/* Acceleration of eq. 2.24 for the drive state f at speed v and road grade. */
+double ev_forward_accel(const struct ev_vehicle *veh, const struct ev_fstep *f, double v,
+    double grade);
+
 /* Running sums of a run: energies (J) and the battery's state. */
 struct ev_energy {
 	double t, x;		/* s, m */

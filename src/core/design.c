@@ -1,0 +1,854 @@
+/* The design runs of thesis Chapter 2 (full throttle, constant speed and power, sizing). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "design.h"
+#include "vehicle.h"
+#include "xalloc.h"
+
+#define KMH 3.6
+#define MPH 0.44704
+#define SERIES_ROWS 4000	/* course runs keep about this many rows */
+#define MAX_STEPS 20000000L	/* no run ever takes this many steps */
+
+double
+ev_braking_ke(double m, double n, double v1, double v2)
+{
+	return n * 0.5 * m * (v1 * v1 - v2 * v2);			/* 2.61 */
+}
+
+/* Scalars every energy run reports, and the breakdown that sums to energy_kWh. */
+static void
+set_energy_results(struct ev_run *r, const struct ev_energy *e)
+{
+	run_set(r, "energy_kWh", e->e_bn / 3.6e6, "kWh");
+	if (e->x > 0)
+		run_set(r, "wh_per_km", e->e_bn / 3.6 / e->x, "Wh/km");
+	run_set(r, "distance_km", e->x / 1e3, "km");
+	run_set(r, "time_s", e->t, "s");
+	if (e->t > 0) {
+		run_set(r, "avg_speed_kmh", e->x / e->t * KMH, "km/h");
+		run_set(r, "avg_battery_power_kW", e->e_bn / e->t / 1e3, "kW");
+	}
+	if (e->steps > 0)
+		run_set(r, "peak_battery_power_kW", e->p_bn_peak / 1e3, "kW");
+	run_set(r, "infeasible_steps", (double)e->infeasible, "");
+	run_set(r, "outside_map_steps", (double)e->outside_map, "");
+	run_set(r, "soc_end_pct", e->soc * 100, "%");
+	run_set(r, "e_aero_kWh", e->e_aero / 3.6e6, "kWh");
+	run_set(r, "e_roll_kWh", e->e_roll / 3.6e6, "kWh");
+	run_set(r, "e_grade_kWh", e->e_grade / 3.6e6, "kWh");
+	run_set(r, "e_inertia_kWh", e->e_inertia / 3.6e6, "kWh");
+	run_set(r, "e_brake_kWh", e->e_brake / 3.6e6, "kWh");
+	run_set(r, "e_drive_loss_kWh", e->e_drive / 3.6e6, "kWh");
+	run_set(r, "e_motor_loss_kWh", e->e_motor / 3.6e6, "kWh");
+	run_set(r, "e_ctrl_loss_kWh", e->e_ctrl / 3.6e6, "kWh");
+	run_set(r, "e_batt_loss_kWh", e->e_batt / 3.6e6, "kWh");
+	run_set(r, "e_aux_kWh", e->e_aux / 3.6e6, "kWh");
+	/* Not a summand: the braking energy that went back into the pack. */
+	run_set(r, "regen_kWh", e->e_regen / 3.6e6, "kWh");
+}
+
+/* The series of backward-looking runs, in display units, thinned to ~SERIES_ROWS. */
+struct bseries {
+	struct ev_series *t, *x, *v, *elev, *fw, *pw, *pb, *eb, *soc;
+	double next_x, every;
+};
+
+static void
+bs_init(struct bseries *b, struct ev_run *r, double length)
+{
+	b->t = run_series(r, "t", "s");
+	b->x = run_series(r, "x", "km");
+	b->v = run_series(r, "v", "km/h");
+	b->elev = run_series(r, "elev", "m");
+	b->fw = run_series(r, "f_w", "N");
+	b->pw = run_series(r, "p_wheel", "kW");
+	b->pb = run_series(r, "p_b", "kW");
+	b->eb = run_series(r, "e_b", "kWh");
+	b->soc = run_series(r, "soc", "%");
+	b->every = length / SERIES_ROWS;
+	b->next_x = -1;
+}
+
+static void
+bs_push(struct bseries *b, const struct ev_energy *e, double v, double elev,
+    const struct ev_bstep *st, int force)
+{
+	if (b == NULL || (!force && e->x < b->next_x))
+		return;
+	b->next_x = e->x + b->every;
+	series_push(b->t, e->t);
+	series_push(b->x, e->x / 1e3);
+	series_push(b->v, v * KMH);
+	series_push(b->elev, elev);
+	series_push(b->fw, st ? st->f_w : 0);
+	series_push(b->pw, st ? st->p_wheel / 1e3 : 0);
+	series_push(b->pb, st ? st->p_bn / 1e3 : 0);
+	series_push(b->eb, e->e_bn / 3.6e6);
+	series_push(b->soc, e->soc * 100);
+}
+
+/* Cumulative battery energy versus distance, for the sizing plot (Fig. 2.12). */
+struct etrace {
+	struct ev_series x, e;
+};
+
+static void
+et_push(struct etrace *tr, const struct ev_energy *e)
+{
+	if (tr == NULL)
+		return;
+	series_push(&tr->x, e->x);
+	series_push(&tr->e, e->e_bn);
+}
+
+static void
+et_free(struct etrace *tr)
+{
+	free(tr->x.v);
+	free(tr->e.v);
+}
+
+static double
+et_at(const struct etrace *tr, double x)
+{
+	size_t lo = 0, hi;
+
+	if (tr->x.n == 0)
+		return 0;
+	hi = tr->x.n - 1;
+	if (x <= tr->x.v[0])
+		return tr->e.v[0];
+	if (x >= tr->x.v[hi])
+		return tr->e.v[hi];
+	while (hi - lo > 1) {
+		size_t mid = (lo + hi) / 2;
+
+		if (tr->x.v[mid] <= x)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	if (tr->x.v[hi] <= tr->x.v[lo])
+		return tr->e.v[hi];
+	return tr->e.v[lo] + (tr->e.v[hi] - tr->e.v[lo]) * (x - tr->x.v[lo]) /
+	    (tr->x.v[hi] - tr->x.v[lo]);
+}
+
+/* Records where the pack first reached soc_min. */
+static void
+check_empty(const struct ev_vehicle *veh, const struct ev_energy *e, double *empty_x)
+{
+	if (*empty_x < 0 && e->soc < veh->soc_min)
+		*empty_x = e->x;
+}
+
+static void
+set_empty_results(struct ev_run *r, double empty_x)
+{
+	run_set(r, "battery_empty", empty_x >= 0, "");
+	if (empty_x >= 0)
+		run_set(r, "battery_empty_km", empty_x / 1e3, "km");
+}
+
+/* A prepared copy of the course with the smoothing and clamp parameters applied. */
+static void
+prepare(const struct ev_params *p, const struct course *c)
+{
+	/* The derived arrays are a cache of (smooth, grade_max): refresh them when stale. */
+	if (c->zs == NULL || c->smooth != par(p, P_COURSE_SMOOTH) ||
+	    c->grade_max != par(p, P_COURSE_GRADE_MAX))
+		course_prepare((struct course *)c, par(p, P_COURSE_SMOOTH),
+		    par(p, P_COURSE_GRADE_MAX));
+}
+
+/* Sec. 2.3: constant speed v over the course, stepping within the course segments. */
+static void
+sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
+    const struct course *c, double v, struct ev_energy *e, struct bseries *bs,
+    struct etrace *tr, double *empty_x)
+{
+	double dt = par(p, P_DT), aux = veh->aux_w;
+	struct ev_bstep st;
+	size_t k;
+
+	ev_energy_start(e, par(p, P_SOC_INIT));
+	*empty_x = -1;
+	bs_push(bs, e, v, c->zs[0], NULL, 1);
+	et_push(tr, e);
+	for (k = 0; k + 1 < c->n; k++) {
+		double len = c->x[k + 1] - c->x[k], g = course_seg_grade(c, k);
+		long m = (long)ceil(len / (v * dt)), j;
+		double ds, dts;
+
+		if (m < 1)
+			m = 1;
+		ds = len / (double)m;
+		dts = ds / v;
+		for (j = 0; j < m; j++) {
+			/* 2.3 with a = 0: the grade is constant within a segment. */
+			ev_backward_eval(veh, v, 0, g, e->soc, aux, &st);
+			ev_energy_add(e, veh, &st, dts, ds);
+			check_empty(veh, e, empty_x);
+			bs_push(bs, e, v, course_elev(c, e->x), &st,
+			    k + 2 == c->n && j + 1 == m);
+		}
+		et_push(tr, e);
+	}
+}
+
+/* Traction force of constant motor power (eq. 2.53), capped at low speed. */
+static double
+cp_force(const struct ev_vehicle *veh, double power, double v)
+{
+	/* The controller's current limit bounds the torque, so v = 0 needs no division. */
+	double f_cap = veh->z * veh->eta_d * veh->k_tau * veh->i_limit / veh->r_w;
+
+	return v * f_cap > power * veh->eta_d ? power * veh->eta_d / v : f_cap;
+}
+
+/*
+ * Sec. 2.4: constant motor output power over the course, integrated as eqs.
+ * 2.25-2.26 (or explicitly); each step's energy is evaluated backward over it, so
+ * the breakdown sums to the battery energy. Returns -1 if the vehicle stalls.
+ */
+static int
+sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
+    const struct course *c, double power, struct ev_energy *e, struct bseries *bs,
+    struct etrace *tr, double *empty_x, double *vmax)
+{
+	double dt = par(p, P_DT), len = course_length(c), v = par(p, P_START_SPEED);
+	double mass = veh->m + veh->m_w / 2;
+	int semi = (int)par(p, P_INTEGRATOR) == 0;
+	struct ev_bstep st;
+	size_t k = 0;
+
+	ev_energy_start(e, par(p, P_SOC_INIT));
+	*empty_x = -1;
+	*vmax = v;
+	bs_push(bs, e, v, c->zs[0], NULL, 1);
+	et_push(tr, e);
+	while (e->x < len) {
+		double g, a, v1, dx, h = dt;
+
+		if (e->steps > MAX_STEPS)
+			return -1;
+		while (k + 2 < c->n && c->x[k + 1] <= e->x)
+			k++;
+		g = course_seg_grade(c, k);
+		a = (cp_force(veh, power, v) - ev_road_force(veh, v, g)) / mass;	/* 2.2, 2.53 */
+		if (v <= 0 && a <= 0)
+			return -1;
+		v1 = fmax(v + a * h, 0);					/* 2.25 */
+		dx = (semi ? v1 : v) * h;					/* 2.26 */
+		if (e->x + dx >= len) {
+			/* The last step ends on the line: shorten it. */
+			h *= (len - e->x) / dx;
+			v1 = fmax(v + a * h, 0);
+			dx = len - e->x;
+		}
+		if (!(h > 0))
+			break;
+		ev_backward_interval(veh, v, v1, h, g, e->soc, veh->aux_w, &st);
+		ev_energy_add(e, veh, &st, h, dx);
+		check_empty(veh, e, empty_x);
+		v = v1;
+		*vmax = fmax(*vmax, v);
+		bs_push(bs, e, v, course_elev(c, e->x), &st, e->x >= len);
+		et_push(tr, e);
+	}
+	return 0;
+}
+
+/* Braking results of Sec. 2.5 for a run of average speed avg (m/s). */
+static void
+set_braking_results(struct ev_run *r, const struct ev_params *p, double psi, double avg,
+    double len)
+{
+	double ke = ev_braking_ke(par(p, P_MASS), par(p, P_TURNS), par(p, P_TURN_ENTRY),
+	    par(p, P_TURN_EXIT));
+
+	run_set(r, "psi", psi, "");
+	if (avg > 0) {
+		run_set(r, "avg_speed_braking_kmh", psi * avg * KMH, "km/h");	/* 2.57 */
+		run_set(r, "time_braking_s", len / (psi * avg), "s");		/* 2.58 */
+	}
+	run_set(r, "braking_ke_kWh", ke / 3.6e6, "kWh");			/* 2.61 */
+}
+
+static char *
+course_title(const char *title, const struct course *c)
+{
+	return xasprintf("%s, %s", title ? title : "evbench", c->name);
+}
+
+int
+ev_run_constspeed(const struct ev_params *p, const struct course *c, double speed,
+    const char *title, struct ev_run **out, struct ev_err *err)
+{
+	struct ev_vehicle veh;
+	struct ev_energy e;
+	struct bseries bs;
+	struct ev_run *r;
+	double empty_x;
+	char *t;
+
+	*out = NULL;
+	if (!(speed > 0.01) || !isfinite(speed))
+		return ev_err_set(err, "speed: expected more than 0.01 m/s");
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	prepare(p, c);
+	t = course_title(title, c);
+	r = run_new("constspeed", t);
+	free(t);
+	bs_init(&bs, r, course_length(c));
+	sim_constspeed(&veh, p, c, speed, &e, &bs, NULL, &empty_x);
+	run_set(r, "speed_kmh", speed * KMH, "km/h");
+	set_energy_results(r, &e);
+	set_braking_results(r, p, par(p, P_PSI_SPEED), speed, course_length(c));
+	set_empty_results(r, empty_x);
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
+
+int
+ev_run_constpower(const struct ev_params *p, const struct course *c, double power,
+    const char *title, struct ev_run **out, struct ev_err *err)
+{
+	struct ev_vehicle veh;
+	struct ev_energy e;
+	struct bseries bs;
+	struct ev_run *r;
+	double empty_x, vmax;
+	char *t;
+
+	*out = NULL;
+	if (!(power > 0) || !isfinite(power))
+		return ev_err_set(err, "power: expected a motor power > 0");
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	prepare(p, c);
+	t = course_title(title, c);
+	r = run_new("constpower", t);
+	free(t);
+	bs_init(&bs, r, course_length(c));
+	if (sim_constpower(&veh, p, c, power, &e, &bs, NULL, &empty_x, &vmax) != 0) {
+		ev_err_set(err, "%.4g kW cannot move the vehicle at %.3f km (it stalls on a "
+		    "%.1f %% grade)", power / 1e3, e.x / 1e3,
+		    100 * course_seg_grade(c, course_segment(c, e.x)));
+		run_free(r);
+		ev_vehicle_free(&veh);
+		return -1;
+	}
+	run_set(r, "motor_power_kW", power / 1e3, "kW");
+	set_energy_results(r, &e);
+	run_set(r, "max_speed_kmh", vmax * KMH, "km/h");
+	set_braking_results(r, p, par(p, P_PSI_POWER), e.t > 0 ? e.x / e.t : 0,
+	    course_length(c));
+	set_empty_results(r, empty_x);
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
+
+int
+ev_run_cycle(const struct ev_params *p, const struct ev_csv *cyc, const char *name,
+    const char *title, struct ev_run **out, struct ev_err *err)
+{
+	static const char *const tn[] = { "time_s", "time", "t", NULL };
+	static const char *const vn[] = { "speed_mps", "speed", "v", NULL };
+	static const char *const gn[] = { "grade", NULL };
+	static const char *const gpn[] = { "grade_pct", NULL };
+	struct ev_vehicle veh;
+	struct ev_energy e;
+	struct bseries bs;
+	struct ev_bstep st;
+	struct ev_run *r;
+	double empty_x = -1, elev = 0, gscale = 1, total;
+	int ct = ev_csv_col(cyc, tn), cv = ev_csv_col(cyc, vn), cg = ev_csv_col(cyc, gn);
+	size_t i;
+	char *t;
+
+	*out = NULL;
+	if (cg < 0 && (cg = ev_csv_col(cyc, gpn)) >= 0)
+		gscale = 0.01;
+	if (ct < 0 || cv < 0)
+		return ev_err_set(err, "%s: expected columns time_s,speed_mps (and optionally "
+		    "grade or grade_pct)", name);
+	if (cyc->nrows < 2)
+		return ev_err_set(err, "%s: a speed trace needs at least 2 rows", name);
+	for (i = 0; i < cyc->nrows; i++) {
+		double v = ev_csv_at(cyc, i, cv), g = cg >= 0 ? ev_csv_at(cyc, i, cg) * gscale : 0;
+
+		if (!(v >= 0) || v > 300)
+			return ev_err_set(err, "%s:%zu: speed_mps %g is not in [0, 300]", name,
+			    cyc->lineno[i], v);
+		if (fabs(g) > 1)
+			return ev_err_set(err, "%s:%zu: grade %g is steeper than 100 %%", name,
+			    cyc->lineno[i], g);
+		if (i > 0 && !(ev_csv_at(cyc, i, ct) > ev_csv_at(cyc, i - 1, ct)))
+			return ev_err_set(err, "%s:%zu: time_s must increase", name,
+			    cyc->lineno[i]);
+	}
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	t = xasprintf("%s, %s", title ? title : "evbench", name);
+	r = run_new("cycle", t);
+	free(t);
+	total = 0;
+	for (i = 0; i + 1 < cyc->nrows; i++)
+		total += 0.5 * (ev_csv_at(cyc, i, cv) + ev_csv_at(cyc, i + 1, cv)) *
+		    (ev_csv_at(cyc, i + 1, ct) - ev_csv_at(cyc, i, ct));
+	bs_init(&bs, r, total > 0 ? total : 1);
+	ev_energy_start(&e, par(p, P_SOC_INIT));
+	bs_push(&bs, &e, ev_csv_at(cyc, 0, cv), 0, NULL, 1);
+	for (i = 0; i + 1 < cyc->nrows; i++) {
+		double v0 = ev_csv_at(cyc, i, cv), v1 = ev_csv_at(cyc, i + 1, cv);
+		double dt = ev_csv_at(cyc, i + 1, ct) - ev_csv_at(cyc, i, ct);
+		double g = cg >= 0 ? ev_csv_at(cyc, i, cg) * gscale : par(p, P_GRADE), dx;
+
+		dx = ev_backward_interval(&veh, v0, v1, dt, g, e.soc, veh.aux_w, &st);
+		ev_energy_add(&e, &veh, &st, dt, dx);
+		check_empty(&veh, &e, &empty_x);
+		elev += sin(atan(g)) * dx;
+		/* Every row of a (1 Hz) trace is kept, so plots show the trace itself. */
+		bs_push(&bs, &e, v1, elev, &st, 1);
+	}
+	set_energy_results(r, &e);
+	set_empty_results(r, empty_x);
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
+
+/* Motor output power available at full throttle s at speed v, W. */
+static double
+avail_power(const struct ev_vehicle *veh, double v, double s, double soc,
+    struct ev_fstep *f)
+{
+	ev_forward_motor(veh, v, s, soc, f);
+	return f->p_motor_out;
+}
+
+/* Crossing time of speed target between samples (t0, v0) and (t1, v1). */
+static double
+cross_time(double t0, double v0, double t1, double v1, double target)
+{
+	return v1 > v0 ? t0 + (t1 - t0) * (target - v0) / (v1 - v0) : t1;
+}
+
+int
+ev_run_fullthrottle(const struct ev_params *p, double duration, const char *title,
+    struct ev_run **out, struct ev_err *err)
+{
+	static const struct { const char *name; double v; } marks[] = {
+		{ "t_0_60mph_s", 60 * MPH }, { "t_0_90mph_s", 90 * MPH },
+		{ "t_0_100kmh_s", 100 / KMH }, { "t_0_100mph_s", 100 * MPH },
+	};
+	struct ev_series *s_t, *s_x, *s_v, *s_a, *s_im, *s_ib, *s_vb, *s_pb, *s_pm, *s_pd,
+	    *s_mode, *c_v, *c_pm, *c_pw, *c_pd;
+	double t_mark[sizeof marks / sizeof marks[0]];
+	double dt = par(p, P_DT), s = par(p, P_THROTTLE), grade = par(p, P_GRADE);
+	double tmax = duration > 0 ? duration : par(p, P_FT_DURATION);
+	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
+	double im_peak = 0, ib_peak = 0, v_noload, lo, hi, avail_max = 0;
+	int semi = (int)par(p, P_INTEGRATOR) == 0, cl_steps = 0;
+	struct ev_vehicle veh;
+	struct ev_energy e;
+	struct ev_fstep f;
+	struct ev_run *r;
+	size_t i, j;
+
+	*out = NULL;
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	r = run_new("fullthrottle", title);
+	s_t = run_series(r, "t", "s");
+	s_x = run_series(r, "x", "m");
+	s_v = run_series(r, "v", "km/h");
+	s_a = run_series(r, "a", "m/s^2");
+	s_im = run_series(r, "i_m", "A");
+	s_ib = run_series(r, "i_b", "A");
+	s_vb = run_series(r, "v_b", "V");
+	s_pb = run_series(r, "p_b", "kW");
+	s_pm = run_series(r, "p_m", "kW");
+	s_pd = run_series(r, "p_drag", "kW");
+	s_mode = run_series(r, "mode", "");
+	for (j = 0; j < sizeof marks / sizeof marks[0]; j++)
+		t_mark[j] = -1;
+	ev_energy_start(&e, par(p, P_SOC_INIT));
+	for (;;) {
+		struct ev_bstep b;
+		double a, v1, pd;
+
+		ev_forward_motor(&veh, v, s, e.soc, &f);
+		a = ev_forward_accel(&veh, &f, v, grade);			/* 2.24 */
+		if (v <= 0 && a < 0)
+			a = 0;	/* at rest the brakes (or the ground) hold it */
+		pd = ev_road_force(&veh, v, grade) * v;
+		series_push(s_t, e.t);
+		series_push(s_x, e.x);
+		series_push(s_v, v * KMH);
+		series_push(s_a, a);
+		series_push(s_im, f.i_m);
+		series_push(s_ib, f.i_b);
+		series_push(s_vb, f.v_b);
+		series_push(s_pb, f.v_bn * f.i_b / 1e3);
+		series_push(s_pm, f.p_motor_out / 1e3);
+		series_push(s_pd, pd / 1e3);
+		series_push(s_mode, f.mode);
+		cl_steps += f.mode == 1;
+		pm_peak = fmax(pm_peak, f.p_motor_out);
+		im_peak = fmax(im_peak, f.i_m);
+		ib_peak = fmax(ib_peak, f.i_b);
+		if (e.t >= tmax - 1e-9 || (duration <= 0 && e.t > 1 && fabs(a) < amin) ||
+		    e.steps > MAX_STEPS)
+			break;
+		/* This step's power flow, so the energy breakdown sums to V_bn I_b (2.36). */
+		memset(&b, 0, sizeof b);
+		b.p_aero = 0.5 * veh.rho * veh.cda * (v + veh.wind) * fabs(v + veh.wind) * v;
+		b.p_roll = veh.m * veh.g * veh.crr * cos(atan(grade)) * v;
+		b.p_grade = veh.m * veh.g * sin(atan(grade)) * v;
+		b.p_inertia = f.f_trac * v - b.p_aero - b.p_roll - b.p_grade;
+		b.p_wheel = f.f_trac * v;
+		b.p_motor_out = f.p_motor_out;
+		b.loss_drive = f.p_motor_out - b.p_wheel;
+		b.loss_motor = f.v_m * f.i_m - f.p_motor_out;
+		b.loss_ctrl = f.v_b * f.i_b - f.v_m * f.i_m;
+		b.loss_batt = f.i_b * f.i_b * veh.r_b;
+		b.p_bn = f.v_bn * f.i_b;
+		b.i_b = f.i_b;
+		b.infeasible = f.infeasible;
+		v1 = fmax(v + a * dt, 0);					/* 2.25 */
+		ev_energy_add(&e, &veh, &b, dt, (semi ? v1 : v) * dt);		/* 2.26 */
+		for (j = 0; j < sizeof marks / sizeof marks[0]; j++)
+			if (t_mark[j] < 0 && v < marks[j].v && v1 >= marks[j].v)
+				t_mark[j] = cross_time(e.t - dt, v, e.t, v1, marks[j].v);
+		v = v1;
+		vmax = fmax(vmax, v);
+	}
+	/* Fig. 2.9a: available motor power and drag power versus speed, at the start SOC. */
+	c_v = run_series(r, "curve_v", "km/h");
+	c_pm = run_series(r, "curve_p_motor", "kW");
+	c_pw = run_series(r, "curve_p_wheel", "kW");
+	c_pd = run_series(r, "curve_p_drag", "kW");
+	v_noload = veh.eta_mc * ev_pack_ocv(&veh, par(p, P_SOC_INIT)) * veh.k_theta *
+	    veh.r_w / veh.z;
+	for (i = 0; i <= 200; i++) {
+		double vc = v_noload * (double)i / 200;
+		double pm = avail_power(&veh, vc, s, par(p, P_SOC_INIT), &f);
+
+		series_push(c_v, vc * KMH);
+		series_push(c_pm, pm / 1e3);
+		series_push(c_pw, veh.eta_d * pm / 1e3);
+		series_push(c_pd, ev_road_force(&veh, vc, grade) * vc / 1e3);
+		avail_max = fmax(avail_max, pm);
+	}
+	/* Top speed where the power at the wheel meets the drag power (bisection). */
+	lo = 0;
+	hi = v_noload;
+	for (i = 0; i < 200 && hi - lo > 1e-12 * v_noload; i++) {
+		double mid = 0.5 * (lo + hi);
+
+		avail_power(&veh, mid, s, par(p, P_SOC_INIT), &f);
+		if (f.f_trac > ev_road_force(&veh, mid, grade))
+			lo = mid;
+		else
+			hi = mid;
+	}
+	run_set(r, "vmax_kmh", vmax * KMH, "km/h");
+	run_set(r, "vmax_curve_kmh", lo * KMH, "km/h");
+	run_set(r, "v_noload_kmh", v_noload * KMH, "km/h");
+	for (j = 0; j < sizeof marks / sizeof marks[0]; j++)
+		if (t_mark[j] >= 0)
+			run_set(r, marks[j].name, t_mark[j], "s");
+	run_set(r, "peak_motor_power_kW", pm_peak / 1e3, "kW");
+	run_set(r, "max_motor_power_kW", avail_max / 1e3, "kW");
+	run_set(r, "peak_motor_current_A", im_peak, "A");
+	run_set(r, "peak_battery_current_A", ib_peak, "A");
+	run_set(r, "current_limited_s", cl_steps * dt, "s");
+	set_energy_results(r, &e);
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
+
+/* Average speed of a constant-power run, m/s (0 if it stalls). */
+static double
+cp_avg(const struct ev_vehicle *veh, const struct ev_params *p, const struct course *c,
+    double power)
+{
+	struct ev_energy e;
+	double empty_x, vmax;
+
+	if (sim_constpower(veh, p, c, power, &e, NULL, NULL, &empty_x, &vmax) != 0)
+		return 0;
+	return e.t > 0 ? e.x / e.t : 0;
+}
+
+int
+ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
+    const char *title, struct ev_run **out, struct ev_err *err)
+{
+	double psi_s = par(p, P_PSI_SPEED), psi_p = par(p, P_PSI_POWER);
+	double len, v_cs = avg_b / psi_s, v_cp = avg_b / psi_p;
+	double plo = 0, phi = 10e3, flo, fhi, pm, empty_lo, empty_hi, vmax;
+	double pmax_search = fmax(10e6, 4 * par(p, P_P_MOTOR_MAX));
+	struct etrace tlo = { 0 }, thi = { 0 };
+	struct ev_energy elo, ehi;
+	struct ev_vehicle veh;
+	struct ev_run *r, *ft;
+	struct ev_series *sx, *sl, *sh, *sm;
+	const struct ev_scalar *sc;
+	int i, side = 0;
+	char *t;
+
+	*out = NULL;
+	if (!(avg_b > 0.1) || !isfinite(avg_b))
+		return ev_err_set(err, "target: expected an average speed above 0.1 m/s");
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	prepare(p, c);
+	len = course_length(c);
+	/* Step 3: the motor power whose constant-power average speed is avg_b / psi. */
+	flo = -v_cp;
+	while ((fhi = cp_avg(&veh, p, c, phi) - v_cp) < 0) {
+		plo = phi;
+		flo = fhi;
+		phi *= 2;
+		if (phi > pmax_search) {
+			ev_vehicle_free(&veh);
+			return ev_err_set(err, "an average of %.4g km/h (%.4g km/h before braking, "
+			    "psi_power %.3g) needs more than %.4g kW of motor power", avg_b * KMH,
+			    v_cp * KMH, psi_p, pmax_search / 1e3);
+		}
+	}
+	/* Illinois regula falsi: a bracket that keeps shrinking from both sides. */
+	pm = phi;
+	for (i = 0; i < 200 && phi - plo > 1e-9 * phi; i++) {
+		double f;
+
+		pm = (plo * fhi - phi * flo) / (fhi - flo);
+		if (!(pm > plo && pm < phi))
+			pm = 0.5 * (plo + phi);
+		f = cp_avg(&veh, p, c, pm) - v_cp;
+		if (fabs(f) < 1e-10 * v_cp)
+			break;
+		if (f < 0) {
+			plo = pm;
+			flo = f;
+			if (side == -1)
+				fhi /= 2;
+			side = -1;
+		} else {
+			phi = pm;
+			fhi = f;
+			if (side == 1)
+				flo /= 2;
+			side = 1;
+		}
+	}
+	sim_constspeed(&veh, p, c, v_cs, &elo, NULL, &tlo, &empty_lo);
+	if (sim_constpower(&veh, p, c, pm, &ehi, NULL, &thi, &empty_hi, &vmax) != 0) {
+		et_free(&tlo);
+		et_free(&thi);
+		ev_vehicle_free(&veh);
+		return ev_err_set(err, "the constant-power run stalled");
+	}
+	t = course_title(title, c);
+	r = run_new("size", t);
+	free(t);
+	run_set(r, "target_speed_kmh", avg_b * KMH, "km/h");
+	run_set(r, "avg_speed_kmh", avg_b * KMH, "km/h");
+	run_set(r, "time_s", len / avg_b, "s");				/* 2.58 */
+	run_set(r, "distance_km", len / 1e3, "km");
+	run_set(r, "psi_speed", psi_s, "");
+	run_set(r, "psi_power", psi_p, "");
+	run_set(r, "speed_low_kmh", v_cs * KMH, "km/h");			/* 2.60 */
+	run_set(r, "speed_high_avg_kmh", ehi.x / ehi.t * KMH, "km/h");
+	run_set(r, "energy_low_kWh", elo.e_bn / 3.6e6, "kWh");
+	run_set(r, "energy_high_kWh", ehi.e_bn / 3.6e6, "kWh");
+	run_set(r, "energy_mean_kWh", 0.5 * (elo.e_bn + ehi.e_bn) / 3.6e6, "kWh");
+	run_set(r, "motor_power_kW", pm / 1e3, "kW");
+	run_set(r, "avg_battery_power_kW", ehi.e_bn / ehi.t / 1e3, "kW");
+	run_set(r, "peak_battery_power_kW", fmax(elo.p_bn_peak, ehi.p_bn_peak) / 1e3, "kW");
+	run_set(r, "max_speed_high_kmh", vmax * KMH, "km/h");
+	run_set(r, "infeasible_steps", (double)(elo.infeasible + ehi.infeasible), "");
+	run_set(r, "braking_ke_kWh", ev_braking_ke(par(p, P_MASS), par(p, P_TURNS),
+	    par(p, P_TURN_ENTRY), par(p, P_TURN_EXIT)) / 3.6e6, "kWh");
+	run_set(r, "pack_energy_kWh", ev_pack_energy(&veh, veh.soc_min,
+	    par(p, P_SOC_INIT)) / 3.6e6, "kWh");
+	run_set(r, "battery_empty", empty_lo >= 0 || empty_hi >= 0, "");
+	/* Step 4: the full-throttle check. */
+	if (ev_run_fullthrottle(p, 0, title, &ft, err) != 0) {
+		run_free(r);
+		et_free(&tlo);
+		et_free(&thi);
+		ev_vehicle_free(&veh);
+		return -1;
+	}
+	if ((sc = run_get(ft, "vmax_kmh")) != NULL) {
+		run_set(r, "ft_vmax_kmh", sc->v, "km/h");
+		run_set(r, "speed_ok", vmax * KMH <= sc->v, "");
+	}
+	if ((sc = run_get(ft, "max_motor_power_kW")) != NULL) {
+		run_set(r, "ft_max_motor_power_kW", sc->v, "kW");
+		run_set(r, "power_ok", pm / 1e3 <= sc->v, "");
+	}
+	run_free(ft);
+	/* Fig. 2.12: cumulative energy of both bounds on one distance grid. */
+	sx = run_series(r, "x", "km");
+	sl = run_series(r, "e_low", "kWh");
+	sh = run_series(r, "e_high", "kWh");
+	sm = run_series(r, "e_mean", "kWh");
+	for (i = 0; i <= 500; i++) {
+		double x = len * i / 500, a = et_at(&tlo, x), b = et_at(&thi, x);
+
+		series_push(sx, x / 1e3);
+		series_push(sl, a / 3.6e6);
+		series_push(sh, b / 3.6e6);
+		series_push(sm, 0.5 * (a + b) / 3.6e6);
+	}
+	et_free(&tlo);
+	et_free(&thi);
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
+
+/* Battery energy per distance at constant speed v (J/m). */
+static double
+cons_at(const struct ev_vehicle *veh, double v, double grade, double soc, double aux,
+    int *infeasible)
+{
+	struct ev_bstep st;
+
+	ev_backward_eval(veh, v, 0, grade, soc, aux, &st);
+	*infeasible += st.infeasible;
+	return st.p_bn / v;
+}
+
+int
+ev_curve_consumption(const struct ev_params *p, const double *aux, int naux,
+    double v_from, double v_to, double v_step, const char *title, struct ev_run **out,
+    struct ev_err *err)
+{
+	double grade = par(p, P_GRADE), soc = par(p, P_SOC_INIT);
+	struct ev_series *sv, *sw;
+	struct ev_vehicle veh;
+	struct ev_run *r;
+	int k, infeasible = 0;
+	long n, i;
+
+	*out = NULL;
+	if (!(v_from > 0) || !(v_to > v_from) || !(v_step > 0))
+		return ev_err_set(err, "speeds: expected 0 < from < to and step > 0");
+	n = (long)floor((v_to - v_from) / v_step + 1e-9) + 1;
+	if (n > 100000)
+		return ev_err_set(err, "speeds: more than 100000 points");
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	r = run_new("consumption", title);
+	sv = run_series(r, "v", "km/h");
+	for (i = 0; i < n; i++)
+		series_push(sv, (v_from + v_step * (double)i) * KMH);
+	for (k = 0; k < naux; k++) {
+		char name[96];
+		double best = INFINITY, a, b, c1, c2, f1, f2;
+		long ib = 0;
+
+		snprintf(name, sizeof name, "wh_per_km_aux_%gW", aux[k]);
+		sw = run_series(r, name, "Wh/km");
+		for (i = 0; i < n; i++) {
+			double w = cons_at(&veh, v_from + v_step * (double)i, grade, soc, aux[k],
+			    &infeasible) / 3.6;
+
+			series_push(sw, w);
+			if (w < best) {
+				best = w;
+				ib = i;
+			}
+		}
+		/* Golden-section refinement of the grid minimum. */
+		a = v_from + v_step * (double)(ib > 0 ? ib - 1 : 0);
+		b = v_from + v_step * (double)(ib + 1 < n ? ib + 1 : n - 1);
+		c1 = b - (b - a) * 0.6180339887498949;
+		c2 = a + (b - a) * 0.6180339887498949;
+		f1 = cons_at(&veh, c1, grade, soc, aux[k], &infeasible);
+		f2 = cons_at(&veh, c2, grade, soc, aux[k], &infeasible);
+		for (i = 0; i < 200 && b - a > 1e-9 * b; i++) {
+			if (f1 < f2) {
+				b = c2;
+				c2 = c1;
+				f2 = f1;
+				c1 = b - (b - a) * 0.6180339887498949;
+				f1 = cons_at(&veh, c1, grade, soc, aux[k], &infeasible);
+			} else {
+				a = c1;
+				c1 = c2;
+				f1 = f2;
+				c2 = a + (b - a) * 0.6180339887498949;
+				f2 = cons_at(&veh, c2, grade, soc, aux[k], &infeasible);
+			}
+		}
+		snprintf(name, sizeof name, "v_opt_kmh_aux_%gW", aux[k]);
+		run_set(r, name, 0.5 * (a + b) * KMH, "km/h");
+		snprintf(name, sizeof name, "wh_per_km_min_aux_%gW", aux[k]);
+		run_set(r, name, cons_at(&veh, 0.5 * (a + b), grade, soc, aux[k],
+		    &infeasible) / 3.6, "Wh/km");
+	}
+	run_set(r, "infeasible_steps", infeasible, "");
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
+
+double
+ev_terminal_speed(const struct ev_params *p, double beta)
+{
+	double m = par(p, P_MASS), g = par(p, P_GRAVITY);
+	double f = m * g * (sin(beta) - par(p, P_CRR) * cos(beta));
+	double k = 0.5 * par(p, P_RHO) * par(p, P_CDA);
+
+	/* Gravity along the road against rolling resistance and drag (2.2 with F_w = 0). */
+	if (f <= 0 || k <= 0)
+		return 0;
+	return fmax(sqrt(f / k) - par(p, P_WIND), 0);
+}
+
+int
+ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
+    double deg_step, const char *title, struct ev_run **out, struct ev_err *err)
+{
+	struct ev_series *sg, *sv;
+	struct ev_run *r;
+	long n, i;
+
+	*out = NULL;
+	if (!(par(p, P_CDA) > 0))
+		return ev_err_set(err, "cda is 0: the terminal velocity is unbounded");
+	if (!(deg_from >= 0) || !(deg_to > deg_from) || deg_to >= 90 || !(deg_step > 0))
+		return ev_err_set(err, "grades: expected 0 <= from < to < 90 degrees, step > 0");
+	n = (long)floor((deg_to - deg_from) / deg_step + 1e-9) + 1;
+	if (n > 100000)
+		return ev_err_set(err, "grades: more than 100000 points");
+	r = run_new("terminal", title);
+	sg = run_series(r, "grade_deg", "deg");
+	sv = run_series(r, "v_terminal", "km/h");
+	for (i = 0; i < n; i++) {
+		double d = deg_from + deg_step * (double)i;
+
+		series_push(sg, d);
+		series_push(sv, ev_terminal_speed(p, d * M_PI / 180) * KMH);
+	}
+	run_set(r, "onset_grade_deg", atan(par(p, P_CRR)) * 180 / M_PI, "deg");
+	run_set(r, "v_terminal_5deg_kmh", ev_terminal_speed(p, 5 * M_PI / 180) * KMH, "km/h");
+	run_set(r, "v_terminal_10deg_kmh", ev_terminal_speed(p, 10 * M_PI / 180) * KMH, "km/h");
+	*out = r;
+	return 0;
+}
