@@ -79,7 +79,7 @@ p1_print(struct session *s, const struct ev_run *r, const char *const *names)
 		if (sc == NULL)
 			continue;
 		units_fmt(num, sizeof num, sc->v);
-		sess_out(s, "%s %s%s%s\n", sc->name, num, sc->unit[0] ? " " : "", sc->unit);
+		sess_info(s, "%s %s%s%s\n", sc->name, num, sc->unit[0] ? " " : "", sc->unit);
 	}
 }
 

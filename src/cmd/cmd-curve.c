@@ -84,7 +84,7 @@ cmd_curve_exec(struct session *s, int argc, char **argv)
 		char num[48];
 
 		units_fmt(num, sizeof num, r->sc[i].v);
-		sess_out(s, "%s %s%s%s\n", r->sc[i].name, num, r->sc[i].unit[0] ? " " : "",
+		sess_info(s, "%s %s%s%s\n", r->sc[i].name, num, r->sc[i].unit[0] ? " " : "",
 		    r->sc[i].unit);
 	}
 	return 0;

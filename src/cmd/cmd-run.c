@@ -39,6 +39,21 @@ finish(struct session *s, struct ev_run *r, const char *as, const char *const *e
 	return 0;
 }
 
+/* The error for words left over after a run's arguments. */
+static int
+leftover(struct session *s, const struct args *a, int i, enum ev_quantity q,
+    const char *usage)
+{
+	char list[256];
+
+	if (units_find(a->pos[i]) != NULL) {
+		units_list_for(q, list, sizeof list);
+		return sess_error(s, "\"%s\" is not a unit of %s (expected %s)", a->pos[i],
+		    units_quantity_name(q), list);
+	}
+	return sess_error(s, "usage: %s", usage);
+}
+
 /* A cycle given as a path, or as the name of a shipped one (data/cycles/NAME.csv). */
 static int
 load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
@@ -93,7 +108,7 @@ cmd_run_exec(struct session *s, int argc, char **argv)
 		if (i < a.npos && args_quantity(s, &a, &i, Q_TIME, "s", "duration", &d) != 0)
 			return -1;
 		if (i != a.npos)
-			return sess_error(s, "usage: run fullthrottle [DURATION] [as NAME]");
+			return leftover(s, &a, i, Q_TIME, "run fullthrottle [DURATION] [as NAME]");
 		if (a.npos > 1 && !(d > 0))
 			return sess_error(s, "duration: expected a time > 0");
 		if (ev_run_fullthrottle(&s->par, d, sess_title(s), &r, &err) != 0)
@@ -109,8 +124,8 @@ cmd_run_exec(struct session *s, int argc, char **argv)
 		    speed ? "a speed (150 km/h)" : "a motor power (40 kW)", &v) != 0)
 			return -1;
 		if (i != a.npos)
-			return sess_error(s, "usage: run %s %s [as NAME]", kind,
-			    speed ? "SPEED" : "POWER");
+			return leftover(s, &a, i, speed ? Q_SPEED : Q_POWER, speed ?
+			    "run constspeed SPEED [as NAME]" : "run constpower POWER [as NAME]");
 		if ((c = p1_course(s)) == NULL)
 			return -1;
 		if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &err) :

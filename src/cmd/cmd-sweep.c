@@ -118,6 +118,8 @@ cmd_sweep_exec(struct session *s, int argc, char **argv)
 		}
 	}
 	r = run_new("sweep", sess_title(s));
+	/* Room for every column first: run_series grows one array, moving the series. */
+	r->se = xgrow(r->se, &r->capse, nn + 1, sizeof *r->se);
 	sp = run_series(r, d->name, d->unit);
 	for (i = 0; i < n; i++)
 		series_push(sp, units_display(d->unit[0] ? d->unit : "", from + step * (double)i));

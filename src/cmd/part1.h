@@ -10,7 +10,7 @@
  * said so): the workbench's design runs are about that course. NULL on error.
  */
 struct course *p1_course(struct session *s);
-/* Prints the results named in names (NULL-terminated) that the run has. */
+/* Shows the results named in names (NULL-terminated) that the run has (not with -q). */
 void p1_print(struct session *s, const struct ev_run *r, const char *const *names);
 
 #endif

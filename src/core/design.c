@@ -57,9 +57,20 @@ struct bseries {
 	double next_x, every;
 };
 
+/*
+ * Makes room for n more series, so pointers to series taken now stay valid while
+ * the next n are created (run_series grows one array).
+ */
+static void
+reserve_series(struct ev_run *r, size_t n)
+{
+	r->se = xgrow(r->se, &r->capse, r->nse + n, sizeof *r->se);
+}
+
 static void
 bs_init(struct bseries *b, struct ev_run *r, double length)
 {
+	reserve_series(r, 9);
 	b->t = run_series(r, "t", "s");
 	b->x = run_series(r, "x", "km");
 	b->v = run_series(r, "v", "km/h");
@@ -468,6 +479,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
 	r = run_new("fullthrottle", title);
+	reserve_series(r, 15);
 	s_t = run_series(r, "t", "s");
 	s_x = run_series(r, "x", "m");
 	s_v = run_series(r, "v", "km/h");
@@ -702,6 +714,7 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 	}
 	run_free(ft);
 	/* Fig. 2.12: cumulative energy of both bounds on one distance grid. */
+	reserve_series(r, 4);
 	sx = run_series(r, "x", "km");
 	sl = run_series(r, "e_low", "kWh");
 	sh = run_series(r, "e_high", "kWh");
@@ -754,6 +767,7 @@ ev_curve_consumption(const struct ev_params *p, const double *aux, int naux,
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
 	r = run_new("consumption", title);
+	reserve_series(r, (size_t)naux + 1);
 	sv = run_series(r, "v", "km/h");
 	for (i = 0; i < n; i++)
 		series_push(sv, (v_from + v_step * (double)i) * KMH);
@@ -838,6 +852,7 @@ ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
 	if (n > 100000)
 		return ev_err_set(err, "grades: more than 100000 points");
 	r = run_new("terminal", title);
+	reserve_series(r, 2);
 	sg = run_series(r, "grade_deg", "deg");
 	sv = run_series(r, "v_terminal", "km/h");
 	for (i = 0; i < n; i++) {

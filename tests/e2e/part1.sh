@@ -1,0 +1,102 @@
+# End-to-end tests of Part I: courses, runs, sizing, sweeps, curves and their errors.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+
+out=$(evb -e 'course use tt-mountain; course show')
+contains "$out" "length      60.7250 km" "tt-mountain is the 60.725 km lap"
+contains "$out" "closed_lap  yes" "tt-mountain is a closed lap"
+contains "$out" "elev_max    427.5 m" "highest point of the smoothed profile"
+same "$(evb -e 'run constspeed 150 km/h; result distance_km')" "60.725" \
+    "without course use, runs use the default course tt-mountain"
+
+# The shipped UDDS trace: EPA's 7.45 mi, 1369 s.
+out=$(evb -e 'run cycle udds; result distance_km; result time_s')
+near "$(echo "$out" | sed -n 1p)" 11.990 0.001 "run cycle udds covers 11.990 km"
+same "$(echo "$out" | sed -n 2p)" "1369" "run cycle udds lasts 1369 s"
+printf 'time_s,speed_mps,grade_pct\n0,10,5\n10,10,5\n' > hill.csv
+same "$(evb -e 'run cycle hill.csv; result distance_km')" "0.1" "a CSV trace with a grade column"
+near "$(evb -e 'run cycle hill.csv; result e_grade_kWh')" \
+    "$(awk 'BEGIN { printf "%.12g", 311 * 9.81 * sin(atan2(5, 100)) * 100 / 3.6e6 }')" 1e-9 \
+    "grade_pct column: m g sin(beta) x of grade energy"
+
+# GPX: two points 0.01 degrees of latitude apart (1111.95 m), 10 m climb.
+cat > t.gpx <<'GPX'
+<?xml version="1.0"?>
+<gpx version="1.1"><trk><trkseg>
+<trkpt lat="54.00" lon="-4.5"><ele>0</ele></trkpt>
+<trkpt lat="54.01" lon="-4.5"><ele>10</ele></trkpt>
+</trkseg></trk></gpx>
+GPX
+out=$(evb -e 'set course.smooth 0; course load t.gpx; course show')
+contains "$out" "length      1.1119 km" "GPX distance by haversine"
+contains "$out" "climb       10.0 m" "GPX elevations"
+
+# Size: the four results for a target time; 10 km in 5:00 is 120 km/h.
+out=$(evb -e 'course flat 10; size 5:00; result avg_speed_kmh; result speed_low_kmh')
+same "$(echo "$out" | sed -n 1p)" "120" "size 5:00 on 10 km is 120 km/h"
+near "$(echo "$out" | sed -n 2p)" 146.3414634 1e-6 "constant-speed bound at 120/0.82 (eq. 2.60)"
+v=$(evb -e 'course flat 10; size 120 km/h; result motor_power_kW')
+near "$(evb -e "course flat 10; run constpower $v kW; result avg_speed_kmh")" 150 1e-4 \
+    "the sized motor power averages 120/0.80 = 150 km/h"
+out=$(evb -e 'course flat 10; size 120 km/h' -e 'runs')
+contains "$out" "x[501] e_low[501] e_high[501] e_mean[501]" "size keeps the Fig. 2.12 series"
+
+# Sweep: sprocket ratio against top speed (Fig. 2.9b-c).
+out=$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; runs')
+contains "$out" "sweep [last] (sweep)" "sweep stores a run of kind sweep"
+contains "$out" "sprocket[3] vmax_kmh[3]" "one series per swept value and per result"
+same "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; show sprocket' | tail -1)" \
+    "sprocket 3.3125" "sweep restores the parameter"
+v1=$(evb -e 'set sprocket 3.5; run fullthrottle; result vmax_kmh')
+contains "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle' | sed -n 3p)" "3.5	$v1" \
+    "the sweep row equals the single run"
+
+# Curves.
+out=$(evb -e 'curve consumption aux=0,1500; runs')
+contains "$out" "wh_per_km_aux_0W[191] wh_per_km_aux_1500W[191]" "one curve per aux load"
+contains "$out" "v[191]" "speeds 10-200 km/h"
+contains "$(evb -e 'curve terminal; runs')" "grade_deg[41] v_terminal[41]" "terminal curve series"
+
+# Full throttle series and the Fig. 2.9a curves.
+out=$(evb -e 'run fullthrottle 20 s; runs')
+contains "$out" "t[401] x[401] v[401] a[401] i_m[401] i_b[401] v_b[401] p_b[401] p_m[401] p_drag[401] mode[401]" \
+    "fullthrottle 20 s: 401 rows of every series"
+contains "$out" "curve_v[201] curve_p_motor[201] curve_p_wheel[201] curve_p_drag[201]" "Fig. 2.9a curves"
+
+# Motor efficiency map.
+printf 'torque_Nm,0,3000,6000\n0,0.9,0.9,0.9\n200,0.9,0.9,0.9\n' > map.csv
+a=$(evb -e 'course flat 5; set motor_map map.csv; run constspeed 80 km/h; result e_motor_loss_kWh')
+b=$(evb -e 'course flat 5; set eta_m 0.9; run constspeed 80 km/h; result e_motor_loss_kWh')
+same "$a" "$b" "a map of 0.9 everywhere equals eta_m 0.9"
+same "$(evb -e 'course flat 5; set motor_map map.csv; run constspeed 10 km/h; result outside_map_steps')" "0" \
+    "inside the map: no outside steps"
+printf 'torque_Nm,0,1000\n0,0.8,0.9\n10,0.8,0.9\n' > small.csv
+nout=$(evb -e 'course flat 5; set motor_map small.csv; run constspeed 80 km/h; result outside_map_steps')
+[ "$nout" -gt 0 ]; ok "a map too small is reported in outside_map_steps ($nout)"
+
+# Errors name what was expected.
+out=$(evb -e 'run constspeed' 2>&1)
+contains "$out" "expected a speed (150 km/h)" "run constspeed without a speed"
+out=$(evb -e 'run constspeed 5 kg' 2>&1)
+contains "$out" "not a unit of speed" "run constspeed with a mass"
+out=$(evb -e 'run cycle nosuch' 2>&1)
+contains "$out" "no file or shipped cycle \"nosuch\"" "unknown cycle"
+out=$(evb -e 'course use nowhere' 2>&1)
+contains "$out" "no course \"nowhere\"" "unknown course"
+printf 'distance_m,elevation_m\n0,1\n10,2\n10,3\n' > bad.csv
+out=$(evb -e 'course load bad.csv' 2>&1)
+contains "$out" "bad.csv:4: distance_m 10 does not increase" "bad course names its line"
+out=$(evb -e 'set motor_map nofile.csv; run fullthrottle' 2>&1); rc=$?
+same "$rc" 1 "a missing motor map fails the run"
+contains "$out" "motor_map" "the error names motor_map"
+out=$(evb -e 'course flat 10; size 900 km/h' 2>&1)
+contains "$out" "needs more than" "an unreachable target says so"
+out=$(evb -e 'sweep sprocket 3 4 0 run fullthrottle' 2>&1)
+contains "$out" "STEP must be non-zero" "sweep with step 0"
+out=$(evb -e 'sweep sprocket 3 60 1 run fullthrottle' 2>&1)
+contains "$out" "out of range" "sweep past a bound names it"
+out=$(evb -e 'course flat 0' 2>&1)
+contains "$out" "expected a length > 0" "flat course of zero length"
+out=$(evb -e 'course flat 10; run constpower 0.5 kW' 2>&1)
+case "$out" in *nan*|*NaN*) false ;; *) true ;; esac; ok "a tiny power gives no NaN"
+done_testing
