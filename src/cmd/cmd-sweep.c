@@ -149,6 +149,9 @@ cmd_sweep_exec(struct session *s, int argc, char **argv)
 		sess_out(s, "\n");
 	}
 	run_set(r, "rows", (double)n, "");
+	for (k = 0; k < nn; k++)
+		if (!have[k])
+			sess_info(s, "note: %s left out: not produced at every value\n", names[k]);
 	s->par.v[id] = saved;
 	rc = sess_put_run(s, r, NULL);
 	goto done;
