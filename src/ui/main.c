@@ -63,9 +63,9 @@ main(int argc, char **argv)
 {
 	struct session s;
 	/* -e texts and files run in command-line order; ecmds[i] NULL means files[i]. */
-	const char **ecmds = xcalloc((size_t)argc + 1, sizeof *ecmds);
+	const char *ecmds[argc + 1];
 	int necmds = 0, interactive = 0, noinit = 0, quiet = 0, i, rc = 0, nfiles = 0, eline = 1;
-	char **files = xcalloc((size_t)argc + 1, sizeof *files);
+	char *files[argc + 1];
 
 	setlocale(LC_ALL, "");
 	setlocale(LC_NUMERIC, "C");	/* every number we print and parse uses '.' */
@@ -83,6 +83,23 @@ main(int argc, char **argv)
 			return 0;
 		} else if (strcmp(a, "--list-params") == 0) {
 			doc_list_params(stdout);
+			return 0;
+		} else if (strcmp(a, "--complete") == 0 && i + 1 < argc) {
+			/* What Tab would offer after this text (for tests and shell tools). */
+			struct session cs;
+			char **c;
+			int usefiles, k;
+
+			sess_init(&cs);
+			c = repl_candidates(&cs, argv[i + 1], (int)strlen(argv[i + 1]), &usefiles);
+			for (k = 0; c && c[k]; k++) {
+				printf("%s\n", c[k]);
+				free(c[k]);
+			}
+			free(c);
+			if (usefiles)
+				printf("(files)\n");
+			sess_free(&cs);
 			return 0;
 		} else if (strcmp(a, "--dump-man") == 0 && i + 1 < argc) {
 			if (strcmp(argv[i + 1], "commands") == 0)
@@ -164,8 +181,6 @@ main(int argc, char **argv)
 	if (rc == 0)
 		rc = s.exit_code;
 	sess_free(&s);
-	free(files);
-	free(ecmds);
 	fflush(stdout);
 	return rc;
 }
