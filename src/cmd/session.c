@@ -5,6 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "course.h"
 #include "session.h"
 
 static void
@@ -33,6 +34,11 @@ sess_free(struct session *s)
 	free(s->vehicle);
 	free(s->record_path);
 	sb_free(&s->record);
+	if (s->course != NULL) {
+		course_free(s->course);
+		free(s->course);
+		s->course = NULL;
+	}
 }
 
 static void
