@@ -74,6 +74,12 @@ printf 'torque_Nm,0,1000\n0,0.8,0.9\n10,0.8,0.9\n' > small.csv
 nout=$(evb -e 'course flat 5; set motor_map small.csv; run constspeed 80 km/h; result outside_map_steps')
 [ "$nout" -gt 0 ]; ok "a map too small is reported in outside_map_steps ($nout)"
 
+# A pack that cannot deliver: every step counted, no NaN (r_cell 200 mohm: R_b = 1 ohm,
+# at most V^2/4R = 2.6 kW at 102 V).
+out=$(evb -e 'course flat 5; set r_cell 200 mohm; run constspeed 150 km/h; results')
+contains "$out" "infeasible_steps 2400" "an undeliverable demand counts every step"
+case "$out" in *nan*|*inf\ *) false ;; *) true ;; esac; ok "no NaN from an infeasible pack"
+
 # Errors name what was expected.
 out=$(evb -e 'run constspeed' 2>&1)
 contains "$out" "expected a speed (150 km/h)" "run constspeed without a speed"
