@@ -162,6 +162,41 @@ speed_unit_of(const char *h)
 	return 0;
 }
 
+static int
+is_time_col(const char *h)
+{
+	return strcasecmp(h, "time_s") == 0 || strcasecmp(h, "time") == 0 ||
+	    strcasecmp(h, "t") == 0 || strcasecmp(h, "t_s") == 0 || strcasecmp(h, "seconds") == 0;
+}
+
+static int
+is_speed_col(const char *h)
+{
+	return strncasecmp(h, "speed", 5) == 0 || strcasecmp(h, "v") == 0 ||
+	    strncasecmp(h, "v_", 2) == 0;
+}
+
+int
+trace_has_trace_header(const char *path)
+{
+	char line[1024], *tok, *save;
+	int t = 0, v = 0;
+	FILE *f = fopen(path, "r");
+
+	if (f == NULL)
+		return 1;	/* let the loader report why it cannot be read */
+	while (fgets(line, sizeof line, f) != NULL)
+		if (line[0] != '#' && strspn(line, " \t\r\n") != strlen(line))
+			break;
+	fclose(f);
+	for (tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save)) {
+		tok += strspn(tok, " \t");
+		t |= is_time_col(tok);
+		v |= is_speed_col(tok);
+	}
+	return t && v;
+}
+
 int
 trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
     struct trace_report *rep, struct ev_err *err)
@@ -176,8 +211,7 @@ trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
 		return -1;
 	ct = ev_csv_col(&c, tnames);
 	for (i = 0; i < c.ncols; i++)
-		if (strncasecmp(c.header[i], "speed", 5) == 0 || strcasecmp(c.header[i], "v") == 0 ||
-		    strncasecmp(c.header[i], "v_", 2) == 0) {
+		if (is_speed_col(c.header[i])) {
 			cv = i;
 			break;
 		}

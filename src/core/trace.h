@@ -48,6 +48,8 @@ int trace_add_samples(const char *name, const double *t, const double *v,
     const size_t *lineno, size_t n, const struct trace_opts *o, struct trace_set *ts,
     struct trace_report *rep, struct ev_err *err);
 void trace_set_free(struct trace_set *ts);
+/* Whether the file's header names a time and a speed column (1), or not (0). */
+int trace_has_trace_header(const char *path);
 /*
  * Writes a 1 Hz profile (m/s) as CSV "time_s,speed_mps" atomically: the drive-cycle
  * format `run cycle` and `markov build` read.

@@ -1,0 +1,190 @@
+/* generate: a stochastic speed profile from the Markov model (thesis Sec. 6.2.5). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "args.h"
+#include "cmd.h"
+#include "markov-session.h"
+
+/* LENGTH: a distance ("50 km", "50km") or a duration ("30 min", "1:00:00"). */
+static int
+parse_length(struct session *s, const struct args *a, double *dist, double *dur)
+{
+	int i = 0;
+	double x;
+	struct ev_err err;
+
+	*dist = *dur = 0;
+	if (a->npos == 0)
+		return sess_error(s, "expected a length: a distance (50 km) or a duration "
+		    "(30 min, 1:00:00)");
+	if (a->npos == 2 && units_find_for(a->pos[1], Q_TIME) != NULL) {
+		if (args_quantity(s, a, &i, Q_TIME, "s", "duration", dur) != 0)
+			return -1;
+	} else if (strchr(a->pos[0], ':') != NULL) {
+		if (args_quantity(s, a, &i, Q_TIME, "s", "duration", dur) != 0)
+			return -1;
+	} else if (a->npos == 2 || units_parse(a->pos[0], NULL, Q_LENGTH, NULL, &x, &err) == 0) {
+		if (args_quantity(s, a, &i, Q_LENGTH, "km", "distance", dist) != 0)
+			return -1;
+	} else if (units_parse(a->pos[0], NULL, Q_TIME, NULL, &x, &err) == 0 &&
+	    strspn(a->pos[0], "0123456789.eE+-") != strlen(a->pos[0])) {
+		*dur = x;
+		i = 1;
+	} else
+		return sess_error(s, "\"%s\": expected a distance with its unit (50 km) or a "
+		    "duration (30 min, 1:00:00)", a->pos[0]);
+	if (i != a->npos)
+		return sess_error(s, "unexpected \"%s\" after the length", a->pos[i]);
+	if (!(*dist > 0 || *dur >= 1) || *dist > 1e8 || *dur > 1e9)
+		return sess_error(s, "the length must be positive: a distance up to 100000 km or "
+		    "a duration of at least 1 s");
+	return 0;
+}
+
+static int
+opt_frac(struct session *s, const struct args *a, const char *key, double *f)
+{
+	const char *w = args_get(a, key);
+	struct ev_err err;
+
+	*f = -1;
+	if (w == NULL)
+		return 0;
+	if (units_parse(w, NULL, Q_NONE, "", f, &err) != 0 || *f < 0 || *f > 1)
+		return sess_error(s, "%s=%s: expected a fraction in [0, 1] (or a percentage "
+		    "like 30%%)", key, w);
+	return 0;
+}
+
+static int
+cmd_generate_exec(struct session *s, int argc, char **argv)
+{
+	struct markov_state *ms;
+	const struct markov_model *m;
+	struct markov_gen_opts go;
+	struct markov_gen *g;
+	struct markov_sample smp;
+	struct ev_rng own, *rng = &s->rng;
+	struct ev_err err;
+	struct ev_run *r;
+	struct ev_series *st, *sv, *sa, *smo, *sse, *sx;
+	unsigned long long seed;
+	double dist, dur, x = 0, aggr, vmax = 0, idle = 0, city = 0, normal = 0;
+	struct args a;
+	size_t i;
+	int rc;
+
+	if (args_parse(s, argc, argv, "city|aggressive|seed", &a) != 0 ||
+	    parse_length(s, &a, &dist, &dur) != 0)
+		return -1;
+	markov_session_opts(s, NULL, &go);
+	if (opt_frac(s, &a, "city", &go.city_frac) != 0 ||
+	    opt_frac(s, &a, "aggressive", &aggr) != 0)
+		return -1;
+	/* aggressive= is the share of normal driving; the rest is less aggressive. */
+	go.calm_frac = aggr < 0 ? -1 : 1 - aggr;
+	if ((rc = args_opt_u64(s, &a, "seed", &seed)) < 0)
+		return -1;
+	if (rc == 1) {
+		ev_rng_seed(&own, seed);
+		rng = &own;
+	}
+	if ((m = markov_session_model(s, &err)) == NULL)
+		return sess_error(s, "%s", err.msg);
+	ms = markov_state_get(s);
+	ms->n = 0;
+	memset(ms->trans, 0, sizeof ms->trans);
+	g = markov_gen_new(m, &go, rng);
+	for (;;) {
+		if (sess_interrupted(s)) {
+			markov_gen_free(g);
+			return sess_error(s, "interrupted");
+		}
+		if (markov_gen_next_sample(g, &smp, &err) != 0) {
+			markov_gen_free(g);
+			return sess_error(s, "%s", err.msg);
+		}
+		if (ms->n + 1 > ms->cap) {
+			size_t cap = ms->cap;
+
+			ms->v = xgrow(ms->v, &cap, ms->n + 1, sizeof *ms->v);
+			cap = ms->cap;
+			ms->mode = xgrow(ms->mode, &cap, ms->n + 1, sizeof *ms->mode);
+			cap = ms->cap;
+			ms->seg = xgrow(ms->seg, &cap, ms->n + 1, sizeof *ms->seg);
+			ms->cap = cap;
+		}
+		if (ms->n > 0)
+			x += 0.5 * (smp.v + ms->v[ms->n - 1]);	/* trapezoid, 1 s steps */
+		ms->v[ms->n] = smp.v;
+		ms->mode[ms->n] = smp.mode;
+		ms->seg[ms->n] = smp.segment;
+		ms->n++;
+		if (smp.join)
+			ms->trans[smp.segment][smp.from - 1][smp.mode - 1]++;
+		if (dist > 0 ? x >= dist : (double)ms->n > dur)
+			break;
+	}
+	markov_gen_get_stats(g, &ms->gst);
+	markov_gen_free(g);
+	r = run_new("profile", "generated speed profile");
+	st = run_series(r, "t", "s");
+	sv = run_series(r, "v", "km/h");
+	sa = run_series(r, "a", "m/s^2");
+	smo = run_series(r, "mode", "");
+	sse = run_series(r, "segment", "");
+	sx = run_series(r, "x", "km");
+	series_reserve(st, ms->n);
+	x = 0;
+	for (i = 0; i < ms->n; i++) {
+		if (i > 0)
+			x += 0.5 * (ms->v[i] + ms->v[i - 1]);
+		series_push(st, (double)i);
+		series_push(sv, ms->v[i] * 3.6);
+		/* Backward difference, the acceleration reaching sample i (0 at the start). */
+		series_push(sa, i > 0 ? ms->v[i] - ms->v[i - 1] : 0);
+		series_push(smo, ms->mode[i]);
+		series_push(sse, ms->seg[i]);
+		series_push(sx, x / 1000);
+		if (ms->v[i] > vmax)
+			vmax = ms->v[i];
+		idle += ms->v[i] < m->o.idle_speed;	/* as markov compare counts it */
+		city += ms->seg[i] <= 1;
+		normal += ms->seg[i] == 0 || ms->seg[i] == 2;
+	}
+	run_set(r, "distance_km", x / 1000, "km");
+	run_set(r, "duration_s", (double)(ms->n - 1), "s");
+	run_set(r, "avg_speed_kmh", ms->n > 1 ? x / (double)(ms->n - 1) * 3.6 : 0, "km/h");
+	run_set(r, "idle_frac", idle / (double)ms->n, "");
+	run_set(r, "city_frac", city / (double)ms->n, "");
+	run_set(r, "aggressive_frac", normal / (double)ms->n, "");
+	run_set(r, "max_speed_kmh", vmax * 3.6, "km/h");
+	run_set(r, "joins", (double)ms->gst.joins, "");
+	run_set(r, "scaled_joins", (double)ms->gst.scaled, "");
+	run_set(r, "redrawn_joins", (double)(ms->gst.redrawn + ms->gst.last_resort), "");
+	sess_info(s, "generated %.3f km in %zu s (city share %.2f, aggressive share %.2f)\n",
+	    x / 1000, ms->n - 1, city / (double)ms->n, normal / (double)ms->n);
+	return sess_put_run(s, r, a.as);
+}
+
+const struct cmd_entry cmd_generate_entry = {
+	.name = "generate",
+	.usage = "LENGTH [city=FRACTION] [aggressive=FRACTION] [seed=N] [as NAME]",
+	.summary = "generate a stochastic speed profile from the Markov model (Sec. 6.2.5)",
+	.help = "LENGTH is a distance (50 km) or a duration (30 min, 1:00:00). The profile\n"
+	    "starts at rest with an accelerating snippet from rest; each next mode is drawn\n"
+	    "from the current TPM row and a snippet of it entering within markov.tol of the\n"
+	    "current speed is appended (fallbacks: a snippet scaled to the speed, then a\n"
+	    "redraw; see markov.h). Every markov.segment the matrix is drawn again: city\n"
+	    "with probability city=, normal (not less aggressive) with probability\n"
+	    "aggressive=; a share not given is itself drawn at random. seed=N uses a private\n"
+	    "generator seeded N (the same N gives the same profile), otherwise the session\n"
+	    "generator. Stores a run \"profile\" (series t, v, a, mode, segment, x) and\n"
+	    "keeps it for markov compare and markov write FILE (a drive cycle for run\n"
+	    "cycle). Uses the session's model, building the default one on first use.",
+	.minargs = 1, .maxargs = -1,
+	.complete = { "", "city=|aggressive=|seed=|as" },
+	.exec = cmd_generate_exec,
+};
