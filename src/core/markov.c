@@ -917,6 +917,7 @@ struct markov_gen {
 	int pending_from;
 	struct markov_gen_stats st;
 	double min_ratio[MARKOV_MODES];	/* min max_step / v0 of moving snippets */
+	double step_cap;	/* largest step a scaled snippet may take, m/s */
 	size_t *cand;
 	size_t ncand, capcand;
 };
@@ -953,6 +954,13 @@ markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
 	g->calm_frac = o->calm_frac >= 0 ? o->calm_frac : ev_rng_uniform(rng);
 	g->st.city_frac = g->city_frac;
 	g->st.calm_frac = g->calm_frac;
+	/* Scaling must not create accelerations the source traces never show. */
+	g->step_cap = 0;
+	for (i = 0; i < m->nsn; i++)
+		if (m->sn[i].max_step > g->step_cap)
+			g->step_cap = m->sn[i].max_step;
+	if (g->step_cap > m->o.max_accel)
+		g->step_cap = m->o.max_accel;
 	for (k = 0; k < MARKOV_MODES; k++) {
 		g->min_ratio[k] = INFINITY;
 		for (i = 0; i < m->nby[k]; i++) {
@@ -1008,7 +1016,7 @@ can_follow(const struct markov_gen *g, int mode, double target)
 
 	if (i < m->nby[mode - 1] && m->sn[m->by_mode[mode - 1][i]].v_entry <= target + tol)
 		return 1;
-	return target >= m->o.idle_speed && g->min_ratio[mode - 1] * target <= m->o.max_accel;
+	return target >= m->o.idle_speed && g->min_ratio[mode - 1] * target <= g->step_cap;
 }
 
 /*
@@ -1040,12 +1048,17 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 }
 
 /*
- * The moving snippet of mode nearest to target that, scaled to enter exactly at
- * target, stays within the acceleration bound (and with want > 0, from whose scaled
+ * The moving snippet of mode nearest to target that, scaled (by a factor within
+ * [SCALE_MIN, SCALE_MAX]) to enter exactly at target, takes no step larger than the
+ * largest of the source traces (nor markov.max_accel) (and with want > 0, from whose scaled
  * exit mode want can follow); SIZE_MAX if none. Scaling all speeds
  * by one factor keeps every fractional change of eq. 6.1, so the snippet keeps its
  * Table 6.1 mode.
  */
+/* Scale factors a fallback may apply (beyond them a snippet is no longer itself). */
+#define SCALE_MIN 0.1
+#define SCALE_MAX 10.0
+
 static size_t
 find_scalable(const struct markov_gen *g, int mode, double target, int want,
     double *scale)
@@ -1063,8 +1076,8 @@ find_scalable(const struct markov_gen *g, int mode, double target, int want,
 		if (v0 < m->o.idle_speed || s->from_rest)
 			continue;
 		k = target / v0;
-		if (k * s->max_step > m->o.max_accel || fabs(m->v[s->off] * k - g->last) >
-		    m->o.max_accel)
+		if (k < SCALE_MIN || k > SCALE_MAX || k * s->max_step > g->step_cap ||
+		    fabs(m->v[s->off] * k - g->last) > m->o.max_accel)
 			continue;
 		if (want > 0 && !can_follow(g, want, s->v_exit * k))
 			continue;
