@@ -1061,7 +1061,7 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 
 static size_t
 find_scalable(const struct markov_gen *g, int mode, double target, int want,
-    double *scale)
+    int anyk, double *scale)
 {
 	const struct markov_model *m = g->m;
 	size_t i, best = (size_t)-1;
@@ -1076,7 +1076,7 @@ find_scalable(const struct markov_gen *g, int mode, double target, int want,
 		if (v0 < m->o.idle_speed || s->from_rest)
 			continue;
 		k = target / v0;
-		if (k < SCALE_MIN || k > SCALE_MAX || k * s->max_step > g->step_cap ||
+		if ((!anyk && (k < SCALE_MIN || k > SCALE_MAX)) || k * s->max_step > g->step_cap ||
 		    fabs(m->v[s->off] * k - g->last) > m->o.max_accel)
 			continue;
 		if (want > 0 && !can_follow(g, want, s->v_exit * k))
@@ -1120,7 +1120,7 @@ draw_row(struct ev_rng *rng, const double *row, const int *allow)
  * current speed. Fallbacks ("unplanned": mode k may then need a fallback itself):
  * (1) a fitting, else a scaled, mode-j snippet regardless of k; (2) a redraw from the same TPM row restricted to the modes that can continue by
  * a fitting or a scaled snippet; (3) last resort: an idle snippet near rest, else a
- * cruise snippet, fitting or scaled. Every join thus stays within the tolerance.
+ * cruise snippet, fitting or scaled by any factor. Every join thus stays within the tolerance.
  */
 static int
 next_snippet(struct markov_gen *g, struct ev_err *err)
@@ -1139,13 +1139,13 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 	want = mode > 0 ? draw_row(g->rng, m->tpm[g->seg][mode - 1], NULL) : -1;
 	if (mode > 0 && find_cands(g, mode, target, want) > 0)
 		pick = g->cand[ev_rng_below(g->rng, g->ncand)];
-	else if (mode > 0 && (pick = find_scalable(g, mode, target, want, &scale)) !=
+	else if (mode > 0 && (pick = find_scalable(g, mode, target, want, 0, &scale)) !=
 	    (size_t)-1)
 		g->st.scaled++;
 	else if (mode > 0 && find_cands(g, mode, target, 0) > 0) {
 		pick = g->cand[ev_rng_below(g->rng, g->ncand)];
 		g->st.unplanned++;
-	} else if (mode > 0 && (pick = find_scalable(g, mode, target, 0, &scale)) !=
+	} else if (mode > 0 && (pick = find_scalable(g, mode, target, 0, 0, &scale)) !=
 	    (size_t)-1) {
 		g->st.scaled++;
 		g->st.unplanned++;
@@ -1157,7 +1157,7 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 			double sc;
 
 			allow[j] = row[j] > 0 && (find_cands(g, j + 1, target, 0) > 0 ||
-			    find_scalable(g, j + 1, target, 0, &sc) != (size_t)-1);
+			    find_scalable(g, j + 1, target, 0, 0, &sc) != (size_t)-1);
 			any |= allow[j];
 		}
 		if (any) {
@@ -1166,7 +1166,7 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 			if (find_cands(g, mode, target, 0) > 0)
 				pick = g->cand[ev_rng_below(g->rng, g->ncand)];
 			else {
-				pick = find_scalable(g, mode, target, 0, &scale);
+				pick = find_scalable(g, mode, target, 0, 0, &scale);
 				g->st.scaled++;
 			}
 		} else {
@@ -1176,7 +1176,7 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 			else if (find_cands(g, MARKOV_CRUISE, target, 0) > 0)
 				pick = g->cand[ev_rng_below(g->rng, g->ncand)];
 			else
-				pick = find_scalable(g, MARKOV_CRUISE, target, 0, &scale);
+				pick = find_scalable(g, MARKOV_CRUISE, target, 0, 1, &scale);
 			if (pick == (size_t)-1)
 				return ev_err_set(err, "no snippet can follow speed %.3g m/s (the model "
 				    "has too few cruise and idle snippets)", target);
