@@ -9,6 +9,7 @@
 /* Stream index of the k-means draws under the session seed ("mark"). */
 #define MARKOV_BUILD_STREAM 0x6d61726bULL
 
+/* The session's Markov state, created on first use. */
 struct markov_state *
 markov_state_get(struct session *s)
 {
@@ -17,6 +18,7 @@ markov_state_get(struct session *s)
 	return s->markov;
 }
 
+/* Build and generator options from the markov.* parameters. */
 void
 markov_session_opts(struct session *s, struct markov_build_opts *bo,
     struct markov_gen_opts *go)
@@ -46,6 +48,7 @@ is_csv(const struct dirent *d)
 	return n > 4 && strcmp(d->d_name + n - 4, ".csv") == 0;
 }
 
+/* Builds the session's model from files or the shipped cycles. */
 int
 markov_session_build(struct session *s, char *const *files, int nfiles, struct ev_err *err)
 {
@@ -140,6 +143,7 @@ out:
 	return rc;
 }
 
+/* The session's model, building the default one on first use. */
 const struct markov_model *
 markov_session_model(struct session *s, struct ev_err *err)
 {

@@ -26,6 +26,7 @@ const double markov_thesis_tpm[MARKOV_MODES][MARKOV_MODES] = {
 #define AGGR_DECEL 4
 #define AGGR_ACCEL 8
 
+/* Fills o with the defaults of the markov.* parameters. */
 void
 markov_gen_opts_default(struct markov_gen_opts *o)
 {
@@ -36,6 +37,7 @@ markov_gen_opts_default(struct markov_gen_opts *o)
 	o->segment_s = 600;
 }
 
+/* Fills o with the build defaults (Sec. 6.2.2 and 6.2.4 values). */
 void
 markov_build_opts_default(struct markov_build_opts *o)
 {
@@ -46,6 +48,7 @@ markov_build_opts_default(struct markov_build_opts *o)
 	o->restarts = 10;
 }
 
+/* The largest allowed gap between an exit and the next entry speed, m/s. */
 double
 markov_join_tol(const struct markov_model *m, const struct markov_gen_opts *o, double v)
 {
@@ -53,6 +56,7 @@ markov_join_tol(const struct markov_model *m, const struct markov_gen_opts *o, d
 	return o->tol * fabs(v) + m->o.idle_speed;
 }
 
+/* Labels each step by its fractional speed change (eq. 6.1, Table 6.1). */
 void
 markov_classify(const double *v, size_t n, double idle_speed, int *raw)
 {
@@ -75,6 +79,7 @@ markov_classify(const double *v, size_t n, double idle_speed, int *raw)
 	}
 }
 
+/* Accumulates speed and acceleration histograms, idle time and micro-trips. */
 void
 markov_stats_add(struct markov_stats *st, const double *v, size_t n, double idle_speed)
 {
@@ -111,6 +116,7 @@ markov_stats_add(struct markov_stats *st, const double *v, size_t n, double idle
 	}
 }
 
+/* Frees a model (NULL is fine). */
 void
 markov_model_free(struct markov_model *m)
 {
@@ -381,6 +387,7 @@ struct raw_snip {
 	size_t piece;
 };
 
+/* Builds snippets, modes and the four TPMs from 1 Hz trace pieces. */
 struct markov_model *
 markov_build(const struct markov_trace *tr, size_t ntr, const struct markov_build_opts *o,
     struct ev_rng *rng, struct ev_err *err)
@@ -592,6 +599,7 @@ hx(struct ev_strbuf *b, double x)
 	sb_printf(b, " %a", x);
 }
 
+/* Formats the model in the text format described above. */
 char *
 markov_format(const struct markov_model *m, size_t *len)
 {
@@ -661,6 +669,7 @@ markov_format(const struct markov_model *m, size_t *len)
 	return b.s;
 }
 
+/* Writes the model atomically. */
 int
 markov_save(const struct markov_model *m, const char *path, struct ev_err *err)
 {
@@ -771,6 +780,7 @@ rd_int(struct rd *r, const char *what, long lo, long hi)
 	return x;
 }
 
+/* Parses the text format; every number is checked, errors name the line. */
 struct markov_model *
 markov_parse(const char *text, const char *name, struct ev_err *err)
 {
@@ -872,6 +882,7 @@ markov_parse(const char *text, const char *name, struct ev_err *err)
 	return m;
 }
 
+/* Reads and parses a model file. */
 struct markov_model *
 markov_load(const char *path, struct ev_err *err)
 {
@@ -938,6 +949,7 @@ new_segment(struct markov_gen *g)
 	g->seg_elapsed = 0;
 }
 
+/* Starts a generator; shares not given are drawn from rng. */
 struct markov_gen *
 markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
     struct ev_rng *rng)
@@ -974,6 +986,7 @@ markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
 	return g;
 }
 
+/* Frees a generator. */
 void
 markov_gen_free(struct markov_gen *g)
 {
@@ -983,6 +996,7 @@ markov_gen_free(struct markov_gen *g)
 	free(g);
 }
 
+/* Copies the join and fallback counts. */
 void
 markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
 {
@@ -1226,6 +1240,7 @@ first_snippet(struct markov_gen *g, struct ev_err *err)
 	return 0;
 }
 
+/* Emits the next 1 Hz sample with its join bookkeeping. */
 int
 markov_gen_next_sample(struct markov_gen *g, struct markov_sample *smp, struct ev_err *err)
 {
@@ -1265,6 +1280,7 @@ markov_gen_next_sample(struct markov_gen *g, struct markov_sample *smp, struct e
 	return 0;
 }
 
+/* Emits the next 1 Hz sample (the fixed interface). */
 int
 markov_gen_next(struct markov_gen *g, double *v, int *mode, int *segment, struct ev_err *err)
 {

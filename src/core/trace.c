@@ -10,6 +10,7 @@
 #include "trace.h"
 #include "xalloc.h"
 
+/* Default validation: 5 s gaps, 5 m/s^2 bound, unit from the header. */
 void
 trace_opts_default(struct trace_opts *o)
 {
@@ -18,6 +19,7 @@ trace_opts_default(struct trace_opts *o)
 	o->max_accel = 5;
 }
 
+/* Frees every piece. */
 void
 trace_set_free(struct trace_set *ts)
 {
@@ -75,6 +77,7 @@ add_piece(const char *name, const double *t, const double *v, size_t a, size_t b
 	}
 }
 
+/* Validates, repairs, splits and resamples samples to 1 Hz pieces. */
 int
 trace_add_samples(const char *name, const double *t, const double *vin,
     const size_t *lineno, size_t n, const struct trace_opts *o, struct trace_set *ts,
@@ -176,6 +179,7 @@ is_speed_col(const char *h)
 	    strncasecmp(h, "v_", 2) == 0;
 }
 
+/* Checks the first non-comment line for time and speed columns. */
 int
 trace_has_trace_header(const char *path)
 {
@@ -197,6 +201,7 @@ trace_has_trace_header(const char *path)
 	return t && v;
 }
 
+/* Loads a CSV trace, converting the speed column to m/s. */
 int
 trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
     struct trace_report *rep, struct ev_err *err)
@@ -242,6 +247,7 @@ trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
 	return rc;
 }
 
+/* Writes speeds as a time_s,speed_mps drive cycle, atomically. */
 int
 trace_write_csv(const char *path, const double *v, size_t n, struct ev_err *err)
 {

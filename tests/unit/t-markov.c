@@ -232,7 +232,7 @@ test_long_profile(const struct markov_model *m)
 	static double cnt[MARKOV_SEGMENTS][MARKOV_MODES][MARKOV_MODES];
 	double last = 0, maxstep = 0, worst_join = -1, maxdiff = 0;
 	size_t i, rows = 0, calm_aggr = 0, njoin = 0;
-	int pass, k, a, b, fail = 0;
+	int pass, a, b, fail = 0;
 
 	for (pass = 0; pass < 2; pass++) {
 		/* Pass 0: city, normal only (one matrix); pass 1: a random mix. */
@@ -296,7 +296,6 @@ test_long_profile(const struct markov_model *m)
 	ok(maxstep <= m->o.max_accel, "no step beyond the acceleration bound (largest %.3f "
 	    "m/s^2, bound %g)", maxstep, m->o.max_accel);
 	ok(calm_aggr == 0, "less-aggressive segments never use modes 4 or 8");
-	(void)k;
 }
 
 static void
