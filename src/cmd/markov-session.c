@@ -9,13 +9,57 @@
 /* Stream index of the k-means draws under the session seed ("mark"). */
 #define MARKOV_BUILD_STREAM 0x6d61726bULL
 
+static struct markov_state *live;	/* every state not yet freed */
+
+static void
+state_release(struct markov_state *ms)
+{
+	struct markov_state **pp;
+
+	for (pp = &live; *pp != NULL; pp = &(*pp)->next)
+		if (*pp == ms) {
+			*pp = ms->next;
+			break;
+		}
+	markov_model_free(ms->model);
+	free(ms->source);
+	free(ms->v);
+	free(ms->mode);
+	free(ms->seg);
+	free(ms);
+}
+
+static void
+release_all(void)
+{
+	while (live != NULL)
+		state_release(live);
+}
+
 /* The session's Markov state, created on first use. */
 struct markov_state *
 markov_state_get(struct session *s)
 {
-	if (s->markov == NULL)
+	static int registered;
+
+	if (s->markov == NULL) {
 		s->markov = xcalloc(1, sizeof *s->markov);
+		s->markov->next = live;
+		live = s->markov;
+		if (!registered && atexit(release_all) == 0)
+			registered = 1;
+	}
 	return s->markov;
+}
+
+/* Frees the session's Markov state. */
+void
+markov_state_free(struct session *s)
+{
+	if (s->markov == NULL)
+		return;
+	state_release(s->markov);
+	s->markov = NULL;
 }
 
 /* Build and generator options from the markov.* parameters. */

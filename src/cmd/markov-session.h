@@ -14,10 +14,16 @@ struct markov_state {
 	size_t n, cap;
 	double trans[MARKOV_SEGMENTS][MARKOV_MODES][MARKOV_MODES];	/* realised joins */
 	struct markov_gen_stats gst;
+	struct markov_state *next;	/* registry of live states, see markov_state_free */
 };
 
 /* The state, created on first use. */
 struct markov_state *markov_state_get(struct session *s);
+/*
+ * Frees the session's state (for sess_free to call). Until it does, states still
+ * alive at exit are freed by an atexit handler, so nothing is lost.
+ */
+void markov_state_free(struct session *s);
 /*
  * The session's model; on first use builds the default one from the shipped cycles
  * (the .csv files in the data folder's cycles/), k-means seeded from the session seed. NULL with err.

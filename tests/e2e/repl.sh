@@ -15,9 +15,9 @@ wait_for() { # text: up to 5 s
 unset EVBENCH_HISTFILE
 T new-session -d -s evb -x 100 -y 30 "env TERM=xterm HOME=$HOME XDG_STATE_HOME=$XDG_STATE_HOME EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n"
 wait_for "evbench>"; ok "prompt appears"
-T send-keys -t evb 'set ma' Tab ' 400' Enter
-T send-keys -t evb 'show ma' Tab Enter
-wait_for "mass 400 kg"; ok "tab completes a parameter name (set ma<Tab> -> mass)"
+T send-keys -t evb 'set mas' Tab ' 400' Enter
+T send-keys -t evb 'show mas' Tab Enter
+wait_for "mass 400 kg"; ok "tab completes a parameter name (set mas<Tab> -> mass; "ma" is shared with markov.*)"
 T send-keys -t evb 'vehicle use sed' Tab Enter 'show mass' Enter
 wait_for "mass 1613 kg"; ok "tab completes a preset name"
 T send-keys -t evb 'set mass -1' Enter
