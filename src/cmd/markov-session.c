@@ -9,18 +9,9 @@
 /* Stream index of the k-means draws under the session seed ("mark"). */
 #define MARKOV_BUILD_STREAM 0x6d61726bULL
 
-static struct markov_state *live;	/* every state not yet freed */
-
 static void
 state_release(struct markov_state *ms)
 {
-	struct markov_state **pp;
-
-	for (pp = &live; *pp != NULL; pp = &(*pp)->next)
-		if (*pp == ms) {
-			*pp = ms->next;
-			break;
-		}
 	markov_model_free(ms->model);
 	free(ms->source);
 	free(ms->v);
@@ -29,25 +20,13 @@ state_release(struct markov_state *ms)
 	free(ms);
 }
 
-static void
-release_all(void)
-{
-	while (live != NULL)
-		state_release(live);
-}
-
 /* The session's Markov state, created on first use. */
 struct markov_state *
 markov_state_get(struct session *s)
 {
-	static int registered;
-
 	if (s->markov == NULL) {
 		s->markov = xcalloc(1, sizeof *s->markov);
-		s->markov->next = live;
-		live = s->markov;
-		if (!registered && atexit(release_all) == 0)
-			registered = 1;
+		sess_atfree(s, markov_state_free);
 	}
 	return s->markov;
 }

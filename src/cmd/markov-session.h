@@ -14,7 +14,6 @@ struct markov_state {
 	size_t n, cap;
 	double trans[MARKOV_SEGMENTS][MARKOV_MODES][MARKOV_MODES];	/* realised joins */
 	struct markov_gen_stats gst;
-	struct markov_state *next;	/* registry of live states, see markov_state_free */
 };
 
 /* The state, created on first use. */

@@ -27,8 +27,25 @@ sess_init(struct session *s)
 }
 
 void
+sess_atfree(struct session *s, void (*fn)(struct session *))
+{
+	int i;
+
+	for (i = 0; i < s->natfree; i++)
+		if (s->atfree[i] == fn)
+			return;
+	if (s->natfree < SESS_MAX_ATFREE)
+		s->atfree[s->natfree++] = fn;
+}
+
+void
 sess_free(struct session *s)
 {
+	int i;
+
+	for (i = s->natfree - 1; i >= 0; i--)
+		s->atfree[i](s);
+	s->natfree = 0;
 	params_free(&s->par);
 	runs_free(&s->runs);
 	free(s->vehicle);

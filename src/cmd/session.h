@@ -23,6 +23,7 @@ struct plot_state;
 struct dash_state;
 
 #define SESS_MAX_DEPTH 25
+#define SESS_MAX_ATFREE 16
 
 struct session {
 	struct ev_params par;
@@ -52,6 +53,10 @@ struct session {
 	void (*out)(struct session *, const char *);
 	void *out_arg;
 
+	/* Feature clean-ups run by sess_free (registered with sess_atfree). */
+	void (*atfree[SESS_MAX_ATFREE])(struct session *);
+	int natfree;
+
 	struct course *course;
 	struct markov_state *markov;
 	struct dte_state *dte;
@@ -61,6 +66,8 @@ struct session {
 
 void sess_init(struct session *s);
 void sess_free(struct session *s);
+/* Registers fn (once) to free a feature's state when the session is freed. */
+void sess_atfree(struct session *s, void (*fn)(struct session *));
 /* Command output (results, tables). */
 void sess_out(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Informational chatter, silenced by -q. */
