@@ -74,12 +74,9 @@ p1_print(struct session *s, const struct ev_run *r, const char *const *names)
 
 	for (i = 0; names[i] != NULL; i++) {
 		const struct ev_scalar *sc = run_get(r, names[i]);
-		char num[48];
 
-		if (sc == NULL)
-			continue;
-		units_fmt(num, sizeof num, sc->v);
-		sess_info(s, "%s %s%s%s\n", sc->name, num, sc->unit[0] ? " " : "", sc->unit);
+		if (sc != NULL)
+			sess_print_scalar(s, sc, 1);
 	}
 }
 

@@ -80,13 +80,8 @@ cmd_curve_exec(struct session *s, int argc, char **argv)
 	if (sess_put_run(s, r, a.as) != 0)
 		return -1;
 	r = s->runs.last;
-	for (i = 0; i < r->nsc; i++) {
-		char num[48];
-
-		units_fmt(num, sizeof num, r->sc[i].v);
-		sess_info(s, "%s %s%s%s\n", r->sc[i].name, num, r->sc[i].unit[0] ? " " : "",
-		    r->sc[i].unit);
-	}
+	for (i = 0; i < r->nsc; i++)
+		sess_print_scalar(s, &r->sc[i], 1);
 	return 0;
 }
 

@@ -30,13 +30,8 @@ cmd_results_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "usage: results [[from] RUN]");
 	if (r == NULL)
 		return -1;
-	for (i = 0; i < r->nsc; i++) {
-		char num[48];
-
-		units_fmt(num, sizeof num, r->sc[i].v);
-		sess_out(s, "%s %s%s%s\n", r->sc[i].name, num, r->sc[i].unit[0] ? " " : "",
-		    r->sc[i].unit);
-	}
+	for (i = 0; i < r->nsc; i++)
+		sess_print_scalar(s, &r->sc[i], 0);
 	return 0;
 }
 

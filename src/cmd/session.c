@@ -108,6 +108,17 @@ sess_interrupted(const struct session *s)
 	return s->interrupted != NULL && *s->interrupted;
 }
 
+void
+sess_print_scalar(struct session *s, const struct ev_scalar *sc, int info)
+{
+	char num[48];
+
+	if (info && s->quiet)
+		return;
+	units_fmt(num, sizeof num, sc->v);
+	sess_out(s, "%s %s%s%s\n", sc->name, num, sc->unit[0] ? " " : "", sc->unit);
+}
+
 int
 sess_put_run(struct session *s, struct ev_run *r, const char *as_name)
 {

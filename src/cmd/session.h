@@ -76,6 +76,8 @@ void sess_info(struct session *s, const char *fmt, ...) __attribute__((format(pr
 int sess_error(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* True once Ctrl-C was pressed during a long command. */
 int sess_interrupted(const struct session *s);
+/* Prints one result as "name value unit": command output, or chatter when info. */
+void sess_print_scalar(struct session *s, const struct ev_scalar *sc, int info);
 /* Stores a finished run (numeric guard: refuses one with non-finite results). */
 int sess_put_run(struct session *s, struct ev_run *r, const char *as_name);
 /* Finds the data folder (EVBENCH_DATADIR, the source tree, or the installed copy). */
