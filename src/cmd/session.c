@@ -5,6 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "course.h"
 #include "session.h"
 
 static void
@@ -26,13 +27,35 @@ sess_init(struct session *s)
 }
 
 void
+sess_atfree(struct session *s, void (*fn)(struct session *))
+{
+	int i;
+
+	for (i = 0; i < s->natfree; i++)
+		if (s->atfree[i] == fn)
+			return;
+	if (s->natfree < SESS_MAX_ATFREE)
+		s->atfree[s->natfree++] = fn;
+}
+
+void
 sess_free(struct session *s)
 {
+	int i;
+
+	for (i = s->natfree - 1; i >= 0; i--)
+		s->atfree[i](s);
+	s->natfree = 0;
 	params_free(&s->par);
 	runs_free(&s->runs);
 	free(s->vehicle);
 	free(s->record_path);
 	sb_free(&s->record);
+	if (s->course != NULL) {
+		course_free(s->course);
+		free(s->course);
+		s->course = NULL;
+	}
 }
 
 static void
@@ -83,6 +106,17 @@ int
 sess_interrupted(const struct session *s)
 {
 	return s->interrupted != NULL && *s->interrupted;
+}
+
+void
+sess_print_scalar(struct session *s, const struct ev_scalar *sc, int info)
+{
+	char num[48];
+
+	if (info && s->quiet)
+		return;
+	units_fmt(num, sizeof num, sc->v);
+	sess_out(s, "%s %s%s%s\n", sc->name, num, sc->unit[0] ? " " : "", sc->unit);
 }
 
 int
