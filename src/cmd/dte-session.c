@@ -49,50 +49,28 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 }
 #endif
 
-/*
- * Live states, freed at exit unless dte_state_free() ran first: sess_free() in
- * session.c does not know the feature states, and a state must not leak.
- */
-static struct dte_state *live;
-
-static void
-free_live(void)
-{
-	while (live != NULL)
-		dte_state_free(live);
-}
-
 struct dte_state *
 dte_state_get(struct session *s)
 {
-	static int registered;
-
 	if (s->dte == NULL) {
 		s->dte = xcalloc(1, sizeof *s->dte);
-		s->dte->next = live;
-		live = s->dte;
-		if (!registered++)
-			atexit(free_live);
+		sess_atfree(s, dte_state_free);
 	}
 	return s->dte;
 }
 
 void
-dte_state_free(struct dte_state *st)
+dte_state_free(struct session *s)
 {
-	struct dte_state **pp;
+	struct dte_state *st = s->dte;
 
 	if (st == NULL)
 		return;
-	for (pp = &live; *pp != NULL; pp = &(*pp)->next)
-		if (*pp == st) {
-			*pp = st->next;
-			break;
-		}
 	dte_model_free(&st->model);
 	dte_cyclemix_free(&st->mix);
 	free(st->mix_dir);
 	free(st);
+	s->dte = NULL;
 }
 
 /* The standard cycles of the cycle mix, by class (thesis Sec. 6.2: city, highway, aggressive). */

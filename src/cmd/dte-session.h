@@ -9,13 +9,12 @@ struct dte_state {
 	struct dte_model model;
 	struct dte_cyclemix mix;
 	char *mix_dir;		/* folder the cycle mix was loaded from */
-	struct dte_state *next;	/* list of live states (freed at exit) */
 };
 
 /* The state, created on first use. */
 struct dte_state *dte_state_get(struct session *s);
-/* Frees a state (sess_free may call it; otherwise it is freed at exit). */
-void dte_state_free(struct dte_state *st);
+/* Frees the session's state (registered with sess_atfree on creation). */
+void dte_state_free(struct session *s);
 /* The speed source of every discharge command (one place to switch it). */
 int dte_open_source(struct session *s, struct dte_source_kind *sk);
 /* Vehicle/aux configuration and estimator options from the session's parameters. */
