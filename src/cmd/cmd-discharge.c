@@ -101,8 +101,9 @@ const struct cmd_entry cmd_discharge_entry = {
 	.usage = "[temp=T] [seed=N] [as NAME]",
 	.summary = "simulate one full-battery discharge of the current vehicle",
 	.help = "Drives the current vehicle (any preset; the DTE work uses vehicle use\n"
-	    "sedan-ev) from 100 % to soc_min along a stochastic 1 Hz profile (a random\n"
-	    "city/highway/aggressive mix per discharge) at a constant ambient temperature\n"
+	    "sedan-ev) from 100 % to soc_min along a stochastic 1 Hz profile with a random\n"
+	    "city/highway/aggressive mix per discharge (dte.source: the Markov generator,\n"
+	    "or a random mix of standard cycles) at a constant ambient temperature\n"
 	    "(default: random in dte.temp_lo..dte.temp_hi). The auxiliary load is aux_power\n"
 	    "+ aux.per_degc |T - aux.t_comfort| (Fig. 6.13). E_b is the energy left in the\n"
 	    "cells, SOC = 100 E_b/E_b(t0) (eq. 7.24), dte_true = x(t_f) - x(t) (eq. 7.3).\n"

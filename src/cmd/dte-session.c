@@ -5,17 +5,14 @@
 
 #include "args.h"
 #include "dte-session.h"
+#include "markov-session.h"
+#include "markov.h"
 
 /*
- * MARKOV: defining DTE_USE_MARKOV switches every discharge command to the Markov
- * generator of Sec. 6.2 (src/core/markov.h) once it is merged. Each discharge opens
- * its own generator on the shared, read-only model with its own rng stream, so the
- * thread-count invariance holds as long as markov_gen_* only read the model.
+ * The Markov generator of Sec. 6.2 (src/core/markov.h) as a dte source. Each
+ * discharge opens its own generator on the shared, read-only model with its own
+ * rng stream, so results stay the same for any thread count.
  */
-/* #define DTE_USE_MARKOV 1 */
-#ifdef DTE_USE_MARKOV
-#include "markov.h"
-#include "markov-session.h"
 
 static int
 markov_next(void *ctx, double *v, int *mode, int *segment, struct ev_err *err)
@@ -47,7 +44,6 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 	src->city_frac = -1;
 	return 0;
 }
-#endif
 
 struct dte_state *
 dte_state_get(struct session *s)
@@ -128,13 +124,11 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 {
 	struct dte_state *st = dte_state_get(s);
 
-	/* MARKOV: switch to markov_gen_* once the generator lands (DTE_USE_MARKOV above) */
-#ifdef DTE_USE_MARKOV
-	{
+	/* MARKOV: the generator has landed; dte.source picks it (default) or the cycle mix. */
+	if (par(&s->par, P_DTE_SOURCE) == 0) {
 		struct ev_err err;
 		const struct markov_model *mm = markov_session_model(s, &err);
 
-		(void)st;
 		if (mm == NULL)
 			return sess_error(s, "%s", err.msg);
 		sk->open = markov_open;
@@ -142,7 +136,6 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 		sk->name = "markov";
 		return 0;
 	}
-#endif
 	if (load_mix(s, st) != 0)
 		return -1;
 	sk->open = dte_cyclemix_open;

@@ -1,7 +1,7 @@
 # End-to-end tests of discharge and dte: errcurve, seeds, save/load, threads, errors.
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
-pre="vehicle use sedan-ev; set dte.cycle_dir $srcdir/tests/data/dte"
+pre="vehicle use sedan-ev; set dte.source cycles; set dte.cycle_dir $srcdir/tests/data/dte"
 
 near "$(evb -e "dte errcurve; result e_dte_at_minus30_pct" | tail -n 1)" 42.857142857 1e-6 "eq. 7.15 at -30 %"
 near "$(evb -e "dte errcurve; result e_dte_at_plus30_pct" | tail -n 1)" -23.076923077 1e-6 "eq. 7.15 at +30 %"
@@ -46,6 +46,11 @@ out=$(evb -e "dte load bad.dte" 2>&1)
 contains "$out" "bad.dte:" "malformed model names the line"
 out=$(evb -e "dte save x.dte" 2>&1)
 contains "$out" "no trained model" "save without a model refused"
-out=$(evb -e "set dte.cycle_dir /nonexistent; discharge" 2>&1)
+out=$(evb -e "set dte.source cycles; set dte.cycle_dir /nonexistent; discharge" 2>&1)
 contains "$out" "need at least one city and one highway" "missing cycles explained"
+# The default source is the Markov generator.
+contains "$(evb -e "vehicle use sedan-ev; discharge seed=3")" "(seed 3, markov)" "discharges use the Markov generator by default"
+m1=$(evb -e "vehicle use sedan-ev; set threads 1; dte train 6 seed=2; dte study 12 seed=5; results")
+m2=$(evb -e "vehicle use sedan-ev; set threads 2; dte train 6 seed=2; dte study 12 seed=5; results")
+same "$m1" "$m2" "Markov source: identical train and study on 1 and 2 threads"
 done_testing
