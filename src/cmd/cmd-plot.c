@@ -65,6 +65,52 @@ plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
 	return ret;
 }
 
+/* plot RUN:Y RUN2:Y ... [vs X]: series of several runs on one plot. */
+static int
+plot_overlay(struct session *s, struct ev_run *deflt, const char *const *ys, int ny,
+    const char *x, const char *to)
+{
+	const struct ev_run *runs[PLOT_MAX_Y];
+	const char *names[PLOT_MAX_Y];
+	char *words[PLOT_MAX_Y];
+	struct ev_strbuf b = { 0 }, nm = { 0 };
+	struct ev_err err;
+	int i, ret = -1;
+
+	memset(words, 0, sizeof words);
+	for (i = 0; i < ny; i++) {
+		const char *colon = strchr(ys[i], ':');
+
+		runs[i] = deflt;
+		names[i] = ys[i];
+		if (colon != NULL) {
+			words[i] = xasprintf("%.*s", (int)(colon - ys[i]), ys[i]);
+			if ((runs[i] = runs_find(&s->runs, words[i])) == NULL) {
+				sess_error(s, "no run called \"%s\" (runs lists them)", words[i]);
+				goto out;
+			}
+			names[i] = colon + 1;
+		}
+		sb_printf(&nm, "%s%s-%s", i ? "-" : "", runs[i]->name, names[i]);
+	}
+	if (ps_overlay_plot(&b, runs, names, ny, x, sess_title(s), &err) != 0) {
+		sess_error(s, "%s", err.msg);
+		goto out;
+	}
+	{
+		char *name = file_name(nm.s, NULL);
+
+		ret = plot_render(s, b.s, to, name);
+		free(name);
+	}
+out:
+	for (i = 0; i < ny; i++)
+		free(words[i]);
+	sb_free(&b);
+	sb_free(&nm);
+	return ret;
+}
+
 static int
 cmd_plot_exec(struct session *s, int argc, char **argv)
 {
@@ -102,6 +148,10 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 			return sess_error(s, "no run called \"%s\" (runs lists them)", from);
 	} else if ((r = s->runs.last) == NULL)
 		return sess_error(s, "no run yet to plot (import FILE.csv loads one; runs lists them)");
+	for (i = 0; i < ny && strchr(ys[i], ':') == NULL; i++)
+		;
+	if (i < ny)
+		return plot_overlay(s, r, ys, ny, x, to);
 	if (ps_series_plot(&b, r, ys, ny, x, sess_title(s), &err) != 0) {
 		sb_free(&b);
 		return sess_error(s, "%s", err.msg);
@@ -127,7 +177,10 @@ const struct cmd_entry cmd_plot_entry = {
 	.help = "Y and X name series of the last run, or of RUN (runs lists them); X defaults\n"
 	    "to t when the run has it, else to its first series. The series must have equal\n"
 	    "lengths; a second unit among the Y series gets the right-hand axis. Axis labels\n"
-	    "carry the units; the title names the vehicle, course and run.\n"
+	    "carry the units; the title names the vehicle, course and run. RUN:Y names a\n"
+	    "series of another run, for overlays (each against its own run's X):\n"
+	    "  run constspeed 100 km/h as cs; run constpower 20 kW as cp\n"
+	    "  plot cs:e_b cp:e_b vs x\n"
 	    "Recipes (each takes the most recent run of its kind, or RUN):\n"
 	    "  fullthrottle  motor and drag power vs speed, speed vs time (run fullthrottle)\n"
 	    "  energy        cumulative energy bounds and mean vs distance (size)\n"

@@ -276,6 +276,96 @@ ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *y
 	return 0;
 }
 
+int
+ps_overlay_plot(struct ev_strbuf *b, const struct ev_run *const *runs,
+    const char *const *ys, int ny, const char *x, const char *context,
+    struct ev_err *err)
+{
+	const struct ev_series **xs, **y;
+	const char *u1 = NULL, *u2 = NULL;
+	struct ev_strbuf names = { 0 }, l1 = { 0 }, l2 = { 0 };
+	char *what;
+	int i, k;
+
+	if (ny < 1)
+		return ev_err_set(err, "name at least one series to plot");
+	if (x == NULL)
+		x = run_series_find(runs[0], "t") ? "t" : runs[0]->nse ? runs[0]->se[0].name : "t";
+	xs = xcalloc((size_t)ny, sizeof *xs);
+	y = xcalloc((size_t)ny, sizeof *y);
+	for (i = 0; i < ny; i++) {
+		if ((xs[i] = need(runs[i], x, err)) == NULL || (y[i] = need(runs[i], ys[i], err)) == NULL ||
+		    same_length(runs[i], xs[i], y[i], err) != 0)
+			goto fail;
+		if (u1 == NULL || unit_eq(u1, y[i]->unit))
+			u1 = y[i]->unit;
+		else if (u2 == NULL || unit_eq(u2, y[i]->unit))
+			u2 = y[i]->unit;
+		else {
+			ev_err_set(err, "at most two different units can share a plot (%s, %s "
+			    "and %s); plot them separately", u1[0] ? u1 : "none",
+			    u2[0] ? u2 : "none", y[i]->unit[0] ? y[i]->unit : "none");
+			goto fail;
+		}
+	}
+	for (i = 0; i < ny; i++) {
+		const struct ev_series *c[2] = { xs[i], y[i] };
+		char *nm = xasprintf("evb%d", i);
+
+		ps_datablock(b, nm, c, 2);
+		free(nm);
+	}
+	preamble(b);
+	for (i = 0; i < ny; i++) {
+		/* Each run once, in order: "runs cs, cp". */
+		for (k = 0; k < i && runs[k] != runs[i]; k++)
+			;
+		if (k == i)
+			sb_printf(&names, "%s%s", names.n ? ", " : "", runs[i]->name);
+		/* Each series name once: "e_b" for cs:e_b and cp:e_b. */
+		for (k = 0; k < i && strcmp(ys[k], ys[i]) != 0; k++)
+			;
+		if (k == i)
+			sb_printf(unit_eq(y[i]->unit, u1) ? &l1 : &l2, "%s%s",
+			    (unit_eq(y[i]->unit, u1) ? l1.n : l2.n) ? ", " : "", ys[i]);
+	}
+	what = xasprintf("%s%s%s vs %s: %s (runs %s)", l1.s, l2.n ? ", " : "",
+	    l2.n ? l2.s : "", x, context && *context ? context : "evbench", names.s);
+	cmd_str(b, "set title", what);
+	free(what);
+	set_label(b, "x", xs[0]);
+	{
+		char *a = u1[0] ? xasprintf("%s (%s)", l1.s, u1) : xstrdup(l1.s);
+		char *c2 = u2 == NULL ? NULL : u2[0] ? xasprintf("%s (%s)", l2.s, u2) : xstrdup(l2.s);
+
+		ylabels(b, a, c2);
+		if (c2 != NULL)
+			sb_printf(b, "set ytics nomirror\nset y2tics\n");
+		free(a);
+		free(c2);
+	}
+	sb_printf(b, "if (GPVAL_TERM eq \"dumb\") { set key below }\nplot");
+	for (i = 0; i < ny; i++) {
+		char *t = xasprintf("%s:%s", runs[i]->name, ys[i]);
+
+		sb_printf(b, "%s $evb%d using 1:2 with lines lw 2 axes x1y%d", i ? ", \\\n " : "",
+		    i, unit_eq(y[i]->unit, u1) ? 1 : 2);
+		elem_title(b, t);
+		free(t);
+	}
+	sb_printf(b, "\n");
+	sb_free(&names);
+	sb_free(&l1);
+	sb_free(&l2);
+	free(xs);
+	free(y);
+	return 0;
+fail:
+	free(xs);
+	free(y);
+	return -1;
+}
+
 /* ---- recipes ---- */
 
 /* Power available from the motor and drag power vs speed; speed vs time (Fig. 2.8). */
@@ -364,40 +454,70 @@ layout(size_t n, size_t *rows, size_t *cols)
 	*rows = (n + *cols - 1) / *cols;
 }
 
-/* Every result column of a sweep against the swept parameter (Fig. 2.9b-c). */
+static int
+varies(const struct ev_series *s)
+{
+	size_t i;
+
+	for (i = 1; i < s->n; i++)
+		if (s->v[i] != s->v[0])
+			return 1;
+	return 0;
+}
+
+#define SWEEP_MAX_PANELS 6
+
+/*
+ * The result columns of a sweep against the swept parameter (Fig. 2.9b-c): those
+ * that vary, at most six panels so each stays readable; the title says how many
+ * more there are (plot NAME vs PARAM from the run shows any of them).
+ */
 static int
 rec_sweep(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err)
 {
 	const struct ev_series **c;
-	size_t i, rows, cols;
-	char *title;
+	size_t i, rows, cols, np = 0, nvary = 0;
+	char *title, *what;
 
 	if (r->nse < 2)
 		return ev_err_set(err, "sweep run \"%s\" has no result columns", r->name);
 	c = xcalloc(r->nse, sizeof *c);
-	for (i = 0; i < r->nse; i++) {
-		c[i] = &r->se[i];
-		if (same_length(r, c[0], c[i], err)) {
+	c[0] = &r->se[0];
+	for (i = 1; i < r->nse; i++) {
+		if (same_length(r, c[0], &r->se[i], err)) {
 			free(c);
 			return -1;
 		}
+		if (!varies(&r->se[i]))
+			continue;
+		nvary++;
+		if (np < SWEEP_MAX_PANELS)
+			c[++np] = &r->se[i];
 	}
-	ps_datablock(b, "sweep", c, r->nse);
-	layout(r->nse - 1, &rows, &cols);
-	title = ps_title(r, "Sweep", context);
+	if (np == 0) {
+		/* Nothing varies: show the first result rather than nothing. */
+		c[++np] = &r->se[1];
+		nvary = 1;
+	}
+	ps_datablock(b, "sweep", c, np + 1);
+	layout(np, &rows, &cols);
+	what = nvary > np ? xasprintf("Sweep of %s (%zu of %zu varying results)", c[0]->name,
+	    np, nvary) : xasprintf("Sweep of %s", c[0]->name);
+	title = ps_title(r, what, context);
 	sb_printf(b, "set multiplot layout %zu,%zu title ", rows, cols);
 	ps_quote(b, title);
 	free(title);
+	free(what);
 	sb_printf(b, "\n");
 	preamble(b);
-	sb_printf(b, "unset key\n");
+	sb_printf(b, "unset key\nunset ylabel\n");
 	set_label(b, "x", c[0]);
-	for (i = 1; i < r->nse; i++) {
+	for (i = 1; i <= np; i++) {
 		char *l = ps_label(c[i]);
 
+		/* The panel title names the result and its unit; no room for a y label. */
 		cmd_str(b, "set title", l);
-		ylabels(b, l, NULL);
 		sb_printf(b, "plot $sweep using 1:%zu with linespoints lw 2 pt 7\n", i + 1);
 		free(l);
 	}
@@ -502,7 +622,7 @@ rec_tpm(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	ps_quote(b, title);
 	free(title);
 	sb_printf(b, "\nset palette defined (0 \"white\", 0.3 \"#6baed6\", 1 \"#08306b\")\n"
-	    "set cbrange [0:*]\nset size ratio -1\nunset key\n");
+	    "set cbrange [0:1]\nset size ratio -1\nunset key\n");
 	cmd_str(b, "set xlabel", "to state");
 	ylabels(b, "from state", NULL);
 	for (k = 0; k < nm; k++) {
@@ -516,12 +636,15 @@ rec_tpm(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	return 0;
 }
 
+/* An interval edge rather than an estimator: ..._lo, ..._hi, ..._lo80, ..._hi95. */
 static int
-ends_with(const char *s, const char *suffix)
+is_band(const char *s)
 {
-	size_t n = strlen(s), k = strlen(suffix);
+	const char *u = strrchr(s, '_');
 
-	return n >= k && strcmp(s + n - k, suffix) == 0;
+	if (u == NULL || (strncmp(u, "_lo", 3) != 0 && strncmp(u, "_hi", 3) != 0))
+		return 0;
+	return strspn(u + 3, "0123456789") == strlen(u + 3);
 }
 
 /* True DTE and every estimator vs distance, with the regression's 80 % band (Ch. 9). */
@@ -542,12 +665,17 @@ rec_dte(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 		const char *nm = r->se[i].name;
 
 		if (strncmp(nm, "dte_", 4) != 0 || strcmp(nm, "dte_true") == 0 ||
-		    ends_with(nm, "_lo") || ends_with(nm, "_hi"))
+		    is_band(nm))
 			continue;
 		c[n++] = &r->se[i];
 	}
-	lo = run_series_find(r, "dte_regr_lo");
-	hi = run_series_find(r, "dte_regr_hi");
+	/* The 80 % prediction interval of the regression estimator (dte_regr_lo80/hi80). */
+	lo = run_series_find(r, "dte_regr_lo80");
+	hi = run_series_find(r, "dte_regr_hi80");
+	if (lo == NULL || hi == NULL) {
+		lo = run_series_find(r, "dte_regr_lo");
+		hi = run_series_find(r, "dte_regr_hi");
+	}
 	if (lo != NULL && hi != NULL) {
 		c[n] = lo;
 		col_lo = (int)++n;
@@ -564,6 +692,16 @@ rec_dte(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	set_title(b, r, "Distance to empty", context);
 	set_label(b, "x", c[0]);
 	label_unit(b, "y", "DTE", c[1]->unit);
+	{
+		/* A noisy estimator (1 km) spikes far above; keep the true DTE readable. */
+		double top = 0;
+
+		for (i = 0; i < c[1]->n; i++)
+			if (isfinite(c[1]->v[i]))
+				top = fmax(top, c[1]->v[i]);
+		if (top > 0)
+			sb_printf(b, "set yrange [0:%.17g]\n", 1.5 * top);
+	}
 	sb_printf(b, "plot");
 	if (col_lo) {
 		sb_printf(b, " $dte using 1:%d:%d with filledcurves fillcolor \"#dde6f0\" fillstyle solid 1.0 noborder",

@@ -38,6 +38,16 @@ char *ps_title(const struct ev_run *r, const char *what, const char *context);
 int ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *ys,
     int ny, const char *x, const char *context, struct ev_err *err);
 
+/*
+ * Overlays series of several runs: ys[i] of runs[i], each against that run's
+ * series x (NULL: "t" if the first run has it, else its first series), so runs of
+ * different lengths can share a plot (constant speed vs constant power vs mean).
+ * Lines are titled RUN:SERIES; units as in ps_series_plot.
+ */
+int ps_overlay_plot(struct ev_strbuf *b, const struct ev_run *const *runs,
+    const char *const *ys, int ny, const char *x, const char *context,
+    struct ev_err *err);
+
 /* A recipe: one thesis figure from one kind of run. */
 struct ps_recipe {
 	const char *name;	/* "energy" */

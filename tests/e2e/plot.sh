@@ -45,6 +45,13 @@ if ! gnuplot -e 'print GPVAL_TERMINALS' 2>&1 | grep -Eq '(^| )(qt|wxt|x11)( |$)'
 	contains "$out" "v (km/h)" "DISPLAY without a window terminal: text plot"
 fi
 
+# Overlays: series of several runs, each against its own x.
+printf 't (s),v (km/h)\n0,0\n2,20\n' > other.csv
+out=$("$EVBENCH" -n -q -e 'import in.csv; import other.csv; plot in:v other:v vs t to ov.png' 2>&1); rc=$?
+same "$rc" 0 "overlay of two imported runs"
+png_ok ov.png 900 600; ok "overlay written"
+same "$(evb -e 'import in.csv; plot nosuch:v' 2>&1)" "-e:1: plot: no run called \"nosuch\" (runs lists them)" "overlay with an unknown run"
+
 # Refusals with the command that makes a suitable run.
 same "$(evb -e 'plot energy' 2>&1)" "-e:1: plot: energy: no size run (try: course use tt-mountain; size 137 km/h)" "recipe without its run says how to make one"
 same "$(evb -e 'import in.csv; plot fullthrottle from in' 2>&1)" "-e:1: plot: fullthrottle: run \"in\" is a import run; this plot needs a fullthrottle run (try: run fullthrottle)" "recipe refuses a run of another kind"
@@ -111,5 +118,5 @@ for f in gp/*.gp; do
 	same "$(cat "gp/$rn.err2")" "" "recipe $rn: gnuplot accepts it (pngcairo)"
 	png_ok "gp/$rn.png" 800 500; ok "recipe $rn: PNG written"
 done
-same "$(ls gp/*.gp | wc -l | tr -d ' ')" "9" "nine scripts checked (eight recipes and a series plot)"
+same "$(ls gp/*.gp | wc -l | tr -d ' ')" "10" "ten scripts checked (eight recipes, a series plot, an overlay)"
 done_testing

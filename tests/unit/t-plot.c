@@ -147,6 +147,42 @@ test_series_plot(void)
 }
 
 static void
+test_overlay(void)
+{
+	struct ev_run *a = run_new("constspeed", NULL), *c = run_new("constpower", NULL);
+	const struct ev_run *runs[3];
+	const char *ys[3] = { "e_b", "e_b", "v" };
+	struct ev_strbuf b = { 0 };
+	struct ev_err err;
+	double x3[] = { 0, 1, 2 }, e3[] = { 0, 0.5, 1 }, x2[] = { 0, 2 }, e2[] = { 0, 1.5 };
+
+	add(a, "x", "km", x3, 3);
+	add(a, "e_b", "kWh", e3, 3);
+	add(c, "x", "km", x2, 2);
+	add(c, "e_b", "kWh", e2, 2);
+	add(c, "v", "km/h", x2, 2);
+	runs[0] = a;
+	runs[1] = c;
+	runs[2] = c;
+	ok(ps_overlay_plot(&b, runs, ys, 3, "x", "ttzero2011, tt-mountain", &err) == 0,
+	    "overlay of two runs of different lengths");
+	has(b.s, "$evb0 << EOD\n0 0\n1 0.5\n2 1\nEOD\n$evb1 << EOD\n0 0\n2 1.5\nEOD\n",
+	    "overlay: one datablock per line, each with its run's x");
+	has(b.s, "title \"constspeed:e_b\"", "overlay: lines titled RUN:SERIES");
+	has(b.s, "$evb2 using 1:2 with lines lw 2 axes x1y2", "overlay: the second unit on y2");
+	has(b.s, "set title \"e_b, v vs x: ttzero2011, tt-mountain (runs constspeed, constpower)\"",
+	    "overlay: title names the runs once each");
+	dump("overlay", &b);
+	sb_free(&b);
+	ys[1] = "nosuch";
+	ok(ps_overlay_plot(&b, runs, ys, 2, "x", "", &err) == -1, "overlay: unknown series refused");
+	is_str(err.msg, "run \"constpower\" has no series \"nosuch\"", "overlay: names the run");
+	sb_free(&b);
+	run_free(a);
+	run_free(c);
+}
+
+static void
 test_recipes(void)
 {
 	struct ev_strbuf b = { 0 };
@@ -210,12 +246,25 @@ test_recipes(void)
 	add(r, "sprocket", "", a3, 3);
 	add(r, "vmax_kmh", "km/h", b3, 3);
 	add(r, "t_0_60mph_s", "s", c3, 3);
+	add(r, "infeasible_steps", "", (double[]){ 0, 0, 0 }, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "sweep: written");
-	has(b.s, "set multiplot layout 1,2", "sweep: one panel per result");
+	has(b.s, "set multiplot layout 1,2 title \"Sweep of sprocket (run sweep)\"", "sweep: one panel per varying result");
+	hasnt(b.s, "infeasible_steps", "sweep: a constant column is left out");
 	has(b.s, "plot $sweep using 1:2 with", "sweep: vmax vs sprocket");
 	has(b.s, "plot $sweep using 1:3 with", "sweep: t_0_60 vs sprocket");
-	has(b.s, "set ylabel \"t_0_60mph_s (s)\"", "sweep: result label with unit");
+	has(b.s, "set title \"t_0_60mph_s (s)\"", "sweep: panel titled with the result and unit");
 	dump("sweep", &b);
+	sb_free(&b);
+	for (i = 0; i < 6; i++) {
+		char nm[16];
+
+		snprintf(nm, sizeof nm, "extra%zu", i);
+		add(r, nm, "", c3, 3);
+	}
+	ok(rc->write(&b, r, "", &err) == 0, "sweep of 8 results: written");
+	has(b.s, "set multiplot layout 2,3 title \"Sweep of sprocket (6 of 8 varying results) (run sweep)\"",
+	    "sweep of 8 results: six panels, the title says so");
+	hasnt(b.s, "extra4", "sweep of 8 results: the seventh is left out");
 	sb_free(&b);
 	run_free(r);
 
@@ -268,12 +317,16 @@ test_recipes(void)
 	has(b.s, "using 1:4 with lines lw 2 title \"blend\"", "dte: blended estimator");
 	hasnt(b.s, "err_regr", "dte: non-estimator series left out");
 	sb_free(&b);
-	add(r, "dte_regr_lo", "km", b3, 3);
-	add(r, "dte_regr_hi", "km", c3, 3);
+	add(r, "dte_regr_lo80", "km", b3, 3);
+	add(r, "dte_regr_hi80", "km", c3, 3);
+	add(r, "dte_regr_lo95", "km", a3, 3);
+	add(r, "dte_regr_hi95", "km", a3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "dte with band: written");
-	has(b.s, "$dte using 1:5:6 with filledcurves", "dte: 80 %% band from lo and hi");
-	hasnt(b.s, "title \"regr_lo\"", "dte: band edges are not estimators");
+	has(b.s, "$dte using 1:5:6 with filledcurves", "dte: 80 %% band from lo80 and hi80");
+	hasnt(b.s, "title \"regr_lo", "dte: band edges are not estimators");
+	has(b.s, "$dte << EOD\n10 20 0.5 10 20 0.5\n", "dte: x, true, regr, blend, lo80, hi80");
 	has(b.s, "set ylabel \"DTE (km)\"", "dte: axis in km");
+	has(b.s, "set yrange [0:30]", "dte: y axis to 1.5 times the largest true DTE (20 km)");
 	dump("dte", &b);
 	sb_free(&b);
 	run_free(r);
@@ -346,6 +399,7 @@ main(void)
 	test_basics();
 	test_titles();
 	test_series_plot();
+	test_overlay();
 	test_recipes();
 	test_histogram();
 	return tap_done();
