@@ -19,9 +19,6 @@
 
 #define NOT_FOUND_HELP "install the Debian package gnuplot-nox, or set EVBENCH_GNUPLOT"
 
-/* The one plot state, so an exit handler can end gnuplot after main returns. */
-static struct plot_state *exit_ps;
-
 static double
 now_s(void)
 {
@@ -102,16 +99,17 @@ plot_close(struct session *s)
 		reap(s->plot, 0, NULL);
 }
 
+/* Ends gnuplot and frees the plot state with the session (sess_atfree). */
 static void
-plot_atexit(void)
+plot_free(struct session *s)
 {
-	if (exit_ps != NULL) {
-		if (exit_ps->pid > 0)
-			reap(exit_ps, 0, NULL);
-		sb_free(&exit_ps->early);
-		free(exit_ps);
-		exit_ps = NULL;
-	}
+	if (s->plot == NULL)
+		return;
+	if (s->plot->pid > 0)
+		reap(s->plot, 0, NULL);
+	sb_free(&s->plot->early);
+	free(s->plot);
+	s->plot = NULL;
 }
 
 static struct plot_state *
@@ -120,8 +118,7 @@ state(struct session *s)
 	if (s->plot == NULL) {
 		s->plot = xcalloc(1, sizeof *s->plot);
 		s->plot->in_fd = s->plot->out_fd = s->plot->err_fd = -1;
-		exit_ps = s->plot;
-		atexit(plot_atexit);
+		sess_atfree(s, plot_free);
 	}
 	return s->plot;
 }
