@@ -764,6 +764,9 @@ plot_render(struct session *s, const char *body, const char *file, const char *n
 		free(path);
 		return rc;
 	}
+	if (strcmp(term, "window") == 0 && !has_display())
+		return sess_error(s, "plot.terminal is window, but there is no display (DISPLAY "
+		    "is not set); set plot.terminal dumb, or plot to a file");
 	if (strcmp(term, "window") == 0 ||
 	    (strcmp(term, "auto") == 0 && has_display())) {
 		struct plot_state *ps = state(s);

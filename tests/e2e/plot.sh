@@ -52,6 +52,8 @@ same "$rc" 0 "overlay of two imported runs"
 png_ok ov.png 900 600; ok "overlay written"
 same "$(evb -e 'import in.csv; plot nosuch:v' 2>&1)" "-e:1: plot: no run called \"nosuch\" (runs lists them)" "overlay with an unknown run"
 
+same "$(evb -e 'import in.csv; set plot.terminal window; plot v' 2>&1)" "-e:1: plot: plot.terminal is window, but there is no display (DISPLAY is not set); set plot.terminal dumb, or plot to a file" "window without a display refused"
+
 # Refusals with the command that makes a suitable run.
 same "$(evb -e 'plot energy' 2>&1)" "-e:1: plot: energy: no size run (try: course use tt-mountain; size 137 km/h)" "recipe without its run says how to make one"
 same "$(evb -e 'import in.csv; plot fullthrottle from in' 2>&1)" "-e:1: plot: fullthrottle: run \"in\" is a import run; this plot needs a fullthrottle run (try: run fullthrottle)" "recipe refuses a run of another kind"
