@@ -7,12 +7,12 @@ command -v gnuplot > /dev/null 2>&1 || { echo "# gnuplot not installed"; exit 77
 [ -n "${VALGRIND:-}" ] && { echo "# skipped under valgrind"; exit 77; }
 cd "$TESTTMP" || exit 1
 unset DISPLAY WAYLAND_DISPLAY
-out=$("$EVBENCH" -n -e "set plot.dir $TESTTMP/demo" "$srcdir/scripts/demo.evb" 2>&1); rc=$?
+out=$("$EVBENCH" -n -e "set plot.dir $TESTTMP/demo; set plot.size 640x400" "$srcdir/scripts/demo.evb" 2>&1); rc=$?
 same "$rc" 0 "demo runs to the end"
 # Every figure the demo writes (one per plot line of scripts/demo.evb).
 for f in fullthrottle.png sweep.png energy.png speed-e_b-power-e_b.png tpm.png \
     profile.png dte.png keyon.png errcurve.png speed_mps-vs-time_s-trip.png; do
-	png_ok "demo/$f" 800 500; ok "demo wrote $f, an 800x500 PNG"
+	png_ok "demo/$f" 640 400; ok "demo wrote $f, a 640x400 PNG (plot.size)"
 	contains "$out" "wrote $TESTTMP/demo/$f" "demo announced $f"
 done
 same "$(ls demo | grep -c '\.tmp\.')" "0" "demo leaves no temporary files"
