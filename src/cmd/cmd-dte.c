@@ -6,6 +6,7 @@
 
 #include "args.h"
 #include "cmd.h"
+#include "dash.h"
 #include "dte-session.h"
 
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
@@ -360,6 +361,34 @@ dte_errcurve_cmd(struct session *s, int argc, char **argv)
 	return sess_put_run(s, run, a.as);
 }
 
+/* dte live: a dte run, then its replay in the full-screen dashboard. */
+static int
+dte_live_cmd(struct session *s, int argc, char **argv)
+{
+	char *pass[ARGS_MAX + 1];
+	double scale = 10;
+	struct ev_err err;
+	int i, n = 0;
+
+	for (i = 0; i < argc && n < ARGS_MAX; i++) {
+		if (strncmp(argv[i], "speed=", 6) == 0) {
+			if (units_parse_number(argv[i] + 6, &scale, &err) != 0 || scale < 1 ||
+			    scale > 1000)
+				return sess_error(s, "speed=%s: expected a time scale from 1 to 1000",
+				    argv[i] + 6);
+			continue;
+		}
+		pass[n++] = argv[i];
+	}
+	pass[n] = NULL;
+	/* Refuse before the discharge is computed, not after. */
+	if (dash_check_terminal(s) != 0)
+		return -1;
+	if (dte_run_cmd(s, n, pass) != 0)
+		return -1;
+	return dash_run(s, s->runs.last, scale);
+}
+
 static int
 cmd_dte_exec(struct session *s, int argc, char **argv)
 {
@@ -373,6 +402,8 @@ cmd_dte_exec(struct session *s, int argc, char **argv)
 		return dte_run_cmd(s, argc - 1, argv + 1);
 	if (strcmp(sub, "study") == 0)
 		return dte_study_cmd(s, argc - 1, argv + 1);
+	if (strcmp(sub, "live") == 0)
+		return dte_live_cmd(s, argc - 1, argv + 1);
 	if (strcmp(sub, "errcurve") == 0)
 		return dte_errcurve_cmd(s, argc - 1, argv + 1);
 	if (strcmp(sub, "show") == 0) {
@@ -399,14 +430,14 @@ cmd_dte_exec(struct session *s, int argc, char **argv)
 		sess_info(s, "loaded %s\n", argv[2]);
 		return 0;
 	}
-	return sess_error(s, "expected a sub-command: train, run, study, errcurve, save, load "
-	    "or show");
+	return sess_error(s, "expected a sub-command: train, run, live, study, errcurve, save, "
+	    "load or show");
 }
 
 const struct cmd_entry cmd_dte_entry = {
 	.name = "dte",
-	.usage = "train [N] [temps=LO:HI] [seed=S]|run [temp=T] [seed=N]|study N "
-	    "[temps=LO:HI] [seed=S]|errcurve|save FILE|load FILE|show",
+	.usage = "train [N] [temps=LO:HI] [seed=S]|run [temp=T] [seed=N]|live [temp=T] "
+	    "[seed=N] [speed=X]|study N [temps=LO:HI] [seed=S]|errcurve|save FILE|load FILE|show",
 	.summary = "train, run and compare the Distance-to-Empty algorithms",
 	.help = "train: the historical dataset (dte.long_window km at dte.hist_temp), then\n"
 	    "N (dte.train_n) training discharges at random temperatures in LO:HI, sampled\n"
@@ -424,8 +455,14 @@ const struct cmd_entry cmd_dte_entry = {
 	    "differ, interval coverage and stranding risk (overestimate > dte.strand).\n"
 	    "Runs on `threads` threads; results are identical for any thread count.\n"
 	    "run and study train with the defaults first if no model is trained.\n"
+	    "live: the dte run of the same temp and seed, replayed full screen as a\n"
+	    "dashboard (speed, power, SOC, energy, every estimator beside the true DTE,\n"
+	    "a DTE strip chart) at speed=X times real time (default 10, 1 to 1000). Keys:\n"
+	    "space pause, n or right one step, N one km, + and - time scale, a estimators\n"
+	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
+	    "terminal of at least 80x24; elsewhere use dte run.\n"
 	    "errcurve: eq. 7.15 as a series. save/load: the model as exact text.",
 	.minargs = 1, .maxargs = 6,
-	.complete = { "train|run|study|errcurve|save|load|show", "@file" },
+	.complete = { "train|run|live|study|errcurve|save|load|show", "@file" },
 	.exec = cmd_dte_exec,
 };

@@ -195,6 +195,12 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 			if (isfinite(m->est[i].dte->v[r]))
 				ymax = fmax(ymax, m->est[i].dte->v[r]);
 	}
+	/*
+	 * The short-window estimators swing wildly early on; let them leave the top
+	 * rather than squash the curves that matter.
+	 */
+	if (ymax > 1.6 * m->dte_true->v[0] && m->dte_true->v[0] > 0)
+		ymax = 1.6 * m->dte_true->v[0];
 	ymax = ymax > 0 ? ymax * 1.05 : 1;
 	xmax = xmax > 0 ? xmax : 1;
 	*x_max_km = xmax;
@@ -216,7 +222,7 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 				continue;
 			row = h - 1 - (int)floor(y / ymax * (h - 1) + 0.5);
 			if (row < 0)
-				row = 0;
+				continue;	/* off the top of the chart */
 			if (col >= 0 && col < w)
 				cells[row * w + col] = (char)(i < 0 ? '*' : '1' + i);
 		}

@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -90,14 +91,14 @@ bar(int y, int x, int w, double value, double lo, double hi)
 static void
 draw_gauges(const struct dash_frame *f, int y, int w)
 {
-	int bw = w - 26 > 10 ? w - 26 : 10;	/* bars fill what the labels leave */
+	int bw = w - 27 > 10 ? w - 27 : 10;	/* bars fill what the labels leave */
 
 	mvprintw(y, 1, "speed      %7.1f km/h ", f->v_kmh);
-	bar(y, 24, bw, f->v_kmh, 0, 160);
+	bar(y, 25, bw, f->v_kmh, 0, 160);
 	mvprintw(y + 1, 1, "battery    %7.1f kW   ", f->p_b_kw);
-	bar(y + 1, 24, bw, f->p_b_kw, -40, 100);
+	bar(y + 1, 25, bw, f->p_b_kw, -40, 100);
 	mvprintw(y + 2, 1, "SOC        %7.1f %%    ", f->soc_pct);
-	bar(y + 2, 24, bw, f->soc_pct, 0, 100);
+	bar(y + 2, 25, bw, f->soc_pct, 0, 100);
 	mvprintw(y + 3, 1, "energy     %7.2f kWh used, %.2f kWh left", f->e_used_kwh,
 	    f->e_rem_kwh);
 	mvprintw(y + 4, 1, "distance   %7.2f km   time %02d:%02d:%02d", f->x_km,
@@ -115,15 +116,15 @@ draw_estimators(const struct dash_frame *f, int y, int x)
 	int i;
 
 	style_on(C_TRUE, A_BOLD);
-	mvprintw(y, x, "%-10s %7.1f km  (*)", "true DTE", f->dte_true_km);
+	mvprintw(y, x, "* %-10s %6.1f km", "true DTE", f->dte_true_km);
 	style_off(C_TRUE, A_BOLD);
-	mvprintw(y + 1, x, "%-10s %7s    %8s", "estimator", "DTE", "error");
+	mvprintw(y + 1, x, "  %-10s %6s    %6s", "estimator", "DTE", "error");
 	for (i = 0; i < f->nest; i++) {
 		int bad = fabs(f->err_km[i]) > 10;
 
 		if (!f->shown[i])
 			style_on(C_DIM, A_DIM);
-		mvprintw(y + 2 + i, x, "%c %-8s %7.1f km ", '1' + i, f->label[i], f->dte_km[i]);
+		mvprintw(y + 2 + i, x, "%c %-10s %6.1f km ", '1' + i, f->label[i], f->dte_km[i]);
 		if (f->shown[i])
 			style_on(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
 		printw("%+6.1f km", f->err_km[i]);
@@ -169,8 +170,23 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 				addch(' ');
 		}
 	}
-	mvprintw(y + h, 0, "  km  +0%*s%.0f  DTE (km) vs distance: * true, 1.. estimators",
-	    cw - 12, "", xmax);
+	mvprintw(y + h, 0, "      0 km%*s%.0f km", cw - 8, "", xmax);
+	mvprintw(y - 1, 0, "DTE (km) versus distance: * true DTE, 1-%d estimators as numbered",
+	    m->nest);
+}
+
+/*
+ * Asks the terminal its size every frame: KEY_RESIZE depends on who owns SIGWINCH,
+ * and one ioctl per frame costs nothing.
+ */
+static void
+follow_resize(void)
+{
+	struct winsize ws;
+
+	if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 && ws.ws_col > 0 &&
+	    (ws.ws_row != LINES || ws.ws_col != COLS))
+		resize_term(ws.ws_row, ws.ws_col);
 }
 
 static const char *help_lines[] = {
@@ -203,7 +219,7 @@ static void
 draw(struct session *s, const struct dash_model *m, const char *msg)
 {
 	struct dash_frame f;
-	int chart_y = 10, left;
+	int chart_y = 11, left;
 
 	erase();
 	if (COLS < MIN_W || LINES < MIN_H) {
@@ -223,7 +239,7 @@ draw(struct session *s, const struct dash_model *m, const char *msg)
 	left = COLS * 58 / 100;
 	draw_gauges(&f, 2, left);
 	draw_estimators(&f, 2, left + 1);
-	draw_chart(m, chart_y, LINES - chart_y - 3, COLS);
+	draw_chart(m, chart_y, LINES - chart_y - 2, COLS);
 	mvprintw(LINES - 1, 0, "%s", msg && *msg ? msg :
 	    "space pause  n step  N +1 km  +/- speed  a estimators  p plot  ? help  q quit");
 	if (m->help)
@@ -232,15 +248,9 @@ draw(struct session *s, const struct dash_model *m, const char *msg)
 }
 
 int
-dash_run(struct session *s, const struct ev_run *run)
+dash_check_terminal(struct session *s)
 {
-	struct sigaction sa, old_int, old_term;
-	struct dash_model m;
-	struct ev_err err;
-	SCREEN *scr;
 	const char *term = getenv("TERM");
-	char msg[160] = "";
-	double last;
 
 	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO))
 		return sess_error(s, "the live view needs a terminal (standard input and output); "
@@ -248,12 +258,39 @@ dash_run(struct session *s, const struct ev_run *run)
 	if (term == NULL || *term == '\0' || strcmp(term, "dumb") == 0)
 		return sess_error(s, "the live view needs a capable terminal (TERM is %s); "
 		    "use dte run instead", term && *term ? term : "unset");
+	return 0;
+}
+
+int
+dash_run(struct session *s, const struct ev_run *run, double scale)
+{
+	struct sigaction sa, old_int, old_term, old_winch;
+	struct dash_model m;
+	struct ev_err err;
+	SCREEN *scr;
+	const char *term = getenv("TERM");
+	char msg[160] = "";
+	double last;
+
+	if (dash_check_terminal(s) != 0)
+		return -1;
 	if (dash_model_init(&m, run, &err) != 0)
 		return sess_error(s, "%s", err.msg);
+	if (scale > 0)
+		m.scale = scale;
 	fflush(stdout);
+	/*
+	 * ncurses installs its own SIGWINCH handler (and so reports KEY_RESIZE) only
+	 * over the default disposition: lift the REPL's handler while the view runs.
+	 */
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = SIG_DFL;
+	sigaction(SIGWINCH, &sa, &old_winch);
 	scr = newterm(NULL, stdout, stdin);
-	if (scr == NULL)
+	if (scr == NULL) {
+		sigaction(SIGWINCH, &old_winch, NULL);
 		return sess_error(s, "cannot start the terminal (TERM=%s)", term);
+	}
 	set_term(scr);
 	cbreak();
 	noecho();
@@ -284,6 +321,7 @@ dash_run(struct session *s, const struct ev_run *run)
 		double t;
 		int ch;
 
+		follow_resize();
 		draw(s, &m, msg);
 		ch = getch();
 		t = now_s();
@@ -337,6 +375,7 @@ dash_run(struct session *s, const struct ev_run *run)
 	delscreen(scr);
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
+	sigaction(SIGWINCH, &old_winch, NULL);
 	if (stop_flag && s->interrupted)
 		*s->interrupted = 0;
 	return 0;
