@@ -1,5 +1,6 @@
 /* The Markov speed-profile generator of thesis Section 6.2: build, save/load, generate. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -910,6 +911,16 @@ markov_load(const char *path, struct ev_err *err)
  * some mode-k snippet can continue. The chain of drawn modes is exactly the Markov
  * chain of the TPM; the constraint only picks among snippets.
  */
+/*
+ * One snippet in its mode's list (sorted by entry speed as by_mode), packed so the
+ * per-join scans read one contiguous array instead of chasing snippet indices.
+ */
+struct gen_ent {
+	double v_entry, v_first, v_exit, max_step;
+	size_t k;		/* index into markov_model.sn */
+	int from_rest;
+};
+
 struct markov_gen {
 	const struct markov_model *m;
 	struct markov_gen_opts o;
@@ -931,6 +942,14 @@ struct markov_gen {
 	double step_cap;	/* largest step a scaled snippet may take, m/s */
 	size_t *cand;
 	size_t ncand, capcand;
+	struct gen_ent *ent[MARKOV_MODES];	/* per mode, entry-sorted (one block) */
+	double *entry[MARKOV_MODES];		/* their entry speeds alone, for searching */
+	/*
+	 * can_follow(mode, exit speed of snippet k) memoised per snippet: bit mode-1
+	 * known (bits 16-25) and its value (bits 0-9). Exact: the same function of the
+	 * same arguments, computed once per generator instead of once per candidate.
+	 */
+	uint32_t *follow;
 };
 
 static int
@@ -947,6 +966,41 @@ new_segment(struct markov_gen *g)
 
 	g->seg = (city ? 0 : 2) + (calm ? 1 : 0);
 	g->seg_elapsed = 0;
+}
+
+/* Builds the generator's packed per-mode snippet lists (one allocation each). */
+static void
+index_gen(struct markov_gen *g)
+{
+	const struct markov_model *m = g->m;
+	size_t tot = 0, i, n = 0;
+	int k;
+
+	for (k = 0; k < MARKOV_MODES; k++)
+		tot += m->nby[k];
+	g->ent[0] = xmalloc(sizeof *g->ent[0] * (tot ? tot : 1));
+	g->entry[0] = xmalloc(sizeof *g->entry[0] * (tot ? tot : 1));
+	for (k = 0; k < MARKOV_MODES; k++) {
+		g->ent[k] = g->ent[0] + n;
+		g->entry[k] = g->entry[0] + n;
+		for (i = 0; i < m->nby[k]; i++) {
+			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
+			struct gen_ent *e = &g->ent[k][i];
+
+			e->v_entry = s->v_entry;
+			e->v_first = m->v[s->off];
+			e->v_exit = s->v_exit;
+			e->max_step = s->max_step;
+			e->k = m->by_mode[k][i];
+			e->from_rest = s->from_rest;
+			g->entry[k][i] = s->v_entry;
+		}
+		n += m->nby[k];
+	}
+	g->follow = xcalloc(m->nsn ? m->nsn : 1, sizeof *g->follow);
+	/* At most every snippet is a candidate: no growth while generating. */
+	g->capcand = m->nsn ? m->nsn : 1;
+	g->cand = xmalloc(sizeof *g->cand * g->capcand);
 }
 
 /* Starts a generator; shares not given are drawn from rng. */
@@ -982,6 +1036,7 @@ markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
 				g->min_ratio[k] = s->max_step / s->v_entry;
 		}
 	}
+	index_gen(g);
 	new_segment(g);
 	return g;
 }
@@ -993,6 +1048,9 @@ markov_gen_free(struct markov_gen *g)
 	if (g == NULL)
 		return;
 	free(g->cand);
+	free(g->ent[0]);
+	free(g->entry[0]);
+	free(g->follow);
 	free(g);
 }
 
@@ -1005,14 +1063,15 @@ markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
 
 /* First index in mode's list (sorted by entry speed) with entry >= x. */
 static size_t
-lower_entry(const struct markov_model *m, int mode, double x)
+lower_entry(const struct markov_gen *g, int mode, double x)
 {
-	size_t lo = 0, hi = m->nby[mode - 1];
+	const double *e = g->entry[mode - 1];
+	size_t lo = 0, hi = g->m->nby[mode - 1];
 
 	while (lo < hi) {
 		size_t mid = lo + (hi - lo) / 2;
 
-		if (m->sn[m->by_mode[mode - 1][mid]].v_entry < x)
+		if (e[mid] < x)
 			lo = mid + 1;
 		else
 			hi = mid;
@@ -1026,11 +1085,22 @@ can_follow(const struct markov_gen *g, int mode, double target)
 {
 	const struct markov_model *m = g->m;
 	double tol = markov_join_tol(m, &g->o, target);
-	size_t i = lower_entry(m, mode, target - tol);
+	size_t i = lower_entry(g, mode, target - tol);
 
-	if (i < m->nby[mode - 1] && m->sn[m->by_mode[mode - 1][i]].v_entry <= target + tol)
+	if (i < m->nby[mode - 1] && g->entry[mode - 1][i] <= target + tol)
 		return 1;
 	return target >= m->o.idle_speed && g->min_ratio[mode - 1] * target <= g->step_cap;
+}
+
+/* can_follow(mode, the unscaled exit speed of e), memoised per snippet. */
+static int
+follows(struct markov_gen *g, const struct gen_ent *e, int mode)
+{
+	uint32_t bit = 1u << (mode - 1), *f = &g->follow[e->k];
+
+	if (!(*f & bit << 16))
+		*f |= bit << 16 | (can_follow(g, mode, e->v_exit) ? bit : 0);
+	return (*f & bit) != 0;
 }
 
 /*
@@ -1041,22 +1111,19 @@ static size_t
 find_cands(struct markov_gen *g, int mode, double target, int want)
 {
 	const struct markov_model *m = g->m;
+	const struct gen_ent *e = g->ent[mode - 1];
 	double tol = markov_join_tol(m, &g->o, target);
-	size_t i;
+	size_t i, n = m->nby[mode - 1];
 
 	g->ncand = 0;
-	for (i = lower_entry(m, mode, target - tol); i < m->nby[mode - 1]; i++) {
-		size_t k = m->by_mode[mode - 1][i];
-		const struct markov_snippet *s = &m->sn[k];
-
-		if (s->v_entry > target + tol)
+	for (i = lower_entry(g, mode, target - tol); i < n; i++) {
+		if (e[i].v_entry > target + tol)
 			break;
-		if (fabs(m->v[s->off] - g->last) > m->o.max_accel)
+		if (fabs(e[i].v_first - g->last) > m->o.max_accel)
 			continue;
-		if (want > 0 && !can_follow(g, want, s->v_exit))
+		if (want > 0 && !follows(g, &e[i], want))
 			continue;
-		g->cand = xgrow(g->cand, &g->capcand, g->ncand + 1, sizeof *g->cand);
-		g->cand[g->ncand++] = k;
+		g->cand[g->ncand++] = e[i].k;
 	}
 	return g->ncand;
 }
@@ -1073,35 +1140,75 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 #define SCALE_MIN 0.1
 #define SCALE_MAX 10.0
 
+/* Whether snippet e, scaled to enter at target, qualifies for find_scalable. */
+static int
+scalable(const struct markov_gen *g, const struct gen_ent *e, double target, int want,
+    int anyk)
+{
+	const struct markov_model *m = g->m;
+	double k;
+
+	if (e->v_entry < m->o.idle_speed || e->from_rest)
+		return 0;
+	k = target / e->v_entry;
+	if ((!anyk && (k < SCALE_MIN || k > SCALE_MAX)) || k * e->max_step > g->step_cap ||
+	    fabs(e->v_first * k - g->last) > m->o.max_accel)
+		return 0;
+	return want <= 0 || can_follow(g, want, e->v_exit * k);
+}
+
+/*
+ * The search walks outwards from target in the entry-sorted list, nearest first, so
+ * it usually stops at the first snippet it tries. It returns what a scan of the whole
+ * list keeping the first strict minimum of |v_entry - target| returns: distances are
+ * visited in non-decreasing order (rounded subtraction is monotonic), and among equal
+ * distances in list order (a run below target before those above it).
+ */
 static size_t
 find_scalable(const struct markov_gen *g, int mode, double target, int want,
     int anyk, double *scale)
 {
 	const struct markov_model *m = g->m;
-	size_t i, best = (size_t)-1;
-	double bd = INFINITY;
+	const struct gen_ent *e = g->ent[mode - 1];
+	size_t n = m->nby[mode - 1], hi, lo, j, i;	/* lo: one past the next below */
 
 	if (target < m->o.idle_speed)
-		return best;
-	for (i = 0; i < m->nby[mode - 1]; i++) {
-		const struct markov_snippet *s = &m->sn[m->by_mode[mode - 1][i]];
-		double v0 = s->v_entry, k;
+		return (size_t)-1;
+	hi = lower_entry(g, mode, target);
+	lo = hi;
+	while (lo > 0 || hi < n) {
+		double dl = lo > 0 ? fabs(e[lo - 1].v_entry - target) : INFINITY;
+		double dh = hi < n ? fabs(e[hi].v_entry - target) : INFINITY;
 
-		if (v0 < m->o.idle_speed || s->from_rest)
-			continue;
-		k = target / v0;
-		if ((!anyk && (k < SCALE_MIN || k > SCALE_MAX)) || k * s->max_step > g->step_cap ||
-		    fabs(m->v[s->off] * k - g->last) > m->o.max_accel)
-			continue;
-		if (want > 0 && !can_follow(g, want, s->v_exit * k))
-			continue;
-		if (fabs(v0 - target) < bd) {
-			bd = fabs(v0 - target);
-			best = m->by_mode[mode - 1][i];
-			*scale = k;
+		if (dl <= dh) {
+			/* Below target: entries only fall, so no lower snippet qualifies either. */
+			if (e[lo - 1].v_entry < m->o.idle_speed ||
+			    (!anyk && target / e[lo - 1].v_entry > SCALE_MAX)) {
+				lo = 0;
+				continue;
+			}
+			for (j = lo - 1; j > 0 && fabs(e[j - 1].v_entry - target) == dl; j--)
+				;
+			for (i = j; i < lo; i++)
+				if (scalable(g, &e[i], target, want, anyk)) {
+					*scale = target / e[i].v_entry;
+					return e[i].k;
+				}
+			lo = j;
+		} else {
+			/* Above target: the factor only falls. */
+			if (!anyk && target / e[hi].v_entry < SCALE_MIN) {
+				hi = n;
+				continue;
+			}
+			if (scalable(g, &e[hi], target, want, anyk)) {
+				*scale = target / e[hi].v_entry;
+				return e[hi].k;
+			}
+			hi++;
 		}
 	}
-	return best;
+	return (size_t)-1;
 }
 
 static int
