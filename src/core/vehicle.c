@@ -130,15 +130,22 @@ void
 ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
     double soc, double aux_w, struct ev_bstep *o)
 {
-	double beta = atan(grade), va = v + veh->wind, eta_m, p_avail;
+	double va = v + veh->wind, eta_m, p_avail, cb = 1, sb = grade, f_aero;
 
+	/* On the flat (every discharge) skip the trigonometry: atan(+-0) = +-0 exactly. */
+	if (grade != 0) {
+		double beta = atan(grade);
+
+		cb = cos(beta);
+		sb = sin(beta);
+	}
 	memset(o, 0, sizeof *o);
-	o->p_aero = 0.5 * veh->rho * veh->cda * va * fabs(va) * v;
-	o->p_roll = veh->m * veh->g * veh->crr * cos(beta) * v;
-	o->p_grade = veh->m * veh->g * sin(beta) * v;
+	f_aero = 0.5 * veh->rho * veh->cda * va * fabs(va);
+	o->p_aero = f_aero * v;
+	o->p_roll = veh->m * veh->g * veh->crr * cb * v;
+	o->p_grade = veh->m * veh->g * sb * v;
 	o->p_inertia = (veh->m + veh->m_w / 2) * a * v;
-	o->f_w = veh->m * a + 0.5 * veh->rho * veh->cda * va * fabs(va) +
-	    veh->m * veh->g * veh->crr * cos(beta) + veh->m * veh->g * sin(beta);
+	o->f_w = veh->m * a + f_aero + veh->m * veh->g * veh->crr * cb + veh->m * veh->g * sb;
 	o->omega_m = veh->z * v / veh->r_w;					/* 2.13 */
 	o->tau_m = (veh->m_w / 2 * a + o->f_w) * veh->r_w / (veh->z * veh->eta_d);	/* 2.12 */
 	o->p_wheel = o->p_aero + o->p_roll + o->p_grade + o->p_inertia;
