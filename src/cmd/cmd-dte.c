@@ -1,4 +1,5 @@
 /* dte: train, save/load, run, study and errcurve of the DTE algorithms (thesis Ch. 7-9). */
+#include <glob.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -234,51 +235,15 @@ now_s(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-static int
-dte_study_cmd(struct session *s, int argc, char **argv)
+/* The table of a study's results (dte study and dte merge). */
+static void
+print_study(struct session *s, struct ev_run *run)
 {
-	struct dte_state *st;
-	struct args a;
-	struct dte_conf c;
-	struct dte_opts o;
-	struct dte_source_kind sk;
-	struct ev_run *run;
-	struct ev_err err;
-	unsigned long long n;
-	const char *t;
-	uint64_t seed;
-	double t0;
-	int j;
+	static const char *const var[3] = { "temp", "idle", "speed" };
+	static const char *const lab[3] = { "dT [km/degC]", "didle [km/%]",
+	    "dv [km/(km/h)]" };
+	int j, v;
 
-	if (args_parse(s, argc, argv, "temps|seed", &a) != 0)
-		return -1;
-	if (a.npos != 1)
-		return sess_error(s, "usage: dte study N [temps=LO:HI] [seed=S] [as NAME]");
-	if (args_u64(s, a.pos[0], "N (discharges)", &n) != 0)
-		return -1;
-	if (n < 2 || n > 100000000ULL)
-		return sess_error(s, "N: expected 2 to 100000000 discharges, got %llu", n);
-	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0)
-		return -1;
-	t0 = now_s();
-	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
-	    dte_open_source(s, &sk) != 0)
-		return -1;
-	if ((t = args_get(&a, "temps")) != NULL &&
-	    dte_parse_temps(s, t, &o.temp_lo, &o.temp_hi) != 0)
-		return -1;
-	st = dte_state_get(s);
-	run = run_new("dtestudy", sess_title(s));
-	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run,
-	    (volatile int *)s->interrupted, &err) != 0) {
-		run_free(run);
-		return sess_error(s, "dte study: %s", err.msg);
-	}
-	run_set(run, "seed", (double)seed, "");
-	run_set(run, "temp_lo_degC", o.temp_lo, "degC");
-	run_set(run, "temp_hi_degC", o.temp_hi, "degC");
-	sess_out(s, "dte study: %llu discharges at %g..%g degC (seed %llu, %s source)\n", n,
-	    o.temp_lo, o.temp_hi, (unsigned long long)seed, sk.name);
 	sess_out(s, "%-9s %12s %12s %12s %12s %9s\n", "estimator", "key-on mean", "sd",
 	    "|key-on|", "sd", "stranded");
 	for (j = 0; j < DTE_NEST; j++) {
@@ -301,35 +266,212 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 		sess_out(s, "median reduction %.1f %%; reduction of the mean |key-on error| %.1f %%\n",
 		    run_get(run, "reduction_median_pct")->v,
 		    run_get(run, "reduction_of_means_pct")->v);
-	{
-		static const char *const var[3] = { "temp", "idle", "speed" };
-		static const char *const lab[3] = { "dT [km/degC]", "didle [km/%]",
-		    "dv [km/(km/h)]" };
-		int v;
+	sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr", "p(differ)");
+	for (v = 0; v < 3; v++) {
+		char nb[64], nr[64], np[64];
+		const struct ev_scalar *b, *r, *pp;
 
-		sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr",
-		    "p(differ)");
-		for (v = 0; v < 3; v++) {
-			char nb[64], nr[64], np[64];
-			const struct ev_scalar *b, *r, *pp;
-
-			snprintf(nb, sizeof nb, "slope_%s_blend", var[v]);
-			snprintf(nr, sizeof nr, "slope_%s_regr", var[v]);
-			snprintf(np, sizeof np, "slope_diff_p_%s", var[v]);
-			b = run_get(run, nb);
-			r = run_get(run, nr);
-			pp = run_get(run, np);
-			if (b && r && pp)
-				sess_out(s, "  %-21s %10.4g %10.4g %12.3g\n", lab[v], b->v, r->v, pp->v);
-		}
+		snprintf(nb, sizeof nb, "slope_%s_blend", var[v]);
+		snprintf(nr, sizeof nr, "slope_%s_regr", var[v]);
+		snprintf(np, sizeof np, "slope_diff_p_%s", var[v]);
+		b = run_get(run, nb);
+		r = run_get(run, nr);
+		pp = run_get(run, np);
+		if (b && r && pp)
+			sess_out(s, "  %-21s %10.4g %10.4g %12.3g\n", lab[v], b->v, r->v, pp->v);
 	}
 	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
 	    100 * run_get(run, "coverage80")->v, 100 * run_get(run, "coverage95")->v);
+}
+
+/* Parses shard=I/K: 0 <= I < K <= n. */
+static int
+parse_shard(struct session *s, const char *text, unsigned long long n, uint64_t *i,
+    uint64_t *k)
+{
+	const char *slash = strchr(text, '/');
+	unsigned long long a, b;
+	char *end;
+
+	if (slash == NULL || slash == text || !(text[0] >= '0' && text[0] <= '9') ||
+	    !(slash[1] >= '0' && slash[1] <= '9'))
+		return sess_error(s, "shard=%s: expected I/K, e.g. shard=0/8 (I from 0 to K-1)",
+		    text);
+	a = strtoull(text, &end, 10);
+	if (end != slash)
+		return sess_error(s, "shard=%s: expected I/K, e.g. shard=0/8", text);
+	b = strtoull(slash + 1, &end, 10);
+	if (*end != '\0' || b < 1 || a >= b)
+		return sess_error(s, "shard=%s: expected I/K with 0 <= I < K", text);
+	if (b > n)
+		return sess_error(s, "shard=%s: more shards (%llu) than discharges (%llu)", text,
+		    b, n);
+	*i = a;
+	*k = b;
+	return 0;
+}
+
+static int
+dte_study_cmd(struct session *s, int argc, char **argv)
+{
+	struct dte_state *st;
+	struct args a;
+	struct dte_conf c;
+	struct dte_opts o;
+	struct dte_source_kind sk;
+	struct ev_run *run;
+	struct ev_err err;
+	unsigned long long n;
+	const char *t, *shard, *out;
+	uint64_t seed, si = 0, sk_n = 0;
+	double t0;
+
+	if (args_parse(s, argc, argv, "temps|seed|shard|out", &a) != 0)
+		return -1;
+	if (a.npos != 1)
+		return sess_error(s, "usage: dte study N [temps=LO:HI] [seed=S] [shard=I/K "
+		    "out=FILE] [as NAME]");
+	if (args_u64(s, a.pos[0], "N (discharges)", &n) != 0)
+		return -1;
+	if (n < 2 || n > 100000000ULL)
+		return sess_error(s, "N: expected 2 to 100000000 discharges, got %llu", n);
+	shard = args_get(&a, "shard");
+	out = args_get(&a, "out");
+	if ((shard != NULL) != (out != NULL))
+		return sess_error(s, "dte study: shard=I/K and out=FILE go together (the shard's "
+		    "records are written to FILE for dte merge)");
+	if (shard && (parse_shard(s, shard, n, &si, &sk_n) != 0 || out[0] == '\0'))
+		return out[0] ? -1 : sess_error(s, "out=: expected a file name");
+	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0)
+		return -1;
+	t0 = now_s();
+	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	    dte_open_source(s, &sk) != 0)
+		return -1;
+	if ((t = args_get(&a, "temps")) != NULL &&
+	    dte_parse_temps(s, t, &o.temp_lo, &o.temp_hi) != 0)
+		return -1;
+	st = dte_state_get(s);
+	if (shard) {
+		struct dte_shard_hdr h;
+		uint64_t first, count;
+
+		memset(&h, 0, sizeof h);
+		h.n = n;
+		h.seed = seed;
+		h.k = sk_n;
+		h.i = si;
+		h.temp_lo = o.temp_lo;
+		h.temp_hi = o.temp_hi;
+		h.h_params = dte_session_params_hash(s, &o);
+		h.h_model = dte_model_hash(DTE_HASH_INIT, &st->model);
+		h.h_source = dte_source_hash(s, &sk);
+		dte_shard_range(n, sk_n, si, &first, &count);
+		if (dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL,
+		    (volatile int *)s->interrupted, &err) != 0)
+			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
+			    (unsigned long long)sk_n, err.msg);
+		run = run_new("dteshard", sess_title(s));
+		run_set(run, "discharges", (double)count, "");
+		run_set(run, "first", (double)first, "");
+		run_set(run, "shard", (double)si, "");
+		run_set(run, "shards", (double)sk_n, "");
+		run_set(run, "seed", (double)seed, "");
+		sess_out(s, "dte study shard %llu/%llu: discharges %llu..%llu (%llu of %llu, "
+		    "seed %llu, %s source) written to %s\n", (unsigned long long)si,
+		    (unsigned long long)sk_n, (unsigned long long)first,
+		    (unsigned long long)(first + count - 1), (unsigned long long)count, n,
+		    (unsigned long long)seed, sk.name, out);
+		sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+		return sess_put_run(s, run, a.as);
+	}
+	run = run_new("dtestudy", sess_title(s));
+	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run,
+	    (volatile int *)s->interrupted, &err) != 0) {
+		run_free(run);
+		return sess_error(s, "dte study: %s", err.msg);
+	}
+	run_set(run, "seed", (double)seed, "");
+	run_set(run, "temp_lo_degC", o.temp_lo, "degC");
+	run_set(run, "temp_hi_degC", o.temp_hi, "degC");
+	sess_out(s, "dte study: %llu discharges at %g..%g degC (seed %llu, %s source)\n", n,
+	    o.temp_lo, o.temp_hi, (unsigned long long)seed, sk.name);
+	print_study(s, run);
 	if (n > o.series_cap)
 		sess_info(s, "per-discharge series kept for the first %zu discharges "
 		    "(dte.series_cap)\n", o.series_cap);
 	sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
 	return sess_put_run(s, run, a.as);
+}
+
+/* dte merge FILE ... [as NAME]: shard files (glob patterns expanded) into one study. */
+static int
+dte_merge_cmd(struct session *s, int argc, char **argv)
+{
+	struct dte_shard_hdr h;
+	struct ev_run *run;
+	struct ev_err err;
+	const char *as = NULL;
+	char **files = NULL;
+	size_t nf = 0, cap = 0, cap_series = (size_t)par(&s->par, P_DTE_SERIES_CAP);
+	int i, rc = -1;
+
+	for (i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "as") == 0) {
+			if (i + 2 != argc)
+				return sess_error(s, "usage: dte merge FILE ... [as NAME]");
+			as = argv[++i];
+			continue;
+		}
+		if (strpbrk(argv[i], "*?[") != NULL) {
+			glob_t g;
+			size_t k;
+
+			if (glob(argv[i], 0, NULL, &g) != 0) {
+				sess_error(s, "dte merge: no shard file matches %s", argv[i]);
+				goto out;
+			}
+			for (k = 0; k < g.gl_pathc; k++) {
+				files = xgrow(files, &cap, nf + 1, sizeof *files);
+				files[nf++] = xstrdup(g.gl_pathv[k]);
+			}
+			globfree(&g);
+			continue;
+		}
+		files = xgrow(files, &cap, nf + 1, sizeof *files);
+		files[nf++] = xstrdup(argv[i]);
+	}
+	if (nf == 0) {
+		sess_error(s, "usage: dte merge FILE ... [as NAME] (the files of dte study N "
+		    "shard=I/K out=FILE, one per I)");
+		goto out;
+	}
+	if (nf > 1000000) {
+		sess_error(s, "dte merge: too many files (%zu)", nf);
+		goto out;
+	}
+	run = run_new("dtestudy", sess_title(s));
+	if (dte_merge(files, (int)nf, cap_series, &h, run, &err) != 0) {
+		run_free(run);
+		sess_error(s, "dte merge: %s", err.msg);
+		goto out;
+	}
+	run_set(run, "seed", (double)h.seed, "");
+	run_set(run, "temp_lo_degC", h.temp_lo, "degC");
+	run_set(run, "temp_hi_degC", h.temp_hi, "degC");
+	sess_out(s, "dte merge: %llu discharges at %g..%g degC (seed %llu) from %llu shards\n",
+	    (unsigned long long)h.n, h.temp_lo, h.temp_hi, (unsigned long long)h.seed,
+	    (unsigned long long)h.k);
+	print_study(s, run);
+	if (h.n > cap_series)
+		sess_info(s, "per-discharge series kept for the first %zu discharges "
+		    "(dte.series_cap)\n", cap_series);
+	rc = sess_put_run(s, run, as);
+out:
+	while (nf > 0)
+		free(files[--nf]);
+	free(files);
+	return rc;
 }
 
 static int
@@ -402,6 +544,8 @@ cmd_dte_exec(struct session *s, int argc, char **argv)
 		return dte_run_cmd(s, argc - 1, argv + 1);
 	if (strcmp(sub, "study") == 0)
 		return dte_study_cmd(s, argc - 1, argv + 1);
+	if (strcmp(sub, "merge") == 0)
+		return dte_merge_cmd(s, argc - 1, argv + 1);
 	if (strcmp(sub, "live") == 0)
 		return dte_live_cmd(s, argc - 1, argv + 1);
 	if (strcmp(sub, "errcurve") == 0)
@@ -430,14 +574,15 @@ cmd_dte_exec(struct session *s, int argc, char **argv)
 		sess_info(s, "loaded %s\n", argv[2]);
 		return 0;
 	}
-	return sess_error(s, "expected a sub-command: train, run, live, study, errcurve, save, "
-	    "load or show");
+	return sess_error(s, "expected a sub-command: train, run, live, study, merge, errcurve, "
+	    "save, load or show");
 }
 
 const struct cmd_entry cmd_dte_entry = {
 	.name = "dte",
 	.usage = "train [N] [temps=LO:HI] [seed=S]|run [temp=T] [seed=N]|live [temp=T] "
-	    "[seed=N] [speed=X]|study N [temps=LO:HI] [seed=S]|errcurve|save FILE|load FILE|show",
+	    "[seed=N] [speed=X]|study N [temps=LO:HI] [seed=S] [shard=I/K out=FILE]|merge FILE ...|"
+	    "errcurve|save FILE|load FILE|show",
 	.summary = "train, run and compare the Distance-to-Empty algorithms",
 	.help = "train: the historical dataset (dte.long_window km at dte.hist_temp), then\n"
 	    "N (dte.train_n) training discharges at random temperatures in LO:HI, sampled\n"
@@ -454,6 +599,15 @@ const struct cmd_entry cmd_dte_entry = {
 	    "slopes against dT, didle, dv with a test that blend and regression slopes\n"
 	    "differ, interval coverage and stranding risk (overestimate > dte.strand).\n"
 	    "Runs on `threads` threads; results are identical for any thread count.\n"
+	    "Ctrl-C stops a study (nothing is stored; the session and model stay).\n"
+	    "study N shard=I/K out=FILE: only discharges floor(I N/K) .. floor((I+1) N/K)-1\n"
+	    "(I from 0 to K-1), their per-discharge records written to FILE (exact hex\n"
+	    "floats; header with N, seed, I/K and fingerprints of the model, source and\n"
+	    "parameters). Every shard needs the same model: the same session (training is\n"
+	    "deterministic from the seed) or, simpler, dte load of one saved model.\n"
+	    "merge FILE ...: the K shard files (any order; * ? [ patterns expanded) into\n"
+	    "exactly the results dte study N gives; refuses missing, duplicate, truncated\n"
+	    "or mismatched shards.\n"
 	    "run and study train with the defaults first if no model is trained.\n"
 	    "live: the dte run of the same temp and seed, replayed full screen as a\n"
 	    "dashboard (speed, power, SOC, energy, every estimator beside the true DTE,\n"
@@ -462,7 +616,7 @@ const struct cmd_entry cmd_dte_entry = {
 	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
 	    "terminal of at least 80x24; elsewhere use dte run.\n"
 	    "errcurve: eq. 7.15 as a series. save/load: the model as exact text.",
-	.minargs = 1, .maxargs = 6,
-	.complete = { "train|run|live|study|errcurve|save|load|show", "@file" },
+	.minargs = 1, .maxargs = -1,	/* merge takes any number of files */
+	.complete = { "train|run|live|study|merge|errcurve|save|load|show", "@file" },
 	.exec = cmd_dte_exec,
 };

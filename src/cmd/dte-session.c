@@ -196,3 +196,48 @@ dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 		return sess_error(s, "temps=%s: expected temperatures in [-40, 60] degC", text);
 	return 0;
 }
+
+uint64_t
+dte_session_params_hash(struct session *s, const struct dte_opts *o)
+{
+	uint64_t h = DTE_HASH_INIT;
+	char buf[16384];
+	int id;
+
+	for (id = 0; id < P__COUNT; id++) {
+		if (!(param_table[id].flags & PF_VEHICLE))
+			continue;
+		params_format_exact(&s->par, id, buf, sizeof buf);
+		h = dte_hash(h, param_table[id].name, strlen(param_table[id].name) + 1);
+		h = dte_hash(h, buf, strlen(buf) + 1);
+	}
+	h = dte_hash_double(h, par(&s->par, P_DTE_SOURCE));
+	return dte_opts_hash(h, o);
+}
+
+uint64_t
+dte_source_hash(struct session *s, const struct dte_source_kind *sk)
+{
+	struct dte_state *st = dte_state_get(s);
+	uint64_t h = DTE_HASH_INIT;
+	int i;
+
+	h = dte_hash(h, sk->name, strlen(sk->name) + 1);
+	if (sk->open == dte_cyclemix_open) {
+		const struct dte_cyclemix *m = &st->mix;
+
+		h = dte_hash_double(h, m->aggr_max);
+		for (i = 0; i < m->n; i++) {
+			h = dte_hash(h, &m->c[i].cls, sizeof m->c[i].cls);
+			h = dte_hash(h, m->c[i].v, sizeof *m->c[i].v * m->c[i].n);
+		}
+	} else {
+		size_t len;
+		char *text = markov_format(sk->cfg, &len);
+
+		/* The model's exact (hex float) text: the same model, the same profiles. */
+		h = dte_hash(h, text, len);
+		free(text);
+	}
+	return h;
+}

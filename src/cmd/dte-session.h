@@ -21,6 +21,13 @@ int dte_open_source(struct session *s, struct dte_source_kind *sk);
 int dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o);
 /* A seed= option, or a fresh seed drawn from the session generator. */
 int dte_session_seed(struct session *s, const char *opt, uint64_t *seed);
+/*
+ * Fingerprints for shard files: the vehicle parameters, the source choice and the
+ * evaluation settings (threads and the series cap excluded: they change no record);
+ * and the speed source's data (the Markov model's text, or the cycle mix).
+ */
+uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
+uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);
 

@@ -1145,7 +1145,7 @@ struct study_ctx {
 	const struct dte_model *m;
 	const struct dte_opts *o;
 	uint64_t seed;
-	size_t base;
+	uint64_t base;
 	struct dte_trace *ws;
 	struct dte_rec *rec;
 };
@@ -1160,16 +1160,38 @@ study_task(void *ctx, int worker, size_t i, struct ev_err *err)
 }
 
 /* The study's sums, updated in index order. */
-struct study_sums {
+struct dte_acc {
 	struct st_moments keyon[DTE_NEST], abskeyon[DTE_NEST], diff_abs, diff_signed;
 	struct st_moments reduction;
 	struct st_slope slope[DTE_NEST][3];
 	double better, strand[DTE_NEST], strand_dist[DTE_NEST], dist, in80, in95;
 	double in80_dist, in95_dist, n, reduction_skipped, infeasible;
+	size_t cap;
 };
 
-static void
-study_add(struct study_sums *s, const struct dte_rec *r, struct ev_run *run, size_t cap)
+struct dte_acc *
+dte_acc_new(size_t series_cap)
+{
+	struct dte_acc *s = xcalloc(1, sizeof *s);
+
+	s->cap = series_cap;
+	return s;
+}
+
+void
+dte_acc_free(struct dte_acc *s)
+{
+	free(s);
+}
+
+double
+dte_acc_count(const struct dte_acc *s)
+{
+	return s->n;
+}
+
+void
+dte_acc_add(struct dte_acc *s, const struct dte_rec *r, struct ev_run *run)
 {
 	double eb = fabs(r->keyon[DTE_BLEND]), er = fabs(r->keyon[DTE_REGR]), red = 0;
 	int j;
@@ -1199,7 +1221,7 @@ study_add(struct study_sums *s, const struct dte_rec *r, struct ev_run *run, siz
 	s->in80_dist += r->in80_dist;
 	s->in95_dist += r->in95_dist;
 	s->infeasible += r->infeasible;
-	if (s->n <= (double)cap) {
+	if (s->n <= (double)s->cap) {
 		series_push(run_series(run, "keyon_err_blend", "km"), r->keyon[DTE_BLEND] / 1e3);
 		series_push(run_series(run, "keyon_err_regr", "km"), r->keyon[DTE_REGR] / 1e3);
 		series_push(run_series(run, "reduction_pct", "%"), red);
@@ -1217,8 +1239,8 @@ cmp_double(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
-static void
-study_results(const struct study_sums *s, struct ev_run *run)
+void
+dte_acc_results(const struct dte_acc *s, struct ev_run *run)
 {
 	static const char *const var[3] = { "temp", "idle", "speed" };
 	static const char *const vunit[3] = { "km/degC", "km/%", "km/(km/h)" };
@@ -1287,19 +1309,16 @@ study_results(const struct study_sums *s, struct ev_run *run)
 #define STUDY_BLOCK 512	/* records per reduction block: memory does not grow with n */
 
 int
-dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
-    const struct dte_model *m, const struct dte_opts *o, uint64_t seed, size_t n,
-    struct ev_run *run, volatile int *stop, struct ev_err *err)
+dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_model *m, const struct dte_opts *o, uint64_t seed, uint64_t first,
+    uint64_t count, dte_rec_fn fn, void *arg, volatile int *stop, struct ev_err *err)
 {
 	struct study_ctx sc;
-	struct study_sums sums;
 	int nt = dte_threads(o->threads), i, rc = 0;
-	size_t b, k;
+	uint64_t b;
+	size_t k;
 
-	if (n < 2)
-		return ev_err_set(err, "a study needs at least 2 discharges");
 	memset(&sc, 0, sizeof sc);
-	memset(&sums, 0, sizeof sums);
 	sc.c = c;
 	sc.sk = sk;
 	sc.m = m;
@@ -1307,23 +1326,581 @@ dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
 	sc.seed = seed;
 	sc.ws = xcalloc((size_t)nt, sizeof *sc.ws);
 	sc.rec = xmalloc(sizeof *sc.rec * STUDY_BLOCK);
-	for (b = 0; b < n && rc == 0; b += STUDY_BLOCK) {
-		size_t len = n - b < STUDY_BLOCK ? n - b : STUDY_BLOCK;
+	/* Blocks of discharges on the pool, each handed on in index order. */
+	for (b = 0; b < count && rc == 0; b += STUDY_BLOCK) {
+		size_t len = count - b < STUDY_BLOCK ? (size_t)(count - b) : STUDY_BLOCK;
 
-		sc.base = b;
+		sc.base = first + b;
 		rc = parallel_for(len, nt, study_task, &sc, stop, err);
-		if (rc == 0)
-			for (k = 0; k < len; k++)
-				study_add(&sums, &sc.rec[k], run, o->series_cap);
 		if (rc != 0 && sc.base > 0)
-			ev_err_prefix(err, "discharge %zu..", b);
+			ev_err_prefix(err, "discharge %llu..", (unsigned long long)sc.base);
+		for (k = 0; k < len && rc == 0; k++)
+			rc = fn(arg, sc.base + k, &sc.rec[k], err);
 	}
 	for (i = 0; i < nt; i++)
 		dte_trace_free(&sc.ws[i]);
 	free(sc.ws);
 	free(sc.rec);
+	return rc;
+}
+
+struct acc_arg {
+	struct dte_acc *acc;
+	struct ev_run *run;
+};
+
+static int
+acc_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *err)
+{
+	struct acc_arg *a = arg;
+
+	(void)index;
+	(void)err;
+	dte_acc_add(a->acc, rec, a->run);
+	return 0;
+}
+
+int
+dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_model *m, const struct dte_opts *o, uint64_t seed, size_t n,
+    struct ev_run *run, volatile int *stop, struct ev_err *err)
+{
+	struct acc_arg a;
+	int rc;
+
+	if (n < 2)
+		return ev_err_set(err, "a study needs at least 2 discharges");
+	a.acc = dte_acc_new(o->series_cap);
+	a.run = run;
+	rc = dte_study_range(c, sk, m, o, seed, 0, n, acc_fn, &a, stop, err);
 	if (rc == 0)
-		study_results(&sums, run);
+		dte_acc_results(a.acc, run);
+	dte_acc_free(a.acc);
+	return rc;
+}
+
+/* ----------------------------------------------------------------- shards */
+
+static int get_vec(char **p, double *v, int n);
+
+uint64_t
+dte_hash(uint64_t h, const void *data, size_t n)
+{
+	const unsigned char *p = data;
+	size_t i;
+
+	/* FNV-1a, 64 bit: a fingerprint to refuse mismatched shards, not a checksum. */
+	for (i = 0; i < n; i++) {
+		h ^= p[i];
+		h *= 0x100000001b3ULL;
+	}
+	return h;
+}
+
+uint64_t
+dte_hash_double(uint64_t h, double x)
+{
+	uint64_t u;
+
+	memcpy(&u, &x, sizeof u);
+	return dte_hash(h, &u, sizeof u);
+}
+
+uint64_t
+dte_opts_hash(uint64_t h, const struct dte_opts *o)
+{
+	/* What dte_actual and dte_evaluate read (the rest is training's). */
+	h = dte_hash_double(h, o->short_window);
+	h = dte_hash_double(h, o->eval_dx);
+	h = dte_hash_double(h, o->noise_temp);
+	h = dte_hash_double(h, o->noise_idle);
+	h = dte_hash_double(h, o->noise_speed);
+	h = dte_hash_double(h, o->strand);
+	h = dte_hash_double(h, o->temp_lo);
+	return dte_hash_double(h, o->temp_hi);
+}
+
+void
+dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *count)
+{
+	/* Contiguous blocks: shard i has indices [floor(i n / k), floor((i + 1) n / k)). */
+	uint64_t a = i * n / k, b = (i + 1) * n / k;
+
+	*first = a;
+	*count = b - a;
+}
+
+#define SHARD_MAGIC "# evbench dte shard 1"
+
+/* One record line: exact numbers as C99 hex floats. */
+static void
+rec_line(FILE *f, uint64_t index, const struct dte_rec *r)
+{
+	int j;
+
+	fprintf(f, "r %llu %a %a %a %a %a", (unsigned long long)index, r->temp, r->x_f,
+	    r->xv.dT, r->xv.didle, r->xv.dv);
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(f, " %a", r->keyon[j]);
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(f, " %a", r->strand_dist[j]);
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(f, " %d", r->strand[j]);
+	fprintf(f, " %d %d %a %a %a %ld\n", r->in80, r->in95, r->in80_dist, r->in95_dist,
+	    r->yhat0, r->infeasible);
+}
+
+struct shard_out {
+	FILE *f;
+	uint64_t next, written;
+	struct dte_acc *acc;
+	struct ev_run *run;
+};
+
+static int
+shard_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *err)
+{
+	struct shard_out *so = arg;
+
+	if (index != so->next)
+		return ev_err_set(err, "internal: record %llu out of order",
+		    (unsigned long long)index);
+	rec_line(so->f, index, rec);
+	if (so->acc)
+		dte_acc_add(so->acc, rec, so->run);
+	so->next++;
+	so->written++;
+	return ferror(so->f) ? ev_err_set(err, "write error") : 0;
+}
+
+int
+dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_conf *c,
+    const struct dte_source_kind *sk, const struct dte_model *m, const struct dte_opts *o,
+    struct ev_run *run, volatile int *stop, struct ev_err *err)
+{
+	struct shard_out so;
+	uint64_t first, count;
+	char *tmp;
+	int rc, fd, saved = 0;
+
+	if (h->n < 2 || h->k < 1 || h->i >= h->k || h->k > h->n)
+		return ev_err_set(err, "shard %llu/%llu of %llu discharges: expected 0 <= I < K <= N",
+		    (unsigned long long)h->i, (unsigned long long)h->k,
+		    (unsigned long long)h->n);
+	dte_shard_range(h->n, h->k, h->i, &first, &count);
+	/* Streamed to a temporary beside the target, then renamed: never a half file. */
+	tmp = xasprintf("%s.tmp.%ld", path, (long)getpid());
+	memset(&so, 0, sizeof so);
+	if ((so.f = fopen(tmp, "w")) == NULL) {
+		ev_err_set(err, "%s: %s", path, strerror(errno));
+		free(tmp);
+		return -1;
+	}
+	fprintf(so.f, SHARD_MAGIC ": per-discharge records of dte study (exact: C99 hex "
+	    "floats)\n# shard I/K holds discharges [floor(I N/K), floor((I+1) N/K)); "
+	    "dte merge FILE ... combines all K\n"
+	    "# r index temp_degC x_f_m dT_degC didle_pct dv_kmh keyon_m[%s %s %s %s %s] "
+	    "strand_dist_m[5] strand[5] in80 in95 in80_dist_m in95_dist_m yhat0 infeasible\n",
+	    dte_est_name[0], dte_est_name[1], dte_est_name[2], dte_est_name[3],
+	    dte_est_name[4]);
+	fprintf(so.f, "n %llu\nseed %llu\nshard %llu/%llu\nrange %llu %llu\ntemps %a %a\n"
+	    "hash_params %016llx\nhash_model %016llx\nhash_source %016llx\n",
+	    (unsigned long long)h->n, (unsigned long long)h->seed, (unsigned long long)h->i,
+	    (unsigned long long)h->k, (unsigned long long)first, (unsigned long long)count,
+	    h->temp_lo, h->temp_hi, (unsigned long long)h->h_params,
+	    (unsigned long long)h->h_model, (unsigned long long)h->h_source);
+	so.next = first;
+	if (run && count >= 2)
+		so.acc = dte_acc_new(o->series_cap);
+	so.run = run;
+	rc = dte_study_range(c, sk, m, o, h->seed, first, count, shard_fn, &so, stop, err);
+	if (rc == 0) {
+		fprintf(so.f, "end %llu\n", (unsigned long long)so.written);
+		fd = fileno(so.f);
+		if (fflush(so.f) != 0 || ferror(so.f) || (fsync(fd) != 0 && errno != EINVAL))
+			saved = errno ? errno : EIO;
+	}
+	if (fclose(so.f) != 0 && rc == 0 && !saved)
+		saved = errno;
+	if (rc == 0 && !saved && rename(tmp, path) != 0)
+		saved = errno;
+	if (rc != 0 || saved) {
+		unlink(tmp);
+		if (rc == 0)
+			rc = ev_err_set(err, "%s: %s", path, strerror(saved));
+	}
+	if (rc == 0 && so.acc)
+		dte_acc_results(so.acc, run);
+	dte_acc_free(so.acc);
+	free(tmp);
+	return rc;
+}
+
+/* A shard file being read: its header, then records one line at a time. */
+struct shard_in {
+	const char *path;
+	FILE *f;
+	char *line;
+	size_t cap;
+	long lineno;
+	struct dte_shard_hdr h;
+	uint64_t first, count;
+};
+
+static int
+shard_getline(struct shard_in *s)
+{
+	ssize_t n = getline(&s->line, &s->cap, s->f);
+
+	if (n < 0)
+		return -1;
+	s->lineno++;
+	if (n > 0 && s->line[n - 1] == '\n')
+		s->line[n - 1] = '\0';
+	return 0;
+}
+
+static int
+shard_fail(struct shard_in *s, struct ev_err *err, const char *what)
+{
+	return ev_err_set(err, "%s:%ld: %s", s->path, s->lineno, what);
+}
+
+/* Parses an unsigned decimal; *p moves past it. */
+static int
+get_u64(char **p, uint64_t *v)
+{
+	char *end;
+
+	while (**p == ' ')
+		(*p)++;
+	if (!(**p >= '0' && **p <= '9'))
+		return -1;
+	errno = 0;
+	*v = strtoull(*p, &end, 10);
+	if (errno != 0)
+		return -1;
+	*p = end;
+	return 0;
+}
+
+static int
+get_hex64(char **p, uint64_t *v)
+{
+	char *end;
+
+	while (**p == ' ')
+		(*p)++;
+	errno = 0;
+	*v = strtoull(*p, &end, 16);
+	if (end == *p || errno != 0)
+		return -1;
+	*p = end;
+	return 0;
+}
+
+static int
+at_end(const char *p)
+{
+	while (*p == ' ' || *p == '\t' || *p == '\r')
+		p++;
+	return *p == '\0';
+}
+
+/* Opens path and reads its header, up to (not including) the first record. */
+static int
+shard_open(struct shard_in *s, const char *path, struct ev_err *err)
+{
+	int seen = 0;
+
+	memset(s, 0, sizeof *s);
+	s->path = path;
+	if ((s->f = fopen(path, "r")) == NULL)
+		return ev_err_set(err, "%s: %s", path, strerror(errno));
+	if (shard_getline(s) != 0 || strncmp(s->line, SHARD_MAGIC, strlen(SHARD_MAGIC)) != 0)
+		return ev_err_set(err, "%s: not a dte shard file (expected a first line "
+		    "\"%s\", written by dte study N shard=I/K out=FILE)", path, SHARD_MAGIC);
+	for (;;) {
+		long pos = ftell(s->f);
+		char *p;
+		int ok = 0;
+
+		if (shard_getline(s) != 0)
+			return shard_fail(s, err, "the file ends inside its header");
+		p = s->line;
+		if (p[0] == '#' || p[0] == '\0')
+			continue;
+		if (strncmp(p, "r ", 2) == 0 || strncmp(p, "end", 3) == 0) {
+			fseek(s->f, pos, SEEK_SET);	/* the records start here */
+			s->lineno--;
+			break;
+		}
+		if (strncmp(p, "n ", 2) == 0) {
+			p += 2;
+			ok = get_u64(&p, &s->h.n) == 0 && at_end(p);
+			seen |= 1;
+		} else if (strncmp(p, "seed ", 5) == 0) {
+			p += 5;
+			ok = get_u64(&p, &s->h.seed) == 0 && at_end(p);
+			seen |= 2;
+		} else if (strncmp(p, "shard ", 6) == 0) {
+			p += 6;
+			ok = get_u64(&p, &s->h.i) == 0 && *p++ == '/' && get_u64(&p, &s->h.k) == 0 &&
+			    at_end(p);
+			seen |= 4;
+		} else if (strncmp(p, "range ", 6) == 0) {
+			p += 6;
+			ok = get_u64(&p, &s->first) == 0 && get_u64(&p, &s->count) == 0 && at_end(p);
+			seen |= 8;
+		} else if (strncmp(p, "temps ", 6) == 0) {
+			double v[2];
+
+			p += 6;
+			ok = get_vec(&p, v, 2) == 0;
+			s->h.temp_lo = v[0];
+			s->h.temp_hi = v[1];
+			seen |= 16;
+		} else if (strncmp(p, "hash_params ", 12) == 0) {
+			p += 12;
+			ok = get_hex64(&p, &s->h.h_params) == 0 && at_end(p);
+			seen |= 32;
+		} else if (strncmp(p, "hash_model ", 11) == 0) {
+			p += 11;
+			ok = get_hex64(&p, &s->h.h_model) == 0 && at_end(p);
+			seen |= 64;
+		} else if (strncmp(p, "hash_source ", 12) == 0) {
+			p += 12;
+			ok = get_hex64(&p, &s->h.h_source) == 0 && at_end(p);
+			seen |= 128;
+		}
+		if (!ok)
+			return shard_fail(s, err, "malformed or unexpected header line (expected n, "
+			    "seed, shard I/K, range, temps and hash_* lines)");
+	}
+	if (seen != 255)
+		return shard_fail(s, err, "incomplete header (expected n, seed, shard I/K, "
+		    "range, temps, hash_params, hash_model and hash_source)");
+	if (s->h.k < 1 || s->h.i >= s->h.k || s->h.k > s->h.n || s->h.n < 2) {
+		return ev_err_set(err, "%s: shard %llu/%llu of %llu discharges is impossible",
+		    path, (unsigned long long)s->h.i, (unsigned long long)s->h.k,
+		    (unsigned long long)s->h.n);
+	}
+	{
+		uint64_t a, c;
+
+		dte_shard_range(s->h.n, s->h.k, s->h.i, &a, &c);
+		if (a != s->first || c != s->count)
+			return ev_err_set(err, "%s: range %llu+%llu is not that of shard %llu/%llu "
+			    "of %llu", path, (unsigned long long)s->first,
+			    (unsigned long long)s->count, (unsigned long long)s->h.i,
+			    (unsigned long long)s->h.k, (unsigned long long)s->h.n);
+	}
+	return 0;
+}
+
+static void
+shard_close(struct shard_in *s)
+{
+	if (s->f)
+		fclose(s->f);
+	free(s->line);
+	s->f = NULL;
+	s->line = NULL;
+}
+
+/* Reads the next record, which must have index want. */
+static int
+shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *err)
+{
+	uint64_t index;
+	double v[26];
+	char *p;
+	int j;
+
+	if (shard_getline(s) != 0)
+		return shard_fail(s, err, "the file ends before its last record (truncated?)");
+	p = s->line;
+	if (strncmp(p, "r ", 2) != 0) {
+		char what[96];
+
+		snprintf(what, sizeof what, "expected the record of discharge %llu",
+		    (unsigned long long)want);
+		return shard_fail(s, err, what);
+	}
+	p += 2;
+	if (get_u64(&p, &index) != 0 || index != want) {
+		char what[96];
+
+		snprintf(what, sizeof what, "expected the record of discharge %llu",
+		    (unsigned long long)want);
+		return shard_fail(s, err, what);
+	}
+	if (get_vec(&p, v, 26) != 0)
+		return shard_fail(s, err, "expected 26 numbers after the index (truncated or "
+		    "edited?)");
+	memset(r, 0, sizeof *r);
+	r->temp = v[0];
+	r->x_f = v[1];
+	r->xv.dT = v[2];
+	r->xv.didle = v[3];
+	r->xv.dv = v[4];
+	for (j = 0; j < DTE_NEST; j++) {
+		r->keyon[j] = v[5 + j];
+		r->strand_dist[j] = v[10 + j];
+		r->strand[j] = (int)v[15 + j];
+	}
+	r->in80 = (int)v[20];
+	r->in95 = (int)v[21];
+	r->in80_dist = v[22];
+	r->in95_dist = v[23];
+	r->yhat0 = v[24];
+	r->infeasible = (long)v[25];
+	return 0;
+}
+
+static int
+shard_finish(struct shard_in *s, struct ev_err *err)
+{
+	uint64_t n;
+	char *p;
+
+	if (shard_getline(s) != 0)
+		return shard_fail(s, err, "the file ends without its \"end\" line (truncated?)");
+	p = s->line;
+	if (strncmp(p, "end", 3) != 0)
+		return shard_fail(s, err, "expected \"end COUNT\" after the last record");
+	p += 3;
+	if (get_u64(&p, &n) != 0 || !at_end(p) || n != s->count)
+		return shard_fail(s, err, "the record count of the end line does not match");
+	return 0;
+}
+
+static const struct dte_shard_hdr *sort_hdrs;
+
+static int
+by_shard(const void *a, const void *b)
+{
+	uint64_t x = sort_hdrs[*(const int *)a].i, y = sort_hdrs[*(const int *)b].i;
+
+	return x < y ? -1 : x > y;
+}
+
+/* What differs between two shard headers (NULL: they belong together). */
+static const char *
+hdr_mismatch(const struct dte_shard_hdr *a, const struct dte_shard_hdr *b)
+{
+	if (a->n != b->n)
+		return "a different number of discharges N";
+	if (a->k != b->k)
+		return "a different shard count K";
+	if (a->seed != b->seed)
+		return "a different seed";
+	if (memcmp(&a->temp_lo, &b->temp_lo, sizeof a->temp_lo) != 0 ||
+	    memcmp(&a->temp_hi, &b->temp_hi, sizeof a->temp_hi) != 0)
+		return "different temps=LO:HI";
+	if (a->h_model != b->h_model)
+		return "a different trained model (dte train / dte load)";
+	if (a->h_source != b->h_source)
+		return "a different speed source (Markov model or cycle mix)";
+	if (a->h_params != b->h_params)
+		return "different vehicle or dte parameters";
+	return NULL;
+}
+
+int
+dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
+    struct ev_run *run, struct ev_err *err)
+{
+	struct shard_in s;
+	struct dte_shard_hdr *h;
+	struct dte_acc *acc = NULL;
+	int *ord, i, rc = -1;
+	uint64_t j;
+
+	if (npaths < 1)
+		return ev_err_set(err, "expected shard files");
+	h = xcalloc((size_t)npaths, sizeof *h);
+	ord = xcalloc((size_t)npaths, sizeof *ord);
+	/* Pass 1: every header, checked against the first; then by shard index. */
+	for (i = 0; i < npaths; i++) {
+		const char *what;
+
+		rc = shard_open(&s, paths[i], err);
+		shard_close(&s);
+		if (rc != 0)
+			goto out;
+		rc = -1;
+		h[i] = s.h;
+		ord[i] = i;
+		if (i > 0 && (what = hdr_mismatch(&h[i], &h[0])) != NULL) {
+			ev_err_set(err, "%s does not belong with %s: it was made with %s "
+			    "(shard %llu/%llu of N=%llu, seed %llu vs shard %llu/%llu of N=%llu, "
+			    "seed %llu)", paths[i], paths[0], what, (unsigned long long)h[i].i,
+			    (unsigned long long)h[i].k, (unsigned long long)h[i].n,
+			    (unsigned long long)h[i].seed, (unsigned long long)h[0].i,
+			    (unsigned long long)h[0].k, (unsigned long long)h[0].n,
+			    (unsigned long long)h[0].seed);
+			goto out;
+		}
+	}
+	sort_hdrs = h;
+	qsort(ord, (size_t)npaths, sizeof *ord, by_shard);
+	sort_hdrs = NULL;
+	for (i = 1; i < npaths; i++)
+		if (h[ord[i]].i == h[ord[i - 1]].i) {
+			ev_err_set(err, "shard %llu/%llu given twice: %s and %s",
+			    (unsigned long long)h[ord[i]].i, (unsigned long long)h[0].k,
+			    paths[ord[i - 1]], paths[ord[i]]);
+			goto out;
+		}
+	if ((uint64_t)npaths != h[0].k) {
+		struct ev_strbuf b = { 0 };
+		uint64_t want = 0, nmiss = h[0].k - (uint64_t)npaths, listed = 0;
+
+		/* The gaps in the sorted indices, the first ten named. */
+		for (i = 0; i <= npaths && listed < 10; i++) {
+			uint64_t upto = i < npaths ? h[ord[i]].i : h[0].k;
+
+			for (; want < upto && listed < 10; want++, listed++)
+				sb_printf(&b, "%s%llu", listed ? ", " : "", (unsigned long long)want);
+			want = upto + 1;
+		}
+		ev_err_set(err, "missing %llu of %llu shards: %s%s (expected one file for each "
+		    "shard=I/%llu, I = 0..%llu)", (unsigned long long)nmiss,
+		    (unsigned long long)h[0].k, b.s, nmiss > listed ? ", ..." : "",
+		    (unsigned long long)h[0].k, (unsigned long long)h[0].k - 1);
+		sb_free(&b);
+		goto out;
+	}
+	/* Pass 2: the records in index order, into the same sums as one study. */
+	acc = dte_acc_new(series_cap);
+	for (i = 0; i < npaths; i++) {
+		struct dte_rec r;
+
+		if (shard_open(&s, paths[ord[i]], err) != 0) {
+			shard_close(&s);
+			goto out;
+		}
+		for (j = 0; j < s.count; j++) {
+			if (shard_rec(&s, s.first + j, &r, err) != 0) {
+				shard_close(&s);
+				goto out;
+			}
+			dte_acc_add(acc, &r, run);
+		}
+		if (shard_finish(&s, err) != 0) {
+			shard_close(&s);
+			goto out;
+		}
+		shard_close(&s);
+	}
+	dte_acc_results(acc, run);
+	*hdr = h[0];
+	rc = 0;
+out:
+	dte_acc_free(acc);
+	free(h);
+	free(ord);
 	return rc;
 }
 
@@ -1340,45 +1917,68 @@ put_vec(struct ev_strbuf *b, const char *key, const double *v, int n)
 	sb_printf(b, "\n");
 }
 
+/* The model file's text (also what dte_model_hash fingerprints). */
+static void
+model_text(const struct dte_model *m, struct ev_strbuf *b)
+{
+	const struct ols_fit *f = &m->fit;
+	double r[OLS_MAXP * OLS_MAXP], sc[12];
+	int i, j;
+
+	sb_printf(b, "# evbench dte model 1: regression DTE (thesis eqs. 8.6, 8.16-8.18)\n"
+	    "# key values...; numbers are exact (%%.17g); distances m, temperatures degC\n");
+	sb_printf(b, "n %d\np %d\n", f->n, f->p);
+	put_vec(b, "beta", f->beta, f->p);
+	put_vec(b, "se", f->se, f->p);
+	put_vec(b, "t", f->t, f->p);
+	put_vec(b, "pval", f->pval, f->p);
+	for (i = 0; i < f->p; i++)
+		for (j = 0; j < f->p; j++)
+			r[i * f->p + j] = f->r[i][j];
+	put_vec(b, "r", r, f->p * f->p);
+	sc[0] = f->sse; sc[1] = f->sst; sc[2] = f->rmse; sc[3] = f->r2;
+	sc[4] = f->r2_adj; sc[5] = f->f_stat; sc[6] = f->f_p; sc[7] = f->cond;
+	put_vec(b, "fit", sc, 8);
+	sc[0] = m->window; sc[1] = m->t_ref; sc[2] = m->t80; sc[3] = m->t95;
+	sc[4] = m->cook_mean; sc[5] = m->cook_outliers; sc[6] = m->n_discharges;
+	sc[7] = m->train_lo; sc[8] = m->train_hi;
+	put_vec(b, "model", sc, 9);
+	sb_printf(b, "seed %llu\n", (unsigned long long)m->seed);
+	put_vec(b, "s_bin", m->s_bin, DTE_NBINS);
+	put_vec(b, "n_bin", m->n_bin, DTE_NBINS);
+	sb_printf(b, "hist %d %.17g\n", m->hist.n, m->hist.dx);
+	for (i = 0; i < m->hist.n; i++)
+		sb_printf(b, "%.17g %.17g %.17g %.17g\n", m->hist.e[i], m->hist.t[i],
+		    m->hist.idle[i], m->hist.tint[i]);
+	sb_printf(b, "end\n");
+}
+
 int
 dte_model_save(const struct dte_model *m, const char *path, struct ev_err *err)
 {
 	struct ev_strbuf b = { 0 };
-	const struct ols_fit *f = &m->fit;
-	double r[OLS_MAXP * OLS_MAXP], sc[12];
-	int i, j, rc;
+	int rc;
 
 	if (!m->trained)
 		return ev_err_set(err, "no trained model to save (dte train)");
-	sb_printf(&b, "# evbench dte model 1: regression DTE (thesis eqs. 8.6, 8.16-8.18)\n"
-	    "# key values...; numbers are exact (%%.17g); distances m, temperatures degC\n");
-	sb_printf(&b, "n %d\np %d\n", f->n, f->p);
-	put_vec(&b, "beta", f->beta, f->p);
-	put_vec(&b, "se", f->se, f->p);
-	put_vec(&b, "t", f->t, f->p);
-	put_vec(&b, "pval", f->pval, f->p);
-	for (i = 0; i < f->p; i++)
-		for (j = 0; j < f->p; j++)
-			r[i * f->p + j] = f->r[i][j];
-	put_vec(&b, "r", r, f->p * f->p);
-	sc[0] = f->sse; sc[1] = f->sst; sc[2] = f->rmse; sc[3] = f->r2;
-	sc[4] = f->r2_adj; sc[5] = f->f_stat; sc[6] = f->f_p; sc[7] = f->cond;
-	put_vec(&b, "fit", sc, 8);
-	sc[0] = m->window; sc[1] = m->t_ref; sc[2] = m->t80; sc[3] = m->t95;
-	sc[4] = m->cook_mean; sc[5] = m->cook_outliers; sc[6] = m->n_discharges;
-	sc[7] = m->train_lo; sc[8] = m->train_hi;
-	put_vec(&b, "model", sc, 9);
-	sb_printf(&b, "seed %llu\n", (unsigned long long)m->seed);
-	put_vec(&b, "s_bin", m->s_bin, DTE_NBINS);
-	put_vec(&b, "n_bin", m->n_bin, DTE_NBINS);
-	sb_printf(&b, "hist %d %.17g\n", m->hist.n, m->hist.dx);
-	for (i = 0; i < m->hist.n; i++)
-		sb_printf(&b, "%.17g %.17g %.17g %.17g\n", m->hist.e[i], m->hist.t[i],
-		    m->hist.idle[i], m->hist.tint[i]);
-	sb_printf(&b, "end\n");
+	model_text(m, &b);
 	rc = ev_write_atomic(path, b.s, b.n, err);
 	sb_free(&b);
 	return rc;
+}
+
+uint64_t
+dte_model_hash(uint64_t h, const struct dte_model *m)
+{
+	struct ev_strbuf b = { 0 };
+
+	if (!m->trained)
+		return h;
+	/* The exact text a save writes: a loaded model hashes like the one trained. */
+	model_text(m, &b);
+	h = dte_hash(h, b.s, b.n);
+	sb_free(&b);
+	return h;
 }
 
 /* Reads n numbers after the key on one line. */

@@ -217,10 +217,76 @@ int dte_actual(const struct dte_conf *c, const struct dte_source_kind *sk,
     uint64_t index, const double *temp, struct dte_trace *tr, struct dte_rec *rec,
     struct ev_run *run, struct ev_err *err);
 
-/* Monte Carlo study of n actual discharges (Sec. 9.2); results into run. */
+/*
+ * Monte Carlo study of n actual discharges (Sec. 9.2); results into run. stop (may
+ * be NULL) is polled before every discharge: when it becomes non-zero the study
+ * ends with the error "interrupted" and nothing is stored.
+ */
 int dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, uint64_t seed, size_t n,
     struct ev_run *run, volatile int *stop, struct ev_err *err);
+
+/*
+ * The study's sums. Fed records in index order they give exactly the results of
+ * dte_study (which is built on them), however the records were computed.
+ */
+struct dte_acc;
+struct dte_acc *dte_acc_new(size_t series_cap);
+/* Adds one record; the first series_cap also go into run's per-discharge series. */
+void dte_acc_add(struct dte_acc *a, const struct dte_rec *r, struct ev_run *run);
+/* Records added so far. */
+double dte_acc_count(const struct dte_acc *a);
+/* The study's results (at least two records). */
+void dte_acc_results(const struct dte_acc *a, struct ev_run *run);
+void dte_acc_free(struct dte_acc *a);
+
+/* Receives one record per discharge, in index order; non-zero stops the study. */
+typedef int (*dte_rec_fn)(void *arg, uint64_t index, const struct dte_rec *rec,
+    struct ev_err *err);
+/* Runs actual discharges first .. first + count - 1 on the pool, handing each to fn. */
+int dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_model *m, const struct dte_opts *o, uint64_t seed, uint64_t first,
+    uint64_t count, dte_rec_fn fn, void *arg, volatile int *stop, struct ev_err *err);
+
+/*
+ * Shards: a study of n discharges split into k contiguous blocks; shard i (0-based)
+ * runs indices [floor(i n / k), floor((i + 1) n / k)) and writes their records
+ * (format in dte.c: a header with n, seed, i/k, range, temps and fingerprints, then
+ * one line of C99 hex floats per discharge, then "end COUNT"). dte_merge reads all k
+ * files and gives exactly the results of dte_study(n).
+ */
+struct dte_shard_hdr {
+	uint64_t n, seed, k, i;
+	double temp_lo, temp_hi;	/* degC */
+	uint64_t h_params;	/* vehicle and evaluation settings */
+	uint64_t h_model;	/* the trained model (dte_model_hash) */
+	uint64_t h_source;	/* the speed source's data */
+};
+void dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first,
+    uint64_t *count);
+/*
+ * Runs shard h->i of h->k and writes it to path atomically (a temporary, then a
+ * rename: an interrupted shard leaves no file). run (may be NULL) receives the
+ * shard's own study results when it has two or more discharges.
+ */
+int dte_shard_run(const char *path, const struct dte_shard_hdr *h,
+    const struct dte_conf *c, const struct dte_source_kind *sk, const struct dte_model *m,
+    const struct dte_opts *o, struct ev_run *run, volatile int *stop, struct ev_err *err);
+/*
+ * Merges shard files (any order) into run; refuses missing, duplicate and mismatched
+ * shards naming the files. *hdr receives the common header.
+ */
+int dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
+    struct ev_run *run, struct ev_err *err);
+
+/* FNV-1a fingerprints (start from DTE_HASH_INIT). */
+#define DTE_HASH_INIT 0xcbf29ce484222325ULL
+uint64_t dte_hash(uint64_t h, const void *data, size_t n);
+uint64_t dte_hash_double(uint64_t h, double x);
+/* The settings of dte_opts that the evaluation of actual discharges reads. */
+uint64_t dte_opts_hash(uint64_t h, const struct dte_opts *o);
+/* The model as dte save writes it (so a loaded model hashes as the trained one). */
+uint64_t dte_model_hash(uint64_t h, const struct dte_model *m);
 
 /* Eq. 7.15: fractional DTE error from the fractional error in p_f. */
 double dte_err_frac(double e_pf);
