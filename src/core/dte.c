@@ -1332,7 +1332,7 @@ dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 
 		sc.base = first + b;
 		rc = parallel_for(len, nt, study_task, &sc, stop, err);
-		if (rc != 0 && sc.base > 0)
+		if (rc != 0 && sc.base > 0 && !(stop && *stop))
 			ev_err_prefix(err, "discharge %llu..", (unsigned long long)sc.base);
 		for (k = 0; k < len && rc == 0; k++)
 			rc = fn(arg, sc.base + k, &sc.rec[k], err);
