@@ -966,6 +966,16 @@ dte_make_history(const struct dte_conf *c, const struct dte_source_kind *sk,
 	return rc;
 }
 
+/*
+ * One worker's trace with a gap after it: its energy accumulators are written every
+ * step, and sharing a cache line with the next worker's trace (read every step)
+ * made two threads slower than one.
+ */
+struct worker_trace {
+	struct dte_trace tr;
+	char gap[128];
+};
+
 #define TRAIN_MARKS 100	/* SOC 100 % .. 1 %: one sample per 1 % (eq. 8.22) */
 
 struct train_ctx {
@@ -974,7 +984,7 @@ struct train_ctx {
 	const struct dte_opts *o;
 	const struct dte_hist *h;
 	uint64_t seed;
-	struct dte_trace *ws;	/* one per worker */
+	struct worker_trace *ws;	/* one per worker */
 	double *x, *y, *soc;
 };
 
@@ -982,7 +992,7 @@ static int
 train_task(void *ctx, int worker, size_t i, struct ev_err *err)
 {
 	struct train_ctx *tc = ctx;
-	struct dte_trace *tr = &tc->ws[worker];
+	struct dte_trace *tr = &tc->ws[worker].tr;
 	struct ev_rng rng;
 	struct evalctx ec;
 	double temp;
@@ -1052,7 +1062,7 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	tc.soc = xmalloc(sizeof *tc.soc * n);
 	rc = parallel_for((size_t)o->train_n, nt, train_task, &tc, NULL, err);
 	for (i = 0; i < nt; i++)
-		dte_trace_free(&tc.ws[i]);
+		dte_trace_free(&tc.ws[i].tr);
 	free(tc.ws);
 	resid = xmalloc(sizeof *resid * n);
 	lev = xmalloc(sizeof *lev * n);
@@ -1146,7 +1156,7 @@ struct study_ctx {
 	const struct dte_opts *o;
 	uint64_t seed;
 	uint64_t base;
-	struct dte_trace *ws;
+	struct worker_trace *ws;
 	struct dte_rec *rec;
 };
 
@@ -1156,7 +1166,7 @@ study_task(void *ctx, int worker, size_t i, struct ev_err *err)
 	struct study_ctx *sc = ctx;
 
 	return dte_actual(sc->c, sc->sk, sc->m, sc->o, sc->seed, sc->base + i, NULL,
-	    &sc->ws[worker], &sc->rec[i], NULL, err);
+	    &sc->ws[worker].tr, &sc->rec[i], NULL, err);
 }
 
 /* The study's sums, updated in index order. */
@@ -1338,7 +1348,7 @@ dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 			rc = fn(arg, sc.base + k, &sc.rec[k], err);
 	}
 	for (i = 0; i < nt; i++)
-		dte_trace_free(&sc.ws[i]);
+		dte_trace_free(&sc.ws[i].tr);
 	free(sc.ws);
 	free(sc.rec);
 	return rc;
