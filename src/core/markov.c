@@ -1393,6 +1393,19 @@ markov_gen_next(struct markov_gen *g, double *v, int *mode, int *segment, struct
 {
 	struct markov_sample smp;
 
+	/* Inside a snippet: what markov_gen_next_sample does, without the bookkeeping. */
+	if (g->started && g->pos > 0 && g->pos < g->m->sn[g->cur].len) {
+		const struct markov_snippet *s = &g->m->sn[g->cur];
+
+		*v = g->m->v[s->off + (size_t)g->pos] * g->scale;
+		*mode = s->mode;
+		*segment = g->seg;
+		g->pos++;
+		g->last = *v;
+		g->seg_elapsed += 1;
+		return 0;
+	}
+
 	if (markov_gen_next_sample(g, &smp, err) != 0)
 		return -1;
 	*v = smp.v;
