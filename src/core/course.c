@@ -11,6 +11,8 @@
 
 #define EARTH_RADIUS 6371000.0	/* mean radius, m */
 #define MAX_SIN_BETA 0.99	/* a wall, not a road: keeps tan(beta) finite */
+#define MAX_LENGTH 1e8		/* longest course, m (as course_flat) */
+#define MAX_ELEVATION 1e5	/* largest |elevation|, m */
 
 void
 course_free(struct course *c)
@@ -43,6 +45,35 @@ course_set(struct course *c, const char *name, double *x, double *z, size_t n,
 		free(z);
 		return ev_err_set(err, "%s: the course has zero length", name);
 	}
+	/*
+	 * Beyond these a profile is not a road, and smoothing loses every digit of the
+	 * distances (a window of 100 m around 1e30 m has zero width: NaN elevations).
+	 */
+	if (!(x[n - 1] <= MAX_LENGTH)) {
+		double len = x[n - 1];
+
+		free(x);
+		free(z);
+		return ev_err_set(err, "%s: the course is %g km long; expected at most %g km",
+		    name, len / 1e3, MAX_LENGTH / 1e3);
+	}
+	for (i = 1; i < n; i++)
+		if (!(x[i] > x[i - 1])) {
+			/* Distinct distances can round together once shifted to start at 0. */
+			free(x);
+			free(z);
+			return ev_err_set(err, "%s: points %zu and %zu are at one distance from the "
+			    "start; expected increasing distances", name, i, i + 1);
+		}
+	for (i = 0; i < n; i++)
+		if (!(fabs(z[i]) <= MAX_ELEVATION)) {
+			double zi = z[i];
+
+			free(x);
+			free(z);
+			return ev_err_set(err, "%s: point %zu: elevation %g m is out of range "
+			    "[-%g, %g] m", name, i + 1, zi, MAX_ELEVATION, MAX_ELEVATION);
+		}
 	c->name = xstrdup(name);
 	c->x = x;
 	c->z = z;
@@ -271,7 +302,9 @@ course_prepare(struct course *c, double smooth, double grade_max)
 		else {
 			a = fmax(a, 0);
 			b = fmin(b, len);
-			c->zs[i] = (prof_integral(c, cum, b) - prof_integral(c, cum, a)) / (b - a);
+			/* A window narrower than the spacing of doubles at x: no average. */
+			c->zs[i] = b > a ? (prof_integral(c, cum, b) - prof_integral(c, cum, a)) /
+			    (b - a) : c->z[i];
 		}
 	}
 	/* A periodic average makes both ends of a lap one point: keep them equal. */

@@ -206,13 +206,29 @@ int
 trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
     struct trace_report *rep, struct ev_err *err)
 {
+	size_t len;
+	char *text = ev_read_file(path, &len, CSV_MAX_BYTES, err);
+	int rc;
+
+	if (text == NULL)
+		return -1;
+	rc = trace_parse(text, len, path, o, ts, rep, err);
+	free(text);
+	return rc;
+}
+
+/* Parses a CSV trace held in memory (len bytes; name is used in messages). */
+int
+trace_parse(const char *text, size_t len, const char *path, const struct trace_opts *o,
+    struct trace_set *ts, struct trace_report *rep, struct ev_err *err)
+{
 	static const char *const tnames[] = { "time_s", "time", "t", "t_s", "seconds", NULL };
 	struct ev_csv c;
 	double *t, *v, f;
 	int ct, cv = -1, i, rc;
 	size_t r;
 
-	if (ev_csv_load(path, &c, err) != 0)
+	if (ev_csv_parse(text, len, path, &c, err) != 0)
 		return -1;
 	ct = ev_csv_col(&c, tnames);
 	for (i = 0; i < c.ncols; i++)

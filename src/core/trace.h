@@ -40,6 +40,9 @@ void trace_opts_default(struct trace_opts *o);
 /* Loads a CSV trace and appends its pieces to ts. */
 int trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
     struct trace_report *rep, struct ev_err *err);
+/* The same for a CSV text of len bytes held in memory; name is used in messages. */
+int trace_parse(const char *text, size_t len, const char *name, const struct trace_opts *o,
+    struct trace_set *ts, struct trace_report *rep, struct ev_err *err);
 /*
  * Validates and resamples samples (t s, v m/s; line numbers for messages, or NULL) and
  * appends the pieces to ts.

@@ -1,4 +1,7 @@
-/* Replays fuzz corpus files through a target: a TAP line per file. */
+/*
+ * Replays fuzz corpus files through a target: a TAP line per file. Without
+ * arguments, replay-NAME replays $srcdir/tests/fuzz/corpus/NAME (as make check runs it).
+ */
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,7 +14,20 @@ int
 main(int argc, char **argv)
 {
 	int i, n = 0;
+	char *dflt[2] = { NULL, NULL };
 
+	if (argc < 2) {
+		const char *base = strrchr(argv[0], '/') ? strrchr(argv[0], '/') + 1 : argv[0];
+		const char *top = getenv("srcdir") ? getenv("srcdir") : ".";
+
+		/* libtool-free automake names the program replay-NAME (maybe .exe). */
+		if (strncmp(base, "replay-", 7) == 0)
+			base += 7;
+		dflt[1] = malloc(strlen(top) + strlen(base) + 32);
+		sprintf(dflt[1], "%s/tests/fuzz/corpus/%.*s", top, (int)strcspn(base, "."), base);
+		argv = dflt;
+		argc = 2;
+	}
 	for (i = 1; i < argc; i++) {
 		struct dirent **ents;
 		int k, m = scandir(argv[i], &ents, NULL, alphasort);
@@ -46,5 +62,7 @@ main(int argc, char **argv)
 		free(ents);
 	}
 	printf("1..%d\n", n);
-	return 0;
+	free(dflt[1]);
+	/* An empty corpus replays nothing: that is a broken test, not a pass. */
+	return n > 0 ? 0 : 1;
 }
