@@ -122,6 +122,10 @@ markov_session_build(struct session *s, char *const *files, int nfiles, struct e
 		/* In the data folder, tables that are not traces (summary.csv) are skipped. */
 		if (nfiles == 0 && !trace_has_trace_header(paths[i]))
 			continue;
+		if (sess_interrupted(s)) {
+			ev_err_set(err, "interrupted");
+			goto out;
+		}
 		if (trace_load(paths[i], &to, &ts, &rep, err) != 0)
 			goto out;
 		used++;

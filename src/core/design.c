@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cancel.h"
 #include "design.h"
 #include "vehicle.h"
 #include "xalloc.h"
@@ -190,7 +191,8 @@ sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
 	*empty_x = -1;
 	bs_push(bs, e, v, c->zs[0], NULL, 1);
 	et_push(tr, e);
-	for (k = 0; k + 1 < c->n; k++) {
+	/* Ctrl-C stops the walk; the caller discards the partial run. */
+	for (k = 0; k + 1 < c->n && !ev_cancelled(); k++) {
 		double len = c->x[k + 1] - c->x[k], g = course_seg_grade(c, k);
 		long m = (long)ceil(len / (v * dt)), j;
 		double ds, dts;
@@ -245,7 +247,7 @@ sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
 	while (e->x < len) {
 		double g, a, v1, dx, h = dt;
 
-		if (e->steps > MAX_STEPS)
+		if (e->steps > MAX_STEPS || ev_cancelled())
 			return -1;
 		while (k + 2 < c->n && c->x[k + 1] <= e->x)
 			k++;
@@ -318,6 +320,11 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	free(t);
 	bs_init(&bs, r, course_length(c));
 	sim_constspeed(&veh, p, c, speed, &e, &bs, NULL, &empty_x);
+	if (ev_cancelled()) {
+		run_free(r);
+		ev_vehicle_free(&veh);
+		return ev_err_set(err, "interrupted");
+	}
 	run_set(r, "speed_kmh", speed * KMH, "km/h");
 	set_energy_results(r, &e);
 	set_braking_results(r, p, par(p, P_PSI_SPEED), speed, course_length(c));
@@ -349,7 +356,10 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 	free(t);
 	bs_init(&bs, r, course_length(c));
 	if (sim_constpower(&veh, p, c, power, &e, &bs, NULL, &empty_x, &vmax) != 0) {
-		ev_err_set(err, "%.4g kW cannot move the vehicle at %.3f km (it stalls on a "
+		if (ev_cancelled())
+			ev_err_set(err, "interrupted");
+		else
+			ev_err_set(err, "%.4g kW cannot move the vehicle at %.3f km (it stalls on a "
 		    "%.1f %% grade)", power / 1e3, e.x / 1e3,
 		    100 * course_seg_grade(c, course_segment(c, e.x)));
 		run_free(r);
@@ -633,6 +643,10 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 		plo = phi;
 		flo = fhi;
 		phi *= 2;
+		if (ev_cancelled()) {
+			ev_vehicle_free(&veh);
+			return ev_err_set(err, "interrupted");
+		}
 		if (phi > pmax_search) {
 			ev_vehicle_free(&veh);
 			return ev_err_set(err, "an average of %.4g km/h (%.4g km/h before braking, "
@@ -645,6 +659,10 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 	for (i = 0; i < 200 && phi - plo > 1e-9 * phi; i++) {
 		double f;
 
+		if (ev_cancelled()) {
+			ev_vehicle_free(&veh);
+			return ev_err_set(err, "interrupted");
+		}
 		pm = (plo * fhi - phi * flo) / (fhi - flo);
 		if (!(pm > plo && pm < phi))
 			pm = 0.5 * (plo + phi);
@@ -666,11 +684,13 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 		}
 	}
 	sim_constspeed(&veh, p, c, v_cs, &elo, NULL, &tlo, &empty_lo);
-	if (sim_constpower(&veh, p, c, pm, &ehi, NULL, &thi, &empty_hi, &vmax) != 0) {
+	if (sim_constpower(&veh, p, c, pm, &ehi, NULL, &thi, &empty_hi, &vmax) != 0 ||
+	    ev_cancelled()) {
 		et_free(&tlo);
 		et_free(&thi);
 		ev_vehicle_free(&veh);
-		return ev_err_set(err, "the constant-power run stalled");
+		return ev_err_set(err, ev_cancelled() ? "interrupted" :
+		    "the constant-power run stalled");
 	}
 	t = course_title(title, c);
 	r = run_new("size", t);

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cancel.h"
 #include "cmd.h"
 #include "config.h"
 #include "doc.h"
@@ -149,6 +150,7 @@ main(int argc, char **argv)
 	s.quiet = quiet;
 	repl_signals();
 	s.interrupted = &repl_sigint;
+	ev_cancel_watch(&repl_sigint);	/* long core loops stop on Ctrl-C too */
 
 	if (!noinit) {
 		char *init = startup_path();
@@ -157,7 +159,7 @@ main(int argc, char **argv)
 			rc = 1;
 		free(init);
 	}
-	for (i = 0; rc == 0 && i < nfiles && !s.quit; i++) {
+	for (i = 0; rc == 0 && i < nfiles && !s.quit && !sess_interrupted(&s); i++) {
 		if (files[i] == NULL) {
 			if (run_e(&s, ecmds[i], &eline) != 0)
 				rc = 1;
@@ -176,7 +178,8 @@ main(int argc, char **argv)
 			rc = script_run_stream(&s, stdin, "stdin", 1) != 0;
 		}
 	}
-	if (rc == 0 && sess_interrupted(&s))
+	/* Ctrl-C ends a script run with 130 (128 + SIGINT), whatever it stopped. */
+	if (sess_interrupted(&s))
 		rc = 130;
 	if (rc == 0)
 		rc = s.exit_code;
