@@ -21,9 +21,16 @@ ev_read_file(const char *path, size_t *len, size_t maxlen, struct ev_err *err)
 	f = fopen(path, "rb");
 	if (f == NULL)
 		return ev_err_set(err, "%s: %s", path, strerror(errno)), NULL;
-	if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+	if (fstat(fileno(f), &st) != 0)
+		st.st_mode = 0;
+	if (S_ISDIR(st.st_mode)) {
 		fclose(f);
 		return ev_err_set(err, "%s: is a directory", path), NULL;
+	}
+	/* A regular file over the cap is refused before reading a byte of it. */
+	if (S_ISREG(st.st_mode) && (unsigned long long)st.st_size > maxlen) {
+		fclose(f);
+		return ev_err_set(err, "%s: file too large (over %zu bytes)", path, maxlen), NULL;
 	}
 	buf = NULL;
 	for (;;) {
