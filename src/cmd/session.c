@@ -111,10 +111,20 @@ sess_interrupted(const struct session *s)
 int
 sess_put_run(struct session *s, struct ev_run *r, const char *as_name)
 {
+	const struct ev_series *se = NULL;
+	size_t bad, at = 0;
+
 	if (r->nonfinite > 0) {
 		sess_error(s, "result %s is not a finite number (%d non-finite result%s); "
 		    "the run was not stored", r->nonfinite_name, r->nonfinite,
 		    r->nonfinite == 1 ? "" : "s");
+		run_free(r);
+		return -1;
+	}
+	/* Series too: plots and exports must never meet a NaN (numeric guard). */
+	if ((bad = run_series_nonfinite(r, &se, &at)) > 0) {
+		sess_error(s, "series %s, value %zu, is not a finite number (%zu non-finite "
+		    "value%s); the run was not stored", se->name, at + 1, bad, bad == 1 ? "" : "s");
 		run_free(r);
 		return -1;
 	}

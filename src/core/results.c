@@ -126,6 +126,22 @@ series_push(struct ev_series *s, double v)
 	s->v[s->n++] = v;
 }
 
+size_t
+run_series_nonfinite(const struct ev_run *r, const struct ev_series **series, size_t *index)
+{
+	size_t i, k, bad = 0;
+
+	for (k = 0; k < r->nse; k++)
+		for (i = 0; i < r->se[k].n; i++)
+			if (!isfinite(r->se[k].v[i]) && bad++ == 0) {
+				if (series)
+					*series = &r->se[k];
+				if (index)
+					*index = i;
+			}
+	return bad;
+}
+
 struct ev_run *
 run_dup(const struct ev_run *r)
 {

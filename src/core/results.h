@@ -47,6 +47,12 @@ const struct ev_scalar *run_get(const struct ev_run *r, const char *name);
 struct ev_series *run_series(struct ev_run *r, const char *name, const char *unit);
 struct ev_series *run_series_find(const struct ev_run *r, const char *name);
 void series_push(struct ev_series *s, double v);
+/*
+ * Counts the non-finite values in r's series (the numeric guard for series: a stored
+ * run holds none); the first one found is named by *series and *index when given.
+ */
+size_t run_series_nonfinite(const struct ev_run *r, const struct ev_series **series,
+    size_t *index);
 void series_reserve(struct ev_series *s, size_t n);
 /* Index of a series (for iteration), or -1. */
 int run_series_index(const struct ev_run *r, const char *name);
