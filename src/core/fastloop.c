@@ -218,14 +218,22 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 		}
 		s1 = s;
 	} else {
+		for (i = 0; i < B; i++) {
+			cur[i] = i0[i];
+			vv[i] = vb0;
+		}
 		for (it = 0;; it++) {
 			double *t;
 
+			/*
+			 * From the last pass's current, a linear step to the new voltage
+			 * and two chord steps, so the currents and the socs converge together.
+			 */
 			for (i = 0; i < B; i++) {
 				double sn = s0 - s[i], vn, c, r;
 
 				vn = g->vb + (sn >= g->xb ? g->b_hi : g->b_lo) * (sn - g->xb);
-				c = i0[i] + gd[i] * (vn - vb0);
+				c = cur[i] + gd[i] * (vn - vv[i]);
 				r = vn * c - k->r_b * c * c - pp[i];
 				c -= r * id[i];
 				r = vn * c - k->r_b * c * c - pp[i];
