@@ -2,6 +2,7 @@
  * make bench: throughput of the backward-looking energy evaluation and start-up time.
  * Prints aligned "name value unit" lines and a summary. Usage:
  *   evbench-bench [-n STEPS] [-c CYCLE.csv] [-p path/to/evbench] [-r RUNS]
+ *       [-o ref|lib|default|avx2]   (-o: run that loop once, nothing printed)
  */
 #include <math.h>
 #include <spawn.h>
@@ -194,27 +195,28 @@ best(double a, double b)
 int
 main(int argc, char **argv)
 {
-	const char *cycle = NULL, *prog = NULL;
+	const char *cycle = NULL, *prog = NULL, *only = NULL;
 	double nsteps = 1e7, t_ref = INFINITY, t_lib = INFINITY, t_fd = INFINITY;
-	double t_fa = INFINITY, t_fb = INFINITY, e_ref = 0, e_lib = 0, e_fd = 0, e_fa = 0;
+	double t_fa = INFINITY, t_fb = INFINITY, t_f5 = INFINITY, e_f5 = 0, e_ref = 0, e_lib = 0, e_fd = 0, e_fa = 0;
 	double e_fb = 0, soc_fast = 0, soc_lib = 0, steps, su = -1;
 	struct ev_csv csv;
 	struct ev_err err;
 	struct ev_fast_stats st;
 	struct ref_out ro;
 	struct work w;
-	int c, r, runs = 3, tc, vc, have_avx2;
+	int c, r, runs = 3, tc, vc, have_avx2, have_avx512;
 	size_t i;
 
-	while ((c = getopt(argc, argv, "n:c:p:r:")) != -1) {
+	while ((c = getopt(argc, argv, "n:c:p:r:o:")) != -1) {
 		switch (c) {
+		case 'o': only = optarg; break;
 		case 'n': nsteps = atof(optarg); break;
 		case 'c': cycle = optarg; break;
 		case 'p': prog = optarg; break;
 		case 'r': runs = atoi(optarg); break;
 		default:
 			fprintf(stderr, "usage: %s [-n STEPS] [-c CYCLE.csv] [-p EVBENCH] "
-			    "[-r RUNS]\n", argv[0]);
+			    "[-r RUNS] [-o ref|lib|default|avx2]\n", argv[0]);
 			return 2;
 		}
 	}
@@ -250,6 +252,19 @@ main(int argc, char **argv)
 	    "soc 1), %ld discharges, %.4g steps; best of %d\n", cycle, REPEATS,
 	    w.discharges, steps, runs);
 	have_avx2 = ev_fast_select("avx2") == 0;
+	have_avx512 = ev_fast_select("avx512") == 0;
+	if (only != NULL) {
+		/* One variant once (for valgrind --tool=callgrind instruction counts). */
+		if (strcmp(only, "ref") == 0)
+			run_ref(&w, &ro);
+		else if (strcmp(only, "lib") == 0)
+			run_lib(&w, &e_lib, &soc_lib);
+		else if (ev_fast_select(only) == 0)
+			run_fast(&w, 0, &e_fd, &soc_fast, &st);
+		else
+			return 2;
+		return 0;
+	}
 	for (r = 0; r < runs; r++) {
 		t_ref = best(t_ref, run_ref(&w, &ro));
 		e_ref = ro.e_bn;
@@ -259,6 +274,10 @@ main(int argc, char **argv)
 		if (have_avx2) {
 			ev_fast_select("avx2");
 			t_fa = best(t_fa, run_fast(&w, 0, &e_fa, &soc_fast, &st));
+		}
+		if (have_avx512) {
+			ev_fast_select("avx512");
+			t_f5 = best(t_f5, run_fast(&w, 0, &e_f5, &soc_fast, &st));
 		}
 		ev_fast_select("auto");
 		t_fb = best(t_fb, run_fast(&w, EV_FAST_BREAKDOWN, &e_fb, &soc_fast, &st));
@@ -273,11 +292,17 @@ main(int argc, char **argv)
 		line("fast_avx2", steps / t_fa, "steps/s");
 		line("fast_avx2_per_step", t_fa / steps * 1e9, "ns");
 	}
+	if (have_avx512) {
+		line("fast_avx512", steps / t_f5, "steps/s");
+		line("fast_avx512_per_step", t_f5 / steps * 1e9, "ns");
+	}
 	line("fast_auto_breakdown", steps / t_fb, "steps/s");
 	line("fast_auto_breakdown_per_step", t_fb / steps * 1e9, "ns");
 	line("ratio_fast_default/ref", t_ref / t_fd, "x");
 	if (have_avx2)
 		line("ratio_fast_avx2/ref", t_ref / t_fa, "x");
+	if (have_avx512)
+		line("ratio_fast_avx512/ref", t_ref / t_f5, "x");
 	line("ratio_fast_auto_breakdown/ref", t_ref / t_fb, "x");
 	line("ratio_library/ref", t_ref / t_lib, "x");
 	line("reldiff_e_bn_lib_vs_ref", fabs(e_lib - e_ref) / fabs(e_ref), "");
@@ -285,6 +310,8 @@ main(int argc, char **argv)
 	line("reldiff_e_bn_fast_vs_lib", fabs(e_fd - e_lib) / fabs(e_lib), "");
 	if (have_avx2)
 		line("bitdiff_e_bn_avx2_vs_default", e_fa != e_fd, "(0 = identical)");
+	if (have_avx512)
+		line("bitdiff_e_bn_avx512_vs_default", e_f5 != e_fd, "(0 = identical)");
 	line("final_soc_lib", soc_lib, "");
 	line("final_soc_fast", soc_fast, "");
 	line("fast_blocks_per_discharge", (double)st.blocks / w.discharges, "");
@@ -302,11 +329,15 @@ main(int argc, char **argv)
 		getrusage(RUSAGE_SELF, &ru);
 		line("bench_peak_rss", ru.ru_maxrss / 1024.0, "MB");
 	}
-	printf("# summary: fast kernel (%s) %.3g ns/step = %.2fx the scalar -O2 reference "
-	    "(%.3g ns/step; target >= 3x), energies agree to %.1e; library step path "
-	    "%.3g ns/step", ev_fast_kernel(), best(t_fd, t_fa) / steps * 1e9,
-	    t_ref / best(t_fd, t_fa), t_ref / steps * 1e9, fabs(e_fd - e_ref) / fabs(e_ref),
-	    t_lib / steps * 1e9);
+	{
+		double t_auto = have_avx512 ? t_f5 : have_avx2 ? t_fa : t_fd;
+
+		printf("# summary: fast kernel (%s) %.3g ns/step = %.2fx the scalar -O2 "
+		    "reference (%.3g ns/step; target >= 3x; baseline SSE2 kernel %.2fx), "
+		    "energies agree to %.1e; library step path %.3g ns/step", ev_fast_kernel(),
+		    t_auto / steps * 1e9, t_ref / t_auto, t_ref / steps * 1e9, t_ref / t_fd,
+		    fabs(e_fd - e_ref) / fabs(e_ref), t_lib / steps * 1e9);
+	}
 	if (su >= 0)
 		printf("; start-up %.2f ms (target < 20 ms)", su);
 	printf("\n");

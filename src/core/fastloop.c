@@ -10,7 +10,7 @@
 #define LANES 8			/* accumulators per sum, combined in a fixed order */
 #define QUARTER (B / 4)		/* the prefix sum runs as 4 independent chains */
 #define MAXIT 8			/* state-of-charge corrections before giving up */
-#define ITER_TOL 1e-15		/* relative current change that ends the corrections */
+#define ITER_TOL 1e-12		/* relative current change that ends the corrections */
 #define SOC_FULL_MARGIN 1e-9	/* keep clear of soc = 1, where regeneration stops */
 
 void
@@ -76,7 +76,7 @@ ev_fast_trace_push_interval(struct ev_fast_trace *tr, double v0, double v1, doub
 /* Vehicle constants of a run, grouped as the equations of ev_backward_eval use them. */
 struct fk {
 	double c_aero, wind, mgcrr, mg, m_eff;	/* 0.5 rho CdA, w, m g Crr, m g, m + m_w/2 */
-	double eta_d, eta_m, eta_mmc, p_max, regen, aux;
+	double r_eta_d, r_eta_m, r_eta_mmc, p_max, regen, aux;	/* 1 / eta */
 	double r_b, four_r, iq;			/* R_b, 4 R_b, 1 / q_pack */
 };
 
@@ -163,16 +163,16 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 		for (j = 0; j < LANES; j++) {
 			int n = i + j;
 			double vn = v[n], va = vn + k->wind, pa, pr, pg, pi, pw, pmo, pt;
-			double preg, pe, p, disc, d, trac;
+			double preg, pe, p, disc, d, w, trac;
 
-			/* Same operations, same order as ev_backward_eval. */
+			/* The operations of ev_backward_eval, in its order. */
 			pa = k->c_aero * va * fabs(va) * vn;
 			pr = k->mgcrr * cb[n] * vn;
 			pg = k->mg * sb[n] * vn;
 			pi = k->m_eff * a[n] * vn;
 			pw = pa + pr + pg + pi;
-			pmo = pw / k->eta_d;
-			pt = pmo / k->eta_mmc;
+			pmo = pw * k->r_eta_d;
+			pt = pmo * k->r_eta_mmc;
 			preg = -pw * k->regen;
 			trac = pw >= 0 ? 1 : 0;
 			pe = pw >= 0 ? pt : -preg;
@@ -182,15 +182,17 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 			/* Within 3/4 of the pack's maximum power: the block goes step by step. */
 			ln[j] += disc < near0 ? 1 : 0;
 			d = sqrt(disc > near0 ? disc : near0);
+			/* One division: w = 1 / (d (V + d)) gives I = 2P / (V + d) and 1 / d. */
+			w = 1 / (d * (vb0 + d));
 			pp[n] = p;
-			i0[n] = 2 * p / (vb0 + d);
-			id[n] = 1 / d;
+			i0[n] = 2 * p * d * w;
+			id[n] = (vb0 + d) * w;
 			gd[n] = -i0[n] * id[n];		/* dI/dV = -I / sqrt(V^2 - 4RP) */
 			du[n] = i0[n] * dt[n] * k->iq;
 			lt[j] += dt[n];
 			lx[j] += vn * dt[n];
 			if (bd) {
-				double pme = pmo / k->eta_m;
+				double pme = pmo * k->r_eta_m;
 
 				la[j] += pa * dt[n];
 				lr[j] += pr * dt[n];
@@ -349,6 +351,19 @@ block_avx2_1(BLOCK_ARGS)
 {
 	return block_impl(BLOCK_PASS, 1, o);
 }
+
+/* AVX-512 implies FMA; fastloop.c is built with -ffp-contract=off, so no fusing. */
+static __attribute__((target("avx512f"))) int
+block_avx512_0(BLOCK_ARGS)
+{
+	return block_impl(BLOCK_PASS, 0, o);
+}
+
+static __attribute__((target("avx512f"))) int
+block_avx512_1(BLOCK_ARGS)
+{
+	return block_impl(BLOCK_PASS, 1, o);
+}
 #endif
 
 static const struct {
@@ -358,6 +373,7 @@ static const struct {
 	{ "default", { block_base0, block_base1 } },
 #ifdef HAVE_AVX2_KERNEL
 	{ "avx2", { block_avx2_0, block_avx2_1 } },
+	{ "avx512", { block_avx512_0, block_avx512_1 } },
 #endif
 };
 
@@ -369,10 +385,11 @@ cpu_has(const char *name)
 	if (strcmp(name, "default") == 0)
 		return 1;
 #ifdef HAVE_AVX2_KERNEL
-	if (strcmp(name, "avx2") == 0) {
-		__builtin_cpu_init();
+	__builtin_cpu_init();
+	if (strcmp(name, "avx2") == 0)
 		return __builtin_cpu_supports("avx2");
-	}
+	if (strcmp(name, "avx512") == 0)
+		return __builtin_cpu_supports("avx512f");
 #endif
 	return 0;
 }
@@ -576,9 +593,10 @@ ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr, size_t
 	k.mgcrr = veh->m * veh->g * veh->crr;
 	k.mg = veh->m * veh->g;
 	k.m_eff = veh->m + veh->m_w / 2;
-	k.eta_d = veh->eta_d;
-	k.eta_m = veh->eta_m;
-	k.eta_mmc = veh->eta_m * veh->eta_mc;
+	/* Reciprocals: the blocks multiply (within an ulp of ev_backward_eval's divisions). */
+	k.r_eta_d = 1 / veh->eta_d;
+	k.r_eta_m = 1 / veh->eta_m;
+	k.r_eta_mmc = 1 / (veh->eta_m * veh->eta_mc);
 	k.p_max = veh->p_motor_max;
 	k.regen = veh->regen_eff;
 	k.aux = aux_w;

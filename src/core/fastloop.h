@@ -63,18 +63,20 @@ struct ev_fast_stats {
  * reaches 1 (regeneration stops there), a block with a step near or beyond the
  * pack's maximum power, a vehicle with a motor map, and the block that reaches
  * e_limit. The result depends only on the inputs and the block boundaries (from
- * plus multiples of EV_FAST_BLOCK): bit-identical across runs, threads and CPUs.
+ * plus multiples of EV_FAST_BLOCK): bit-identical across runs, threads and CPUs
+ * (with the same binary).
  */
 size_t ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr,
     size_t from, size_t to, double aux_w, double e_limit, int flags,
     struct ev_energy *e, struct ev_fast_stats *st);
 
 /*
- * The block kernel is compiled twice, for baseline x86-64 (SSE2) and for AVX2, with
- * the same operations in the same order (no FMA contraction), so both give the same
- * bits; the AVX2 one is used where the CPU has it. ev_fast_kernel names the kernel in
- * use; ev_fast_select("default" | "avx2" | "auto") chooses one (benchmarks and tests;
- * call it before starting threads) and returns -1 if the CPU cannot run it.
+ * The block kernel is compiled for baseline x86-64 (SSE2), AVX2 and AVX-512 from the
+ * same source, with the same operations in the same order and no FMA contraction, so
+ * all give the same bits; the widest the CPU runs is used. ev_fast_kernel names the
+ * kernel in use; ev_fast_select("default" | "avx2" | "avx512" | "auto") chooses one
+ * (benchmarks and tests; call it before starting threads) and returns -1 if the CPU
+ * cannot run it.
  */
 const char *ev_fast_kernel(void);
 int ev_fast_select(const char *name);

@@ -176,16 +176,20 @@ main(void)
 	/* Bit-identical repeats, and the same bits from every kernel. */
 	fast(&veh, &tr, 1, EV_FAST_BREAKDOWN, &e2, &st);
 	ok(memcmp(&e, &e2, sizeof e) == 0, "a repeat run gives the same bits");
-	if (ev_fast_select("avx2") == 0) {
-		fast(&veh, &tr, 1, EV_FAST_BREAKDOWN, &e2, &st);
-		ok(memcmp(&e, &e2, sizeof e) == 0, "the AVX2 kernel gives the same bits");
-		ev_fast_select("default");
-		fast(&veh, &tr, 1, EV_FAST_BREAKDOWN, &e2, &st);
-		ok(memcmp(&e, &e2, sizeof e) == 0, "the baseline kernel gives the same bits");
-		ev_fast_select("auto");
-	} else {
-		ok(1, "# SKIP no AVX2 on this CPU");
-		ok(1, "# SKIP no AVX2 on this CPU");
+	{
+		static const char *const kn[] = { "default", "avx2", "avx512" };
+		int i;
+
+		for (i = 0; i < 3; i++) {
+			if (ev_fast_select(kn[i]) != 0) {
+				ok(1, "# SKIP the CPU has no %s", kn[i]);
+				continue;
+			}
+			fast(&veh, &tr, 1, EV_FAST_BREAKDOWN, &e2, &st);
+			ok(memcmp(&e, &e2, sizeof e) == 0, "the %s kernel gives the same bits",
+			    kn[i]);
+		}
+		ok(ev_fast_select("auto") == 0, "auto selects %s", ev_fast_kernel());
 	}
 	ok(ev_fast_select("nonsense") == -1, "an unknown kernel is refused");
 
