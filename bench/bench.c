@@ -221,8 +221,7 @@ main(int argc, char **argv)
 		}
 	}
 	if (cycle == NULL)
-		cycle = access(EVBENCH_SRCDATADIR "/cycles/udds.csv", R_OK) == 0 ?
-		    EVBENCH_SRCDATADIR "/cycles/udds.csv" : BENCH_SRCDIR "/udds.csv";
+		cycle = EVBENCH_SRCDATADIR "/cycles/udds.csv";
 	if (ev_csv_load(cycle, &csv, &err) != 0) {
 		fprintf(stderr, "bench: %s\n", err.msg);
 		return 1;
