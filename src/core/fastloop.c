@@ -139,7 +139,7 @@ prefix_sum(const double *restrict du, double *restrict s)
  * conversion losses (2.15), terminal power, and the battery current (2.19) at vb0
  * with dI/dV and 1/sqrt(V^2 - 4RP) for the corrections. Then the soc feedback:
  * soc_n = s0 - prefix sum of I dt / q, the pack voltage at each soc_n, the currents
- * there (linear step from I0 plus two chord steps on V I - R I^2 = P), again, until
+ * there (linear step from I0 plus a chord step on V I - R I^2 = P), again, until
  * the currents settle. Everything is select-based so the compiler vectorises it; the
  * sums use LANES accumulators. Returns 0, or -1 if the block must go step by step.
  */
@@ -229,16 +229,14 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 
 			/*
 			 * From the last pass's current, a linear step to the new voltage
-			 * and two chord steps, so the currents and the socs converge together.
+			 * and a chord step, so the currents and the socs converge together.
 			 */
 			for (i = 0; i < B; i++) {
 				double sn = s0 - s[i], vn, c, r;
 
 				vn = g->vb + (sn >= g->xb ? g->b_hi : g->b_lo) * (sn - g->xb);
 				c = cur[i] + gd[i] * (vn - vv[i]);
-				r = vn * c - k->r_b * c * c - pp[i];
-				c -= r * id[i];
-				r = vn * c - k->r_b * c * c - pp[i];
+				r = c * (vn - k->r_b * c) - pp[i];
 				c -= r * id[i];
 				cur[i] = c;
 				vv[i] = vn;
