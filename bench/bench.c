@@ -36,7 +36,7 @@ now(void)
 static void
 line(const char *name, double value, const char *unit)
 {
-	printf("%-36s %14.6g %s\n", name, value, unit);
+	printf("%-42s %14.6g %s\n", name, value, unit);
 }
 
 /* The sedan-ev preset (data/vehicles/sedan-ev.evb), in SI units. */
@@ -90,7 +90,7 @@ run_ref(const struct work *w, struct ref_out *sum)
 
 		ref_run(&w->veh, w->tr.v, w->tr.a, w->tr.sin_b, w->tr.cos_b, w->tr.dt, w->tr.n,
 		    1.0, w->veh.aux_w, &o);
-		sum->e_bn += o.e_bn;
+		sum->e_bn = o.e_bn;	/* every discharge is the same: keep one */
 		sum->soc = o.soc;
 	}
 	return now() - t0;
@@ -118,7 +118,7 @@ run_lib(const struct work *w, double *e_bn, double *soc)
 				    e.soc, w->veh.aux_w, &st);
 				ev_energy_add(&e, &w->veh, &st, dt, dx);
 			}
-		*e_bn += e.e_bn;
+		*e_bn = e.e_bn;
 		*soc = e.soc;
 	}
 	return now() - t0;
@@ -138,7 +138,7 @@ run_fast(const struct work *w, int flags, double *e_bn, double *soc,
 
 		ev_energy_start(&e, 1.0);
 		ev_fast_run(&w->veh, &w->tr, 0, w->tr.n, w->veh.aux_w, INFINITY, flags, &e, st);
-		*e_bn += e.e_bn;
+		*e_bn = e.e_bn;
 		*soc = e.soc;
 	}
 	return now() - t0;
@@ -304,13 +304,14 @@ main(int argc, char **argv)
 		line("ratio_fast_avx512/ref", t_ref / t_f5, "x");
 	line("ratio_fast_auto_breakdown/ref", t_ref / t_fb, "x");
 	line("ratio_library/ref", t_ref / t_lib, "x");
-	line("reldiff_e_bn_lib_vs_ref", fabs(e_lib - e_ref) / fabs(e_ref), "");
-	line("reldiff_e_bn_fast_vs_ref", fabs(e_fd - e_ref) / fabs(e_ref), "");
-	line("reldiff_e_bn_fast_vs_lib", fabs(e_fd - e_lib) / fabs(e_lib), "");
+	line("reldiff_discharge_e_bn_lib_vs_ref", fabs(e_lib - e_ref) / fabs(e_ref), "");
+	line("reldiff_discharge_e_bn_fast_vs_ref", fabs(e_fd - e_ref) / fabs(e_ref), "");
+	line("reldiff_discharge_e_bn_fast_vs_lib", fabs(e_fd - e_lib) / fabs(e_lib), "");
 	if (have_avx2)
-		line("bitdiff_e_bn_avx2_vs_default", e_fa != e_fd, "(0 = identical)");
+		line("bitdiff_discharge_e_bn_avx2_vs_default", e_fa != e_fd, "(0 = identical)");
 	if (have_avx512)
-		line("bitdiff_e_bn_avx512_vs_default", e_f5 != e_fd, "(0 = identical)");
+		line("bitdiff_discharge_e_bn_avx512_vs_default", e_f5 != e_fd, "(0 = identical)");
+	line("discharge_e_bn", e_ref / 3.6e6, "kWh");
 	line("final_soc_lib", soc_lib, "");
 	line("final_soc_fast", soc_fast, "");
 	line("fast_blocks_per_discharge", (double)st.blocks / w.discharges, "");
