@@ -280,8 +280,8 @@ main(void)
 	near_rel(tr.e0, ev_pack_energy(&c.veh, 0.05, 1), 1e-15, "usable = pack energy 5..100 %%");
 	near(tr.en.soc, 0.05, 2e-4, "charge-counted SOC ends at soc_min (5 %%)");
 	near_rel(ev_energy_sum(&tr.en), tr.en.e_bn, 1e-9, "energy breakdown closes");
-	ok(tr.x[tr.n - 1] > 100e3 && tr.x[tr.n - 1] < 250e3, "sedan range %.1f km plausible",
-	    tr.x[tr.n - 1] / 1e3);
+	ok(tr.n > 0 && tr.x[tr.n - 1] > 100e3 && tr.x[tr.n - 1] < 250e3,
+	    "sedan range %.1f km plausible", tr.n > 0 ? tr.x[tr.n - 1] / 1e3 : 0.0);
 
 	o.train_n = 12;
 	o.threads = 1;
