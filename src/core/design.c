@@ -439,6 +439,13 @@ ev_run_cycle(const struct ev_params *p, const struct ev_csv *cyc, const char *na
 		elev += sin(atan(g)) * dx;
 		/* Every row of a (1 Hz) trace is kept, so plots show the trace itself. */
 		bs_push(&bs, &e, v1, elev, &st, 1);
+		if (ev_cancelled())
+			break;
+	}
+	if (ev_cancelled()) {
+		run_free(r);
+		ev_vehicle_free(&veh);
+		return ev_err_set(err, "interrupted");
 	}
 	set_energy_results(r, &e);
 	set_empty_results(r, empty_x);
