@@ -201,7 +201,7 @@ sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
 			m = 1;
 		ds = len / (double)m;
 		dts = ds / v;
-		for (j = 0; j < m; j++) {
+		for (j = 0; j < m && !ev_cancelled(); j++) {
 			/* 2.3 with a = 0: the grade is constant within a segment. */
 			ev_backward_eval(veh, v, 0, g, e->soc, aux, &st);
 			ev_energy_add(e, veh, &st, dts, ds);

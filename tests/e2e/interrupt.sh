@@ -39,6 +39,7 @@ EOS
 intr 1 long.evb
 same "$rc" 130 "script: interrupted constspeed run exits 130"
 contains "$(cat err.txt)" "long.evb:4: run: interrupted" "script: names the line it stopped"
+[ "$took" -le 2 ]; ok "script: a one-segment 100000 km run stops within 2 s (took $took s)"
 ! grep -q not-reached out.txt; ok "script: the rest of the script does not run"
 grep -q '^set mass 321 kg$' kept.evb; ok "script: the file saved before the interrupt is intact"
 ls kept.evb.tmp.* > /dev/null 2>&1; [ $? -ne 0 ]; ok "script: no temporary file left behind"
@@ -46,6 +47,7 @@ ls kept.evb.tmp.* > /dev/null 2>&1; [ $? -ne 0 ]; ok "script: no temporary file 
 intr 1 -e 'course flat 100000' -e 'sweep mass 300 400 50 run constspeed 100 km/h'
 same "$rc" 130 "sweep: interrupted script exits 130"
 contains "$(cat err.txt)" "interrupted" "sweep: says it was interrupted"
+[ "$took" -le 2 ]; ok "sweep: stops within 2 s of the signal (took $took s)"
 # At the prompt (tmux): Ctrl-C stops the run and the session keeps its runs.
 if command -v tmux > /dev/null; then
 	sock="$TESTTMP/tmux-intr.sock"
