@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "cmd.h"
+#include "dash.h"
 #include "csv.h"
 #include "design.h"
 #include "part1.h"
@@ -80,8 +81,33 @@ load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
 	return 0;
 }
 
+static int run_kind(struct session *s, const char *kind, int argc, char **argv);
+
 static int
 cmd_run_exec(struct session *s, int argc, char **argv)
+{
+	const char *kind = argv[1];
+	int i, live = 0, rc;
+
+	/* "run ... live": the run, then its replay in the full-screen view. */
+	for (i = 2; i < argc; i++)
+		if (strcmp(argv[i], "live") == 0 && strcmp(argv[i - 1], "as") != 0) {
+			if (dash_check_terminal(s) != 0)
+				return -1;
+			memmove(argv + i, argv + i + 1, (size_t)(argc - i) * sizeof *argv);
+			argc--;
+			live = 1;
+			break;
+		}
+	rc = run_kind(s, kind, argc, argv);
+	if (rc != 0 || !live)
+		return rc;
+	return dash_run(s, s->runs.last, strcmp(kind, "fullthrottle") == 0 ? 1 : 10);
+}
+
+/* Parses and performs one run; the run is stored as the last one. */
+static int
+run_kind(struct session *s, const char *kind, int argc, char **argv)
 {
 	static const char *const ft_names[] = {
 		"vmax_kmh", "t_0_60mph_s", "t_0_90mph_s", "t_0_100kmh_s",
@@ -93,7 +119,6 @@ cmd_run_exec(struct session *s, int argc, char **argv)
 	static const char *const cp_names[] = {
 		"motor_power_kW", "max_speed_kmh", "avg_speed_braking_kmh", "braking_ke_kWh", NULL
 	};
-	const char *kind = argv[1];
 	struct ev_run *r = NULL;
 	struct ev_err err;
 	struct args a;
@@ -155,7 +180,7 @@ cmd_run_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_run_entry = {
 	.name = "run",
-	.usage = "fullthrottle [DURATION]|constspeed SPEED|constpower POWER|cycle FILE|NAME [as NAME]",
+	.usage = "fullthrottle [DURATION]|constspeed SPEED|constpower POWER|cycle FILE|NAME [live] [as NAME]",
 	.summary = "simulate: full throttle, constant speed or power over the course, a speed trace",
 	.help = "fullthrottle: step the throttle (parameter throttle, default 1) from rest on a\n"
 	    "straight road of the grade parameter with the forward-looking DC motor model\n"
@@ -175,8 +200,10 @@ const struct cmd_entry cmd_run_entry = {
 	    "e_ctrl_loss_kWh e_batt_loss_kWh e_aux_kWh, which add up to energy_kWh\n"
 	    "(regen_kWh is what braking returned). Constant-speed and constant-power runs\n"
 	    "also give the braking estimates of Sec. 2.5: avg_speed_braking_kmh (psi_speed\n"
-	    "or psi_power) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit).",
+	    "or psi_power) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit).\n"
+	    "live: then replay the run full screen (speed, battery power, currents and the\n"
+	    "current/voltage limit, energy, a speed chart; keys as in dte live).",
 	.minargs = 1, .maxargs = 5,
-	.complete = { "fullthrottle|constspeed|constpower|cycle", "@cycle @file @unit", "@unit|as" },
+	.complete = { "fullthrottle|constspeed|constpower|cycle", "@cycle @file @unit", "@unit|live|as" },
 	.exec = cmd_run_exec,
 };

@@ -23,11 +23,19 @@ dash_model_init(struct dash_model *m, const struct ev_run *run, struct ev_err *e
 	m->run = run;
 	m->x = run_series_find(run, "x");
 	m->dte_true = run_series_find(run, "dte_true");
-	if (m->x == NULL || m->dte_true == NULL || m->x->n < 2)
-		return ev_err_set(err, "run \"%s\" has no x and dte_true series to show", run->name);
-	m->n = m->x->n;
-	m->t = run_series_find(run, "t");
 	m->v = run_series_find(run, "v");
+	m->dte = m->dte_true != NULL;
+	if (m->x == NULL || m->x->n < 2 || (m->dte_true == NULL && m->v == NULL))
+		return ev_err_set(err, "run \"%s\" has no x with dte_true or v series to show",
+		    run->name);
+	m->x_scale = strcmp(m->x->unit, "m") == 0 ? 1e-3 : 1;
+	m->n = m->x->n;
+	m->i_m = run_series_find(run, "i_m");
+	m->i_b = run_series_find(run, "i_b");
+	m->v_b = run_series_find(run, "v_b");
+	m->elev = run_series_find(run, "elev");
+	m->run_mode = m->dte ? NULL : run_series_find(run, "mode");
+	m->t = run_series_find(run, "t");
 	m->p_b = run_series_find(run, "p_b");
 	m->soc = run_series_find(run, "soc");
 	m->e_b = run_series_find(run, "e_b");
@@ -38,14 +46,17 @@ dash_model_init(struct dash_model *m, const struct ev_run *run, struct ev_err *e
 	/* A series of another length than x would be read out of bounds: drop it. */
 	{
 		const struct ev_series **all[] = { &m->t, &m->v, &m->p_b, &m->soc, &m->e_b,
-		    &m->temp, &m->p_aux, &m->mode, &m->segment, &m->dte_true };
+		    &m->temp, &m->p_aux, &m->mode, &m->segment, &m->dte_true, &m->i_m,
+		    &m->i_b, &m->v_b, &m->elev, &m->run_mode };
 
 		for (i = 0; i < sizeof all / sizeof all[0]; i++)
 			if (*all[i] != NULL && (*all[i])->n != m->n)
 				*all[i] = NULL;
 	}
-	if (m->dte_true == NULL)
-		return ev_err_set(err, "run \"%s\": dte_true and x differ in length", run->name);
+	if (m->dte ? m->dte_true == NULL : m->v == NULL)
+		return ev_err_set(err, "run \"%s\": its series differ in length from x", run->name);
+	if (!m->dte)
+		m->mode = m->segment = NULL;	/* a Part I "mode" is the current limit */
 	for (i = 0; i < sizeof est_names / sizeof est_names[0]; i++) {
 		const struct ev_series *s = run_series_find(run, est_names[i].series);
 
@@ -57,7 +68,8 @@ dash_model_init(struct dash_model *m, const struct ev_run *run, struct ev_err *e
 	}
 	m->shown = (1u << m->nest) - 1;
 	m->scale = 10;
-	m->e_full_kwh = m->e_b ? m->e_b->v[0] : 0;
+	/* A dte run's e_b is the energy left; a Part I run's the energy used so far. */
+	m->e_full_kwh = m->e_b && m->dte ? m->e_b->v[0] : 0;
 	return 0;
 }
 
@@ -107,7 +119,7 @@ void
 dash_model_step_km(struct dash_model *m, double dist_km)
 {
 	size_t r = (size_t)m->pos;
-	double target = m->x->v[r] + dist_km;
+	double target = m->x->v[r] + dist_km / m->x_scale;
 
 	while (r + 1 < m->n && m->x->v[r] < target)
 		r++;
@@ -157,17 +169,27 @@ dash_frame_at(const struct dash_model *m, struct dash_frame *f)
 		r = m->n - 1;
 	f->row = r;
 	f->t_s = at(m->t, r, (double)r);
-	f->x_km = m->x->v[r];
+	f->x_km = m->x->v[r] * m->x_scale;
 	f->v_kmh = at(m->v, r, 0);
 	f->p_b_kw = at(m->p_b, r, 0);
-	f->soc_pct = at(m->soc, r, 0);
-	f->e_rem_kwh = at(m->e_b, r, 0);
-	f->e_used_kwh = m->e_full_kwh - f->e_rem_kwh;
+	f->soc_pct = at(m->soc, r, NAN);
+	if (m->dte) {
+		f->e_rem_kwh = at(m->e_b, r, 0);
+		f->e_used_kwh = m->e_full_kwh - f->e_rem_kwh;
+	} else {
+		f->e_used_kwh = at(m->e_b, r, NAN);
+		f->e_rem_kwh = NAN;
+	}
+	f->i_m_a = at(m->i_m, r, NAN);
+	f->i_b_a = at(m->i_b, r, NAN);
+	f->v_b_v = at(m->v_b, r, NAN);
+	f->elev_m = at(m->elev, r, NAN);
+	f->limit = m->run_mode ? (int)m->run_mode->v[r] : 0;
 	f->temp_c = at(m->temp, r, NAN);
 	f->p_aux_kw = at(m->p_aux, r, NAN);
 	f->mode = m->mode ? (int)m->mode->v[r] : -1;
 	f->segment = m->segment ? (int)m->segment->v[r] : -1;
-	f->dte_true_km = m->dte_true->v[r];
+	f->dte_true_km = m->dte ? m->dte_true->v[r] : NAN;
 	f->nest = m->nest;
 	for (i = 0; i < m->nest; i++) {
 		f->label[i] = m->est[i].label;
@@ -184,13 +206,14 @@ void
 dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_km,
     double *y_max_km)
 {
-	double xmax = m->x->v[m->n - 1], ymax = 0;
+	const struct ev_series *main_y = m->dte ? m->dte_true : m->v;
+	double xmax = m->x->v[m->n - 1] * m->x_scale, ymax = 0;
 	size_t r, last = (size_t)m->pos;
 	int i;
 
 	memset(cells, '.', (size_t)w * (size_t)h);
 	for (r = 0; r < m->n; r++) {
-		ymax = fmax(ymax, m->dte_true->v[r]);
+		ymax = fmax(ymax, main_y->v[r]);
 		for (i = 0; i < m->nest; i++)
 			if (isfinite(m->est[i].dte->v[r]))
 				ymax = fmax(ymax, m->est[i].dte->v[r]);
@@ -199,7 +222,7 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 	 * The short-window estimators swing wildly early on; let them leave the top
 	 * rather than squash the curves that matter.
 	 */
-	if (ymax > 1.6 * m->dte_true->v[0] && m->dte_true->v[0] > 0)
+	if (m->dte && ymax > 1.6 * m->dte_true->v[0] && m->dte_true->v[0] > 0)
 		ymax = 1.6 * m->dte_true->v[0];
 	ymax = ymax > 0 ? ymax * 1.05 : 1;
 	xmax = xmax > 0 ? xmax : 1;
@@ -208,7 +231,7 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 	if (w < 1 || h < 1)
 		return;
 	for (r = 0; r <= last && r < m->n; r++) {
-		int col = (int)floor(m->x->v[r] / xmax * (w - 1) + 0.5);
+		int col = (int)floor(m->x->v[r] * m->x_scale / xmax * (w - 1) + 0.5);
 
 		/* Estimators first, so the true DTE stays visible where they agree. */
 		for (i = m->nest - 1; i >= -1; i--) {
@@ -217,7 +240,7 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 
 			if (i >= 0 && !((m->shown >> i) & 1))
 				continue;
-			y = i < 0 ? m->dte_true->v[r] : m->est[i].dte->v[r];
+			y = i < 0 ? main_y->v[r] : m->est[i].dte->v[r];
 			if (!isfinite(y) || y < 0)
 				continue;
 			row = h - 1 - (int)floor(y / ymax * (h - 1) + 0.5);

@@ -21,9 +21,11 @@ struct dash_est {
 
 struct dash_model {
 	const struct ev_run *run;
+	int dte;			/* 1: a DTE run; 0: a Part I run (no estimators) */
+	double x_scale;			/* series x to km (1, or 1e-3 when x is in m) */
 	size_t n;			/* rows */
 	const struct ev_series *t, *x, *v, *p_b, *soc, *e_b, *temp, *p_aux, *mode,
-	    *segment, *dte_true;
+	    *segment, *dte_true, *i_m, *i_b, *v_b, *elev, *run_mode;
 	struct dash_est est[DASH_MAX_EST];
 	int nest;
 	unsigned shown;			/* bit i: estimator i shown */
@@ -39,6 +41,8 @@ struct dash_frame {
 	size_t row;
 	double t_s, x_km, v_kmh, p_b_kw, soc_pct, e_used_kwh, e_rem_kwh;
 	double temp_c, p_aux_kw, dte_true_km;
+	double i_m_a, i_b_a, v_b_v, elev_m;	/* NaN when the run has none */
+	int limit;			/* fullthrottle: 1 current-, 2 voltage-limited, else 0 */
 	int mode, segment;		/* -1 when the run has none */
 	int nest;
 	const char *label[DASH_MAX_EST];
@@ -48,7 +52,11 @@ struct dash_frame {
 	int paused, done;
 };
 
-/* Binds the model to a run (kind "dte" or "discharge" with the series named in dte.h). */
+/*
+ * Binds the model to a run: a "dte" run (x, dte_true, dte_* and the discharge
+ * series) or any Part I run with t, x and v (fullthrottle, constspeed, constpower,
+ * cycle), whose chart is then speed versus distance.
+ */
 int dash_model_init(struct dash_model *m, const struct ev_run *run, struct ev_err *err);
 /* Advances by wall_dt seconds of real time at the model's scale (no-op when paused). */
 void dash_model_advance(struct dash_model *m, double wall_dt);

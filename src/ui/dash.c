@@ -97,17 +97,49 @@ draw_gauges(const struct dash_frame *f, int y, int w)
 	bar(y, 25, bw, f->v_kmh, 0, 160);
 	mvprintw(y + 1, 1, "battery    %7.1f kW   ", f->p_b_kw);
 	bar(y + 1, 25, bw, f->p_b_kw, -40, 100);
-	mvprintw(y + 2, 1, "SOC        %7.1f %%    ", f->soc_pct);
-	bar(y + 2, 25, bw, f->soc_pct, 0, 100);
-	mvprintw(y + 3, 1, "energy     %7.2f kWh used, %.2f kWh left", f->e_used_kwh,
-	    f->e_rem_kwh);
+	if (isfinite(f->soc_pct)) {
+		mvprintw(y + 2, 1, "SOC        %7.1f %%    ", f->soc_pct);
+		bar(y + 2, 25, bw, f->soc_pct, 0, 100);
+	}
+	if (isfinite(f->e_rem_kwh))
+		mvprintw(y + 3, 1, "energy     %7.2f kWh used, %.2f kWh left", f->e_used_kwh,
+		    f->e_rem_kwh);
+	else if (isfinite(f->e_used_kwh))
+		mvprintw(y + 3, 1, "energy     %7.3f kWh used", f->e_used_kwh);
 	mvprintw(y + 4, 1, "distance   %7.2f km   time %02d:%02d:%02d", f->x_km,
 	    (int)(f->t_s / 3600), (int)fmod(f->t_s / 60, 60), (int)fmod(f->t_s, 60));
 	if (isfinite(f->temp_c))
 		mvprintw(y + 5, 1, "ambient    %7.1f degC aux %5.2f kW", f->temp_c,
 		    isfinite(f->p_aux_kw) ? f->p_aux_kw : 0);
-	mvprintw(y + 6, 1, "mode  %-14s  %s", dash_mode_name(f->mode),
-	    dash_segment_name(f->segment));
+	if (f->mode >= 0)
+		mvprintw(y + 6, 1, "mode  %-14s  %s", dash_mode_name(f->mode),
+		    dash_segment_name(f->segment));
+}
+
+/* A number, or "-" when the run has no such series. */
+static void
+num_or_dash(int y, int x, const char *label, double v, const char *unit)
+{
+	if (isfinite(v))
+		mvprintw(y, x, "%-14s %9.1f %s", label, v, unit);
+	else
+		mvprintw(y, x, "%-14s %9s", label, "-");
+}
+
+/* The right-hand panel for a Part I run: the electrical operating point. */
+static void
+draw_operating_point(const struct dash_frame *f, int y, int x)
+{
+	num_or_dash(y, x, "motor current", f->i_m_a, "A");
+	num_or_dash(y + 1, x, "batt. current", f->i_b_a, "A");
+	num_or_dash(y + 2, x, "batt. voltage", f->v_b_v, "V");
+	num_or_dash(y + 3, x, "elevation", f->elev_m, "m");
+	if (f->limit == 1 || f->limit == 2) {
+		style_on(f->limit == 1 ? C_GOOD : C_BAD, A_BOLD);
+		mvprintw(y + 5, x, "%s", f->limit == 1 ? "current-limited (2.34)" :
+		    "voltage-limited (2.35)");
+		style_off(f->limit == 1 ? C_GOOD : C_BAD, A_BOLD);
+	}
 }
 
 static void
@@ -170,9 +202,12 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 				addch(' ');
 		}
 	}
-	mvprintw(y + h, 0, "      0 km%*s%.0f km", cw - 8, "", xmax);
-	mvprintw(y - 1, 0, "DTE (km) versus distance: * true DTE, 1-%d estimators as numbered",
-	    m->nest);
+	mvprintw(y + h, 0, "      0 km%*s%.3g km", cw - 8, "", xmax);
+	if (m->dte)
+		mvprintw(y - 1, 0, "DTE (km) versus distance: * true DTE, 1-%d estimators "
+		    "as numbered", m->nest);
+	else
+		mvprintw(y - 1, 0, "speed (km/h) versus distance (*)");
 }
 
 /*
@@ -232,13 +267,17 @@ draw(struct session *s, const struct dash_model *m, const char *msg)
 	dash_frame_at(m, &f);
 	style_on(C_TITLE, A_REVERSE);
 	mvprintw(0, 0, "%-*s", COLS, "");
-	mvprintw(0, 1, "evbench live DTE  %s  run %s   x%g%s%s", sess_title(s), m->run->name,
-	    f.scale, f.paused ? "  [paused]" : "", f.done ? "  [end of discharge]" : "");
+	mvprintw(0, 1, "evbench live %s  %s  run %s   x%g%s%s", m->dte ? "DTE" : "run",
+	    sess_title(s), m->run->name, f.scale, f.paused ? "  [paused]" : "",
+	    f.done ? (m->dte ? "  [end of discharge]" : "  [end of run]") : "");
 	style_off(C_TITLE, A_REVERSE);
 	/* Gauges on the left 58 %, estimators beside them: 46 + 34 columns at 80. */
 	left = COLS * 58 / 100;
 	draw_gauges(&f, 2, left);
-	draw_estimators(&f, 2, left + 1);
+	if (m->dte)
+		draw_estimators(&f, 2, left + 1);
+	else
+		draw_operating_point(&f, 2, left + 1);
 	draw_chart(m, chart_y, LINES - chart_y - 2, COLS);
 	mvprintw(LINES - 1, 0, "%s", msg && *msg ? msg :
 	    "space pause  n step  N +1 km  +/- speed  a estimators  p plot  ? help  q quit");

@@ -54,6 +54,20 @@ screen | grep -qE '^[0-9]+\.[0-9]+$'; ok "the discharge is kept as a run"
 T send-keys -t dash 'quit' Enter
 sleep 0.3
 T kill-server 2> /dev/null
+# run ... live: a Part I run replayed the same way.
+T new-session -d -s dash -x 80 -y 24 "env TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q"
+wait_for "evbench>" || true
+T send-keys -t dash 'run fullthrottle live' Enter
+wait_for "evbench live run" 100; ok "run fullthrottle live appears"
+wait_for "current-limited" 50; ok "shows the controller's current limit"
+screen | grep -q "motor current"; ok "shows the motor current"
+T send-keys -t dash 'q'
+wait_for "evbench>" 30; ok "q returns to the prompt"
+T send-keys -t dash 'quit' Enter
+sleep 0.3
+T kill-server 2> /dev/null
+out=$(evb -e 'run fullthrottle live' 2>&1 < /dev/null)
+contains "$out" "the live view needs a terminal" "run ... live refuses without a terminal"
 out=$(evb -e 'vehicle use sedan-ev; dte live' 2>&1 < /dev/null)
 contains "$out" "the live view needs a terminal" "refuses without a terminal, pointing to dte run"
 contains "$out" "use dte run" "names dte run"

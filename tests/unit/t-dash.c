@@ -90,7 +90,36 @@ main(void)
 	is_str(dash_mode_name(10), "idle", "mode 10 is idle");
 	run_free(r);
 	r = run_new("dte", NULL);
-	ok(dash_model_init(&m, r, &err) == -1, "a run without DTE series is refused");
+	ok(dash_model_init(&m, r, &err) == -1, "a run without DTE or speed series is refused");
+	run_free(r);
+
+	/* A Part I run: x in metres, speed, currents, the current/voltage limit. */
+	r = run_new("fullthrottle", "t");
+	{
+		struct ev_series *t = run_series(r, "t", "s"), *x = run_series(r, "x", "m");
+		struct ev_series *v = run_series(r, "v", "km/h"), *im = run_series(r, "i_m", "A");
+		struct ev_series *md = run_series(r, "mode", "");
+
+		for (i = 0; i <= 10; i++) {
+			series_push(t, i);
+			series_push(x, 100.0 * i);
+			series_push(v, 10.0 * i);
+			series_push(im, i < 5 ? 540 : 400);
+			series_push(md, i < 5 ? 1 : 2);
+		}
+	}
+	ok(dash_model_init(&m, r, &err) == 0 && !m.dte, "a Part I run binds in run mode");
+	m.pos = 7;
+	dash_frame_at(&m, &f);
+	near(f.x_km, 0.7, 1e-12, "x in metres shown in km");
+	ok(f.limit == 2 && f.i_m_a == 400 && f.mode == -1, "voltage-limited at row 7, no Markov mode");
+	ok(isnan(f.dte_true_km) && isnan(f.e_rem_kwh), "no DTE, no energy left in run mode");
+	dash_model_step_km(&m, 0.2);
+	dash_frame_at(&m, &f);
+	ok(f.row == 9, "N in run mode: 0.2 km = two 100 m rows");
+	dash_chart(&m, 20, 10, cells, &xm, &ym);
+	near(xm, 1.0, 1e-12, "run chart x axis in km");
+	near(ym, 105, 1e-9, "run chart y axis: speed, 5 % headroom");
 	run_free(r);
 	return tap_done();
 }
