@@ -10,8 +10,26 @@
 int
 main(int argc, char **argv)
 {
+	char *dflt[2] = { NULL, NULL };
 	int i, n = 0;
 
+	/*
+	 * Without arguments (as make check runs it), replay-NAME replays
+	 * $srcdir/tests/fuzz/corpus/NAME.
+	 */
+	if (argc == 1) {
+		const char *base = strrchr(argv[0], '/'), *src = getenv("srcdir");
+
+		base = base ? base + 1 : argv[0];
+		if (strncmp(base, "replay-", 7) != 0) {
+			printf("not ok 1 - cannot tell the corpus from the name %s\n1..1\n", base);
+			return 1;
+		}
+		dflt[1] = malloc(strlen(src ? src : ".") + strlen(base) + 32);
+		sprintf(dflt[1], "%s/tests/fuzz/corpus/%s", src ? src : ".", base + 7);
+		argv = dflt;
+		argc = 2;
+	}
 	for (i = 1; i < argc; i++) {
 		struct dirent **ents;
 		int k, m = scandir(argv[i], &ents, NULL, alphasort);
@@ -46,5 +64,6 @@ main(int argc, char **argv)
 		free(ents);
 	}
 	printf("1..%d\n", n);
-	return 0;
+	free(dflt[1]);
+	return n > 0 ? 0 : 1;
 }
