@@ -1,7 +1,4 @@
-/*
- * Replays fuzz corpus files through a target: a TAP line per file. Without
- * arguments, replay-NAME replays $srcdir/tests/fuzz/corpus/NAME (as make check runs it).
- */
+/* Replays fuzz corpus files through a target: a TAP line per file. */
 #include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,18 +10,23 @@
 int
 main(int argc, char **argv)
 {
-	int i, n = 0;
 	char *dflt[2] = { NULL, NULL };
+	int i, n = 0;
 
-	if (argc < 2) {
-		const char *base = strrchr(argv[0], '/') ? strrchr(argv[0], '/') + 1 : argv[0];
-		const char *top = getenv("srcdir") ? getenv("srcdir") : ".";
+	/*
+	 * Without arguments (as make check runs it), replay-NAME replays
+	 * $srcdir/tests/fuzz/corpus/NAME.
+	 */
+	if (argc == 1) {
+		const char *base = strrchr(argv[0], '/'), *src = getenv("srcdir");
 
-		/* libtool-free automake names the program replay-NAME (maybe .exe). */
-		if (strncmp(base, "replay-", 7) == 0)
-			base += 7;
-		dflt[1] = malloc(strlen(top) + strlen(base) + 32);
-		sprintf(dflt[1], "%s/tests/fuzz/corpus/%.*s", top, (int)strcspn(base, "."), base);
+		base = base ? base + 1 : argv[0];
+		if (strncmp(base, "replay-", 7) != 0) {
+			printf("not ok 1 - cannot tell the corpus from the name %s\n1..1\n", base);
+			return 1;
+		}
+		dflt[1] = malloc(strlen(src ? src : ".") + strlen(base) + 32);
+		sprintf(dflt[1], "%s/tests/fuzz/corpus/%s", src ? src : ".", base + 7);
 		argv = dflt;
 		argc = 2;
 	}
@@ -63,6 +65,5 @@ main(int argc, char **argv)
 	}
 	printf("1..%d\n", n);
 	free(dflt[1]);
-	/* An empty corpus replays nothing: that is a broken test, not a pass. */
 	return n > 0 ? 0 : 1;
 }
