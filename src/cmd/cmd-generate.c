@@ -139,6 +139,11 @@ cmd_generate_exec(struct session *s, int argc, char **argv)
 	series_reserve(st, ms->n);
 	x = 0;
 	for (i = 0; i < ms->n; i++) {
+		/* Storing millions of samples takes seconds too: Ctrl-C stops it as well. */
+		if ((i & 0xffff) == 0 && sess_interrupted(s)) {
+			run_free(r);
+			return sess_error(s, "interrupted");
+		}
 		if (i > 0)
 			x += 0.5 * (ms->v[i] + ms->v[i - 1]);
 		series_push(st, (double)i);

@@ -1,7 +1,7 @@
 # End-to-end tests of dte study shards and dte merge (merge(shards) == one study), and
 # of Ctrl-C during a long study (stops it, keeps the session, leaves no shard file).
 . "$srcdir/tests/bin/testlib.sh"
-cd "$TESTTMP" || exit 1
+mkdir -p "$TESTTMP/dte-shard" && cd "$TESTTMP/dte-shard" || exit 1
 pre="vehicle use sedan-ev"
 evb -e "$pre; dte train 6 seed=2; dte save m.dte" > /dev/null; ok "a small model trained and saved"
 
