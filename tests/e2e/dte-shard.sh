@@ -25,6 +25,15 @@ cmp -s one-s.csv merged-s.csv; ok "merge(shards) == dte study 40: per-discharge 
 grep -q '^regr_better_frac,' merged.csv && grep -q '^paired_t_p,' merged.csv; ok "merged results include regr_better_frac and paired_t_p"
 contains "$(evb -e "dte merge s*.dte as m; result discharges from m")" "40" "merge expands s*.dte"
 
+# Without dte load every shard trains first; training is deterministic from the session
+# seed, so fresh sessions train the same model and their shards merge.
+for i in 0 1; do
+	evb -e "$pre; set dte.train_n 4; dte study 6 seed=3 shard=$i/2 out=t$i.dte" > /dev/null 2>&1
+done
+evb -e "$pre; set dte.train_n 4; dte study 6 seed=3 as one; export results t-one.csv from one" > /dev/null 2>&1
+evb -e "dte merge t0.dte t1.dte as m; export results t-merged.csv from m" > /dev/null
+cmp -s t-one.csv t-merged.csv; ok "shards that each trained their own model merge into the single run"
+
 # Refusals, each naming what is wrong.
 out=$(evb -e "dte merge s0.dte s1.dte" 2>&1)
 contains "$out" "missing 1 of 3 shards: 2" "a missing shard is named"
