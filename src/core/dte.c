@@ -1194,12 +1194,6 @@ dte_acc_free(struct dte_acc *s)
 	free(s);
 }
 
-double
-dte_acc_count(const struct dte_acc *s)
-{
-	return s->n;
-}
-
 void
 dte_acc_add(struct dte_acc *s, const struct dte_rec *r, struct ev_run *run)
 {

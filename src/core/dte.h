@@ -234,8 +234,6 @@ struct dte_acc;
 struct dte_acc *dte_acc_new(size_t series_cap);
 /* Adds one record; the first series_cap also go into run's per-discharge series. */
 void dte_acc_add(struct dte_acc *a, const struct dte_rec *r, struct ev_run *run);
-/* Records added so far. */
-double dte_acc_count(const struct dte_acc *a);
 /* The study's results (at least two records). */
 void dte_acc_results(const struct dte_acc *a, struct ev_run *run);
 void dte_acc_free(struct dte_acc *a);
