@@ -1434,6 +1434,20 @@ dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *c
 	*count = b - a;
 }
 
+/*
+ * Shard file, text, one item per line ('#' lines are comments):
+ *   # evbench dte shard 1 ...      first line, the format and its version
+ *   n N                            discharges of the whole study
+ *   seed S                         the study's seed (streams seed/ACTUAL/index)
+ *   shard I/K                      this file is block I (0-based) of K
+ *   range FIRST COUNT              its indices, FIRST = floor(I N/K)
+ *   temps LO HI                    degC, C99 hex floats
+ *   hash_params|hash_model|hash_source HEX   FNV-1a fingerprints (see dte.h)
+ *   r INDEX f1 .. f26              one per discharge, in index order (rec_line)
+ *   end COUNT                      written last: a file without it is truncated
+ * Reals are C99 hex floats (%a), so every record reads back to the same bits and
+ * the merged sums are those of one study.
+ */
 #define SHARD_MAGIC "# evbench dte shard 1"
 
 /* One record line: exact numbers as C99 hex floats. */
