@@ -80,7 +80,7 @@ main(void)
 	ok(f.done && f.row == 100, "advance stops at the end of the discharge");
 	dash_chart(&m, 20, 10, cells, &xm, &ym);
 	near(xm, 100, 0, "chart x axis to 100 km");
-	near(ym, 115.5, 1e-9, "chart y axis 5 % above the highest estimate (110 km)");
+	near(ym, 115.5, 1e-9, "chart y axis 5 %% above the highest estimate (110 km)");
 	for (i = 0; i < 200; i++) {
 		stars += cells[i] == '*';
 		ones += cells[i] == '1';
@@ -119,7 +119,7 @@ main(void)
 	ok(f.row == 9, "N in run mode: 0.2 km = two 100 m rows");
 	dash_chart(&m, 20, 10, cells, &xm, &ym);
 	near(xm, 1.0, 1e-12, "run chart x axis in km");
-	near(ym, 105, 1e-9, "run chart y axis: speed, 5 % headroom");
+	near(ym, 105, 1e-9, "run chart y axis: speed, 5 %% headroom");
 	run_free(r);
 	return tap_done();
 }
