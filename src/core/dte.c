@@ -1496,8 +1496,15 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 		} else if (strcmp(key, "end") == 0)
 			ok = hrow == nm.hist.n && hrow > 0;
 		if (!ok) {
-			ev_err_set(err, "%s:%d: malformed or unexpected line \"%.40s\" (expected "
-			    "a dte model written by dte save)", path, lineno, line);
+			char shown[41];
+			int k;
+
+			/* Show the line, but never raw binary bytes. */
+			for (k = 0; k < 40 && line[k] != '\0'; k++)
+				shown[k] = line[k] >= 0x20 && line[k] < 0x7f ? line[k] : '?';
+			shown[k] = '\0';
+			ev_err_set(err, "%s:%d: malformed or unexpected line \"%s\" (expected "
+			    "a dte model written by dte save)", path, lineno, shown);
 			goto out;
 		}
 		seen |= strcmp(key, "end") == 0 ? 1 : strcmp(key, "model") == 0 ? 2 :

@@ -15,10 +15,11 @@ for f in *.evb; do
 	want_status=$(sed -n 's/^# expect-status: //p' "$f")
 	want_err=$(sed -n 's/^# expect-stderr: //p' "$f")
 	opts=$(sed -n 's/^# options: //p' "$f")
+	envs=$(sed -n 's/^# env: //p' "$f")
 	[ -n "$opts" ] || opts="-n -q"
 	name=${f%.evb}
 	# shellcheck disable=SC2086
-	timeout $limit "$EVBENCH" $opts "$f" > out.txt 2> err.txt
+	env $envs timeout $limit "$EVBENCH" $opts "$f" > out.txt 2> err.txt
 	rc=$?
 	[ $rc -ne 124 ]; ok "$name: finishes within $limit s"
 	[ $rc -lt 128 ]; ok "$name: no signal (exit $rc)"
