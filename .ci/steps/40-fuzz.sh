@@ -1,11 +1,12 @@
-# Fuzz each target with libFuzzer for a bounded time, starting from its corpus.
+# Fuzz each target with libFuzzer for a bounded time (30 s each, FUZZ_SECONDS),
+# starting from its corpus.
 # A crash fails CI; its input is printed so it can become a regression test.
 set -e
 cd "$CI_ROOT"
 command -v clang > /dev/null || apt-get install -y -qq clang > /dev/null
 dir=$(mktemp -d)
 tests/fuzz/build-fuzzers.sh "$dir" > "$dir/build.log" 2>&1 || { cat "$dir/build.log"; exit 1; }
-secs=${FUZZ_SECONDS:-20}
+secs=${FUZZ_SECONDS:-30}
 rc=0
 for f in "$dir"/fuzz-*; do
 	[ -x "$f" ] || continue
