@@ -769,7 +769,7 @@ cons_at(const struct ev_vehicle *veh, double v, double grade, double soc, double
 	struct ev_bstep st;
 
 	ev_backward_eval(veh, v, 0, grade, soc, aux, &st);
-	*infeasible += st.infeasible;
+	*infeasible += st.infeasible != 0;
 	return st.p_bn / v;
 }
 

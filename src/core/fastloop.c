@@ -471,57 +471,6 @@ find_seg(const struct ev_vehicle *veh, double s, struct fseg *g)
 	g->b_lo = j >= 1 ? ks * (c->y[j] - c->y[j - 1]) / (c->x[j] - c->x[j - 1]) : 0;
 }
 
-/*
- * One step exactly as ev_backward_eval (with the grade's sine and cosine given), so
- * that ev_energy_add can add it. Returns 1 for a motor, 2 for a battery infeasibility
- * (3 both), 0 if feasible.
- */
-static int
-exact_eval(const struct ev_vehicle *veh, double v, double a, double sb, double cb,
-    double soc, double aux_w, struct ev_bstep *o)
-{
-	double va = v + veh->wind, eta_m;
-	int why = 0;
-
-	memset(o, 0, sizeof *o);
-	o->p_aero = 0.5 * veh->rho * veh->cda * va * fabs(va) * v;
-	o->p_roll = veh->m * veh->g * veh->crr * cb * v;
-	o->p_grade = veh->m * veh->g * sb * v;
-	o->p_inertia = (veh->m + veh->m_w / 2) * a * v;
-	o->f_w = veh->m * a + 0.5 * veh->rho * veh->cda * va * fabs(va) +
-	    veh->m * veh->g * veh->crr * cb + veh->m * veh->g * sb;
-	o->omega_m = veh->z * v / veh->r_w;
-	o->tau_m = (veh->m_w / 2 * a + o->f_w) * veh->r_w / (veh->z * veh->eta_d);
-	o->p_wheel = o->p_aero + o->p_roll + o->p_grade + o->p_inertia;
-	if (o->p_wheel >= 0) {
-		o->p_motor_out = o->p_wheel / veh->eta_d;
-		eta_m = ev_motor_efficiency(veh, o->tau_m, o->omega_m, &o->outside_map);
-		o->p_elec = o->p_motor_out / (eta_m * veh->eta_mc);
-		o->loss_drive = o->p_motor_out - o->p_wheel;
-		o->loss_motor = o->p_motor_out / eta_m - o->p_motor_out;
-		o->loss_ctrl = o->p_elec - o->p_motor_out / eta_m;
-		if (o->p_motor_out > veh->p_motor_max)
-			why |= 1;
-	} else {
-		double r = soc < 1 ? veh->regen_eff : 0;
-
-		o->p_motor_out = o->p_wheel * veh->eta_d;
-		o->p_regen = -o->p_wheel * r;
-		o->p_brake = -o->p_wheel - o->p_regen;
-		o->p_elec = -o->p_regen;
-	}
-	o->p_aux = aux_w;
-	o->p_batt = o->p_elec + aux_w;
-	o->v_bn = ev_pack_ocv(veh, soc);
-	if (ev_battery_current(o->v_bn, veh->r_b, o->p_batt, &o->i_b) != 0)
-		why |= 2;
-	o->infeasible = why != 0;
-	o->loss_batt = o->i_b * o->i_b * veh->r_b;
-	o->p_bn = o->v_bn * o->i_b;
-	o->v_b = o->v_bn - o->i_b * veh->r_b;
-	return why;
-}
-
 /* Copies the breakdown sums (which exact steps add) from one record to another. */
 static void
 copy_breakdown(struct ev_energy *to, const struct ev_energy *from)
@@ -651,8 +600,9 @@ ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr, size_t
 			struct ev_bstep s;
 			int why;
 
-			why = exact_eval(veh, tr->v[n], tr->a[n], tr->sin_b[n], tr->cos_b[n],
+			ev_backward_eval_trig(veh, tr->v[n], tr->a[n], tr->sin_b[n], tr->cos_b[n],
 			    e->soc, aux_w, &s);
+			why = s.infeasible;
 			if (s.p_bn > 0 && e->e_bn + s.p_bn * tr->dt[n] >= e_limit) {
 				if (!bd)
 					copy_breakdown(e, &keep);

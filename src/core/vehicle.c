@@ -130,15 +130,24 @@ void
 ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
     double soc, double aux_w, struct ev_bstep *o)
 {
-	double beta = atan(grade), va = v + veh->wind, eta_m, p_avail;
+	double beta = atan(grade);
+
+	ev_backward_eval_trig(veh, v, a, sin(beta), cos(beta), soc, aux_w, o);
+}
+
+void
+ev_backward_eval_trig(const struct ev_vehicle *veh, double v, double a, double sin_b,
+    double cos_b, double soc, double aux_w, struct ev_bstep *o)
+{
+	double va = v + veh->wind, eta_m;
 
 	memset(o, 0, sizeof *o);
 	o->p_aero = 0.5 * veh->rho * veh->cda * va * fabs(va) * v;
-	o->p_roll = veh->m * veh->g * veh->crr * cos(beta) * v;
-	o->p_grade = veh->m * veh->g * sin(beta) * v;
+	o->p_roll = veh->m * veh->g * veh->crr * cos_b * v;
+	o->p_grade = veh->m * veh->g * sin_b * v;
 	o->p_inertia = (veh->m + veh->m_w / 2) * a * v;
 	o->f_w = veh->m * a + 0.5 * veh->rho * veh->cda * va * fabs(va) +
-	    veh->m * veh->g * veh->crr * cos(beta) + veh->m * veh->g * sin(beta);
+	    veh->m * veh->g * veh->crr * cos_b + veh->m * veh->g * sin_b;
 	o->omega_m = veh->z * v / veh->r_w;					/* 2.13 */
 	o->tau_m = (veh->m_w / 2 * a + o->f_w) * veh->r_w / (veh->z * veh->eta_d);	/* 2.12 */
 	o->p_wheel = o->p_aero + o->p_roll + o->p_grade + o->p_inertia;
@@ -150,7 +159,7 @@ ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
 		o->loss_motor = o->p_motor_out / eta_m - o->p_motor_out;
 		o->loss_ctrl = o->p_elec - o->p_motor_out / eta_m;
 		if (o->p_motor_out > veh->p_motor_max)
-			o->infeasible = 1;
+			o->infeasible |= EV_INFEASIBLE_MOTOR;
 	} else {
 		/* Braking: regen_eff of it reaches the battery, the rest is lost. */
 		double r = soc < 1 ? veh->regen_eff : 0;
@@ -163,9 +172,8 @@ ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
 	o->p_aux = aux_w;
 	o->p_batt = o->p_elec + aux_w;
 	o->v_bn = ev_pack_ocv(veh, soc);
-	p_avail = o->p_batt;
-	if (ev_battery_current(o->v_bn, veh->r_b, p_avail, &o->i_b) != 0)
-		o->infeasible = 1;
+	if (ev_battery_current(o->v_bn, veh->r_b, o->p_batt, &o->i_b) != 0)
+		o->infeasible |= EV_INFEASIBLE_BATTERY;
 	o->loss_batt = o->i_b * o->i_b * veh->r_b;
 	o->p_bn = o->v_bn * o->i_b;						/* 2.20 */
 	o->v_b = o->v_bn - o->i_b * veh->r_b;					/* 2.33 */
@@ -263,7 +271,7 @@ ev_energy_add(struct ev_energy *e, const struct ev_vehicle *veh,
 	if (s->p_bn < e->p_bn_min)
 		e->p_bn_min = s->p_bn;
 	e->steps++;
-	e->infeasible += s->infeasible;
+	e->infeasible += s->infeasible != 0;
 	e->outside_map += s->outside_map;
 }
 

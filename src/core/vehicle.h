@@ -72,9 +72,12 @@ struct ev_bstep {
 	double loss_batt;	/* I^2 R_b */
 	double p_bn;		/* V_bn I_b: drawn from the cells incl. losses, eq. 2.20 */
 	double i_b, v_bn, v_b;	/* pack current, open-circuit and terminal voltage */
-	int infeasible;		/* battery or motor cannot deliver */
+	int infeasible;		/* EV_INFEASIBLE_* bits: motor or battery cannot deliver */
 	int outside_map;	/* motor map was asked outside its table */
 };
+
+#define EV_INFEASIBLE_MOTOR 0x1	/* above p_motor_max */
+#define EV_INFEASIBLE_BATTERY 0x2	/* above V_bn^2 / 4 R_b */
 
 /*
  * Evaluates the models at speed v (m/s), acceleration a (m/s^2), road grade
@@ -83,6 +86,9 @@ struct ev_bstep {
  */
 void ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
     double soc, double aux_w, struct ev_bstep *out);
+/* The same with the road angle's sine and cosine given (prepared traces, fastloop.c). */
+void ev_backward_eval_trig(const struct ev_vehicle *veh, double v, double a,
+    double sin_b, double cos_b, double soc, double aux_w, struct ev_bstep *out);
 
 /*
  * The step from speed v0 to v1 over dt seconds: evaluated at the mean speed with
