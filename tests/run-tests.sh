@@ -21,7 +21,7 @@ mkdir -p "$builddir/tests"
 
 run_one() { # name, command...
 	name=$1; shift
-	out="$tmp/out.txt"
+	out="$tmp/.runner-capture.txt"  # not a name a test would use in $TESTTMP
 	"$@" > "$out" 2>&1
 	rc=$?
 	np=$(grep -c '^ok ' "$out")
