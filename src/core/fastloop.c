@@ -146,7 +146,7 @@ prefix_sum(const double *restrict du, double *restrict s)
 static inline __attribute__((always_inline)) int
 block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
     const double *restrict a, const double *restrict sb, const double *restrict cb,
-    const double *restrict dt, double s0, int bd, struct fsum *o)
+    const double *restrict dt, double s0, int bd, struct fsum *o, double *restrict ob)
 {
 	double pp[B], i0[B], gd[B], id[B], du[B], cur[B], vv[B], sa[B + 1], sc[B + 1];
 	double lt[LANES] = {0}, lx[LANES] = {0}, lm[LANES] = {0}, ln[LANES] = {0};
@@ -289,6 +289,13 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 		if (!(lo >= g->lo && hi < g->hi && hi < 1 - SOC_FULL_MARGIN))
 			return -1;
 	}
+	if (ob != NULL) {
+		/* Per-step P_bn (the product the sums used) and soc after the step. */
+		for (i = 0; i < B; i++) {
+			ob[i] = vv[i] * cur[i];
+			ob[B + i] = s0 - s1[i + 1];
+		}
+	}
 	o->e_bn = lane_sum(lbn);
 	o->t = lane_sum(lt);
 	o->x = lane_sum(lx);
@@ -318,7 +325,7 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 
 #define BLOCK_ARGS const struct fk *k, const struct fseg *g, const double *restrict v, \
 	const double *restrict a, const double *restrict sb, const double *restrict cb, \
-	const double *restrict dt, double s0, struct fsum *o
+	const double *restrict dt, double s0, struct fsum *o, double *restrict ob
 #define BLOCK_PASS k, g, v, a, sb, cb, dt, s0
 
 typedef int (*block_fn)(BLOCK_ARGS);
@@ -326,13 +333,13 @@ typedef int (*block_fn)(BLOCK_ARGS);
 static int
 block_base0(BLOCK_ARGS)
 {
-	return block_impl(BLOCK_PASS, 0, o);
+	return block_impl(BLOCK_PASS, 0, o, ob);
 }
 
 static int
 block_base1(BLOCK_ARGS)
 {
-	return block_impl(BLOCK_PASS, 1, o);
+	return block_impl(BLOCK_PASS, 1, o, ob);
 }
 
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
@@ -341,26 +348,26 @@ block_base1(BLOCK_ARGS)
 static __attribute__((target("avx2"))) int
 block_avx2_0(BLOCK_ARGS)
 {
-	return block_impl(BLOCK_PASS, 0, o);
+	return block_impl(BLOCK_PASS, 0, o, ob);
 }
 
 static __attribute__((target("avx2"))) int
 block_avx2_1(BLOCK_ARGS)
 {
-	return block_impl(BLOCK_PASS, 1, o);
+	return block_impl(BLOCK_PASS, 1, o, ob);
 }
 
 /* AVX-512 implies FMA; fastloop.c is built with -ffp-contract=off, so no fusing. */
 static __attribute__((target("avx512f"))) int
 block_avx512_0(BLOCK_ARGS)
 {
-	return block_impl(BLOCK_PASS, 0, o);
+	return block_impl(BLOCK_PASS, 0, o, ob);
 }
 
 static __attribute__((target("avx512f"))) int
 block_avx512_1(BLOCK_ARGS)
 {
-	return block_impl(BLOCK_PASS, 1, o);
+	return block_impl(BLOCK_PASS, 1, o, ob);
 }
 #endif
 
@@ -521,6 +528,17 @@ ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr, size_t
     size_t to, double aux_w, double e_limit, int flags, struct ev_energy *e,
     struct ev_fast_stats *st)
 {
+	return ev_fast_run_steps(veh, tr, from, to, aux_w, e_limit, flags, e, st, NULL,
+	    NULL);
+}
+
+size_t
+ev_fast_run_steps(const struct ev_vehicle *veh, const struct ev_fast_trace *tr,
+    size_t from, size_t to, double aux_w, double e_limit, int flags,
+    struct ev_energy *e, struct ev_fast_stats *st, double *p_bn, double *soc)
+{
+	double obuf[2 * B];
+	double *ob = p_bn != NULL || soc != NULL ? obuf : NULL;
 	struct ev_fast_stats dummy;
 	struct fk k;
 	int bd = (flags & EV_FAST_BREAKDOWN) != 0;
@@ -583,9 +601,13 @@ ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr, size_t
 			}
 			find_seg(veh, e->soc, &g);
 			if (e->soc < 1 - SOC_FULL_MARGIN &&
-			    fn(&k, &g, pv, pa, psb, pcb, pdt, e->soc, &o) == 0 &&
+			    fn(&k, &g, pv, pa, psb, pcb, pdt, e->soc, &o, ob) == 0 &&
 			    !(o.e_bn > 0 && e->e_bn + o.e_bn >= e_limit - 1e-9 * fabs(e_limit))) {
 				commit(e, &o, m, bd);
+				if (p_bn != NULL)
+					memcpy(p_bn + i, obuf, m * sizeof *p_bn);
+				if (soc != NULL)
+					memcpy(soc + i, obuf + B, m * sizeof *soc);
 				st->blocks++;
 				st->iterations += o.iters;
 				st->infeasible_motor += (long)o.inf_motor;
@@ -609,6 +631,10 @@ ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr, size_t
 				return n;
 			}
 			ev_energy_add(e, veh, &s, tr->dt[n], tr->v[n] * tr->dt[n]);
+			if (p_bn != NULL)
+				p_bn[n] = s.p_bn;
+			if (soc != NULL)
+				soc[n] = e->soc;
 			st->exact_steps++;
 			st->infeasible_motor += (why & 1) != 0;
 			st->infeasible_batt += (why & 2) != 0;

@@ -71,6 +71,15 @@ size_t ev_fast_run(const struct ev_vehicle *veh, const struct ev_fast_trace *tr,
     struct ev_energy *e, struct ev_fast_stats *st);
 
 /*
+ * ev_fast_run, also giving each step's battery power P_bn (W) in p_bn[n] and the
+ * state of charge at its end in soc[n] for the steps n in [from, returned index),
+ * indexed like tr; either may be NULL. The sums are the same bits as ev_fast_run's.
+ */
+size_t ev_fast_run_steps(const struct ev_vehicle *veh, const struct ev_fast_trace *tr,
+    size_t from, size_t to, double aux_w, double e_limit, int flags,
+    struct ev_energy *e, struct ev_fast_stats *st, double *p_bn, double *soc);
+
+/*
  * The block kernel is compiled for baseline x86-64 (SSE2), AVX2 and AVX-512 from the
  * same source, with the same operations in the same order and no FMA contraction, so
  * all give the same bits; the widest the CPU runs is used. ev_fast_kernel names the

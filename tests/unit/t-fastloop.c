@@ -229,6 +229,38 @@ main(void)
 		ev_fast_run(&veh, &tr, k + 1000, tr.n, veh.aux_w, INFINITY, 0, &ec, NULL);
 		near_rel(ec.e_bn, ref.e_bn, 1e-11, "chunks add up to the whole run");
 	}
+
+	/* Per-step outputs: the same sums, and each step as the library's loop gives it. */
+	{
+		double *pb = malloc(tr.n * sizeof(double)), *sc = malloc(tr.n * sizeof(double));
+		double worst_p = 0, worst_s = 0, sum = 0, scale = 0;
+		struct ev_energy eo, el;
+		size_t i;
+
+		ev_energy_start(&eo, 1);
+		ev_fast_run_steps(&veh, &tr, 0, tr.n, veh.aux_w, INFINITY, EV_FAST_BREAKDOWN, &eo,
+		    NULL, pb, sc);
+		ok(memcmp(&eo, &e, sizeof e) == 0, "per-step outputs: the sums are the same bits");
+		ev_energy_start(&el, 1);
+		for (i = 0; i < tr.n; i++) {
+			struct ev_bstep s;
+			double dx = ev_backward_interval(&veh, c.v[i], c.v[i + 1], 1, c.g[i],
+			    el.soc, veh.aux_w, &s);
+
+			ev_energy_add(&el, &veh, &s, 1, dx);
+			worst_p = fmax(worst_p, fabs(pb[i] - s.p_bn));
+			scale = fmax(scale, fabs(s.p_bn));
+			worst_s = fmax(worst_s, fabs(sc[i] - el.soc));
+			sum += pb[i];
+		}
+		ok(worst_p <= 1e-11 * scale, "per-step P_bn as the library's within %.1e W "
+		    "(peak %.0f W)", worst_p, scale);
+		ok(worst_s <= 1e-12, "per-step soc as the library's within %.1e", worst_s);
+		ok(sc[tr.n - 1] == eo.soc, "the last step's soc is the final soc");
+		near_rel(sum, eo.e_bn, 1e-12, "per-step P_bn dt add up to e_bn");
+		free(pb);
+		free(sc);
+	}
 	ev_fast_trace_free(&tr);
 
 	/* A rolling road (+-6 %): traction, regeneration and grade terms. */
