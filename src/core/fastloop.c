@@ -330,55 +330,40 @@ block_impl(const struct fk *k, const struct fseg *g, const double *restrict v,
 
 typedef int (*block_fn)(BLOCK_ARGS);
 
-static int
-block_base0(BLOCK_ARGS)
-{
-	return block_impl(BLOCK_PASS, 0, o, ob);
-}
+/*
+ * The four variants of one kernel: without and with the breakdown sums, each
+ * without and with the per-step outputs (the no-output ones pass a constant NULL,
+ * so their loops carry nothing for it).
+ */
+#define BLOCK_VARIANTS(name, attr) \
+	static attr int name##_0(BLOCK_ARGS) \
+	{ (void)ob; return block_impl(BLOCK_PASS, 0, o, NULL); } \
+	static attr int name##_1(BLOCK_ARGS) \
+	{ (void)ob; return block_impl(BLOCK_PASS, 1, o, NULL); } \
+	static attr int name##_0o(BLOCK_ARGS) \
+	{ return block_impl(BLOCK_PASS, 0, o, ob); } \
+	static attr int name##_1o(BLOCK_ARGS) \
+	{ return block_impl(BLOCK_PASS, 1, o, ob); }
+#define BLOCK_TABLE(name) { name##_0, name##_1, name##_0o, name##_1o }
 
-static int
-block_base1(BLOCK_ARGS)
-{
-	return block_impl(BLOCK_PASS, 1, o, ob);
-}
+BLOCK_VARIANTS(block_base, )
 
 #if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__)
 #define HAVE_AVX2_KERNEL 1
 /* The same source for AVX2 (no FMA: contraction would change the bits). */
-static __attribute__((target("avx2"))) int
-block_avx2_0(BLOCK_ARGS)
-{
-	return block_impl(BLOCK_PASS, 0, o, ob);
-}
-
-static __attribute__((target("avx2"))) int
-block_avx2_1(BLOCK_ARGS)
-{
-	return block_impl(BLOCK_PASS, 1, o, ob);
-}
-
+BLOCK_VARIANTS(block_avx2, __attribute__((target("avx2"))))
 /* AVX-512 implies FMA; fastloop.c is built with -ffp-contract=off, so no fusing. */
-static __attribute__((target("avx512f"))) int
-block_avx512_0(BLOCK_ARGS)
-{
-	return block_impl(BLOCK_PASS, 0, o, ob);
-}
-
-static __attribute__((target("avx512f"))) int
-block_avx512_1(BLOCK_ARGS)
-{
-	return block_impl(BLOCK_PASS, 1, o, ob);
-}
+BLOCK_VARIANTS(block_avx512, __attribute__((target("avx512f"))))
 #endif
 
 static const struct {
 	const char *name;
-	block_fn fn[2];		/* without, with the breakdown sums */
+	block_fn fn[4];		/* breakdown sums (1) + per-step outputs (2) */
 } kernels[] = {
-	{ "default", { block_base0, block_base1 } },
+	{ "default", BLOCK_TABLE(block_base) },
 #ifdef HAVE_AVX2_KERNEL
-	{ "avx2", { block_avx2_0, block_avx2_1 } },
-	{ "avx512", { block_avx512_0, block_avx512_1 } },
+	{ "avx2", BLOCK_TABLE(block_avx2) },
+	{ "avx512", BLOCK_TABLE(block_avx512) },
 #endif
 };
 
@@ -539,14 +524,15 @@ ev_fast_run_steps(const struct ev_vehicle *veh, const struct ev_fast_trace *tr,
 {
 	double obuf[2 * B];
 	double *ob = p_bn != NULL || soc != NULL ? obuf : NULL;
+	block_fn fn;
 	struct ev_fast_stats dummy;
 	struct fk k;
 	int bd = (flags & EV_FAST_BREAKDOWN) != 0;
 	int exact = (flags & EV_FAST_EXACT) || veh->map != NULL || !(veh->r_b >= 0) ||
 	    !(veh->q_pack > 0);
-	block_fn fn = kernels[kernel_index()].fn[bd];
 	size_t i = from;
 
+	fn = kernels[kernel_index()].fn[bd + (ob != NULL ? 2 : 0)];
 	if (st == NULL) {
 		memset(&dummy, 0, sizeof dummy);
 		st = &dummy;
