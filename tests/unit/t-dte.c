@@ -146,6 +146,60 @@ same_runs(const struct ev_run *a, const struct ev_run *b)
 	return 1;
 }
 
+/* A pulsing source: off s at rest, then 20 s of 1.5 m/s^2 and 20 s of -1.5 m/s^2. */
+struct pulse {
+	long k, off;
+};
+
+static int
+pulse_next(void *ctx, double *v, int *mode, int *seg, struct ev_err *err)
+{
+	struct pulse *q = ctx;
+	long u = q->k++ - q->off, ph = u % 40;
+
+	(void)err;
+	*v = u < 0 ? 0 : 1.5 * (double)(ph <= 20 ? ph : 40 - ph);
+	*mode = 5;
+	*seg = 0;
+	return 0;
+}
+
+/*
+ * The discharge loop as it was before the fast kernel: step by step, the last
+ * partial second emptying the battery. Returns the points; *t, *x at the end.
+ */
+static size_t
+exact_discharge(const struct dte_conf *c, long off, double temp, double *t, double *x)
+{
+	struct pulse q = { 0, off };
+	struct ev_energy en;
+	double v0, v1, eb = ev_pack_energy(&c->veh, c->veh.soc_min, 1), aux;
+	int mode, seg;
+	size_t k;
+
+	aux = dte_aux_power(c, temp);
+	ev_energy_start(&en, 1);
+	*t = *x = 0;
+	pulse_next(&q, &v0, &mode, &seg, NULL);
+	for (k = 1;; k++) {
+		struct ev_bstep st;
+		double dx, de, f = 1;
+
+		pulse_next(&q, &v1, &mode, &seg, NULL);
+		dx = ev_backward_interval(&c->veh, v0, v1, 1, 0, en.soc, aux, &st);
+		de = st.p_bn;
+		if (de > 0 && de >= eb)
+			f = eb / de;
+		ev_energy_add(&en, &c->veh, &st, f, dx * f);
+		*t += f;
+		*x += dx * f;
+		eb = f < 1 || de >= eb ? 0 : eb - de;
+		v0 = v1;
+		if (eb <= 0)
+			return k + 1;
+	}
+}
+
 int
 main(void)
 {
@@ -282,6 +336,39 @@ main(void)
 	near_rel(ev_energy_sum(&tr.en), tr.en.e_bn, 1e-9, "energy breakdown closes");
 	ok(tr.n > 0 && tr.x[tr.n - 1] > 100e3 && tr.x[tr.n - 1] < 250e3,
 	    "sedan range %.1f km plausible", tr.n > 0 ? tr.x[tr.n - 1] / 1e3 : 0.0);
+
+	/*
+	 * The fast-kernel discharge ends where the step-by-step loop ends, whatever
+	 * the phase of a strongly regenerating profile at the end (some phases empty
+	 * the battery inside a block that regeneration later brings back under the
+	 * limit: that chunk must be redone step by step).
+	 */
+	{
+		long off, bad_n = 0;
+		double worst_t = 0, worst_x = 0;
+
+		for (off = 0; off < 64; off++) {
+			struct pulse q = { 0, off };
+			struct dte_source ps = { -1, pulse_next, NULL, &q };
+			struct dte_trace pt;
+			double t, x;
+			size_t n = exact_discharge(&c, off, 20, &t, &x);
+
+			memset(&pt, 0, sizeof pt);
+			if (dte_discharge(&c, &ps, 20, &pt, &err) != 0 || pt.n != n) {
+				bad_n++;
+			} else {
+				worst_t = fmax(worst_t, fabs(pt.t[n - 1] - t));
+				worst_x = fmax(worst_x, fabs(pt.x[n - 1] - x) / x);
+			}
+			dte_trace_free(&pt);
+		}
+		ok(bad_n == 0, "pulsing profile, 64 phases: the same number of steps (%ld differ)",
+		    bad_n);
+		ok(worst_t < 1e-6, "pulsing profile: the same end time within %.1e s", worst_t);
+		ok(worst_x < 1e-12, "pulsing profile: the same range within %.1e relative",
+		    worst_x);
+	}
 
 	o.train_n = 12;
 	o.threads = 1;
