@@ -760,6 +760,25 @@ rd_real(struct rd *r, const char *what)
 	return x;
 }
 
+/* A real that must lie in [lo, hi] (a model's options: a hand-edited file can lie). */
+static double
+rd_real_in(struct rd *r, const char *what, double lo, double hi)
+{
+	char desc[128];
+	double x;
+	int was_failed = r->failed;
+
+	x = rd_real(r, what);
+	if (!was_failed && !r->failed && !(x >= lo && x <= hi)) {
+		char got[64];
+
+		snprintf(desc, sizeof desc, "%s in [%g, %g]", what, lo, hi);
+		snprintf(got, sizeof got, "%g", x);
+		rd_fail(r, desc, got);
+	}
+	return x;
+}
+
 static long
 rd_int(struct rd *r, const char *what, long lo, long hi)
 {
@@ -793,9 +812,9 @@ markov_parse(const char *text, const char *name, struct ev_err *err)
 	rd_word(&r, "evbench-markov");
 	rd_int(&r, "format version 1", 1, 1);
 	rd_word(&r, "opts");
-	m->o.idle_speed = rd_real(&r, "idle speed");
-	m->o.highway_speed = rd_real(&r, "highway speed");
-	m->o.max_accel = rd_real(&r, "acceleration bound");
+	m->o.idle_speed = rd_real_in(&r, "idle speed (m/s)", 0, 10);
+	m->o.highway_speed = rd_real_in(&r, "highway speed (m/s)", 0.1, 100);
+	m->o.max_accel = rd_real_in(&r, "acceleration bound (m/s^2)", 0.01, 100);
 	m->o.min_snippet = (int)rd_int(&r, "minimum snippet length", 1, 1000000);
 	m->o.restarts = (int)rd_int(&r, "restarts", 0, 1000000);
 	rd_word(&r, "traces");
