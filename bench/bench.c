@@ -17,6 +17,7 @@
 #include "csv.h"
 #include "curve.h"
 #include "fastloop.h"
+#include "preset.h"
 #include "ref.h"
 #include "vehicle.h"
 
@@ -39,35 +40,22 @@ line(const char *name, double value, const char *unit)
 	printf("%-42s %14.6g %s\n", name, value, unit);
 }
 
-/* The sedan-ev preset (data/vehicles/sedan-ev.evb), in SI units. */
+/* The shipped sedan-ev preset (data/vehicles/sedan-ev.evb), read by the core. */
 static int
 sedan(struct ev_vehicle *v)
 {
+	struct ev_params p;
 	struct ev_err err;
+	int rc;
 
-	memset(v, 0, sizeof *v);
-	v->m = 1613;
-	v->m_w = 60;
-	v->r_w = 0.307;
-	v->cda = 0.67;
-	v->crr = 0.008;
-	v->rho = 1.2;
-	v->g = 9.81;
-	v->z = 7.9377;
-	v->eta_d = 0.98;
-	v->eta_m = 0.92;
-	v->eta_mc = 0.97;
-	v->p_motor_max = 80e3;
-	v->k_series = 96;
-	v->l_parallel = 2;
-	v->r_cell = 2.03e-3;
-	v->r_b = v->k_series / v->l_parallel * v->r_cell;
-	v->q_pack = 33.1 * 3600 * v->l_parallel;
-	v->soc_min = 0.05;
-	v->regen_eff = 0.6;
-	v->aux_w = 300;
-	return ev_curve_parse("0:3.00 8:3.531 19:3.723 29:3.802 39:3.869 49:3.909 59:3.949 "
-	    "69:3.984 80:4.048 90:4.086 100:4.182", 0.01, 1, &v->ocv, &err);
+	params_init(&p);
+	rc = params_load_preset(&p, EVBENCH_SRCDATADIR "/vehicles/sedan-ev.evb", &err);
+	if (rc == 0)
+		rc = ev_vehicle_init(v, &p, &err);
+	if (rc != 0)
+		fprintf(stderr, "bench: %s\n", err.msg);
+	params_free(&p);
+	return rc;
 }
 
 struct work {

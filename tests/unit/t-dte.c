@@ -6,49 +6,11 @@
 #include <unistd.h>
 
 #include "dte.h"
+#include "preset.h"
 #include "tap.h"
 #include "xalloc.h"
 
 /* Applies the "set NAME VALUE [UNIT]" lines of a vehicle preset. */
-static int
-load_preset(struct ev_params *p, const char *path)
-{
-	char line[512];
-	FILE *f = fopen(path, "r");
-	struct ev_err err;
-
-	if (f == NULL)
-		return -1;
-	while (fgets(line, sizeof line, f)) {
-		char *name, *val, *unit = NULL, *q, *hash;
-		int id;
-
-		if (strncmp(line, "set ", 4) != 0)
-			continue;
-		name = strtok(line + 4, " \t");
-		val = name + strlen(name) + 1;
-		while (*val == ' ')
-			val++;
-		if (*val == '"') {
-			q = strchr(val + 1, '"');
-			*q = '\0';
-			val++;
-			unit = NULL;
-		} else {
-			if ((hash = strchr(val, '#')) != NULL)
-				*hash = '\0';
-			val = strtok(val, " \t\n");
-			unit = strtok(NULL, " \t\n");
-		}
-		if ((id = param_find(name)) < 0 || params_set(p, id, val, unit, &err) != 0) {
-			fclose(f);
-			return -1;
-		}
-	}
-	fclose(f);
-	return 0;
-}
-
 /* A trace of constant-power pieces every 100 m at 10 m/s (synthetic, for Fig. 7.3). */
 static void
 fig73_trace(struct dte_trace *tr, double e0, double p1, double p2, double xs)
@@ -306,7 +268,7 @@ main(void)
 	/* The sedan on the cycle mix: energy closes, training, threads, save/load. */
 	params_init(&p);
 	path = xasprintf("%s/data/vehicles/sedan-ev.evb", src);
-	ok(load_preset(&p, path) == 0, "sedan-ev preset loads");
+	ok(params_load_preset(&p, path, &err) == 0, "sedan-ev preset loads");
 	free(path);
 	ok(dte_conf_init(&c, &p, &err) == 0, "sedan conf");
 	near(dte_aux_power(&c, 0), 300 + 108 * 20, 1e-9, "aux at 0 degC = 2.46 kW");

@@ -5,40 +5,34 @@
 
 #include "curve.h"
 #include "fastloop.h"
+#include "preset.h"
 #include "tap.h"
 #include "vehicle.h"
 
 #define LEAF_OCV "0:3.00 8:3.531 19:3.723 29:3.802 39:3.869 49:3.909 59:3.949 " \
 	"69:3.984 80:4.048 90:4.086 100:4.182"
 
-/* The sedan-ev preset (data/vehicles/sedan-ev.evb) in SI units, with an OCV table. */
+/*
+ * The shipped sedan-ev preset (data/vehicles/sedan-ev.evb, read by the core), with
+ * an OCV table of the test's choosing.
+ */
 static void
 sedan(struct ev_vehicle *v, const char *ocv)
 {
+	const char *src = getenv("srcdir");
+	struct ev_params p;
 	struct ev_err err;
+	char path[4096];
 
-	memset(v, 0, sizeof *v);
-	v->m = 1613;
-	v->m_w = 60;
-	v->r_w = 0.307;
-	v->cda = 0.67;
-	v->crr = 0.008;
-	v->rho = 1.2;
-	v->g = 9.81;
-	v->z = 7.9377;
-	v->eta_d = 0.98;
-	v->eta_m = 0.92;
-	v->eta_mc = 0.97;
-	v->p_motor_max = 80e3;
-	v->k_series = 96;
-	v->l_parallel = 2;
-	v->r_cell = 2.03e-3;
-	v->r_b = v->k_series / v->l_parallel * v->r_cell;
-	v->q_pack = 33.1 * 3600 * v->l_parallel;
-	v->regen_eff = 0.6;
-	v->aux_w = 300;
-	if (ev_curve_parse(ocv, 0.01, 1, &v->ocv, &err) != 0)
-		abort();
+	params_init(&p);
+	snprintf(path, sizeof path, "%s/data/vehicles/sedan-ev.evb", src ? src : ".");
+	if (params_load_preset(&p, path, &err) != 0 ||
+	    params_set(&p, P_OCV_CURVE, ocv, NULL, &err) != 0 ||
+	    ev_vehicle_init(v, &p, &err) != 0) {
+		printf("Bail out! %s\n", err.msg);
+		exit(1);
+	}
+	params_free(&p);
 }
 
 /* ECE-15 (UN R83 urban cycle): corner points (s, km/h) of its 195 s, linear between. */
