@@ -1881,6 +1881,13 @@ shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *e
 	if (get_vec(&p, v, 26) != 0)
 		return shard_fail(s, err, "expected 26 numbers after the index (truncated or "
 		    "edited?)");
+	/* Flags are 0 or 1 and the count a whole number: edited files must not reach a cast. */
+	for (j = 0; j < DTE_NEST; j++)
+		if (v[15 + j] != 0 && v[15 + j] != 1)
+			return shard_fail(s, err, "expected a 0/1 stranding flag");
+	if ((v[20] != 0 && v[20] != 1) || (v[21] != 0 && v[21] != 1) || !(v[25] >= 0) ||
+	    v[25] > 1e15)
+		return shard_fail(s, err, "expected 0/1 interval flags and an infeasible-step count");
 	memset(r, 0, sizeof *r);
 	r->temp = v[0];
 	r->x_f = v[1];
@@ -2214,10 +2221,14 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 			nm.fit.r2 = sc[3]; nm.fit.r2_adj = sc[4]; nm.fit.f_stat = sc[5];
 			nm.fit.f_p = sc[6]; nm.fit.cond = sc[7];
 		} else if (strcmp(key, "model") == 0) {
-			ok = get_vec(&p, sc, 9) == 0 && sc[0] > 0;
+			/* Counts must fit an int before the casts (found by fuzzing). */
+			ok = get_vec(&p, sc, 9) == 0 && sc[0] > 0 && sc[5] >= 0 && sc[5] <= 1e9 &&
+			    sc[6] >= 0 && sc[6] <= 1e9;
 			nm.window = sc[0]; nm.t_ref = sc[1]; nm.t80 = sc[2]; nm.t95 = sc[3];
-			nm.cook_mean = sc[4]; nm.cook_outliers = (int)sc[5];
-			nm.n_discharges = (int)sc[6]; nm.train_lo = sc[7]; nm.train_hi = sc[8];
+			nm.cook_mean = sc[4];
+			nm.cook_outliers = ok ? (int)sc[5] : 0;
+			nm.n_discharges = ok ? (int)sc[6] : 0;
+			nm.train_lo = sc[7]; nm.train_hi = sc[8];
 		} else if (strcmp(key, "seed") == 0) {
 			char *end;
 
