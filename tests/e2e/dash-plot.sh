@@ -7,14 +7,8 @@ command -v tmux > /dev/null || { echo "# tmux missing"; exit 77; }
 command -v gnuplot > /dev/null || { echo "# gnuplot missing"; exit 77; }
 [ -n "${VALGRIND:-}" ] && { echo "# not under valgrind"; exit 77; }
 cd "$TESTTMP" || exit 1
-sock="$TESTTMP/tmux-dash-plot.sock"
-T() { tmux -S "$sock" "$@"; }
-screen() { T capture-pane -p -t dp; }
-wait_for() { # text [tenths of a second, default 100]
-	i=0
-	while [ $i -lt "${2:-100}" ]; do screen | grep -qF -- "$1" && return 0; sleep 0.1; i=$((i + 1)); done
-	return 1
-}
+TMUX_SESSION=dp
+. "$srcdir/tests/bin/tmuxlib.sh"
 T new-session -d -s dp -x 80 -y 24 "env -u DISPLAY -u WAYLAND_DISPLAY TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q"
 wait_for "evbench>" || { echo "# no prompt"; screen; }
 T send-keys -t dp "set plot.dir $TESTTMP/dashplots; set plot.size 640x400" Enter

@@ -5,14 +5,8 @@
 command -v tmux > /dev/null || { echo "# tmux missing"; exit 77; }
 [ -n "${VALGRIND:-}" ] && { echo "# not under valgrind"; exit 77; }
 cd "$TESTTMP" || exit 1
-sock="$TESTTMP/tmux-dash.sock"
-T() { tmux -S "$sock" "$@"; }
-screen() { T capture-pane -p -t dash; }
-wait_for() { # text [tenths of a second, default 100]
-	i=0
-	while [ $i -lt "${2:-100}" ]; do screen | grep -qF -- "$1" && return 0; sleep 0.1; i=$((i + 1)); done
-	return 1
-}
+TMUX_SESSION=dash
+. "$srcdir/tests/bin/tmuxlib.sh"
 field() { screen | sed -n "s/^ $1 *\([-0-9.]*\).*/\1/p" | head -1; }
 T new-session -d -s dash -x 80 -y 24 "env TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q"
 wait_for "evbench>" || { echo "# no prompt"; screen; }

@@ -77,13 +77,8 @@ contains "$(cat int.txt)" "interrupted" "and says it was interrupted"
 
 # Ctrl-C at the prompt during a long study: the study stops, the session and model stay.
 if command -v tmux > /dev/null && [ -z "${VALGRIND:-}" ]; then
-	sock="$TESTTMP/tmux.sock"
-	T() { tmux -S "$sock" "$@"; }
-	wait_for() { # text: up to 10 s
-		i=0
-		while [ $i -lt 100 ]; do T capture-pane -p -t evb | grep -qF -- "$1" && return 0; sleep 0.1; i=$((i + 1)); done
-		return 1
-	}
+	TMUX_SESSION=evb
+	. "$srcdir/tests/bin/tmuxlib.sh"
 	unset EVBENCH_HISTFILE
 	T new-session -d -s evb -x 120 -y 30 "env TERM=xterm HOME=$HOME XDG_STATE_HOME=$XDG_STATE_HOME EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n"
 	wait_for "evbench>"

@@ -50,14 +50,8 @@ contains "$(cat err.txt)" "interrupted" "sweep: says it was interrupted"
 [ "$took" -le 2 ]; ok "sweep: stops within 2 s of the signal (took $took s)"
 # At the prompt (tmux): Ctrl-C stops the run and the session keeps its runs.
 if command -v tmux > /dev/null; then
-	sock="$TESTTMP/tmux-intr.sock"
-	T() { tmux -S "$sock" "$@"; }
-	wait_for() { # text: up to 10 s
-		i=0
-		while [ $i -lt 100 ]; do T capture-pane -p -t evb | grep -qF -- "$1" && return 0
-			sleep 0.1; i=$((i + 1)); done
-		return 1
-	}
+	TMUX_SESSION=evb
+	. "$srcdir/tests/bin/tmuxlib.sh"
 	T new-session -d -s evb -x 120 -y 30 "env TERM=xterm HOME=$HOME XDG_STATE_HOME=$XDG_STATE_HOME EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n"
 	wait_for "evbench>"; ok "prompt appears"
 	T send-keys -t evb 'course flat 5' Enter 'run constspeed 50 km/h as first' Enter

@@ -4,14 +4,8 @@
 command -v tmux > /dev/null || { echo "# tmux missing"; exit 77; }
 [ -n "${VALGRIND:-}" ] && { echo "# not under valgrind"; exit 77; }
 cd "$TESTTMP" || exit 1
-sock="$TESTTMP/tmux.sock"
-T() { tmux -S "$sock" "$@"; }
-screen() { T capture-pane -p -t evb; }
-wait_for() { # text: up to 5 s
-	i=0
-	while [ $i -lt 50 ]; do screen | grep -qF -- "$1" && return 0; sleep 0.1; i=$((i + 1)); done
-	return 1
-}
+TMUX_SESSION=evb
+. "$srcdir/tests/bin/tmuxlib.sh"
 unset EVBENCH_HISTFILE
 T new-session -d -s evb -x 100 -y 30 "env TERM=xterm HOME=$HOME XDG_STATE_HOME=$XDG_STATE_HOME EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n"
 wait_for "evbench>"; ok "prompt appears"
