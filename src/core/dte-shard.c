@@ -1,0 +1,521 @@
+/*
+ * Shard files of a DTE study: one block of discharges each, merged back into the
+ * sums of one study.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dte-internal.h"
+#include "fileio.h"
+#include "xalloc.h"
+
+/* ----------------------------------------------------------------- shards */
+
+void
+dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *count)
+{
+	/* Contiguous blocks: shard i has indices [floor(i n / k), floor((i + 1) n / k)). */
+	uint64_t a = i * n / k, b = (i + 1) * n / k;
+
+	*first = a;
+	*count = b - a;
+}
+
+/*
+ * Shard file, text, one item per line ('#' lines are comments):
+ *   # evbench dte shard 1 ...      first line, the format and its version
+ *   n N                            discharges of the whole study
+ *   seed S                         the study's seed (streams seed/ACTUAL/index)
+ *   shard I/K                      this file is block I (0-based) of K
+ *   range FIRST COUNT              its indices, FIRST = floor(I N/K)
+ *   temps LO HI                    degC, C99 hex floats
+ *   hash_params|hash_model|hash_source HEX   FNV-1a fingerprints (see dte.h)
+ *   r INDEX f1 .. f26              one per discharge, in index order (rec_line)
+ *   end COUNT                      written last: a file without it is truncated
+ * Reals are C99 hex floats (%a), so every record reads back to the same bits and
+ * the merged sums are those of one study.
+ */
+#define SHARD_MAGIC "# evbench dte shard 1"
+
+/* One record line: exact numbers as C99 hex floats. */
+static void
+rec_line(FILE *f, uint64_t index, const struct dte_rec *r)
+{
+	int j;
+
+	fprintf(f, "r %llu %a %a %a %a %a", (unsigned long long)index, r->temp, r->x_f,
+	    r->xv.dT, r->xv.didle, r->xv.dv);
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(f, " %a", r->keyon[j]);
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(f, " %a", r->strand_dist[j]);
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(f, " %d", r->strand[j]);
+	fprintf(f, " %d %d %a %a %a %ld\n", r->in80, r->in95, r->in80_dist, r->in95_dist,
+	    r->yhat0, r->infeasible);
+}
+
+struct shard_out {
+	FILE *f;
+	uint64_t next, written;
+	struct dte_acc *acc;
+	struct ev_run *run;
+};
+
+static int
+shard_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *err)
+{
+	struct shard_out *so = arg;
+
+	if (index != so->next)
+		return ev_err_set(err, "internal: record %llu out of order",
+		    (unsigned long long)index);
+	rec_line(so->f, index, rec);
+	if (so->acc)
+		dte_acc_add(so->acc, rec, so->run);
+	so->next++;
+	so->written++;
+	return ferror(so->f) ? ev_err_set(err, "write error") : 0;
+}
+
+int
+dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_conf *c,
+    const struct dte_source_kind *sk, const struct dte_model *m, const struct dte_opts *o,
+    struct ev_run *run, volatile int *stop, struct ev_err *err)
+{
+	struct shard_out so;
+	uint64_t first, count;
+	char *tmp;
+	int rc, fd, saved = 0;
+
+	if (h->n < 2 || h->k < 1 || h->i >= h->k || h->k > h->n)
+		return ev_err_set(err, "shard %llu/%llu of %llu discharges: expected 0 <= I < K <= N",
+		    (unsigned long long)h->i, (unsigned long long)h->k,
+		    (unsigned long long)h->n);
+	dte_shard_range(h->n, h->k, h->i, &first, &count);
+	/* Streamed to a temporary beside the target, then renamed: never a half file. */
+	tmp = xasprintf("%s.tmp.%ld", path, (long)getpid());
+	memset(&so, 0, sizeof so);
+	if ((so.f = fopen(tmp, "w")) == NULL) {
+		ev_err_set(err, "%s: %s", path, strerror(errno));
+		free(tmp);
+		return -1;
+	}
+	fprintf(so.f, SHARD_MAGIC ": per-discharge records of dte study (exact: C99 hex "
+	    "floats)\n# shard I/K holds discharges [floor(I N/K), floor((I+1) N/K)); "
+	    "dte merge FILE ... combines all K\n"
+	    "# r index temp_degC x_f_m dT_degC didle_pct dv_kmh keyon_m[%s %s %s %s %s] "
+	    "strand_dist_m[5] strand[5] in80 in95 in80_dist_m in95_dist_m yhat0 infeasible\n",
+	    dte_est_name[0], dte_est_name[1], dte_est_name[2], dte_est_name[3],
+	    dte_est_name[4]);
+	fprintf(so.f, "n %llu\nseed %llu\nshard %llu/%llu\nrange %llu %llu\ntemps %a %a\n"
+	    "hash_params %016llx\nhash_model %016llx\nhash_source %016llx\n",
+	    (unsigned long long)h->n, (unsigned long long)h->seed, (unsigned long long)h->i,
+	    (unsigned long long)h->k, (unsigned long long)first, (unsigned long long)count,
+	    h->temp_lo, h->temp_hi, (unsigned long long)h->h_params,
+	    (unsigned long long)h->h_model, (unsigned long long)h->h_source);
+	so.next = first;
+	if (run && count >= 2)
+		so.acc = dte_acc_new(o->series_cap);
+	so.run = run;
+	rc = dte_study_range(c, sk, m, o, h->seed, first, count, shard_fn, &so, stop, err);
+	if (rc == 0) {
+		fprintf(so.f, "end %llu\n", (unsigned long long)so.written);
+		fd = fileno(so.f);
+		if (fflush(so.f) != 0 || ferror(so.f) || (fsync(fd) != 0 && errno != EINVAL))
+			saved = errno ? errno : EIO;
+	}
+	if (fclose(so.f) != 0 && rc == 0 && !saved)
+		saved = errno;
+	if (rc == 0 && !saved && rename(tmp, path) != 0)
+		saved = errno;
+	if (rc != 0 || saved) {
+		unlink(tmp);
+		if (rc == 0)
+			rc = ev_err_set(err, "%s: %s", path, strerror(saved));
+	}
+	if (rc == 0 && so.acc)
+		dte_acc_results(so.acc, run);
+	dte_acc_free(so.acc);
+	free(tmp);
+	return rc;
+}
+
+/* A shard file being read: its header, then records one line at a time. */
+struct shard_in {
+	const char *path;
+	FILE *f;
+	char *line;
+	size_t cap;
+	long lineno;
+	struct dte_shard_hdr h;
+	uint64_t first, count;
+};
+
+static int
+shard_getline(struct shard_in *s)
+{
+	ssize_t n = getline(&s->line, &s->cap, s->f);
+
+	if (n < 0)
+		return -1;
+	s->lineno++;
+	if (n > 0 && s->line[n - 1] == '\n')
+		s->line[n - 1] = '\0';
+	return 0;
+}
+
+static int
+shard_fail(struct shard_in *s, struct ev_err *err, const char *what)
+{
+	return ev_err_set(err, "%s:%ld: %s", s->path, s->lineno, what);
+}
+
+/* Parses an unsigned decimal; *p moves past it. */
+static int
+get_u64(char **p, uint64_t *v)
+{
+	char *end;
+
+	while (**p == ' ')
+		(*p)++;
+	if (!(**p >= '0' && **p <= '9'))
+		return -1;
+	errno = 0;
+	*v = strtoull(*p, &end, 10);
+	if (errno != 0)
+		return -1;
+	*p = end;
+	return 0;
+}
+
+static int
+get_hex64(char **p, uint64_t *v)
+{
+	char *end;
+
+	while (**p == ' ')
+		(*p)++;
+	errno = 0;
+	*v = strtoull(*p, &end, 16);
+	if (end == *p || errno != 0)
+		return -1;
+	*p = end;
+	return 0;
+}
+
+static int
+at_end(const char *p)
+{
+	while (*p == ' ' || *p == '\t' || *p == '\r')
+		p++;
+	return *p == '\0';
+}
+
+/* Opens path and reads its header, up to (not including) the first record. */
+static int
+shard_open(struct shard_in *s, const char *path, struct ev_err *err)
+{
+	int seen = 0;
+
+	memset(s, 0, sizeof *s);
+	s->path = path;
+	if ((s->f = fopen(path, "r")) == NULL)
+		return ev_err_set(err, "%s: %s", path, strerror(errno));
+	if (shard_getline(s) != 0 || strncmp(s->line, SHARD_MAGIC, strlen(SHARD_MAGIC)) != 0)
+		return ev_err_set(err, "%s: not a dte shard file (expected a first line "
+		    "\"%s\", written by dte study N shard=I/K out=FILE)", path, SHARD_MAGIC);
+	for (;;) {
+		long pos = ftell(s->f);
+		char *p;
+		int ok = 0;
+
+		if (shard_getline(s) != 0)
+			return shard_fail(s, err, "the file ends inside its header");
+		p = s->line;
+		if (p[0] == '#' || p[0] == '\0')
+			continue;
+		if (strncmp(p, "r ", 2) == 0 || strncmp(p, "end", 3) == 0) {
+			fseek(s->f, pos, SEEK_SET);	/* the records start here */
+			s->lineno--;
+			break;
+		}
+		if (strncmp(p, "n ", 2) == 0) {
+			p += 2;
+			ok = get_u64(&p, &s->h.n) == 0 && at_end(p);
+			seen |= 1;
+		} else if (strncmp(p, "seed ", 5) == 0) {
+			p += 5;
+			ok = get_u64(&p, &s->h.seed) == 0 && at_end(p);
+			seen |= 2;
+		} else if (strncmp(p, "shard ", 6) == 0) {
+			p += 6;
+			ok = get_u64(&p, &s->h.i) == 0 && *p++ == '/' && get_u64(&p, &s->h.k) == 0 &&
+			    at_end(p);
+			seen |= 4;
+		} else if (strncmp(p, "range ", 6) == 0) {
+			p += 6;
+			ok = get_u64(&p, &s->first) == 0 && get_u64(&p, &s->count) == 0 && at_end(p);
+			seen |= 8;
+		} else if (strncmp(p, "temps ", 6) == 0) {
+			double v[2];
+
+			p += 6;
+			ok = dte_get_vec(&p, v, 2) == 0;
+			s->h.temp_lo = v[0];
+			s->h.temp_hi = v[1];
+			seen |= 16;
+		} else if (strncmp(p, "hash_params ", 12) == 0) {
+			p += 12;
+			ok = get_hex64(&p, &s->h.h_params) == 0 && at_end(p);
+			seen |= 32;
+		} else if (strncmp(p, "hash_model ", 11) == 0) {
+			p += 11;
+			ok = get_hex64(&p, &s->h.h_model) == 0 && at_end(p);
+			seen |= 64;
+		} else if (strncmp(p, "hash_source ", 12) == 0) {
+			p += 12;
+			ok = get_hex64(&p, &s->h.h_source) == 0 && at_end(p);
+			seen |= 128;
+		}
+		if (!ok)
+			return shard_fail(s, err, "malformed or unexpected header line (expected n, "
+			    "seed, shard I/K, range, temps and hash_* lines)");
+	}
+	if (seen != 255)
+		return shard_fail(s, err, "incomplete header (expected n, seed, shard I/K, "
+		    "range, temps, hash_params, hash_model and hash_source)");
+	if (s->h.k < 1 || s->h.i >= s->h.k || s->h.k > s->h.n || s->h.n < 2) {
+		return ev_err_set(err, "%s: shard %llu/%llu of %llu discharges is impossible",
+		    path, (unsigned long long)s->h.i, (unsigned long long)s->h.k,
+		    (unsigned long long)s->h.n);
+	}
+	{
+		uint64_t a, c;
+
+		dte_shard_range(s->h.n, s->h.k, s->h.i, &a, &c);
+		if (a != s->first || c != s->count)
+			return ev_err_set(err, "%s: range %llu+%llu is not that of shard %llu/%llu "
+			    "of %llu", path, (unsigned long long)s->first,
+			    (unsigned long long)s->count, (unsigned long long)s->h.i,
+			    (unsigned long long)s->h.k, (unsigned long long)s->h.n);
+	}
+	return 0;
+}
+
+static void
+shard_close(struct shard_in *s)
+{
+	if (s->f)
+		fclose(s->f);
+	free(s->line);
+	s->f = NULL;
+	s->line = NULL;
+}
+
+/* Reads the next record, which must have index want. */
+static int
+shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *err)
+{
+	uint64_t index;
+	double v[26];
+	char *p;
+	int j;
+
+	if (shard_getline(s) != 0)
+		return shard_fail(s, err, "the file ends before its last record (truncated?)");
+	p = s->line;
+	if (strncmp(p, "r ", 2) != 0) {
+		char what[96];
+
+		snprintf(what, sizeof what, "expected the record of discharge %llu",
+		    (unsigned long long)want);
+		return shard_fail(s, err, what);
+	}
+	p += 2;
+	if (get_u64(&p, &index) != 0 || index != want) {
+		char what[96];
+
+		snprintf(what, sizeof what, "expected the record of discharge %llu",
+		    (unsigned long long)want);
+		return shard_fail(s, err, what);
+	}
+	if (dte_get_vec(&p, v, 26) != 0)
+		return shard_fail(s, err, "expected 26 numbers after the index (truncated or "
+		    "edited?)");
+	/* Flags are 0 or 1 and the count a whole number: edited files must not reach a cast. */
+	for (j = 0; j < DTE_NEST; j++)
+		if (v[15 + j] != 0 && v[15 + j] != 1)
+			return shard_fail(s, err, "expected a 0/1 stranding flag");
+	if ((v[20] != 0 && v[20] != 1) || (v[21] != 0 && v[21] != 1) || !(v[25] >= 0) ||
+	    v[25] > 1e15)
+		return shard_fail(s, err, "expected 0/1 interval flags and an infeasible-step count");
+	memset(r, 0, sizeof *r);
+	r->temp = v[0];
+	r->x_f = v[1];
+	r->xv.dT = v[2];
+	r->xv.didle = v[3];
+	r->xv.dv = v[4];
+	for (j = 0; j < DTE_NEST; j++) {
+		r->keyon[j] = v[5 + j];
+		r->strand_dist[j] = v[10 + j];
+		r->strand[j] = (int)v[15 + j];
+	}
+	r->in80 = (int)v[20];
+	r->in95 = (int)v[21];
+	r->in80_dist = v[22];
+	r->in95_dist = v[23];
+	r->yhat0 = v[24];
+	r->infeasible = (long)v[25];
+	return 0;
+}
+
+static int
+shard_finish(struct shard_in *s, struct ev_err *err)
+{
+	uint64_t n;
+	char *p;
+
+	if (shard_getline(s) != 0)
+		return shard_fail(s, err, "the file ends without its \"end\" line (truncated?)");
+	p = s->line;
+	if (strncmp(p, "end", 3) != 0)
+		return shard_fail(s, err, "expected \"end COUNT\" after the last record");
+	p += 3;
+	if (get_u64(&p, &n) != 0 || !at_end(p) || n != s->count)
+		return shard_fail(s, err, "the record count of the end line does not match");
+	return 0;
+}
+
+static const struct dte_shard_hdr *sort_hdrs;
+
+static int
+by_shard(const void *a, const void *b)
+{
+	uint64_t x = sort_hdrs[*(const int *)a].i, y = sort_hdrs[*(const int *)b].i;
+
+	return x < y ? -1 : x > y;
+}
+
+/* What differs between two shard headers (NULL: they belong together). */
+static const char *
+hdr_mismatch(const struct dte_shard_hdr *a, const struct dte_shard_hdr *b)
+{
+	if (a->n != b->n)
+		return "a different number of discharges N";
+	if (a->k != b->k)
+		return "a different shard count K";
+	if (a->seed != b->seed)
+		return "a different seed";
+	if (memcmp(&a->temp_lo, &b->temp_lo, sizeof a->temp_lo) != 0 ||
+	    memcmp(&a->temp_hi, &b->temp_hi, sizeof a->temp_hi) != 0)
+		return "different temps=LO:HI";
+	if (a->h_model != b->h_model)
+		return "a different trained model (dte train / dte load)";
+	if (a->h_source != b->h_source)
+		return "a different speed source (Markov model or cycle mix)";
+	if (a->h_params != b->h_params)
+		return "different vehicle or dte parameters";
+	return NULL;
+}
+
+int
+dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
+    struct ev_run *run, struct ev_err *err)
+{
+	struct shard_in s;
+	struct dte_shard_hdr *h;
+	struct dte_acc *acc = NULL;
+	int *ord, i, rc = -1;
+	uint64_t j;
+
+	if (npaths < 1)
+		return ev_err_set(err, "expected shard files");
+	h = xcalloc((size_t)npaths, sizeof *h);
+	ord = xcalloc((size_t)npaths, sizeof *ord);
+	/* Pass 1: every header, checked against the first; then by shard index. */
+	for (i = 0; i < npaths; i++) {
+		const char *what;
+
+		rc = shard_open(&s, paths[i], err);
+		shard_close(&s);
+		if (rc != 0)
+			goto out;
+		rc = -1;
+		h[i] = s.h;
+		ord[i] = i;
+		if (i > 0 && (what = hdr_mismatch(&h[i], &h[0])) != NULL) {
+			ev_err_set(err, "%s does not belong with %s: it was made with %s "
+			    "(shard %llu/%llu of N=%llu, seed %llu vs shard %llu/%llu of N=%llu, "
+			    "seed %llu)", paths[i], paths[0], what, (unsigned long long)h[i].i,
+			    (unsigned long long)h[i].k, (unsigned long long)h[i].n,
+			    (unsigned long long)h[i].seed, (unsigned long long)h[0].i,
+			    (unsigned long long)h[0].k, (unsigned long long)h[0].n,
+			    (unsigned long long)h[0].seed);
+			goto out;
+		}
+	}
+	sort_hdrs = h;
+	qsort(ord, (size_t)npaths, sizeof *ord, by_shard);
+	sort_hdrs = NULL;
+	for (i = 1; i < npaths; i++)
+		if (h[ord[i]].i == h[ord[i - 1]].i) {
+			ev_err_set(err, "shard %llu/%llu given twice: %s and %s",
+			    (unsigned long long)h[ord[i]].i, (unsigned long long)h[0].k,
+			    paths[ord[i - 1]], paths[ord[i]]);
+			goto out;
+		}
+	if ((uint64_t)npaths != h[0].k) {
+		struct ev_strbuf b = { 0 };
+		uint64_t want = 0, nmiss = h[0].k - (uint64_t)npaths, listed = 0;
+
+		/* The gaps in the sorted indices, the first ten named. */
+		for (i = 0; i <= npaths && listed < 10; i++) {
+			uint64_t upto = i < npaths ? h[ord[i]].i : h[0].k;
+
+			for (; want < upto && listed < 10; want++, listed++)
+				sb_printf(&b, "%s%llu", listed ? ", " : "", (unsigned long long)want);
+			want = upto + 1;
+		}
+		ev_err_set(err, "missing %llu of %llu shards: %s%s (expected one file for each "
+		    "shard=I/%llu, I = 0..%llu)", (unsigned long long)nmiss,
+		    (unsigned long long)h[0].k, b.s, nmiss > listed ? ", ..." : "",
+		    (unsigned long long)h[0].k, (unsigned long long)h[0].k - 1);
+		sb_free(&b);
+		goto out;
+	}
+	/* Pass 2: the records in index order, into the same sums as one study. */
+	acc = dte_acc_new(series_cap);
+	for (i = 0; i < npaths; i++) {
+		struct dte_rec r;
+
+		if (shard_open(&s, paths[ord[i]], err) != 0) {
+			shard_close(&s);
+			goto out;
+		}
+		for (j = 0; j < s.count; j++) {
+			if (shard_rec(&s, s.first + j, &r, err) != 0) {
+				shard_close(&s);
+				goto out;
+			}
+			dte_acc_add(acc, &r, run);
+		}
+		if (shard_finish(&s, err) != 0) {
+			shard_close(&s);
+			goto out;
+		}
+		shard_close(&s);
+	}
+	dte_acc_results(acc, run);
+	*hdr = h[0];
+	rc = 0;
+out:
+	dte_acc_free(acc);
+	free(h);
+	free(ord);
+	return rc;
+}

@@ -1,0 +1,226 @@
+/*
+ * DTE datasets and regression training (thesis Sec. 8.3): one random stream per
+ * discharge, run on the thread pool.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dte-internal.h"
+#include "pool.h"
+#include "xalloc.h"
+
+/* ------------------------------------------------------- datasets, training */
+
+void
+dte_stream(struct ev_rng *r, uint64_t seed, int tag, uint64_t index)
+{
+	struct ev_rng t;
+
+	/* A master seed per dataset, then one stream per discharge index. */
+	ev_rng_stream(&t, seed, (uint64_t)tag);
+	ev_rng_stream(r, ev_rng_u64(&t), index);
+}
+
+/* One discharge of a dataset at temperature temp from stream (seed, tag, index). */
+int
+dte_dataset_discharge(const struct dte_conf *c, const struct dte_source_kind *sk,
+    struct ev_rng *rng, double temp, struct dte_trace *tr, struct ev_err *err)
+{
+	struct dte_source src;
+
+	memset(&src, 0, sizeof src);
+	if (sk->open(sk->cfg, rng, &src, err) != 0)
+		return -1;
+	if (dte_discharge(c, &src, temp, tr, err) != 0) {
+		if (src.close)
+			src.close(src.ctx);
+		return -1;
+	}
+	return 0;
+}
+
+int
+dte_make_history(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_opts *o, uint64_t seed, struct dte_hist *h, struct ev_err *err)
+{
+	struct dte_trace *tr = NULL;
+	const struct dte_trace **ptr = NULL;
+	double total = 0;
+	int n = 0, i, rc = 0;
+
+	/* Whole discharges at hist_temp (recharged in between) until the window is full. */
+	while (total < o->window && rc == 0) {
+		struct ev_rng rng;
+
+		tr = xrealloc(tr, sizeof *tr * (size_t)(n + 1));
+		memset(&tr[n], 0, sizeof tr[n]);
+		dte_stream(&rng, seed, DTE_TAG_HIST, (uint64_t)n);
+		rc = dte_dataset_discharge(c, sk, &rng, o->hist_temp, &tr[n], err);
+		total += tr[n].n ? tr[n].x[tr[n].n - 1] : 0;
+		n++;
+		if (n > 10000 && rc == 0)
+			rc = ev_err_set(err, "history: discharges too short to cover %.0f km",
+			    o->window / 1e3);
+	}
+	if (rc == 0) {
+		ptr = xmalloc(sizeof *ptr * (size_t)n);
+		for (i = 0; i < n; i++)
+			ptr[i] = &tr[i];
+		rc = dte_hist_build(h, ptr, n, o->window, 250, err);
+	}
+	for (i = 0; i < n; i++)
+		dte_trace_free(&tr[i]);
+	free(tr);
+	free(ptr);
+	return rc;
+}
+
+#define TRAIN_MARKS 100	/* SOC 100 % .. 1 %: one sample per 1 % (eq. 8.22) */
+
+struct train_ctx {
+	const struct dte_conf *c;
+	const struct dte_source_kind *sk;
+	const struct dte_opts *o;
+	const struct dte_hist *h;
+	uint64_t seed;
+	struct worker_trace *ws;	/* one per worker */
+	double *x, *y, *soc;
+};
+
+static int
+train_task(void *ctx, int worker, size_t i, struct ev_err *err)
+{
+	struct train_ctx *tc = ctx;
+	struct dte_trace *tr = &tc->ws[worker].tr;
+	struct ev_rng rng;
+	struct evalctx ec;
+	double temp;
+	size_t k = 0;
+	int lvl;
+
+	dte_stream(&rng, tc->seed, DTE_TAG_TRAIN, i);
+	temp = tc->o->train_lo + (tc->o->train_hi - tc->o->train_lo) * ev_rng_uniform(&rng);
+	if (dte_dataset_discharge(tc->c, tc->sk, &rng, temp, tr, err) != 0)
+		return -1;
+	dte_evalctx_init(&ec, tc->h, tr, tc->o->window, tc->o->short_window);
+	for (lvl = 0; lvl < TRAIN_MARKS; lvl++) {
+		double level = 100 - lvl, xf = tr->x[tr->n - 1], *row;
+		size_t r = i * TRAIN_MARKS + (size_t)lvl;
+		struct point pt;
+		struct dte_xvars xv;
+
+		/* t_i: the first point at or below SOC_i (eq. 8.22). */
+		while (k + 1 < tr->n && 100 * tr->eb[k] / tr->e0 > level)
+			k++;
+		dte_eval_point(&ec, k, &pt);
+		dte_xvars_of(&pt, tc->o->t_ref, NULL, &xv);
+		row = tc->x + r * DTE_NX;
+		row[0] = 1;
+		row[1] = xv.dT;
+		row[2] = xv.didle;
+		row[3] = xv.dv;
+		/* eq. 8.19: y = p_f / p_long, p_f by eq. 7.2 */
+		tc->y[r] = tr->eb[k] / (xf - tr->x[k]) / pt.plong;
+		tc->soc[r] = 100 * tr->eb[k] / tr->e0;
+	}
+	return 0;
+}
+
+void
+dte_model_free(struct dte_model *m)
+{
+	dte_hist_free(&m->hist);
+	memset(m, 0, sizeof *m);
+}
+
+int
+dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_opts *o, uint64_t seed, struct dte_model *m, struct ev_run *run,
+    struct ev_err *err)
+{
+	struct train_ctx tc;
+	int nt = dte_threads(o->threads), i, rc;
+	size_t n, r;
+	double *resid, *lev, *cook, sq[DTE_NBINS] = { 0 };
+
+	if (o->train_n < 1)
+		return ev_err_set(err, "training needs at least one discharge");
+	dte_model_free(m);
+	if (dte_make_history(c, sk, o, seed, &m->hist, err) != 0)
+		return -1;
+	memset(&tc, 0, sizeof tc);
+	tc.c = c;
+	tc.sk = sk;
+	tc.o = o;
+	tc.h = &m->hist;
+	tc.seed = seed;
+	n = (size_t)o->train_n * TRAIN_MARKS;
+	tc.ws = xcalloc((size_t)nt, sizeof *tc.ws);
+	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
+	tc.y = xmalloc(sizeof *tc.y * n);
+	tc.soc = xmalloc(sizeof *tc.soc * n);
+	rc = parallel_for((size_t)o->train_n, nt, train_task, &tc, NULL, err);
+	for (i = 0; i < nt; i++)
+		dte_trace_free(&tc.ws[i].tr);
+	free(tc.ws);
+	resid = xmalloc(sizeof *resid * n);
+	lev = xmalloc(sizeof *lev * n);
+	cook = xmalloc(sizeof *cook * n);
+	if (rc == 0)
+		rc = ols_fit(tc.x, tc.y, (int)n, DTE_NX, &m->fit, resid, lev, err);
+	if (rc == 0) {
+		m->window = o->window;
+		m->t_ref = o->t_ref;
+		m->n_discharges = o->train_n;
+		m->train_lo = o->train_lo;
+		m->train_hi = o->train_hi;
+		m->seed = seed;
+		m->t80 = st_t_quantile(0.90, m->fit.df);
+		m->t95 = st_t_quantile(0.975, m->fit.df);
+		for (r = 0; r < n; r++) {
+			int b = dte_soc_bin(tc.soc[r]);
+
+			sq[b] += resid[r] * resid[r];
+			m->n_bin[b] += 1;
+		}
+		for (i = 0; i < DTE_NBINS; i++)
+			m->s_bin[i] = m->n_bin[i] > 1 ? sqrt(sq[i] / (m->n_bin[i] - 1)) : m->fit.rmse;
+		m->cook_mean = ols_cook(&m->fit, resid, lev, cook);
+		for (r = 0; r < n; r++)
+			m->cook_outliers += cook[r] > 3 * m->cook_mean;
+		m->trained = 1;
+		if (run) {
+			struct ev_series *sb, *sc, *sk2;
+			double lo = -4 * m->fit.rmse, wdt = 8 * m->fit.rmse / 40, cnt[40] = { 0 };
+
+			run_series(run, "bin", "1");
+			run_series(run, "count", "");
+			run_series(run, "cook", "1");
+			sb = run_series_find(run, "bin");
+			sc = run_series_find(run, "count");
+			sk2 = run_series_find(run, "cook");
+			for (r = 0; r < n; r++) {
+				int b = wdt > 0 ? (int)floor((resid[r] - lo) / wdt) : 20;
+
+				cnt[b < 0 ? 0 : b > 39 ? 39 : b]++;
+				series_push(sk2, cook[r]);
+			}
+			for (i = 0; i < 40; i++) {
+				series_push(sb, lo + (i + 0.5) * wdt);
+				series_push(sc, cnt[i]);
+			}
+		}
+	}
+	free(resid);
+	free(lev);
+	free(cook);
+	free(tc.x);
+	free(tc.y);
+	free(tc.soc);
+	if (rc != 0)
+		dte_model_free(m);
+	return rc;
+}
