@@ -182,7 +182,7 @@ const struct cmd_entry cmd_generate_entry = {
 	    "starts at rest with an accelerating snippet from rest; each next mode is drawn\n"
 	    "from the current TPM row and a snippet of it entering within markov.tol of the\n"
 	    "current speed is appended (fallbacks: a snippet scaled to the speed, then a\n"
-	    "redraw; see src/core/markov.c). Every markov.segment the matrix is drawn again: city\n"
+	    "redraw; see src/core/markov-gen.c). Every markov.segment the matrix is drawn again: city\n"
 	    "with probability city=, normal (not less aggressive) with probability\n"
 	    "aggressive=; a share not given is itself drawn at random. seed=N uses a private\n"
 	    "generator seeded N (the same N gives the same profile), otherwise the session\n"

@@ -249,7 +249,7 @@ int dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 /*
  * Shards: a study of n discharges split into k contiguous blocks; shard i (0-based)
  * runs indices [floor(i n / k), floor((i + 1) n / k)) and writes their records
- * (format in dte.c: a header with n, seed, i/k, range, temps and fingerprints, then
+ * (format in dte-shard.c: a header with n, seed, i/k, range, temps and fingerprints, then
  * one line of C99 hex floats per discharge, then "end COUNT"). dte_merge reads all k
  * files and gives exactly the results of dte_study(n).
  */

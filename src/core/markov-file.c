@@ -43,7 +43,7 @@ markov_format(const struct markov_model *m, size_t *len)
 
 	sb_printf(&b, "evbench-markov 1\n"
 	    "# evbench Markov speed-profile model (thesis Sec. 6.2); load with: markov load FILE\n"
-	    "# Reals are C99 hex floats; the format is described in src/core/markov.c.\n");
+	    "# Reals are C99 hex floats; the format is described in src/core/markov-file.c.\n");
 	sb_printf(&b, "opts");
 	hx(&b, m->o.idle_speed);
 	hx(&b, m->o.highway_speed);

@@ -1,7 +1,8 @@
 /*
  * The stochastic speed-profile generator of thesis Section 6.2: a Markov chain over
  * ten driving modes built from speed traces. (Interface fixed here so the DTE and
- * dashboard code can be written against it; markov.c implements it.)
+ * dashboard code can be written against it; markov-build.c, markov-file.c and
+ * markov-gen.c implement it.)
  *
  * Modes: 1-4 deceleration (4 the most aggressive), 5 cruise, 6-9 acceleration
  * (8 the most aggressive, as the thesis zeroes columns 4 and 8), 10 idle.
@@ -82,7 +83,7 @@ struct markov_build_opts {
 	int restarts;		/* k-means++ restarts, best inertia kept */
 };
 
-/* One snippet: consecutive points of one Table 6.1 mode (plus a tail, see markov.c). */
+/* One snippet: consecutive points of one Table 6.1 mode (plus a tail: markov-build.c). */
 struct markov_snippet {
 	size_t off;		/* first speed in markov_model.v */
 	int len;		/* points emitted (= seconds at 1 Hz), tail included */
@@ -110,7 +111,7 @@ struct markov_stats {
 	double microtrip_s;		/* their total duration, s */
 };
 
-/* The model; callers read it, only markov.c writes it. */
+/* The model; callers read it, only markov-build.c and markov-file.c write it. */
 struct markov_model {
 	struct markov_build_opts o;
 	double *v;			/* speeds of all snippets, m/s */
@@ -144,7 +145,7 @@ void markov_classify(const double *v, size_t n, double idle_speed, int *raw);
  */
 struct markov_model *markov_build(const struct markov_trace *tr, size_t ntr,
     const struct markov_build_opts *o, struct ev_rng *rng, struct ev_err *err);
-/* Text format (documented in markov.c); floats as C99 hex, so loading is exact. */
+/* Text format (documented in markov-file.c); floats as C99 hex, so loading is exact. */
 int markov_save(const struct markov_model *m, const char *path, struct ev_err *err);
 char *markov_format(const struct markov_model *m, size_t *len);
 struct markov_model *markov_load(const char *path, struct ev_err *err);
@@ -169,7 +170,7 @@ struct markov_sample {
 struct markov_gen_stats {
 	size_t joins;		/* snippets chained by a TPM draw */
 	size_t unplanned;	/* no snippet could continue into the pre-drawn mode */
-	size_t scaled, redrawn, last_resort;	/* fallbacks, see markov.c */
+	size_t scaled, redrawn, last_resort;	/* fallbacks, see markov-gen.c */
 	double city_frac, calm_frac;	/* the shares in use (drawn when random) */
 };
 
