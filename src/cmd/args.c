@@ -1,5 +1,6 @@
 /* Argument helpers shared by commands. */
 #include <errno.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -130,4 +131,149 @@ args_opt_u64(struct session *s, const struct args *a, const char *key,
 	if (w == NULL)
 		return 0;
 	return args_u64(s, w, key, v) == 0 ? 1 : -1;
+}
+
+/* ---- the options template of a command row ---- */
+
+static int
+opt_index(const struct cmd_entry *e, const char *key)
+{
+	int k;
+
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++)
+		if (strcmp(e->opts[k].key, key) == 0)
+			return k;
+	return -1;
+}
+
+/* "temp=, seed=, live": the keys of the template, for error messages. */
+static void
+opt_list(const struct cmd_entry *e, char *buf, size_t n)
+{
+	size_t used = 0;
+	int k;
+
+	buf[0] = '\0';
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL && used < n; k++)
+		used += snprintf(buf + used, n - used, "%s%s%s", k == 0 ? "" : ", ",
+		    e->opts[k].key, e->opts[k].type == OPT_FLAG ? "" : "=");
+}
+
+/* Parses one KEY=value by its template row; errors say KEY=value: why. */
+static int
+opt_value(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
+{
+	struct ev_err err;
+
+	memset(v, 0, sizeof *v);
+	switch (o->type) {
+	case OPT_WORD:
+	case OPT_FLAG:
+		break;
+	case OPT_QUANTITY:
+		if (units_parse(text, NULL, o->q, o->unit, &v->v, &err) != 0)
+			return sess_error(s, "%s=%s: %s", o->key, text, err.msg);
+		break;
+	case OPT_UINT:
+		if (args_u64(s, text, o->key, &v->u) != 0)
+			return -1;
+		break;
+	case OPT_NUMBER:
+		if (units_parse_number(text, &v->v, &err) != 0 || !(v->v >= o->lo) ||
+		    !(v->v <= o->hi))
+			return sess_error(s, "%s=%s: expected %s from %g to %g", o->key, text,
+			    o->what ? o->what : "a number", o->lo, o->hi);
+		break;
+	case OPT_CUSTOM:
+		if (o->parse(s, text, v) != 0)
+			return -1;
+		break;
+	}
+	v->text = text;
+	return 0;
+}
+
+int
+args_usage_error(struct session *s, const struct args *a, const char *why)
+{
+	char usage[512];
+
+	cmd_usage(a->parent, a->cmd, usage, sizeof usage);
+	if (a->parent != NULL)
+		return sess_error(s, "%s: %s; %s", a->cmd->name, why, usage);
+	return sess_error(s, "%s; %s", why, usage);
+}
+
+int
+args_parse_row(struct session *s, const struct cmd_entry *parent,
+    const struct cmd_entry *e, int argc, char **argv, struct args *a)
+{
+	char list[512];
+	int i, k;
+
+	memset(a, 0, sizeof *a);
+	a->parent = parent;
+	a->cmd = e;
+	for (i = 1; i < argc; i++) {
+		char *eq = strchr(argv[i], '=');
+
+		if ((e->flags & CMD_AS) && strcmp(argv[i], "as") == 0) {
+			if (i + 1 >= argc)
+				return sess_error(s, "\"as\" needs a name: ... as NAME");
+			a->as = argv[++i];
+			continue;
+		}
+		if (eq == NULL && (k = opt_index(e, argv[i])) >= 0 &&
+		    e->opts[k].type == OPT_FLAG) {
+			a->opt[k].text = e->opts[k].key;
+			continue;
+		}
+		if (eq != NULL && eq != argv[i]) {
+			*eq = '\0';
+			k = opt_index(e, argv[i]);
+			if (k < 0 || e->opts[k].type == OPT_FLAG) {
+				opt_list(e, list, sizeof list);
+				if (list[0] == '\0')
+					sess_error(s, "unknown option \"%s\" (%s%s%s takes no KEY=value "
+					    "options)", argv[i], parent ? parent->name : "",
+					    parent ? " " : "", e->name);
+				else
+					sess_error(s, "unknown option \"%s\"; expected one of: %s",
+					    argv[i], list);
+				*eq = '=';
+				return -1;
+			}
+			if (a->nkv == ARGS_MAX)
+				return sess_error(s, "too many options");
+			a->key[a->nkv] = argv[i];
+			a->val[a->nkv++] = eq + 1;
+			/* Parsed in order, so the last of a repeated key wins. */
+			if (opt_value(s, &e->opts[k], eq + 1, &a->opt[k]) != 0)
+				return -1;
+			continue;
+		}
+		if (a->npos == ARGS_MAX)
+			return sess_error(s, "too many arguments");
+		a->pos[a->npos++] = argv[i];
+	}
+	if (a->npos < e->minargs)
+		return args_usage_error(s, a, "too few arguments");
+	if (e->maxargs >= 0 && a->npos > e->maxargs)
+		return args_usage_error(s, a, "too many arguments");
+	return 0;
+}
+
+const struct cmd_optval *
+args_opt(const struct args *a, const char *key)
+{
+	int k = opt_index(a->cmd, key);
+
+	/* A key outside the row's template is a programming error: fail loudly. */
+	if (k < 0) {
+		fprintf(stderr, "evbench: bug: option \"%s\" is not in the template of %s\n",
+		    key, a->cmd->name);
+		abort();
+	}
+	return a->opt[k].text != NULL ? &a->opt[k] : NULL;
 }

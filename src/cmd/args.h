@@ -5,6 +5,7 @@
 #ifndef EV_ARGS_H
 #define EV_ARGS_H
 
+#include "cmd.h"
 #include "session.h"
 #include "units.h"
 
@@ -17,7 +18,24 @@ struct args {
 	char *key[ARGS_MAX];
 	char *val[ARGS_MAX];
 	const char *as;		/* "as NAME", or NULL */
+	/* Filled by args_parse_row (templated rows): */
+	const struct cmd_entry *parent, *cmd;	/* "dte" (NULL for a command), "run" */
+	struct cmd_optval opt[CMD_MAX_OPTS];	/* by index in cmd->opts */
 };
+
+/*
+ * The central parser of templated rows (cmd_exec calls it): argv[0] is the row's
+ * name; the rest is split into positionals, "as NAME" (only with CMD_AS), flag
+ * words and KEY=value options of e->opts, each parsed by its type; the positional
+ * count is checked against minargs/maxargs. Errors name the valid options and give
+ * the generated usage. Modifies argv's strings (splits at '=').
+ */
+int args_parse_row(struct session *s, const struct cmd_entry *parent,
+    const struct cmd_entry *e, int argc, char **argv, struct args *a);
+/* The parsed option key of a templated row, or NULL when it was not given. */
+const struct cmd_optval *args_opt(const struct args *a, const char *key);
+/* "usage: dte run [temp=T] [seed=N] [as NAME]" of the row being run. */
+int args_usage_error(struct session *s, const struct args *a, const char *why);
 
 /*
  * Splits argv[1..] into positionals, KEY=VALUE options (keys must appear in the

@@ -7,9 +7,9 @@
 #include "dte-session.h"
 
 static int
-cmd_discharge_exec(struct session *s, int argc, char **argv)
+cmd_discharge_run(struct session *s, const struct args *a)
 {
-	struct args a;
+	const struct cmd_optval *topt = args_opt(a, "temp");
 	struct dte_conf c;
 	struct dte_opts o;
 	struct dte_source_kind sk;
@@ -21,23 +21,13 @@ cmd_discharge_exec(struct session *s, int argc, char **argv)
 	    "temp", "idle", "dte_true", "mode", "segment" };
 	static const char *const units[12] = { "s", "km", "km/h", "kWh", "%", "kW", "kW",
 	    "degC", "1", "km", "1", "1" };
-	double temp, xf, e_kwh;
-	int have_temp, i;
+	double temp = topt ? topt->v : 0, xf, e_kwh;
+	int have_temp = topt != NULL, i;
 	uint64_t seed;
 	size_t k;
 
-	if (args_parse(s, argc, argv, "temp|seed", &a) != 0)
-		return -1;
-	if (a.npos > 0)
-		return sess_error(s, "unexpected \"%s\"; usage: discharge [temp=T] [seed=N] [as NAME]",
-		    a.pos[0]);
-	if ((have_temp = args_opt_quantity(s, &a, "temp", Q_TEMP, "degC", &temp)) < 0)
-		return -1;
-	if (have_temp && (temp < -40 || temp > 60))
-		return sess_error(s, "temp=%g degC: expected an ambient temperature in [-40, 60] degC",
-		    temp);
-	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0 ||
-	    dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
+	dte_session_seed(s, args_opt(a, "seed"), &seed);
+	if (dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
 		return -1;
 	memset(&tr, 0, sizeof tr);
 	tr.record = 1;
@@ -93,12 +83,14 @@ cmd_discharge_exec(struct session *s, int argc, char **argv)
 		sess_info(s, "%ld infeasible steps (the vehicle could not follow the profile)\n",
 		    tr.infeasible);
 	dte_trace_free(&tr);
-	return sess_put_run(s, run, a.as);
+	return sess_put_run(s, run, a->as);
 }
+
+/* A command without sub-commands can use an options template too. */
+static const struct cmd_opt discharge_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { NULL } };
 
 const struct cmd_entry cmd_discharge_entry = {
 	.name = "discharge",
-	.usage = "[temp=T] [seed=N] [as NAME]",
 	.summary = "simulate one full-battery discharge of the current vehicle",
 	.help = "Drives the current vehicle (any preset; the DTE work uses vehicle use\n"
 	    "sedan-ev) from 100 % to soc_min along a stochastic 1 Hz profile with a random\n"
@@ -109,7 +101,7 @@ const struct cmd_entry cmd_discharge_entry = {
 	    "cells, SOC = 100 E_b/E_b(t0) (eq. 7.24), dte_true = x(t_f) - x(t) (eq. 7.3).\n"
 	    "The same seed gives the discharge that dte run seed=N evaluates.\n"
 	    "Series: t, x, v, e_b, soc, p_b, p_aux, temp, idle, dte_true, mode, segment.",
-	.minargs = 0, .maxargs = 4,
-	.complete = { "temp= seed= as" },
-	.exec = cmd_discharge_exec,
+	.minargs = 0, .maxargs = 0,
+	.opts = discharge_opts, .flags = CMD_AS,
+	.run = cmd_discharge_run,
 };

@@ -73,8 +73,8 @@ model_results(struct ev_run *run, const struct dte_model *m)
 }
 
 static int
-do_train(struct session *s, int n, const double *lo, const double *hi, const char *seedopt,
-    const char *as, int quiet)
+do_train(struct session *s, int n, const double *lo, const double *hi,
+    const struct cmd_optval *seedopt, const char *as, int quiet)
 {
 	struct dte_state *st = dte_state_get(s);
 	struct dte_conf c;
@@ -84,8 +84,8 @@ do_train(struct session *s, int n, const double *lo, const double *hi, const cha
 	struct ev_err err;
 	uint64_t seed;
 
-	if (dte_session_seed(s, seedopt, &seed) != 0 || dte_session_conf(s, &c, &o) != 0 ||
-	    dte_open_source(s, &sk) != 0)
+	dte_session_seed(s, seedopt, &seed);
+	if (dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
 		return -1;
 	if (n > 0)
 		o.train_n = n;
@@ -124,32 +124,25 @@ ensure_model(struct session *s)
 }
 
 static int
-dte_train_cmd(struct session *s, int argc, char **argv)
+dte_train_run(struct session *s, const struct args *a)
 {
-	struct args a;
+	const struct cmd_optval *t = args_opt(a, "temps");
 	unsigned long long n = 0;
-	double lo, hi;
-	const char *t;
 
-	if (args_parse(s, argc, argv, "temps|seed", &a) != 0)
+	if (a->npos == 1 && (args_u64(s, a->pos[0], "N (training discharges)", &n) != 0))
 		return -1;
-	if (a.npos > 1)
-		return sess_error(s, "usage: dte train [N] [temps=LO:HI] [seed=S] [as NAME]");
-	if (a.npos == 1 && (args_u64(s, a.pos[0], "N (training discharges)", &n) != 0))
-		return -1;
-	if (a.npos == 1 && (n < 1 || n > 100000))
+	if (a->npos == 1 && (n < 1 || n > 100000))
 		return sess_error(s, "N: expected 1 to 100000 training discharges, got %llu", n);
-	if ((t = args_get(&a, "temps")) != NULL && dte_parse_temps(s, t, &lo, &hi) != 0)
-		return -1;
-	return do_train(s, (int)n, t ? &lo : NULL, t ? &hi : NULL, args_get(&a, "seed"), a.as, 0);
+	return do_train(s, (int)n, t ? &t->v : NULL, t ? &t->v2 : NULL, args_opt(a, "seed"),
+	    a->as, 0);
 }
 
 static int
-dte_run_cmd(struct session *s, int argc, char **argv)
+dte_run_run(struct session *s, const struct args *a)
 {
 	static const char *const third[3] = { "start", "middle", "end" };
+	const struct cmd_optval *topt = args_opt(a, "temp");
 	struct dte_state *st;
-	struct args a;
 	struct dte_conf c;
 	struct dte_opts o;
 	struct dte_source_kind sk;
@@ -157,21 +150,14 @@ dte_run_cmd(struct session *s, int argc, char **argv)
 	struct dte_rec rec;
 	struct ev_run *run;
 	struct ev_err err;
-	double temp;
-	int have_temp, j, k;
+	double temp = topt ? topt->v : 0;
+	int have_temp = topt != NULL, j, k;
 	uint64_t seed;
 	char name[64];
 
-	if (args_parse(s, argc, argv, "temp|seed", &a) != 0)
-		return -1;
-	if (a.npos > 0)
-		return sess_error(s, "usage: dte run [temp=T] [seed=N] [as NAME]");
-	if ((have_temp = args_opt_quantity(s, &a, "temp", Q_TEMP, "degC", &temp)) < 0)
-		return -1;
-	if (have_temp && (temp < -40 || temp > 60))
-		return sess_error(s, "temp: expected an ambient temperature in [-40, 60] degC");
-	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0 || ensure_model(s) != 0 ||
-	    dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
+	dte_session_seed(s, args_opt(a, "seed"), &seed);
+	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	    dte_open_source(s, &sk) != 0)
 		return -1;
 	st = dte_state_get(s);
 	memset(&tr, 0, sizeof tr);
@@ -223,7 +209,7 @@ dte_run_cmd(struct session *s, int argc, char **argv)
 			    rg->v[0], lo->v[0], hi->v[0]);
 	}
 	dte_trace_free(&tr);
-	return sess_put_run(s, run, a.as);
+	return sess_put_run(s, run, a->as);
 }
 
 static double
@@ -312,45 +298,39 @@ parse_shard(struct session *s, const char *text, unsigned long long n, uint64_t 
 }
 
 static int
-dte_study_cmd(struct session *s, int argc, char **argv)
+dte_study_run(struct session *s, const struct args *a)
 {
+	const struct cmd_optval *t = args_opt(a, "temps"), *so = args_opt(a, "shard");
+	const struct cmd_optval *oo = args_opt(a, "out");
 	struct dte_state *st;
-	struct args a;
 	struct dte_conf c;
 	struct dte_opts o;
 	struct dte_source_kind sk;
 	struct ev_run *run;
 	struct ev_err err;
 	unsigned long long n;
-	const char *t, *shard, *out;
+	const char *shard = so ? so->text : NULL, *out = oo ? oo->text : NULL;
 	uint64_t seed, si = 0, sk_n = 0;
 	double t0;
 
-	if (args_parse(s, argc, argv, "temps|seed|shard|out", &a) != 0)
-		return -1;
-	if (a.npos != 1)
-		return sess_error(s, "usage: dte study N [temps=LO:HI] [seed=S] [shard=I/K "
-		    "out=FILE] [as NAME]");
-	if (args_u64(s, a.pos[0], "N (discharges)", &n) != 0)
+	if (args_u64(s, a->pos[0], "N (discharges)", &n) != 0)
 		return -1;
 	if (n < 2 || n > 100000000ULL)
 		return sess_error(s, "N: expected 2 to 100000000 discharges, got %llu", n);
-	shard = args_get(&a, "shard");
-	out = args_get(&a, "out");
 	if ((shard != NULL) != (out != NULL))
 		return sess_error(s, "dte study: shard=I/K and out=FILE go together (the shard's "
 		    "records are written to FILE for dte merge)");
 	if (shard && (parse_shard(s, shard, n, &si, &sk_n) != 0 || out[0] == '\0'))
 		return out[0] ? -1 : sess_error(s, "out=: expected a file name");
-	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0)
-		return -1;
+	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	t0 = now_s();
 	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)
 		return -1;
-	if ((t = args_get(&a, "temps")) != NULL &&
-	    dte_parse_temps(s, t, &o.temp_lo, &o.temp_hi) != 0)
-		return -1;
+	if (t != NULL) {
+		o.temp_lo = t->v;
+		o.temp_hi = t->v2;
+	}
 	st = dte_state_get(s);
 	if (shard) {
 		struct dte_shard_hdr h;
@@ -383,7 +363,7 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 		    (unsigned long long)(first + count - 1), (unsigned long long)count, n,
 		    (unsigned long long)seed, sk.name, out);
 		sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
-		return sess_put_run(s, run, a.as);
+		return sess_put_run(s, run, a->as);
 	}
 	run = run_new("dtestudy", sess_title(s));
 	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run,
@@ -401,34 +381,28 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 		sess_info(s, "per-discharge series kept for the first %zu discharges "
 		    "(dte.series_cap)\n", o.series_cap);
 	sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
-	return sess_put_run(s, run, a.as);
+	return sess_put_run(s, run, a->as);
 }
 
 /* dte merge FILE ... [as NAME]: shard files (glob patterns expanded) into one study. */
 static int
-dte_merge_cmd(struct session *s, int argc, char **argv)
+dte_merge_run(struct session *s, const struct args *a)
 {
 	struct dte_shard_hdr h;
 	struct ev_run *run;
 	struct ev_err err;
-	const char *as = NULL;
+	const char *as = a->as;
 	char **files = NULL;
 	size_t nf = 0, cap = 0, cap_series = (size_t)par(&s->par, P_DTE_SERIES_CAP);
 	int i, rc = -1;
 
-	for (i = 1; i < argc; i++) {
-		if (strcmp(argv[i], "as") == 0) {
-			if (i + 2 != argc)
-				return sess_error(s, "usage: dte merge FILE ... [as NAME]");
-			as = argv[++i];
-			continue;
-		}
-		if (strpbrk(argv[i], "*?[") != NULL) {
+	for (i = 0; i < a->npos; i++) {
+		if (strpbrk(a->pos[i], "*?[") != NULL) {
 			glob_t g;
 			size_t k;
 
-			if (glob(argv[i], 0, NULL, &g) != 0) {
-				sess_error(s, "dte merge: no shard file matches %s", argv[i]);
+			if (glob(a->pos[i], 0, NULL, &g) != 0) {
+				sess_error(s, "dte merge: no shard file matches %s", a->pos[i]);
 				goto out;
 			}
 			for (k = 0; k < g.gl_pathc; k++) {
@@ -439,12 +413,7 @@ dte_merge_cmd(struct session *s, int argc, char **argv)
 			continue;
 		}
 		files = xgrow(files, &cap, nf + 1, sizeof *files);
-		files[nf++] = xstrdup(argv[i]);
-	}
-	if (nf == 0) {
-		sess_error(s, "usage: dte merge FILE ... [as NAME] (the files of dte study N "
-		    "shard=I/K out=FILE, one per I)");
-		goto out;
+		files[nf++] = xstrdup(a->pos[i]);
 	}
 	if (nf > 1000000) {
 		sess_error(s, "dte merge: too many files (%zu)", nf);
@@ -475,17 +444,12 @@ out:
 }
 
 static int
-dte_errcurve_cmd(struct session *s, int argc, char **argv)
+dte_errcurve_run(struct session *s, const struct args *a)
 {
-	struct args a;
 	struct ev_run *run;
 	struct ev_series *x, *y;
 	int i;
 
-	if (args_parse(s, argc, argv, "", &a) != 0)
-		return -1;
-	if (a.npos > 0)
-		return sess_error(s, "usage: dte errcurve [as NAME]");
 	run = run_new("errcurve", "eq. 7.15");
 	run_series(run, "e_pf", "%");
 	run_series(run, "e_dte", "%");
@@ -500,123 +464,153 @@ dte_errcurve_cmd(struct session *s, int argc, char **argv)
 	sess_out(s, "eq. 7.15: p_f underestimated by 30 %% -> DTE error %+.3f %%; "
 	    "overestimated by 30 %% -> %+.3f %%\n", 100 * dte_err_frac(-0.3),
 	    100 * dte_err_frac(0.3));
-	return sess_put_run(s, run, a.as);
+	return sess_put_run(s, run, a->as);
 }
 
 /* dte live: a dte run, then its replay in the full-screen dashboard. */
 static int
-dte_live_cmd(struct session *s, int argc, char **argv)
+dte_live_run(struct session *s, const struct args *a)
 {
-	char *pass[ARGS_MAX + 1];
-	double scale = 10;
-	struct ev_err err;
-	int i, n = 0;
+	const struct cmd_optval *speed = args_opt(a, "speed");
 
-	for (i = 0; i < argc && n < ARGS_MAX; i++) {
-		if (strncmp(argv[i], "speed=", 6) == 0) {
-			if (units_parse_number(argv[i] + 6, &scale, &err) != 0 || scale < 1 ||
-			    scale > 1000)
-				return sess_error(s, "speed=%s: expected a time scale from 1 to 1000",
-				    argv[i] + 6);
-			continue;
-		}
-		pass[n++] = argv[i];
-	}
-	pass[n] = NULL;
 	/* Refuse before the discharge is computed, not after. */
 	if (dash_check_terminal(s) != 0)
 		return -1;
-	if (dte_run_cmd(s, n, pass) != 0)
+	if (dte_run_run(s, a) != 0)
 		return -1;
-	return dash_run(s, s->runs.last, scale);
+	return dash_run(s, s->runs.last, speed ? speed->v : 10);
 }
 
 static int
-cmd_dte_exec(struct session *s, int argc, char **argv)
+dte_show_run(struct session *s, const struct args *a)
+{
+	struct dte_state *st = dte_state_get(s);
+
+	(void)a;
+	if (!st->model.trained)
+		return sess_error(s, "no trained model (dte train or dte load FILE)");
+	print_model(s, &st->model);
+	return 0;
+}
+
+static int
+dte_save_run(struct session *s, const struct args *a)
 {
 	struct dte_state *st = dte_state_get(s);
 	struct ev_err err;
-	const char *sub = argc > 1 ? argv[1] : "";
 
-	if (strcmp(sub, "train") == 0)
-		return dte_train_cmd(s, argc - 1, argv + 1);
-	if (strcmp(sub, "run") == 0)
-		return dte_run_cmd(s, argc - 1, argv + 1);
-	if (strcmp(sub, "study") == 0)
-		return dte_study_cmd(s, argc - 1, argv + 1);
-	if (strcmp(sub, "merge") == 0)
-		return dte_merge_cmd(s, argc - 1, argv + 1);
-	if (strcmp(sub, "live") == 0)
-		return dte_live_cmd(s, argc - 1, argv + 1);
-	if (strcmp(sub, "errcurve") == 0)
-		return dte_errcurve_cmd(s, argc - 1, argv + 1);
-	if (strcmp(sub, "show") == 0) {
-		if (!st->model.trained)
-			return sess_error(s, "no trained model (dte train or dte load FILE)");
-		print_model(s, &st->model);
-		return 0;
-	}
-	if (strcmp(sub, "save") == 0 || strcmp(sub, "load") == 0) {
-		if (argc != 3)
-			return sess_error(s, "usage: dte %s FILE", sub);
-		if (sub[0] == 's') {
-			if (dte_model_save(&st->model, argv[2], &err) != 0)
-				return sess_error(s, "%s", err.msg);
-			sess_info(s, "saved %s\n", argv[2]);
-			return 0;
-		}
-		if (dte_model_load(&st->model, argv[2], &err) != 0)
-			return sess_error(s, "%s", err.msg);
-		if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
-			sess_info(s, "the model's long-term window is %g km (dte.long_window %g km "
-			    "is used only when training)\n", st->model.window / 1e3,
-			    par(&s->par, P_DTE_LONG_WINDOW) / 1e3);
-		sess_info(s, "loaded %s\n", argv[2]);
-		return 0;
-	}
-	return sess_error(s, "expected a sub-command: train, run, live, study, merge, errcurve, "
-	    "save, load or show");
+	if (dte_model_save(&st->model, a->pos[0], &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	sess_info(s, "saved %s\n", a->pos[0]);
+	return 0;
 }
 
-const struct cmd_entry cmd_dte_entry = {
-	.name = "dte",
-	.usage = "train [N] [temps=LO:HI] [seed=S]|run [temp=T] [seed=N]|live [temp=T] "
-	    "[seed=N] [speed=X]|study N [temps=LO:HI] [seed=S] [shard=I/K out=FILE]|merge FILE ...|"
-	    "errcurve|save FILE|load FILE|show",
-	.summary = "train, run and compare the Distance-to-Empty algorithms",
-	.help = "train: the historical dataset (dte.long_window km at dte.hist_temp), then\n"
+static int
+dte_load_run(struct session *s, const struct args *a)
+{
+	struct dte_state *st = dte_state_get(s);
+	struct ev_err err;
+
+	if (dte_model_load(&st->model, a->pos[0], &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
+		sess_info(s, "the model's long-term window is %g km (dte.long_window %g km "
+		    "is used only when training)\n", st->model.window / 1e3,
+		    par(&s->par, P_DTE_LONG_WINDOW) / 1e3);
+	sess_info(s, "loaded %s\n", a->pos[0]);
+	return 0;
+}
+
+/* The options templates: one per sub-command, parsed by cmd_exec before the handler. */
+static const struct cmd_opt train_opts[] = { DTE_OPT_TEMPS, CMD_OPT_SEED, { NULL } };
+static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { NULL } };
+static const struct cmd_opt live_opts[] = {
+	DTE_OPT_TEMP, CMD_OPT_SEED,
+	{ .key = "speed", .meta = "X", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
+	  .what = "a time scale", .complete = "1|10|100" },
+	{ NULL }
+};
+static const struct cmd_opt study_opts[] = {
+	DTE_OPT_TEMPS, CMD_OPT_SEED,
+	{ .key = "shard", .meta = "I/K", .type = OPT_WORD,
+	  .what = "only shard I of K, 0 <= I < K (with out=)" },
+	{ .key = "out", .meta = "FILE", .type = OPT_WORD,
+	  .what = "the shard's records, for dte merge (with shard=)" },
+	{ NULL }
+};
+
+/*
+ * The sub-commands of dte. A new one (dte score ...) is one more row here and its
+ * handler above: cmd_exec parses its options, `help dte score`, completion and the
+ * man page read the row.
+ */
+static const struct cmd_entry dte_sub[] = {
+	{ .name = "train", .usage = "[N]", .minargs = 0, .maxargs = 1,
+	  .opts = train_opts, .flags = CMD_AS, .run = dte_train_run,
+	  .summary = "train the regression DTE on N discharges (Ch. 8)",
+	  .help = "The historical dataset (dte.long_window km at dte.hist_temp), then\n"
 	    "N (dte.train_n) training discharges at random temperatures in LO:HI, sampled\n"
 	    "at every 1 % SOC; fits y = p_f/p_long = b0 + b1 dT + b2 dt_idle + b3 dv\n"
 	    "(eqs. 8.16-8.19) by Householder QR and prints the coefficient table (Tables\n"
-	    "8.2-8.3). Series: bin, count (residual histogram), cook.\n"
-	    "run: one actual discharge; every estimator (1 km, running, long-term, blended,\n"
-	    "regression with 80/95 % prediction intervals) versus distance, errors (7.9),\n"
+	    "8.2-8.3). Series: bin, count (residual histogram), cook." },
+	{ .name = "run", .minargs = 0, .maxargs = 0, .opts = run_opts, .flags = CMD_AS,
+	  .run = dte_run_run,
+	  .summary = "one actual discharge, every estimator against the true DTE",
+	  .help = "Every estimator (1 km, running, long-term, blended, regression with\n"
+	    "80/95 % prediction intervals) versus distance, errors (7.9),\n"
 	    "over/under-estimation by third (9.1-9.2), key-on errors. The regression's\n"
 	    "future temperature, idle share and mean speed are known exactly unless\n"
-	    "dte.noise_temp, dte.noise_idle or dte.noise_speed are set.\n"
-	    "study: N actual discharges at random temperatures (default 0:22); key-on error\n"
+	    "dte.noise_temp, dte.noise_idle or dte.noise_speed are set. Trains with the\n"
+	    "defaults first if no model is trained." },
+	{ .name = "live", .minargs = 0, .maxargs = 0, .opts = live_opts, .flags = CMD_AS,
+	  .run = dte_live_run,
+	  .summary = "dte run, replayed full screen as a dashboard",
+	  .help = "The dte run of the same temp and seed, replayed full screen as a\n"
+	    "dashboard (speed, power, SOC, energy, every estimator beside the true DTE,\n"
+	    "a DTE strip chart) at speed=X times real time (default 10, 1 to 1000). Keys:\n"
+	    "space pause, n or right one step, N one km, + and - time scale, a estimators\n"
+	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
+	    "terminal of at least 80x24; elsewhere use dte run." },
+	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
+	  .flags = CMD_AS, .run = dte_study_run,
+	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",
+	  .help = "N actual discharges at random temperatures (default 0:22); key-on error\n"
 	    "statistics per estimator, paired t-test blend vs regression, reduction (9.3),\n"
 	    "slopes against dT, didle, dv with a test that blend and regression slopes\n"
 	    "differ, interval coverage and stranding risk (overestimate > dte.strand).\n"
 	    "Runs on `threads` threads; results are identical for any thread count.\n"
 	    "Ctrl-C stops a study (nothing is stored; the session and model stay).\n"
-	    "study N shard=I/K out=FILE: only discharges floor(I N/K) .. floor((I+1) N/K)-1\n"
+	    "With shard=I/K out=FILE: only discharges floor(I N/K) .. floor((I+1) N/K)-1\n"
 	    "(I from 0 to K-1), their per-discharge records written to FILE (exact hex\n"
 	    "floats; header with N, seed, I/K and fingerprints of the model, source and\n"
 	    "parameters). Every shard needs the same model: the same session (training is\n"
 	    "deterministic from the seed) or, simpler, dte load of one saved model.\n"
-	    "merge FILE ...: the K shard files (any order; * ? [ patterns expanded) into\n"
-	    "exactly the results dte study N gives; refuses missing, duplicate, truncated\n"
-	    "or mismatched shards.\n"
-	    "run and study train with the defaults first if no model is trained.\n"
-	    "live: the dte run of the same temp and seed, replayed full screen as a\n"
-	    "dashboard (speed, power, SOC, energy, every estimator beside the true DTE,\n"
-	    "a DTE strip chart) at speed=X times real time (default 10, 1 to 1000). Keys:\n"
-	    "space pause, n or right one step, N one km, + and - time scale, a estimators\n"
-	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
-	    "terminal of at least 80x24; elsewhere use dte run.\n"
-	    "errcurve: eq. 7.15 as a series. save/load: the model as exact text.",
-	.minargs = 1, .maxargs = -1,	/* merge takes any number of files */
-	.complete = { "train|run|live|study|merge|errcurve|save|load|show", "@file" },
-	.exec = cmd_dte_exec,
+	    "Trains with the defaults first if no model is trained." },
+	{ .name = "merge", .usage = "FILE ...", .minargs = 1, .maxargs = -1,
+	  .flags = CMD_AS, .complete = { "@file" }, .run = dte_merge_run,
+	  .summary = "merge the shard files of dte study N shard=I/K out=FILE",
+	  .help = "The K shard files (any order; * ? [ patterns expanded) into exactly the\n"
+	    "results dte study N gives; refuses missing, duplicate, truncated or\n"
+	    "mismatched shards." },
+	{ .name = "errcurve", .minargs = 0, .maxargs = 0, .flags = CMD_AS,
+	  .run = dte_errcurve_run,
+	  .summary = "DTE error versus power error, eq. 7.15, as a series" },
+	{ .name = "save", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = dte_save_run,
+	  .summary = "write the trained model as exact text" },
+	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = dte_load_run,
+	  .summary = "read a model written by dte save" },
+	{ .name = "show", .minargs = 0, .maxargs = 0, .run = dte_show_run,
+	  .summary = "print the trained model's coefficient table" },
+	{ NULL }
+};
+
+const struct cmd_entry cmd_dte_entry = {
+	.name = "dte",
+	.summary = "train, run and compare the Distance-to-Empty algorithms",
+	.help = "The DTE algorithms of thesis Ch. 7-9 on discharges of the current vehicle\n"
+	    "(vehicle use sedan-ev). dte run and dte study train with the defaults first\n"
+	    "if no model is trained.",
+	.sub = dte_sub,
 };

@@ -28,22 +28,79 @@ help_param(struct session *s, int id)
 }
 
 static void
-help_command(struct session *s, const struct cmd_entry *e)
+help_text(struct session *s, const char *p)
 {
-	char usage[300];
+	while (p != NULL && *p) {
+		size_t n = strcspn(p, "\n");
 
-	cmd_usage(e, usage, sizeof usage);
+		sess_out(s, "  %.*s\n", (int)n, p);
+		p += n;
+		if (*p == '\n')
+			p++;
+	}
+}
+
+/* One line per option of a templated row: its kind and, for quantities, its unit. */
+static void
+help_options(struct session *s, const struct cmd_entry *e)
+{
+	int k;
+
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+		const struct cmd_opt *o = &e->opts[k];
+		char kind[128];
+
+		switch (o->type) {
+		case OPT_QUANTITY:
+			if (o->q == Q_NONE)
+				snprintf(kind, sizeof kind, "%s", o->what ? o->what : "a number");
+			else
+				snprintf(kind, sizeof kind, "%s%s%s (a number alone is in %s)",
+				    o->what ? o->what : "", o->what ? "; a " : "",
+				    units_quantity_name(o->q), o->unit);
+			break;
+		case OPT_UINT:
+			snprintf(kind, sizeof kind, "%s%sa whole number >= 0", o->what ? o->what : "",
+			    o->what ? ", " : "");
+			break;
+		case OPT_NUMBER:
+			snprintf(kind, sizeof kind, "%s from %g to %g", o->what ? o->what :
+			    "a number", o->lo, o->hi);
+			break;
+		default:
+			snprintf(kind, sizeof kind, "%s", o->what ? o->what : "");
+			break;
+		}
+		if (k == 0)
+			sess_out(s, "  options:\n");
+		if (o->type == OPT_FLAG)
+			sess_out(s, "    %-14s %s\n", o->key, kind);
+		else {
+			char kv[64];
+
+			snprintf(kv, sizeof kv, "%s=%s", o->key, o->meta ? o->meta : "VALUE");
+			sess_out(s, "    %-14s %s\n", kv, kind);
+		}
+	}
+}
+
+static void
+help_command(struct session *s, const struct cmd_entry *parent, const struct cmd_entry *e)
+{
+	char usage[512];
+	size_t k;
+
+	cmd_usage(parent, e, usage, sizeof usage);
 	sess_out(s, "%s\n  %s\n", usage, e->summary);
-	if (e->help != NULL) {
-		const char *p = e->help;
+	help_text(s, e->help);
+	help_options(s, e);
+	if (e->sub != NULL) {
+		sess_out(s, "  sub-commands (help %s NAME for details):\n", e->name);
+		for (k = 0; e->sub[k].name != NULL; k++) {
+			char syn[512];
 
-		while (*p) {
-			size_t n = strcspn(p, "\n");
-
-			sess_out(s, "  %.*s\n", (int)n, p);
-			p += n;
-			if (*p == '\n')
-				p++;
+			cmd_synopsis(NULL, &e->sub[k], syn, sizeof syn);
+			sess_out(s, "    %s\n      %s\n", syn, e->sub[k].summary);
 		}
 	}
 }
@@ -82,8 +139,23 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		return 0;
 	}
 	e = cmd_find(argv[1], 0, msg, sizeof msg);
+	if (argc == 3) {
+		char list[512];
+		const struct cmd_entry *sub;
+
+		if (e == NULL || e->sub == NULL)
+			return sess_error(s, "\"%s\" has no sub-commands (help %s)", argv[1],
+			    argv[1]);
+		if ((sub = cmd_find_sub(e, argv[2])) == NULL) {
+			cmd_sub_list(e, list, sizeof list);
+			return sess_error(s, "%s has no sub-command \"%s\"; expected %s", e->name,
+			    argv[2], list);
+		}
+		help_command(s, e, sub);
+		return 0;
+	}
 	if (e != NULL) {
-		help_command(s, e);
+		help_command(s, NULL, e);
 		return 0;
 	}
 	id = param_find(argv[1]);
@@ -122,10 +194,10 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_help_entry = {
 	.name = "help",
-	.usage = "[COMMAND|PARAMETER|GROUP|syntax|units|params|WORD]",
+	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
-	.minargs = 0, .maxargs = 1,
-	.complete = { "@topic" },
+	.minargs = 0, .maxargs = 2,
+	.complete = { "@topic", "@sub" },
 	.flags = CMD_NORECORD,
 	.exec = cmd_help_exec,
 };

@@ -1,13 +1,74 @@
-/* Command lookup, arity checks and dispatch. */
+/*
+ * Command lookup, arity checks and dispatch; sub-command rows and their templated
+ * arguments (args_parse_row) go through the same path, so every command and
+ * sub-command is checked, refused and described the same way.
+ */
 #include <stdio.h>
 #include <string.h>
 
+#include "args.h"
 #include "cmd.h"
 
 void
-cmd_usage(const struct cmd_entry *e, char *buf, size_t n)
+cmd_sub_list(const struct cmd_entry *e, char *buf, size_t n)
 {
-	snprintf(buf, n, "usage: %s%s%s", e->name, e->usage[0] ? " " : "", e->usage);
+	size_t used = 0, k, count = 0;
+
+	buf[0] = '\0';
+	while (e->sub[count].name != NULL)
+		count++;
+	for (k = 0; k < count && used < n; k++)
+		used += snprintf(buf + used, n - used, "%s%s", k == 0 ? "" :
+		    k == count - 1 ? " or " : ", ", e->sub[k].name);
+}
+
+void
+cmd_args_synopsis(const struct cmd_entry *e, char *buf, size_t n)
+{
+	size_t used = 0;
+	int k;
+
+	buf[0] = '\0';
+	if (e->sub != NULL) {
+		for (k = 0; e->sub[k].name != NULL && used < n; k++)
+			used += snprintf(buf + used, n - used, "%s%s", k ? "|" : "",
+			    e->sub[k].name);
+		if (used < n)
+			snprintf(buf + used, n - used, " ...");
+		return;
+	}
+	used = snprintf(buf, n, "%s", e->usage ? e->usage : "");
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL && used < n; k++) {
+		const struct cmd_opt *o = &e->opts[k];
+
+		if (o->type == OPT_FLAG)
+			used += snprintf(buf + used, n - used, "%s[%s]", used ? " " : "", o->key);
+		else
+			used += snprintf(buf + used, n - used, "%s[%s=%s]", used ? " " : "",
+			    o->key, o->meta ? o->meta : "VALUE");
+	}
+	if ((e->flags & CMD_AS) && used < n)
+		snprintf(buf + used, n - used, "%s[as NAME]", used ? " " : "");
+}
+
+void
+cmd_synopsis(const struct cmd_entry *parent, const struct cmd_entry *e, char *buf,
+    size_t n)
+{
+	char args[400];
+
+	cmd_args_synopsis(e, args, sizeof args);
+	snprintf(buf, n, "%s%s%s%s%s", parent ? parent->name : "", parent ? " " : "",
+	    e->name, args[0] ? " " : "", args);
+}
+
+void
+cmd_usage(const struct cmd_entry *parent, const struct cmd_entry *e, char *buf, size_t n)
+{
+	char syn[450];
+
+	cmd_synopsis(parent, e, syn, sizeof syn);
+	snprintf(buf, n, "usage: %s", syn);
 }
 
 const struct cmd_entry *
@@ -41,24 +102,74 @@ cmd_find(const char *name, int allow_prefix, char *msg, size_t n)
 	return NULL;
 }
 
+const struct cmd_entry *
+cmd_find_sub(const struct cmd_entry *e, const char *name)
+{
+	size_t k;
+
+	for (k = 0; e->sub != NULL && e->sub[k].name != NULL; k++)
+		if (strcmp(e->sub[k].name, name) == 0)
+			return &e->sub[k];
+	return NULL;
+}
+
+/* Runs row e (of parent, or a command when parent is NULL) on argv[0..argc). */
+static int
+run_row(struct session *s, const struct cmd_entry *parent, const struct cmd_entry *e,
+    int argc, char **argv)
+{
+	struct args a;
+	char usage[512];
+	int nargs = argc - 1;
+
+	if (e->run != NULL) {
+		if (args_parse_row(s, parent, e, argc, argv, &a) != 0)
+			return -1;
+		return e->run(s, &a);
+	}
+	if (nargs < e->minargs || (e->maxargs >= 0 && nargs > e->maxargs)) {
+		cmd_usage(parent, e, usage, sizeof usage);
+		return sess_error(s, "%s%s%s arguments; %s", parent ? e->name : "",
+		    parent ? ": " : "", nargs < e->minargs ? "too few" : "too many", usage);
+	}
+	return e->exec(s, argc, argv);
+}
+
+/* Picks the sub-command row named by argv[1] (or e->defsub) and runs it. */
+static int
+run_sub(struct session *s, const struct cmd_entry *e, int argc, char **argv)
+{
+	const struct cmd_entry *sub;
+	char list[512];
+	char *def[2];
+
+	cmd_sub_list(e, list, sizeof list);
+	if (argc < 2) {
+		if (e->defsub == NULL)
+			return sess_error(s, "expected a sub-command: %s (help %s)", list, e->name);
+		def[0] = (char *)e->defsub;
+		def[1] = NULL;
+		return run_row(s, e, cmd_find_sub(e, e->defsub), 1, def);
+	}
+	if ((sub = cmd_find_sub(e, argv[1])) == NULL)
+		return sess_error(s, "unknown sub-command \"%s\"; expected %s (help %s)", argv[1],
+		    list, e->name);
+	return run_row(s, e, sub, argc - 1, argv + 1);
+}
+
 int
 cmd_exec(struct session *s, int argc, char **argv, const char *text)
 {
 	const struct cmd_entry *e;
-	char msg[600], usage[300];
-	int nargs = argc - 1, rc;
+	char msg[600];
+	int rc;
 
 	(void)text;
 	e = cmd_find(argv[0], s->interactive && s->depth == 0, msg, sizeof msg);
 	if (e == NULL)
 		return sess_error(s, "%s", msg);
-	if (nargs < e->minargs || (e->maxargs >= 0 && nargs > e->maxargs)) {
-		cmd_usage(e, usage, sizeof usage);
-		return sess_error(s, "%s: %s arguments; %s", e->name,
-		    nargs < e->minargs ? "too few" : "too many", usage);
-	}
 	s->errbuf[0] = '\0';
-	rc = e->exec(s, argc, argv);
+	rc = e->sub != NULL ? run_sub(s, e, argc, argv) : run_row(s, NULL, e, argc, argv);
 	if (rc != 0) {
 		char tmp[sizeof s->errbuf];
 

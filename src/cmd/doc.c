@@ -35,34 +35,98 @@ man_text(FILE *f, const char *t)
 	}
 }
 
+/* Writes literal text for mdoc: only backslashes and leading dots need escaping. */
+static void
+man_literal(FILE *f, const char *t, size_t n)
+{
+	size_t i;
+
+	if (n > 0 && (t[0] == '.' || t[0] == '\''))
+		fputs("\\&", f);
+	for (i = 0; i < n; i++) {
+		if (t[i] == '\\')
+			fputs("\\e", f);
+		else
+			fputc(t[i], f);
+	}
+	fputc('\n', f);
+}
+
+/*
+ * A help text: its paragraphs flow (lines joined by spaces); a line indented by two
+ * spaces or more is literal, kept as typed in a display block, so tables stay tables.
+ */
+static void
+man_help(FILE *f, const char *help)
+{
+	const char *p = help;
+	struct ev_strbuf para = { 0 };
+
+	while (*p) {
+		size_t n = strcspn(p, "\n");
+
+		if (n >= 2 && p[0] == ' ' && p[1] == ' ') {
+			if (para.n > 0) {
+				man_text(f, para.s);
+				fputs("\n", f);
+				para.n = 0;
+			}
+			fputs(".Bd -literal -offset indent\n", f);
+			while (n >= 2 && p[0] == ' ' && p[1] == ' ') {
+				man_literal(f, p + 2, n - 2);
+				p += n;
+				if (*p == '\n')
+					p++;
+				n = strcspn(p, "\n");
+			}
+			fputs(".Ed\n", f);
+			continue;
+		}
+		if (para.n > 0)
+			sb_append(&para, " ", 1);
+		sb_append(&para, p, n);
+		p += n;
+		if (*p == '\n')
+			p++;
+	}
+	if (para.n > 0) {
+		man_text(f, para.s);
+		fputs("\n", f);
+	}
+	sb_free(&para);
+}
+
+static void
+man_entry(FILE *f, const struct cmd_entry *parent, const struct cmd_entry *e)
+{
+	char args[512];
+
+	cmd_args_synopsis(e, args, sizeof args);
+	fprintf(f, ".It Ic %s%s%s", parent ? parent->name : "", parent ? " " : "", e->name);
+	if (args[0]) {
+		fputs(" Ar \"", f);
+		man_text(f, args);
+		fputs("\"", f);
+	}
+	fputs("\n", f);
+	man_text(f, e->summary);
+	fputs(".\n", f);
+	if (e->help != NULL)
+		man_help(f, e->help);
+}
+
 void
 doc_man_commands(FILE *f)
 {
-	size_t i;
+	size_t i, k;
 
 	fputs(".Bl -tag -width Ds\n", f);
 	for (i = 0; i < cmd_table_len; i++) {
 		const struct cmd_entry *e = cmd_table[i];
 
-		fprintf(f, ".It Ic %s", e->name);
-		if (e->usage[0]) {
-			fputs(" Ar \"", f);
-			man_text(f, e->usage);
-			fputs("\"", f);
-		}
-		fputs("\n", f);
-		man_text(f, e->summary);
-		fputs(".\n", f);
-		if (e->help != NULL) {
-			char *h = strdup(e->help), *p;
-
-			for (p = h; *p; p++)
-				if (*p == '\n')
-					*p = ' ';
-			man_text(f, h);
-			fputs("\n", f);
-			free(h);
-		}
+		man_entry(f, NULL, e);
+		for (k = 0; e->sub != NULL && e->sub[k].name != NULL; k++)
+			man_entry(f, e, &e->sub[k]);
 	}
 	fputs(".El\n", f);
 }
@@ -103,11 +167,20 @@ doc_man_params(FILE *f)
 void
 doc_list_commands(FILE *f)
 {
-	size_t i;
+	size_t i, k;
+	char args[512];
 
-	for (i = 0; i < cmd_table_len; i++)
-		fprintf(f, "%s\t%s\t%s\n", cmd_table[i]->name, cmd_table[i]->usage,
-		    cmd_table[i]->summary);
+	for (i = 0; i < cmd_table_len; i++) {
+		const struct cmd_entry *e = cmd_table[i];
+
+		cmd_args_synopsis(e, args, sizeof args);
+		fprintf(f, "%s\t%s\t%s\n", e->name, args, e->summary);
+		for (k = 0; e->sub != NULL && e->sub[k].name != NULL; k++) {
+			cmd_args_synopsis(&e->sub[k], args, sizeof args);
+			fprintf(f, "%s %s\t%s\t%s\n", e->name, e->sub[k].name, args,
+			    e->sub[k].summary);
+		}
+	}
 }
 
 void

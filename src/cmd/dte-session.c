@@ -158,20 +158,15 @@ dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o)
 	return 0;
 }
 
-int
-dte_session_seed(struct session *s, const char *opt, uint64_t *seed)
+void
+dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t *seed)
 {
-	unsigned long long v;
-
 	if (opt != NULL) {
-		if (args_u64(s, opt, "seed", &v) != 0)
-			return -1;
-		*seed = v;
-		return 0;
+		*seed = opt->u;
+		return;
 	}
 	/* Below 2^31 so the seed prints and stores exactly as a result. */
 	*seed = ev_rng_below(&s->rng, 1ULL << 31);
-	return 0;
 }
 
 int
@@ -240,4 +235,24 @@ dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 		free(text);
 	}
 	return h;
+}
+
+int
+dte_opt_temps(struct session *s, const char *text, struct cmd_optval *v)
+{
+	return dte_parse_temps(s, text, &v->v, &v->v2);
+}
+
+/* An ambient temperature: the range of the thesis' discharges (Fig. 6.13). */
+int
+dte_opt_temp(struct session *s, const char *text, struct cmd_optval *v)
+{
+	struct ev_err err;
+
+	if (units_parse(text, NULL, Q_TEMP, "degC", &v->v, &err) != 0)
+		return sess_error(s, "temp=%s: %s", text, err.msg);
+	if (v->v < -40 || v->v > 60)
+		return sess_error(s, "temp=%s: expected an ambient temperature in [-40, 60] degC",
+		    text);
+	return 0;
 }

@@ -2,6 +2,7 @@
 #ifndef EV_DTE_SESSION_H
 #define EV_DTE_SESSION_H
 
+#include "cmd.h"
 #include "dte.h"
 #include "session.h"
 
@@ -19,8 +20,8 @@ void dte_state_free(struct session *s);
 int dte_open_source(struct session *s, struct dte_source_kind *sk);
 /* Vehicle/aux configuration and estimator options from the session's parameters. */
 int dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o);
-/* A seed= option, or a fresh seed drawn from the session generator. */
-int dte_session_seed(struct session *s, const char *opt, uint64_t *seed);
+/* A parsed seed= option, or (opt NULL) a fresh seed drawn from the session generator. */
+void dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t *seed);
 /*
  * Fingerprints for shard files: the vehicle parameters, the source choice and the
  * evaluation settings (threads and the series cap excluded: they change no record);
@@ -30,5 +31,14 @@ uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);
+/* Custom parsers of the options templates: temps=LO:HI (v, v2) and temp=T (v). */
+int dte_opt_temps(struct session *s, const char *text, struct cmd_optval *v);
+int dte_opt_temp(struct session *s, const char *text, struct cmd_optval *v);
+/* The options every discharge command shares. */
+#define DTE_OPT_TEMP { .key = "temp", .meta = "T", .type = OPT_CUSTOM, \
+	.parse = dte_opt_temp, \
+	.what = "ambient temperature, -40 to 60 degC (default: random in the range)" }
+#define DTE_OPT_TEMPS { .key = "temps", .meta = "LO:HI", .type = OPT_CUSTOM, \
+	.parse = dte_opt_temps, .what = "range of the random temperatures, degC (0:22)" }
 
 #endif

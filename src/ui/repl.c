@@ -157,6 +157,12 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 		if (cur->runs.last)
 			for (i = 0; i < cur->runs.last->nse; i++)
 				add(c, cur->runs.last->se[i].name, prefix);
+	} else if (strcmp(kind, "@sub") == 0) {
+		char msg[256];
+		const struct cmd_entry *e = prev ? cmd_find(prev, 1, msg, sizeof msg) : NULL;
+
+		for (i = 0; e != NULL && e->sub != NULL && e->sub[i].name != NULL; i++)
+			add(c, e->sub[i].name, prefix);
 	} else if (strcmp(kind, "@result") == 0) {
 		if (cur->runs.last)
 			for (i = 0; i < cur->runs.last->nsc; i++)
@@ -180,13 +186,78 @@ add_spec(struct cands *c, const char *spec, const char *prefix, const char *prev
 	}
 }
 
+/*
+ * A templated row (options template): the positional's completion, the option keys
+ * not yet given ("temp="), flag words and "as"; after "key=" the key's values.
+ * words[0..n-1] are the words after the row's name, the last being completed.
+ */
+static void
+add_row(struct cands *c, const struct cmd_entry *e, char **words, int n, int *use_files)
+{
+	const char *cur_word = words[n - 1], *eq = strchr(cur_word, '=');
+	int i, k, pos = 0, last = 0;
+
+	if (n >= 2 && (e->flags & CMD_AS) && strcmp(words[n - 2], "as") == 0)
+		return;		/* a new name: nothing to offer */
+	if (eq != NULL) {
+		for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+			const struct cmd_opt *o = &e->opts[k];
+			char buf[256], *save = NULL, *tok;
+
+			if (o->complete == NULL || strlen(o->key) != (size_t)(eq - cur_word) ||
+			    strncmp(o->key, cur_word, (size_t)(eq - cur_word)) != 0)
+				continue;
+			snprintf(buf, sizeof buf, "%s", o->complete);
+			for (tok = strtok_r(buf, "|", &save); tok; tok = strtok_r(NULL, "|", &save)) {
+				char *w = xasprintf("%s=%s", o->key, tok);
+
+				add(c, w, cur_word);
+				free(w);
+			}
+		}
+		return;
+	}
+	/* Count the positionals before this word: options, flags and "as X" do not count. */
+	for (i = 0; i < n - 1; i++) {
+		if ((e->flags & CMD_AS) && strcmp(words[i], "as") == 0) {
+			i++;
+			continue;
+		}
+		if (strchr(words[i], '=') == NULL) {
+			for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++)
+				if (e->opts[k].type == OPT_FLAG && strcmp(e->opts[k].key, words[i]) == 0)
+					break;
+			if (e->opts == NULL || e->opts[k].key == NULL)
+				pos++;
+		}
+	}
+	while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
+		last++;
+	if (e->complete[0] != NULL && (e->maxargs < 0 || pos < e->maxargs))
+		add_spec(c, e->complete[pos > last ? last : pos], cur_word,
+		    n >= 2 ? words[n - 2] : NULL, use_files);
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+		char *w = xasprintf("%s%s", e->opts[k].key, e->opts[k].type == OPT_FLAG ? "" : "=");
+
+		for (i = 0; i < n - 1; i++)
+			if (strncmp(words[i], w, strlen(w)) == 0 && (e->opts[k].type != OPT_FLAG ||
+			    words[i][strlen(w)] == '\0'))
+				break;
+		if (i == n - 1)
+			add(c, w, cur_word);
+		free(w);
+	}
+	if (e->flags & CMD_AS)
+		add(c, "as", cur_word);
+}
+
 char **
 repl_candidates(struct session *s, const char *line, int point, int *use_files)
 {
 	struct cands c = { 0 };
 	char *text = xasprintf("%.*s", point, line), *start = text, *p;
 	char *words[64];
-	int nw = 0, inq = 0;
+	int nw = 0, inq = 0, first = 1;
 	const struct cmd_entry *e;
 	char msg[256];
 
@@ -211,13 +282,26 @@ repl_candidates(struct session *s, const char *line, int point, int *use_files)
 		for (i = 0; i < cmd_table_len; i++)
 			add(&c, cmd_table[i]->name, words[0]);
 	} else if ((e = cmd_find(words[0], 1, msg, sizeof msg)) != NULL) {
-		int pos = nw - 2, last = 0;
+		/* A command with sub-commands: first their names, then the row's own. */
+		if (e->sub != NULL && nw == 2) {
+			size_t i;
 
-		while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
-			last++;
-		if (e->complete[0] != NULL) {
-			const char *spec = e->complete[pos > last ? last : pos];
+			for (i = 0; e->sub[i].name != NULL; i++)
+				add(&c, e->sub[i].name, words[1]);
+			e = NULL;
+		} else if (e->sub != NULL) {
+			e = cmd_find_sub(e, words[1]);
+			first = 2;
+		}
+		if (e != NULL && e->run != NULL)
+			add_row(&c, e, words + first, nw - first, use_files);
+		else if (e != NULL && e->complete[0] != NULL) {
+			int pos = nw - 1 - first, last = 0;
+			const char *spec;
 
+			while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
+				last++;
+			spec = e->complete[pos > last ? last : pos];
 			if (strcmp(e->name, "set") == 0 && pos == 1)
 				spec = "@value";
 			/* For set, the value and unit completions depend on the parameter. */
@@ -260,6 +344,9 @@ attempt(const char *text, int start, int end)
 	}
 	cands = repl_candidates(cur, rl_line_buffer, end, &use_files);
 	m = rl_completion_matches(text, generator);
+	/* "temp=" waits for its value: no space after it. */
+	if (m != NULL && m[1] == NULL && m[0][0] && m[0][strlen(m[0]) - 1] == '=')
+		rl_completion_suppress_append = 1;
 	if (m == NULL && use_files) {
 		rl_attempted_completion_over = 0;	/* readline's file names */
 		return NULL;

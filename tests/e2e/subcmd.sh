@@ -1,0 +1,47 @@
+# Sub-commands are rows of the command table: help, completion, usage errors, the
+# refusal of unknown options and sub-commands, and the man page all come from them.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+comp() { "$EVBENCH" -n --complete "$1" | tr '\n' ' '; }
+
+# dte
+same "$(comp 'dte ')" "train run live study merge errcurve save load show " "dte <Tab> lists the sub-commands"
+same "$(comp 'dte run ')" "temp= seed= as " "dte run <Tab> offers its options"
+same "$(comp 'dte run temp=5 ')" "seed= as " "an option given is not offered again"
+same "$(comp 'dte live speed=1')" "speed=1 speed=10 speed=100 " "an option's values complete after key="
+same "$(comp 'dte run as ')" "" "nothing is offered for a new run name"
+same "$(comp 'help dte t')" "train " "help dte <Tab> lists the sub-commands"
+out=$(evb -e 'help dte study' 2>&1)
+contains "$out" "usage: dte study N [temps=LO:HI] [seed=N] [shard=I/K] [out=FILE] [as NAME]" "help dte study: the usage from the row"
+contains "$out" "seed=N         seed of the random draws" "help dte study: the options from the template"
+out=$(evb -e 'help dte' 2>&1)
+contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|show ..." "help dte: the sub-commands in the usage"
+contains "$out" "  sub-commands (help dte NAME for details):" "help dte lists the sub-commands"
+same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load or show" "help of an unknown sub-command"
+same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load or show (help dte)" "unknown sub-command lists the valid ones"
+same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load or show (help dte)" "a missing sub-command lists the valid ones"
+same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
+same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
+same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [as NAME]" "too many arguments: the generated usage"
+same "$(evb -e 'dte save' 2>&1)" "-e:1: dte: save: too few arguments; usage: dte save FILE" "too few arguments: the generated usage"
+same "$(evb -e 'dte run temp=100' 2>&1)" "-e:1: dte: temp=100: expected an ambient temperature in [-40, 60] degC" "a template option's own parser"
+same "$(evb -e 'dte live speed=0' 2>&1)" "-e:1: dte: speed=0: expected a time scale from 1 to 1000" "a number option out of range"
+same "$(evb -e 'dte train 5 seed=-1' 2>&1)" "-e:1: dte: seed: expected a whole number >= 0, got \"-1\"" "a whole-number option"
+same "$(evb -e 'dte save m.dte as x' 2>&1)" "-e:1: dte: save: too many arguments; usage: dte save FILE" "as NAME only where a run is kept"
+# A typed option is parsed once, centrally: the same seed gives the same numbers.
+a=$(evb -e 'discharge seed=7 temp=10' 2>&1)
+contains "$a" "discharge at 10.0 degC (seed 7" "discharge: options of a command without sub-commands"
+same "$(evb -e 'discharge extra' 2>&1)" "-e:1: discharge: too many arguments; usage: discharge [temp=T] [seed=N] [as NAME]" "discharge: the generated usage"
+
+# --list-commands has a line per sub-command, and every one has help
+"$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
+all=1
+"$EVBENCH" --list-commands | cut -f1 | grep ' ' > subs.txt
+while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $c"; all=0; }; done < subs.txt
+[ $all = 1 ] && [ -s subs.txt ]; ok "every sub-command has help"
+
+# The man page: indented help lines are literal blocks, so plot's recipe table stays a table.
+"$EVBENCH" --dump-man commands > man.txt
+grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
+awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
+done_testing
