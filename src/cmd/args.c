@@ -146,7 +146,7 @@ opt_index(const struct cmd_entry *e, const char *key)
 	return -1;
 }
 
-/* "temp=, seed=, live": the keys of the template, for error messages. */
+/* "temp=, seed=": the KEY=value keys of the template, for error messages. */
 static void
 opt_list(const struct cmd_entry *e, char *buf, size_t n)
 {
@@ -155,8 +155,9 @@ opt_list(const struct cmd_entry *e, char *buf, size_t n)
 
 	buf[0] = '\0';
 	for (k = 0; e->opts != NULL && e->opts[k].key != NULL && used < n; k++)
-		used += snprintf(buf + used, n - used, "%s%s%s", k == 0 ? "" : ", ",
-		    e->opts[k].key, e->opts[k].type == OPT_FLAG ? "" : "=");
+		if (e->opts[k].type != OPT_FLAG)
+			used += snprintf(buf + used, n - used, "%s%s=", used ? ", " : "",
+			    e->opts[k].key);
 }
 
 /* Parses one KEY=value by its template row; errors say KEY=value: why. */

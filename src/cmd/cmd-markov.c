@@ -222,67 +222,84 @@ cmd_compare(struct session *s, const char *as)
 }
 
 static int
-cmd_markov_exec(struct session *s, int argc, char **argv)
+markov_build_run(struct session *s, const struct args *a)
 {
 	struct markov_state *ms = markov_state_get(s);
-	const char *sub = argc > 1 ? argv[1] : "show";
-	struct args a;
 	struct ev_err err;
 
-	if (args_parse(s, argc - (argc > 1), argv + (argc > 1), "", &a) != 0)
-		return -1;
-	if (strcmp(sub, "build") == 0) {
-		if (markov_session_build(s, a.pos, a.npos, &err) != 0)
-			return sess_error(s, "%s", err.msg);
-		sess_info(s, "markov: built from %s: %zu snippets\n", ms->source, ms->model->nsn);
-		return store_tpm(s, ms->model->tpm, MARKOV_SEGMENTS, "markov TPMs", a.as);
-	}
-	if (strcmp(sub, "show") == 0 && a.npos == 0)
-		return show_model(s, a.as);
-	if (strcmp(sub, "thesis") == 0 && a.npos == 0)
-		return cmd_thesis(s, a.as);
-	if (strcmp(sub, "compare") == 0 && a.npos == 0)
-		return cmd_compare(s, a.as);
-	if ((strcmp(sub, "save") == 0 || strcmp(sub, "load") == 0 ||
-	    strcmp(sub, "write") == 0) && a.npos != 1)
-		return sess_error(s, "usage: markov %s FILE", sub);
-	if (strcmp(sub, "save") == 0) {
-		const struct markov_model *m = markov_session_model(s, &err);
-
-		if (m == NULL || markov_save(m, a.pos[0], &err) != 0)
-			return sess_error(s, "%s", err.msg);
-		sess_info(s, "saved %s\n", a.pos[0]);
-		return 0;
-	}
-	if (strcmp(sub, "load") == 0) {
-		struct markov_model *m = markov_load(a.pos[0], &err);
-
-		if (m == NULL)
-			return sess_error(s, "%s", err.msg);
-		markov_model_free(ms->model);
-		ms->model = m;
-		free(ms->source);
-		ms->source = xstrdup(a.pos[0]);
-		sess_info(s, "markov: loaded %s: %zu snippets\n", a.pos[0], m->nsn);
-		return 0;
-	}
-	if (strcmp(sub, "write") == 0) {
-		if (ms->n == 0)
-			return sess_error(s, "no generated profile to write (try generate 50 km)");
-		if (trace_write_csv(a.pos[0], ms->v, ms->n, &err) != 0)
-			return sess_error(s, "%s", err.msg);
-		sess_info(s, "wrote %s (%zu s)\n", a.pos[0], ms->n);
-		return 0;
-	}
-	return sess_error(s, "unknown or malformed sub-command \"%s\"; expected build [FILE ...], "
-	    "show, save FILE, load FILE, thesis, compare or write FILE", sub);
+	if (markov_session_build(s, a->pos, a->npos, &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	sess_info(s, "markov: built from %s: %zu snippets\n", ms->source, ms->model->nsn);
+	return store_tpm(s, ms->model->tpm, MARKOV_SEGMENTS, "markov TPMs", a->as);
 }
 
-const struct cmd_entry cmd_markov_entry = {
-	.name = "markov",
-	.usage = "build [FILE ...]|show|save FILE|load FILE|thesis|compare|write FILE [as NAME]",
-	.summary = "build, inspect, save or load the Markov speed-profile model (thesis Sec. 6.2)",
-	.help = "build reads speed traces (CSV time_s,speed_mps; speed_kmh and speed_mph\n"
+static int
+markov_show_run(struct session *s, const struct args *a)
+{
+	return show_model(s, a->as);
+}
+
+static int
+markov_thesis_run(struct session *s, const struct args *a)
+{
+	return cmd_thesis(s, a->as);
+}
+
+static int
+markov_compare_run(struct session *s, const struct args *a)
+{
+	return cmd_compare(s, a->as);
+}
+
+static int
+markov_save_run(struct session *s, const struct args *a)
+{
+	struct ev_err err;
+	const struct markov_model *m = markov_session_model(s, &err);
+
+	if (m == NULL || markov_save(m, a->pos[0], &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	sess_info(s, "saved %s\n", a->pos[0]);
+	return 0;
+}
+
+static int
+markov_load_run(struct session *s, const struct args *a)
+{
+	struct markov_state *ms = markov_state_get(s);
+	struct ev_err err;
+	struct markov_model *m = markov_load(a->pos[0], &err);
+
+	if (m == NULL)
+		return sess_error(s, "%s", err.msg);
+	markov_model_free(ms->model);
+	ms->model = m;
+	free(ms->source);
+	ms->source = xstrdup(a->pos[0]);
+	sess_info(s, "markov: loaded %s: %zu snippets\n", a->pos[0], m->nsn);
+	return 0;
+}
+
+static int
+markov_write_run(struct session *s, const struct args *a)
+{
+	struct markov_state *ms = markov_state_get(s);
+	struct ev_err err;
+
+	if (ms->n == 0)
+		return sess_error(s, "no generated profile to write (try generate 50 km)");
+	if (trace_write_csv(a->pos[0], ms->v, ms->n, &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	sess_info(s, "wrote %s (%zu s)\n", a->pos[0], ms->n);
+	return 0;
+}
+
+/* The sub-commands of markov; `markov` alone is `markov show`. */
+static const struct cmd_entry markov_sub[] = {
+	{ .name = "build", .usage = "[FILE ...]", .minargs = 0, .maxargs = -1,
+	  .flags = CMD_AS, .complete = { "@file" }, .run = markov_build_run,
+	  .summary = "build the model from speed traces (Sec. 6.2)",
+	  .help = "Reads speed traces (CSV time_s,speed_mps; speed_kmh and speed_mph\n"
 	    "headers, or markov.speed_unit, give other units), validates them (increasing\n"
 	    "time, no negative speed, steps within markov.max_accel; single-sample spikes\n"
 	    "are repaired, gaps up to markov.max_gap interpolated, longer ones split, all\n"
@@ -295,15 +312,37 @@ const struct cmd_entry cmd_markov_entry = {
 	    "less-aggressive variants (columns 4 and 8 zeroed, rows renormalised). Without\n"
 	    "files it uses every cycles/*.csv of the data folder. Modes: 1-4 deceleration\n"
 	    "by growing mean deceleration, 5 cruise, 6 < 7 < 9 < 8 acceleration by mean\n"
-	    "acceleration, 10 idle. show prints the modes and the four TPMs (0 city, 1 city\n"
-	    "less aggressive, 2 highway, 3 highway less aggressive) and, like build, stores a\n"
-	    "run \"tpm\" (series from, to, p, matrix). save writes the model as text with\n"
-	    "hexadecimal floats (exact round trip); load reads it back. thesis prints the\n"
-	    "example TPM of Figure 6.7. compare sets the last generated profile against the\n"
-	    "source traces (speed and acceleration distributions, idle share, micro-trips,\n"
-	    "transition frequencies against the TPM). write saves the last generated\n"
-	    "profile as a time_s,speed_mps drive cycle.",
-	.minargs = 0, .maxargs = -1,
-	.complete = { "build|show|save|load|thesis|compare|write", "@file" },
-	.exec = cmd_markov_exec,
+	    "acceleration, 10 idle. Like show, stores a run \"tpm\" (series from, to, p,\n"
+	    "matrix)." },
+	{ .name = "show", .minargs = 0, .maxargs = 0, .flags = CMD_AS,
+	  .run = markov_show_run,
+	  .summary = "print the modes and the four TPMs",
+	  .help = "The modes and the four TPMs (0 city, 1 city less aggressive, 2 highway,\n"
+	    "3 highway less aggressive); stores a run \"tpm\" (series from, to, p,\n"
+	    "matrix)." },
+	{ .name = "save", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = markov_save_run,
+	  .summary = "write the model as text with hexadecimal floats (exact round trip)" },
+	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = markov_load_run,
+	  .summary = "read a model written by markov save" },
+	{ .name = "thesis", .minargs = 0, .maxargs = 0, .flags = CMD_AS,
+	  .run = markov_thesis_run,
+	  .summary = "print the example TPM of thesis Figure 6.7" },
+	{ .name = "compare", .minargs = 0, .maxargs = 0, .flags = CMD_AS,
+	  .run = markov_compare_run,
+	  .summary = "the last generated profile against the source traces",
+	  .help = "Speed and acceleration distributions, idle share, micro-trips and\n"
+	    "transition frequencies against the TPM." },
+	{ .name = "write", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = markov_write_run,
+	  .summary = "save the last generated profile as a time_s,speed_mps drive cycle" },
+	{ NULL }
+};
+
+const struct cmd_entry cmd_markov_entry = {
+	.name = "markov",
+	.summary = "build, inspect, save or load the Markov speed-profile model (thesis Sec. 6.2)",
+	.help = "The model generate draws speed profiles from. markov alone is markov show.",
+	.sub = markov_sub, .defsub = "show",
 };

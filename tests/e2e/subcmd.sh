@@ -33,6 +33,12 @@ a=$(evb -e 'discharge seed=7 temp=10' 2>&1)
 contains "$a" "discharge at 10.0 degC (seed 7" "discharge: options of a command without sub-commands"
 same "$(evb -e 'discharge extra' 2>&1)" "-e:1: discharge: too many arguments; usage: discharge [temp=T] [seed=N] [as NAME]" "discharge: the generated usage"
 
+# markov: `markov` alone is `markov show`; as NAME only where a run is kept
+same "$(comp 'markov ')" "build show save load thesis compare write " "markov <Tab> lists the sub-commands"
+same "$(evb -e 'markov thesis x' 2>&1)" "-e:1: markov: thesis: too many arguments; usage: markov thesis [as NAME]" "markov thesis takes no file"
+evb -e 'markov thesis as th' -e 'runs' | grep -q '^th '; ok "markov thesis as NAME keeps the run"
+same "$(evb -e 'markov save a b' 2>&1)" "-e:1: markov: save: too many arguments; usage: markov save FILE" "markov save: one file"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
