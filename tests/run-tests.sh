@@ -1,6 +1,7 @@
 #!/bin/sh
 # The evbench test runner. Runs the unit programs given as arguments (TAP), every
-# self-checking script tests/scripts/*.evb, and every shell test tests/e2e/*.sh.
+# self-checking script tests/scripts/*.evb, and every shell test tests/e2e/*.sh and
+# tests/security/*.sh (issue 12: attacks that must fail).
 # Counts TAP assertions and whole tests; ends with the line "N passed, N failed".
 # Exit status 77 from a test means skipped (a tool it needs is missing).
 # Environment: srcdir, builddir, EVBENCH (the program under test).
@@ -52,6 +53,10 @@ done
 for t in "$srcdir"/tests/e2e/*.sh; do
 	[ -e "$t" ] || continue
 	run_one "e2e/$(basename "$t")" sh "$t"
+done
+for t in "$srcdir"/tests/security/*.sh; do
+	[ -e "$t" ] || continue
+	run_one "security/$(basename "$t")" sh "$t"
 done
 rm -rf "$tmp"
 echo "$passed passed, $failed failed, $skipped skipped" > "$builddir/tests/summary.txt"

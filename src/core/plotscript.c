@@ -6,21 +6,37 @@
 
 #include "plotscript.h"
 
+/*
+ * The one place a string becomes gnuplot text. gnuplot substitutes `command`
+ * inside double-quoted strings (and runs it); inside single quotes nothing is
+ * substituted and the only escape is '' for a quote, so every string is written
+ * single-quoted. A line break would end the command, so control bytes (C0 and DEL)
+ * become spaces: a label is still readable and no text can reach the next line.
+ */
 void
 ps_quote(struct ev_strbuf *b, const char *s)
 {
-	sb_append(b, "\"", 1);
+	sb_append(b, "'", 1);
 	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			sb_printf(b, "\\%c", *s);
-		else if (*s == '\n')
-			sb_append(b, "\\n", 2);
-		else if (*s == '\t' || *s == '\r')
+		unsigned char c = (unsigned char)*s;
+
+		if (c == '\'')
+			sb_append(b, "''", 2);
+		else if (c < 0x20 || c == 0x7f)
 			sb_append(b, " ", 1);
 		else
 			sb_append(b, s, 1);
 	}
-	sb_append(b, "\"", 1);
+	sb_append(b, "'", 1);
+}
+
+int
+ps_has_ctrl(const char *s)
+{
+	for (; *s; s++)
+		if ((unsigned char)*s < 0x20 || (unsigned char)*s == 0x7f)
+			return 1;
+	return 0;
 }
 
 char *

@@ -14,8 +14,14 @@
 #include "results.h"
 #include "xalloc.h"
 
-/* Appends s as a gnuplot double-quoted string ("...", with \" \\ \n escaped). */
+/*
+ * Appends s as a gnuplot single-quoted string ('...', a quote doubled, control bytes
+ * as spaces): gnuplot runs no command and substitutes nothing from it. Every string
+ * that reaches gnuplot (labels, titles, fonts, paths) goes through here.
+ */
 void ps_quote(struct ev_strbuf *b, const char *s);
+/* Nonzero if s holds a control byte (which ps_quote would alter: refuse paths). */
+int ps_has_ctrl(const char *s);
 /* "v (km/h)", or just "v" when the series has no unit. Caller frees. */
 char *ps_label(const struct ev_series *s);
 /*

@@ -49,7 +49,13 @@ test_basics(void)
 	char *l;
 
 	ps_quote(&b, "a\"b\\c\nd");
-	is_str(b.s, "\"a\\\"b\\\\c\\nd\"", "quote escapes \" \\ and newline");
+	is_str(b.s, "'a\"b\\c d'", "quote: single-quoted, \" and \\ kept, newline a space");
+	sb_free(&b);
+	ps_quote(&b, "it's `touch X` system(\"id\"); @m\x1b[2J\a\r\n\x7f");
+	is_str(b.s, "'it''s `touch X` system(\"id\"); @m [2J    '",
+	    "quote: a quote doubled, backquotes inert, control bytes as spaces");
+	ok(ps_has_ctrl("a\nb") && ps_has_ctrl("\x1b") && !ps_has_ctrl("a b\xc3\xa9"),
+	    "control bytes detected, UTF-8 kept");
 	sb_free(&b);
 	add(r, "v", "km/h", a, 3);
 	add(r, "x", "", t, 3);
@@ -106,12 +112,12 @@ test_series_plot(void)
 	add(r, "short", "", sh, 2);
 	ok(ps_series_plot(&b, r, ys2, 2, NULL, "ctx", &err) == 0, "plot v p: accepted");
 	has(b.s, "$evb << EOD\n0 0 1\n1 10 2\n2 20 3\nEOD\n", "plot v p: datablock t v p (default X is t)");
-	has(b.s, "set xlabel \"t (s)\"", "plot v p: x label with unit");
-	has(b.s, "set ylabel \"v (km/h)\"", "plot v p: y label with unit");
-	has(b.s, "set y2label \"p (kW)\"", "plot v p: second unit on the right axis");
-	has(b.s, "using 1:3 with lines lw 2 axes x1y2 title \"p (kW)\"", "plot v p: p drawn on y2");
-	has(b.s, "set title \"v, p vs t: log (run import)\"", "plot v p: title names run");
-	has(b.s, "set label 901 \"v (km/h)\"", "plot v p: labels placed for text terminals too");
+	has(b.s, "set xlabel 't (s)'", "plot v p: x label with unit");
+	has(b.s, "set ylabel 'v (km/h)'", "plot v p: y label with unit");
+	has(b.s, "set y2label 'p (kW)'", "plot v p: second unit on the right axis");
+	has(b.s, "using 1:3 with lines lw 2 axes x1y2 title 'p (kW)'", "plot v p: p drawn on y2");
+	has(b.s, "set title 'v, p vs t: log (run import)'", "plot v p: title names run");
+	has(b.s, "set label 901 'v (km/h)'", "plot v p: labels placed for text terminals too");
 	dump("series", &b);
 	sb_free(&b);
 	ok(ps_series_plot(&b, r, ys3, 3, NULL, "ctx", &err) == -1, "plot v p e: three units refused");
@@ -127,7 +133,7 @@ test_series_plot(void)
 	sb_free(&b);
 	ok(ps_series_plot(&b, r, ysv, 1, "p", "ctx", &err) == 0, "plot v vs p");
 	has(b.s, "$evb << EOD\n1 0\n2 10\n3 20\nEOD\n", "plot v vs p: X column first");
-	hasnt(b.s, "y2label \"", "one unit: no right-hand label");
+	hasnt(b.s, "y2label '", "one unit: no right-hand label");
 	sb_free(&b);
 	run_free(r);
 
@@ -140,7 +146,7 @@ test_series_plot(void)
 		const char *y[] = { "speed" };
 
 		ok(ps_series_plot(&b, r, y, 1, NULL, "", &err) == 0, "plot speed");
-		has(b.s, "set xlabel \"time_s (s)\"", "default X is the first series without t");
+		has(b.s, "set xlabel 'time_s (s)'", "default X is the first series without t");
 	}
 	sb_free(&b);
 	run_free(r);
@@ -168,9 +174,9 @@ test_overlay(void)
 	    "overlay of two runs of different lengths");
 	has(b.s, "$evb0 << EOD\n0 0\n1 0.5\n2 1\nEOD\n$evb1 << EOD\n0 0\n2 1.5\nEOD\n",
 	    "overlay: one datablock per line, each with its run's x");
-	has(b.s, "title \"constspeed:e_b\"", "overlay: lines titled RUN:SERIES");
+	has(b.s, "title 'constspeed:e_b'", "overlay: lines titled RUN:SERIES");
 	has(b.s, "$evb2 using 1:2 with lines lw 2 axes x1y2", "overlay: the second unit on y2");
-	has(b.s, "set title \"e_b, v vs x: ttzero2011, tt-mountain (runs constspeed, constpower)\"",
+	has(b.s, "set title 'e_b, v vs x: ttzero2011, tt-mountain (runs constspeed, constpower)'",
 	    "overlay: title names the runs once each");
 	dump("overlay", &b);
 	sb_free(&b);
@@ -213,10 +219,10 @@ test_recipes(void)
 	ok(rc->write(&b, r, "", &err) == 0, "fullthrottle: written");
 	has(b.s, "$curve << EOD\n10 20 0.5\n20 19 4\n30 18 13.5\nEOD\n", "fullthrottle: curve table");
 	has(b.s, "$run << EOD\n0 0\n1 5\nEOD\n", "fullthrottle: speed trace");
-	has(b.s, "title \"available motor power\"", "fullthrottle: motor power");
-	has(b.s, "title \"drag power\"", "fullthrottle: drag power");
-	has(b.s, "set ylabel \"power (kW)\"", "fullthrottle: power axis in kW");
-	has(b.s, "set multiplot layout 1,2 title \"Full throttle: ttzero2011 (run fullthrottle)\"",
+	has(b.s, "title 'available motor power'", "fullthrottle: motor power");
+	has(b.s, "title 'drag power'", "fullthrottle: drag power");
+	has(b.s, "set ylabel 'power (kW)'", "fullthrottle: power axis in kW");
+	has(b.s, "set multiplot layout 1,2 title 'Full throttle: ttzero2011 (run fullthrottle)'",
 	    "fullthrottle: two panels, titled");
 	dump("fullthrottle", &b);
 	sb_free(&b);
@@ -234,8 +240,8 @@ test_recipes(void)
 	ok(rc->write(&b, r, "ttzero2011, tt-mountain", &err) == 0, "energy: written");
 	has(b.s, "$energy << EOD\n10 20 0.5 10\n", "energy: x, low, high, mean");
 	has(b.s, "using 1:2:3 with filledcurves", "energy: band between the bounds");
-	has(b.s, "set ylabel \"cumulative energy (kWh)\"", "energy: axis in kWh");
-	has(b.s, "set xlabel \"x (km)\"", "energy: distance axis");
+	has(b.s, "set ylabel 'cumulative energy (kWh)'", "energy: axis in kWh");
+	has(b.s, "set xlabel 'x (km)'", "energy: distance axis");
 	has(b.s, "Energy bounds: ttzero2011, tt-mountain (run size)", "energy: title from the session");
 	dump("energy", &b);
 	sb_free(&b);
@@ -248,11 +254,11 @@ test_recipes(void)
 	add(r, "t_0_60mph_s", "s", c3, 3);
 	add(r, "infeasible_steps", "", (double[]){ 0, 0, 0 }, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "sweep: written");
-	has(b.s, "set multiplot layout 1,2 title \"Sweep of sprocket (run sweep)\"", "sweep: one panel per varying result");
+	has(b.s, "set multiplot layout 1,2 title 'Sweep of sprocket (run sweep)'", "sweep: one panel per varying result");
 	hasnt(b.s, "infeasible_steps", "sweep: a constant column is left out");
 	has(b.s, "plot $sweep using 1:2 with", "sweep: vmax vs sprocket");
 	has(b.s, "plot $sweep using 1:3 with", "sweep: t_0_60 vs sprocket");
-	has(b.s, "set title \"t_0_60mph_s (s)\"", "sweep: panel titled with the result and unit");
+	has(b.s, "set title 't_0_60mph_s (s)'", "sweep: panel titled with the result and unit");
 	dump("sweep", &b);
 	sb_free(&b);
 	for (i = 0; i < 6; i++) {
@@ -262,7 +268,7 @@ test_recipes(void)
 		add(r, nm, "", c3, 3);
 	}
 	ok(rc->write(&b, r, "", &err) == 0, "sweep of 8 results: written");
-	has(b.s, "set multiplot layout 2,3 title \"Sweep of sprocket (6 of 8 varying results) (run sweep)\"",
+	has(b.s, "set multiplot layout 2,3 title 'Sweep of sprocket (6 of 8 varying results) (run sweep)'",
 	    "sweep of 8 results: six panels, the title says so");
 	hasnt(b.s, "extra4", "sweep of 8 results: the seventh is left out");
 	sb_free(&b);
@@ -313,8 +319,8 @@ test_recipes(void)
 	add(r, "dte_blend", "km", a3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "dte without band: written");
 	hasnt(b.s, "filledcurves", "dte without band: no band");
-	has(b.s, "using 1:3 with lines lw 2 title \"regr\"", "dte: regression estimator");
-	has(b.s, "using 1:4 with lines lw 2 title \"blend\"", "dte: blended estimator");
+	has(b.s, "using 1:3 with lines lw 2 title 'regr'", "dte: regression estimator");
+	has(b.s, "using 1:4 with lines lw 2 title 'blend'", "dte: blended estimator");
 	hasnt(b.s, "err_regr", "dte: non-estimator series left out");
 	sb_free(&b);
 	add(r, "dte_regr_lo80", "km", b3, 3);
@@ -323,9 +329,9 @@ test_recipes(void)
 	add(r, "dte_regr_hi95", "km", a3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "dte with band: written");
 	has(b.s, "$dte using 1:5:6 with filledcurves", "dte: 80 %% band from lo80 and hi80");
-	hasnt(b.s, "title \"regr_lo", "dte: band edges are not estimators");
+	hasnt(b.s, "title 'regr_lo", "dte: band edges are not estimators");
 	has(b.s, "$dte << EOD\n10 20 0.5 10 20 0.5\n", "dte: x, true, regr, blend, lo80, hi80");
-	has(b.s, "set ylabel \"DTE (km)\"", "dte: axis in km");
+	has(b.s, "set ylabel 'DTE (km)'", "dte: axis in km");
 	has(b.s, "set yrange [0:30]", "dte: y axis to 1.5 times the largest true DTE (20 km)");
 	dump("dte", &b);
 	sb_free(&b);
@@ -343,7 +349,7 @@ test_recipes(void)
 	ok(rc->write(&b, r, "", &err) == 0, "keyon: written");
 	has(b.s, "$keyon << EOD\n0.90000000000000002 2 0\n", "keyon: first bin");
 	has(b.s, "8.0999999999999996 2 3\nEOD\n", "keyon: last bin holds the largest values");
-	has(b.s, "set xlabel \"key-on error (km)\"", "keyon: axis with unit");
+	has(b.s, "set xlabel 'key-on error (km)'", "keyon: axis with unit");
 	dump("keyon", &b);
 	sb_free(&b);
 	run_free(r);
@@ -354,7 +360,7 @@ test_recipes(void)
 	add(r, "e_dte", "%", b3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "errcurve: written");
 	has(b.s, "$errcurve << EOD\n10 20\n", "errcurve: e_pf, e_dte");
-	has(b.s, "set xlabel \"e_pf (%)\"", "errcurve: x is the power error");
+	has(b.s, "set xlabel 'e_pf (%)'", "errcurve: x is the power error");
 	dump("errcurve", &b);
 	sb_free(&b);
 	run_free(r);
