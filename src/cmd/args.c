@@ -54,7 +54,18 @@ args_parse(struct session *s, int argc, char **argv, const char *allowed,
 			if (a->nkv == ARGS_MAX)
 				return sess_error(s, "too many options");
 			a->key[a->nkv] = argv[i];
-			a->val[a->nkv++] = eq + 1;
+			a->val[a->nkv] = eq + 1;
+			/* "temp=5 degC" as "temp=5degC": a unit word after a bare number. */
+			if (i + 1 < argc && units_find(argv[i + 1]) != NULL &&
+			    units_parse_number(eq + 1, &(double){0}, NULL) == 0 &&
+			    strlen(eq + 1) + strlen(argv[i + 1]) < sizeof a->joined[0]) {
+				size_t n1 = strlen(eq + 1);
+
+				memcpy(a->joined[a->nkv], eq + 1, n1);
+				strcpy(a->joined[a->nkv] + n1, argv[++i]);
+				a->val[a->nkv] = a->joined[a->nkv];
+			}
+			a->nkv++;
 			continue;
 		}
 		if (a->npos == ARGS_MAX)

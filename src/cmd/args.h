@@ -17,6 +17,7 @@ struct args {
 	char *key[ARGS_MAX];
 	char *val[ARGS_MAX];
 	const char *as;		/* "as NAME", or NULL */
+	char joined[ARGS_MAX][64];	/* "temp=5 degC" joined as "5degC" */
 };
 
 /*

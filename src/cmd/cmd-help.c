@@ -67,12 +67,15 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		return 0;
 	}
 	if (strcmp(argv[1], "units") == 0) {
-		for (i = 0; i < Q_QUANTITY_COUNT; i++) {
-			char list[256];
+		const struct ev_unit *u;
 
-			units_list_for((enum ev_quantity)i, list, sizeof list);
-			sess_out(s, "  %-20s %s\n", units_quantity_name((enum ev_quantity)i), list);
-		}
+		sess_out(s, "unit symbols are case-sensitive (m milli, M mega, K kelvin, C coulomb;\n"
+		    "degC the degree Celsius); a number and its unit may be written apart or\n"
+		    "together: 5 degC, 5degC, temp=5degC, temp=5 degC:\n");
+		for (i = 0; (u = units_at(i)) != NULL; i++)
+			if (u->name[0] != '\0')
+				sess_out(s, "  %-10s %-20s %s\n", u->name,
+				    units_quantity_name(u->q), u->desc);
 		return 0;
 	}
 	if (strcmp(argv[1], "params") == 0) {

@@ -1,4 +1,5 @@
 /* The parameter registry: table, validation, formatting. */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -192,6 +193,30 @@ params_set_si(struct ev_params *p, int id, double si, struct ev_err *err)
 }
 
 int
+params_plot_size(const char *v, int *w, int *h, struct ev_err *err)
+{
+	char *end;
+	long a, b;
+
+	a = strtol(v, &end, 10);
+	if (end != v && isdigit((unsigned char)*v) && (*end == 'x' || *end == 'X')) {
+		const char *q = end + 1;
+
+		b = strtol(q, &end, 10);
+		if (end != q && isdigit((unsigned char)*q) && *end == '\0' && a >= 100 &&
+		    a <= 10000 && b >= 100 && b <= 10000) {
+			if (w != NULL)
+				*w = (int)a;
+			if (h != NULL)
+				*h = (int)b;
+			return 0;
+		}
+	}
+	return ev_err_set(err, "plot.size: expected WIDTHxHEIGHT in pixels, each 100 to 10000 "
+	    "(e.g. 900x600), got \"%s\"", v);
+}
+
+int
 params_set(struct ev_params *p, int id, const char *value, const char *unit,
     struct ev_err *err)
 {
@@ -205,6 +230,8 @@ params_set(struct ev_params *p, int id, const char *value, const char *unit,
 	case PT_STRING:
 		if (unit != NULL)
 			return ev_err_set(err, "%s: expected one word (quote text with spaces)", d->name);
+		if (id == P_PLOT_SIZE && params_plot_size(value, NULL, NULL, err) != 0)
+			return -1;
 		free(p->s[id]);
 		p->s[id] = xstrdup(value);
 		return 0;

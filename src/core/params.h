@@ -68,6 +68,8 @@ int param_group_exists(const char *group);
  * Sets parameter id from text (and an optional separate unit word). A value outside
  * the bounds, of the wrong quantity or malformed is refused and nothing changes.
  */
+/* plot.size "900x600": width and height in pixels (each 100 to 10000); w, h may be NULL. */
+int params_plot_size(const char *v, int *w, int *h, struct ev_err *err);
 int params_set(struct ev_params *p, int id, const char *value, const char *unit,
     struct ev_err *err);
 /* Sets from an SI number, with the same bounds check. */

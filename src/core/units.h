@@ -35,6 +35,7 @@ enum ev_quantity {
 	Q_ANGSPEED,
 	Q_ENERGY_PER_DIST,
 	Q_POWER_PER_TEMP,
+	Q_ANGLE,	/* rad; the angle of a slope or a latitude */
 	Q_QUANTITY_COUNT
 };
 
@@ -43,6 +44,7 @@ struct ev_unit {
 	enum ev_quantity q;
 	double factor;	/* si = value * factor + offset */
 	double offset;
+	const char *desc;	/* "milliwatt": what the symbol means, for help units */
 };
 
 const struct ev_unit *units_find(const char *name);
