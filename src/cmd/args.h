@@ -21,6 +21,7 @@ struct args {
 	/* Filled by args_parse_row (templated rows): */
 	const struct cmd_entry *parent, *cmd;	/* "dte" (NULL for a command), "run" */
 	struct cmd_optval opt[CMD_MAX_OPTS];	/* by index in cmd->opts */
+	char joined[ARGS_MAX][64];	/* "temp=5 degC" joined as "5degC" */
 };
 
 /*
