@@ -80,6 +80,22 @@ p1_print(struct session *s, const struct ev_run *r, const char *const *names)
 	}
 }
 
+void
+p1_warn(struct session *s, const struct ev_run *r, const char *speed_name)
+{
+	const struct ev_scalar *ok = run_get(r, "cruise_ok"), *top = run_get(r, "top_speed_kmh");
+	const struct ev_scalar *v = run_get(r, speed_name), *pack = run_get(r, "pack_energy_kWh");
+	const struct ev_scalar *shrt = run_get(r, "pack_short_kWh");
+
+	/* Said like the other notes (-q silences them); scripts test the results. */
+	if (ok != NULL && ok->v == 0 && top != NULL && v != NULL)
+		sess_info(s, "warning: the cruise speed %.4g km/h is above the full-throttle top "
+		    "speed %.4g km/h: this vehicle cannot hold it (cruise_ok 0)\n", v->v, top->v);
+	if (shrt != NULL && shrt->v > 0 && pack != NULL)
+		sess_info(s, "note: the pack (%.3g kWh) is short by %.3g kWh at this speed "
+		    "(pack_short_kWh)\n", pack->v, shrt->v);
+}
+
 static int
 show_course(struct session *s)
 {

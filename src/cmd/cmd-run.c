@@ -37,6 +37,7 @@ finish(struct session *s, struct ev_run *r, const char *as, const char *const *e
 	if (inf != NULL && inf->v > 0)
 		sess_info(s, "note: %.0f steps asked more than the motor or pack can give "
 		    "(infeasible_steps)\n", inf->v);
+	p1_warn(s, kept, "speed_kmh");
 	return 0;
 }
 

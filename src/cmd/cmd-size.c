@@ -12,7 +12,7 @@ cmd_size_exec(struct session *s, int argc, char **argv)
 	static const char *const names[] = {
 		"avg_speed_kmh", "time_s", "speed_low_kmh", "energy_low_kWh", "energy_high_kWh",
 		"energy_mean_kWh", "motor_power_kW", "max_speed_high_kmh", "ft_vmax_kmh",
-		"ft_max_motor_power_kW", "speed_ok", "power_ok", "braking_ke_kWh", "pack_energy_kWh", "infeasible_steps",
+		"ft_max_motor_power_kW", "speed_ok", "power_ok", "cruise_ok", "pack_short_kWh", "braking_ke_kWh", "pack_energy_kWh", "infeasible_steps",
 		NULL
 	};
 	const struct ev_unit *u = NULL;
@@ -49,6 +49,7 @@ cmd_size_exec(struct session *s, int argc, char **argv)
 	if (sess_put_run(s, r, a.as) != 0)
 		return -1;
 	p1_print(s, s->runs.last, names);
+	p1_warn(s, s->runs.last, "speed_low_kmh");
 	return 0;
 }
 

@@ -14,6 +14,26 @@
 #define SERIES_ROWS 4000	/* course runs keep about this many rows */
 #define MAX_STEPS 20000000L	/* no run ever takes this many steps */
 
+static double top_speed(const struct ev_vehicle *veh, double v_noload, double s,
+    double soc, double grade);
+static double noload_speed(const struct ev_vehicle *veh, double soc);
+
+/*
+ * Whether a cruise at v (m/s) is within the full-throttle top speed on the flat
+ * (the `grade` parameter): results top_speed_kmh and cruise_ok.
+ */
+static void
+set_cruise_results(struct ev_run *r, const struct ev_vehicle *veh,
+    const struct ev_params *p, double v)
+{
+	double soc = par(p, P_SOC_INIT);
+	double top = top_speed(veh, noload_speed(veh, soc), par(p, P_THROTTLE), soc,
+	    par(p, P_GRADE));
+
+	run_set(r, "top_speed_kmh", top * KMH, "km/h");
+	run_set(r, "cruise_ok", v <= top, "");
+}
+
 double
 ev_braking_ke(double m, double n, double v1, double v2)
 {
@@ -164,6 +184,27 @@ set_empty_results(struct ev_run *r, double empty_x)
 	run_set(r, "battery_empty", empty_x >= 0, "");
 	if (empty_x >= 0)
 		run_set(r, "battery_empty_km", empty_x / 1e3, "km");
+}
+
+/*
+ * The bounds' energy at the pack terminals, E_b minus the I^2 R_b loss: what the
+ * race's shunt measured ("internal battery losses were not included", Sec. 4.2).
+ */
+static void
+set_terminal_results(struct ev_run *r, const struct ev_energy *lo, const struct ev_energy *hi)
+{
+	double tlo = lo->e_bn - lo->e_batt, thi = hi->e_bn - hi->e_batt;
+
+	run_set(r, "terminal_low_kWh", tlo / 3.6e6, "kWh");
+	run_set(r, "terminal_high_kWh", thi / 3.6e6, "kWh");
+	run_set(r, "terminal_mean_kWh", 0.5 * (tlo + thi) / 3.6e6, "kWh");
+}
+
+/* How much more energy a run needs than the pack holds (0 when it fits), kWh. */
+static void
+set_short_results(struct ev_run *r, double pack, double need)
+{
+	run_set(r, "pack_short_kWh", fmax(need - pack, 0) / 3.6e6, "kWh");
 }
 
 /* A prepared copy of the course with the smoothing and clamp parameters applied. */
@@ -329,6 +370,11 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	set_energy_results(r, &e);
 	set_braking_results(r, p, par(p, P_PSI_SPEED), speed, course_length(c));
 	set_empty_results(r, empty_x);
+	run_set(r, "terminal_kWh", (e.e_bn - e.e_batt) / 3.6e6, "kWh");
+	run_set(r, "pack_energy_kWh", ev_pack_energy(&veh, veh.soc_min, par(p, P_SOC_INIT)) /
+	    3.6e6, "kWh");
+	set_short_results(r, ev_pack_energy(&veh, veh.soc_min, par(p, P_SOC_INIT)), e.e_bn);
+	set_cruise_results(r, &veh, p, speed);
 	ev_vehicle_free(&veh);
 	*out = r;
 	return 0;
@@ -470,6 +516,36 @@ cross_time(double t0, double v0, double t1, double v1, double target)
 	return v1 > v0 ? t0 + (t1 - t0) * (target - v0) / (v1 - v0) : t1;
 }
 
+/*
+ * Top speed at throttle s where the traction force meets the road load on grade,
+ * by bisection below the no-load speed v_noload (m/s).
+ */
+static double
+top_speed(const struct ev_vehicle *veh, double v_noload, double s, double soc, double grade)
+{
+	double lo = 0, hi = v_noload;
+	struct ev_fstep f;
+	int i;
+
+	for (i = 0; i < 200 && hi - lo > 1e-12 * v_noload; i++) {
+		double mid = 0.5 * (lo + hi);
+
+		avail_power(veh, mid, s, soc, &f);
+		if (f.f_trac > ev_road_force(veh, mid, grade))
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* Speed with no load at all on the motor: the all-on voltage times K_theta, m/s. */
+static double
+noload_speed(const struct ev_vehicle *veh, double soc)
+{
+	return ev_allon_voltage(veh, ev_pack_ocv(veh, soc)) * veh->k_theta * veh->r_w / veh->z;
+}
+
 int
 ev_run_fullthrottle(const struct ev_params *p, double duration, const char *title,
     struct ev_run **out, struct ev_err *err)
@@ -477,6 +553,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	static const struct { const char *name; double v; } marks[] = {
 		{ "t_0_60mph_s", 60 * MPH }, { "t_0_90mph_s", 90 * MPH },
 		{ "t_0_100kmh_s", 100 / KMH }, { "t_0_100mph_s", 100 * MPH },
+		{ "t_0_144kmh_s", 144 / KMH },	/* Table 4.2's row */
 	};
 	struct ev_series *s_t, *s_x, *s_v, *s_a, *s_im, *s_ib, *s_vb, *s_pb, *s_pm, *s_pd,
 	    *s_mode, *c_v, *c_pm, *c_pw, *c_pd;
@@ -484,7 +561,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	double dt = par(p, P_DT), s = par(p, P_THROTTLE), grade = par(p, P_GRADE);
 	double tmax = duration > 0 ? duration : par(p, P_FT_DURATION);
 	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
-	double im_peak = 0, ib_peak = 0, v_noload, lo, hi, avail_max = 0;
+	double im_peak = 0, ib_peak = 0, v_noload, lo, avail_max = 0;
 	int semi = (int)par(p, P_INTEGRATOR) == 0, cl_steps = 0;
 	struct ev_vehicle veh;
 	struct ev_energy e;
@@ -566,8 +643,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	c_pm = run_series(r, "curve_p_motor", "kW");
 	c_pw = run_series(r, "curve_p_wheel", "kW");
 	c_pd = run_series(r, "curve_p_drag", "kW");
-	v_noload = veh.eta_mc * ev_pack_ocv(&veh, par(p, P_SOC_INIT)) * veh.k_theta *
-	    veh.r_w / veh.z;
+	v_noload = noload_speed(&veh, par(p, P_SOC_INIT));
 	for (i = 0; i <= 200; i++) {
 		double vc = v_noload * (double)i / 200;
 		double pm = avail_power(&veh, vc, s, par(p, P_SOC_INIT), &f);
@@ -578,18 +654,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 		series_push(c_pd, ev_road_force(&veh, vc, grade) * vc / 1e3);
 		avail_max = fmax(avail_max, pm);
 	}
-	/* Top speed where the power at the wheel meets the drag power (bisection). */
-	lo = 0;
-	hi = v_noload;
-	for (i = 0; i < 200 && hi - lo > 1e-12 * v_noload; i++) {
-		double mid = 0.5 * (lo + hi);
-
-		avail_power(&veh, mid, s, par(p, P_SOC_INIT), &f);
-		if (f.f_trac > ev_road_force(&veh, mid, grade))
-			lo = mid;
-		else
-			hi = mid;
-	}
+	lo = top_speed(&veh, v_noload, s, par(p, P_SOC_INIT), grade);
 	run_set(r, "vmax_kmh", vmax * KMH, "km/h");
 	run_set(r, "vmax_curve_kmh", lo * KMH, "km/h");
 	run_set(r, "v_noload_kmh", v_noload * KMH, "km/h");
@@ -624,7 +689,9 @@ int
 ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
     const char *title, struct ev_run **out, struct ev_err *err)
 {
-	double psi_s = par(p, P_PSI_SPEED), psi_p = par(p, P_PSI_POWER);
+	/* size.psi none: the target already is the simulation's average (Table 4.2). */
+	int psi_on = (int)par(p, P_SIZE_PSI) == 0;
+	double psi_s = psi_on ? par(p, P_PSI_SPEED) : 1, psi_p = psi_on ? par(p, P_PSI_POWER) : 1;
 	double len, v_cs = avg_b / psi_s, v_cp = avg_b / psi_p;
 	double plo = 0, phi = 10e3, flo, fhi, pm, empty_lo, empty_hi, vmax;
 	double pmax_search = fmax(10e6, 4 * par(p, P_P_MOTOR_MAX));
@@ -723,6 +790,11 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 	run_set(r, "pack_energy_kWh", ev_pack_energy(&veh, veh.soc_min,
 	    par(p, P_SOC_INIT)) / 3.6e6, "kWh");
 	run_set(r, "battery_empty", empty_lo >= 0 || empty_hi >= 0, "");
+	set_terminal_results(r, &elo, &ehi);
+	/* The lower bound's cruise must itself be reachable at full throttle. */
+	set_cruise_results(r, &veh, p, v_cs);
+	set_short_results(r, ev_pack_energy(&veh, veh.soc_min, par(p, P_SOC_INIT)),
+	    0.5 * (elo.e_bn + ehi.e_bn));
 	/* Step 4: the full-throttle check. */
 	if (ev_run_fullthrottle(p, 0, title, &ft, err) != 0) {
 		run_free(r);

@@ -28,6 +28,8 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 	v->r_m = par(p, P_R_M);
 	v->i_limit = par(p, P_I_LIMIT);
 	v->p_motor_max = par(p, P_P_MOTOR_MAX);
+	v->mc_drop = (int)par(p, P_MC_ALLON) == 1;
+	v->mc_vdrop = par(p, P_MC_VDROP);
 	v->k_series = par(p, P_CELLS_SERIES);
 	v->l_parallel = par(p, P_CELLS_PARALLEL);
 	v->r_cell = par(p, P_R_CELL);
@@ -197,9 +199,14 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	o->emf = o->omega_m / veh->k_theta;				/* 2.31 */
 	/*
 	 * Voltage-limited (2.35, I_m = I_b): 2.30 gives V_m = eta_mc V_b, so with 2.32
-	 * and 2.33, I = (eta_mc V_bn - E) / (eta_mc R_b + R_m).
+	 * and 2.33, I = (eta_mc V_bn - E) / (eta_mc R_b + R_m). With the transistors'
+	 * drop instead (footnote 1 of Sec. 2.1.2), V_m = V_b - V_d:
+	 * I = (V_bn - V_d - E) / (R_b + R_m).
 	 */
-	i_vl = (veh->eta_mc * o->v_bn - o->emf) / (veh->eta_mc * veh->r_b + veh->r_m);
+	if (veh->mc_drop)
+		i_vl = (o->v_bn - veh->mc_vdrop - o->emf) / (veh->r_b + veh->r_m);
+	else
+		i_vl = (veh->eta_mc * o->v_bn - o->emf) / (veh->eta_mc * veh->r_b + veh->r_m);
 	if (i_vl < 0)
 		i_vl = 0;
 	i_cl = fmin(fmax(s, 0), 1) * veh->i_limit;			/* 2.34 */
@@ -224,6 +231,12 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	o->tau_m = veh->k_tau * o->i_m;					/* 2.22 */
 	o->p_motor_out = o->tau_m * o->omega_m;
 	o->f_trac = veh->z * veh->eta_d * o->tau_m / veh->r_w;
+}
+
+double
+ev_allon_voltage(const struct ev_vehicle *veh, double v_b)
+{
+	return veh->mc_drop ? fmax(v_b - veh->mc_vdrop, 0) : veh->eta_mc * v_b;
 }
 
 double

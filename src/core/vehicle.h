@@ -21,6 +21,8 @@ struct ev_vehicle {
 	double k_theta;		/* (rad/s)/V */
 	double k_tau;		/* N m/A */
 	double r_m, i_limit, p_motor_max;
+	int mc_drop;		/* 100% duty: 0 V_m = eta_mc V_b (2.30), 1 V_m = V_b - mc_vdrop */
+	double mc_vdrop;	/* V */
 	const struct ev_motor_map *map;	/* NULL: constant eta_m */
 	/* battery (2.16-2.21) */
 	double k_series, l_parallel, r_cell;
@@ -117,6 +119,12 @@ struct ev_fstep {
  */
 void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o);
+
+/*
+ * Motor voltage with the controller "all on" (100 % duty) at battery terminal
+ * voltage v_b: eta_mc v_b (eq. 2.30 with I_m = I_b), or v_b - mc_vdrop.
+ */
+double ev_allon_voltage(const struct ev_vehicle *veh, double v_b);
 
 /* Acceleration of eq. 2.24 for the drive state f at speed v and road grade. */
 double ev_forward_accel(const struct ev_vehicle *veh, const struct ev_fstep *f, double v,
