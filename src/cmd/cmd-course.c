@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "cmd.h"
+#include "geom.h"
 #include "part1.h"
 
 #define DEFAULT_COURSE "tt-mountain"
@@ -48,6 +49,11 @@ use_course(struct session *s, const char *name)
 		free(path);
 		free(c->name);
 		c->name = xstrdup(name);
+		if (p1_course_companions(s, c, name) != 0) {
+			course_free(c);
+			free(c);
+			return -1;
+		}
 		set_course(s, c);
 		return 0;
 	}
@@ -100,7 +106,7 @@ show_course(struct session *s)
 	sess_out(s, "  elev_max    %.1f m\n", st.z_max);
 	sess_out(s, "  grade_max   %.2f %%\n", 100 * st.grade_max);
 	sess_out(s, "  grade_min   %.2f %%\n", 100 * st.grade_min);
-	return 0;
+	return p1_course_show_geom(s, c);
 }
 
 static int
@@ -119,11 +125,18 @@ cmd_course_exec(struct session *s, int argc, char **argv)
 		return use_course(s, argv[2]);
 	if (strcmp(sub, "load") == 0) {
 		c = xcalloc(1, sizeof *c);
-		if (course_load(argv[2], c, &err) != 0) {
+		if (geom_course_load(argv[2], c, &err) != 0) {
 			free(c);
 			return sess_error(s, "%s", err.msg);
 		}
 		set_course(s, c);
+		return 0;
+	}
+	if (strcmp(sub, "caps") == 0) {
+		if ((c = p1_course(s)) == NULL)
+			return -1;
+		if (geom_load_caps(argv[2], c, &err) != 0)
+			return sess_error(s, "%s", err.msg);
 		return 0;
 	}
 	if (strcmp(sub, "flat") == 0) {
@@ -145,7 +158,7 @@ cmd_course_exec(struct session *s, int argc, char **argv)
 		set_course(s, c);
 		return 0;
 	}
-	return sess_error(s, "unknown sub-command \"%s\"; expected use, load, flat or show",
+	return sess_error(s, "unknown sub-command \"%s\"; expected use, load, caps, flat or show",
 	    sub);
 }
 

@@ -13,4 +13,12 @@ struct course *p1_course(struct session *s);
 /* Shows the results named in names (NULL-terminated) that the run has (not with -q). */
 void p1_print(struct session *s, const struct ev_run *r, const char *const *names);
 
+/* lap (issue 19): the course's companion files data/courses/NAME.track.csv,
+ * NAME.caps.csv, NAME.sectors.csv; course show's geometry (and the run "course" that
+ * plot course draws); the lap's limits and sector table. */
+int p1_course_companions(struct session *s, struct course *c, const char *name);
+int p1_course_show_geom(struct session *s, struct course *c);
+struct ev_run;
+void lap_print_details(struct session *s, const struct ev_run *r, const struct course *c);
+
 #endif

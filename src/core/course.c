@@ -7,6 +7,7 @@
 #include "course.h"
 #include "csv.h"
 #include "fileio.h"
+#include "geom.h"
 #include "xalloc.h"
 
 #define EARTH_RADIUS 6371000.0	/* mean radius, m */
@@ -22,6 +23,7 @@ course_free(struct course *c)
 	free(c->z);
 	free(c->zs);
 	free(c->sinb);
+	geom_free(c->geom);
 	memset(c, 0, sizeof *c);
 }
 

@@ -11,6 +11,8 @@
 
 #include "err.h"
 
+struct course_geom;
+
 struct course {
 	char *name;		/* "tt-mountain", "flat 10 km", file name */
 	size_t n;		/* points, >= 2 */
@@ -21,6 +23,7 @@ struct course {
 	double *zs;		/* smoothed elevation at each point, m */
 	double *sinb;		/* sin(beta) of each of the n - 1 segments */
 	double smooth, grade_max;
+	struct course_geom *geom;	/* curvature, caps, sectors (geom.h); NULL: none */
 };
 
 /* Loads a CSV (distance_m,elevation_m) or, by its content, a GPX track. */

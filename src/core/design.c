@@ -894,3 +894,10 @@ ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
 	*out = r;
 	return 0;
 }
+
+/* The energy scalars every run reports, for other runs of the core (lap.c). */
+void
+ev_set_energy_results(struct ev_run *r, const struct ev_energy *e)
+{
+	set_energy_results(r, e);
+}

@@ -62,6 +62,13 @@ int ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
 /* Kinetic energy lost braking in n turns from v1 to v2 (eq. 2.61), J. */
 double ev_braking_ke(double m, double n, double v1, double v2);
 
+/*
+ * The energy results of a run (energy_kWh, wh_per_km, time_s, the breakdown ...)
+ * from its running sums: the names every course run reports.
+ */
+struct ev_energy;
+void ev_set_energy_results(struct ev_run *r, const struct ev_energy *e);
+
 /* Coasting terminal velocity on a downhill of angle beta (rad), m/s; 0 if none. */
 double ev_terminal_speed(const struct ev_params *p, double beta);
 
