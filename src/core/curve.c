@@ -86,7 +86,7 @@ integral_to(const struct ev_curve *c, double x)
 		double a = c->x[i], b = c->x[i + 1];
 
 		if (x <= a)
-			break;
+			return s;	/* x is the knot a: not beyond the last one */
 		if (x < b) {
 			double yx = ev_curve_eval(c, x);
 

@@ -793,6 +793,9 @@ const struct ps_recipe ps_recipes[] = {
 	    "dtestudy", "dte study 200", rec_keyon },
 	{ "errcurve", "DTE error vs error in the future average power (eq. 7.15)",
 	    "errcurve", "dte errcurve", rec_errcurve },
+	/* issue 20 (plotscript-dtex.c) */
+	{ "vstar", "energy per km vs speed at four loads (Fig. 7.5); v* and range vs auxiliary load",
+	    "vstar", "vstar", ps_rec_vstar },
 };
 const size_t ps_nrecipes = sizeof ps_recipes / sizeof ps_recipes[0];
 

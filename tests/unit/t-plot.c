@@ -193,7 +193,17 @@ test_recipes(void)
 	double t2[] = { 0, 1 }, v2[] = { 0, 5 };
 	size_t i;
 
-	ok(ps_nrecipes == 8, "eight recipes");
+	{
+		/* Every recipe the docs name; other branches add rows, so no exact count. */
+		static const char *const names[] = { "fullthrottle", "energy", "sweep", "profile",
+		    "tpm", "dte", "keyon", "errcurve", "vstar" };
+		size_t k, found = 0;
+
+		for (k = 0; k < sizeof names / sizeof names[0]; k++)
+			found += ps_recipe_find(names[k]) != NULL;
+		ok(found == sizeof names / sizeof names[0] && ps_nrecipes >= found,
+		    "the documented recipes exist (%zu of %zu)", found, sizeof names / sizeof names[0]);
+	}
 	for (i = 0; i < ps_nrecipes; i++)
 		ok(ps_recipe_find(ps_recipes[i].name) == &ps_recipes[i] && ps_recipes[i].kind &&
 		    ps_recipes[i].hint && ps_recipes[i].help, "recipe %s: kind, hint, help", ps_recipes[i].name);

@@ -1,0 +1,109 @@
+/*
+ * Plot recipes of issue 20: v* against the auxiliary load (with the consumption
+ * curves of Fig. 7.5's form), the reachability ("range anxiety") curve, and the
+ * DTE scoreboard. Rows in ps_recipes (plotscript.c) point here.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plotscript.h"
+
+/* The series name of run r, or an error naming what makes it. */
+static const struct ev_series *
+want(const struct ev_run *r, const char *name, struct ev_err *err)
+{
+	const struct ev_series *s = run_series_find(r, name);
+
+	if (s == NULL || s->n == 0) {
+		ev_err_set(err, "run \"%s\" has no values of series \"%s\"", r->name, name);
+		return NULL;
+	}
+	return s;
+}
+
+static void
+put_str(struct ev_strbuf *b, const char *cmd, const char *text)
+{
+	sb_printf(b, "%s ", cmd);
+	ps_quote(b, text);
+	sb_append(b, "\n", 1);
+}
+
+static void
+start(struct ev_strbuf *b)
+{
+	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\n"
+	    "set offsets 0, 0, graph 0.05, graph 0.05\n");
+}
+
+static void
+titled(struct ev_strbuf *b, const char *t)
+{
+	sb_append(b, " title ", 7);
+	ps_quote(b, t);
+}
+
+int
+ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err)
+{
+	const struct ev_series *c[4], *f[5];
+	int k;
+
+	if (!(c[0] = want(r, "aux", err)) || !(c[1] = want(r, "v_star", err)) ||
+	    !(c[2] = want(r, "range", err)) || !(c[3] = want(r, "wh_per_km", err)))
+		return -1;
+	if (!(f[0] = want(r, "v", err)))
+		return -1;
+	for (k = 0; k < 4; k++) {
+		char name[32];
+
+		snprintf(name, sizeof name, "wh_per_km_%d", k);
+		if (!(f[k + 1] = want(r, name, err)))
+			return -1;
+	}
+	ps_datablock(b, "vstar", c, 4);
+	ps_datablock(b, "cons", f, 5);
+	{
+		char *t = ps_title(r, "Range-optimal speed", context);
+
+		sb_printf(b, "set multiplot layout 1,2 title ");
+		ps_quote(b, t);
+		sb_printf(b, "\n");
+		free(t);
+	}
+	/* (a) Fig. 7.5's form: Wh/km against speed, one curve per load, v* marked. */
+	start(b);
+	put_str(b, "set title", "energy per km vs speed (Fig. 7.5)");
+	put_str(b, "set xlabel", "v (km/h)");
+	put_str(b, "set ylabel", "battery energy (Wh/km)");
+	sb_printf(b, "set yrange [0:*]\nplot");
+	for (k = 0; k < 4; k++) {
+		char name[48], t[64];
+		const struct ev_scalar *a;
+
+		snprintf(name, sizeof name, "aux_%d_W", k);
+		a = run_get(r, name);
+		snprintf(t, sizeof t, "aux %g kW", a ? a->v / 1e3 : NAN);
+		sb_printf(b, "%s $cons using 1:%d with lines lw 2", k ? ", \\\n" : "", k + 2);
+		titled(b, t);
+	}
+	sb_printf(b, ", \\\n $vstar using 2:4 with lines dt 2 lc \"black\"");
+	titled(b, "v*");
+	sb_printf(b, "\n");
+	/* (b) v* and the range at it against the auxiliary load. */
+	start(b);
+	sb_printf(b, "set yrange [*:*]\nset y2tics\nset ytics nomirror\n");
+	put_str(b, "set title", "v* and range vs auxiliary load");
+	put_str(b, "set xlabel", "auxiliary load (kW)");
+	put_str(b, "set ylabel", "v* (km/h)");
+	put_str(b, "set y2label", "range at v* (km)");
+	sb_printf(b, "plot $vstar using 1:2 with linespoints lw 2");
+	titled(b, "v*");
+	sb_printf(b, ", $vstar using 1:3 axes x1y2 with lines lw 2");
+	titled(b, "range");
+	sb_printf(b, "\nunset multiplot\n");
+	return 0;
+}
