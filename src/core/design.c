@@ -5,18 +5,9 @@
 #include <string.h>
 
 #include "cancel.h"
-#include "design.h"
+#include "design-internal.h"
 #include "vehicle.h"
 #include "xalloc.h"
-
-#define KMH 3.6
-#define MPH 0.44704
-#define SERIES_ROWS 4000	/* course runs keep about this many rows */
-#define MAX_STEPS 20000000L	/* no run ever takes this many steps */
-
-static double top_speed(const struct ev_vehicle *veh, double v_noload, double s,
-    double soc, double grade);
-static double noload_speed(const struct ev_vehicle *veh, double soc);
 
 /*
  * Whether a cruise at v (m/s) is within the full-throttle top speed on the flat
@@ -27,7 +18,7 @@ set_cruise_results(struct ev_run *r, const struct ev_vehicle *veh,
     const struct ev_params *p, double v)
 {
 	double soc = par(p, P_SOC_INIT);
-	double top = top_speed(veh, noload_speed(veh, soc), par(p, P_THROTTLE), soc,
+	double top = ev_top_speed(veh, ev_noload_speed(veh, soc), par(p, P_THROTTLE), soc,
 	    par(p, P_GRADE));
 
 	run_set(r, "top_speed_kmh", top * KMH, "km/h");
@@ -82,8 +73,8 @@ struct bseries {
  * Makes room for n more series, so pointers to series taken now stay valid while
  * the next n are created (run_series grows one array).
  */
-static void
-reserve_series(struct ev_run *r, size_t n)
+void
+ev_reserve_series(struct ev_run *r, size_t n)
 {
 	r->se = xgrow(r->se, &r->capse, r->nse + n, sizeof *r->se);
 }
@@ -91,7 +82,7 @@ reserve_series(struct ev_run *r, size_t n)
 static void
 bs_init(struct bseries *b, struct ev_run *r, double length)
 {
-	reserve_series(r, 9);
+	ev_reserve_series(r, 9);
 	b->t = run_series(r, "t", "s");
 	b->x = run_series(r, "x", "km");
 	b->v = run_series(r, "v", "km/h");
@@ -500,178 +491,6 @@ ev_run_cycle(const struct ev_params *p, const struct ev_csv *cyc, const char *na
 	return 0;
 }
 
-/* Motor output power available at full throttle s at speed v, W. */
-static double
-avail_power(const struct ev_vehicle *veh, double v, double s, double soc,
-    struct ev_fstep *f)
-{
-	ev_forward_motor(veh, v, s, soc, f);
-	return f->p_motor_out;
-}
-
-/* Crossing time of speed target between samples (t0, v0) and (t1, v1). */
-static double
-cross_time(double t0, double v0, double t1, double v1, double target)
-{
-	return v1 > v0 ? t0 + (t1 - t0) * (target - v0) / (v1 - v0) : t1;
-}
-
-/*
- * Top speed at throttle s where the traction force meets the road load on grade,
- * by bisection below the no-load speed v_noload (m/s).
- */
-static double
-top_speed(const struct ev_vehicle *veh, double v_noload, double s, double soc, double grade)
-{
-	double lo = 0, hi = v_noload;
-	struct ev_fstep f;
-	int i;
-
-	for (i = 0; i < 200 && hi - lo > 1e-12 * v_noload; i++) {
-		double mid = 0.5 * (lo + hi);
-
-		avail_power(veh, mid, s, soc, &f);
-		if (f.f_trac > ev_road_force(veh, mid, grade))
-			lo = mid;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
-/* Speed with no load at all on the motor: the all-on voltage times K_theta, m/s. */
-static double
-noload_speed(const struct ev_vehicle *veh, double soc)
-{
-	return ev_allon_voltage(veh, ev_pack_ocv(veh, soc)) * veh->k_theta * veh->r_w / veh->z;
-}
-
-int
-ev_run_fullthrottle(const struct ev_params *p, double duration, const char *title,
-    struct ev_run **out, struct ev_err *err)
-{
-	static const struct { const char *name; double v; } marks[] = {
-		{ "t_0_60mph_s", 60 * MPH }, { "t_0_90mph_s", 90 * MPH },
-		{ "t_0_100kmh_s", 100 / KMH }, { "t_0_100mph_s", 100 * MPH },
-		{ "t_0_144kmh_s", 144 / KMH },	/* Table 4.2's row */
-	};
-	struct ev_series *s_t, *s_x, *s_v, *s_a, *s_im, *s_ib, *s_vb, *s_pb, *s_pm, *s_pd,
-	    *s_mode, *c_v, *c_pm, *c_pw, *c_pd;
-	double t_mark[sizeof marks / sizeof marks[0]];
-	double dt = par(p, P_DT), s = par(p, P_THROTTLE), grade = par(p, P_GRADE);
-	double tmax = duration > 0 ? duration : par(p, P_FT_DURATION);
-	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
-	double im_peak = 0, ib_peak = 0, v_noload, lo, avail_max = 0;
-	int semi = (int)par(p, P_INTEGRATOR) == 0, cl_steps = 0;
-	struct ev_vehicle veh;
-	struct ev_energy e;
-	struct ev_fstep f;
-	struct ev_run *r;
-	size_t i, j;
-
-	*out = NULL;
-	if (ev_vehicle_init(&veh, p, err) != 0)
-		return -1;
-	r = run_new("fullthrottle", title);
-	reserve_series(r, 15);
-	s_t = run_series(r, "t", "s");
-	s_x = run_series(r, "x", "m");
-	s_v = run_series(r, "v", "km/h");
-	s_a = run_series(r, "a", "m/s^2");
-	s_im = run_series(r, "i_m", "A");
-	s_ib = run_series(r, "i_b", "A");
-	s_vb = run_series(r, "v_b", "V");
-	s_pb = run_series(r, "p_b", "kW");
-	s_pm = run_series(r, "p_m", "kW");
-	s_pd = run_series(r, "p_drag", "kW");
-	s_mode = run_series(r, "mode", "");
-	for (j = 0; j < sizeof marks / sizeof marks[0]; j++)
-		t_mark[j] = -1;
-	ev_energy_start(&e, par(p, P_SOC_INIT));
-	for (;;) {
-		struct ev_bstep b;
-		double a, v1, pd;
-
-		ev_forward_motor(&veh, v, s, e.soc, &f);
-		a = ev_forward_accel(&veh, &f, v, grade);			/* 2.24 */
-		if (v <= 0 && a < 0)
-			a = 0;	/* at rest the brakes (or the ground) hold it */
-		pd = ev_road_force(&veh, v, grade) * v;
-		series_push(s_t, e.t);
-		series_push(s_x, e.x);
-		series_push(s_v, v * KMH);
-		series_push(s_a, a);
-		series_push(s_im, f.i_m);
-		series_push(s_ib, f.i_b);
-		series_push(s_vb, f.v_b);
-		series_push(s_pb, f.v_bn * f.i_b / 1e3);
-		series_push(s_pm, f.p_motor_out / 1e3);
-		series_push(s_pd, pd / 1e3);
-		series_push(s_mode, f.mode);
-		cl_steps += f.mode == 1;
-		pm_peak = fmax(pm_peak, f.p_motor_out);
-		im_peak = fmax(im_peak, f.i_m);
-		ib_peak = fmax(ib_peak, f.i_b);
-		if (e.t >= tmax - 1e-9 || (duration <= 0 && e.t > 1 && fabs(a) < amin) ||
-		    e.steps > MAX_STEPS)
-			break;
-		/* This step's power flow, so the energy breakdown sums to V_bn I_b (2.36). */
-		memset(&b, 0, sizeof b);
-		b.p_aero = 0.5 * veh.rho * veh.cda * (v + veh.wind) * fabs(v + veh.wind) * v;
-		b.p_roll = veh.m * veh.g * veh.crr * cos(atan(grade)) * v;
-		b.p_grade = veh.m * veh.g * sin(atan(grade)) * v;
-		b.p_inertia = f.f_trac * v - b.p_aero - b.p_roll - b.p_grade;
-		b.p_wheel = f.f_trac * v;
-		b.p_motor_out = f.p_motor_out;
-		b.loss_drive = f.p_motor_out - b.p_wheel;
-		b.loss_motor = f.v_m * f.i_m - f.p_motor_out;
-		b.loss_ctrl = f.v_b * f.i_b - f.v_m * f.i_m;
-		b.loss_batt = f.i_b * f.i_b * veh.r_b;
-		b.p_bn = f.v_bn * f.i_b;
-		b.i_b = f.i_b;
-		b.infeasible = f.infeasible;
-		v1 = fmax(v + a * dt, 0);					/* 2.25 */
-		ev_energy_add(&e, &veh, &b, dt, (semi ? v1 : v) * dt);		/* 2.26 */
-		for (j = 0; j < sizeof marks / sizeof marks[0]; j++)
-			if (t_mark[j] < 0 && v < marks[j].v && v1 >= marks[j].v)
-				t_mark[j] = cross_time(e.t - dt, v, e.t, v1, marks[j].v);
-		v = v1;
-		vmax = fmax(vmax, v);
-	}
-	/* Fig. 2.9a: available motor power and drag power versus speed, at the start SOC. */
-	c_v = run_series(r, "curve_v", "km/h");
-	c_pm = run_series(r, "curve_p_motor", "kW");
-	c_pw = run_series(r, "curve_p_wheel", "kW");
-	c_pd = run_series(r, "curve_p_drag", "kW");
-	v_noload = noload_speed(&veh, par(p, P_SOC_INIT));
-	for (i = 0; i <= 200; i++) {
-		double vc = v_noload * (double)i / 200;
-		double pm = avail_power(&veh, vc, s, par(p, P_SOC_INIT), &f);
-
-		series_push(c_v, vc * KMH);
-		series_push(c_pm, pm / 1e3);
-		series_push(c_pw, veh.eta_d * pm / 1e3);
-		series_push(c_pd, ev_road_force(&veh, vc, grade) * vc / 1e3);
-		avail_max = fmax(avail_max, pm);
-	}
-	lo = top_speed(&veh, v_noload, s, par(p, P_SOC_INIT), grade);
-	run_set(r, "vmax_kmh", vmax * KMH, "km/h");
-	run_set(r, "vmax_curve_kmh", lo * KMH, "km/h");
-	run_set(r, "v_noload_kmh", v_noload * KMH, "km/h");
-	for (j = 0; j < sizeof marks / sizeof marks[0]; j++)
-		if (t_mark[j] >= 0)
-			run_set(r, marks[j].name, t_mark[j], "s");
-	run_set(r, "peak_motor_power_kW", pm_peak / 1e3, "kW");
-	run_set(r, "max_motor_power_kW", avail_max / 1e3, "kW");
-	run_set(r, "peak_motor_current_A", im_peak, "A");
-	run_set(r, "peak_battery_current_A", ib_peak, "A");
-	run_set(r, "current_limited_s", cl_steps * dt, "s");
-	set_energy_results(r, &e);
-	ev_vehicle_free(&veh);
-	*out = r;
-	return 0;
-}
-
 /* Average speed of a constant-power run, m/s (0 if it stalls). */
 static double
 cp_avg(const struct ev_vehicle *veh, const struct ev_params *p, const struct course *c,
@@ -813,7 +632,7 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 	}
 	run_free(ft);
 	/* Fig. 2.12: cumulative energy of both bounds on one distance grid. */
-	reserve_series(r, 4);
+	ev_reserve_series(r, 4);
 	sx = run_series(r, "x", "km");
 	sl = run_series(r, "e_low", "kWh");
 	sh = run_series(r, "e_high", "kWh");
@@ -829,140 +648,6 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 	et_free(&tlo);
 	et_free(&thi);
 	ev_vehicle_free(&veh);
-	*out = r;
-	return 0;
-}
-
-/* Battery energy per distance at constant speed v (J/m). */
-static double
-cons_at(const struct ev_vehicle *veh, double v, double grade, double soc, double aux,
-    int *infeasible)
-{
-	struct ev_bstep st;
-
-	ev_backward_eval(veh, v, 0, grade, soc, aux, &st);
-	*infeasible += st.infeasible != 0;
-	return st.p_bn / v;
-}
-
-int
-ev_curve_consumption(const struct ev_params *p, const double *aux, int naux,
-    double v_from, double v_to, double v_step, const char *title, struct ev_run **out,
-    struct ev_err *err)
-{
-	double grade = par(p, P_GRADE), soc = par(p, P_SOC_INIT);
-	struct ev_series *sv, *sw;
-	struct ev_vehicle veh;
-	struct ev_run *r;
-	int k, infeasible = 0;
-	long n, i;
-
-	*out = NULL;
-	if (!(v_from > 0) || !(v_to > v_from) || !(v_step > 0))
-		return ev_err_set(err, "speeds: expected 0 < from < to and step > 0");
-	n = (long)floor((v_to - v_from) / v_step + 1e-9) + 1;
-	if (n > 100000)
-		return ev_err_set(err, "speeds: more than 100000 points");
-	if (ev_vehicle_init(&veh, p, err) != 0)
-		return -1;
-	r = run_new("consumption", title);
-	reserve_series(r, (size_t)naux + 1);
-	sv = run_series(r, "v", "km/h");
-	for (i = 0; i < n; i++)
-		series_push(sv, (v_from + v_step * (double)i) * KMH);
-	for (k = 0; k < naux; k++) {
-		char name[96];
-		double best = INFINITY, a, b, c1, c2, f1, f2;
-		long ib = 0;
-
-		snprintf(name, sizeof name, "wh_per_km_aux_%gW", aux[k]);
-		sw = run_series(r, name, "Wh/km");
-		for (i = 0; i < n; i++) {
-			double w = cons_at(&veh, v_from + v_step * (double)i, grade, soc, aux[k],
-			    &infeasible) / 3.6;
-
-			series_push(sw, w);
-			if (w < best) {
-				best = w;
-				ib = i;
-			}
-		}
-		/* Golden-section refinement of the grid minimum. */
-		a = v_from + v_step * (double)(ib > 0 ? ib - 1 : 0);
-		b = v_from + v_step * (double)(ib + 1 < n ? ib + 1 : n - 1);
-		c1 = b - (b - a) * 0.6180339887498949;
-		c2 = a + (b - a) * 0.6180339887498949;
-		f1 = cons_at(&veh, c1, grade, soc, aux[k], &infeasible);
-		f2 = cons_at(&veh, c2, grade, soc, aux[k], &infeasible);
-		for (i = 0; i < 200 && b - a > 1e-9 * b; i++) {
-			if (f1 < f2) {
-				b = c2;
-				c2 = c1;
-				f2 = f1;
-				c1 = b - (b - a) * 0.6180339887498949;
-				f1 = cons_at(&veh, c1, grade, soc, aux[k], &infeasible);
-			} else {
-				a = c1;
-				c1 = c2;
-				f1 = f2;
-				c2 = a + (b - a) * 0.6180339887498949;
-				f2 = cons_at(&veh, c2, grade, soc, aux[k], &infeasible);
-			}
-		}
-		snprintf(name, sizeof name, "v_opt_kmh_aux_%gW", aux[k]);
-		run_set(r, name, 0.5 * (a + b) * KMH, "km/h");
-		snprintf(name, sizeof name, "wh_per_km_min_aux_%gW", aux[k]);
-		run_set(r, name, cons_at(&veh, 0.5 * (a + b), grade, soc, aux[k],
-		    &infeasible) / 3.6, "Wh/km");
-	}
-	run_set(r, "infeasible_steps", infeasible, "");
-	ev_vehicle_free(&veh);
-	*out = r;
-	return 0;
-}
-
-double
-ev_terminal_speed(const struct ev_params *p, double beta)
-{
-	double m = par(p, P_MASS), g = par(p, P_GRAVITY);
-	double f = m * g * (sin(beta) - par(p, P_CRR) * cos(beta));
-	double k = 0.5 * par(p, P_RHO) * par(p, P_CDA);
-
-	/* Gravity along the road against rolling resistance and drag (2.2 with F_w = 0). */
-	if (f <= 0 || k <= 0)
-		return 0;
-	return fmax(sqrt(f / k) - par(p, P_WIND), 0);
-}
-
-int
-ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
-    double deg_step, const char *title, struct ev_run **out, struct ev_err *err)
-{
-	struct ev_series *sg, *sv;
-	struct ev_run *r;
-	long n, i;
-
-	*out = NULL;
-	if (!(par(p, P_CDA) > 0))
-		return ev_err_set(err, "cda is 0: the terminal velocity is unbounded");
-	if (!(deg_from >= 0) || !(deg_to > deg_from) || deg_to >= 90 || !(deg_step > 0))
-		return ev_err_set(err, "grades: expected 0 <= from < to < 90 degrees, step > 0");
-	n = (long)floor((deg_to - deg_from) / deg_step + 1e-9) + 1;
-	if (n > 100000)
-		return ev_err_set(err, "grades: more than 100000 points");
-	r = run_new("terminal", title);
-	reserve_series(r, 2);
-	sg = run_series(r, "grade_deg", "deg");
-	sv = run_series(r, "v_terminal", "km/h");
-	for (i = 0; i < n; i++) {
-		double d = deg_from + deg_step * (double)i;
-
-		series_push(sg, d);
-		series_push(sv, ev_terminal_speed(p, d * M_PI / 180) * KMH);
-	}
-	run_set(r, "onset_grade_deg", atan(par(p, P_CRR)) * 180 / M_PI, "deg");
-	run_set(r, "v_terminal_5deg_kmh", ev_terminal_speed(p, 5 * M_PI / 180) * KMH, "km/h");
-	run_set(r, "v_terminal_10deg_kmh", ev_terminal_speed(p, 10 * M_PI / 180) * KMH, "km/h");
 	*out = r;
 	return 0;
 }
