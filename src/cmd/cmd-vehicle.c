@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "args.h"
 #include "cmd.h"
 #include "curve.h"
 #include "fileio.h"
@@ -121,57 +122,84 @@ show_vehicle(struct session *s)
 }
 
 static int
-cmd_vehicle_exec(struct session *s, int argc, char **argv)
+vehicle_list_run(struct session *s, const struct args *a)
 {
-	const char *sub = argc > 1 ? argv[1] : "show";
-	char *path, *name, *dot, *slash;
+	(void)a;
+	return list_presets(s);
+}
+
+static int
+vehicle_show_run(struct session *s, const struct args *a)
+{
+	(void)a;
+	return show_vehicle(s);
+}
+
+static int
+vehicle_use_run(struct session *s, const struct args *a)
+{
+	const char *name = a->pos[0];
+	char *path;
 	int rc;
 
-	if (strcmp(sub, "list") == 0)
-		return list_presets(s);
-	if (strcmp(sub, "show") == 0)
-		return show_vehicle(s);
-	if (argc < 3)
-		return sess_error(s, "usage: vehicle %s %s", sub,
-		    strcmp(sub, "use") == 0 ? "NAME" : "FILE");
-	if (strcmp(sub, "use") == 0) {
-		if (strchr(argv[2], '/') != NULL)
-			return sess_error(s, "\"%s\": a preset name, not a path (vehicle load FILE loads files)",
-			    argv[2]);
-		path = xasprintf("%s/vehicles/%s.evb", sess_datadir(), argv[2]);
-		if (access(path, R_OK) != 0) {
-			free(path);
-			return sess_error(s, "no preset \"%s\" (vehicle list shows them)", argv[2]);
-		}
-		rc = load_vehicle(s, path, argv[2]);
+	if (strchr(name, '/') != NULL)
+		return sess_error(s, "\"%s\": a preset name, not a path (vehicle load FILE loads files)",
+		    name);
+	path = xasprintf("%s/vehicles/%s.evb", sess_datadir(), name);
+	if (access(path, R_OK) != 0) {
 		free(path);
-		return rc;
+		return sess_error(s, "no preset \"%s\" (vehicle list shows them)", name);
 	}
-	if (strcmp(sub, "load") == 0) {
-		slash = strrchr(argv[2], '/');
-		name = xstrdup(slash ? slash + 1 : argv[2]);
-		if ((dot = strrchr(name, '.')) != NULL)
-			*dot = '\0';
-		rc = load_vehicle(s, argv[2], name);
-		free(name);
-		return rc;
-	}
-	if (strcmp(sub, "save") == 0)
-		return save_vehicle(s, argv[2]);
-	return sess_error(s, "unknown sub-command \"%s\"; expected list, use, load, save or show",
-	    sub);
+	rc = load_vehicle(s, path, name);
+	free(path);
+	return rc;
 }
+
+static int
+vehicle_load_run(struct session *s, const struct args *a)
+{
+	const char *slash = strrchr(a->pos[0], '/');
+	char *name = xstrdup(slash ? slash + 1 : a->pos[0]), *dot;
+	int rc;
+
+	if ((dot = strrchr(name, '.')) != NULL)
+		*dot = '\0';
+	rc = load_vehicle(s, a->pos[0], name);
+	free(name);
+	return rc;
+}
+
+static int
+vehicle_save_run(struct session *s, const struct args *a)
+{
+	return save_vehicle(s, a->pos[0]);
+}
+
+/* The sub-commands of vehicle; `vehicle` alone is `vehicle show`. */
+static const struct cmd_entry vehicle_sub[] = {
+	{ .name = "list", .minargs = 0, .maxargs = 0, .run = vehicle_list_run,
+	  .summary = "list the presets (the one in use is marked)" },
+	{ .name = "use", .usage = "NAME", .minargs = 1, .maxargs = 1,
+	  .complete = { "@preset" }, .run = vehicle_use_run,
+	  .summary = "load a preset by name" },
+	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = vehicle_load_run,
+	  .summary = "load a vehicle script (a preset or a file of vehicle save)" },
+	{ .name = "save", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = vehicle_save_run,
+	  .summary = "write a script that restores every vehicle parameter exactly" },
+	{ .name = "show", .minargs = 0, .maxargs = 0, .run = vehicle_show_run,
+	  .summary = "print the vehicle parameters and the derived pack figures" },
+	{ NULL }
+};
 
 const struct cmd_entry cmd_vehicle_entry = {
 	.name = "vehicle",
-	.usage = "list|use NAME|load FILE|save FILE|show",
 	.summary = "choose, load, save or show the vehicle",
 	.help = "Presets are command scripts in the data folder's vehicles/ (ttzero2011, the\n"
 	    "default, and sedan-ev). use and load first reset every vehicle parameter to\n"
 	    "its default, so a preset is complete by itself; a preset with an error leaves\n"
 	    "the previous vehicle intact. save writes a script that restores every vehicle\n"
-	    "parameter exactly.",
-	.minargs = 0, .maxargs = 2,
-	.complete = { "list|use|load|save|show", "@preset @file" },
-	.exec = cmd_vehicle_exec,
+	    "parameter exactly. vehicle alone is vehicle show.",
+	.sub = vehicle_sub, .defsub = "show",
 };

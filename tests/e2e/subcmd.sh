@@ -39,6 +39,13 @@ same "$(evb -e 'markov thesis x' 2>&1)" "-e:1: markov: thesis: too many argument
 evb -e 'markov thesis as th' -e 'runs' | grep -q '^th '; ok "markov thesis as NAME keeps the run"
 same "$(evb -e 'markov save a b' 2>&1)" "-e:1: markov: save: too many arguments; usage: markov save FILE" "markov save: one file"
 
+# vehicle: `vehicle` alone is `vehicle show`; extra words are refused, not ignored
+same "$(comp 'vehicle ')" "list use load save show " "vehicle <Tab> lists the sub-commands"
+same "$(comp 'vehicle use sed')" "sedan-ev " "vehicle use <Tab> completes presets"
+same "$(evb -e 'vehicle' | head -1)" "vehicle ttzero2011" "vehicle alone shows the vehicle"
+same "$(evb -e 'vehicle show extra' 2>&1)" "-e:1: vehicle: show: too many arguments; usage: vehicle show" "vehicle show takes no argument"
+same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usage: vehicle use NAME" "vehicle use needs a name"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
