@@ -104,64 +104,78 @@ show_course(struct session *s)
 }
 
 static int
-cmd_course_exec(struct session *s, int argc, char **argv)
+course_show_run(struct session *s, const struct args *a)
 {
-	const char *sub = argc > 1 ? argv[1] : "show";
+	(void)a;
+	return show_course(s);
+}
+
+static int
+course_use_run(struct session *s, const struct args *a)
+{
+	return use_course(s, a->pos[0]);
+}
+
+static int
+course_load_run(struct session *s, const struct args *a)
+{
+	struct course *c = xcalloc(1, sizeof *c);
+	struct ev_err err;
+
+	if (course_load(a->pos[0], c, &err) != 0) {
+		free(c);
+		return sess_error(s, "%s", err.msg);
+	}
+	set_course(s, c);
+	return 0;
+}
+
+static int
+course_flat_run(struct session *s, const struct args *a)
+{
 	struct ev_err err;
 	struct course *c;
+	double len;
+	int i = 0;
 
-	if (strcmp(sub, "show") == 0)
-		return show_course(s);
-	if (argc < 3)
-		return sess_error(s, "usage: course %s %s", sub,
-		    strcmp(sub, "use") == 0 ? "NAME" : strcmp(sub, "flat") == 0 ? "KM" : "FILE");
-	if (strcmp(sub, "use") == 0)
-		return use_course(s, argv[2]);
-	if (strcmp(sub, "load") == 0) {
-		c = xcalloc(1, sizeof *c);
-		if (course_load(argv[2], c, &err) != 0) {
-			free(c);
-			return sess_error(s, "%s", err.msg);
-		}
-		set_course(s, c);
-		return 0;
+	if (args_quantity(s, a, &i, Q_LENGTH, "km", "course length", &len) != 0)
+		return -1;
+	if (i != a->npos)
+		return args_usage_error(s, a, "too many arguments");
+	c = xcalloc(1, sizeof *c);
+	if (course_flat(len, c, &err) != 0) {
+		free(c);
+		return sess_error(s, "%s", err.msg);
 	}
-	if (strcmp(sub, "flat") == 0) {
-		struct args a;
-		double len;
-		int i = 0;
-
-		if (args_parse(s, argc - 1, argv + 1, "", &a) != 0)
-			return -1;
-		if (args_quantity(s, &a, &i, Q_LENGTH, "km", "course length", &len) != 0)
-			return -1;
-		if (i != a.npos)
-			return sess_error(s, "usage: course flat KM");
-		c = xcalloc(1, sizeof *c);
-		if (course_flat(len, c, &err) != 0) {
-			free(c);
-			return sess_error(s, "%s", err.msg);
-		}
-		set_course(s, c);
-		return 0;
-	}
-	return sess_error(s, "unknown sub-command \"%s\"; expected use, load, flat or show",
-	    sub);
+	set_course(s, c);
+	return 0;
 }
+
+/* The sub-commands of course; `course` alone is `course show`. */
+static const struct cmd_entry course_sub[] = {
+	{ .name = "use", .usage = "NAME", .minargs = 1, .maxargs = 1,
+	  .complete = { "@course" }, .run = course_use_run,
+	  .summary = "load a shipped course by name",
+	  .help = "data/courses/NAME.csv or .gpx; tt-mountain is the Isle of Man TT\n"
+	    "Mountain Course and the default." },
+	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = course_load_run,
+	  .summary = "read a course from a CSV or GPX file",
+	  .help = "A CSV with columns distance_m,elevation_m or a GPX track with <ele>\n"
+	    "elevations (distances by haversine)." },
+	{ .name = "flat", .usage = "KM [UNIT]", .minargs = 1, .maxargs = 2,
+	  .complete = { "", "@unit" }, .run = course_flat_run,
+	  .summary = "a level road of that length (flat 10, flat 5 mi)" },
+	{ .name = "show", .minargs = 0, .maxargs = 0, .run = course_show_run,
+	  .summary = "length, points, climb, descent, elevations and steepest grades" },
+	{ NULL }
+};
 
 const struct cmd_entry cmd_course_entry = {
 	.name = "course",
-	.usage = "use NAME|load FILE|flat KM|show",
 	.summary = "choose the course (road profile) of constspeed, constpower and size",
-	.help = "use NAME loads a shipped course (data/courses/NAME.csv or .gpx; tt-mountain\n"
-	    "is the Isle of Man TT Mountain Course and the default). load FILE reads a CSV\n"
-	    "with columns distance_m,elevation_m or a GPX track with <ele> elevations\n"
-	    "(distances by haversine). flat KM is a level road of that length (\"flat 10\",\n"
-	    "\"flat 5 mi\"). show prints length, points, total climb and descent, lowest and\n"
-	    "highest elevation and the steepest grades. Grades come from the elevation\n"
-	    "smoothed over course.smooth metres, clamped to course.grade_max; a lap whose\n"
-	    "ends are at one elevation is smoothed as a loop.",
-	.minargs = 0, .maxargs = 3,
-	.complete = { "use|load|flat|show", "@course @file" },
-	.exec = cmd_course_exec,
+	.help = "Grades come from the elevation smoothed over course.smooth metres, clamped\n"
+	    "to course.grade_max; a lap whose ends are at one elevation is smoothed as a\n"
+	    "loop. course alone is course show.",
+	.sub = course_sub, .defsub = "show",
 };
