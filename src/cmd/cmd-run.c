@@ -42,8 +42,7 @@ finish(struct session *s, struct ev_run *r, const char *as, const char *const *e
 
 /* The error for words left over after a run's arguments. */
 static int
-leftover(struct session *s, const struct args *a, int i, enum ev_quantity q,
-    const char *usage)
+leftover(struct session *s, const struct args *a, int i, enum ev_quantity q)
 {
 	char list[256];
 
@@ -52,7 +51,7 @@ leftover(struct session *s, const struct args *a, int i, enum ev_quantity q,
 		return sess_error(s, "\"%s\" is not a unit of %s (expected %s)", a->pos[i],
 		    units_quantity_name(q), list);
 	}
-	return sess_error(s, "usage: %s", usage);
+	return args_usage_error(s, a, "too many arguments");
 }
 
 /* A cycle given as a path, or as the name of a shipped one (data/cycles/NAME.csv). */
@@ -81,38 +80,54 @@ load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
 	return 0;
 }
 
-static int run_kind(struct session *s, const char *kind, int argc, char **argv);
-
+/* Stores r (kept as the last run), prints it, and with live replays it full screen. */
 static int
-cmd_run_exec(struct session *s, int argc, char **argv)
+finish_live(struct session *s, const struct args *a, struct ev_run *r,
+    const char *const *extra, double scale)
 {
-	const char *kind = argv[1];
-	int i, live = 0, rc;
-
-	/* "run ... live": the run, then its replay in the full-screen view. */
-	for (i = 2; i < argc; i++)
-		if (strcmp(argv[i], "live") == 0 && strcmp(argv[i - 1], "as") != 0) {
-			if (dash_check_terminal(s) != 0)
-				return -1;
-			memmove(argv + i, argv + i + 1, (size_t)(argc - i) * sizeof *argv);
-			argc--;
-			live = 1;
-			break;
-		}
-	rc = run_kind(s, kind, argc, argv);
-	if (rc != 0 || !live)
-		return rc;
-	return dash_run(s, s->runs.last, strcmp(kind, "fullthrottle") == 0 ? 1 : 10);
+	if (finish(s, r, a->as, extra) != 0)
+		return -1;
+	if (args_opt(a, "live") == NULL)
+		return 0;
+	return dash_run(s, s->runs.last, scale);
 }
 
-/* Parses and performs one run; the run is stored as the last one. */
+/* "run ... live" needs a terminal: refuse before computing the run, not after. */
 static int
-run_kind(struct session *s, const char *kind, int argc, char **argv)
+check_live(struct session *s, const struct args *a)
+{
+	return args_opt(a, "live") != NULL ? dash_check_terminal(s) : 0;
+}
+
+static int
+run_fullthrottle_run(struct session *s, const struct args *a)
 {
 	static const char *const ft_names[] = {
 		"vmax_kmh", "t_0_60mph_s", "t_0_90mph_s", "t_0_100kmh_s",
 		"peak_motor_power_kW", "energy_kWh", NULL
 	};
+	struct ev_run *r = NULL;
+	struct ev_err err;
+	double d = 0;
+	int i = 0;
+
+	if (check_live(s, a) != 0)
+		return -1;
+	if (i < a->npos && args_quantity(s, a, &i, Q_TIME, "s", "duration", &d) != 0)
+		return -1;
+	if (i != a->npos)
+		return leftover(s, a, i, Q_TIME);
+	if (a->npos > 0 && !(d > 0))
+		return sess_error(s, "duration: expected a time > 0");
+	if (ev_run_fullthrottle(&s->par, d, sess_title(s), &r, &err) != 0)
+		return sess_error(s, "%s", err.msg);
+	return finish_live(s, a, r, ft_names, 1);
+}
+
+/* run constspeed SPEED and run constpower POWER: over the current course. */
+static int
+run_course(struct session *s, const struct args *a, int speed)
+{
 	static const char *const cs_names[] = {
 		"speed_kmh", "avg_speed_braking_kmh", "braking_ke_kWh", NULL
 	};
@@ -121,89 +136,104 @@ run_kind(struct session *s, const char *kind, int argc, char **argv)
 	};
 	struct ev_run *r = NULL;
 	struct ev_err err;
-	struct args a;
-	int i;
+	struct course *c;
+	double v;
+	int i = 0;
 
-	if (args_parse(s, argc, argv, "", &a) != 0)
+	if (check_live(s, a) != 0)
 		return -1;
-	i = 1;
-	if (strcmp(kind, "fullthrottle") == 0) {
-		double d = 0;
-
-		if (i < a.npos && args_quantity(s, &a, &i, Q_TIME, "s", "duration", &d) != 0)
-			return -1;
-		if (i != a.npos)
-			return leftover(s, &a, i, Q_TIME, "run fullthrottle [DURATION] [as NAME]");
-		if (a.npos > 1 && !(d > 0))
-			return sess_error(s, "duration: expected a time > 0");
-		if (ev_run_fullthrottle(&s->par, d, sess_title(s), &r, &err) != 0)
-			return sess_error(s, "%s", err.msg);
-		return finish(s, r, a.as, ft_names);
-	}
-	if (strcmp(kind, "constspeed") == 0 || strcmp(kind, "constpower") == 0) {
-		int speed = kind[5] == 's';
-		struct course *c;
-		double v;
-
-		if (args_quantity(s, &a, &i, speed ? Q_SPEED : Q_POWER, speed ? "km/h" : "kW",
-		    speed ? "a speed (150 km/h)" : "a motor power (40 kW)", &v) != 0)
-			return -1;
-		if (i != a.npos)
-			return leftover(s, &a, i, speed ? Q_SPEED : Q_POWER, speed ?
-			    "run constspeed SPEED [as NAME]" : "run constpower POWER [as NAME]");
-		if ((c = p1_course(s)) == NULL)
-			return -1;
-		if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &err) :
-		    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &err)) != 0)
-			return sess_error(s, "%s", err.msg);
-		return finish(s, r, a.as, speed ? cs_names : cp_names);
-	}
-	if (strcmp(kind, "cycle") == 0) {
-		struct ev_csv cyc;
-		char *name = NULL;
-		int rc;
-
-		if (a.npos != 2)
-			return sess_error(s, "usage: run cycle FILE|NAME [as NAME]");
-		if (load_cycle(s, a.pos[1], &cyc, &name) != 0)
-			return -1;
-		rc = ev_run_cycle(&s->par, &cyc, name, sess_title(s), &r, &err);
-		ev_csv_free(&cyc);
-		free(name);
-		if (rc != 0)
-			return sess_error(s, "%s", err.msg);
-		return finish(s, r, a.as, NULL);
-	}
-	return sess_error(s, "unknown run \"%s\"; expected fullthrottle, constspeed, "
-	    "constpower or cycle", kind);
+	if (args_quantity(s, a, &i, speed ? Q_SPEED : Q_POWER, speed ? "km/h" : "kW",
+	    speed ? "a speed (150 km/h)" : "a motor power (40 kW)", &v) != 0)
+		return -1;
+	if (i != a->npos)
+		return leftover(s, a, i, speed ? Q_SPEED : Q_POWER);
+	if ((c = p1_course(s)) == NULL)
+		return -1;
+	if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &err) :
+	    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &err)) != 0)
+		return sess_error(s, "%s", err.msg);
+	return finish_live(s, a, r, speed ? cs_names : cp_names, 10);
 }
 
-const struct cmd_entry cmd_run_entry = {
-	.name = "run",
-	.usage = "fullthrottle [DURATION]|constspeed SPEED|constpower POWER|cycle FILE|NAME [live] [as NAME]",
-	.summary = "simulate: full throttle, constant speed or power over the course, a speed trace",
-	.help = "fullthrottle: step the throttle (parameter throttle, default 1) from rest on a\n"
+static int
+run_constspeed_run(struct session *s, const struct args *a)
+{
+	return run_course(s, a, 1);
+}
+
+static int
+run_constpower_run(struct session *s, const struct args *a)
+{
+	return run_course(s, a, 0);
+}
+
+static int
+run_cycle_run(struct session *s, const struct args *a)
+{
+	struct ev_run *r = NULL;
+	struct ev_err err;
+	struct ev_csv cyc;
+	char *name = NULL;
+	int rc;
+
+	if (check_live(s, a) != 0)
+		return -1;
+	if (load_cycle(s, a->pos[0], &cyc, &name) != 0)
+		return -1;
+	rc = ev_run_cycle(&s->par, &cyc, name, sess_title(s), &r, &err);
+	ev_csv_free(&cyc);
+	free(name);
+	if (rc != 0)
+		return sess_error(s, "%s", err.msg);
+	return finish_live(s, a, r, NULL, 10);
+}
+
+static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, { NULL } };
+
+/* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
+static const struct cmd_entry run_sub[] = {
+	{ .name = "fullthrottle", .usage = "[DURATION [UNIT]]", .minargs = 0, .maxargs = 2,
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .run = run_fullthrottle_run,
+	  .summary = "full throttle from rest (forward-looking DC motor model)",
+	  .help = "Steps the throttle (parameter throttle, default 1) from rest on a\n"
 	    "straight road of the grade parameter with the forward-looking DC motor model\n"
 	    "(eqs. 2.22-2.36), until the acceleration falls below fullthrottle.accel_min or\n"
 	    "for DURATION. Results vmax_kmh, t_0_60mph_s, t_0_90mph_s, t_0_100kmh_s (only\n"
 	    "when reached), peak powers and currents, energy; series t x v a i_m i_b v_b p_b\n"
-	    "p_m p_drag mode and the curves curve_v curve_p_motor curve_p_wheel curve_p_drag.\n"
-	    "constspeed SPEED: hold SPEED over the current course (backward-looking, Sec.\n"
-	    "2.3). constpower POWER: constant motor output power over the course (eqs.\n"
-	    "2.53-2.55), from start_speed; below the speed where POWER needs more than the\n"
-	    "controller's current limit the force is capped there. cycle FILE|NAME: any\n"
-	    "speed trace (time_s,speed_mps, optional grade or grade_pct), or a shipped\n"
-	    "cycle by name (udds, hwfet, us06, ...). Course and cycle runs report energy_kWh,\n"
-	    "wh_per_km, distance_km, time_s, avg_speed_kmh, avg/peak battery power,\n"
-	    "infeasible_steps, soc_end_pct and the breakdown e_aero_kWh e_roll_kWh\n"
-	    "e_grade_kWh e_inertia_kWh e_brake_kWh e_drive_loss_kWh e_motor_loss_kWh\n"
-	    "e_ctrl_loss_kWh e_batt_loss_kWh e_aux_kWh, which add up to energy_kWh\n"
-	    "(regen_kWh is what braking returned). Constant-speed and constant-power runs\n"
-	    "also give the braking estimates of Sec. 2.5: avg_speed_braking_kmh (psi_speed\n"
-	    "or psi_power) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit).\n"
+	    "p_m p_drag mode and the curves curve_v curve_p_motor curve_p_wheel curve_p_drag." },
+	/* minargs 0: a missing SPEED gets the handler's "expected a speed (150 km/h)". */
+	{ .name = "constspeed", .usage = "SPEED [UNIT]", .minargs = 0, .maxargs = 2,
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .run = run_constspeed_run,
+	  .summary = "hold SPEED over the current course (backward-looking, Sec. 2.3)",
+	  .help = "Also gives the braking estimates of Sec. 2.5: avg_speed_braking_kmh\n"
+	    "(psi_speed) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit)." },
+	{ .name = "constpower", .usage = "POWER [UNIT]", .minargs = 0, .maxargs = 2,
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .run = run_constpower_run,
+	  .summary = "constant motor output power over the course (eqs. 2.53-2.55)",
+	  .help = "From start_speed; below the speed where POWER needs more than the\n"
+	    "controller's current limit the force is capped there. Also gives the braking\n"
+	    "estimates of Sec. 2.5: avg_speed_braking_kmh (psi_power) and braking_ke_kWh." },
+	{ .name = "cycle", .usage = "FILE|NAME", .minargs = 1, .maxargs = 1,
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "@cycle @file" },
+	  .run = run_cycle_run,
+	  .summary = "follow a speed trace: a CSV file or a shipped cycle",
+	  .help = "Any speed trace (time_s,speed_mps, optional grade or grade_pct), or a\n"
+	    "shipped cycle by name (udds, hwfet, us06, ...)." },
+	{ NULL }
+};
+
+const struct cmd_entry cmd_run_entry = {
+	.name = "run",
+	.summary = "simulate: full throttle, constant speed or power over the course, a speed trace",
+	.help = "Course and cycle runs report energy_kWh, wh_per_km, distance_km, time_s,\n"
+	    "avg_speed_kmh, avg/peak battery power, infeasible_steps, soc_end_pct and the\n"
+	    "breakdown e_aero_kWh e_roll_kWh e_grade_kWh e_inertia_kWh e_brake_kWh\n"
+	    "e_drive_loss_kWh e_motor_loss_kWh e_ctrl_loss_kWh e_batt_loss_kWh e_aux_kWh,\n"
+	    "which add up to energy_kWh (regen_kWh is what braking returned).\n"
 	    "live: then replay the run full screen (speed, battery power, currents and the\n"
 	    "current/voltage limit, energy, a speed chart; keys as in dte live).",
-	.minargs = 1, .maxargs = 5,
-	.complete = { "fullthrottle|constspeed|constpower|cycle", "@cycle @file @unit", "@unit|live|as" },
-	.exec = cmd_run_exec,
+	.sub = run_sub,
 };

@@ -53,6 +53,17 @@ same "$(evb -e 'course flat 5 mi' -e 'course' | sed -n 2p)" "  length      8.046
 same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many arguments; usage: course flat KM [UNIT]" "course flat: one length"
 same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, flat or show (help course)" "course: unknown sub-command"
 
+# run: live is a flag word of the template; "as live" still names a run
+same "$(comp 'run ')" "fullthrottle constspeed constpower cycle " "run <Tab> lists the kinds"
+same "$(comp 'run constspeed 100 km/h ')" "live as " "run constspeed SPEED UNIT <Tab>: the flag and as"
+same "$(comp 'run cycle ud')" "udds (files) " "run cycle <Tab> completes shipped cycles and files"
+same "$(evb -e 'run fullthrottle' -e 'result vmax_kmh')" "139.8347898" "run fullthrottle: the same numbers"
+evb -e 'run constspeed 100 km/h as live' -e 'runs' | grep -q '^live '; ok "as live names a run, it does not ask for the live view"
+same "$(evb -e 'run fullthrottle live' 2>&1 | cut -c1-40)" "-e:1: run: the live view needs a termina" "live without a terminal is refused"
+same "$(evb -e 'run constspeed' 2>&1)" "-e:1: run: expected a speed (150 km/h)" "run constspeed without a speed"
+same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [as NAME]" "run cycle: the generated usage"
+same "$(evb -e 'run fullthrottle bogus=1' 2>&1)" "-e:1: run: unknown option \"bogus\" (run fullthrottle takes no KEY=value options)" "run: no KEY=value options"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
