@@ -64,6 +64,12 @@ same "$(evb -e 'run constspeed' 2>&1)" "-e:1: run: expected a speed (150 km/h)" 
 same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [as NAME]" "run cycle: the generated usage"
 same "$(evb -e 'run fullthrottle bogus=1' 2>&1)" "-e:1: run: unknown option \"bogus\" (run fullthrottle takes no KEY=value options)" "run: no KEY=value options"
 
+# curve: quantities parsed by the template; a bad aux load is named in the error
+same "$(comp 'curve consumption ')" "aux= from= to= step= as " "curve consumption <Tab>: its options"
+same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": expected a power >= 0 (W)" "a bad aux load is named (it printed freed memory before)"
+same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
+evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
