@@ -21,7 +21,7 @@ UNIT_TESTS =
 CORE_LDADD = src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
 EXTRA_DIST = README.md COPYING scripts data tests/scripts tests/e2e tests/bin \
-	tests/run-tests.sh tests/bad-input man/evbench.1 docs
+	tests/bad-input man/evbench.1 docs
 CLEANFILES =
 
 include mk/base.am
@@ -35,11 +35,36 @@ include mk/fuzz.am
 
 dist_man_MANS = man/evbench.1
 
-# The whole suite: unit programs (TAP), self-checking .evb scripts, shell end-to-end
-# tests. The runner ends with the line "N passed, N failed".
-check-local: $(check_PROGRAMS) $(bin_PROGRAMS)
-	@srcdir='$(srcdir)' builddir='$(abs_builddir)' EVBENCH='$(abs_builddir)/src/evbench' \
-	  $(SHELL) $(srcdir)/tests/run-tests.sh $(UNIT_TESTS)
+# make check: automake's parallel test harness with its TAP driver, so
+# `make -j2 check` runs tests in parallel and `make check TESTS='tests/e2e/plot.sh'`
+# runs a subset. The tests:
+#  - unit programs (TAP), listed in UNIT_TESTS by the mk/*.am fragments;
+#  - every tests/scripts/*.evb (self-checking scripts), every tests/bad-input/*.evb
+#    (one test per case of the catalogue) and every tests/e2e/*.sh, found by GNU
+#    make's $(wildcard): a new file there runs with no registration step.
+# Each runs under tests/bin/test-env (a scratch folder of its own; output made TAP,
+# exit 77 a SKIP). check-local then adds up the results into the closing line
+# "N passed, N failed, N skipped" (also tests/summary.txt).
+TEST_GLOBS = tests/scripts/*.evb tests/bad-input/*.evb tests/e2e/*.sh
+FOUND_TESTS = @GLOB_TESTS@
+TESTS = $(UNIT_TESTS) $(FOUND_TESTS)
+TEST_EXTENSIONS = .evb .sh
+TEST_SUITE_LOG = tests/test-suite.log
+TAP_DRIVER = $(SHELL) $(srcdir)/tests/bin/tap-quiet env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+LOG_DRIVER = $(TAP_DRIVER)
+EVB_LOG_DRIVER = $(TAP_DRIVER)
+SH_LOG_DRIVER = $(TAP_DRIVER)
+TEST_ENV = sh $(srcdir)/tests/bin/test-env
+LOG_COMPILER = $(TEST_ENV)
+EVB_LOG_COMPILER = $(TEST_ENV) sh $(srcdir)/tests/bin/run-evb
+SH_LOG_COMPILER = $(TEST_ENV) sh
+AM_TESTS_ENVIRONMENT = srcdir='$(abs_srcdir)' builddir='$(abs_builddir)'; export srcdir builddir;
+
+# check-TESTS fails when a test fails; its errors are ignored so that check-local
+# still prints the closing line, and fails in its place.
+.IGNORE: check-TESTS
+check-local: check-TESTS
+	@$(SHELL) $(srcdir)/tests/bin/summary $(TEST_LOGS:.log=.trs)
 
 # Shipped data (presets, cycles, courses) is installed under $(pkgdatadir).
 install-data-local:

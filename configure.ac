@@ -5,13 +5,23 @@ AC_CONFIG_AUX_DIR([build-aux])
 AC_CONFIG_MACRO_DIR([m4])
 AC_CONFIG_SRCDIR([src/core/params.c])
 AC_CONFIG_HEADERS([config.h])
-AM_INIT_AUTOMAKE([foreign subdir-objects -Wall no-dist-gzip dist-xz tar-ustar])
+# -Wno-portability: the test list is found with GNU make's $(wildcard) (see Makefile.am).
+AM_INIT_AUTOMAKE([foreign subdir-objects -Wall -Wno-portability no-dist-gzip dist-xz tar-ustar])
+# make check runs automake's parallel harness with its TAP driver.
+AC_REQUIRE_AUX_FILE([tap-driver.sh])
+# The tests of make check found by glob (TEST_GLOBS in Makefile.am), expanded by GNU
+# make when it runs, so a new test file needs no registration. It is substituted here
+# because automake cannot parse a make function in TESTS.
+AC_SUBST([GLOB_TESTS],
+  ['$(patsubst $(srcdir)/%,%,$(wildcard $(addprefix $(srcdir)/,$(TEST_GLOBS))))'])
+AM_SUBST_NOTMAKE([GLOB_TESTS])
 AM_SILENT_RULES([yes])
 
 AC_PROG_CC
 AM_PROG_AR
 AC_PROG_RANLIB
 AC_PROG_SED
+AC_PROG_AWK
 PKG_PROG_PKG_CONFIG
 
 AC_SEARCH_LIBS([sqrt], [m])
