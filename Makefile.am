@@ -32,6 +32,7 @@ include mk/plot.am
 include mk/dash.am
 include mk/bench.am
 include mk/fuzz.am
+include mk/security.am
 
 dist_man_MANS = man/evbench.1
 

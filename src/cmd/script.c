@@ -62,7 +62,11 @@ script_run_line(struct session *s, const char *line)
 		return -1;
 	}
 	for (i = 0; i < l.ncmds && !s->quit; i++) {
-		if (cmd_exec(s, l.cmds[i].argc, l.cmds[i].argv, l.cmds[i].text) != 0) {
+		if (cmd_exec(s, l.cmds[i].argc, l.cmds[i].argv, l.cmds[i].text) != 0 ||
+		    sess_stdout_check() != 0) {
+			rc = -1;
+			if (sess_stdout_check() != 0)
+				break;	/* main reports it: no use going on */
 			script_report_error(s);
 			rc = -1;
 			break;

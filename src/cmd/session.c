@@ -1,4 +1,5 @@
 /* Session state and output routing. */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,11 +9,30 @@
 #include "course.h"
 #include "session.h"
 
+static int stdout_errno;
+
+/*
+ * Results that cannot be written (> /dev/full, a closed pipe) stop the work: the
+ * first failed write interrupts the session as Ctrl-C would, and main reports it.
+ */
 static void
 default_out(struct session *s, const char *text)
 {
-	(void)s;
-	fputs(text, stdout);
+	if (stdout_errno != 0)
+		return;
+	if (fputs(text, stdout) == EOF || ferror(stdout)) {
+		stdout_errno = errno ? errno : EIO;
+		if (s->interrupted != NULL)
+			*s->interrupted = 1;
+	}
+}
+
+int
+sess_stdout_check(void)
+{
+	if (stdout_errno == 0 && (fflush(stdout) != 0 || ferror(stdout)))
+		stdout_errno = errno ? errno : EIO;
+	return stdout_errno;
 }
 
 void

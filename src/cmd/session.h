@@ -76,6 +76,8 @@ void sess_info(struct session *s, const char *fmt, ...) __attribute__((format(pr
 int sess_error(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* True once Ctrl-C was pressed during a long command. */
 int sess_interrupted(const struct session *s);
+/* Flushes stdout; the errno of the first failed write of results, else 0. */
+int sess_stdout_check(void);
 /* Prints one result as "name value unit": command output, or chatter when info. */
 void sess_print_scalar(struct session *s, const struct ev_scalar *sc, int info);
 /* Stores a finished run (numeric guard: refuses one with non-finite results). */

@@ -1613,7 +1613,7 @@ shard_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *er
 		dte_acc_add(so->acc, rec, so->run);
 	so->next++;
 	so->written++;
-	return ferror(so->f) ? ev_err_set(err, "write error") : 0;
+	return ferror(so->f) ? ev_err_set(err, "write error: %s", strerror(errno ? errno : EIO)) : 0;
 }
 
 int
@@ -1622,9 +1622,9 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
     struct ev_run *run, volatile int *stop, struct ev_err *err)
 {
 	struct shard_out so;
+	struct ev_atomic tmp;
 	uint64_t first, count;
-	char *tmp;
-	int rc, fd, saved = 0;
+	int rc;
 
 	if (h->n < 2 || h->k < 1 || h->i >= h->k || h->k > h->n)
 		return ev_err_set(err, "shard %llu/%llu of %llu discharges: expected 0 <= I < K <= N",
@@ -1632,13 +1632,9 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 		    (unsigned long long)h->n);
 	dte_shard_range(h->n, h->k, h->i, &first, &count);
 	/* Streamed to a temporary beside the target, then renamed: never a half file. */
-	tmp = xasprintf("%s.tmp.%ld", path, (long)getpid());
 	memset(&so, 0, sizeof so);
-	if ((so.f = fopen(tmp, "w")) == NULL) {
-		ev_err_set(err, "%s: %s", path, strerror(errno));
-		free(tmp);
+	if ((so.f = ev_atomic_fopen(&tmp, path, err)) == NULL)
 		return -1;
-	}
 	fprintf(so.f, SHARD_MAGIC ": per-discharge records of dte study (exact: C99 hex "
 	    "floats)\n# shard I/K holds discharges [floor(I N/K), floor((I+1) N/K)); "
 	    "dte merge FILE ... combines all K\n"
@@ -1659,23 +1655,12 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 	rc = dte_study_range(c, sk, m, o, h->seed, first, count, shard_fn, &so, stop, err);
 	if (rc == 0) {
 		fprintf(so.f, "end %llu\n", (unsigned long long)so.written);
-		fd = fileno(so.f);
-		if (fflush(so.f) != 0 || ferror(so.f) || (fsync(fd) != 0 && errno != EINVAL))
-			saved = errno ? errno : EIO;
-	}
-	if (fclose(so.f) != 0 && rc == 0 && !saved)
-		saved = errno;
-	if (rc == 0 && !saved && rename(tmp, path) != 0)
-		saved = errno;
-	if (rc != 0 || saved) {
-		unlink(tmp);
-		if (rc == 0)
-			rc = ev_err_set(err, "%s: %s", path, strerror(saved));
-	}
+		rc = ev_atomic_commit(&tmp, err);
+	} else
+		ev_atomic_abort(&tmp);
 	if (rc == 0 && so.acc)
 		dte_acc_results(so.acc, run);
 	dte_acc_free(so.acc);
-	free(tmp);
 	return rc;
 }
 

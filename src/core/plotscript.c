@@ -1,4 +1,5 @@
 /* gnuplot script writing: datablocks, labels, series plots and the figure recipes. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,6 +38,51 @@ ps_has_ctrl(const char *s)
 		if ((unsigned char)*s < 0x20 || (unsigned char)*s == 0x7f)
 			return 1;
 	return 0;
+}
+
+int
+ps_file_complete(const char *path, const char *ext, struct ev_err *err)
+{
+	static const unsigned char iend[12] = { 0, 0, 0, 0, 'I', 'E', 'N', 'D',
+		0xae, 0x42, 0x60, 0x82 };
+	unsigned char tail[1025];
+	size_t n;
+	long size;
+	FILE *f = fopen(path, "rb");
+	int ok;
+
+	if (f == NULL)
+		return ev_err_set(err, "gnuplot wrote nothing (%s)", strerror(errno));
+	if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0) {
+		fclose(f);
+		return ev_err_set(err, "cannot read back the plot");
+	}
+	if (size == 0) {
+		fclose(f);
+		return ev_err_set(err, "gnuplot wrote nothing");
+	}
+	n = size > 1024 ? 1024 : (size_t)size;
+	fseek(f, size - (long)n, SEEK_SET);
+	n = fread(tail, 1, n, f);
+	fclose(f);
+	tail[n] = '\0';
+	if (strcmp(ext, ".png") == 0)
+		ok = n >= 12 && memcmp(tail + n - 12, iend, 12) == 0;
+	else if (strcmp(ext, ".svg") == 0) {
+		while (n > 0 && (tail[n - 1] == '\n' || tail[n - 1] == '\r' ||
+		    tail[n - 1] == ' '))
+			tail[--n] = '\0';
+		ok = n >= 6 && memcmp(tail + n - 6, "</svg>", 6) == 0;
+	} else if (strcmp(ext, ".pdf") == 0) {
+		size_t i;
+
+		for (ok = 0, i = 0; i + 5 <= n && !ok; i++)
+			ok = memcmp(tail + i, "%%EOF", 5) == 0;
+	} else
+		ok = 1;
+	return ok ? 0 : ev_err_set(err, "the %s file gnuplot wrote is truncated (no %s); "
+	    "disk full or file size limit?", ext + 1, strcmp(ext, ".png") == 0 ? "IEND chunk" :
+	    strcmp(ext, ".svg") == 0 ? "</svg>" : "%%EOF");
 }
 
 char *

@@ -22,6 +22,12 @@
 void ps_quote(struct ev_strbuf *b, const char *s);
 /* Nonzero if s holds a control byte (which ps_quote would alter: refuse paths). */
 int ps_has_ctrl(const char *s);
+/*
+ * Whether the plot file at path is complete for its type (ext ".png": ends with the
+ * IEND chunk; ".svg": ends with </svg>; ".pdf": %%EOF in its last 1 KiB). Sets err
+ * to what is wrong ("empty", "truncated (no IEND chunk): disk full?").
+ */
+int ps_file_complete(const char *path, const char *ext, struct ev_err *err);
 /* "v (km/h)", or just "v" when the series has no unit. Caller frees. */
 char *ps_label(const struct ev_series *s);
 /*

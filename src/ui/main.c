@@ -171,7 +171,7 @@ main(int argc, char **argv)
 		} else if (script_run_file(&s, files[i]) != 0)
 			rc = 1;
 	}
-	if (rc == 0 && !s.quit && (interactive || nfiles == 0)) {
+	if (rc == 0 && !s.quit && !repl_sigterm && (interactive || nfiles == 0)) {
 		if (isatty(STDIN_FILENO)) {
 			rc = repl_run(&s);
 		} else {
@@ -181,6 +181,13 @@ main(int argc, char **argv)
 	/* Ctrl-C ends a script run with 130 (128 + SIGINT), whatever it stopped. */
 	if (sess_interrupted(&s))
 		rc = 130;
+	if (repl_sigterm)
+		rc = 128 + repl_sigterm;
+	if (sess_stdout_check() != 0) {
+		fprintf(stderr, "evbench: standard output: %s; results lost\n",
+		    strerror(sess_stdout_check()));
+		rc = 1;
+	}
 	if (rc == 0)
 		rc = s.exit_code;
 	sess_free(&s);

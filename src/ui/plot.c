@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "dash.h"
+#include "fileio.h"
 #include "gnuplot.h"
 #include "plotscript.h"
 
@@ -120,7 +121,8 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	struct plot_state *ps = gp_state(s);
 	struct ev_strbuf b = { 0 }, out = { 0 };
 	const char *const *ft = NULL;
-	char *tmp = NULL;
+	struct ev_atomic tmp = { .fd = -1, .slot = -1 };
+	struct ev_err err;
 	enum gp_outcome outcome;
 	int w = 0, h = 0, rc;
 
@@ -128,6 +130,9 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 		if ((ft = file_term(file)) == NULL)
 			return sess_error(s, "\"%s\": unknown file type; expected a name ending in "
 			    ".png, .svg or .pdf", file);
+		/* gnuplot strings cannot hold them: the file written would be another. */
+		if (ps_has_ctrl(file))
+			return sess_error(s, "the file name holds control characters; refused");
 		if (plot_size(s, &w, &h) != 0)
 			return -1;
 	} else if (dest == PLOT_WINDOW && plot_size(s, &w, &h) != 0)
@@ -165,21 +170,13 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 			    ft[0], ft[1]);
 		}
 		/*
-		 * Written under a temporary name and renamed once complete. Creating it
-		 * here first reports an unwritable folder as plainly as export does.
+		 * gnuplot writes by name into a private folder (0700, made here, so an
+		 * unwritable folder is reported as plainly as export does); the file is
+		 * renamed into place once checked complete.
 		 */
-		tmp = xasprintf("%s.tmp.%ld", file, (long)getpid());
-		{
-			int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-
-			if (fd < 0) {
-				int e = errno;
-
-				free(tmp);
-				sb_free(&b);
-				return sess_error(s, "%s: %s", file, strerror(e));
-			}
-			close(fd);
+		if (ev_atomic_open(&tmp, file, 1, &err) != 0) {
+			sb_free(&b);
+			return sess_error(s, "%s", err.msg);
 		}
 		if (strcmp(t, "pdfcairo") == 0)
 			sb_printf(&b, "set terminal pdfcairo size %.6gin,%.6gin noenhanced",
@@ -190,7 +187,7 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 			    strcmp(t, "pngcairo") == 0 ? " background \"white\"" : "");
 		font_opt(s, &b);
 		sb_printf(&b, "\nset output ");
-		ps_quote(&b, tmp);
+		ps_quote(&b, tmp.tmp);
 		sb_printf(&b, "\n");
 		break;
 	}
@@ -202,10 +199,7 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	outcome = gp_run(s, ps, &b, &out);
 	sb_free(&b);
 	if (outcome == GP_FAILED) {
-		if (tmp != NULL) {
-			unlink(tmp);
-			free(tmp);
-		}
+		ev_atomic_abort(&tmp);
 		return -1;
 	}
 	rc = outcome == GP_ERROR ? -1 : 0;
@@ -225,18 +219,16 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 		else
 			sess_out(s, "%s", out.s);
 	}
-	if (tmp != NULL) {
-		struct stat st;
-
-		if (rc == 0 && (stat(tmp, &st) != 0 || st.st_size == 0))
-			rc = sess_error(s, "gnuplot wrote nothing to %s", file);
-		if (rc == 0 && rename(tmp, file) != 0)
-			rc = sess_error(s, "%s: %s", file, strerror(errno));
+	if (tmp.tmp != NULL) {
+		/* A full disk or a killed gnuplot leaves a short file: never announced. */
+		if (rc == 0 && ps_file_complete(tmp.tmp, ft[0], &err) != 0)
+			rc = sess_error(s, "%s: %s", file, err.msg);
+		if (rc == 0 && ev_atomic_commit(&tmp, &err) != 0)
+			rc = sess_error(s, "%s", err.msg);
 		if (rc != 0)
-			unlink(tmp);
+			ev_atomic_abort(&tmp);
 		else
 			sess_info(s, "wrote %s\n", file);
-		free(tmp);
 	}
 	sb_free(&out);
 	return rc;

@@ -17,13 +17,28 @@
 #include <readline/readline.h>
 
 #include "config.h"
+#include "fileio.h"
 #include "cmd.h"
 #include "lex.h"
 #include "repl.h"
 #include "script.h"
 
 volatile sig_atomic_t repl_sigint;
+volatile sig_atomic_t repl_sigterm;
 static volatile sig_atomic_t got_winch;
+
+/*
+ * SIGTERM (a batch system's time limit) or SIGHUP (the terminal closed): remove
+ * every temporary file now, so whatever happens next no half file is left; stop
+ * the running command as Ctrl-C would, then leave (saving history) with 128+sig.
+ */
+static void
+on_term(int sig)
+{
+	ev_atomic_cleanup();
+	repl_sigterm = sig;
+	repl_sigint = 1;
+}
 
 static void
 on_sigint(int sig)
@@ -49,8 +64,13 @@ repl_signals(void)
 	sigaction(SIGINT, &sa, NULL);
 	sa.sa_handler = on_winch;
 	sigaction(SIGWINCH, &sa, NULL);
+	sa.sa_handler = on_term;
+	sigaction(SIGTERM, &sa, NULL);
+	sigaction(SIGHUP, &sa, NULL);
 	/* A dead gnuplot must show up as EPIPE, never kill us. */
 	signal(SIGPIPE, SIG_IGN);
+	/* Over the file size limit a write fails (EFBIG, reported), not the process. */
+	signal(SIGXFSZ, SIG_IGN);
 }
 
 /* ---- completion ---- */
@@ -344,6 +364,10 @@ read_line(const char *prompt)
 		FD_SET(fileno(rl_instream ? rl_instream : stdin), &fds);
 		r = select(fileno(rl_instream ? rl_instream : stdin) + 1, &fds, NULL, NULL, NULL);
 		if (r < 0 && errno == EINTR) {
+			if (repl_sigterm) {
+				rl_callback_handler_remove();
+				return NULL;
+			}
 			if (got_winch) {
 				got_winch = 0;
 				rl_resize_terminal();
@@ -386,8 +410,10 @@ repl_run(struct session *s)
 		printf("evbench %s — EV design and distance-to-empty workbench. "
 		    "Type help, or quit.\nvehicle %s (vehicle list shows the presets)\n",
 		    PACKAGE_VERSION, s->vehicle);
-	while (!s->quit) {
+	while (!s->quit && !repl_sigterm) {
 		line = read_line(logical.n ? "...> " : "evbench> ");
+		if (line == NULL && repl_sigterm)
+			break;
 		if (line == NULL) {
 			if (logical.n == 0) {
 				putchar('\n');

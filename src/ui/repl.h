@@ -7,6 +7,8 @@
 #include "session.h"
 
 extern volatile sig_atomic_t repl_sigint;
+/* SIGTERM or SIGHUP received (its number): leave after the running command. */
+extern volatile sig_atomic_t repl_sigterm;
 
 /* Runs the prompt until quit or end of input. Returns the exit status. */
 int repl_run(struct session *s);
