@@ -1,4 +1,5 @@
 /* set, show, reset: the parameter registry at the command line. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "cmd.h"
@@ -32,10 +33,10 @@ const struct cmd_entry cmd_set_entry = {
 static void
 show_one(struct session *s, int id)
 {
-	char buf[1024];
+	char *v = params_format_alloc(&s->par, id, 0);
 
-	params_format(&s->par, id, buf, sizeof buf);
-	sess_out(s, "%s %s\n", param_table[id].name, buf);
+	sess_out(s, "%s %s\n", param_table[id].name, v);
+	free(v);
 }
 
 /* Runs fn on each parameter selected by word: a name, a group or "all". */

@@ -7,6 +7,7 @@
 #include "cmd.h"
 #include "curve.h"
 #include "fileio.h"
+#include "lex.h"
 #include "script.h"
 
 /* Resets every vehicle parameter, then runs the preset or file. */
@@ -62,21 +63,40 @@ list_presets(struct session *s)
 	return 0;
 }
 
+/* s with control bytes as '?' (for a comment line). Caller frees. */
+static char *
+plain_text(const char *s)
+{
+	char *c = xstrdup(s), *p;
+
+	for (p = c; *p; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			*p = '?';
+	return c;
+}
+
 static int
 save_vehicle(struct session *s, const char *path)
 {
 	struct ev_strbuf b = { 0 };
 	struct ev_err err;
-	char buf[1024];
+	char *name = plain_text(s->vehicle), *file = plain_text(path), *q = lex_quote(file);
 	int i, rc;
 
+	/* A name cannot end the comment line and smuggle a command into the script. */
 	sb_printf(&b, "# evbench vehicle \"%s\", written by vehicle save.\n"
-	    "# Load with: vehicle load %s\n", s->vehicle, path);
+	    "# Load with: vehicle load %s\n", name, q);
+	free(name);
+	free(file);
+	free(q);
 	for (i = 0; i < P__COUNT; i++) {
+		char *v;
+
 		if (!(param_table[i].flags & PF_VEHICLE))
 			continue;
-		params_format_exact(&s->par, i, buf, sizeof buf);
-		sb_printf(&b, "set %s %s\n", param_table[i].name, buf);
+		v = params_format_alloc(&s->par, i, 1);
+		sb_printf(&b, "set %s %s\n", param_table[i].name, v);
+		free(v);
 	}
 	rc = ev_write_atomic(path, b.s, b.n, &err);
 	sb_free(&b);

@@ -201,15 +201,16 @@ uint64_t
 dte_session_params_hash(struct session *s, const struct dte_opts *o)
 {
 	uint64_t h = DTE_HASH_INIT;
-	char buf[16384];
 	int id;
 
 	for (id = 0; id < P__COUNT; id++) {
 		if (!(param_table[id].flags & PF_VEHICLE))
 			continue;
-		params_format_exact(&s->par, id, buf, sizeof buf);
+		char *v = params_format_alloc(&s->par, id, 1);
+
 		h = dte_hash(h, param_table[id].name, strlen(param_table[id].name) + 1);
-		h = dte_hash(h, buf, strlen(buf) + 1);
+		h = dte_hash(h, v, strlen(v) + 1);
+		free(v);
 	}
 	h = dte_hash_double(h, par(&s->par, P_DTE_SOURCE));
 	return dte_opts_hash(h, o);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "curve.h"
+#include "lex.h"
 #include "params.h"
 #include "xalloc.h"
 
@@ -264,12 +265,12 @@ params_format(const struct ev_params *p, int id, char *buf, size_t n)
 	switch (d->type) {
 	case PT_STRING:
 	case PT_CURVE:
-		if (p->s[id] == NULL || p->s[id][0] == '\0')
-			snprintf(buf, n, "\"\"");
-		else if (strpbrk(p->s[id], " \t;#\"\\"))
-			snprintf(buf, n, "\"%s\"", p->s[id]);
-		else
-			snprintf(buf, n, "%s", p->s[id]);
+		{
+			char *q = params_format_alloc(p, id, 0);
+
+			snprintf(buf, n, "%s", q);
+			free(q);
+		}
 		return;
 	case PT_CHOICE:
 		if (params_choice(id, (int)p->v[id], num, sizeof num) == NULL)
@@ -285,6 +286,23 @@ params_format(const struct ev_params *p, int id, char *buf, size_t n)
 		snprintf(buf, n, "%s%s%s", num, d->unit[0] ? " " : "", d->unit);
 		return;
 	}
+}
+
+char *
+params_format_alloc(const struct ev_params *p, int id, int exact)
+{
+	char buf[128];
+
+	if (param_table[id].type == PT_STRING || param_table[id].type == PT_CURVE) {
+		if (p->s[id] == NULL || p->s[id][0] == '\0')
+			return xstrdup("\"\"");
+		return lex_quote(p->s[id]);
+	}
+	if (exact)
+		params_format_exact(p, id, buf, sizeof buf);
+	else
+		params_format(p, id, buf, sizeof buf);
+	return xstrdup(buf);
 }
 
 /* The SI unit (factor 1, offset 0) of quantity q. */

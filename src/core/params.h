@@ -78,6 +78,12 @@ void params_format(const struct ev_params *p, int id, char *buf, size_t n);
  * Like params_format, but the text converts back to exactly the stored value
  * (falls back to 17 digits, then to the SI unit): `vehicle save` uses it.
  */
+/*
+ * The value as params_format_exact writes it, never cut off (a long ocv_curve),
+ * with text quoted for the command language (lex_quote: \" and \\ escaped), so
+ * "set NAME VALUE" restores it exactly. Caller frees.
+ */
+char *params_format_alloc(const struct ev_params *p, int id, int exact);
 void params_format_exact(const struct ev_params *p, int id, char *buf, size_t n);
 /* The value in display units as a bare number (reals and ints). */
 double params_display(const struct ev_params *p, int id);
