@@ -33,6 +33,7 @@ include mk/dash.am
 include mk/bench.am
 include mk/fuzz.am
 include mk/lap.am
+include mk/security.am
 
 dist_man_MANS = man/evbench.1
 
