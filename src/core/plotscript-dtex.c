@@ -107,3 +107,43 @@ ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	sb_printf(b, "\nunset multiplot\n");
 	return 0;
 }
+
+/* The "range anxiety curve": P(arrive) against distance with its 95 % band. */
+int
+ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err)
+{
+	const struct ev_series *c[4];
+	const struct ev_scalar *d = run_get(r, "dist_km"), *p = run_get(r, "reach_prob");
+	const struct ev_scalar *x = run_get(r, "arrive_pct");
+	char *t, what[96];
+
+	if (!(c[0] = want(r, "d", err)) || !(c[1] = want(r, "prob", err)) ||
+	    !(c[2] = want(r, "prob_lo", err)) || !(c[3] = want(r, "prob_hi", err)))
+		return -1;
+	ps_datablock(b, "reach", c, 4);
+	start(b);
+	snprintf(what, sizeof what, "Probability of arriving with >= %g %% left",
+	    x ? x->v : 0);
+	t = ps_title(r, what, context);
+	put_str(b, "set title", t);
+	free(t);
+	put_str(b, "set xlabel", "distance (km)");
+	put_str(b, "set ylabel", "probability");
+	sb_printf(b, "set yrange [0:1.05]\n");
+	if (d && p) {
+		sb_printf(b, "set arrow 1 from %.17g, graph 0 to %.17g, graph 1 nohead dt 2\n", d->v,
+		    d->v);
+		snprintf(what, sizeof what, "%g km: %.3f", d->v, p->v);
+		sb_printf(b, "set label 1 ");
+		ps_quote(b, what);
+		sb_printf(b, " at %.17g, %.17g offset character 1, character 1\n", d->v, p->v);
+	}
+	sb_printf(b, "plot $reach using 1:3:4 with filledcurves fillcolor \"#dde6f0\" "
+	    "fillstyle solid 1.0 noborder");
+	titled(b, "95 % interval");
+	sb_printf(b, ", \\\n $reach using 1:2 with lines lw 3 lc \"black\"");
+	titled(b, "P(arrive)");
+	sb_printf(b, "\n");
+	return 0;
+}

@@ -796,6 +796,8 @@ const struct ps_recipe ps_recipes[] = {
 	/* issue 20 (plotscript-dtex.c) */
 	{ "vstar", "energy per km vs speed at four loads (Fig. 7.5); v* and range vs auxiliary load",
 	    "vstar", "vstar", ps_rec_vstar },
+	{ "reach", "probability of arriving against distance, with its 95 % interval",
+	    "reach", "reach 100 km", ps_rec_reach },
 };
 const size_t ps_nrecipes = sizeof ps_recipes / sizeof ps_recipes[0];
 

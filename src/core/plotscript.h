@@ -61,6 +61,8 @@ struct ps_recipe {
 /* Recipes of issue 20 (plotscript-dtex.c): vstar, reach, score. */
 int ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
+int ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err);
 
 extern const struct ps_recipe ps_recipes[];
 extern const size_t ps_nrecipes;
