@@ -10,18 +10,6 @@
 
 #define CURVE_POINTS 201
 
-/* A percentage option (soc=80, soc=80%): returns 1 present, 0 absent, -1 error. */
-static int
-pct_opt(struct session *s, const struct args *a, const char *key, double *v)
-{
-	double f;
-	int rc = args_opt_quantity(s, a, key, Q_NONE, "%", &f);
-
-	if (rc == 1)
-		*v = 100 * f;
-	return rc;
-}
-
 /* The curve P(reach >= d) from 0 to beyond the longest finite reach. */
 static void
 put_curve(struct ev_run *r, const struct reach_sum *sum, double dist)
@@ -53,8 +41,9 @@ put_curve(struct ev_run *r, const struct reach_sum *sum, double dist)
 }
 
 static int
-cmd_reach_exec(struct session *s, int argc, char **argv)
+cmd_reach_run(struct session *s, const struct args *a)
 {
+	const struct cmd_optval *v;
 	struct reach_opts o;
 	struct reach_sum sum;
 	struct dte_conf c;
@@ -62,45 +51,28 @@ cmd_reach_exec(struct session *s, int argc, char **argv)
 	struct dte_source_kind sk;
 	struct ev_run *r;
 	struct ev_err err;
-	struct args a;
-	unsigned long long n;
 	double dist, p, lo, hi;
 	uint64_t seed;
 	int i = 0, rc;
 
-	if (args_parse(s, argc, argv, "temp|soc|arrive|n|noise|seed", &a) != 0)
+	if (args_quantity(s, a, &i, Q_LENGTH, "km", "DIST", &dist) != 0)
 		return -1;
-	if (a.npos < 1 || args_quantity(s, &a, &i, Q_LENGTH, "km", "DIST", &dist) != 0)
-		return a.npos < 1 ? sess_error(s, "usage: reach DIST [temp=T] [soc=S] [arrive=X%%] "
-		    "[n=N] [noise=T] [seed=S] [as NAME]") : -1;
-	if (i != a.npos)
-		return sess_error(s, "reach: unexpected \"%s\" after the distance", a.pos[i]);
+	if (i != a->npos)
+		return sess_error(s, "reach: unexpected \"%s\" after the distance", a->pos[i]);
 	if (!(dist > 0 && dist <= 1e7))
 		return sess_error(s, "DIST: expected a distance in (0, 10000] km");
 	memset(&o, 0, sizeof o);
-	o.temp = par(&s->par, P_DTE_HIST_TEMP);
-	o.noise_temp = par(&s->par, P_REACH_NOISE_TEMP);
-	o.soc = 100;
-	o.arrive = 0;
-	o.n = (size_t)par(&s->par, P_REACH_FUTURES);
+	o.temp = (v = args_opt(a, "temp")) ? v->v : par(&s->par, P_DTE_HIST_TEMP);
+	o.noise_temp = (v = args_opt(a, "noise")) ? v->v : par(&s->par, P_REACH_NOISE_TEMP);
+	o.soc = (v = args_opt(a, "soc")) ? 100 * v->v : 100;
+	o.arrive = (v = args_opt(a, "arrive")) ? 100 * v->v : 0;
+	o.n = (v = args_opt(a, "n")) ? (size_t)v->u : (size_t)par(&s->par, P_REACH_FUTURES);
 	o.max_dist = 1e7;	/* every future to its arrival level: the whole curve */
 	o.threads = (int)par(&s->par, P_THREADS);
-	if (args_opt_quantity(s, &a, "temp", Q_TEMP, "degC", &o.temp) < 0 ||
-	    args_opt_quantity(s, &a, "noise", Q_TEMP, "degC", &o.noise_temp) < 0 ||
-	    pct_opt(s, &a, "soc", &o.soc) < 0 || pct_opt(s, &a, "arrive", &o.arrive) < 0)
-		return -1;
-	if (o.temp < -40 || o.temp > 60)
-		return sess_error(s, "temp: expected an ambient temperature in [-40, 60] degC");
-	if (o.noise_temp < 0 || o.noise_temp > 50)
-		return sess_error(s, "noise: expected a standard deviation in [0, 50] degC");
-	if ((rc = args_opt_u64(s, &a, "n", &n)) < 0)
-		return -1;
-	if (rc == 1 && (n < 10 || n > 1000000))
-		return sess_error(s, "n: expected 10 to 1000000 futures, got %llu", n);
-	if (rc == 1)
-		o.n = (size_t)n;
-	if (dte_session_seed(s, args_get(&a, "seed"), &seed) != 0 ||
-	    dte_session_conf(s, &c, &dopt) != 0 || dte_open_source(s, &sk) != 0)
+	if (o.n < 10 || o.n > 1000000)
+		return sess_error(s, "n: expected 10 to 1000000 futures, got %zu", o.n);
+	dte_session_seed(s, args_opt(a, "seed"), &seed);
+	if (dte_session_conf(s, &c, &dopt) != 0 || dte_open_source(s, &sk) != 0)
 		return -1;
 	rc = dte_reach(&c, &sk, &o, seed, &sum, (volatile int *)s->interrupted, &err);
 	ev_vehicle_free(&c.veh);
@@ -128,15 +100,30 @@ cmd_reach_exec(struct session *s, int argc, char **argv)
 	sess_out(s, "distance to %g %%: 10 %% of futures below %.1f km, median %.1f km, 90 %% "
 	    "below %.1f km\n", o.arrive, sum.p10 / 1e3, sum.p50 / 1e3, sum.p90 / 1e3);
 	reach_sum_free(&sum);
-	return sess_put_run(s, r, a.as);
+	return sess_put_run(s, r, a->as);
 }
+
+static const struct cmd_opt reach_opts[] = {
+	{ .key = "temp", .meta = "T", .type = OPT_CUSTOM, .parse = dte_opt_temp,
+	  .what = "forecast mean ambient temperature, -40 to 60 degC (default dte.hist_temp)" },
+	{ .key = "soc", .meta = "S", .type = OPT_QUANTITY, .q = Q_NONE, .unit = "%",
+	  .what = "start, % of the usable energy (default 100 %)" },
+	{ .key = "arrive", .meta = "X%", .type = OPT_QUANTITY, .q = Q_NONE, .unit = "%",
+	  .what = "arrival level, % of the usable energy (default 0 %)" },
+	{ .key = "n", .meta = "N", .type = OPT_UINT,
+	  .what = "futures, 10 to 1000000 (default reach.futures)" },
+	{ .key = "noise", .meta = "T", .type = OPT_NUMBER, .lo = 0, .hi = 50,
+	  .what = "a temperature forecast error sd in degC (default reach.noise_temp)" },
+	CMD_OPT_SEED,
+	{ NULL }
+};
 
 const struct cmd_entry cmd_reach_entry = {
 	.name = "reach",
-	.usage = "DIST [temp=T] [soc=S] [arrive=X%] [n=N] [noise=T] [seed=S]",
+	.usage = "DIST",
 	.summary = "the probability of arriving DIST away with at least X % left (Monte Carlo)",
 	.help = "Will I make it? n=N futures (default reach.futures, 1000), each with its own\n"
-	    "random stream from seed=S: the ambient temperature temp=T (default dte.hist_temp)\n"
+	    "random stream from seed=N: the ambient temperature temp=T (default dte.hist_temp)\n"
 	    "plus a forecast error of sd noise=T (default reach.noise_temp, 2 degC), the\n"
 	    "auxiliary load of the aux model at that temperature, and a speed profile from\n"
 	    "the DTE source (dte.source: the Markov generator or the cycle mix). Each future\n"
@@ -147,7 +134,6 @@ const struct cmd_entry cmd_reach_entry = {
 	    "quantiles of how far the futures get. Series d, prob, prob_lo, prob_hi: the\n"
 	    "probability against distance, falling monotonically (plot reach). Runs on\n"
 	    "`threads` threads with results identical for any thread count; Ctrl-C stops it.",
-	.minargs = 1, .maxargs = 9,
-	.complete = { "temp=|soc=|arrive=|n=|noise=|seed=" },
-	.exec = cmd_reach_exec,
+	.minargs = 1, .maxargs = 2,	/* "120 km" is two words */
+	.opts = reach_opts, .flags = CMD_AS, .run = cmd_reach_run,
 };

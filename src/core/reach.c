@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pool.h"
 #include "reach.h"
 #include "xalloc.h"
 
@@ -142,13 +143,7 @@ dte_reach(const struct dte_conf *c, const struct dte_source_kind *sk,
 	rc.seed = seed;
 	rc.dist = xcalloc(o->n, sizeof *rc.dist);
 	rc.infeasible = xcalloc(o->n, sizeof *rc.infeasible);
-	/* SERIAL until the core's pool (pool.h, the dte split) lands: one future per index. */
-	for (i = 0, rc2 = 0; i < o->n && rc2 == 0; i++) {
-		if (stop && *stop)
-			rc2 = ev_err_set(err, "interrupted");
-		else
-			rc2 = reach_task(&rc, 0, i, err);
-	}
+	rc2 = parallel_for(o->n, dte_threads(o->threads), reach_task, &rc, stop, err);
 	if (rc2 != 0) {
 		free(rc.dist);
 		free(rc.infeasible);
