@@ -190,6 +190,9 @@ const struct cmd_entry cmd_plot_entry = {
 	    "  dte           true and estimated DTE vs distance (dte run)\n"
 	    "  keyon         key-on error histograms (dte study)\n"
 	    "  errcurve      DTE error vs power error, eq. 7.15 (dte errcurve)\n"
+	    "  lap           lap speed and corner limit vs distance with elevation (lap)\n"
+	    "  course        elevation and corner speed limit vs distance (course show)\n"
+	    "  budget        lap time vs energy budget (strategy curve)\n"
 	    "to FILE writes FILE by its extension: .png (pngcairo), .svg or .pdf, sized by\n"
 	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. Without to FILE\n"
 	    "the plot follows plot.terminal: a window when DISPLAY is set (qt, wxt or x11),\n"
@@ -197,7 +200,7 @@ const struct cmd_entry cmd_plot_entry = {
 	    "gnuplot is found through $EVBENCH_GNUPLOT, then PATH; one gnuplot serves the\n"
 	    "session, and a new one is started if it dies. Its error messages are reported.",
 	.minargs = 1, .maxargs = -1,
-	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve",
+	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve lap course budget",
 	    "@series vs from to @run @file" },
 	.exec = cmd_plot_exec,
 };

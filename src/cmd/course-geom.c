@@ -6,6 +6,7 @@
 
 #include "cmd.h"
 #include "geom.h"
+#include "lap.h"
 #include "part1.h"
 
 #define SHOW_SHARP 8	/* under-resolved corners listed by course show */
@@ -118,7 +119,7 @@ p1_course_show_geom(struct session *s, struct course *c)
 		series_push(se, course_elev(c, x));
 		series_push(sk, k[i] * 1e3);
 		series_push(sr, k[i] != 0 ? fmin(1 / fabs(k[i]), 1e4) : 1e4);
-		series_push(sv, isinf(v) ? NAN : v * 3.6);
+		series_push(sv, fmin(v * 3.6, LAP_NO_LIMIT_KMH));
 	}
 	free(k);
 	return sess_put_run(s, r, "course");

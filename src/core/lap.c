@@ -366,7 +366,7 @@ trace_point(struct lap_trace *tr, const struct lap_ctx *x, size_t i, double t,
 	series_push(tr->t, t);
 	series_push(tr->xs, x->x[i] / 1e3);
 	series_push(tr->v, x->v[i] * KMH);
-	series_push(tr->vlim, isinf(vl) ? NAN : vl * KMH);
+	series_push(tr->vlim, fmin(vl * KMH, LAP_NO_LIMIT_KMH));
 	series_push(tr->elev, course_elev(x->c, x->x[i]));
 	series_push(tr->kappa, x->kappa[i] * 1e3);
 	series_push(tr->pb, st ? st->p_bn / 1e3 : 0);

@@ -59,6 +59,8 @@ struct lap_policy {
 };
 
 #define LAP_MAX_SECTORS 64
+/* The v_limit series holds this where nothing limits the speed (no NaN in a run). */
+#define LAP_NO_LIMIT_KMH 400.0
 
 /* The scalars of one lap (SI). */
 struct lap_sum {

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "plotscript.h"
+#include "plotscript-lap.h"
 
 void
 ps_quote(struct ev_strbuf *b, const char *s)
@@ -793,6 +794,13 @@ const struct ps_recipe ps_recipes[] = {
 	    "dtestudy", "dte study 200", rec_keyon },
 	{ "errcurve", "DTE error vs error in the future average power (eq. 7.15)",
 	    "errcurve", "dte errcurve", rec_errcurve },
+	/* lap (issue 19) */
+	{ "lap", "lap speed and corner limit vs distance, with the elevation (Fig. 4.2)",
+	    "lap", "lap", ps_rec_lap },
+	{ "course", "course elevation and corner speed limit vs distance",
+	    "course", "course show", ps_rec_course },
+	{ "budget", "lap time vs energy budget, single and per-sector power caps",
+	    "budget", "strategy curve 6 12 1", ps_rec_budget },
 };
 const size_t ps_nrecipes = sizeof ps_recipes / sizeof ps_recipes[0];
 

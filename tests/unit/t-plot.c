@@ -193,7 +193,7 @@ test_recipes(void)
 	double t2[] = { 0, 1 }, v2[] = { 0, 5 };
 	size_t i;
 
-	ok(ps_nrecipes == 8, "eight recipes");
+	ok(ps_nrecipes == 11, "eleven recipes (three of the lap, issue 19)");
 	for (i = 0; i < ps_nrecipes; i++)
 		ok(ps_recipe_find(ps_recipes[i].name) == &ps_recipes[i] && ps_recipes[i].kind &&
 		    ps_recipes[i].hint && ps_recipes[i].help, "recipe %s: kind, hint, help", ps_recipes[i].name);
