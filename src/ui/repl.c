@@ -112,7 +112,9 @@ add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
 	while ((e = readdir(d)) != NULL) {
 		size_t n = strlen(e->d_name);
 
-		if (n > el && strcmp(e->d_name + n - el, ext) == 0) {
+		/* NAME.track.csv and the like are companions of NAME, not names. */
+		if (n > el && strcmp(e->d_name + n - el, ext) == 0 &&
+		    memchr(e->d_name, '.', n - el) == NULL) {
 			char *w = xasprintf("%.*s", (int)(n - el), e->d_name);
 
 			add(c, w, prefix);

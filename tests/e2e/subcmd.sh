@@ -41,17 +41,17 @@ same "$(evb -e 'markov save a b' 2>&1)" "-e:1: markov: save: too many arguments;
 
 # vehicle: `vehicle` alone is `vehicle show`; extra words are refused, not ignored
 same "$(comp 'vehicle ')" "list use load save show " "vehicle <Tab> lists the sub-commands"
-same "$(comp 'vehicle use sed')" "sedan-ev " "vehicle use <Tab> completes presets"
+same "$(comp 'vehicle use sed')" "sedan-ev sedan-ev-thesis " "vehicle use <Tab> completes presets"
 same "$(evb -e 'vehicle' | head -1)" "vehicle ttzero2011" "vehicle alone shows the vehicle"
 same "$(evb -e 'vehicle show extra' 2>&1)" "-e:1: vehicle: show: too many arguments; usage: vehicle show" "vehicle show takes no argument"
 same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usage: vehicle use NAME" "vehicle use needs a name"
 
 # course: flat takes a length with an optional unit
-same "$(comp 'course ')" "use load flat show " "course <Tab> lists the sub-commands"
+same "$(comp 'course ')" "use load caps flat show " "course <Tab> lists the sub-commands"
 same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses"
 same "$(evb -e 'course flat 5 mi' -e 'course' | sed -n 2p)" "  length      8.0467 km" "course flat 5 mi, then course alone shows it"
 same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many arguments; usage: course flat KM [UNIT]" "course flat: one length"
-same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, flat or show (help course)" "course: unknown sub-command"
+same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
 
 # run: live is a flag word of the template; "as live" still names a run
 same "$(comp 'run ')" "fullthrottle constspeed constpower cycle " "run <Tab> lists the kinds"

@@ -29,7 +29,8 @@ for seed in 1 2 3; do
 done
 grep -q '100.000000:' after1.txt; ok "the 128th point of ocv_curve survives (nothing cut off)"
 same "$(grep '^motor_map' after1.txt)" 'motor_map "m\"ap; set mass 1 # \\ ;x\"\\"' "text with quotes, ; # and \\ restored exactly"
-same "$(grep -c '^set ' v1.evb)" "30" "one set line per vehicle parameter, no more"
+evb -e "vehicle save plain.evb" 2>&1
+same "$(grep -c '^set ' v1.evb)" "$(grep -c '^set ' plain.evb)" "one set line per vehicle parameter, no more"
 
 # A vehicle file whose name carries quotes, ';' and '#': the saved comment lines
 # stay comments and the saved file loads back to the same vehicle.
