@@ -125,7 +125,7 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 	struct dte_state *st = dte_state_get(s);
 
 	/* MARKOV: the generator has landed; dte.source picks it (default) or the cycle mix. */
-	if (par(&s->par, P_DTE_SOURCE) == 0) {
+	if (par(&s->par, P_DTE_SOURCE) == PC_DTE_SOURCE_MARKOV) {
 		struct ev_err err;
 		const struct markov_model *mm = markov_session_model(s, &err);
 

@@ -71,11 +71,26 @@ is_csv(const struct dirent *d)
 	return n > 4 && strcmp(d->d_name + n - 4, ".csv") == 0;
 }
 
+/* m/s per unit of a trace's speed column for markov.speed_unit; 0: from its header. */
+static double
+speed_unit_factor(int unit)
+{
+	switch (unit) {
+	case PC_MARKOV_SPEED_UNIT_MPS:
+		return 1;
+	case PC_MARKOV_SPEED_UNIT_KMH:
+		return 1 / 3.6;
+	case PC_MARKOV_SPEED_UNIT_MPH:
+		return 0.44704;
+	default:
+		return 0;
+	}
+}
+
 /* Builds the session's model from files or the shipped cycles. */
 int
 markov_session_build(struct session *s, char *const *files, int nfiles, struct ev_err *err)
 {
-	static const double unit_factor[] = { 0, 1, 1 / 3.6, 0.44704 };
 	struct markov_state *ms = markov_state_get(s);
 	struct trace_set ts = { 0 };
 	struct trace_opts to;
@@ -89,7 +104,7 @@ markov_session_build(struct session *s, char *const *files, int nfiles, struct e
 	size_t k;
 
 	trace_opts_default(&to);
-	to.speed_factor = unit_factor[(int)par(&s->par, P_MARKOV_SPEED_UNIT)];
+	to.speed_factor = speed_unit_factor((int)par(&s->par, P_MARKOV_SPEED_UNIT));
 	to.max_gap = par(&s->par, P_MARKOV_MAX_GAP);
 	to.max_accel = par(&s->par, P_MARKOV_MAX_ACCEL);
 	markov_session_opts(s, &bo, NULL);

@@ -71,7 +71,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	double tmax = duration > 0 ? duration : par(p, P_FT_DURATION);
 	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
 	double im_peak = 0, ib_peak = 0, v_noload, lo, avail_max = 0;
-	int semi = (int)par(p, P_INTEGRATOR) == 0, cl_steps = 0;
+	int semi = (int)par(p, P_INTEGRATOR) == PC_INTEGRATOR_SEMI_IMPLICIT, cl_steps = 0;
 	struct ev_vehicle veh;
 	struct ev_energy e;
 	struct ev_fstep f;

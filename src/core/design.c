@@ -267,7 +267,7 @@ sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
 {
 	double dt = par(p, P_DT), len = course_length(c), v = par(p, P_START_SPEED);
 	double mass = veh->m + veh->m_w / 2;
-	int semi = (int)par(p, P_INTEGRATOR) == 0;
+	int semi = (int)par(p, P_INTEGRATOR) == PC_INTEGRATOR_SEMI_IMPLICIT;
 	struct ev_bstep st;
 	size_t k = 0;
 
@@ -509,7 +509,7 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
     const char *title, struct ev_run **out, struct ev_err *err)
 {
 	/* size.psi none: the target already is the simulation's average (Table 4.2). */
-	int psi_on = (int)par(p, P_SIZE_PSI) == 0;
+	int psi_on = (int)par(p, P_SIZE_PSI) == PC_SIZE_PSI_APPLY;
 	double psi_s = psi_on ? par(p, P_PSI_SPEED) : 1, psi_p = psi_on ? par(p, P_PSI_POWER) : 1;
 	double len, v_cs = avg_b / psi_s, v_cp = avg_b / psi_p;
 	double plo = 0, phi = 10e3, flo, fhi, pm, empty_lo, empty_hi, vmax;

@@ -185,7 +185,7 @@ lap_ctx_new(const struct ev_params *p, const struct course *c, int corners,
 	lf = par(p, P_WEIGHT_FRONT);
 	x->lam_f = lf;		/* static load share on the front wheel */
 	x->lam_r = 1 - lf;
-	x->all_wheel = (int)par(p, P_LAP_DRIVEN) == 1;
+	x->all_wheel = (int)par(p, P_LAP_DRIVEN) == PC_LAP_DRIVEN_ALL;
 	x->m_eff = x->veh.m + x->veh.m_w / 2;
 	x->v0 = par(p, P_START_SPEED);
 	x->soc0 = par(p, P_SOC_INIT);

@@ -12,15 +12,20 @@
 const struct param_def param_table[P__COUNT] = {
 #define PARAM(id, name, group, type, q, unit, min, max, def, sdef, flags, help) \
 	{ name, group, type, q, unit, min, max, def, sdef, flags, help },
-#include "params-base.def"
-#include "params-part1.def"
-#include "params-markov.def"
-#include "params-dte.def"
-#include "params-plot.def"
-#include "params-dash.def"
-#include "params-perf.def"
+#define CHOICE(id, name, text)
+#include "params-all.def"
+#undef CHOICE
 #undef PARAM
 };
+
+const struct param_choice_def param_choice_table[] = {
+#define PARAM(id, ...)
+#define CHOICE(id, name, text) { P_##id, PC_##id##_##name, text },
+#include "params-all.def"
+#undef CHOICE
+#undef PARAM
+};
+const size_t param_choice_count = sizeof param_choice_table / sizeof param_choice_table[0];
 
 static const struct ev_unit *
 display_unit(const struct param_def *d)

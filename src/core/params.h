@@ -36,16 +36,44 @@ struct param_def {
 
 enum param_id {
 #define PARAM(id, ...) P_##id,
-#include "params-base.def"
-#include "params-part1.def"
-#include "params-markov.def"
-#include "params-dte.def"
-#include "params-plot.def"
-#include "params-dash.def"
-#include "params-perf.def"
+#define CHOICE(id, name, text)
+#include "params-all.def"
+#undef CHOICE
 #undef PARAM
 	P__COUNT
 };
+
+/* The position of every PARAM and CHOICE row (only to number the choices below). */
+enum param_row {
+#define PARAM(id, ...) PR_##id,
+#define CHOICE(id, name, text) PR_##id##_##name,
+#include "params-all.def"
+#undef CHOICE
+#undef PARAM
+	PR__COUNT
+};
+
+/*
+ * The choices of PT_CHOICE parameters by name: the index a value is stored as, e.g.
+ * PC_PLOT_TERMINAL_DUMB == 1 for "auto|dumb|...". (A choice's CHOICE row follows its
+ * PARAM row, so its index is its distance from that row.)
+ */
+enum param_choice {
+#define PARAM(id, ...)
+#define CHOICE(id, name, text) PC_##id##_##name = PR_##id##_##name - PR_##id - 1,
+#include "params-all.def"
+#undef CHOICE
+#undef PARAM
+};
+
+/* The CHOICE rows, for the test that checks them against their PARAM rows. */
+struct param_choice_def {
+	int param;		/* P_* */
+	int index;		/* PC_* */
+	const char *text;	/* the choice as typed */
+};
+extern const struct param_choice_def param_choice_table[];
+extern const size_t param_choice_count;
 
 extern const struct param_def param_table[P__COUNT];
 

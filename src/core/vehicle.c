@@ -28,7 +28,7 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 	v->r_m = par(p, P_R_M);
 	v->i_limit = par(p, P_I_LIMIT);
 	v->p_motor_max = par(p, P_P_MOTOR_MAX);
-	v->mc_drop = (int)par(p, P_MC_ALLON) == 1;
+	v->mc_drop = (int)par(p, P_MC_ALLON) == PC_MC_ALLON_DROP;
 	v->mc_vdrop = par(p, P_MC_VDROP);
 	v->k_series = par(p, P_CELLS_SERIES);
 	v->l_parallel = par(p, P_CELLS_PARALLEL);

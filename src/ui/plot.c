@@ -260,35 +260,36 @@ dumb_size(int *cols, int *rows)
 int
 plot_render(struct session *s, const char *body, const char *file, const char *name)
 {
-	static const char *const terms[] = { "auto", "dumb", "png", "svg", "pdf", "window" };
-	const char *term = terms[(int)par(&s->par, P_PLOT_TERMINAL)];
-	int cols, rows, rc;
+	int term = (int)par(&s->par, P_PLOT_TERMINAL), cols, rows, rc;
 
 	if (file != NULL)
 		return render(s, body, PLOT_FILE, file, 0, 0, NULL);
-	if (strcmp(term, "png") == 0 || strcmp(term, "svg") == 0 || strcmp(term, "pdf") == 0) {
+	if (term == PC_PLOT_TERMINAL_PNG || term == PC_PLOT_TERMINAL_SVG ||
+	    term == PC_PLOT_TERMINAL_PDF) {
 		const char *dir = s->par.s[P_PLOT_DIR];
-		char *path;
+		char ext[16], *path;
 
 		if (dir == NULL || *dir == '\0')
 			dir = ".";
 		if (make_dirs(dir) != 0)
 			return sess_error(s, "plot.dir %s: %s", dir, strerror(errno));
-		path = xasprintf("%s/%s.%s", dir, name, term);
+		/* These choices are named after their file extensions. */
+		params_choice(P_PLOT_TERMINAL, term, ext, sizeof ext);
+		path = xasprintf("%s/%s.%s", dir, name, ext);
 		rc = render(s, body, PLOT_FILE, path, 0, 0, NULL);
 		free(path);
 		return rc;
 	}
-	if (strcmp(term, "window") == 0 && !has_display())
+	if (term == PC_PLOT_TERMINAL_WINDOW && !has_display())
 		return sess_error(s, "plot.terminal is window, but there is no display (DISPLAY "
 		    "is not set); set plot.terminal dumb, or plot to a file");
-	if (strcmp(term, "window") == 0 ||
-	    (strcmp(term, "auto") == 0 && has_display())) {
+	if (term == PC_PLOT_TERMINAL_WINDOW ||
+	    (term == PC_PLOT_TERMINAL_AUTO && has_display())) {
 		struct plot_state *ps = gp_state(s);
 
 		if (ps->pid == 0 && gp_spawn(s, ps) != 0)
 			return -1;
-		if (window_term(ps) != NULL || strcmp(term, "window") == 0)
+		if (window_term(ps) != NULL || term == PC_PLOT_TERMINAL_WINDOW)
 			return render(s, body, PLOT_WINDOW, NULL, 0, 0, NULL);
 	}
 	dumb_size(&cols, &rows);
@@ -323,11 +324,13 @@ dash_plot(struct session *s, const struct ev_run *run)
 	s->quiet = 1;
 	if (ps->pid == 0 && gp_spawn(s, ps) != 0)
 		ret = -1;
-	else if (has_display() && window_term(ps) != NULL && (term == 0 || term == 5))
+	else if (has_display() && window_term(ps) != NULL &&
+	    (term == PC_PLOT_TERMINAL_AUTO || term == PC_PLOT_TERMINAL_WINDOW))
 		ret = render(s, b.s, PLOT_WINDOW, NULL, 0, 0, NULL);
 	else {
 		const char *dir = s->par.s[P_PLOT_DIR];
-		const char *ext = term == 3 ? "svg" : term == 4 ? "pdf" : "png";
+		const char *ext = term == PC_PLOT_TERMINAL_SVG ? "svg" :
+		    term == PC_PLOT_TERMINAL_PDF ? "pdf" : "png";
 		char *path = xasprintf("%s/dash-%s.%s", dir && *dir ? dir : ".", run->name, ext);
 
 		ret = make_dirs(dir && *dir ? dir : ".") != 0 ?

@@ -99,7 +99,7 @@ test_params(void)
 	ok(params_set(&p, param_find("cells_series"), "30.5", NULL, &e) == -1,
 	    "params: integer parameter refuses 30.5");
 	ok(params_set(&p, param_find("integrator"), "explicit", NULL, &e) == 0 &&
-	    par(&p, P_INTEGRATOR) == 1, "params: choice by name");
+	    par(&p, P_INTEGRATOR) == PC_INTEGRATOR_EXPLICIT, "params: choice by name");
 	ok(params_set(&p, param_find("integrator"), "rk4", NULL, &e) == -1, "params: unknown choice refused");
 	ok(params_set(&p, param_find("ocv_curve"), "50:3 0:2", NULL, &e) == -1,
 	    "params: curve with decreasing x refused");
@@ -136,6 +136,37 @@ test_params(void)
 	ok(i == P__COUNT, "params: every default within bounds, every row has help");
 	params_free(&p);
 	params_free(&q);
+}
+
+/* The CHOICE rows (PC_* constants) agree with the choices of their PARAM rows. */
+static void
+test_choices(void)
+{
+	char buf[64];
+	size_t i, rows = 0, listed = 0;
+	int id, k, bad = 0;
+
+	for (i = 0; i < param_choice_count; i++) {
+		const struct param_choice_def *c = &param_choice_table[i];
+		const char *got = params_choice(c->param, c->index, buf, sizeof buf);
+
+		if (got == NULL || strcmp(got, c->text) != 0) {
+			printf("# CHOICE row %zu (%s of %s) is \"%s\" at index %d\n", i, c->text,
+			    param_table[c->param].name, got ? got : "(none)", c->index);
+			bad++;
+		}
+		rows++;
+	}
+	ok(bad == 0 && rows > 0, "params: every CHOICE row names its PARAM row's choice at its index");
+	for (id = 0; id < P__COUNT; id++)
+		if (param_table[id].type == PT_CHOICE)
+			for (k = 0; params_choice(id, k, buf, sizeof buf) != NULL; k++)
+				listed++;
+	ok(listed == rows, "params: every choice has its CHOICE row (%zu choices, %zu rows)",
+	    listed, rows);
+	ok(PC_PLOT_TERMINAL_AUTO == 0 && PC_PLOT_TERMINAL_WINDOW == 5 &&
+	    PC_MARKOV_SPEED_UNIT_KMH == 2 && PC_DTE_SOURCE_CYCLES == 1,
+	    "params: choice constants count from 0 within each parameter");
 }
 
 static void
@@ -266,6 +297,7 @@ main(void)
 	test_lex();
 	test_units();
 	test_params();
+	test_choices();
 	test_curve();
 	test_results();
 	test_rng();
