@@ -46,21 +46,7 @@ void
 markov_session_opts(struct session *s, struct markov_build_opts *bo,
     struct markov_gen_opts *go)
 {
-	const struct ev_params *p = &s->par;
-
-	if (bo != NULL) {
-		markov_build_opts_default(bo);
-		bo->idle_speed = par(p, P_MARKOV_IDLE_SPEED);
-		bo->highway_speed = par(p, P_MARKOV_HIGHWAY_SPEED);
-		bo->max_accel = par(p, P_MARKOV_MAX_ACCEL);
-		bo->min_snippet = (int)par(p, P_MARKOV_MIN_SNIPPET);
-		bo->restarts = (int)par(p, P_MARKOV_RESTARTS);
-	}
-	if (go != NULL) {
-		markov_gen_opts_default(go);
-		go->tol = par(p, P_MARKOV_TOL);
-		go->segment_s = par(p, P_MARKOV_SEGMENT);
-	}
+	markov_conf_init(bo, go, &s->par);
 }
 
 static int
@@ -69,22 +55,6 @@ is_csv(const struct dirent *d)
 	size_t n = strlen(d->d_name);
 
 	return n > 4 && strcmp(d->d_name + n - 4, ".csv") == 0;
-}
-
-/* m/s per unit of a trace's speed column for markov.speed_unit; 0: from its header. */
-static double
-speed_unit_factor(int unit)
-{
-	switch (unit) {
-	case PC_MARKOV_SPEED_UNIT_MPS:
-		return 1;
-	case PC_MARKOV_SPEED_UNIT_KMH:
-		return 1 / 3.6;
-	case PC_MARKOV_SPEED_UNIT_MPH:
-		return 0.44704;
-	default:
-		return 0;
-	}
 }
 
 /* Builds the session's model from files or the shipped cycles. */
@@ -103,10 +73,7 @@ markov_session_build(struct session *s, char *const *files, int nfiles, struct e
 	int npaths, i, used = 0, rc = -1;
 	size_t k;
 
-	trace_opts_default(&to);
-	to.speed_factor = speed_unit_factor((int)par(&s->par, P_MARKOV_SPEED_UNIT));
-	to.max_gap = par(&s->par, P_MARKOV_MAX_GAP);
-	to.max_accel = par(&s->par, P_MARKOV_MAX_ACCEL);
+	trace_conf_init(&to, &s->par);
 	markov_session_opts(s, &bo, NULL);
 	if (nfiles > 0) {
 		npaths = nfiles;

@@ -24,15 +24,33 @@ const double markov_thesis_tpm[MARKOV_MODES][MARKOV_MODES] = {
 };
 
 
-/* Fills o with the build defaults (Sec. 6.2.2 and 6.2.4 values). */
+void
+markov_conf_init(struct markov_build_opts *bo, struct markov_gen_opts *go,
+    const struct ev_params *p)
+{
+	if (bo != NULL) {
+		bo->idle_speed = par(p, P_MARKOV_IDLE_SPEED);
+		bo->highway_speed = par(p, P_MARKOV_HIGHWAY_SPEED);
+		bo->max_accel = par(p, P_MARKOV_MAX_ACCEL);
+		bo->min_snippet = (int)par(p, P_MARKOV_MIN_SNIPPET);
+		bo->restarts = (int)par(p, P_MARKOV_RESTARTS);
+	}
+	if (go != NULL) {
+		go->city_frac = -1;
+		go->calm_frac = -1;
+		go->tol = par(p, P_MARKOV_TOL);
+		go->segment_s = par(p, P_MARKOV_SEGMENT);
+	}
+}
+
 void
 markov_build_opts_default(struct markov_build_opts *o)
 {
-	o->idle_speed = 1 / 3.6;
-	o->highway_speed = 65 / 3.6;
-	o->max_accel = 5;
-	o->min_snippet = 3;
-	o->restarts = 10;
+	struct ev_params p;
+
+	params_init(&p);
+	markov_conf_init(o, NULL, &p);
+	params_free(&p);
 }
 
 /* Labels each step by its fractional speed change (eq. 6.1, Table 6.1). */

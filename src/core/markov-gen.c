@@ -8,15 +8,14 @@
 #include "markov-internal.h"
 #include "xalloc.h"
 
-/* Fills o with the defaults of the markov.* parameters. */
 void
 markov_gen_opts_default(struct markov_gen_opts *o)
 {
-	/* The defaults of the markov.* parameters (params-markov.def). */
-	o->city_frac = -1;
-	o->calm_frac = -1;
-	o->tol = 0.10;
-	o->segment_s = 600;
+	struct ev_params p;
+
+	params_init(&p);
+	markov_conf_init(NULL, o, &p);
+	params_free(&p);
 }
 
 /* The largest allowed gap between an exit and the next entry speed, m/s. */

@@ -14,6 +14,7 @@
 #include <stddef.h>
 
 #include "err.h"
+#include "params.h"
 #include "rng.h"
 
 #define MARKOV_MODES 10
@@ -30,7 +31,7 @@ struct markov_gen_opts {
 
 struct markov_gen;	/* a running generator: one profile, sample by sample */
 
-/* Default options (from the markov.* parameters when the session has them). */
+/* Generator options from the markov.* parameters' defaults (markov_conf_init). */
 void markov_gen_opts_default(struct markov_gen_opts *o);
 struct markov_gen *markov_gen_new(const struct markov_model *m,
     const struct markov_gen_opts *o, struct ev_rng *rng);
@@ -136,6 +137,13 @@ struct markov_trace {
 	size_t n;
 };
 
+/*
+ * Build and generator options from the markov.* parameters of p (either may be
+ * NULL); the generator's city and calm shares are left random (-1).
+ */
+void markov_conf_init(struct markov_build_opts *bo, struct markov_gen_opts *go,
+    const struct ev_params *p);
+/* Build options from the markov.* parameters' defaults (markov_conf_init). */
 void markov_build_opts_default(struct markov_build_opts *o);
 /* Table 6.1 / eq. 6.1 label of points 0..n-2 of v (n-1 labels into raw). */
 void markov_classify(const double *v, size_t n, double idle_speed, int *raw);

@@ -10,13 +10,38 @@
 #include "trace.h"
 #include "xalloc.h"
 
-/* Default validation: 5 s gaps, 5 m/s^2 bound, unit from the header. */
+/* m/s per unit of a trace's speed column for markov.speed_unit; 0: from its header. */
+static double
+speed_unit_factor(int unit)
+{
+	switch (unit) {
+	case PC_MARKOV_SPEED_UNIT_MPS:
+		return 1;
+	case PC_MARKOV_SPEED_UNIT_KMH:
+		return 1 / 3.6;
+	case PC_MARKOV_SPEED_UNIT_MPH:
+		return 0.44704;
+	default:
+		return 0;
+	}
+}
+
+void
+trace_conf_init(struct trace_opts *o, const struct ev_params *p)
+{
+	o->speed_factor = speed_unit_factor((int)par(p, P_MARKOV_SPEED_UNIT));
+	o->max_gap = par(p, P_MARKOV_MAX_GAP);
+	o->max_accel = par(p, P_MARKOV_MAX_ACCEL);
+}
+
 void
 trace_opts_default(struct trace_opts *o)
 {
-	o->speed_factor = 0;
-	o->max_gap = 5;
-	o->max_accel = 5;
+	struct ev_params p;
+
+	params_init(&p);
+	trace_conf_init(o, &p);
+	params_free(&p);
 }
 
 /* Frees every piece. */

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "err.h"
+#include "params.h"
 
 struct trace_opts {
 	double speed_factor;	/* m/s per unit of the speed column; 0: from the header */
@@ -36,6 +37,9 @@ struct trace_set {
 	size_t n, cap;
 };
 
+/* Validation options from the markov.* parameters of p (speed unit, gap, accel). */
+void trace_conf_init(struct trace_opts *o, const struct ev_params *p);
+/* Options from those parameters' defaults (trace_conf_init). */
 void trace_opts_default(struct trace_opts *o);
 /* Loads a CSV trace and appends its pieces to ts. */
 int trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
