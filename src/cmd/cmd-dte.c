@@ -347,8 +347,7 @@ dte_study_run(struct session *s, const struct args *a)
 		h.h_model = dte_model_hash(DTE_HASH_INIT, &st->model);
 		h.h_source = dte_source_hash(s, &sk);
 		dte_shard_range(n, sk_n, si, &first, &count);
-		if (dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL,
-		    (volatile int *)s->interrupted, &err) != 0)
+		if (dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &err) != 0)
 			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
 			    (unsigned long long)sk_n, err.msg);
 		run = run_new("dteshard", sess_title(s));
@@ -366,8 +365,7 @@ dte_study_run(struct session *s, const struct args *a)
 		return sess_put_run(s, run, a->as);
 	}
 	run = run_new("dtestudy", sess_title(s));
-	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run,
-	    (volatile int *)s->interrupted, &err) != 0) {
+	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run, &err) != 0) {
 		run_free(run);
 		return sess_error(s, "dte study: %s", err.msg);
 	}

@@ -74,7 +74,7 @@ cmd_reach_run(struct session *s, const struct args *a)
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	if (dte_session_conf(s, &c, &dopt) != 0 || dte_open_source(s, &sk) != 0)
 		return -1;
-	rc = dte_reach(&c, &sk, &o, seed, &sum, (volatile int *)s->interrupted, &err);
+	rc = dte_reach(&c, &sk, &o, seed, &sum, &err);
 	ev_vehicle_free(&c.veh);
 	if (rc != 0)
 		return sess_error(s, "%s", err.msg);

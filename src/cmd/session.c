@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "cancel.h"
 #include "course.h"
 #include "session.h"
 
@@ -22,8 +23,7 @@ default_out(struct session *s, const char *text)
 		return;
 	if (fputs(text, stdout) == EOF || ferror(stdout)) {
 		stdout_errno = errno ? errno : EIO;
-		if (s->interrupted != NULL)
-			*s->interrupted = 1;
+		ev_cancel();
 	}
 }
 
@@ -125,7 +125,8 @@ sess_error(struct session *s, const char *fmt, ...)
 int
 sess_interrupted(const struct session *s)
 {
-	return s->interrupted != NULL && *s->interrupted;
+	(void)s;
+	return ev_cancelled();
 }
 
 void

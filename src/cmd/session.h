@@ -45,7 +45,6 @@ struct session {
 	int quiet;		/* -q: no informational messages */
 	int quit;		/* `quit` was run */
 	int exit_code;
-	volatile sig_atomic_t *interrupted;	/* set by SIGINT; long loops poll it */
 
 	char errbuf[1024];	/* message of the last failed command */
 

@@ -85,7 +85,7 @@ shard_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *er
 int
 dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_conf *c,
     const struct dte_source_kind *sk, const struct dte_model *m, const struct dte_opts *o,
-    struct ev_run *run, volatile int *stop, struct ev_err *err)
+    struct ev_run *run, struct ev_err *err)
 {
 	struct shard_out so;
 	struct ev_atomic tmp;
@@ -118,7 +118,7 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 	if (run && count >= 2)
 		so.acc = dte_acc_new(o->series_cap);
 	so.run = run;
-	rc = dte_study_range(c, sk, m, o, h->seed, first, count, shard_fn, &so, stop, err);
+	rc = dte_study_range(c, sk, m, o, h->seed, first, count, shard_fn, &so, err);
 	if (rc == 0) {
 		fprintf(so.f, "end %llu\n", (unsigned long long)so.written);
 		rc = ev_atomic_commit(&tmp, err);

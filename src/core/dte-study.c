@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cancel.h"
 #include "dte-internal.h"
 #include "pool.h"
 #include "xalloc.h"
@@ -201,7 +202,7 @@ dte_acc_results(const struct dte_acc *s, struct ev_run *run)
 int
 dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, uint64_t seed, uint64_t first,
-    uint64_t count, dte_rec_fn fn, void *arg, volatile int *stop, struct ev_err *err)
+    uint64_t count, dte_rec_fn fn, void *arg, struct ev_err *err)
 {
 	struct study_ctx sc;
 	int nt = dte_threads(o->threads), i, rc = 0;
@@ -221,8 +222,8 @@ dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 		size_t len = count - b < STUDY_BLOCK ? (size_t)(count - b) : STUDY_BLOCK;
 
 		sc.base = first + b;
-		rc = parallel_for(len, nt, study_task, &sc, stop, err);
-		if (rc != 0 && sc.base > 0 && !(stop && *stop))
+		rc = parallel_for(len, nt, study_task, &sc, err);
+		if (rc != 0 && sc.base > 0 && !ev_cancelled())
 			ev_err_prefix(err, "discharge %llu..", (unsigned long long)sc.base);
 		for (k = 0; k < len && rc == 0; k++)
 			rc = fn(arg, sc.base + k, &sc.rec[k], err);
@@ -253,7 +254,7 @@ acc_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *err)
 int
 dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, uint64_t seed, size_t n,
-    struct ev_run *run, volatile int *stop, struct ev_err *err)
+    struct ev_run *run, struct ev_err *err)
 {
 	struct acc_arg a;
 	int rc;
@@ -262,7 +263,7 @@ dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
 		return ev_err_set(err, "a study needs at least 2 discharges");
 	a.acc = dte_acc_new(o->series_cap);
 	a.run = run;
-	rc = dte_study_range(c, sk, m, o, seed, 0, n, acc_fn, &a, stop, err);
+	rc = dte_study_range(c, sk, m, o, seed, 0, n, acc_fn, &a, err);
 	if (rc == 0)
 		dte_acc_results(a.acc, run);
 	dte_acc_free(a.acc);

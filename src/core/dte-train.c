@@ -162,7 +162,7 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
 	tc.y = xmalloc(sizeof *tc.y * n);
 	tc.soc = xmalloc(sizeof *tc.soc * n);
-	rc = parallel_for((size_t)o->train_n, nt, train_task, &tc, NULL, err);
+	rc = parallel_for((size_t)o->train_n, nt, train_task, &tc, err);
 	for (i = 0; i < nt; i++)
 		dte_trace_free(&tc.ws[i].tr);
 	free(tc.ws);

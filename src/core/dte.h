@@ -218,13 +218,13 @@ int dte_actual(const struct dte_conf *c, const struct dte_source_kind *sk,
     struct ev_run *run, struct ev_err *err);
 
 /*
- * Monte Carlo study of n actual discharges (Sec. 9.2); results into run. stop (may
- * be NULL) is polled before every discharge: when it becomes non-zero the study
- * ends with the error "interrupted" and nothing is stored.
+ * Monte Carlo study of n actual discharges (Sec. 9.2); results into run. Before
+ * every discharge it checks ev_cancelled() (cancel.h): once set, the study ends
+ * with the error "interrupted" and nothing is stored. Training likewise.
  */
 int dte_study(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, uint64_t seed, size_t n,
-    struct ev_run *run, volatile int *stop, struct ev_err *err);
+    struct ev_run *run, struct ev_err *err);
 
 /*
  * The study's sums. Fed records in index order they give exactly the results of
@@ -244,7 +244,7 @@ typedef int (*dte_rec_fn)(void *arg, uint64_t index, const struct dte_rec *rec,
 /* Runs actual discharges first .. first + count - 1 on the pool, handing each to fn. */
 int dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, uint64_t seed, uint64_t first,
-    uint64_t count, dte_rec_fn fn, void *arg, volatile int *stop, struct ev_err *err);
+    uint64_t count, dte_rec_fn fn, void *arg, struct ev_err *err);
 
 /*
  * Shards: a study of n discharges split into k contiguous blocks; shard i (0-based)
@@ -269,7 +269,7 @@ void dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first,
  */
 int dte_shard_run(const char *path, const struct dte_shard_hdr *h,
     const struct dte_conf *c, const struct dte_source_kind *sk, const struct dte_model *m,
-    const struct dte_opts *o, struct ev_run *run, volatile int *stop, struct ev_err *err);
+    const struct dte_opts *o, struct ev_run *run, struct ev_err *err);
 /*
  * Merges shard files (any order) into run; refuses missing, duplicate and mismatched
  * shards naming the files. *hdr receives the common header.

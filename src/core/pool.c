@@ -5,6 +5,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cancel.h"
 #include "dte.h"
 #include "pool.h"
 #include "xalloc.h"
@@ -31,7 +32,6 @@ struct pool {
 	int failed;
 	size_t err_index;
 	struct ev_err err;
-	volatile int *stop;
 };
 
 struct worker {
@@ -49,7 +49,7 @@ pool_run(void *arg)
 	while ((i = atomic_fetch_add(&p->next, 1)) < p->n) {
 		struct ev_err e;
 
-		if (p->stop && *p->stop)
+		if (ev_cancelled())
 			break;
 		if (p->fn(p->ctx, w->id, i, &e) != 0) {
 			pthread_mutex_lock(&p->mu);
@@ -67,8 +67,7 @@ pool_run(void *arg)
 
 /* Runs fn for every index in [0, n) on nthreads workers; results go by index. */
 int
-parallel_for(size_t n, int nthreads, task_fn fn, void *ctx, volatile int *stop,
-    struct ev_err *err)
+parallel_for(size_t n, int nthreads, task_fn fn, void *ctx, struct ev_err *err)
 {
 	struct pool p;
 	struct worker *w;
@@ -80,7 +79,6 @@ parallel_for(size_t n, int nthreads, task_fn fn, void *ctx, volatile int *stop,
 	atomic_init(&p.next, 0);
 	p.fn = fn;
 	p.ctx = ctx;
-	p.stop = stop;
 	pthread_mutex_init(&p.mu, NULL);
 	w = xcalloc((size_t)nthreads, sizeof *w);
 	th = xcalloc((size_t)nthreads, sizeof *th);
@@ -103,7 +101,7 @@ parallel_for(size_t n, int nthreads, task_fn fn, void *ctx, volatile int *stop,
 		*err = p.err;
 		return -1;
 	}
-	if (stop && *stop)
+	if (ev_cancelled())
 		return ev_err_set(err, "interrupted");
 	return 0;
 }

@@ -120,8 +120,7 @@ quantile(const double *s, size_t n, double q)
 
 int
 dte_reach(const struct dte_conf *c, const struct dte_source_kind *sk,
-    const struct reach_opts *o, uint64_t seed, struct reach_sum *out, volatile int *stop,
-    struct ev_err *err)
+    const struct reach_opts *o, uint64_t seed, struct reach_sum *out, struct ev_err *err)
 {
 	struct reach_ctx rc;
 	double *sorted, sum = 0;
@@ -143,7 +142,7 @@ dte_reach(const struct dte_conf *c, const struct dte_source_kind *sk,
 	rc.seed = seed;
 	rc.dist = xcalloc(o->n, sizeof *rc.dist);
 	rc.infeasible = xcalloc(o->n, sizeof *rc.infeasible);
-	rc2 = parallel_for(o->n, dte_threads(o->threads), reach_task, &rc, stop, err);
+	rc2 = parallel_for(o->n, dte_threads(o->threads), reach_task, &rc, err);
 	if (rc2 != 0) {
 		free(rc.dist);
 		free(rc.infeasible);

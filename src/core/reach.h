@@ -39,12 +39,11 @@ struct reach_sum {
 };
 
 /*
- * Runs the futures. stop (may be NULL) is polled between futures ("interrupted").
- * Refuses arrive >= soc, a start above 100 %, and n < 1.
+ * Runs the futures; ev_cancelled() (cancel.h) is checked between futures
+ * ("interrupted"). Refuses arrive >= soc, a start above 100 %, and n < 1.
  */
 int dte_reach(const struct dte_conf *c, const struct dte_source_kind *sk,
-    const struct reach_opts *o, uint64_t seed, struct reach_sum *out, volatile int *stop,
-    struct ev_err *err);
+    const struct reach_opts *o, uint64_t seed, struct reach_sum *out, struct ev_err *err);
 void reach_sum_free(struct reach_sum *s);
 
 /* P(reach >= d) and its 95 % Wilson score interval. */

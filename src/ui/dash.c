@@ -14,6 +14,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cancel.h"
 #include "dash.h"
 #include "dashframe.h"
 
@@ -22,13 +23,12 @@
 
 int (*dash_plot_hook)(struct session *s, const struct ev_run *run);
 
-static volatile sig_atomic_t stop_flag;
-
+/* Ctrl-C or SIGTERM closes the dashboard (and stops a plot it is making). */
 static void
 on_stop(int sig)
 {
 	(void)sig;
-	stop_flag = 1;
+	ev_cancel();
 }
 
 enum { C_TITLE = 1, C_TRUE, C_EST, C_GOOD, C_BAD, C_REGEN, C_DIM };
@@ -352,7 +352,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 	}
 	memset(&sa, 0, sizeof sa);
 	sa.sa_handler = on_stop;
-	stop_flag = 0;
+	ev_cancel_reset();
 	sigaction(SIGINT, &sa, &old_int);
 	sigaction(SIGTERM, &sa, &old_term);
 	last = now_s();
@@ -366,7 +366,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 		t = now_s();
 		dash_model_advance(&m, t - last);
 		last = t;
-		if (stop_flag)
+		if (ev_cancelled())
 			break;
 		if (ch == ERR || ch == KEY_RESIZE)
 			continue;
@@ -415,7 +415,6 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
 	sigaction(SIGWINCH, &old_winch, NULL);
-	if (stop_flag && s->interrupted)
-		*s->interrupted = 0;
+	ev_cancel_reset();	/* the stop closed the dashboard; the session goes on */
 	return 0;
 }

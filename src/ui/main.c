@@ -149,8 +149,6 @@ main(int argc, char **argv)
 	sess_init(&s);
 	s.quiet = quiet;
 	repl_signals();
-	s.interrupted = &repl_sigint;
-	ev_cancel_watch(&repl_sigint);	/* long core loops stop on Ctrl-C too */
 
 	if (!noinit) {
 		char *init = startup_path();

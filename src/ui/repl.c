@@ -17,13 +17,13 @@
 #include <readline/readline.h>
 
 #include "config.h"
-#include "fileio.h"
+#include "cancel.h"
 #include "cmd.h"
+#include "fileio.h"
 #include "lex.h"
 #include "repl.h"
 #include "script.h"
 
-volatile sig_atomic_t repl_sigint;
 volatile sig_atomic_t repl_sigterm;
 static volatile sig_atomic_t got_winch;
 
@@ -37,14 +37,14 @@ on_term(int sig)
 {
 	ev_atomic_cleanup();
 	repl_sigterm = sig;
-	repl_sigint = 1;
+	ev_cancel();
 }
 
 static void
 on_sigint(int sig)
 {
 	(void)sig;
-	repl_sigint = 1;
+	ev_cancel();
 }
 
 static void
@@ -459,8 +459,8 @@ read_line(const char *prompt)
 				got_winch = 0;
 				rl_resize_terminal();
 			}
-			if (repl_sigint) {
-				repl_sigint = 0;
+			if (ev_cancelled()) {
+				ev_cancel_reset();
 				rl_free_line_state();
 				rl_callback_sigcleanup();
 				rl_crlf();
@@ -520,10 +520,10 @@ repl_run(struct session *s)
 		free(line);
 		if (logical.s[strspn(logical.s, " \t")] != '\0') {
 			add_history(logical.s);
-			repl_sigint = 0;
+			ev_cancel_reset();
 			s->line++;
 			script_run_line(s, logical.s);
-			repl_sigint = 0;
+			ev_cancel_reset();
 			fflush(stdout);
 		}
 		logical.n = 0;

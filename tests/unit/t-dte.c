@@ -344,9 +344,9 @@ main(void)
 	r1 = run_new("dtestudy", "t");
 	r2 = run_new("dtestudy", "t");
 	o.threads = 1;
-	ok(dte_study(&c, &sk, &m, &o, 9, 24, r1, NULL, &err) == 0, "study, 1 thread");
+	ok(dte_study(&c, &sk, &m, &o, 9, 24, r1, &err) == 0, "study, 1 thread");
 	o.threads = 2;
-	ok(dte_study(&c, &sk, &m, &o, 9, 24, r2, NULL, &err) == 0, "study, 2 threads");
+	ok(dte_study(&c, &sk, &m, &o, 9, 24, r2, &err) == 0, "study, 2 threads");
 	ok(r1->nsc > 30 && same_runs(r1, r2), "study: bit-identical results for 1 and 2 threads");
 	ok(run_get(r1, "keyon_abs_err_regr_km")->v < run_get(r1, "keyon_abs_err_blend_km")->v,
 	    "regression beats the blend at key-on (%.1f vs %.1f km)",
@@ -362,7 +362,7 @@ main(void)
 	    "history round-trips exactly");
 	run_free(r2);
 	r2 = run_new("dtestudy", "t");
-	ok(dte_study(&c, &sk, &m2, &o, 9, 24, r2, NULL, &err) == 0 && same_runs(r1, r2),
+	ok(dte_study(&c, &sk, &m2, &o, 9, 24, r2, &err) == 0 && same_runs(r1, r2),
 	    "a loaded model gives the identical study");
 	remove(path);
 	free(path);

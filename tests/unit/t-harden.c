@@ -4,6 +4,7 @@
  */
 #include <math.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 #include "cancel.h"
 #include "course.h"
 #include "fileio.h"
+#include "pool.h"
 #include "results.h"
 #include "tap.h"
 #include "trace.h"
@@ -122,18 +124,44 @@ test_read_cap(void)
 	unlink(path);
 }
 
+/* Counts the tasks run, and asks for cancellation at index 3. */
+static int
+count_task(void *ctx, int worker, size_t index, struct ev_err *err)
+{
+	atomic_int *ran = ctx;
+
+	(void)worker;
+	(void)err;
+	atomic_fetch_add(ran, 1);
+	if (index == 3)
+		ev_cancel();
+	return 0;
+}
+
 static void
 test_cancel(void)
 {
-	static volatile sig_atomic_t flag;
+	struct ev_err err;
+	atomic_int ran;
 
-	ok(!ev_cancelled(), "nothing watched: not cancelled");
-	ev_cancel_watch(&flag);
-	ok(!ev_cancelled(), "flag clear: not cancelled");
-	flag = 1;
-	ok(ev_cancelled(), "flag set: cancelled");
-	ev_cancel_watch(NULL);
-	ok(!ev_cancelled(), "unwatched again");
+	ok(!ev_cancelled(), "cancel: not cancelled at the start");
+	ev_cancel();
+	ok(ev_cancelled(), "cancel: cancelled once asked");
+	ev_cancel_reset();
+	ok(!ev_cancelled(), "cancel: clear again after the reset");
+	atomic_init(&ran, 0);
+	ok(parallel_for(1000, 1, count_task, &ran, &err) == -1 &&
+	    strcmp(err.msg, "interrupted") == 0, "cancel: the pool stops with \"interrupted\"");
+	ok(atomic_load(&ran) == 4, "cancel: one worker runs no task after the request (%d ran)",
+	    atomic_load(&ran));
+	ev_cancel_reset();
+	atomic_init(&ran, 0);
+	ok(parallel_for(1000, 2, count_task, &ran, &err) == -1 && atomic_load(&ran) < 1000,
+	    "cancel: two workers stop early too (%d of 1000 ran)", atomic_load(&ran));
+	ev_cancel_reset();
+	atomic_init(&ran, 0);
+	ok(parallel_for(3, 2, count_task, &ran, &err) == 0 && atomic_load(&ran) == 3,
+	    "cancel: an uncancelled loop runs every task");
 }
 
 int

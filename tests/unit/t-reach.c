@@ -43,7 +43,7 @@ deterministic(void)
 	o.max_dist = 1e7;
 	o.n = 20;
 	o.threads = 2;
-	ok(dte_reach(&c, &ck, &o, 7, &s, NULL, &err) == 0, "20 constant-speed futures");
+	ok(dte_reach(&c, &ck, &o, 7, &s, &err) == 0, "20 constant-speed futures");
 	q_s = reach_charge_soc(&c.veh, 0.90);
 	q_x = reach_charge_soc(&c.veh, 0.15);
 	near_rel(ev_pack_energy(&c.veh, c.veh.soc_min, q_s), 0.9 * ev_pack_energy(&c.veh,
@@ -61,7 +61,7 @@ deterministic(void)
 	reach_sum_free(&s);
 	/* The arrival level must be below the start. */
 	o.arrive = 90;
-	ok(dte_reach(&c, &ck, &o, 7, &s, NULL, &err) != 0, "arrive >= soc refused: %s", err.msg);
+	ok(dte_reach(&c, &ck, &o, 7, &s, &err) != 0, "arrive >= soc refused: %s", err.msg);
 	ev_vehicle_free(&c.veh);
 	params_free(&p);
 }
@@ -108,9 +108,9 @@ stochastic(void)
 	o.max_dist = 1e7;
 	o.n = 60;
 	o.threads = 1;
-	ok(dte_reach(&c, &sk, &o, 42, &s1, NULL, &err) == 0, "60 futures, 1 thread");
+	ok(dte_reach(&c, &sk, &o, 42, &s1, &err) == 0, "60 futures, 1 thread");
 	o.threads = 2;
-	ok(dte_reach(&c, &sk, &o, 42, &s2, NULL, &err) == 0, "the same on 2 threads");
+	ok(dte_reach(&c, &sk, &o, 42, &s2, &err) == 0, "the same on 2 threads");
 	for (i = 0; i < s1.n; i++)
 		same &= memcmp(&s1.dist[i], &s2.dist[i], sizeof(double)) == 0;
 	ok(same, "identical reaches (bit for bit) on 1 and 2 threads");
@@ -132,7 +132,7 @@ stochastic(void)
 	reach_sum_free(&s1);
 	reach_sum_free(&s2);
 	/* A different seed gives different futures. */
-	ok(dte_reach(&c, &sk, &o, 43, &s2, NULL, &err) == 0 && s2.p50 != p50,
+	ok(dte_reach(&c, &sk, &o, 43, &s2, &err) == 0 && s2.p50 != p50,
 	    "another seed, other futures");
 	reach_sum_free(&s2);
 	dte_cyclemix_free(&mix);
