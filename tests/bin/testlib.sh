@@ -27,5 +27,10 @@ near() {
 	if awk -v g="$1" -v w="$2" -v t="$3" 'BEGIN { d = g - w; if (d < 0) d = -d; exit !(g != "" && d <= t) }'; then
 		echo "ok $n - $4"; else echo "not ok $n - $4"; echo "#   got $1, want $2 +- $3"; fails=$((fails + 1)); fi
 }
+# skip DESCRIPTION REASON: a check that cannot run here reports SKIP, never a pass
+skip() {
+	n=$((n + 1))
+	echo "ok $n - $1 # SKIP $2"
+}
 evb() { "$EVBENCH" -n -q "$@"; }
 done_testing() { echo "1..$n"; [ $fails -eq 0 ]; }

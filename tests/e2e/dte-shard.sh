@@ -85,7 +85,7 @@ if command -v tmux > /dev/null && [ -z "${VALGRIND:-}" ]; then
 	T send-keys -t evb "$pre; dte load m.dte" Enter
 	wait_for "loaded m.dte"
 	T send-keys -t evb "dte study 1000000 seed=1" Enter
-	sleep 1
+	wait_for "dte study 1000000" && wait_busy
 	T send-keys -t evb C-c
 	wait_for "interrupted"; ok "Ctrl-C stops a long dte study"
 	T send-keys -t evb "dte study 4 seed=1 as after; result discharges from after" Enter
@@ -93,5 +93,7 @@ if command -v tmux > /dev/null && [ -z "${VALGRIND:-}" ]; then
 	T capture-pane -p -t evb | grep -q "no trained model"
 	[ $? -ne 0 ]; ok "the model was kept (no retraining after Ctrl-C)"
 	T kill-server 2> /dev/null
+else
+	skip "Ctrl-C at the prompt during a long study" "needs tmux and a native binary"
 fi
 done_testing

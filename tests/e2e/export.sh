@@ -49,6 +49,8 @@ if [ "$(id -u)" != 0 ]; then
 	contains "$out" "Permission denied" "unwritable folder: message"
 	same "$(cat ro/keep.csv)" "KEEP" "unwritable folder: existing file untouched"
 	chmod 755 ro
+else
+	skip "unwritable folder refused" "root writes into any folder"
 fi
 # /proc refuses new files even to root: the existing /proc/version stays as it is.
 if [ -r /proc/version ]; then
@@ -57,6 +59,8 @@ if [ -r /proc/version ]; then
 	same "$rc" 1 "folder refusing new files: exit 1"
 	contains "$out" "-e:1: export: /proc/version: " "folder refusing new files: message names the file"
 	same "$(cat /proc/version)" "$before" "folder refusing new files: existing file untouched"
+else
+	skip "folder refusing new files" "no /proc/version"
 fi
 same "$(ls | grep -c '\.tmp\.')" "0" "no temporary files left"
 same "$(evb -e 'export x.csv' 2>&1)" "-e:1: export: no run yet to export (import FILE.csv loads one)" "export with no run"

@@ -70,6 +70,8 @@ cmp -s man-pars.txt gen-pars.txt; ok "man page PARAMETERS match the registry (ru
 if command -v mandoc > /dev/null; then
 	mandoc -Tlint -Wwarning "$page" > lint.txt 2>&1
 	same "$(grep -v 'STYLE' lint.txt | grep -v 'mdoc date' | head -5)" "" "man page lints clean"
+else
+	skip "man page lints clean" "mandoc not installed"
 fi
 
 # startup file and -n

@@ -56,7 +56,7 @@ if command -v tmux > /dev/null; then
 	wait_for "evbench>"; ok "prompt appears"
 	T send-keys -t evb 'course flat 5' Enter 'run constspeed 50 km/h as first' Enter
 	T send-keys -t evb 'course flat 100000' Enter 'run constspeed 100 km/h as second' Enter
-	sleep 1
+	wait_for "as second" && wait_busy
 	T send-keys -t evb C-c
 	wait_for "run: interrupted"; ok "prompt: Ctrl-C stops a long run"
 	T send-keys -t evb 'runs' Enter 'echo still-here' Enter
@@ -65,7 +65,9 @@ if command -v tmux > /dev/null; then
 	T capture-pane -p -t evb | grep -q 'second.*constspeed'; [ $? -ne 0 ]
 	ok "prompt: the interrupted run was not stored"
 	T send-keys -t evb 'quit' Enter
-	sleep 0.3
+	wait_gone
 	T kill-server 2> /dev/null
+else
+	skip "Ctrl-C at the prompt" "tmux not installed"
 fi
 done_testing
