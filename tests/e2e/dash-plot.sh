@@ -18,7 +18,8 @@ T send-keys -t dp ' '
 wait_for "[paused]" 20
 T send-keys -t dp 'p'
 wait_for "sent the series to gnuplot" 100; ok "p reports the plot as sent"
-png_ok "$TESTTMP/dashplots/dash-dte.png" 640 400; ok "p wrote plot.dir/dash-dte.png"
+# gnuplot writes the file after the message: wait for a whole PNG
+wait_until 'png_ok "$TESTTMP/dashplots/dash-dte.png" 640 400' 50; ok "p wrote plot.dir/dash-dte.png"
 ! screen | grep -q "wrote "; ok "nothing printed over the dashboard"
 T send-keys -t dp 'q'
 wait_for "evbench>" 50; ok "q returns to the prompt"

@@ -21,11 +21,11 @@ wait_for "[paused]" 20; ok "space pauses"
 d1=$(field distance); sleep 0.5; d2=$(field distance)
 same "$d1" "$d2" "paused: the distance does not move"
 T send-keys -t dash 'N'
-sleep 0.3
+wait_until '[ "$(field distance)" != "$d2" ]' 20
 d3=$(field distance)
 awk -v a="$d2" -v b="$d3" 'BEGIN { exit !(b - a >= 0.99 && b - a < 1.5) }'; ok "N steps one kilometre ($d2 -> $d3)"
 T send-keys -t dash 'n'
-sleep 0.3
+wait_until '[ "$(field distance)" != "$d3" ]' 20
 d4=$(field distance)
 awk -v a="$d3" -v b="$d4" 'BEGIN { exit !(b > a && b - a < 0.15) }'; ok "n steps one sample ($d3 -> $d4)"
 T send-keys -t dash '+'
@@ -34,7 +34,8 @@ T send-keys -t dash '?'
 wait_for "back to the prompt" 20; ok "? shows the key help"
 T send-keys -t dash '?'
 T resize-window -t dash -x 100 -y 30
-sleep 0.4
+# redrawn for the new size: a line wider than the old 80 columns
+wait_until 'screen | grep -q "^.\{81\}"' 20
 screen | grep -qF "evbench live DTE"; ok "survives a resize to 100x30"
 T resize-window -t dash -x 60 -y 15
 wait_for "terminal too small" 20; ok "says when the terminal is too small"
@@ -43,10 +44,9 @@ wait_for "true DTE" 20; ok "redraws when large enough again"
 T send-keys -t dash 'q'
 wait_for "evbench>" 30; ok "q returns to the prompt"
 T send-keys -t dash 'result distance_km' Enter
-sleep 0.3
-screen | grep -qE '^[0-9]+\.[0-9]+$'; ok "the discharge is kept as a run"
+wait_until "screen | grep -qE '^[0-9]+\.[0-9]+\$'" 30; ok "the discharge is kept as a run"
 T send-keys -t dash 'quit' Enter
-sleep 0.3
+wait_gone
 T kill-server 2> /dev/null
 # run ... live: a Part I run replayed the same way.
 T new-session -d -s dash -x 80 -y 24 "env TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q"
@@ -58,7 +58,7 @@ screen | grep -q "motor current"; ok "shows the motor current"
 T send-keys -t dash 'q'
 wait_for "evbench>" 30; ok "q returns to the prompt"
 T send-keys -t dash 'quit' Enter
-sleep 0.3
+wait_gone
 T kill-server 2> /dev/null
 out=$(evb -e 'run fullthrottle live' 2>&1 < /dev/null)
 contains "$out" "the live view needs a terminal" "run ... live refuses without a terminal"

@@ -18,13 +18,14 @@ T send-keys -t evb 'set mass -1' Enter
 wait_for "error: set: mass: -1 kg is out of range"; ok "an error is printed"
 T send-keys -t evb 'echo still-here' Enter
 wait_for "still-here"; ok "the session goes on after an error"
+np=$(prompts)
 T send-keys -t evb 'echo half-typed' C-c
-sleep 0.3
+wait_prompt "$np"
 T send-keys -t evb 'echo after-ctrl-c' Enter
 wait_for "after-ctrl-c"; ok "Ctrl-C abandons the line and keeps the session"
 screen | grep -q '^half-typed'; [ $? -ne 0 ]; ok "the abandoned line did not run"
 T send-keys -t evb 'quit' Enter
-i=0; while T has-session -t evb 2> /dev/null && [ $i -lt 30 ]; do sleep 0.1; i=$((i + 1)); done
+wait_gone
 T has-session -t evb 2> /dev/null; [ $? -ne 0 ]; ok "quit leaves"
 hist="$XDG_STATE_HOME/evbench/history"
 grep -q '^echo still-here$' "$hist"; ok "history written to \$XDG_STATE_HOME/evbench/history"
