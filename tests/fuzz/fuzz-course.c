@@ -12,7 +12,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct course c;
 	struct ev_err err;
 
-	if (course_parse_csv((const char *)data, size, "fuzz.csv", &c, &err) == 0) {
+	if (fuzz_tell(course_parse_csv((const char *)data, size, "fuzz.csv", &c, &err),
+	    &err) == 0) {
 		fuzz_check_course(&c);
 		course_free(&c);
 	}

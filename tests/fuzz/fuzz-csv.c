@@ -12,7 +12,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct ev_err err;
 	size_t i;
 
-	if (ev_csv_parse((const char *)data, size, "fuzz.csv", &c, &err) == 0) {
+	if (fuzz_tell(ev_csv_parse((const char *)data, size, "fuzz.csv", &c, &err), &err) == 0) {
 		for (i = 0; i < c.nrows * (size_t)c.ncols; i++)
 			if (!isfinite(c.data[i]))
 				abort();

@@ -30,7 +30,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
 	snprintf(path2, sizeof path2, "/proc/self/fd/%d", fd2);
 	memset(&m, 0, sizeof m);
-	if (dte_model_load(&m, path, &err) == 0) {
+	if (fuzz_tell(dte_model_load(&m, path, &err), &err) == 0) {
 		for (i = 0; i < DTE_NX; i++)
 			if (!isfinite(m.fit.beta[i]))
 				abort();

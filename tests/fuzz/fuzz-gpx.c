@@ -17,7 +17,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	memcpy(s, data, size);
 	s[size] = '\0';
-	if (course_parse_gpx(s, size, "fuzz.gpx", &c, &err) == 0) {
+	if (fuzz_tell(course_parse_gpx(s, size, "fuzz.gpx", &c, &err), &err) == 0) {
 		fuzz_check_course(&c);
 		course_free(&c);
 	}

@@ -17,7 +17,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	memcpy(s, data, size);
 	s[size] = '\0';
 	(void)lex_continues(s);
-	if (lex_split(s, &l, &err) == 0) {
+	if (fuzz_tell(lex_split(s, &l, &err), &err) == 0) {
 		/* Re-quoted text must tokenize back to the same words. */
 		for (i = 0; i < l.ncmds; i++) {
 			struct lex_line back;

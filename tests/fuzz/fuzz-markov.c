@@ -22,6 +22,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	memcpy(s, data, size);
 	s[size] = '\0';
 	m = markov_parse(s, "fuzz.model", &err);
+	fuzz_tell(m == NULL, &err);
 	if (m != NULL) {
 		struct markov_gen_opts o;
 		struct markov_gen *g;

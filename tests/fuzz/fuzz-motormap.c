@@ -22,7 +22,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	struct ev_err err;
 	size_t i, j;
 
-	if (ev_motor_map_parse((const char *)data, size, "fuzz.csv", &m, &err) == 0) {
+	if (fuzz_tell(ev_motor_map_parse((const char *)data, size, "fuzz.csv", &m, &err),
+	    &err) == 0) {
 		if (m.nt < 2 || m.nw < 2)
 			abort();
 		/* Grid points, cell midpoints and points outside the table. */

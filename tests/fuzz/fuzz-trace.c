@@ -19,7 +19,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	trace_opts_default(&o);
 	/* Traces with a unit-less speed column use the markov.speed_unit factor. */
 	o.speed_factor = size > 0 && (data[0] & 1) ? 1 / 3.6 : 0;
-	if (trace_parse((const char *)data, size, "fuzz.csv", &o, &ts, &rep, &err) == 0) {
+	if (fuzz_tell(trace_parse((const char *)data, size, "fuzz.csv", &o, &ts, &rep, &err),
+	    &err) == 0) {
 		/* Every piece is at least two samples of finite speeds >= 0. */
 		for (i = 0; i < ts.n; i++) {
 			if (ts.p[i].n < 2)

@@ -31,7 +31,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		if (units_parse(s, unit, (enum ev_quantity)q, NULL, &v, &err) == 0 && !isfinite(v))
 			abort();
 	id = size ? data[0] % P__COUNT : 0;
-	if (params_set(&p, id, s, unit, &err) == 0 &&
+	if (fuzz_tell(params_set(&p, id, s, unit, &err), &err) == 0 &&
 	    (param_table[id].type == PT_REAL || param_table[id].type == PT_INT) &&
 	    !isfinite(p.v[id]))
 		abort();
