@@ -1,7 +1,9 @@
 # End-to-end tests of discharge and dte: errcurve, seeds, save/load, threads, errors.
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
-pre="vehicle use sedan-ev; set dte.source cycles; set dte.cycle_dir $srcdir/tests/data/dte"
+# A cycle mix of three of the shipped cycles (the mix takes every one it finds).
+mkdir cycles3 && for c in udds hwfet us06; do ln -s "$srcdir/data/cycles/$c.csv" cycles3/; done
+pre="vehicle use sedan-ev; set dte.source cycles; set dte.cycle_dir $TESTTMP/cycles3"
 
 near "$(evb -e "dte errcurve; result e_dte_at_minus30_pct" | tail -n 1)" 42.857142857 1e-6 "eq. 7.15 at -30 %"
 near "$(evb -e "dte errcurve; result e_dte_at_plus30_pct" | tail -n 1)" -23.076923077 1e-6 "eq. 7.15 at +30 %"

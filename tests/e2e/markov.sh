@@ -1,8 +1,8 @@
 # End-to-end tests of the Markov generator: markov build/show/save/load/thesis/compare/
-# write and generate, with the cycles in tests/data/markov (not the data folder).
+# write and generate, with named cycles of the data folder.
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
-d="$srcdir/tests/data/markov"
+d="$srcdir/data/cycles"
 B="markov build $d/udds.csv $d/hwfet.csv $d/us06.csv"
 
 out=$(evb -e "$B; markov show; result matrices")

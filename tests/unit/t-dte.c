@@ -281,7 +281,7 @@ main(void)
 		static const int cls[3] = { DTE_CITY, DTE_HIGHWAY, DTE_AGGRESSIVE };
 
 		for (j = 0; j < 3; j++) {
-			path = xasprintf("%s/tests/data/dte/%s.csv", src, nm[j]);
+			path = xasprintf("%s/data/cycles/%s.csv", src, nm[j]);
 			ok(dte_cyclemix_add(&mix, path, nm[j], cls[j], &err) == 0, "load %s", nm[j]);
 			free(path);
 		}

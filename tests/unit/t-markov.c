@@ -137,7 +137,7 @@ real_model(void)
 	trace_opts_default(&to);
 	for (i = 0; i < 5; i++) {
 		struct trace_report rep = { 0 };
-		char *p = xasprintf("%s/tests/data/markov/%s", srcdir ? srcdir : ".", files[i]);
+		char *p = xasprintf("%s/data/cycles/%s", srcdir ? srcdir : ".", files[i]);
 
 		if (trace_load(p, &to, &ts, &rep, &err) != 0) {
 			printf("# %s\n", err.msg);
