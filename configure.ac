@@ -58,5 +58,10 @@ AC_ARG_ENABLE([sanitizers],
     [SAN_CFLAGS="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"])])
 AC_SUBST([SAN_CFLAGS])
 
+# gcov line coverage (CI's coverage step); unoptimised so lines map to code.
+AC_ARG_ENABLE([coverage],
+  [AS_HELP_STRING([--enable-coverage], [build with gcov instrumentation (--coverage -O0)])],
+  [AS_IF([test "x$enableval" = xyes], [SAN_CFLAGS="$SAN_CFLAGS --coverage -O0"])])
+
 AC_CONFIG_FILES([Makefile])
 AC_OUTPUT
