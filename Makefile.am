@@ -21,7 +21,7 @@ UNIT_TESTS =
 CORE_LDADD = src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
 EXTRA_DIST = README.md COPYING scripts data tests/scripts tests/e2e tests/bin \
-	tests/bad-input man/evbench.1 docs
+	tests/bad-input tests/security man/evbench.1 docs
 CLEANFILES =
 
 include mk/base.am
@@ -32,6 +32,8 @@ include mk/plot.am
 include mk/dash.am
 include mk/bench.am
 include mk/fuzz.am
+include mk/lap.am
+include mk/security.am
 
 dist_man_MANS = man/evbench.1
 
@@ -40,12 +42,13 @@ dist_man_MANS = man/evbench.1
 # runs a subset. The tests:
 #  - unit programs (TAP), listed in UNIT_TESTS by the mk/*.am fragments;
 #  - every tests/scripts/*.evb (self-checking scripts), every tests/bad-input/*.evb
-#    (one test per case of the catalogue) and every tests/e2e/*.sh, found by GNU
+#    (one test per case of the catalogue), every tests/e2e/*.sh and tests/security/*.sh
+#    (attacks that must fail), found by GNU
 #    make's $(wildcard): a new file there runs with no registration step.
 # Each runs under tests/bin/test-env (a scratch folder of its own; output made TAP,
 # exit 77 a SKIP). check-local then adds up the results into the closing line
 # "N passed, N failed, N skipped" (also tests/summary.txt).
-TEST_GLOBS = tests/scripts/*.evb tests/bad-input/*.evb tests/e2e/*.sh
+TEST_GLOBS = tests/scripts/*.evb tests/bad-input/*.evb tests/e2e/*.sh tests/security/*.sh
 FOUND_TESTS = @GLOB_TESTS@
 TESTS = $(UNIT_TESTS) $(FOUND_TESTS)
 TEST_EXTENSIONS = .evb .sh

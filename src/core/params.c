@@ -1,10 +1,12 @@
 /* The parameter registry: table, validation, formatting. */
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "curve.h"
+#include "lex.h"
 #include "params.h"
 #include "xalloc.h"
 
@@ -192,6 +194,30 @@ params_set_si(struct ev_params *p, int id, double si, struct ev_err *err)
 }
 
 int
+params_plot_size(const char *v, int *w, int *h, struct ev_err *err)
+{
+	char *end;
+	long a, b;
+
+	a = strtol(v, &end, 10);
+	if (end != v && isdigit((unsigned char)*v) && (*end == 'x' || *end == 'X')) {
+		const char *q = end + 1;
+
+		b = strtol(q, &end, 10);
+		if (end != q && isdigit((unsigned char)*q) && *end == '\0' && a >= 100 &&
+		    a <= 10000 && b >= 100 && b <= 10000) {
+			if (w != NULL)
+				*w = (int)a;
+			if (h != NULL)
+				*h = (int)b;
+			return 0;
+		}
+	}
+	return ev_err_set(err, "plot.size: expected WIDTHxHEIGHT in pixels, each 100 to 10000 "
+	    "(e.g. 900x600), got \"%s\"", v);
+}
+
+int
 params_set(struct ev_params *p, int id, const char *value, const char *unit,
     struct ev_err *err)
 {
@@ -205,6 +231,8 @@ params_set(struct ev_params *p, int id, const char *value, const char *unit,
 	case PT_STRING:
 		if (unit != NULL)
 			return ev_err_set(err, "%s: expected one word (quote text with spaces)", d->name);
+		if (id == P_PLOT_SIZE && params_plot_size(value, NULL, NULL, err) != 0)
+			return -1;
 		free(p->s[id]);
 		p->s[id] = xstrdup(value);
 		return 0;
@@ -264,12 +292,12 @@ params_format(const struct ev_params *p, int id, char *buf, size_t n)
 	switch (d->type) {
 	case PT_STRING:
 	case PT_CURVE:
-		if (p->s[id] == NULL || p->s[id][0] == '\0')
-			snprintf(buf, n, "\"\"");
-		else if (strpbrk(p->s[id], " \t;#\"\\"))
-			snprintf(buf, n, "\"%s\"", p->s[id]);
-		else
-			snprintf(buf, n, "%s", p->s[id]);
+		{
+			char *q = params_format_alloc(p, id, 0);
+
+			snprintf(buf, n, "%s", q);
+			free(q);
+		}
 		return;
 	case PT_CHOICE:
 		if (params_choice(id, (int)p->v[id], num, sizeof num) == NULL)
@@ -285,6 +313,23 @@ params_format(const struct ev_params *p, int id, char *buf, size_t n)
 		snprintf(buf, n, "%s%s%s", num, d->unit[0] ? " " : "", d->unit);
 		return;
 	}
+}
+
+char *
+params_format_alloc(const struct ev_params *p, int id, int exact)
+{
+	char buf[128];
+
+	if (param_table[id].type == PT_STRING || param_table[id].type == PT_CURVE) {
+		if (p->s[id] == NULL || p->s[id][0] == '\0')
+			return xstrdup("\"\"");
+		return lex_quote(p->s[id]);
+	}
+	if (exact)
+		params_format_exact(p, id, buf, sizeof buf);
+	else
+		params_format(p, id, buf, sizeof buf);
+	return xstrdup(buf);
 }
 
 /* The SI unit (factor 1, offset 0) of quantity q. */

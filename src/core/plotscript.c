@@ -1,26 +1,89 @@
 /* gnuplot script writing: datablocks, labels, series plots and the figure recipes. */
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "plotscript.h"
+#include "plotscript-lap.h"
 
+/*
+ * The one place a string becomes gnuplot text. gnuplot substitutes `command`
+ * inside double-quoted strings (and runs it); inside single quotes nothing is
+ * substituted and the only escape is '' for a quote, so every string is written
+ * single-quoted. A line break would end the command, so control bytes (C0 and DEL)
+ * become spaces: a label is still readable and no text can reach the next line.
+ */
 void
 ps_quote(struct ev_strbuf *b, const char *s)
 {
-	sb_append(b, "\"", 1);
+	sb_append(b, "'", 1);
 	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			sb_printf(b, "\\%c", *s);
-		else if (*s == '\n')
-			sb_append(b, "\\n", 2);
-		else if (*s == '\t' || *s == '\r')
+		unsigned char c = (unsigned char)*s;
+
+		if (c == '\'')
+			sb_append(b, "''", 2);
+		else if (c < 0x20 || c == 0x7f)
 			sb_append(b, " ", 1);
 		else
 			sb_append(b, s, 1);
 	}
-	sb_append(b, "\"", 1);
+	sb_append(b, "'", 1);
+}
+
+int
+ps_has_ctrl(const char *s)
+{
+	for (; *s; s++)
+		if ((unsigned char)*s < 0x20 || (unsigned char)*s == 0x7f)
+			return 1;
+	return 0;
+}
+
+int
+ps_file_complete(const char *path, const char *ext, struct ev_err *err)
+{
+	static const unsigned char iend[12] = { 0, 0, 0, 0, 'I', 'E', 'N', 'D',
+		0xae, 0x42, 0x60, 0x82 };
+	unsigned char tail[1025];
+	size_t n;
+	long size;
+	FILE *f = fopen(path, "rb");
+	int ok;
+
+	if (f == NULL)
+		return ev_err_set(err, "gnuplot wrote nothing (%s)", strerror(errno));
+	if (fseek(f, 0, SEEK_END) != 0 || (size = ftell(f)) < 0) {
+		fclose(f);
+		return ev_err_set(err, "cannot read back the plot");
+	}
+	if (size == 0) {
+		fclose(f);
+		return ev_err_set(err, "gnuplot wrote nothing");
+	}
+	n = size > 1024 ? 1024 : (size_t)size;
+	fseek(f, size - (long)n, SEEK_SET);
+	n = fread(tail, 1, n, f);
+	fclose(f);
+	tail[n] = '\0';
+	if (strcmp(ext, ".png") == 0)
+		ok = n >= 12 && memcmp(tail + n - 12, iend, 12) == 0;
+	else if (strcmp(ext, ".svg") == 0) {
+		while (n > 0 && (tail[n - 1] == '\n' || tail[n - 1] == '\r' ||
+		    tail[n - 1] == ' '))
+			tail[--n] = '\0';
+		ok = n >= 6 && memcmp(tail + n - 6, "</svg>", 6) == 0;
+	} else if (strcmp(ext, ".pdf") == 0) {
+		size_t i;
+
+		for (ok = 0, i = 0; i + 5 <= n && !ok; i++)
+			ok = memcmp(tail + i, "%%EOF", 5) == 0;
+	} else
+		ok = 1;
+	return ok ? 0 : ev_err_set(err, "the %s file gnuplot wrote is truncated (no %s); "
+	    "disk full or file size limit?", ext + 1, strcmp(ext, ".png") == 0 ? "IEND chunk" :
+	    strcmp(ext, ".svg") == 0 ? "</svg>" : "%%EOF");
 }
 
 char *
@@ -793,6 +856,18 @@ const struct ps_recipe ps_recipes[] = {
 	    "dtestudy", "dte study 200", rec_keyon },
 	{ "errcurve", "DTE error vs error in the future average power (eq. 7.15)",
 	    "errcurve", "dte errcurve", rec_errcurve },
+	/* issue 20 (plotscript-dtex.c) */
+	{ "vstar", "energy per km vs speed at four loads (Fig. 7.5); v* and range vs auxiliary load",
+	    "vstar", "vstar", ps_rec_vstar },
+	{ "reach", "probability of arriving against distance, with its 95 % interval",
+	    "reach", "reach 100 km", ps_rec_reach },
+	/* lap (issue 19) */
+	{ "lap", "lap speed and corner limit vs distance, with the elevation (Fig. 4.2)",
+	    "lap", "lap", ps_rec_lap },
+	{ "course", "course elevation and corner speed limit vs distance",
+	    "course", "course show", ps_rec_course },
+	{ "budget", "lap time vs energy budget, single and per-sector power caps",
+	    "budget", "strategy curve 6 12 1", ps_rec_budget },
 };
 const size_t ps_nrecipes = sizeof ps_recipes / sizeof ps_recipes[0];
 
