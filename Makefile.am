@@ -3,9 +3,8 @@
 ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(srcdir)/src/core -I$(srcdir)/src/cmd -I$(srcdir)/src/ui \
-	-DEVBENCH_SRCDATADIR='"$(abs_top_srcdir)/data"' \
 	-DEVBENCH_PKGDATADIR='"$(pkgdatadir)"' -D_GNU_SOURCE
-AM_CFLAGS = -std=gnu11 -pthread $(WARN_CFLAGS) $(SAN_CFLAGS)
+AM_CFLAGS = -std=gnu11 -pthread $(WARN_CFLAGS) $(SAN_CFLAGS) $(PREFIX_MAP_CFLAGS)
 AM_LDFLAGS = -pthread $(SAN_CFLAGS)
 
 noinst_LIBRARIES = src/core/libevcore.a
@@ -20,7 +19,7 @@ check_PROGRAMS =
 UNIT_TESTS =
 CORE_LDADD = src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
-EXTRA_DIST = README.md COPYING scripts data tests/scripts tests/e2e tests/bin \
+EXTRA_DIST = README.md COPYING scripts tests/scripts tests/e2e tests/bin \
 	tests/bad-input tests/security man/evbench.1 docs
 CLEANFILES =
 
@@ -69,13 +68,33 @@ AM_TESTS_ENVIRONMENT = srcdir='$(abs_srcdir)' builddir='$(abs_builddir)'; export
 check-local: check-TESTS
 	@$(SHELL) $(srcdir)/tests/bin/summary $(TEST_LOGS:.log=.trs)
 
-# Shipped data (presets, cycles, courses) is installed under $(pkgdatadir).
-install-data-local:
-	$(MKDIR_P) '$(DESTDIR)$(pkgdatadir)'
-	cp -R $(srcdir)/data/. '$(DESTDIR)$(pkgdatadir)/'
-	chmod -R u+w '$(DESTDIR)$(pkgdatadir)'
-uninstall-local:
-	rm -rf '$(DESTDIR)$(pkgdatadir)'
+# Shipped data (presets, cycles, courses, logs) is installed under $(pkgdatadir) by
+# automake's data primaries, so make uninstall removes exactly those files. Each
+# folder's files are found by glob (a file added to data/ needs no line here).
+data_files = $(patsubst $(srcdir)/%,%,$(wildcard $(srcdir)/data/$(1)/*))
+vehiclesdir = $(pkgdatadir)/vehicles
+dist_vehicles_DATA = $(call data_files,vehicles)
+cyclesdir = $(pkgdatadir)/cycles
+dist_cycles_DATA = $(call data_files,cycles)
+coursesdir = $(pkgdatadir)/courses
+dist_courses_DATA = $(call data_files,courses)
+logsdir = $(pkgdatadir)/logs
+dist_logs_DATA = $(call data_files,logs)
+
+# bash completion (configure --with-bash-completion-dir).
+if BASH_COMPLETION
+bashcompletiondir = $(BASH_COMPLETION_DIR)
+dist_bashcompletion_DATA = completion/evbench
+else
+EXTRA_DIST += completion/evbench
+endif
+
+# The build tree's program finds the source tree's data/ through this file beside
+# it (see sess_datadir); it is never installed, so an installed copy cannot.
+noinst_DATA = src/evbench-datadir
+src/evbench-datadir: Makefile
+	$(AM_V_GEN)echo '$(abs_top_srcdir)/data' > $@
+CLEANFILES += src/evbench-datadir
 
 # The test runner leaves its log and summary in the build folder.
 DISTCLEANFILES = tests/test-suite.log tests/summary.txt

@@ -63,13 +63,13 @@ load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
 	char *path;
 
 	if (strchr(word, '/') == NULL && access(word, R_OK) != 0) {
-		path = xasprintf("%s/cycles/%s%s", sess_datadir(), word,
-		    strstr(word, ".csv") ? "" : ".csv");
-		if (access(path, R_OK) != 0) {
-			free(path);
+		char *file = xasprintf("%s%s", word, strstr(word, ".csv") ? "" : ".csv");
+
+		path = sess_find_data("cycles", file);	/* the user's cycles/, then ours */
+		free(file);
+		if (path == NULL)
 			return sess_error(s, "no file or shipped cycle \"%s\" (shipped: udds, "
 			    "hwfet, us06, ... in %s/cycles)", word, sess_datadir());
-		}
 	} else
 		path = xstrdup(word);
 	if (ev_csv_load(path, c, &err) != 0) {

@@ -37,31 +37,46 @@ load_vehicle(struct session *s, const char *path, const char *name)
 	return 0;
 }
 
+/* Lists the presets of the user's folder, then the shipped ones, with the folder of
+ * each; a user preset hides a shipped one of its name (vehicle use takes it). */
 static int
 list_presets(struct session *s)
 {
-	char *dir = sess_datapath("vehicles");
-	struct dirent **ents;
-	int n, i;
+	char *dirs[2];
+	int nd = sess_data_dirs("vehicles", dirs), d, shown = 0;
 
-	n = scandir(dir, &ents, NULL, alphasort);
-	if (n < 0) {
-		sess_error(s, "cannot read %s", dir);
-		free(dir);
-		return -1;
-	}
-	for (i = 0; i < n; i++) {
-		size_t len = strlen(ents[i]->d_name);
+	for (d = 0; d < nd; d++) {
+		struct dirent **ents;
+		int n = scandir(dirs[d], &ents, NULL, alphasort), i;
 
-		if (len > 4 && strcmp(ents[i]->d_name + len - 4, ".evb") == 0)
-			sess_out(s, "%.*s%s\n", (int)(len - 4), ents[i]->d_name,
-			    strncmp(ents[i]->d_name, s->vehicle, len - 4) == 0 &&
-			    s->vehicle[len - 4] == '\0' ? " (in use)" : "");
-		free(ents[i]);
+		if (n < 0 && d == nd - 1 && shown == 0)
+			sess_error(s, "cannot read %s", dirs[d]);
+		for (i = 0; i < n; i++) {
+			const char *f = ents[i]->d_name;
+			size_t len = strlen(f);
+			char *hidden = NULL;
+
+			if (d > 0) {	/* shadowed by the user's preset of that name? */
+				char *p = xasprintf("%s/%s", dirs[0], f);
+
+				hidden = access(p, R_OK) == 0 ? p : (free(p), (char *)NULL);
+			}
+			if (len > 4 && strcmp(f + len - 4, ".evb") == 0) {
+				int inuse = strncmp(f, s->vehicle, len - 4) == 0 &&
+				    s->vehicle[len - 4] == '\0' && hidden == NULL;
+
+				sess_out(s, "%-20.*s %s%s%s\n", (int)(len - 4), f, dirs[d],
+				    hidden ? " (hidden by the user's)" : "", inuse ? " (in use)" : "");
+				shown++;
+			}
+			free(hidden);
+			free(ents[i]);
+		}
+		free(n >= 0 ? ents : NULL);
 	}
-	free(ents);
-	free(dir);
-	return 0;
+	for (d = 0; d < nd; d++)
+		free(dirs[d]);
+	return shown > 0 || nd == 0 ? 0 : -1;
 }
 
 /* s with control bytes as '?' (for a comment line). Caller frees. */
@@ -159,17 +174,17 @@ static int
 vehicle_use_run(struct session *s, const struct args *a)
 {
 	const char *name = a->pos[0];
-	char *path;
+	char *path, *file;
 	int rc;
 
 	if (strchr(name, '/') != NULL)
 		return sess_error(s, "\"%s\": a preset name, not a path (vehicle load FILE loads files)",
 		    name);
-	path = xasprintf("%s/vehicles/%s.evb", sess_datadir(), name);
-	if (access(path, R_OK) != 0) {
-		free(path);
+	file = xasprintf("%s.evb", name);
+	path = sess_find_data("vehicles", file);
+	free(file);
+	if (path == NULL)
 		return sess_error(s, "no preset \"%s\" (vehicle list shows them)", name);
-	}
 	rc = load_vehicle(s, path, name);
 	free(path);
 	return rc;

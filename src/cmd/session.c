@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "course.h"
 #include "session.h"
@@ -175,19 +176,51 @@ is_dir(const char *p)
 	return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+/*
+ * The build tree's data folder, when this is the evbench built there and not an
+ * installed copy: make writes src/evbench-datadir beside the program (never
+ * installed) naming the source tree's data/. Found from /proc/self/exe, so no build
+ * path is compiled into the program.
+ */
+static char *
+build_tree_datadir(void)
+{
+	char exe[4096], line[4096], *slash, *marker;
+	ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	FILE *f;
+
+	if (n <= 0)
+		return NULL;
+	exe[n] = '\0';
+	if ((slash = strrchr(exe, '/')) == NULL)
+		return NULL;
+	*slash = '\0';
+	marker = xasprintf("%s/evbench-datadir", exe);
+	f = fopen(marker, "r");
+	free(marker);
+	if (f == NULL)
+		return NULL;
+	if (fgets(line, sizeof line, f) == NULL)
+		line[0] = '\0';
+	fclose(f);
+	line[strcspn(line, "\n")] = '\0';
+	return line[0] == '/' && is_dir(line) ? xstrdup(line) : NULL;
+}
+
 const char *
 sess_datadir(void)
 {
 	static const char *dir;
 	const char *env;
+	char *build;
 
 	if (dir != NULL)
 		return dir;
 	env = getenv("EVBENCH_DATADIR");
 	if (env != NULL && *env != '\0')
 		dir = env;
-	else if (is_dir(EVBENCH_SRCDATADIR "/vehicles"))
-		dir = EVBENCH_SRCDATADIR;
+	else if ((build = build_tree_datadir()) != NULL)
+		dir = build;
 	else
 		dir = EVBENCH_PKGDATADIR;
 	return dir;
@@ -197,6 +230,50 @@ char *
 sess_datapath(const char *rel)
 {
 	return xasprintf("%s/%s", sess_datadir(), rel);
+}
+
+char *
+sess_userdatadir(void)
+{
+	const char *x = getenv("XDG_DATA_HOME"), *home = getenv("HOME");
+
+	if (x != NULL && x[0] == '/')
+		return xasprintf("%s/evbench", x);
+	if (home != NULL && *home != '\0')
+		return xasprintf("%s/.local/share/evbench", home);
+	return NULL;
+}
+
+int
+sess_data_dirs(const char *sub, char *dirs[2])
+{
+	char *user = sess_userdatadir();
+	int n = 0;
+
+	if (user != NULL) {
+		dirs[n++] = xasprintf("%s/%s", user, sub);
+		free(user);
+	}
+	dirs[n++] = sess_datapath(sub);
+	return n;
+}
+
+char *
+sess_find_data(const char *sub, const char *file)
+{
+	char *dirs[2], *found = NULL;
+	int i, n = sess_data_dirs(sub, dirs);
+
+	for (i = 0; i < n; i++) {
+		char *p = xasprintf("%s/%s", dirs[i], file);
+
+		if (found == NULL && access(p, R_OK) == 0)
+			found = p;
+		else
+			free(p);
+		free(dirs[i]);
+	}
+	return found;
 }
 
 const char *

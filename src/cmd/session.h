@@ -82,10 +82,22 @@ int sess_stdout_check(void);
 void sess_print_scalar(struct session *s, const struct ev_scalar *sc, int info);
 /* Stores a finished run (numeric guard: refuses one with non-finite results). */
 int sess_put_run(struct session *s, struct ev_run *r, const char *as_name);
-/* Finds the data folder (EVBENCH_DATADIR, the source tree, or the installed copy). */
+/*
+ * The shipped data folder: $EVBENCH_DATADIR, else the source tree's data/ when
+ * this program is the one built there (src/evbench-datadir beside it), else the
+ * installed $(pkgdatadir).
+ */
 const char *sess_datadir(void);
-/* A path under the data folder: "vehicles/ttzero2011.evb". Caller frees. */
+/* sess_datadir()/rel. Caller frees. */
 char *sess_datapath(const char *rel);
+/* The user's data folder, $XDG_DATA_HOME/evbench or ~/.local/share/evbench (NULL
+ * without HOME). Caller frees. */
+char *sess_userdatadir(void);
+/* The folders a preset or cycle is looked up in, user's first: SUB under the user's
+ * data folder and under the shipped one. Returns how many (1 or 2); caller frees. */
+int sess_data_dirs(const char *sub, char *dirs[2]);
+/* The first readable SUB/FILE of sess_data_dirs, or NULL. Caller frees. */
+char *sess_find_data(const char *sub, const char *file);
 
 /* The title plots carry: "ttzero2011, tt-mountain". */
 const char *sess_title(struct session *s);

@@ -97,16 +97,14 @@ add(struct cands *c, const char *word, const char *prefix)
 	c->v[c->n] = NULL;
 }
 
-/* Adds the basenames (without ext) of the files in data/SUB ending in ext. */
+/* Adds the basenames (without ext) of the files in DIR ending in ext. */
 static void
-add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
+add_dir(struct cands *c, const char *dir, const char *ext, const char *prefix)
 {
-	char *dir = sess_datapath(sub);
 	DIR *d = opendir(dir);
 	struct dirent *e;
 	size_t el = strlen(ext);
 
-	free(dir);
 	if (d == NULL)
 		return;
 	while ((e = readdir(d)) != NULL) {
@@ -120,6 +118,22 @@ add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
 		}
 	}
 	closedir(d);
+}
+
+/* The same for SUB of the shipped data folder, and first of the user's one too when
+ * USER (presets and cycles are looked up there; courses are not). */
+static void
+add_data(struct cands *c, const char *sub, const char *ext, const char *prefix, int user)
+{
+	char *dirs[2];
+	int i, n = user ? sess_data_dirs(sub, dirs) : 1;
+
+	if (!user)
+		dirs[0] = sess_datapath(sub);
+	for (i = 0; i < n; i++) {
+		add_dir(c, dirs[i], ext, prefix);
+		free(dirs[i]);
+	}
 }
 
 static void
@@ -164,12 +178,12 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 			if (u->name[0] && (id < 0 || u->q == param_table[id].q))
 				add(c, u->name, prefix);
 	} else if (strcmp(kind, "@preset") == 0)
-		add_data(c, "vehicles", ".evb", prefix);
+		add_data(c, "vehicles", ".evb", prefix, 1);
 	else if (strcmp(kind, "@course") == 0) {
-		add_data(c, "courses", ".csv", prefix);
-		add_data(c, "courses", ".gpx", prefix);
+		add_data(c, "courses", ".csv", prefix, 0);
+		add_data(c, "courses", ".gpx", prefix, 0);
 	} else if (strcmp(kind, "@cycle") == 0)
-		add_data(c, "cycles", ".csv", prefix);
+		add_data(c, "cycles", ".csv", prefix, 1);
 	else if (strcmp(kind, "@run") == 0) {
 		for (i = 0; i < cur->runs.n; i++)
 			add(c, cur->runs.v[i]->name, prefix);
