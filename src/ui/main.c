@@ -1,5 +1,6 @@
 /* evbench: the command-line front end (options, startup file, scripts, REPL). */
 #include <errno.h>
+#include <getopt.h>
 #include <locale.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,16 +17,126 @@
 static void
 usage(FILE *f)
 {
-	fputs("usage: evbench [-iqn] [-e COMMANDS]... [FILE]...\n"
-	    "  FILE...        run command scripts, then exit (with -i, stay interactive)\n"
-	    "  -e COMMANDS    run commands (';' separated), then exit\n"
-	    "  -i             stay interactive after -e and scripts\n"
-	    "  -q             quiet: no banner or informational messages\n"
-	    "  -n             do not run the startup file (~/.config/evbench/init.evb)\n"
-	    "  --help, --version\n"
-	    "  --list-commands, --list-params, --dump-man commands|params\n"
-	    "Without FILE or -e: an interactive prompt on a terminal, else commands are\n"
-	    "read from standard input. Type help at the prompt.\n", f);
+	fputs("usage: evbench [-inq] [-e COMMANDS]... [FILE]...\n"
+	    "  FILE...                  run command scripts, then exit (- reads standard input)\n"
+	    "  -e, --eval=COMMANDS      run commands (';' separated), then exit; repeatable,\n"
+	    "                           run in order with the FILEs\n"
+	    "  -i, --interactive        stay interactive after -e and FILEs\n"
+	    "  -q, --quiet              no banner or informational messages\n"
+	    "  -n, --no-init            do not run the startup file (~/.config/evbench/init.evb)\n"
+	    "  -h, --help               this help;  --version  version and licence\n"
+	    "  --list-commands, --list-params, --dump-man=commands|params\n"
+	    "  --complete=TEXT          what Tab offers after TEXT (used by bash completion)\n"
+	    "Short options combine (-qe 'show mass'). Without FILE or -e: an interactive\n"
+	    "prompt on a terminal, else commands are read from standard input.\n"
+	    "Type help at the prompt.\n", f);
+}
+
+static void
+version(void)
+{
+	printf("%s\n"
+	    "Copyright (C) 2026 the evbench authors.\n"
+	    "License GPL-3.0-or-later: GNU GPL version 3 or later <https://gnu.org/licenses/gpl.html>.\n"
+	    "This is free software: you are free to change and redistribute it.\n"
+	    "There is NO WARRANTY, to the extent permitted by law.\n", PACKAGE_STRING);
+}
+
+/* --complete TEXT: the candidates Tab would offer after TEXT, one a line. */
+static int
+print_completions(const char *text)
+{
+	struct session cs;
+	char **c;
+	int usefiles, k;
+
+	sess_init(&cs);
+	c = repl_candidates(&cs, text, (int)strlen(text), &usefiles);
+	for (k = 0; c && c[k]; k++) {
+		printf("%s\n", c[k]);
+		free(c[k]);
+	}
+	free(c);
+	if (usefiles)
+		printf("(files)\n");
+	sess_free(&cs);
+	return 0;
+}
+
+static int
+dump_man(const char *what)
+{
+	if (strcmp(what, "commands") == 0)
+		doc_man_commands(stdout);
+	else if (strcmp(what, "params") == 0)
+		doc_man_params(stdout);
+	else {
+		fprintf(stderr, "evbench: --dump-man takes commands or params\n");
+		return 2;
+	}
+	return 0;
+}
+
+/* What the command line asks for: -e texts and FILEs, in their order, and flags. */
+struct options {
+	const char **ecmds;	/* ecmds[i] is an -e text, or NULL when files[i] is a FILE */
+	char **files;
+	int n;
+	int interactive, noinit, quiet;
+};
+
+enum { OPT_VERSION = 256, OPT_LIST_COMMANDS, OPT_LIST_PARAMS, OPT_DUMP_MAN, OPT_COMPLETE };
+
+/*
+ * Parses the command line with getopt_long. Options that only print (--help,
+ * --version, --list-*, --dump-man, --complete) are done here: returns their exit
+ * status, 2 for a bad option, or -1 to go on and run o.
+ */
+static int
+parse_options(int argc, char **argv, struct options *o)
+{
+	static const struct option longopts[] = {
+		{ "eval", required_argument, NULL, 'e' },
+		{ "interactive", no_argument, NULL, 'i' },
+		{ "quiet", no_argument, NULL, 'q' },
+		{ "no-init", no_argument, NULL, 'n' },
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, OPT_VERSION },
+		{ "list-commands", no_argument, NULL, OPT_LIST_COMMANDS },
+		{ "list-params", no_argument, NULL, OPT_LIST_PARAMS },
+		{ "dump-man", required_argument, NULL, OPT_DUMP_MAN },
+		{ "complete", required_argument, NULL, OPT_COMPLETE },
+		{ NULL, 0, NULL, 0 },
+	};
+	int c;
+
+	/* A leading '-': FILEs come back as option 1, in order with the -e texts. */
+	while ((c = getopt_long(argc, argv, "-e:iqnh", longopts, NULL)) != -1) {
+		switch (c) {
+		case 1:
+		case 'e':
+			o->ecmds[o->n] = c == 'e' ? optarg : NULL;
+			o->files[o->n++] = c == 'e' ? NULL : optarg;
+			break;
+		case 'i': o->interactive = 1; break;
+		case 'q': o->quiet = 1; break;
+		case 'n': o->noinit = 1; break;
+		case 'h': usage(stdout); return 0;
+		case OPT_VERSION: version(); return 0;
+		case OPT_LIST_COMMANDS: doc_list_commands(stdout); return 0;
+		case OPT_LIST_PARAMS: doc_list_params(stdout); return 0;
+		case OPT_DUMP_MAN: return dump_man(optarg);
+		case OPT_COMPLETE: return print_completions(optarg);
+		default:	/* getopt_long has said what is wrong */
+			usage(stderr);
+			return 2;
+		}
+	}
+	while (optind < argc) {	/* after "--": FILEs only */
+		o->ecmds[o->n] = NULL;
+		o->files[o->n++] = argv[optind++];
+	}
+	return -1;
 }
 
 static char *
@@ -63,103 +174,30 @@ int
 main(int argc, char **argv)
 {
 	struct session s;
-	/* -e texts and files run in command-line order; ecmds[i] NULL means files[i]. */
 	const char *ecmds[argc + 1];
-	int necmds = 0, interactive = 0, noinit = 0, quiet = 0, i, rc = 0, nfiles = 0, eline = 1;
 	char *files[argc + 1];
+	struct options o = { ecmds, files, 0, 0, 0, 0 };
+	int i, rc = 0, eline = 1;
 
 	setlocale(LC_ALL, "");
 	setlocale(LC_NUMERIC, "C");	/* every number we print and parse uses '.' */
-	for (i = 1; i < argc; i++) {
-		const char *a = argv[i];
-
-		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-			usage(stdout);
-			return 0;
-		} else if (strcmp(a, "--version") == 0) {
-			printf("%s\n", PACKAGE_STRING);
-			return 0;
-		} else if (strcmp(a, "--list-commands") == 0) {
-			doc_list_commands(stdout);
-			return 0;
-		} else if (strcmp(a, "--list-params") == 0) {
-			doc_list_params(stdout);
-			return 0;
-		} else if (strcmp(a, "--complete") == 0 && i + 1 < argc) {
-			/* What Tab would offer after this text (for tests and shell tools). */
-			struct session cs;
-			char **c;
-			int usefiles, k;
-
-			sess_init(&cs);
-			c = repl_candidates(&cs, argv[i + 1], (int)strlen(argv[i + 1]), &usefiles);
-			for (k = 0; c && c[k]; k++) {
-				printf("%s\n", c[k]);
-				free(c[k]);
-			}
-			free(c);
-			if (usefiles)
-				printf("(files)\n");
-			sess_free(&cs);
-			return 0;
-		} else if (strcmp(a, "--dump-man") == 0 && i + 1 < argc) {
-			if (strcmp(argv[i + 1], "commands") == 0)
-				doc_man_commands(stdout);
-			else if (strcmp(argv[i + 1], "params") == 0)
-				doc_man_params(stdout);
-			else {
-				fprintf(stderr, "evbench: --dump-man takes commands or params\n");
-				return 2;
-			}
-			return 0;
-		} else if (strcmp(a, "-e") == 0) {
-			if (i + 1 >= argc) {
-				fprintf(stderr, "evbench: -e needs commands\n");
-				return 2;
-			}
-			ecmds[nfiles] = argv[++i];
-			files[nfiles++] = NULL;
-			necmds++;
-		} else if (a[0] == '-' && a[1] != '\0' && a[1] != '-') {
-			const char *p;
-
-			for (p = a + 1; *p; p++) {
-				if (*p == 'i')
-					interactive = 1;
-				else if (*p == 'q')
-					quiet = 1;
-				else if (*p == 'n')
-					noinit = 1;
-				else {
-					fprintf(stderr, "evbench: unknown option -%c\n", *p);
-					usage(stderr);
-					return 2;
-				}
-			}
-		} else if (strcmp(a, "--") == 0) {
-			for (i++; i < argc; i++)
-				files[nfiles++] = argv[i];
-		} else if (a[0] == '-' && a[1] == '-') {
-			fprintf(stderr, "evbench: unknown option %s\n", a);
-			usage(stderr);
-			return 2;
-		} else
-			files[nfiles++] = argv[i];
-	}
+	if ((rc = parse_options(argc, argv, &o)) >= 0)
+		return rc;
+	rc = 0;
 	sess_init(&s);
-	s.quiet = quiet;
+	s.quiet = o.quiet;
 	repl_signals();
 	s.interrupted = &repl_sigint;
 	ev_cancel_watch(&repl_sigint);	/* long core loops stop on Ctrl-C too */
 
-	if (!noinit) {
+	if (!o.noinit) {
 		char *init = startup_path();
 
 		if (init != NULL && access(init, R_OK) == 0 && script_run_file(&s, init) != 0)
 			rc = 1;
 		free(init);
 	}
-	for (i = 0; rc == 0 && i < nfiles && !s.quit && !sess_interrupted(&s); i++) {
+	for (i = 0; rc == 0 && i < o.n && !s.quit && !sess_interrupted(&s); i++) {
 		if (files[i] == NULL) {
 			if (run_e(&s, ecmds[i], &eline) != 0)
 				rc = 1;
@@ -171,7 +209,7 @@ main(int argc, char **argv)
 		} else if (script_run_file(&s, files[i]) != 0)
 			rc = 1;
 	}
-	if (rc == 0 && !s.quit && !repl_sigterm && (interactive || nfiles == 0)) {
+	if (rc == 0 && !s.quit && !repl_sigterm && (o.interactive || o.n == 0)) {
 		if (isatty(STDIN_FILENO)) {
 			rc = repl_run(&s);
 		} else {
