@@ -93,7 +93,7 @@ stochastic(void)
 	memset(&mix, 0, sizeof mix);
 	mix.aggr_max = 0.2;
 	for (j = 0; j < 3; j++) {
-		path = xasprintf("%s/tests/data/dte/%s.csv", src, nm[j]);
+		path = xasprintf("%s/data/cycles/%s.csv", src, nm[j]);
 		ok(dte_cyclemix_add(&mix, path, nm[j], cls[j], &err) == 0, "load %s", nm[j]);
 		free(path);
 	}
