@@ -2,23 +2,33 @@
 # fragment under mk/, so adding a module never edits this file.
 ACLOCAL_AMFLAGS = -I m4
 
-AM_CPPFLAGS = -I$(srcdir)/src/core -I$(srcdir)/src/cmd -I$(srcdir)/src/ui \
+# Every target sees the core; the command layer also sees itself; only the front
+# end (src/evbench's own objects) sees src/ui. An upward #include does not compile.
+AM_CPPFLAGS = -I$(srcdir)/src/core \
 	-DEVBENCH_SRCDATADIR='"$(abs_top_srcdir)/data"' \
 	-DEVBENCH_PKGDATADIR='"$(pkgdatadir)"' -D_GNU_SOURCE
+CMD_CPPFLAGS = $(AM_CPPFLAGS) -I$(srcdir)/src/cmd
 AM_CFLAGS = -std=gnu11 -pthread $(WARN_CFLAGS) $(SAN_CFLAGS)
 AM_LDFLAGS = -pthread $(SAN_CFLAGS)
 
-noinst_LIBRARIES = src/core/libevcore.a
+noinst_LIBRARIES = src/core/libevcore.a src/cmd/libevcmd.a
 src_core_libevcore_a_SOURCES =
+# The command language (src/cmd): its own library, built without src/ui on the
+# include path; tests/unit/t-cmd-link links it with the core alone.
+src_cmd_libevcmd_a_SOURCES =
+src_cmd_libevcmd_a_CPPFLAGS = $(CMD_CPPFLAGS)
 bin_PROGRAMS = src/evbench
 src_evbench_SOURCES =
+src_evbench_CPPFLAGS = $(CMD_CPPFLAGS) -I$(srcdir)/src/ui
 src_evbench_CFLAGS = $(AM_CFLAGS) $(READLINE_CFLAGS) $(CURSES_CFLAGS)
-src_evbench_LDADD = src/core/libevcore.a $(READLINE_LIBS) $(CURSES_LIBS) -lm
+src_evbench_LDADD = src/cmd/libevcmd.a src/core/libevcore.a $(READLINE_LIBS) \
+	$(CURSES_LIBS) -lm
 
 # Unit tests link only the core library (proving it has no UI dependency).
 check_PROGRAMS =
 UNIT_TESTS =
 CORE_LDADD = src/core/libevcore.a -lm
+CMD_LDADD = src/cmd/libevcmd.a src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
 EXTRA_DIST = README.md COPYING scripts data tests/scripts tests/e2e tests/bin \
 	tests/run-tests.sh tests/bad-input man/evbench.1 docs

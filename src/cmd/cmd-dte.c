@@ -7,7 +7,7 @@
 
 #include "args.h"
 #include "cmd.h"
-#include "dash.h"
+#include "frontend.h"
 #include "dte-session.h"
 
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
@@ -474,11 +474,11 @@ dte_live_run(struct session *s, const struct args *a)
 	const struct cmd_optval *speed = args_opt(a, "speed");
 
 	/* Refuse before the discharge is computed, not after. */
-	if (dash_check_terminal(s) != 0)
+	if (sess_live_ready(s) != 0)
 		return -1;
 	if (dte_run_run(s, a) != 0)
 		return -1;
-	return dash_run(s, s->runs.last, speed ? speed->v : 10);
+	return sess_live(s, s->runs.last, speed ? speed->v : 10);
 }
 
 static int

@@ -4,7 +4,7 @@
 #include <string.h>
 
 #include "cmd.h"
-#include "plot.h"
+#include "frontend.h"
 #include "plotscript.h"
 
 #define PLOT_MAX_Y 16
@@ -59,7 +59,7 @@ plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
 		return sess_error(s, "%s: %s", rc->name, err.msg);
 	}
 	name = file_name(rc->name, from);
-	ret = plot_render(s, b.s, to, name);
+	ret = sess_plot(s, b.s, to, name);
 	free(name);
 	sb_free(&b);
 	return ret;
@@ -100,7 +100,7 @@ plot_overlay(struct session *s, struct ev_run *deflt, const char *const *ys, int
 	{
 		char *name = file_name(nm.s, NULL);
 
-		ret = plot_render(s, b.s, to, name);
+		ret = sess_plot(s, b.s, to, name);
 		free(name);
 	}
 out:
@@ -162,7 +162,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 	{
 		char *name = file_name(nm.s, from);
 
-		ret = plot_render(s, b.s, to, name);
+		ret = sess_plot(s, b.s, to, name);
 		free(name);
 	}
 	sb_free(&nm);

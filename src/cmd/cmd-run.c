@@ -5,7 +5,7 @@
 
 #include "args.h"
 #include "cmd.h"
-#include "dash.h"
+#include "frontend.h"
 #include "csv.h"
 #include "design.h"
 #include "part1.h"
@@ -90,14 +90,14 @@ finish_live(struct session *s, const struct args *a, struct ev_run *r,
 		return -1;
 	if (args_opt(a, "live") == NULL)
 		return 0;
-	return dash_run(s, s->runs.last, scale);
+	return sess_live(s, s->runs.last, scale);
 }
 
 /* "run ... live" needs a terminal: refuse before computing the run, not after. */
 static int
 check_live(struct session *s, const struct args *a)
 {
-	return args_opt(a, "live") != NULL ? dash_check_terminal(s) : 0;
+	return args_opt(a, "live") != NULL ? sess_live_ready(s) : 0;
 }
 
 static int

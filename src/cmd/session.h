@@ -19,8 +19,7 @@
 struct course;
 struct markov_state;
 struct dte_state;
-struct plot_state;
-struct dash_state;
+struct ev_frontend;
 
 #define SESS_MAX_DEPTH 25
 #define SESS_MAX_ATFREE 16
@@ -60,8 +59,14 @@ struct session {
 	struct course *course;
 	struct markov_state *markov;
 	struct dte_state *dte;
-	struct plot_state *plot;
-	struct dash_state *dash;
+
+	/*
+	 * The front end running the session (plots, live views: frontend.h), set by
+	 * main.c or a test; NULL refuses them. fe_state is the front end's own (the
+	 * gnuplot process): the command layer never reads it.
+	 */
+	const struct ev_frontend *fe;
+	void *fe_state;
 };
 
 void sess_init(struct session *s);

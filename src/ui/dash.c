@@ -16,11 +16,11 @@
 
 #include "dash.h"
 #include "dashframe.h"
+#include "plot.h"
 
 #define MIN_W 80
 #define MIN_H 24
 
-int (*dash_plot_hook)(struct session *s, const struct ev_run *run);
 
 static volatile sig_atomic_t stop_flag;
 
@@ -399,9 +399,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 			m.help = !m.help;
 			break;
 		case 'p':
-			if (dash_plot_hook == NULL)
-				snprintf(msg, sizeof msg, "plotting is not available in this build");
-			else if (dash_plot_hook(s, run) != 0)
+			if (plot_dash(s, run) != 0)
 				snprintf(msg, sizeof msg, "plot: %.140s", s->errbuf);
 			else
 				snprintf(msg, sizeof msg, "sent the series to gnuplot");

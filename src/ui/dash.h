@@ -14,7 +14,4 @@ int dash_run(struct session *s, const struct ev_run *run, double scale);
 /* 0 when the live view can start here, else -1 with the reason in the session. */
 int dash_check_terminal(struct session *s);
 
-/* Set by the plot module: sends the run's series to gnuplot (the `p` key). */
-extern int (*dash_plot_hook)(struct session *s, const struct ev_run *run);
-
 #endif

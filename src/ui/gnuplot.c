@@ -93,35 +93,45 @@ gp_reap(struct plot_state *ps, int kill_it, int *status)
 		*status = st;
 }
 
+/*
+ * The plot state lives in the session's front-end slot (s->fe_state), which the
+ * command layer never looks into: the gnuplot process is the front end's business.
+ */
 void
 plot_close(struct session *s)
 {
-	if (s->plot != NULL && s->plot->pid > 0)
-		gp_reap(s->plot, 0, NULL);
+	struct plot_state *ps = s->fe_state;
+
+	if (ps != NULL && ps->pid > 0)
+		gp_reap(ps, 0, NULL);
 }
 
 /* Ends gnuplot and frees the plot state with the session (sess_atfree). */
 static void
 plot_free(struct session *s)
 {
-	if (s->plot == NULL)
+	struct plot_state *ps = s->fe_state;
+
+	if (ps == NULL)
 		return;
-	if (s->plot->pid > 0)
-		gp_reap(s->plot, 0, NULL);
-	sb_free(&s->plot->early);
-	free(s->plot);
-	s->plot = NULL;
+	if (ps->pid > 0)
+		gp_reap(ps, 0, NULL);
+	sb_free(&ps->early);
+	free(ps);
+	s->fe_state = NULL;
 }
 
 struct plot_state *
 gp_state(struct session *s)
 {
-	if (s->plot == NULL) {
-		s->plot = xcalloc(1, sizeof *s->plot);
-		s->plot->in_fd = s->plot->out_fd = s->plot->err_fd = -1;
+	struct plot_state *ps = s->fe_state;
+
+	if (ps == NULL) {
+		ps = s->fe_state = xcalloc(1, sizeof *ps);
+		ps->in_fd = ps->out_fd = ps->err_fd = -1;
 		sess_atfree(s, plot_free);
 	}
-	return s->plot;
+	return ps;
 }
 
 /* "gnuplot exited (status 1)", "gnuplot was killed by signal 9". */

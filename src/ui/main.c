@@ -9,9 +9,20 @@
 #include "cancel.h"
 #include "cmd.h"
 #include "config.h"
+#include "dash.h"
 #include "doc.h"
+#include "frontend.h"
+#include "plot.h"
 #include "repl.h"
 #include "script.h"
+
+/* What the command layer may ask of this front end: gnuplot plots and the ncurses view. */
+static const struct ev_frontend terminal_frontend = {
+	.plot = plot_render,
+	.plot_text = plot_render_text,
+	.live_ready = dash_check_terminal,
+	.live = dash_run,
+};
 
 static void
 usage(FILE *f)
@@ -147,6 +158,7 @@ main(int argc, char **argv)
 			files[nfiles++] = argv[i];
 	}
 	sess_init(&s);
+	s.fe = &terminal_frontend;
 	s.quiet = quiet;
 	repl_signals();
 	s.interrupted = &repl_sigint;

@@ -13,7 +13,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "dash.h"
 #include "gnuplot.h"
 #include "plotscript.h"
 
@@ -309,8 +308,8 @@ plot_render_text(struct session *s, const char *body, int cols, int rows,
  * plot.terminal). Nothing may reach the screen while curses owns it, so the
  * "wrote" message is held back.
  */
-static int
-dash_plot(struct session *s, const struct ev_run *run)
+int
+plot_dash(struct session *s, const struct ev_run *run)
 {
 	const struct ps_recipe *rc = ps_recipe_find("dte");
 	struct ev_strbuf b = { 0 };
@@ -338,11 +337,4 @@ dash_plot(struct session *s, const struct ev_run *run)
 	s->quiet = quiet;
 	sb_free(&b);
 	return ret;
-}
-
-/* The dashboard is built into the same program; hand it the plot function. */
-__attribute__((constructor)) static void
-plot_hook_init(void)
-{
-	dash_plot_hook = dash_plot;
 }

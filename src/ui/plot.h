@@ -44,6 +44,11 @@ int plot_render(struct session *s, const char *body, const char *file, const cha
  */
 int plot_render_text(struct session *s, const char *body, int cols, int rows,
     struct ev_strbuf *out);
+/*
+ * The dashboard's `p` key: the dte figure of run in a window when there is one,
+ * else a file in plot.dir; prints nothing (curses owns the screen).
+ */
+int plot_dash(struct session *s, const struct ev_run *run);
 /* Ends the session's gnuplot (closes its input and reaps it). */
 void plot_close(struct session *s);
 

@@ -1,0 +1,124 @@
+/*
+ * The command layer without the UI: linked with src/cmd/libevcmd.a and the core
+ * library only (no readline, curses or src/ui object), so any call from the
+ * command layer up into a front end breaks this link. A fake front end records
+ * what the commands ask of it; the commands run as they do under the REPL.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd.h"
+#include "frontend.h"
+#include "script.h"
+#include "tap.h"
+
+static int nplot, nlive, live_ok;
+static char last_script[64], last_file[256];
+static int script_has_axes;
+static double last_scale;
+static size_t last_npoints;
+
+static int
+fake_plot(struct session *s, const char *script, const char *file, const char *name)
+{
+	(void)s;
+	nplot++;
+	snprintf(last_script, sizeof last_script, "%s", script);
+	script_has_axes = strstr(script, "\nplot ") != NULL && strstr(script, "km/h") != NULL;
+	snprintf(last_file, sizeof last_file, "%s", file ? file : name);
+	return 0;
+}
+
+static int
+fake_plot_text(struct session *s, const char *script, int cols, int rows,
+    struct ev_strbuf *out)
+{
+	(void)s;
+	(void)script;
+	sb_printf(out, "%dx%d", cols, rows);
+	return 0;
+}
+
+static int
+fake_live_ready(struct session *s)
+{
+	return live_ok ? 0 : sess_error(s, "fake front end: no terminal");
+}
+
+static int
+fake_live(struct session *s, const struct ev_run *run, double scale)
+{
+	(void)s;
+	nlive++;
+	last_scale = scale;
+	last_npoints = run->nse > 0 ? run->se[0].n : 0;
+	return 0;
+}
+
+static const struct ev_frontend fake = {
+	.plot = fake_plot, .plot_text = fake_plot_text,
+	.live_ready = fake_live_ready, .live = fake_live,
+};
+
+static double
+result(struct session *s, const char *name)
+{
+	const struct ev_scalar *sc = s->runs.last ? run_get(s->runs.last, name) : NULL;
+
+	return sc ? sc->v : NAN;
+}
+
+int
+main(void)
+{
+	struct session s;
+	struct ev_strbuf text = { 0 };
+
+	if (getenv("EVBENCH_DATADIR") == NULL)
+		setenv("EVBENCH_DATADIR", SRCDIR "/data", 1);
+	sess_init(&s);
+	s.quiet = 1;
+
+	/* Without a front end, plots and live views are refused, not crashed. */
+	ok(script_run_line(&s, "run fullthrottle") == 0, "run fullthrottle without a front end");
+	near(result(&s, "vmax_kmh"), 139.8347898, 5e-8, "vmax_kmh 139.8347898 (the REPL's figure)");
+	ok(script_run_line(&s, "plot v vs t") != 0 && strstr(s.errbuf, "front end") != NULL,
+	    "plot without a front end is refused: %s", s.errbuf);
+	ok(script_run_line(&s, "run fullthrottle live") != 0 &&
+	    strstr(s.errbuf, "front end") != NULL, "live without a front end is refused");
+
+	s.fe = &fake;
+	ok(script_run_line(&s, "plot v vs t") == 0 && nplot == 1, "plot goes to the front end");
+	ok(strncmp(last_script, "$evb << EOD\n", 12) == 0 && script_has_axes,
+	    "the front end gets the whole gnuplot script (data, plot, units)");
+	is_str(last_file, "v-vs-t", "named after the plot when no file is given");
+	ok(script_run_line(&s, "plot fullthrottle to ft.png") == 0 && nplot == 2,
+	    "a recipe goes to the front end");
+	is_str(last_file, "ft.png", "to FILE is passed on");
+	ok(sess_plot_text(&s, "plot x", 40, 10, &text) == 0 && strcmp(text.s, "40x10") == 0,
+	    "text plots go to the front end");
+
+	live_ok = 0;
+	ok(script_run_line(&s, "run fullthrottle live") != 0 &&
+	    strstr(s.errbuf, "fake front end: no terminal") != NULL && nlive == 0,
+	    "live refused by the front end before the run");
+	live_ok = 1;
+	ok(script_run_line(&s, "run fullthrottle live") == 0 && nlive == 1,
+	    "run fullthrottle live replays through the front end");
+	near(last_scale, 1, 0, "full throttle replays in real time");
+	ok(last_npoints > 10, "the replayed run has its series (%zu points)", last_npoints);
+	ok(script_run_line(&s, "course flat 10; run constspeed 100 km/h live") == 0 &&
+	    nlive == 2, "run constspeed live");
+	near(last_scale, 10, 0, "course runs replay 10 times faster");
+	near(result(&s, "distance_km"), 10, 1e-9, "over the flat 10 km course");
+
+	/* Sub-command rows and their options work the same without the REPL. */
+	ok(script_run_line(&s, "dte errcurve as ec") == 0 && s.runs.last != NULL &&
+	    strcmp(s.runs.last->name, "ec") == 0, "dte errcurve as NAME");
+	ok(script_run_line(&s, "dte run bogus=1") != 0 &&
+	    strstr(s.errbuf, "expected one of: temp=, seed=") != NULL,
+	    "unknown option refused: %s", s.errbuf);
+	sb_free(&text);
+	sess_free(&s);
+	return tap_done();
+}
