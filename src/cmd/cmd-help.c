@@ -175,13 +175,27 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		return 0;
 	}
 	/* Fall back to a search of the summaries (SQLite's .help does this). */
-	for (i = 0; i < cmd_table_len; i++)
-		if (strstr(cmd_table[i]->summary, argv[1]) != NULL) {
+	for (i = 0; i < cmd_table_len; i++) {
+		const struct cmd_entry *c = cmd_table[i];
+		size_t k;
+
+		if (strstr(c->summary, argv[1]) != NULL) {
 			if (!any)
 				sess_out(s, "commands about \"%s\":\n", argv[1]);
-			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
+			sess_out(s, "  %-10s %s\n", c->name, c->summary);
 			any = 1;
 		}
+		for (k = 0; c->sub != NULL && c->sub[k].name != NULL; k++)
+			if (strstr(c->sub[k].summary, argv[1]) != NULL) {
+				char name[64];
+
+				if (!any)
+					sess_out(s, "commands about \"%s\":\n", argv[1]);
+				snprintf(name, sizeof name, "%s %s", c->name, c->sub[k].name);
+				sess_out(s, "  %-14s %s\n", name, c->sub[k].summary);
+				any = 1;
+			}
+	}
 	for (id = 0; id < P__COUNT; id++)
 		if (strstr(param_table[id].help, argv[1]) != NULL) {
 			if (!any)

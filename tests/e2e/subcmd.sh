@@ -70,6 +70,9 @@ same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": 
 same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
 evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
 
+# help WORD searches the sub-commands' summaries too
+contains "$(evb -e 'help shard')" "  dte merge      merge the shard files" "help WORD finds a sub-command"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
