@@ -198,7 +198,7 @@ opt_value(struct session *s, const struct cmd_opt *o, const char *text,
 			    o->what ? o->what : "a number", o->lo, o->hi);
 		break;
 	case OPT_CUSTOM:
-		if (o->parse(s, text, v) != 0)
+		if (o->parse(s, o, text, v) != 0)
 			return -1;
 		break;
 	}

@@ -43,24 +43,24 @@ parse_length(struct session *s, const struct args *a, double *dist, double *dur)
 	return 0;
 }
 
+/* city= and aggressive=: a share in [0, 1], or a percentage. */
 static int
-opt_frac(struct session *s, const struct args *a, const char *key, double *f)
+opt_frac(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
 {
-	const char *w = args_get(a, key);
 	struct ev_err err;
 
-	*f = -1;
-	if (w == NULL)
-		return 0;
-	if (units_parse(w, NULL, Q_NONE, "", f, &err) != 0 || *f < 0 || *f > 1)
+	if (units_parse(text, NULL, Q_NONE, "", &v->v, &err) != 0 || v->v < 0 || v->v > 1)
 		return sess_error(s, "%s=%s: expected a fraction in [0, 1] (or a percentage "
-		    "like 30%%)", key, w);
+		    "like 30%%)", o->key, text);
 	return 0;
 }
 
 static int
-cmd_generate_exec(struct session *s, int argc, char **argv)
+cmd_generate_run(struct session *s, const struct args *a)
 {
+	const struct cmd_optval *cf = args_opt(a, "city"), *af = args_opt(a, "aggressive");
+	const struct cmd_optval *so = args_opt(a, "seed");
 	struct markov_state *ms;
 	const struct markov_model *m;
 	struct markov_gen_opts go;
@@ -70,25 +70,18 @@ cmd_generate_exec(struct session *s, int argc, char **argv)
 	struct ev_err err;
 	struct ev_run *r;
 	struct ev_series *st, *sv, *sa, *smo, *sse, *sx;
-	unsigned long long seed;
-	double dist, dur, x = 0, aggr, vmax = 0, idle = 0, city = 0, normal = 0;
-	struct args a;
+	double dist, dur, x = 0, vmax = 0, idle = 0, city = 0, normal = 0;
 	size_t i;
-	int rc;
 
-	if (args_parse(s, argc, argv, "city|aggressive|seed", &a) != 0 ||
-	    parse_length(s, &a, &dist, &dur) != 0)
+	if (parse_length(s, a, &dist, &dur) != 0)
 		return -1;
 	markov_session_opts(s, NULL, &go);
-	if (opt_frac(s, &a, "city", &go.city_frac) != 0 ||
-	    opt_frac(s, &a, "aggressive", &aggr) != 0)
-		return -1;
+	/* A share not given (-1) is drawn at random for every segment. */
+	go.city_frac = cf ? cf->v : -1;
 	/* aggressive= is the share of normal driving; the rest is less aggressive. */
-	go.calm_frac = aggr < 0 ? -1 : 1 - aggr;
-	if ((rc = args_opt_u64(s, &a, "seed", &seed)) < 0)
-		return -1;
-	if (rc == 1) {
-		ev_rng_seed(&own, seed);
+	go.calm_frac = af ? 1 - af->v : -1;
+	if (so != NULL) {
+		ev_rng_seed(&own, so->u);
 		rng = &own;
 	}
 	if ((m = markov_session_model(s, &err)) == NULL)
@@ -171,12 +164,22 @@ cmd_generate_exec(struct session *s, int argc, char **argv)
 	run_set(r, "redrawn_joins", (double)(ms->gst.redrawn + ms->gst.last_resort), "");
 	sess_info(s, "generated %.3f km in %zu s (city share %.2f, aggressive share %.2f)\n",
 	    x / 1000, ms->n - 1, city / (double)ms->n, normal / (double)ms->n);
-	return sess_put_run(s, r, a.as);
+	return sess_put_run(s, r, a->as);
 }
+
+#define FRAC_OPT(k, w) { .key = k, .meta = "FRACTION", .type = OPT_CUSTOM, \
+	.parse = opt_frac, .what = w }
+static const struct cmd_opt generate_opts[] = {
+	FRAC_OPT("city", "share of city segments, 0 to 1 or 0 to 100 % (default drawn)"),
+	FRAC_OPT("aggressive", "share of normal (not less aggressive) segments (default drawn)"),
+	{ .key = "seed", .meta = "N", .type = OPT_UINT,
+	  .what = "a private generator seeded N (default: the session generator)" },
+	{ NULL }
+};
 
 const struct cmd_entry cmd_generate_entry = {
 	.name = "generate",
-	.usage = "LENGTH [city=FRACTION] [aggressive=FRACTION] [seed=N] [as NAME]",
+	.usage = "LENGTH",
 	.summary = "generate a stochastic speed profile from the Markov model (Sec. 6.2.5)",
 	.help = "LENGTH is a distance (50 km) or a duration (30 min, 1:00:00). The profile\n"
 	    "starts at rest with an accelerating snippet from rest; each next mode is drawn\n"
@@ -189,7 +192,8 @@ const struct cmd_entry cmd_generate_entry = {
 	    "generator. Stores a run \"profile\" (series t, v, a, mode, segment, x) and\n"
 	    "keeps it for markov compare and markov write FILE (a drive cycle for run\n"
 	    "cycle). Uses the session's model, building the default one on first use.",
-	.minargs = 1, .maxargs = -1,
-	.complete = { "", "city=|aggressive=|seed=|as" },
-	.exec = cmd_generate_exec,
+	.minargs = 1, .maxargs = -1,	/* parse_length names a leftover word */
+	.opts = generate_opts, .flags = CMD_AS,
+	.complete = { "", "@unit", "" },
+	.run = cmd_generate_run,
 };

@@ -71,7 +71,8 @@ struct cmd_opt {
 	const char *unit;	/* OPT_QUANTITY: the unit of a bare number */
 	double lo, hi;		/* OPT_NUMBER */
 	const char *what;	/* for help, and OPT_NUMBER's errors: "a time scale" */
-	int (*parse)(struct session *s, const char *text, struct cmd_optval *v);
+	int (*parse)(struct session *s, const struct cmd_opt *o, const char *text,
+	    struct cmd_optval *v);
 	const char *complete;	/* values offered after "key=", "a|b"; may be NULL */
 };
 

@@ -238,17 +238,21 @@ dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 }
 
 int
-dte_opt_temps(struct session *s, const char *text, struct cmd_optval *v)
+dte_opt_temps(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
 {
+	(void)o;
 	return dte_parse_temps(s, text, &v->v, &v->v2);
 }
 
 /* An ambient temperature: the range of the thesis' discharges (Fig. 6.13). */
 int
-dte_opt_temp(struct session *s, const char *text, struct cmd_optval *v)
+dte_opt_temp(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
 {
 	struct ev_err err;
 
+	(void)o;
 	if (units_parse(text, NULL, Q_TEMP, "degC", &v->v, &err) != 0)
 		return sess_error(s, "temp=%s: %s", text, err.msg);
 	if (v->v < -40 || v->v > 60)

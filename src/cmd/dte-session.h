@@ -32,8 +32,10 @@ uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);
 /* Custom parsers of the options templates: temps=LO:HI (v, v2) and temp=T (v). */
-int dte_opt_temps(struct session *s, const char *text, struct cmd_optval *v);
-int dte_opt_temp(struct session *s, const char *text, struct cmd_optval *v);
+int dte_opt_temps(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v);
+int dte_opt_temp(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v);
 /* The options every discharge command shares. */
 #define DTE_OPT_TEMP { .key = "temp", .meta = "T", .type = OPT_CUSTOM, \
 	.parse = dte_opt_temp, \

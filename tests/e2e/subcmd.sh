@@ -70,6 +70,10 @@ same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": 
 same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
 evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
 
+# generate: a command without sub-commands, its options in a template too
+same "$(comp 'generate 5 km ')" "city= aggressive= seed= as " "generate LENGTH UNIT <Tab>: its options"
+same "$(evb -e 'generate 5 km city=2' 2>&1)" "-e:1: generate: city=2: expected a fraction in [0, 1] (or a percentage like 30%)" "generate: a custom option parser names its key"
+
 # help WORD searches the sub-commands' summaries too
 contains "$(evb -e 'help shard')" "  dte merge      merge the shard files" "help WORD finds a sub-command"
 
