@@ -174,7 +174,7 @@ static const struct cmd_opt generate_opts[] = {
 	FRAC_OPT("aggressive", "share of normal (not less aggressive) segments (default drawn)"),
 	{ .key = "seed", .meta = "N", .type = OPT_UINT,
 	  .what = "a private generator seeded N (default: the session generator)" },
-	{ NULL }
+	CMD_OPT_END
 };
 
 const struct cmd_entry cmd_generate_entry = {

@@ -14,7 +14,7 @@
  * completion, errors and the man page cannot disagree. Adding a sub-command, e.g.
  * `dte score`, is one row in dte's table plus one handler:
  *
- *	static const struct cmd_opt score_opts[] = { CMD_OPT_SEED, { NULL } };
+ *	static const struct cmd_opt score_opts[] = { CMD_OPT_SEED, CMD_OPT_END };
  *	static int dte_score_run(struct session *s, const struct args *a);
  *	...
  *	{ .name = "score", .usage = "FILE", .summary = "score the estimators on FILE",
@@ -76,6 +76,10 @@ struct cmd_opt {
 	const char *complete;	/* values offered after "key=", "a|b"; may be NULL */
 };
 
+/* The ends of an options template and of a sub-command table. */
+#define CMD_OPT_END { .key = NULL }
+#define CMD_SUB_END { .name = NULL }
+
 /* Options shared by many rows. */
 #define CMD_OPT_SEED { .key = "seed", .meta = "N", .type = OPT_UINT, \
 	.what = "seed of the random draws (default: from the session)" }
@@ -94,9 +98,9 @@ struct cmd_entry {
 	/* Raw handler: the words as typed (argv[0] is the name). */
 	int (*exec)(struct session *s, int argc, char **argv);
 	/* Templated handler: words split and checked against .opts (may be NULL). */
-	const struct cmd_opt *opts;	/* ends with { NULL } */
+	const struct cmd_opt *opts;	/* ends with CMD_OPT_END */
 	int (*run)(struct session *s, const struct args *a);
-	/* Sub-commands: a table ending with { NULL }; .defsub runs without one. */
+	/* Sub-commands: a table ending with CMD_SUB_END; .defsub runs without one. */
 	const struct cmd_entry *sub;
 	const char *defsub;
 };

@@ -96,6 +96,32 @@ man_help(FILE *f, const char *help)
 	sb_free(&para);
 }
 
+/* The options template of a row, as a compact list: temp=T  what it is. */
+static void
+man_options(FILE *f, const struct cmd_entry *e)
+{
+	int k;
+
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+		const struct cmd_opt *o = &e->opts[k];
+
+		if (k == 0)
+			fputs(".Bl -tag -width Ds -compact\n", f);
+		if (o->type == OPT_FLAG)
+			fprintf(f, ".It Cm %s\n", o->key);
+		else
+			fprintf(f, ".It Cm %s Ns = Ns Ar %s\n", o->key, o->meta ? o->meta : "VALUE");
+		if (o->type == OPT_NUMBER)
+			fprintf(f, "%s from %g to %g\n", o->what ? o->what : "a number", o->lo, o->hi);
+		else if (o->what != NULL) {
+			man_text(f, o->what);
+			fputs("\n", f);
+		}
+	}
+	if (k > 0)
+		fputs(".El\n", f);
+}
+
 static void
 man_entry(FILE *f, const struct cmd_entry *parent, const struct cmd_entry *e)
 {
@@ -113,6 +139,7 @@ man_entry(FILE *f, const struct cmd_entry *parent, const struct cmd_entry *e)
 	fputs(".\n", f);
 	if (e->help != NULL)
 		man_help(f, e->help);
+	man_options(f, e);
 }
 
 void

@@ -87,5 +87,6 @@ while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $
 # The man page: indented help lines are literal blocks, so plot's recipe table stays a table.
 "$EVBENCH" --dump-man commands > man.txt
 grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
+grep -q '^\.It Cm seed Ns = Ns Ar N$' man.txt; ok "the man page lists a row's options"
 awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
 done_testing
