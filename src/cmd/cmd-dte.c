@@ -7,7 +7,7 @@
 
 #include "args.h"
 #include "cmd.h"
-#include "dash.h"
+#include "frontend.h"
 #include "dte-session.h"
 
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
@@ -472,11 +472,11 @@ dte_live_run(struct session *s, const struct args *a)
 	const struct cmd_optval *speed = args_opt(a, "speed");
 
 	/* Refuse before the discharge is computed, not after. */
-	if (dash_check_terminal(s) != 0)
+	if (sess_live_ready(s) != 0)
 		return -1;
 	if (dte_run_run(s, a) != 0)
 		return -1;
-	return dash_run(s, s->runs.last, speed ? speed->v : 10);
+	return sess_live(s, s->runs.last, speed ? speed->v : 10);
 }
 
 static int
@@ -520,13 +520,13 @@ dte_load_run(struct session *s, const struct args *a)
 }
 
 /* The options templates: one per sub-command, parsed by cmd_exec before the handler. */
-static const struct cmd_opt train_opts[] = { DTE_OPT_TEMPS, CMD_OPT_SEED, { NULL } };
-static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { NULL } };
+static const struct cmd_opt train_opts[] = { DTE_OPT_TEMPS, CMD_OPT_SEED, CMD_OPT_END };
+static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, CMD_OPT_END };
 static const struct cmd_opt live_opts[] = {
 	DTE_OPT_TEMP, CMD_OPT_SEED,
 	{ .key = "speed", .meta = "X", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
 	  .what = "a time scale", .complete = "1|10|100" },
-	{ NULL }
+	CMD_OPT_END
 };
 static const struct cmd_opt study_opts[] = {
 	DTE_OPT_TEMPS, CMD_OPT_SEED,
@@ -534,7 +534,7 @@ static const struct cmd_opt study_opts[] = {
 	  .what = "only shard I of K, 0 <= I < K (with out=)" },
 	{ .key = "out", .meta = "FILE", .type = OPT_WORD,
 	  .what = "the shard's records, for dte merge (with shard=)" },
-	{ NULL }
+	CMD_OPT_END
 };
 
 /*
@@ -601,7 +601,7 @@ static const struct cmd_entry dte_sub[] = {
 	  .summary = "read a model written by dte save" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = dte_show_run,
 	  .summary = "print the trained model's coefficient table" },
-	{ NULL }
+	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_dte_entry = {

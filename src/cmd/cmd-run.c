@@ -5,7 +5,7 @@
 
 #include "args.h"
 #include "cmd.h"
-#include "dash.h"
+#include "frontend.h"
 #include "csv.h"
 #include "design.h"
 #include "part1.h"
@@ -90,14 +90,14 @@ finish_live(struct session *s, const struct args *a, struct ev_run *r,
 		return -1;
 	if (args_opt(a, "live") == NULL)
 		return 0;
-	return dash_run(s, s->runs.last, scale);
+	return sess_live(s, s->runs.last, scale);
 }
 
 /* "run ... live" needs a terminal: refuse before computing the run, not after. */
 static int
 check_live(struct session *s, const struct args *a)
 {
-	return args_opt(a, "live") != NULL ? dash_check_terminal(s) : 0;
+	return args_opt(a, "live") != NULL ? sess_live_ready(s) : 0;
 }
 
 static int
@@ -189,7 +189,7 @@ run_cycle_run(struct session *s, const struct args *a)
 	return finish_live(s, a, r, NULL, 10);
 }
 
-static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, { NULL } };
+static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, CMD_OPT_END };
 
 /* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
 static const struct cmd_entry run_sub[] = {
@@ -223,7 +223,7 @@ static const struct cmd_entry run_sub[] = {
 	  .summary = "follow a speed trace: a CSV file or a shipped cycle",
 	  .help = "Any speed trace (time_s,speed_mps, optional grade or grade_pct), or a\n"
 	    "shipped cycle by name (udds, hwfet, us06, ...)." },
-	{ NULL }
+	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_run_entry = {
