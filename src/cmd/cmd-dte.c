@@ -41,6 +41,14 @@ print_model(struct session *s, const struct dte_model *m)
 	    f->f_p < 1e-300 ? "<" : "", f->f_p < 1e-300 ? 1e-300 : f->f_p);
 	sess_out(s, "Cook's distance > 3 x mean: %d of %d (%.2f %%)\n", m->cook_outliers, f->n,
 	    100.0 * m->cook_outliers / f->n);
+	if (m->has_fit_all) {
+		const struct ols_fit *a = &m->fit_all;
+
+		sess_out(s, "the fit above leaves out the samples at SOC <= %g %%; on all %d "
+		    "samples: RMSE %.5g, R^2 %.4f, beta_temp %.6g, beta_idle %.6g, "
+		    "beta_speed %.6g\n", m->train_soc_min, a->n, a->rmse, a->r2,
+		    a->beta[1], a->beta[2], a->beta[3]);
+	}
 }
 
 static void
@@ -70,11 +78,110 @@ model_results(struct ev_run *run, const struct dte_model *m)
 	run_set(run, "history_wh_per_km", m->hist.e[m->hist.n - 1] /
 	    (m->hist.dx * (m->hist.n - 1)) / 3.6, "Wh/km");
 	run_set(run, "seed", (double)m->seed, "");
+	if (m->has_fit_all) {
+		for (j = 0; j < DTE_NX; j++) {
+			snprintf(name, sizeof name, "%s_all", coef_name[j]);
+			run_set(run, name, m->fit_all.beta[j], coef_unit[j]);
+		}
+		run_set(run, "r2_all", m->fit_all.r2, "");
+		run_set(run, "rmse_all", m->fit_all.rmse, "");
+		run_set(run, "observations_all", m->fit_all.n, "");
+	}
+}
+
+/* The statistics a seed study reports: the coefficients, R^2 and RMSE. */
+#define SEED_NSTAT (DTE_NX + 2)
+
+static void
+seed_stats(const struct ols_fit *f, double *v)
+{
+	int j;
+
+	for (j = 0; j < DTE_NX; j++)
+		v[j] = f->beta[j];
+	v[DTE_NX] = f->r2;
+	v[DTE_NX + 1] = f->rmse;
+}
+
+/*
+ * dte train seeds=K: the same training with seeds S, S+1, ..., S+K-1 (the first is
+ * the kept model); mean and sample standard deviation of each statistic, since one
+ * seed's numbers move by more than their standard errors.
+ */
+static int
+seed_study(struct session *s, const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_opts *o, uint64_t seed, int k, struct ev_run *run)
+{
+	static const char *const extra[2] = { "r2", "rmse" };
+	double mean[SEED_NSTAT] = { 0 }, m2[SEED_NSTAT] = { 0 }, v[SEED_NSTAT];
+	struct dte_model tmp;
+	struct ev_err err;
+	char name[64];
+	int i, j;
+
+	memset(&tmp, 0, sizeof tmp);
+	for (i = 0; i < k; i++) {
+		const struct ols_fit *f = &dte_state_get(s)->model.fit;
+
+		if (i > 0) {
+			if (sess_interrupted(s) || dte_train(c, sk, o, seed + (uint64_t)i, &tmp,
+			    NULL, &err) != 0) {
+				dte_model_free(&tmp);
+				return sess_error(s, "dte train seeds: %s", sess_interrupted(s) ?
+				    "interrupted" : err.msg);
+			}
+			f = &tmp.fit;
+		}
+		seed_stats(f, v);
+		/* Welford's update: no cancellation when the spread is small. */
+		for (j = 0; j < SEED_NSTAT; j++) {
+			double d = v[j] - mean[j];
+
+			mean[j] += d / (i + 1);
+			m2[j] += d * (v[j] - mean[j]);
+		}
+	}
+	dte_model_free(&tmp);
+	for (j = 0; j < SEED_NSTAT; j++) {
+		double sd = k > 1 ? sqrt(m2[j] / (k - 1)) : 0;
+		const char *nm = j < DTE_NX ? coef_name[j] : extra[j - DTE_NX];
+		const char *unit = j < DTE_NX ? coef_unit[j] : "";
+
+		snprintf(name, sizeof name, "%s_mean", nm);
+		run_set(run, name, mean[j], unit);
+		snprintf(name, sizeof name, "%s_sd", nm);
+		run_set(run, name, sd, unit);
+	}
+	run_set(run, "seeds", k, "");
+	return 0;
+}
+
+static void
+print_seed_stats(struct session *s, const struct ev_run *run, uint64_t seed, int k)
+{
+	static const char *const nm[SEED_NSTAT] = { "beta0", "beta_temp", "beta_idle",
+	    "beta_speed", "r2", "rmse" };
+	char name[64];
+	int j;
+
+	sess_out(s, "over %d seeds %llu..%llu, mean (sd):", k, (unsigned long long)seed,
+	    (unsigned long long)(seed + (uint64_t)k - 1));
+	for (j = 0; j < SEED_NSTAT; j++) {
+		const struct ev_scalar *mean, *sd;
+
+		snprintf(name, sizeof name, "%s_mean", nm[j]);
+		mean = run_get(run, name);
+		snprintf(name, sizeof name, "%s_sd", nm[j]);
+		sd = run_get(run, name);
+		if (mean && sd)
+			sess_out(s, "%s %s %.4g (%.2g)", j ? "," : "", nm[j], mean->v, sd->v);
+	}
+	sess_out(s, "\n");
 }
 
 static int
 do_train(struct session *s, int n, const double *lo, const double *hi,
-    const struct cmd_optval *seedopt, const char *as, int quiet)
+    const struct cmd_optval *seedopt, int seeds, const char *as, int quiet)
 {
 	struct dte_state *st = dte_state_get(s);
 	struct dte_conf c;
@@ -101,12 +208,18 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		return sess_error(s, "dte train: %s", err.msg);
 	}
 	model_results(run, &st->model);
+	if (seeds > 1 && seed_study(s, &c, &sk, &o, seed, seeds, run) != 0) {
+		run_free(run);
+		return -1;
+	}
 	if (!quiet) {
 		sess_out(s, "trained on %d discharges at %g..%g degC (seed %llu, %s source), "
 		    "history %.0f km at %g degC, %.1f Wh/km\n", o.train_n, o.train_lo, o.train_hi,
 		    (unsigned long long)seed, sk.name, o.window / 1e3, o.hist_temp,
 		    run_get(run, "history_wh_per_km")->v);
 		print_model(s, &st->model);
+		if (seeds > 1)
+			print_seed_stats(s, run, seed, seeds);
 	}
 	return sess_put_run(s, run, as);
 }
@@ -120,7 +233,7 @@ ensure_model(struct session *s)
 	if (st->model.trained)
 		return 0;
 	sess_info(s, "no trained model: training with the defaults first (dte train)\n");
-	return do_train(s, 0, NULL, NULL, NULL, NULL, 1);
+	return do_train(s, 0, NULL, NULL, NULL, 1, NULL, 1);
 }
 
 static int
@@ -133,8 +246,13 @@ dte_train_run(struct session *s, const struct args *a)
 		return -1;
 	if (a->npos == 1 && (n < 1 || n > 100000))
 		return sess_error(s, "N: expected 1 to 100000 training discharges, got %llu", n);
+	const struct cmd_optval *k = args_opt(a, "seeds");
+
+	if (k && k->v != floor(k->v))
+		return sess_error(s, "seeds=%s: expected a whole number of seeds", k->text);
+
 	return do_train(s, (int)n, t ? &t->v : NULL, t ? &t->v2 : NULL, args_opt(a, "seed"),
-	    a->as, 0);
+	    k ? (int)k->v : 1, a->as, 0);
 }
 
 static int
@@ -522,7 +640,12 @@ dte_load_run(struct session *s, const struct args *a)
 }
 
 /* The options templates: one per sub-command, parsed by cmd_exec before the handler. */
-static const struct cmd_opt train_opts[] = { DTE_OPT_TEMPS, CMD_OPT_SEED, { NULL } };
+static const struct cmd_opt train_opts[] = {
+	DTE_OPT_TEMPS, CMD_OPT_SEED,
+	{ .key = "seeds", .meta = "K", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
+	  .what = "train on seeds S..S+K-1: mean and sd of beta, R^2, RMSE", .complete = "5|10" },
+	{ NULL }
+};
 static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { NULL } };
 static const struct cmd_opt live_opts[] = {
 	DTE_OPT_TEMP, CMD_OPT_SEED,
@@ -552,7 +675,12 @@ static const struct cmd_entry dte_sub[] = {
 	    "N (dte.train_n) training discharges at random temperatures in LO:HI, sampled\n"
 	    "at every 1 % SOC; fits y = p_f/p_long = b0 + b1 dT + b2 dt_idle + b3 dv\n"
 	    "(eqs. 8.16-8.19) by Householder QR and prints the coefficient table (Tables\n"
-	    "8.2-8.3). Series: bin, count (residual histogram), cook." },
+	    "8.2-8.3). Series: bin, count (residual histogram), cook.\n"
+	    "With dte.train_soc_min N the samples at SOC <= N % (where p_f spans a few\n"
+	    "hundred metres) are left out of the fit; the fit on all samples is reported\n"
+	    "too (results *_all). seeds=K trains again with seeds S+1..S+K-1 and reports\n"
+	    "the mean and sample sd of beta, R^2 and RMSE (results *_mean, *_sd); the\n"
+	    "model kept is seed S's." },
 	{ .name = "run", .minargs = 0, .maxargs = 0, .opts = run_opts, .flags = CMD_AS,
 	  .run = dte_run_run,
 	  .summary = "one actual discharge, every estimator against the true DTE",

@@ -289,6 +289,7 @@ dte_opts_init(struct dte_opts *o, const struct ev_params *p)
 	o->train_lo = par(p, P_DTE_TRAIN_LO);
 	o->train_hi = par(p, P_DTE_TRAIN_HI);
 	o->train_n = (int)par(p, P_DTE_TRAIN_N);
+	o->train_soc_min = par(p, P_DTE_TRAIN_SOC_MIN) * 100;
 	o->threads = (int)par(p, P_THREADS);
 	o->series_cap = (size_t)par(p, P_DTE_SERIES_CAP);
 }

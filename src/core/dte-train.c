@@ -129,6 +129,26 @@ train_task(void *ctx, int worker, size_t i, struct ev_err *err)
 	return 0;
 }
 
+/*
+ * Keeps the training rows sampled above SOC soc_min % (row r of a discharge is its
+ * level 100 - r % TRAIN_MARKS), in order; returns how many are left.
+ */
+static size_t
+drop_soc_tail(struct train_ctx *tc, size_t n, double soc_min)
+{
+	size_t r, k = 0;
+
+	for (r = 0; r < n; r++) {
+		if (100 - (double)(r % TRAIN_MARKS) <= soc_min)
+			continue;
+		memmove(tc->x + k * DTE_NX, tc->x + r * DTE_NX, sizeof *tc->x * DTE_NX);
+		tc->y[k] = tc->y[r];
+		tc->soc[k] = tc->soc[r];
+		k++;
+	}
+	return k;
+}
+
 void
 dte_model_free(struct dte_model *m)
 {
@@ -169,6 +189,16 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	resid = xmalloc(sizeof *resid * n);
 	lev = xmalloc(sizeof *lev * n);
 	cook = xmalloc(sizeof *cook * n);
+	if (rc == 0 && o->train_soc_min > 0) {
+		/* Both fits: every sample, then without the last train_soc_min %. */
+		rc = ols_fit(tc.x, tc.y, (int)n, DTE_NX, &m->fit_all, resid, lev, err);
+		m->has_fit_all = rc == 0;
+		if (rc == 0)
+			n = drop_soc_tail(&tc, n, o->train_soc_min);
+		if (rc == 0 && n <= DTE_NX)
+			rc = ev_err_set(err, "dte.train_soc_min %g %% leaves too few samples",
+			    o->train_soc_min);
+	}
 	if (rc == 0)
 		rc = ols_fit(tc.x, tc.y, (int)n, DTE_NX, &m->fit, resid, lev, err);
 	if (rc == 0) {
@@ -177,6 +207,7 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 		m->n_discharges = o->train_n;
 		m->train_lo = o->train_lo;
 		m->train_hi = o->train_hi;
+		m->train_soc_min = o->train_soc_min;
 		m->seed = seed;
 		m->t80 = st_t_quantile(0.90, m->fit.df);
 		m->t95 = st_t_quantile(0.975, m->fit.df);

@@ -128,6 +128,10 @@ extern const char *const dte_est_name[DTE_NEST];	/* "1km", ... "regr" */
 struct dte_model {
 	int trained;
 	struct ols_fit fit;
+	/* With train_soc_min > 0: the fit on every sample, for comparison (not saved). */
+	struct ols_fit fit_all;
+	int has_fit_all;
+	double train_soc_min;	/* %, as trained (not saved) */
 	double window;		/* long-term window, m */
 	double t_ref;		/* reference temperature of eq. 8.16, degC */
 	double s_bin[DTE_NBINS];	/* RMS residual of y per SOC bin */
@@ -157,6 +161,7 @@ struct dte_opts {
 	double hist_temp;	/* degC */
 	double train_lo, train_hi;
 	int train_n;
+	double train_soc_min;	/* %: samples at SOC <= this are left out of the fit */
 	int threads;		/* 0: one per core */
 	size_t series_cap;
 };
