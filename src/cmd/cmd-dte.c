@@ -100,6 +100,10 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		run_free(run);
 		return sess_error(s, "dte train: %s", err.msg);
 	}
+	if (dte_session_adapt_reset(s) != 0) {
+		run_free(run);
+		return -1;
+	}
 	model_results(run, &st->model);
 	if (!quiet) {
 		sess_out(s, "trained on %d discharges at %g..%g degC (seed %llu, %s source), "
@@ -112,8 +116,8 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 }
 
 /* dte run and dte study train with the defaults first when there is no model. */
-static int
-ensure_model(struct session *s)
+int
+dte_ensure_model(struct session *s)
 {
 	struct dte_state *st = dte_state_get(s);
 
@@ -156,7 +160,7 @@ dte_run_run(struct session *s, const struct args *a)
 	char name[64];
 
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
-	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)
 		return -1;
 	st = dte_state_get(s);
@@ -324,7 +328,7 @@ dte_study_run(struct session *s, const struct args *a)
 		return out[0] ? -1 : sess_error(s, "out=: expected a file name");
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	t0 = now_s();
-	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)
 		return -1;
 	if (t != NULL) {
@@ -513,6 +517,8 @@ dte_load_run(struct session *s, const struct args *a)
 
 	if (dte_model_load(&st->model, a->pos[0], &err) != 0)
 		return sess_error(s, "%s", err.msg);
+	if (dte_session_adapt_reset(s) != 0)
+		return -1;
 	if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
 		sess_info(s, "the model's long-term window is %g km (dte.long_window %g km "
 		    "is used only when training)\n", st->model.window / 1e3,
@@ -601,6 +607,35 @@ static const struct cmd_entry dte_sub[] = {
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_load_run,
 	  .summary = "read a model written by dte save" },
+	/* issue 20 (cmd-dte-score.c) */
+	{ .name = "score", .usage = "[N]", .minargs = 0, .maxargs = 1, .opts = dte_score_opts,
+	  .flags = CMD_AS, .run = dte_score_run,
+	  .summary = "rank every estimator on the same N seeded discharges (default 200)",
+	  .help = "The discharges of dte study N with the same seed, each scored for every\n"
+	    "estimator of the table (paired): key-on error (mean, |mean|, sd), mean absolute\n"
+	    "error over the start, middle and end thirds of the distance (Sec. 9.1), the\n"
+	    "worst overestimate in the last 20 km (mean over discharges, and the largest:\n"
+	    "stranding risk), jitter (how far the displayed estimate moves beyond the\n"
+	    "distance driven, m per km), key-on coverage of the 80 % interval where an\n"
+	    "estimator has one (regr, adapt), and a rank by the mean of its ranks over\n"
+	    "|key-on|, the three MAEs, worst end and jitter. Results <column>_<estimator>;\n"
+	    "one series per column over the estimators (plot score); out=FILE.csv or\n"
+	    "FILE.json writes the table. Identical for any thread count." },
+	{ .name = "adapt", .usage = "[N]", .minargs = 0, .maxargs = 1, .opts = dte_adapt_opts,
+	  .flags = CMD_AS, .run = dte_adapt_run,
+	  .summary = "offline vs adaptive regression as a different driver drives N discharges",
+	  .help = "A driver unlike the training data (temps=LO:HI: another season;\n"
+	    "mass=M: a heavier vehicle; aggressive: aggressive driving throughout) drives N\n"
+	    "discharges in a row (default 20). Before each, the offline regression and the\n"
+	    "adaptive one (recursive least squares, forgetting factor dte.rls_lambda,\n"
+	    "started from the offline model or from=nothing) are scored on it; after it,\n"
+	    "the adaptive one learns the discharge's 100 samples (one per 1 % SOC, known\n"
+	    "once the discharge has ended). Mean over reps=R replications (default 20):\n"
+	    "series discharge, keyon_abs_offline, keyon_abs_adapt, mae_offline, mae_adapt,\n"
+	    "confidence (plot adapt). The confidence is the SOC-weighted recent share of\n"
+	    "its forecasts of the future consumption within dte.rls_tol. Afterwards the\n"
+	    "session's adaptive estimator is replication 1's. The long-term average stays\n"
+	    "the model's history: the study isolates what the coefficients learn." },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = dte_show_run,
 	  .summary = "print the trained model's coefficient table" },
 	{ NULL }

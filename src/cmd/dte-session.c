@@ -45,6 +45,39 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 	return 0;
 }
 
+/* The same with aggressive driving throughout (dte adapt aggressive; calm share 0). */
+static int
+markov_open_aggressive(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err)
+{
+	struct markov_gen_opts o;
+	struct markov_gen *g;
+
+	markov_gen_opts_default(&o);
+	o.city_frac = -1;
+	o.calm_frac = 0;
+	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
+		return ev_err_set(err, "the Markov generator could not start a profile");
+	src->ctx = g;
+	src->next = markov_next;
+	src->close = markov_close;
+	src->city_frac = -1;
+	return 0;
+}
+
+int
+dte_open_source_aggressive(struct session *s, struct dte_source_kind *sk)
+{
+	if (dte_open_source(s, sk) != 0)
+		return -1;
+	if (sk->open != markov_open)
+		return sess_error(s, "aggressive driving needs the Markov source (set dte.source "
+		    "markov)");
+	sk->open = markov_open_aggressive;
+	sk->name = "markov, aggressive";
+	return 0;
+}
+
 struct dte_state *
 dte_state_get(struct session *s)
 {

@@ -29,6 +29,20 @@ void dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t 
  */
 uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
+/*
+ * Issue 20 (cmd-dte-score.c): restarts the model's adaptive regression from the
+ * dte.rls_* parameters (after dte train and dte load); the sub-commands dte adapt
+ * and dte score.
+ */
+int dte_session_adapt_reset(struct session *s);
+/* dte run, study, score and adapt train with the defaults first when there is no model. */
+int dte_ensure_model(struct session *s);
+/* The Markov source with aggressive driving throughout (refused for the cycle mix). */
+int dte_open_source_aggressive(struct session *s, struct dte_source_kind *sk);
+int dte_adapt_run(struct session *s, const struct args *a);
+int dte_score_run(struct session *s, const struct args *a);
+extern const struct cmd_opt dte_adapt_opts[], dte_score_opts[];
+
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);
 /* Custom parsers of the options templates: temps=LO:HI (v, v2) and temp=T (v). */

@@ -1,18 +1,13 @@
 /* The live dashboard's frame model. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "dashframe.h"
+#include "dte.h"
 
 static const double scales[] = { 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000 };
 #define NSCALES (sizeof scales / sizeof scales[0])
-
-static const struct {
-	const char *series, *label;
-} est_names[] = {
-	{ "dte_1km", "1 km" }, { "dte_running", "running" }, { "dte_long", "long-term" },
-	{ "dte_blend", "blended" }, { "dte_regr", "regression" },
-};
 
 int
 dash_model_init(struct dash_model *m, const struct ev_run *run, struct ev_err *err)
@@ -57,12 +52,20 @@ dash_model_init(struct dash_model *m, const struct ev_run *run, struct ev_err *e
 		return ev_err_set(err, "run \"%s\": its series differ in length from x", run->name);
 	if (!m->dte)
 		m->mode = m->segment = NULL;	/* a Part I "mode" is the current limit */
-	for (i = 0; i < sizeof est_names / sizeof est_names[0]; i++) {
-		const struct ev_series *s = run_series_find(run, est_names[i].series);
+	/* Every estimator of the table (dte-estimators.def) the run has a series of. */
+	for (i = 0; i < DTE_NEST; i++) {
+		char name[64];
+		const struct ev_series *s;
 
+		snprintf(name, sizeof name, "dte_%s", dte_estimators[i].name);
+		s = run_series_find(run, name);
 		if (s != NULL && s->n == m->n && m->nest < DASH_MAX_EST) {
-			m->est[m->nest].label = est_names[i].label;
+			const struct ev_series *c = i == DTE_ADAPT ? run_series_find(run,
+			    "adapt_conf") : NULL;
+
+			m->est[m->nest].label = dte_estimators[i].label;
 			m->est[m->nest].dte = s;
+			m->est[m->nest].conf = c != NULL && c->n == m->n ? c : NULL;
 			m->nest++;
 		}
 	}
@@ -195,6 +198,7 @@ dash_frame_at(const struct dash_model *m, struct dash_frame *f)
 		f->label[i] = m->est[i].label;
 		f->dte_km[i] = m->est[i].dte->v[r];
 		f->err_km[i] = f->dte_km[i] - f->dte_true_km;	/* eq. 7.9 */
+		f->conf_pct[i] = m->est[i].conf ? m->est[i].conf->v[r] : NAN;
 		f->shown[i] = (m->shown >> i) & 1;
 	}
 	f->scale = m->scale;

@@ -17,6 +17,7 @@
 struct dash_est {
 	const char *label;
 	const struct ev_series *dte;	/* km */
+	const struct ev_series *conf;	/* the estimator's own confidence, %, or NULL */
 };
 
 struct dash_model {
@@ -47,6 +48,7 @@ struct dash_frame {
 	int nest;
 	const char *label[DASH_MAX_EST];
 	double dte_km[DASH_MAX_EST], err_km[DASH_MAX_EST];
+	double conf_pct[DASH_MAX_EST];	/* NaN: the estimator reports none */
 	int shown[DASH_MAX_EST];
 	double scale;
 	int paused, done;

@@ -11,7 +11,6 @@
 #include "dte-internal.h"
 #include "xalloc.h"
 
-const char *const dte_est_name[DTE_NEST] = { "1km", "running", "long", "blend", "regr" };
 
 /* ---------------------------------------------------------------- history */
 
@@ -260,8 +259,8 @@ yhat_of(const struct dte_model *m, const struct dte_xvars *xv, double *x4)
 	return y;
 }
 
-#define YHAT_MIN 0.05	/* the adjustment factor is kept above this (eq. 8.5) */
-#define P_MIN 1e-3	/* J/m: a consumption estimate is kept above this */
+#define YHAT_MIN DTE_YHAT_MIN
+#define P_MIN DTE_P_MIN
 
 int
 dte_soc_bin(double soc)
@@ -298,7 +297,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
     const struct dte_trace *tr, const double *noise, struct dte_rec *rec,
     struct ev_run *run, struct ev_err *err)
 {
-	static const char *const en[DTE_NEST] = { "1km", "running", "long", "blend", "regr" };
+	const char *const *en = dte_est_name;
 	struct ev_series *s_x = NULL, *s_true = NULL, *s_est[DTE_NEST], *s_err[DTE_NEST];
 	struct ev_series *s_lo80 = NULL, *s_hi80 = NULL, *s_lo95 = NULL, *s_hi95 = NULL;
 	enum { NREC = 9 };
@@ -307,8 +306,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	static const char *const rec_unit[NREC] = { "s", "km/h", "%", "kWh", "kW", "kW",
 	    "degC", "1", "1" };
 	struct ev_series *s_rec[NREC];
+	struct ev_series *s_conf = NULL, *s_alo = NULL, *s_ahi = NULL;
 	struct evalctx ec;
-	double xf = tr->x[tr->n - 1], next = 0;
+	double xf = tr->x[tr->n - 1], next = 0, last_est[DTE_NEST], last_x = 0;
 	size_t k;
 	int j;
 
@@ -337,6 +337,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		run_series(run, "dte_regr_hi80", "km");
 		run_series(run, "dte_regr_lo95", "km");
 		run_series(run, "dte_regr_hi95", "km");
+		run_series(run, "dte_adapt_lo80", "km");
+		run_series(run, "dte_adapt_hi80", "km");
+		run_series(run, "adapt_conf", "%");
 		for (j = 0; j < DTE_NEST; j++) {
 			snprintf(name, sizeof name, "err_%s", en[j]);
 			run_series(run, name, "km");
@@ -351,6 +354,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		s_hi80 = run_series_find(run, "dte_regr_hi80");
 		s_lo95 = run_series_find(run, "dte_regr_lo95");
 		s_hi95 = run_series_find(run, "dte_regr_hi95");
+		s_alo = run_series_find(run, "dte_adapt_lo80");
+		s_ahi = run_series_find(run, "dte_adapt_hi80");
+		s_conf = run_series_find(run, "adapt_conf");
 		for (j = 0; tr->record && j < NREC; j++)
 			s_rec[j] = run_series_find(run, rec_name[j]);
 		for (j = 0; j < DTE_NEST; j++) {
@@ -363,9 +369,11 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	for (k = 0; k < tr->n; k++) {
 		struct point pt;
 		struct dte_xvars xv, xv_true;
-		double p[DTE_NEST], e = tr->eb[k], x = tr->x[k], soc, b, y, truth, x4[DTE_NX];
+		struct dte_view view;
+		double p[DTE_NEST], plo[DTE_NEST], phi[DTE_NEST], conf[DTE_NEST];
+		double e = tr->eb[k], x = tr->x[k], soc, y, truth, x4[DTE_NX];
 		double h0, sb, d80, d95, lo80, hi80, lo95, hi95, w;
-		int third;
+		int third, km_mark;
 
 		if (x < next && k > 0)
 			continue;
@@ -376,17 +384,26 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		dte_eval_point(&ec, k, &pt);
 		dte_xvars_of(&pt, m->t_ref, noise, &xv);
 		soc = 100 * e / tr->e0;
-		b = 1 - soc / 100;					/* eq. 7.23 */
-		p[DTE_1KM] = pt.p1;					/* eq. 7.20 */
-		p[DTE_RUNNING] = x >= 1000 ? (tr->e0 - e) / x : pt.p1;	/* eq. 7.21 */
-		p[DTE_LONG] = pt.plong;
-		p[DTE_BLEND] = pt.plong - b * (pt.plong - pt.pshort);	/* eq. 7.22 */
+		view.e = e;
+		view.e0 = tr->e0;
+		view.x = x;
+		view.soc = soc;
+		view.p1 = pt.p1;
+		view.plong = pt.plong;
+		view.pshort = pt.pshort;
+		view.xv = xv;
+		view.m = m;
+		/* Every estimator of the table (dte-estimators.def) at this point. */
+		for (j = 0; j < DTE_NEST; j++)
+			p[j] = dte_estimators[j].p_future(&view, &plo[j], &phi[j], &conf[j]);
 		y = fmax(YHAT_MIN, yhat_of(m, &xv, x4));		/* eq. 8.6 */
-		p[DTE_REGR] = y * pt.plong;				/* eq. 8.1 */
 		truth = xf - x;						/* eq. 7.3 */
 		third = (int)(3 * x / xf);
 		if (third > 2)
 			third = 2;
+		rec->n_third[third]++;
+		/* The first point of each new km: where the jitter compares the estimates. */
+		km_mark = k > 0 && floor(x / 1000) > floor(last_x / 1000);
 		/* Prediction interval of y from the residual spread at this SOC. */
 		sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
 		h0 = ols_leverage(&m->fit, x4);
@@ -401,6 +418,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			dte_xvars_of(&pt, m->t_ref, NULL, &xv_true);
 			rec->xv = xv_true;
 			rec->yhat0 = y;
+			rec->conf0 = conf[DTE_ADAPT];
+			for (j = 0; j < DTE_NEST; j++)
+				rec->worst_end[j] = -INFINITY;
 			rec->in80 = lo80 <= truth && truth <= hi80;
 			rec->in95 = lo95 <= truth && truth <= hi95;
 		}
@@ -411,8 +431,23 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		for (j = 0; j < DTE_NEST; j++) {
 			double est = e / fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
 
-			if (k == 0)
+			double blo = e / fmax(P_MIN, phi[j]), bhi = e / fmax(P_MIN, plo[j]);
+			int band = isfinite(plo[j]) && isfinite(phi[j]);
+
+			if (k == 0) {
 				rec->keyon[j] = er;
+				rec->cov80[j] = band ? blo <= truth && truth <= bhi : -1;
+			} else if (km_mark) {
+				/* From km to km the estimate should fall by the distance driven. */
+				rec->jitter[j] += fabs(est - last_est[j] + (x - last_x));
+			}
+			if (k == 0 || km_mark)
+				last_est[j] = est;
+			if (band && blo <= truth && truth <= bhi)
+				rec->cov80_dist[j] += w;
+			rec->abs_err[j][third] += fabs(er);
+			if (truth <= DTE_END_WINDOW && er > rec->worst_end[j])
+				rec->worst_end[j] = er;
 			if (er > o->strand) {
 				rec->strand[j] = 1;
 				rec->strand_dist[j] += w;
@@ -429,8 +464,15 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 				series_push(s_err[j], er / 1e3);
 			}
 		}
+		if (km_mark) {
+			rec->jitter_dx += x - last_x;
+			last_x = x;
+		}
 		if (run) {
 			series_push(s_x, x / 1e3);
+			series_push(s_conf, 100 * conf[DTE_ADAPT]);
+			series_push(s_alo, isfinite(phi[DTE_ADAPT]) ? e / phi[DTE_ADAPT] / 1e3 : NAN);
+			series_push(s_ahi, isfinite(plo[DTE_ADAPT]) ? e / plo[DTE_ADAPT] / 1e3 : NAN);
 			series_push(s_true, truth / 1e3);
 			series_push(s_lo80, lo80 / 1e3);
 			series_push(s_hi80, hi80 / 1e3);

@@ -39,6 +39,9 @@ void dte_eval_point(struct evalctx *ec, size_t k, struct point *pt);
 /* Eqs. 8.16-8.18 from the past and the (estimated) future; noise may be NULL. */
 void dte_xvars_of(const struct point *pt, double t_ref, const double *noise,
     struct dte_xvars *xv);
+#define DTE_YHAT_MIN 0.05	/* the adjustment factor is kept above this (eq. 8.5) */
+#define DTE_P_MIN 1e-3		/* J/m: a consumption estimate is kept above this */
+
 /* The 10 % SOC bin of the regression's error statistics (0: 100-90 %). */
 int dte_soc_bin(double soc);
 /* Allocates a zeroed history of n points dx apart. */

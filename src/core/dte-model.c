@@ -83,6 +83,12 @@ dte_model_hash(uint64_t h, const struct dte_model *m)
 	model_text(m, &b);
 	h = dte_hash(h, b.s, b.n);
 	sb_free(&b);
+	/* The adaptive regression as it stands (dte adapt changes it, not the file). */
+	if (m->adapt.p > 0) {
+		h = dte_hash(h, m->adapt.r, sizeof m->adapt.r);
+		h = dte_hash(h, m->adapt.z, sizeof m->adapt.z);
+		h = dte_hash_double(h, m->adapt.lambda);
+	}
 	return h;
 }
 

@@ -40,6 +40,9 @@ dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *c
  * the merged sums are those of one study.
  */
 #define SHARD_MAGIC "# evbench dte shard 1"
+/* Numbers of a record after its index: 5, then keyon, strand_dist, strand per estimator, then 6. */
+#define T (5 + 3 * DTE_NEST)
+#define SHARD_NUMS (T + 6)
 
 /* One record line: exact numbers as C99 hex floats. */
 static void
@@ -90,6 +93,7 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 	struct shard_out so;
 	uint64_t first, count;
 	char *tmp;
+	int j;
 	int rc, fd, saved = 0;
 
 	if (h->n < 2 || h->k < 1 || h->i >= h->k || h->k > h->n)
@@ -108,10 +112,11 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 	fprintf(so.f, SHARD_MAGIC ": per-discharge records of dte study (exact: C99 hex "
 	    "floats)\n# shard I/K holds discharges [floor(I N/K), floor((I+1) N/K)); "
 	    "dte merge FILE ... combines all K\n"
-	    "# r index temp_degC x_f_m dT_degC didle_pct dv_kmh keyon_m[%s %s %s %s %s] "
-	    "strand_dist_m[5] strand[5] in80 in95 in80_dist_m in95_dist_m yhat0 infeasible\n",
-	    dte_est_name[0], dte_est_name[1], dte_est_name[2], dte_est_name[3],
-	    dte_est_name[4]);
+	    "# r index temp_degC x_f_m dT_degC didle_pct dv_kmh keyon_m[");
+	for (j = 0; j < DTE_NEST; j++)
+		fprintf(so.f, "%s%s", j ? " " : "", dte_est_name[j]);
+	fprintf(so.f, "] strand_dist_m[%d] strand[%d] in80 in95 in80_dist_m in95_dist_m "
+	    "yhat0 infeasible\n", DTE_NEST, DTE_NEST);
 	fprintf(so.f, "n %llu\nseed %llu\nshard %llu/%llu\nrange %llu %llu\ntemps %a %a\n"
 	    "hash_params %016llx\nhash_model %016llx\nhash_source %016llx\n",
 	    (unsigned long long)h->n, (unsigned long long)h->seed, (unsigned long long)h->i,
@@ -322,7 +327,7 @@ static int
 shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *err)
 {
 	uint64_t index;
-	double v[26];
+	double v[SHARD_NUMS];
 	char *p;
 	int j;
 
@@ -344,15 +349,19 @@ shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *e
 		    (unsigned long long)want);
 		return shard_fail(s, err, what);
 	}
-	if (dte_get_vec(&p, v, 26) != 0)
-		return shard_fail(s, err, "expected 26 numbers after the index (truncated or "
-		    "edited?)");
+	if (dte_get_vec(&p, v, SHARD_NUMS) != 0) {
+		char what[96];
+
+		snprintf(what, sizeof what, "expected %d numbers after the index (truncated or "
+		    "edited?)", SHARD_NUMS);
+		return shard_fail(s, err, what);
+	}
 	/* Flags are 0 or 1 and the count a whole number: edited files must not reach a cast. */
 	for (j = 0; j < DTE_NEST; j++)
-		if (v[15 + j] != 0 && v[15 + j] != 1)
+		if (v[5 + 2 * DTE_NEST + j] != 0 && v[5 + 2 * DTE_NEST + j] != 1)
 			return shard_fail(s, err, "expected a 0/1 stranding flag");
-	if ((v[20] != 0 && v[20] != 1) || (v[21] != 0 && v[21] != 1) || !(v[25] >= 0) ||
-	    v[25] > 1e15)
+	if ((v[T + 0] != 0 && v[T + 0] != 1) || (v[T + 1] != 0 && v[T + 1] != 1) ||
+	    !(v[T + 5] >= 0) || v[T + 5] > 1e15)
 		return shard_fail(s, err, "expected 0/1 interval flags and an infeasible-step count");
 	memset(r, 0, sizeof *r);
 	r->temp = v[0];
@@ -362,15 +371,15 @@ shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *e
 	r->xv.dv = v[4];
 	for (j = 0; j < DTE_NEST; j++) {
 		r->keyon[j] = v[5 + j];
-		r->strand_dist[j] = v[10 + j];
-		r->strand[j] = (int)v[15 + j];
+		r->strand_dist[j] = v[5 + DTE_NEST + j];
+		r->strand[j] = (int)v[5 + 2 * DTE_NEST + j];
 	}
-	r->in80 = (int)v[20];
-	r->in95 = (int)v[21];
-	r->in80_dist = v[22];
-	r->in95_dist = v[23];
-	r->yhat0 = v[24];
-	r->infeasible = (long)v[25];
+	r->in80 = (int)v[T + 0];
+	r->in95 = (int)v[T + 1];
+	r->in80_dist = v[T + 2];
+	r->in95_dist = v[T + 3];
+	r->yhat0 = v[T + 4];
+	r->infeasible = (long)v[T + 5];
 	return 0;
 }
 

@@ -90,25 +90,17 @@ struct train_ctx {
 	double *x, *y, *soc;
 };
 
-static int
-train_task(void *ctx, int worker, size_t i, struct ev_err *err)
+int
+dte_samples(const struct dte_hist *h, const struct dte_opts *o, double window,
+    double t_ref, const struct dte_trace *tr, double *x, double *y, double *soc)
 {
-	struct train_ctx *tc = ctx;
-	struct dte_trace *tr = &tc->ws[worker].tr;
-	struct ev_rng rng;
 	struct evalctx ec;
-	double temp;
 	size_t k = 0;
 	int lvl;
 
-	dte_stream(&rng, tc->seed, DTE_TAG_TRAIN, i);
-	temp = tc->o->train_lo + (tc->o->train_hi - tc->o->train_lo) * ev_rng_uniform(&rng);
-	if (dte_dataset_discharge(tc->c, tc->sk, &rng, temp, tr, err) != 0)
-		return -1;
-	dte_evalctx_init(&ec, tc->h, tr, tc->o->window, tc->o->short_window);
-	for (lvl = 0; lvl < TRAIN_MARKS; lvl++) {
-		double level = 100 - lvl, xf = tr->x[tr->n - 1], *row;
-		size_t r = i * TRAIN_MARKS + (size_t)lvl;
+	dte_evalctx_init(&ec, h, tr, window, o->short_window);
+	for (lvl = 0; lvl < DTE_SAMPLES; lvl++) {
+		double level = 100 - lvl, xf = tr->x[tr->n - 1], *row = x + lvl * DTE_NX;
 		struct point pt;
 		struct dte_xvars xv;
 
@@ -116,16 +108,33 @@ train_task(void *ctx, int worker, size_t i, struct ev_err *err)
 		while (k + 1 < tr->n && 100 * tr->eb[k] / tr->e0 > level)
 			k++;
 		dte_eval_point(&ec, k, &pt);
-		dte_xvars_of(&pt, tc->o->t_ref, NULL, &xv);
-		row = tc->x + r * DTE_NX;
+		dte_xvars_of(&pt, t_ref, NULL, &xv);
 		row[0] = 1;
 		row[1] = xv.dT;
 		row[2] = xv.didle;
 		row[3] = xv.dv;
 		/* eq. 8.19: y = p_f / p_long, p_f by eq. 7.2 */
-		tc->y[r] = tr->eb[k] / (xf - tr->x[k]) / pt.plong;
-		tc->soc[r] = 100 * tr->eb[k] / tr->e0;
+		y[lvl] = tr->eb[k] / (xf - tr->x[k]) / pt.plong;
+		soc[lvl] = 100 * tr->eb[k] / tr->e0;
 	}
+	return DTE_SAMPLES;
+}
+
+static int
+train_task(void *ctx, int worker, size_t i, struct ev_err *err)
+{
+	struct train_ctx *tc = ctx;
+	struct dte_trace *tr = &tc->ws[worker].tr;
+	struct ev_rng rng;
+	double temp;
+	size_t r = i * TRAIN_MARKS;
+
+	dte_stream(&rng, tc->seed, DTE_TAG_TRAIN, i);
+	temp = tc->o->train_lo + (tc->o->train_hi - tc->o->train_lo) * ev_rng_uniform(&rng);
+	if (dte_dataset_discharge(tc->c, tc->sk, &rng, temp, tr, err) != 0)
+		return -1;
+	dte_samples(tc->h, tc->o, tc->o->window, tc->o->t_ref, tr, tc->x + r * DTE_NX,
+	    tc->y + r, tc->soc + r);
 	return 0;
 }
 

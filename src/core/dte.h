@@ -15,6 +15,7 @@
 #include "params.h"
 #include "results.h"
 #include "rng.h"
+#include "rls.h"
 #include "stats.h"
 #include "vehicle.h"
 
@@ -117,9 +118,14 @@ void dte_hist_free(struct dte_hist *h);
 int dte_hist_build(struct dte_hist *h, const struct dte_trace *const *tr, int ntr,
     double len, double dx, struct ev_err *err);
 
-/* Estimators, in the order of every per-estimator array. */
-enum { DTE_1KM, DTE_RUNNING, DTE_LONG, DTE_BLEND, DTE_REGR, DTE_NEST };
-extern const char *const dte_est_name[DTE_NEST];	/* "1km", ... "regr" */
+/* Estimators, in the order of every per-estimator array (rows of dte-estimators.def). */
+#define DTE_EST(id, name, label, summary, fn) DTE_##id,
+enum {
+#include "dte-estimators.def"
+	DTE_NEST
+};
+#undef DTE_EST
+extern const char *const dte_est_name[DTE_NEST];	/* "1km", ... "adapt" */
 
 #define DTE_NBINS 10	/* SOC bins (of 10 %) for the residual spread */
 #define DTE_NX 4	/* 1, dT, didle, dv */
@@ -139,8 +145,20 @@ struct dte_model {
 	double train_lo, train_hi;	/* degC */
 	uint64_t seed;
 	struct dte_hist hist;
+	/*
+	 * The adaptive estimator's recursive regression (rls.h): set from the fit when
+	 * trained or loaded (counted as one memory, 1/(1 - lambda) samples) or empty,
+	 * then updated by dte adapt as discharges are driven. Not in the model file.
+	 */
+	struct rls adapt;
 };
 void dte_model_free(struct dte_model *m);
+/*
+ * (Re)starts the adaptive regression: from the offline fit (from_fit) or from
+ * nothing, forgetting factor lambda, calibration tolerance tol (relative).
+ */
+int dte_adapt_reset(struct dte_model *m, double lambda, double tol, int from_fit,
+    struct ev_err *err);
 /* Writes the model as text (exact: %.17g); atomic. */
 int dte_model_save(const struct dte_model *m, const char *path, struct ev_err *err);
 int dte_model_load(struct dte_model *m, const char *path, struct ev_err *err);
@@ -171,6 +189,28 @@ struct dte_xvars {
 	double dT, didle, dv;
 };
 
+/* What an estimator sees at one evaluation point (SI: J, m, J/m). */
+struct dte_view {
+	double e, e0, x, soc;	/* remaining and usable energy, distance driven, SOC % */
+	double p1, plong, pshort;	/* past 1 km, long-term and short-term averages */
+	struct dte_xvars xv;	/* the forecast explanatory variables (eqs. 8.16-8.18) */
+	const struct dte_model *m;
+};
+
+/*
+ * An estimator: p_future returns its estimate of the future consumption p_f (J/m,
+ * eq. 7.19 then gives DTE = E_b / p_f). lo80/hi80 receive an 80 % band of p_f, or
+ * NAN when the estimator has none; *conf (0..1, or NAN) its own confidence.
+ */
+struct dte_estimator {
+	const char *name, *label, *summary;
+	double (*p_future)(const struct dte_view *v, double *lo80, double *hi80, double *conf);
+};
+extern const struct dte_estimator dte_estimators[DTE_NEST];
+
+/* The last stretch where an overestimate strands a driver (dte score), m. */
+#define DTE_END_WINDOW 20e3
+
 /* Per-discharge result of the evaluation (streamed into the study's sums). */
 struct dte_rec {
 	double temp, x_f;	/* degC, m */
@@ -185,6 +225,15 @@ struct dte_rec {
 	/* Eqs. 9.1-9.2 per third (start, middle, end): sums and counts. */
 	double over[DTE_NEST][3], under[DTE_NEST][3];
 	int n_over[DTE_NEST][3], n_under[DTE_NEST][3];
+	/* The scoreboard's (dte score; not in shard files): */
+	double abs_err[DTE_NEST][3];	/* sum of |e_DTE| per third, m */
+	int n_third[3];			/* evaluation points per third */
+	double worst_end[DTE_NEST];	/* largest e_DTE with true DTE <= DTE_END_WINDOW, m */
+	double jitter[DTE_NEST];	/* sum of |change of estimate + distance driven|, m */
+	double jitter_dx;		/* the distance those changes cover, m */
+	int cov80[DTE_NEST];		/* key-on truth inside the 80 % band; -1: no band */
+	double cov80_dist[DTE_NEST];	/* m driven with the truth inside it */
+	double conf0;			/* the adaptive estimator's confidence at key-on */
 };
 
 /*
@@ -210,6 +259,17 @@ int dte_make_history(const struct dte_conf *c, const struct dte_source_kind *sk,
 int dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_opts *o, uint64_t seed, struct dte_model *m, struct ev_run *run,
     struct ev_err *err);
+
+/*
+ * The regression's samples of one finished discharge, one per 1 % SOC from 100 %
+ * (eq. 8.22): rows of x (DTE_SAMPLES x DTE_NX: 1, dT, didle, dv), y = p_f / p_long
+ * (eq. 8.19) and the SOC (%) of each, against history h with the long-term window
+ * (m) and reference temperature of the model. What training fits, and what the
+ * adaptive regression learns from once a discharge has ended (only then is p_f known).
+ */
+#define DTE_SAMPLES 100
+int dte_samples(const struct dte_hist *h, const struct dte_opts *o, double window,
+    double t_ref, const struct dte_trace *tr, double *x, double *y, double *soc);
 
 /* One actual discharge (stream seed/ACTUAL/index) with its evaluation. */
 int dte_actual(const struct dte_conf *c, const struct dte_source_kind *sk,

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dte.h"
 #include "plotscript.h"
 
 /* The series name of run r, or an error naming what makes it. */
@@ -144,6 +145,88 @@ ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	titled(b, "95 % interval");
 	sb_printf(b, ", \\\n $reach using 1:2 with lines lw 3 lc \"black\"");
 	titled(b, "P(arrive)");
+	sb_printf(b, "\n");
+	return 0;
+}
+
+/* The scoreboard: the MAE by third, |key-on| and worst end per estimator, as bars. */
+int
+ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err)
+{
+	static const char *const cols[] = { "estimator", "keyon_abs_mean", "mae_start",
+	    "mae_middle", "mae_end", "worst_end_mean", "rank" };
+	static const char *const title[] = { "", "|key-on|", "MAE start", "MAE middle",
+	    "MAE end", "worst end", "" };
+	const struct ev_series *c[7];
+	char *t;
+	size_t i, k;
+
+	for (k = 0; k < 7; k++)
+		if (!(c[k] = want(r, cols[k], err)))
+			return -1;
+	ps_datablock(b, "score", c, 7);
+	start(b);
+	t = ps_title(r, "DTE scoreboard (same discharges for every estimator)", context);
+	put_str(b, "set title", t);
+	free(t);
+	put_str(b, "set ylabel", "error (km)");
+	sb_printf(b, "set style data histogram\nset style histogram clustered gap 1\n"
+	    "set style fill solid 0.8 noborder\nset boxwidth 0.9\nset yrange [0:*]\n"
+	    "set key top left\nset xtics (");
+	/* The 1 km estimator's errors are huge: a log axis keeps the rest readable. */
+	for (i = 0; i < c[0]->n; i++) {
+		int e = (int)c[0]->v[i] - 1;
+		char lab[64];
+
+		snprintf(lab, sizeof lab, "%s (#%g)", e >= 0 && e < DTE_NEST ? dte_est_name[e] :
+		    "?", c[6]->v[i]);
+		sb_printf(b, "%s", i ? ", " : "");
+		ps_quote(b, lab);
+		sb_printf(b, " %zu", i);
+	}
+	sb_printf(b, ")\nset logscale y\nset yrange [0.1:*]\nplot");
+	for (k = 1; k < 6; k++) {
+		sb_printf(b, "%s $score using %zu", k > 1 ? "," : "", k + 1);
+		titled(b, title[k]);
+	}
+	sb_printf(b, "\n");
+	return 0;
+}
+
+/* Offline versus adaptive regression as discharges accumulate (dte adapt). */
+int
+ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err)
+{
+	static const char *const cols[] = { "discharge", "keyon_abs_offline", "keyon_abs_adapt",
+	    "mae_offline", "mae_adapt", "confidence" };
+	const struct ev_series *c[6];
+	char *t;
+	size_t k;
+
+	for (k = 0; k < 6; k++)
+		if (!(c[k] = want(r, cols[k], err)))
+			return -1;
+	ps_datablock(b, "adapt", c, 6);
+	start(b);
+	t = ps_title(r, "Offline vs adaptive regression, a driver unlike the training", context);
+	put_str(b, "set title", t);
+	free(t);
+	put_str(b, "set xlabel", "discharges driven");
+	put_str(b, "set ylabel", "error (km)");
+	put_str(b, "set y2label", "confidence (%)");
+	sb_printf(b, "set yrange [0:*]\nset y2range [0:100]\nset y2tics\nset ytics nomirror\n"
+	    "plot $adapt using 1:2 with linespoints lw 2");
+	titled(b, "|key-on| offline");
+	sb_printf(b, ", $adapt using 1:3 with linespoints lw 2");
+	titled(b, "|key-on| adaptive");
+	sb_printf(b, ", $adapt using 1:4 with lines dt 2 lw 2");
+	titled(b, "MAE offline");
+	sb_printf(b, ", $adapt using 1:5 with lines dt 2 lw 2");
+	titled(b, "MAE adaptive");
+	sb_printf(b, ", $adapt using 1:6 axes x1y2 with lines lc \"gray\"");
+	titled(b, "confidence");
 	sb_printf(b, "\n");
 	return 0;
 }

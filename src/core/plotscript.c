@@ -814,6 +814,10 @@ const struct ps_recipe ps_recipes[] = {
 	    "vstar", "vstar", ps_rec_vstar },
 	{ "reach", "probability of arriving against distance, with its 95 % interval",
 	    "reach", "reach 100 km", ps_rec_reach },
+	{ "score", "the DTE scoreboard: |key-on|, MAE by third and worst end per estimator",
+	    "dtescore", "dte score 200", ps_rec_score },
+	{ "adapt", "offline vs adaptive regression error against discharges driven",
+	    "dteadapt", "dte adapt 20 mass=2000kg", ps_rec_adapt },
 };
 const size_t ps_nrecipes = sizeof ps_recipes / sizeof ps_recipes[0];
 

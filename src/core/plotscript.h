@@ -69,6 +69,10 @@ int ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *contex
     struct ev_err *err);
 int ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
+int ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err);
+int ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err);
 
 extern const struct ps_recipe ps_recipes[];
 extern const size_t ps_nrecipes;

@@ -162,6 +162,8 @@ draw_estimators(const struct dash_frame *f, int y, int x)
 		printw("%+6.1f km", f->err_km[i]);
 		if (f->shown[i])
 			style_off(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
+		if (isfinite(f->conf_pct[i]))
+			printw(" conf %3.0f%%", f->conf_pct[i]);
 		if (!f->shown[i])
 			style_off(C_DIM, A_DIM);
 	}
