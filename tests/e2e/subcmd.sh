@@ -39,6 +39,37 @@ same "$(evb -e 'markov thesis x' 2>&1)" "-e:1: markov: thesis: too many argument
 evb -e 'markov thesis as th' -e 'runs' | grep -q '^th '; ok "markov thesis as NAME keeps the run"
 same "$(evb -e 'markov save a b' 2>&1)" "-e:1: markov: save: too many arguments; usage: markov save FILE" "markov save: one file"
 
+# vehicle: `vehicle` alone is `vehicle show`; extra words are refused, not ignored
+same "$(comp 'vehicle ')" "list use load save show " "vehicle <Tab> lists the sub-commands"
+same "$(comp 'vehicle use sed')" "sedan-ev sedan-ev-thesis " "vehicle use <Tab> completes presets"
+same "$(evb -e 'vehicle' | head -1)" "vehicle ttzero2011" "vehicle alone shows the vehicle"
+same "$(evb -e 'vehicle show extra' 2>&1)" "-e:1: vehicle: show: too many arguments; usage: vehicle show" "vehicle show takes no argument"
+same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usage: vehicle use NAME" "vehicle use needs a name"
+
+# course: flat takes a length with an optional unit
+same "$(comp 'course ')" "use load caps flat show " "course <Tab> lists the sub-commands"
+same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses"
+same "$(evb -e 'course flat 5 mi' -e 'course' | sed -n 2p)" "  length      8.0467 km" "course flat 5 mi, then course alone shows it"
+same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many arguments; usage: course flat KM [UNIT]" "course flat: one length"
+same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
+
+# run: live is a flag word of the template; "as live" still names a run
+same "$(comp 'run ')" "fullthrottle constspeed constpower cycle " "run <Tab> lists the kinds"
+same "$(comp 'run constspeed 100 km/h ')" "live as " "run constspeed SPEED UNIT <Tab>: the flag and as"
+same "$(comp 'run cycle ud')" "udds (files) " "run cycle <Tab> completes shipped cycles and files"
+same "$(evb -e 'run fullthrottle' -e 'result vmax_kmh')" "139.8347898" "run fullthrottle: the same numbers"
+evb -e 'run constspeed 100 km/h as live' -e 'runs' | grep -q '^live '; ok "as live names a run, it does not ask for the live view"
+same "$(evb -e 'run fullthrottle live' 2>&1 | cut -c1-40)" "-e:1: run: the live view needs a termina" "live without a terminal is refused"
+same "$(evb -e 'run constspeed' 2>&1)" "-e:1: run: expected a speed (150 km/h)" "run constspeed without a speed"
+same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [as NAME]" "run cycle: the generated usage"
+same "$(evb -e 'run fullthrottle bogus=1' 2>&1)" "-e:1: run: unknown option \"bogus\" (run fullthrottle takes no KEY=value options)" "run: no KEY=value options"
+
+# curve: quantities parsed by the template; a bad aux load is named in the error
+same "$(comp 'curve consumption ')" "aux= from= to= step= as " "curve consumption <Tab>: its options"
+same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": expected a power >= 0 (W)" "a bad aux load is named (it printed freed memory before)"
+same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
+evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
