@@ -376,14 +376,38 @@ shard_finish(struct shard_in *s, struct ev_err *err)
 	return 0;
 }
 
-static const struct dte_shard_hdr *sort_hdrs;
+/* A file's position among the paths with its shard index (the sort key). */
+struct shard_key {
+	uint64_t i;
+	int at;
+};
 
+/* By shard index; files of the same shard keep their order (the message names both). */
 static int
 by_shard(const void *a, const void *b)
 {
-	uint64_t x = sort_hdrs[*(const int *)a].i, y = sort_hdrs[*(const int *)b].i;
+	const struct shard_key *x = a, *y = b;
 
-	return x < y ? -1 : x > y;
+	if (x->i != y->i)
+		return x->i < y->i ? -1 : 1;
+	return x->at < y->at ? -1 : x->at > y->at;
+}
+
+/* ord[0..n) = 0..n-1 ordered by the shard index of h[ord[.]]. */
+static void
+sort_by_shard(const struct dte_shard_hdr *h, int *ord, int n)
+{
+	struct shard_key *key = xmalloc((size_t)n * sizeof *key);
+	int i;
+
+	for (i = 0; i < n; i++) {
+		key[i].i = h[i].i;
+		key[i].at = i;
+	}
+	qsort(key, (size_t)n, sizeof *key, by_shard);
+	for (i = 0; i < n; i++)
+		ord[i] = key[i].at;
+	free(key);
 }
 
 /* What differs between two shard headers (NULL: they belong together). */
@@ -444,9 +468,7 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 			goto out;
 		}
 	}
-	sort_hdrs = h;
-	qsort(ord, (size_t)npaths, sizeof *ord, by_shard);
-	sort_hdrs = NULL;
+	sort_by_shard(h, ord, npaths);
 	for (i = 1; i < npaths; i++)
 		if (h[ord[i]].i == h[ord[i - 1]].i) {
 			ev_err_set(err, "shard %llu/%llu given twice: %s and %s",

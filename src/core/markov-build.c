@@ -130,17 +130,37 @@ markov_model_free(struct markov_model *m)
 
 /* ---- building ---- */
 
-static const struct markov_model *sort_model;
+/* A snippet's index with its sort key, so the comparison needs no outside state. */
+struct entry_key {
+	double v_entry;
+	size_t k;
+};
 
 static int
 by_entry(const void *a, const void *b)
 {
-	size_t i = *(const size_t *)a, j = *(const size_t *)b;
-	double x = sort_model->sn[i].v_entry, y = sort_model->sn[j].v_entry;
+	const struct entry_key *x = a, *y = b;
 
-	if (x != y)
-		return x < y ? -1 : 1;
-	return i < j ? -1 : i > j;
+	if (x->v_entry != y->v_entry)
+		return x->v_entry < y->v_entry ? -1 : 1;
+	return x->k < y->k ? -1 : x->k > y->k;
+}
+
+/* Sorts the n snippet indices in list by entry speed, ties by index. */
+static void
+sort_by_entry(const struct markov_model *m, size_t *list, size_t n)
+{
+	struct entry_key *key = xmalloc(n * sizeof *key);
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		key[i].v_entry = m->sn[list[i]].v_entry;
+		key[i].k = list[i];
+	}
+	qsort(key, n, sizeof *key, by_entry);
+	for (i = 0; i < n; i++)
+		list[i] = key[i].k;
+	free(key);
 }
 
 /* Snippet lists per mode, sorted by entry speed (ties by index: deterministic). */
@@ -160,11 +180,9 @@ markov_index_modes(struct markov_model *m)
 		m->by_mode[k] = xgrow(m->by_mode[k], &cap[k], m->nby[k] + 1, sizeof(size_t));
 		m->by_mode[k][m->nby[k]++] = i;
 	}
-	sort_model = m;
 	for (k = 0; k < MARKOV_MODES; k++)
 		if (m->nby[k] > 1)
-			qsort(m->by_mode[k], m->nby[k], sizeof(size_t), by_entry);
-	sort_model = NULL;
+			sort_by_entry(m, m->by_mode[k], m->nby[k]);
 }
 
 /* Row normalisation of eq. 6.2; rows without observations get the class marginal. */
