@@ -144,6 +144,25 @@ test_forward_motor(void)
 	ev_forward_motor(&v, 20, 0.5, 0.9, &f);
 	near(f.i_m, 270, 1e-9, "throttle 0.5 halves the current limit");
 	ev_vehicle_free(&v);
+	/*
+	 * mc_allon drop (Sec. 2.1.2 footnote 1): all on, V_m = V_b - V_d and I_m = I_b,
+	 * so with 2.32-2.33 I = (V_bn - V_d - E) / (R_b + R_m); the drop's loss V_d I
+	 * is the controller's.
+	 */
+	setp(&p, P_MC_ALLON, "drop");
+	setp(&p, P_MC_VDROP, "1.5");
+	ev_vehicle_init(&v, &p, &e);
+	ev_forward_motor(&v, 39, 1, 0.9, &f);
+	ok(f.mode == 2, "drop: at 39 m/s voltage-limited");
+	near_rel(f.i_m, (99 - 1.5 - emf) / (0.01 + 0.0075), 1e-12,
+	    "drop: voltage-limited current (V_bn - V_d - E)/(R_b + R_m)");
+	near(f.v_m, f.v_b - 1.5, 1e-9, "drop: V_m = V_b - V_d");
+	near(f.i_m, f.i_b, 1e-12, "drop: I_m = I_b");
+	near_rel(ev_allon_voltage(&v, 99), 97.5, 1e-15, "drop: all-on voltage of 99 V is 97.5 V");
+	ev_forward_motor(&v, 0, 1, 0.9, &f);
+	near_rel(0.95 * f.v_b * f.i_b, f.v_m * f.i_m, 1e-9,
+	    "drop: current-limited, eta_mc still the switching efficiency (2.30)");
+	ev_vehicle_free(&v);
 	params_free(&p);
 }
 
