@@ -45,6 +45,39 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 	return 0;
 }
 
+/* The same with aggressive driving throughout (dte adapt aggressive; calm share 0). */
+static int
+markov_open_aggressive(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err)
+{
+	struct markov_gen_opts o;
+	struct markov_gen *g;
+
+	markov_gen_opts_default(&o);
+	o.city_frac = -1;
+	o.calm_frac = 0;
+	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
+		return ev_err_set(err, "the Markov generator could not start a profile");
+	src->ctx = g;
+	src->next = markov_next;
+	src->close = markov_close;
+	src->city_frac = -1;
+	return 0;
+}
+
+int
+dte_open_source_aggressive(struct session *s, struct dte_source_kind *sk)
+{
+	if (dte_open_source(s, sk) != 0)
+		return -1;
+	if (sk->open != markov_open)
+		return sess_error(s, "aggressive driving needs the Markov source (set dte.source "
+		    "markov)");
+	sk->open = markov_open_aggressive;
+	sk->name = "markov, aggressive";
+	return 0;
+}
+
 struct dte_state *
 dte_state_get(struct session *s)
 {
@@ -125,7 +158,7 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 	struct dte_state *st = dte_state_get(s);
 
 	/* MARKOV: the generator has landed; dte.source picks it (default) or the cycle mix. */
-	if (par(&s->par, P_DTE_SOURCE) == 0) {
+	if (par(&s->par, P_DTE_SOURCE) == PC_DTE_SOURCE_MARKOV) {
 		struct ev_err err;
 		const struct markov_model *mm = markov_session_model(s, &err);
 
@@ -239,17 +272,21 @@ dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 }
 
 int
-dte_opt_temps(struct session *s, const char *text, struct cmd_optval *v)
+dte_opt_temps(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
 {
+	(void)o;
 	return dte_parse_temps(s, text, &v->v, &v->v2);
 }
 
 /* An ambient temperature: the range of the thesis' discharges (Fig. 6.13). */
 int
-dte_opt_temp(struct session *s, const char *text, struct cmd_optval *v)
+dte_opt_temp(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
 {
 	struct ev_err err;
 
+	(void)o;
 	if (units_parse(text, NULL, Q_TEMP, "degC", &v->v, &err) != 0)
 		return sess_error(s, "temp=%s: %s", text, err.msg);
 	if (v->v < -40 || v->v > 60)

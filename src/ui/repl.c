@@ -17,13 +17,13 @@
 #include <readline/readline.h>
 
 #include "config.h"
-#include "fileio.h"
+#include "cancel.h"
 #include "cmd.h"
+#include "fileio.h"
 #include "lex.h"
 #include "repl.h"
 #include "script.h"
 
-volatile sig_atomic_t repl_sigint;
 volatile sig_atomic_t repl_sigterm;
 static volatile sig_atomic_t got_winch;
 
@@ -37,14 +37,14 @@ on_term(int sig)
 {
 	ev_atomic_cleanup();
 	repl_sigterm = sig;
-	repl_sigint = 1;
+	ev_cancel();
 }
 
 static void
 on_sigint(int sig)
 {
 	(void)sig;
-	repl_sigint = 1;
+	ev_cancel();
 }
 
 static void
@@ -97,22 +97,22 @@ add(struct cands *c, const char *word, const char *prefix)
 	c->v[c->n] = NULL;
 }
 
-/* Adds the basenames (without ext) of the files in data/SUB ending in ext. */
+/* Adds the basenames (without ext) of the files in DIR ending in ext. */
 static void
-add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
+add_dir(struct cands *c, const char *dir, const char *ext, const char *prefix)
 {
-	char *dir = sess_datapath(sub);
 	DIR *d = opendir(dir);
 	struct dirent *e;
 	size_t el = strlen(ext);
 
-	free(dir);
 	if (d == NULL)
 		return;
 	while ((e = readdir(d)) != NULL) {
 		size_t n = strlen(e->d_name);
 
-		if (n > el && strcmp(e->d_name + n - el, ext) == 0) {
+		/* NAME.track.csv and the like are companions of NAME, not courses. */
+		if (n > el && strcmp(e->d_name + n - el, ext) == 0 &&
+		    memchr(e->d_name, '.', n - el) == NULL) {
 			char *w = xasprintf("%.*s", (int)(n - el), e->d_name);
 
 			add(c, w, prefix);
@@ -120,6 +120,22 @@ add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
 		}
 	}
 	closedir(d);
+}
+
+/* The same for SUB of the shipped data folder, and first of the user's one too when
+ * USER (presets and cycles are looked up there; courses are not). */
+static void
+add_data(struct cands *c, const char *sub, const char *ext, const char *prefix, int user)
+{
+	char *dirs[2];
+	int i, n = user ? sess_data_dirs(sub, dirs) : 1;
+
+	if (!user)
+		dirs[0] = sess_datapath(sub);
+	for (i = 0; i < n; i++) {
+		add_dir(c, dirs[i], ext, prefix);
+		free(dirs[i]);
+	}
 }
 
 static void
@@ -164,12 +180,12 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 			if (u->name[0] && (id < 0 || u->q == param_table[id].q))
 				add(c, u->name, prefix);
 	} else if (strcmp(kind, "@preset") == 0)
-		add_data(c, "vehicles", ".evb", prefix);
+		add_data(c, "vehicles", ".evb", prefix, 1);
 	else if (strcmp(kind, "@course") == 0) {
-		add_data(c, "courses", ".csv", prefix);
-		add_data(c, "courses", ".gpx", prefix);
+		add_data(c, "courses", ".csv", prefix, 0);
+		add_data(c, "courses", ".gpx", prefix, 0);
 	} else if (strcmp(kind, "@cycle") == 0)
-		add_data(c, "cycles", ".csv", prefix);
+		add_data(c, "cycles", ".csv", prefix, 1);
 	else if (strcmp(kind, "@run") == 0) {
 		for (i = 0; i < cur->runs.n; i++)
 			add(c, cur->runs.v[i]->name, prefix);
@@ -459,8 +475,8 @@ read_line(const char *prompt)
 				got_winch = 0;
 				rl_resize_terminal();
 			}
-			if (repl_sigint) {
-				repl_sigint = 0;
+			if (ev_cancelled()) {
+				ev_cancel_reset();
 				rl_free_line_state();
 				rl_callback_sigcleanup();
 				rl_crlf();
@@ -520,10 +536,10 @@ repl_run(struct session *s)
 		free(line);
 		if (logical.s[strspn(logical.s, " \t")] != '\0') {
 			add_history(logical.s);
-			repl_sigint = 0;
+			ev_cancel_reset();
 			s->line++;
 			script_run_line(s, logical.s);
-			repl_sigint = 0;
+			ev_cancel_reset();
 			fflush(stdout);
 		}
 		logical.n = 0;

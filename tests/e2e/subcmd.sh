@@ -5,7 +5,7 @@ cd "$TESTTMP" || exit 1
 comp() { "$EVBENCH" -n --complete "$1" | tr '\n' ' '; }
 
 # dte
-same "$(comp 'dte ')" "train run live study merge errcurve save load show " "dte <Tab> lists the sub-commands"
+same "$(comp 'dte ')" "train run live study merge errcurve save load score adapt show " "dte <Tab> lists the sub-commands"
 same "$(comp 'dte run ')" "temp= seed= as " "dte run <Tab> offers its options"
 same "$(comp 'dte run temp=5 ')" "seed= as " "an option given is not offered again"
 same "$(comp 'dte live speed=1')" "speed=1 speed=10 speed=100 " "an option's values complete after key="
@@ -15,11 +15,11 @@ out=$(evb -e 'help dte study' 2>&1)
 contains "$out" "usage: dte study N [temps=LO:HI] [seed=N] [shard=I/K] [out=FILE] [as NAME]" "help dte study: the usage from the row"
 contains "$out" "seed=N         seed of the random draws" "help dte study: the options from the template"
 out=$(evb -e 'help dte' 2>&1)
-contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|show ..." "help dte: the sub-commands in the usage"
+contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|score|adapt|show ..." "help dte: the sub-commands in the usage"
 contains "$out" "  sub-commands (help dte NAME for details):" "help dte lists the sub-commands"
-same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load or show" "help of an unknown sub-command"
-same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load or show (help dte)" "unknown sub-command lists the valid ones"
-same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load or show (help dte)" "a missing sub-command lists the valid ones"
+same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show" "help of an unknown sub-command"
+same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "unknown sub-command lists the valid ones"
+same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
 same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
 same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"
@@ -48,7 +48,7 @@ same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usag
 
 # course: flat takes a length with an optional unit
 same "$(comp 'course ')" "use load caps flat show " "course <Tab> lists the sub-commands"
-contains "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses"
+same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses (not their companion files)"
 same "$(evb -e 'course flat 5 mi' -e 'course' | sed -n 2p)" "  length      8.0467 km" "course flat 5 mi, then course alone shows it"
 same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many arguments; usage: course flat KM [UNIT]" "course flat: one length"
 same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
@@ -70,6 +70,13 @@ same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": 
 same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
 evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
 
+# generate: a command without sub-commands, its options in a template too
+same "$(comp 'generate 5 km ')" "city= aggressive= seed= as " "generate LENGTH UNIT <Tab>: its options"
+same "$(evb -e 'generate 5 km city=2' 2>&1)" "-e:1: generate: city=2: expected a fraction in [0, 1] (or a percentage like 30%)" "generate: a custom option parser names its key"
+
+# help WORD searches the sub-commands' summaries too
+contains "$(evb -e 'help shard')" "  dte merge      merge the shard files" "help WORD finds a sub-command"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
@@ -80,5 +87,6 @@ while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $
 # The man page: indented help lines are literal blocks, so plot's recipe table stays a table.
 "$EVBENCH" --dump-man commands > man.txt
 grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
+grep -q '^\.It Cm seed Ns = Ns Ar N$' man.txt; ok "the man page lists a row's options"
 awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
 done_testing
