@@ -366,6 +366,13 @@ dte_score_run(struct session *s, const struct args *a)
 		return -1;
 	if (n < 2 || n > 10000000)
 		return sess_error(s, "N: expected 2 to 10000000 discharges, got %llu", n);
+	if ((v = args_opt(a, "out")) != NULL) {
+		const char *dot = strrchr(v->text, '.');
+
+		/* Refused before the discharges are driven, not after. */
+		if (!(dot && (strcmp(dot, ".csv") == 0 || strcmp(dot, ".json") == 0)))
+			return sess_error(s, "out=%s: expected a .csv or .json file", v->text);
+	}
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)

@@ -190,6 +190,10 @@ const struct cmd_entry cmd_plot_entry = {
 	    "  dte           true and estimated DTE vs distance (dte run)\n"
 	    "  keyon         key-on error histograms (dte study)\n"
 	    "  errcurve      DTE error vs power error, eq. 7.15 (dte errcurve)\n"
+	    "  score         the DTE scoreboard per estimator, log axis (dte score)\n"
+	    "  adapt         offline vs adaptive error vs discharges driven (dte adapt)\n"
+	    "  reach         probability of arriving vs distance, 95 % band (reach)\n"
+	    "  vstar         Wh/km vs speed at four loads; v* and range vs load (vstar)\n"
 	    "  lap           lap speed and corner limit vs distance with elevation (lap)\n"
 	    "  course        elevation and corner speed limit vs distance (course show)\n"
 	    "  budget        lap time vs energy budget (strategy curve)\n"
@@ -200,7 +204,7 @@ const struct cmd_entry cmd_plot_entry = {
 	    "gnuplot is found through $EVBENCH_GNUPLOT, then PATH; one gnuplot serves the\n"
 	    "session, and a new one is started if it dies. Its error messages are reported.",
 	.minargs = 1, .maxargs = -1,
-	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve lap course budget",
+	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve score adapt reach vstar lap course budget",
 	    "@series vs from to @run @file" },
 	.exec = cmd_plot_exec,
 };

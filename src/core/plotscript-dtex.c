@@ -167,20 +167,19 @@ ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 			return -1;
 	ps_datablock(b, "score", c, 7);
 	start(b);
-	t = ps_title(r, "DTE scoreboard (same discharges for every estimator)", context);
+	t = ps_title(r, "DTE scoreboard", context);
 	put_str(b, "set title", t);
 	free(t);
 	put_str(b, "set ylabel", "error (km)");
 	sb_printf(b, "set style data histogram\nset style histogram clustered gap 1\n"
 	    "set style fill solid 0.8 noborder\nset boxwidth 0.9\nset yrange [0:*]\n"
-	    "set key top left\nset xtics (");
+	    "set key top right\nset xtics (");
 	/* The 1 km estimator's errors are huge: a log axis keeps the rest readable. */
 	for (i = 0; i < c[0]->n; i++) {
 		int e = (int)c[0]->v[i] - 1;
 		char lab[64];
 
-		snprintf(lab, sizeof lab, "%s (#%g)", e >= 0 && e < DTE_NEST ? dte_est_name[e] :
-		    "?", c[6]->v[i]);
+		snprintf(lab, sizeof lab, "%s", e >= 0 && e < DTE_NEST ? dte_est_name[e] : "?");
 		sb_printf(b, "%s", i ? ", " : "");
 		ps_quote(b, lab);
 		sb_printf(b, " %zu", i);
@@ -210,13 +209,14 @@ ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 			return -1;
 	ps_datablock(b, "adapt", c, 6);
 	start(b);
-	t = ps_title(r, "Offline vs adaptive regression, a driver unlike the training", context);
+	t = ps_title(r, "Offline vs adaptive regression", context);
 	put_str(b, "set title", t);
 	free(t);
 	put_str(b, "set xlabel", "discharges driven");
 	put_str(b, "set ylabel", "error (km)");
 	put_str(b, "set y2label", "confidence (%)");
 	sb_printf(b, "set yrange [0:*]\nset y2range [0:100]\nset y2tics\nset ytics nomirror\n"
+	    "set key bottom left\n"
 	    "plot $adapt using 1:2 with linespoints lw 2");
 	titled(b, "|key-on| offline");
 	sb_printf(b, ", $adapt using 1:3 with linespoints lw 2");
