@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dashframe.h"
 #include "dte-adapt.h"
 #include "dte.h"
 #include "params.h"
@@ -157,6 +158,30 @@ sedan(void)
 	ok(isfinite(y[0]) && y[0] > 0.5 && y[0] < 2, "y at key-on %.3f", y[0]);
 	near(x[0], 1, 0, "intercept column");
 	dte_trace_free(&tr);
+	{
+		/* The live view takes its estimators from the table, adapt with its confidence. */
+		struct ev_run *run = run_new("dte", "t");
+		struct dash_model dm;
+		struct dash_frame f;
+		int found = -1;
+
+		memset(&tr, 0, sizeof tr);
+		tr.record = 1;
+		ok(dte_actual(&c, &sk, &m, &o, 9, 0, NULL, &tr, &rec, run, &err) == 0,
+		    "a recorded discharge");
+		ok(dash_model_init(&dm, run, &err) == 0, "dashboard model");
+		dash_frame_at(&dm, &f);
+		for (j = 0; j < f.nest; j++)
+			if (strcmp(f.label[j], "adaptive") == 0)
+				found = j;
+		ok(f.nest == DTE_NEST && found == DTE_ADAPT, "the live view lists all %d "
+		    "estimators, the adaptive one included", DTE_NEST);
+		ok(found >= 0 && fabs(f.conf_pct[found] - 100 * rec.conf0) < 1e-9 &&
+		    isnan(f.conf_pct[DTE_REGR]), "with its confidence %.1f %% (none for the others)",
+		    found >= 0 ? f.conf_pct[found] : NAN);
+		run_free(run);
+		dte_trace_free(&tr);
+	}
 	/* A vehicle 500 kg heavier than the one trained drives 12 discharges in a row. */
 	c.veh.m += 500;
 	memset(&ao, 0, sizeof ao);
