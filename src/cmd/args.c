@@ -198,7 +198,7 @@ opt_value(struct session *s, const struct cmd_opt *o, const char *text,
 			    o->what ? o->what : "a number", o->lo, o->hi);
 		break;
 	case OPT_CUSTOM:
-		if (o->parse(s, text, v) != 0)
+		if (o->parse(s, o, text, v) != 0)
 			return -1;
 		break;
 	}
@@ -259,10 +259,21 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 			if (a->nkv == ARGS_MAX)
 				return sess_error(s, "too many options");
 			a->key[a->nkv] = argv[i];
-			a->val[a->nkv++] = eq + 1;
+			a->val[a->nkv] = eq + 1;
+			/* "temp=5 degC" as "temp=5degC": a unit word after a bare number. */
+			if (i + 1 < argc && units_find(argv[i + 1]) != NULL &&
+			    units_parse_number(eq + 1, &(double){0}, NULL) == 0 &&
+			    strlen(eq + 1) + strlen(argv[i + 1]) < sizeof a->joined[0]) {
+				size_t n1 = strlen(eq + 1);
+
+				memcpy(a->joined[a->nkv], eq + 1, n1);
+				strcpy(a->joined[a->nkv] + n1, argv[++i]);
+				a->val[a->nkv] = a->joined[a->nkv];
+			}
 			/* Parsed in order, so the last of a repeated key wins. */
-			if (opt_value(s, &e->opts[k], eq + 1, &a->opt[k]) != 0)
+			if (opt_value(s, &e->opts[k], a->val[a->nkv], &a->opt[k]) != 0)
 				return -1;
+			a->nkv++;
 			continue;
 		}
 		if (a->npos == ARGS_MAX)

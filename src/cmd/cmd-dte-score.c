@@ -101,8 +101,7 @@ dte_adapt_run(struct session *s, const struct args *a)
 	}
 	st = dte_state_get(s);
 	out = xcalloc((size_t)ao.n * (size_t)ao.reps, sizeof *out);
-	if (dte_adapt_study(&c, &sk, &st->model, &o, &ao, seed, out, &final,
-	    (volatile int *)s->interrupted, &err) != 0) {
+	if (dte_adapt_study(&c, &sk, &st->model, &o, &ao, seed, out, &final, &err) != 0) {
 		free(out);
 		return sess_error(s, "dte adapt: %s", err.msg);
 	}
@@ -384,8 +383,7 @@ dte_score_run(struct session *s, const struct args *a)
 	st = dte_state_get(s);
 	sa = xcalloc(1, sizeof *sa);
 	/* The discharges of dte study N with this seed: every estimator on the same ones. */
-	if (dte_study_range(&c, &sk, &st->model, &o, seed, 0, n, score_fn, sa,
-	    (volatile int *)s->interrupted, &err) != 0) {
+	if (dte_study_range(&c, &sk, &st->model, &o, seed, 0, n, score_fn, sa, &err) != 0) {
 		free(sa);
 		return sess_error(s, "dte score: %s", err.msg);
 	}

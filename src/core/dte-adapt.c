@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "cancel.h"
 #include "dte-adapt.h"
 #include "dte-internal.h"
 #include "pool.h"
@@ -15,7 +16,6 @@ struct adapt_ctx {
 	uint64_t seed;
 	struct dte_adapt_rec *out;
 	struct rls *final;
-	volatile int *stop;
 };
 
 static double
@@ -47,7 +47,7 @@ adapt_task(void *ctx, int worker, size_t rep, struct ev_err *err)
 		struct ev_rng rng;
 		double t, noise[3];
 
-		if (ac->stop && *ac->stop)
+		if (ev_cancelled())
 			return ev_err_set(err, "interrupted");
 		/* The draw order of dte_actual: temperature, forecast errors, profile. */
 		dte_stream(&rng, ac->seed, DTE_TAG_ADAPT, rep * (uint64_t)ao->n + (uint64_t)j);
@@ -78,8 +78,7 @@ adapt_task(void *ctx, int worker, size_t rep, struct ev_err *err)
 int
 dte_adapt_study(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, const struct dte_adapt_opts *ao,
-    uint64_t seed, struct dte_adapt_rec *out, struct rls *final, volatile int *stop,
-    struct ev_err *err)
+    uint64_t seed, struct dte_adapt_rec *out, struct rls *final, struct ev_err *err)
 {
 	struct adapt_ctx ac;
 
@@ -96,7 +95,5 @@ dte_adapt_study(const struct dte_conf *c, const struct dte_source_kind *sk,
 	ac.seed = seed;
 	ac.out = out;
 	ac.final = final;
-	ac.stop = stop;
-	return parallel_for((size_t)ao->reps, dte_threads(o->threads), adapt_task, &ac, stop,
-	    err);
+	return parallel_for((size_t)ao->reps, dte_threads(o->threads), adapt_task, &ac, err);
 }

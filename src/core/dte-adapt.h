@@ -35,7 +35,7 @@ struct dte_adapt_rec {
  */
 int dte_adapt_study(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_model *m, const struct dte_opts *o, const struct dte_adapt_opts *ao,
-    uint64_t seed, struct dte_adapt_rec *out, struct rls *final, volatile int *stop,
+    uint64_t seed, struct dte_adapt_rec *out, struct rls *final,
     struct ev_err *err);
 
 #endif

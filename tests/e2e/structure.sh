@@ -70,4 +70,10 @@ same "$(big_files fake 1000)" "src/ui/long.c 1001" "size check: 1001 lines caugh
 same "$(bad_includes "$srcdir" core core)" "" \
     "src/core includes nothing from src/cmd or src/ui, and no terminal library"
 same "$(big_files "$srcdir" 1000)" "" "no source file in src/ is over 1000 lines"
+same "$(bad_includes "$srcdir" cmd core cmd)" "" \
+    "src/cmd includes nothing from src/ui, and no terminal library"
+# The build gives the command library no UI include path either (tests/unit/t-cmd-link
+# and t-core-link check that the libraries also link without the UI).
+grep -q '^src_cmd_libevcmd_a_CPPFLAGS = $(CMD_CPPFLAGS)$' "$srcdir/Makefile.am"; ok "libevcmd.a is built with the command layer's include path"
+sed -n '/^CMD_CPPFLAGS =/,/[^\\]$/p;/^AM_CPPFLAGS =/,/[^\\]$/p' "$srcdir/Makefile.am" | grep -q 'src/ui'; [ $? -ne 0 ]; ok "neither AM_CPPFLAGS nor CMD_CPPFLAGS names src/ui"
 done_testing

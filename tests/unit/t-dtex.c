@@ -134,9 +134,12 @@ sedan(void)
 	memset(&mix, 0, sizeof mix);
 	mix.aggr_max = 0.2;
 	for (j = 0; j < 3; j++) {
-		path = xasprintf("%s/tests/data/dte/%s.csv", src, nm[j]);
-		ok(dte_cyclemix_add(&mix, path, nm[j], cls[j], &err) == 0, "load %s", nm[j]);
+		path = xasprintf("%s/data/cycles/%s.csv", src, nm[j]);
+		r = dte_cyclemix_add(&mix, path, nm[j], cls[j], &err);
+		ok(r == 0, "load %s", nm[j]);
 		free(path);
+		if (r != 0)
+			return;	/* nothing below can run without the cycles: a failure, not a crash */
 	}
 	sk.open = dte_cyclemix_open;
 	sk.cfg = &mix;
@@ -194,10 +197,10 @@ sedan(void)
 	ao.temp_hi = 22;
 	out1 = xcalloc(48, sizeof *out1);
 	out2 = xcalloc(48, sizeof *out2);
-	ok(dte_adapt_study(&c, &sk, &m, &o, &ao, 11, out1, &fin, NULL, &err) == 0,
+	ok(dte_adapt_study(&c, &sk, &m, &o, &ao, 11, out1, &fin, &err) == 0,
 	    "adaptation study, 2 threads");
 	o.threads = 1;
-	ok(dte_adapt_study(&c, &sk, &m, &o, &ao, 11, out2, NULL, NULL, &err) == 0, "1 thread");
+	ok(dte_adapt_study(&c, &sk, &m, &o, &ao, 11, out2, NULL, &err) == 0, "1 thread");
 	same = memcmp(out1, out2, 48 * sizeof *out1) == 0;
 	ok(same, "identical records for 1 and 2 threads");
 	near(out1[0].keyon_ad, out1[0].keyon_off, 1e-6, "discharge 1: adaptive = offline");
