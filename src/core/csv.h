@@ -1,6 +1,9 @@
 /*
- * Numeric CSV tables with a header row ("time_s,speed_mps"). Malformed input is
- * refused with the file, row (line number) and column named.
+ * Numeric CSV tables with a header row ("time_s,speed_mps"). The dialect is read
+ * from the header: ',' ';' or tab delimiters (decimal commas with ';' and tab),
+ * RFC 4180 quotes, a UTF-8 byte-order mark, CRLF, title lines before the header
+ * (EPA schedule files), '#' comment lines. Malformed input is refused with the file,
+ * row (line number) and column named.
  */
 #ifndef EV_CSV_H
 #define EV_CSV_H
@@ -9,24 +12,47 @@
 
 #include "err.h"
 
-#define CSV_MAX_COLS 64
+#define CSV_MAX_COLS 1024
 #define CSV_MAX_BYTES (256u << 20)
+#define CSV_MAX_TITLE_LINES 16	/* title lines looked through for the header */
+
+/* Flags of ev_csv_parse_opts. */
+#define CSV_EMPTY_OK	1	/* empty cells are NaN (counted in nempty), not refused */
+#define CSV_STAMPS_OK	2	/* ISO 8601 timestamps read as seconds since 1970 UTC */
+#define CSV_HEADER_ONLY	4	/* stop after the header (nrows 0) */
 
 struct ev_csv {
 	int ncols;
-	char *header[CSV_MAX_COLS];
+	char **header;		/* ncols names, unquoted and trimmed */
 	size_t nrows;
 	double *data;		/* row-major: data[row * ncols + col] */
 	size_t *lineno;		/* source line of each row, for later error messages */
+	size_t *nempty;		/* per column: empty cells (NaN in data) */
+	unsigned char *stamp;	/* per column: 1 if its cells were ISO 8601 timestamps */
+	char delim;		/* ',', ';' or '\t' */
+	int decimal_comma;	/* numbers may use ',' as the decimal mark */
+	size_t header_line;	/* line of the header */
+	size_t title_lines;	/* title lines skipped before the header */
 };
 
-/* Parses text (len bytes); name is used in messages. Blank and '#' lines are skipped. */
+/*
+ * Parses text (len bytes); name is used in messages. Blank and '#' lines are skipped.
+ * Empty cells and timestamps are refused (see ev_csv_parse_opts).
+ */
 int ev_csv_parse(const char *text, size_t len, const char *name, struct ev_csv *c,
     struct ev_err *err);
+/* The same with CSV_* flags. */
+int ev_csv_parse_opts(const char *text, size_t len, const char *name, int flags,
+    struct ev_csv *c, struct ev_err *err);
 int ev_csv_load(const char *path, struct ev_csv *c, struct ev_err *err);
+int ev_csv_load_opts(const char *path, int flags, struct ev_csv *c, struct ev_err *err);
 void ev_csv_free(struct ev_csv *c);
 /* Index of the first column whose name equals one of the NULL-terminated names. */
 int ev_csv_col(const struct ev_csv *c, const char *const *names);
+/* Parses an ISO 8601 date and time ("2024-05-01T12:30:05.5Z") as seconds since 1970. */
+int ev_csv_timestamp(const char *s, double *t);
+/* "comma", "semicolon" or "tab". */
+const char *ev_csv_delim_name(char delim);
 static inline double
 ev_csv_at(const struct ev_csv *c, size_t row, int col)
 {
