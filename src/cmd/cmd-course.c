@@ -123,6 +123,12 @@ cmd_course_exec(struct session *s, int argc, char **argv)
 			free(c);
 			return sess_error(s, "%s", err.msg);
 		}
+		for (const char *p = c->notes; p != NULL && *p; ) {
+			size_t n = strcspn(p, "\n");
+
+			sess_info(s, "note: %.*s\n", (int)n, p);
+			p += n + (p[n] == '\n');
+		}
 		set_course(s, c);
 		return 0;
 	}

@@ -5,29 +5,42 @@
 
 #include "args.h"
 #include "cmd.h"
+#include "columns.h"
 #include "csv.h"
 
-/* Column-name suffixes read as units ("speed_mps" is in m/s); the name is kept whole. */
-static const char *const suffix_units[][2] = {
-	{ "s", "s" }, { "mps", "m/s" }, { "kmh", "km/h" }, { "kph", "km/h" },
-	{ "mph", "mph" }, { "m", "m" }, { "km", "km" }, { "W", "W" }, { "kW", "kW" },
-	{ "Wh", "Wh" }, { "kWh", "kWh" }, { "V", "V" }, { "A", "A" }, { "Ah", "Ah" },
-	{ "degC", "degC" }, { "pct", "%" }, { "rpm", "rpm" }, { "N", "N" }, { "Nm", "Nm" },
-};
-
 /*
- * Splits a header cell into series name and unit: "v (km/h)" and "v [km/h]" give
- * v and km/h; "speed_mps" keeps its name with unit m/s; otherwise no unit. Blanks
- * inside a name become '_' so the name can be typed as one word.
+ * Splits header cell col into series name and unit through the column vocabulary
+ * (columns.h): "v (km/h)" and "v [km/h]" give v and km/h; "speed_kmh" keeps its
+ * name with unit km/h; an unknown name may still end in a unit symbol (motor_rpm).
+ * Blanks inside a name become '_' so the name can be typed as one word. A known
+ * physical column with an unreadable unit is refused (-1, err set); *known is 1
+ * for a column of the vocabulary with its unit, 0 for a name outside it, -1 for a
+ * known column without a unit (rq may give it).
  */
-static void
-split_header(const char *h, char **name, char **unit)
+static int
+split_header(const char *path, int col, const char *h, const struct col_request *rq,
+    char **name, char **unit, int *known, struct ev_err *err)
 {
 	const char *open = strpbrk(h, "([");
-	size_t i, n;
+	const struct ev_unit *u;
+	struct col_header ch;
+	size_t n;
 	char *p;
 
 	*unit = NULL;
+	columns_classify(h, &ch);
+	*known = ch.kind >= 0;
+	/*
+	 * A unit that is written must be readable. A known column without one is
+	 * imported as it is, numbers without a unit (a note says so): import computes
+	 * nothing from them.
+	 */
+	if (ch.kind >= 0 && columns_unit_of(&ch, rq, &u) != 0) {
+		if (ch.unit[0] != '\0')
+			return columns_unit_error(path, col, h, &ch, err);
+		*known = -1;
+		ch.kind = -1;
+	}
 	if (open != NULL && open > h) {
 		char close = *open == '(' ? ')' : ']';
 		const char *end = strrchr(open, close);
@@ -44,18 +57,19 @@ split_header(const char *h, char **name, char **unit)
 		const char *us = strrchr(h, '_');
 
 		*name = xstrdup(h);
-		if (us != NULL && us > h)
-			for (i = 0; i < sizeof suffix_units / sizeof suffix_units[0]; i++)
-				if (strcmp(us + 1, suffix_units[i][0]) == 0) {
-					*unit = xstrdup(suffix_units[i][1]);
-					break;
-				}
-		if (*unit == NULL)
-			*unit = xstrdup("");
+		if (us != NULL && us > h && units_find(us + 1) != NULL)
+			*unit = xstrdup(units_canonical(units_find(us + 1))->name);
 	}
+	if (ch.kind >= 0) {
+		free(*unit);
+		*unit = xstrdup(units_canonical(u)->name);
+	}
+	if (*unit == NULL)
+		*unit = xstrdup("");
 	for (p = *name; *p; p++)
 		if (*p == ' ' || *p == '\t')
 			*p = '_';
+	return 0;
 }
 
 /* The run name for a file: its base name without the extension. */
@@ -77,14 +91,20 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 	struct ev_csv c;
 	struct ev_err err;
 	struct ev_run *r;
-	char *path, *name, *title;
+	struct col_request rq = { 0 };
+	struct ev_strbuf unknown = { 0 };
+	char *path, *name, *title, keys[160];
 	size_t i;
-	int col;
+	int col, known;
 
-	if (args_parse(s, argc, argv, "", &a) != 0)
+	columns_keys(keys, sizeof keys);
+	if (args_parse(s, argc, argv, keys, &a) != 0)
 		return -1;
 	if (a.npos != 1)
-		return sess_error(s, "usage: import FILE.csv [as NAME]");
+		return sess_error(s, "usage: import FILE.csv [speed=UNIT ...] [as NAME]");
+	for (col = 0; col < a.nkv; col++)
+		if (columns_unit_option(a.key[col], a.val[col], &rq, &err) < 0)
+			return sess_error(s, "%s", err.msg);
 	/* A relative name not found here may be shipped data ("logs/trip.csv"). */
 	path = xstrdup(a.pos[0]);
 	if (access(path, F_OK) != 0 && path[0] != '/') {
@@ -96,7 +116,7 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 		} else
 			free(d);
 	}
-	if (ev_csv_load(path, &c, &err) != 0) {
+	if (ev_csv_load_opts(path, CSV_STAMPS_OK, &c, &err) != 0) {
 		free(path);
 		return sess_error(s, "%s", err.msg);
 	}
@@ -105,11 +125,23 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 	r = run_new("import", title);
 	free(title);
 	for (col = 0; col < c.ncols; col++) {
-		char *sn, *su;
+		char *sn = NULL, *su = NULL;
 		struct ev_series *se;
 
-		split_header(c.header[col], &sn, &su);
+		if (split_header(path, col, c.header[col], &rq, &sn, &su, &known, &err) != 0) {
+			sess_error(s, "%s", err.msg);
+			sb_free(&unknown);
+			free(name);
+			free(path);
+			run_free(r);
+			ev_csv_free(&c);
+			return -1;
+		}
+		if (known <= 0)
+			sb_printf(&unknown, "%s%s%s", unknown.n ? ", " : "", c.header[col],
+			    known < 0 ? " (no unit)" : "");
 		if (run_series_find(r, sn) != NULL) {
+			sb_free(&unknown);
 			sess_error(s, "%s: column %d repeats the name \"%s\"", path, col + 1, sn);
 			free(sn);
 			free(su);
@@ -121,13 +153,19 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 		}
 		se = run_series(r, sn, su);
 		series_reserve(se, c.nrows);
+		/* Timestamps become seconds from the first row. */
 		for (i = 0; i < c.nrows; i++)
-			series_push(se, ev_csv_at(&c, i, col));
+			series_push(se, ev_csv_at(&c, i, col) - (c.stamp[col] ?
+			    ev_csv_at(&c, 0, col) : 0));
 		free(sn);
 		free(su);
 	}
 	run_set(r, "rows", (double)c.nrows, "");
 	run_set(r, "columns", (double)c.ncols, "");
+	if (unknown.n)
+		sess_info(s, "note: %s: imported without a known unit (help files; KEY=UNIT "
+		    "gives one): %s\n", path, unknown.s);
+	sb_free(&unknown);
 	sess_info(s, "imported %zu rows of %d series from %s as run %s\n", c.nrows, c.ncols,
 	    path, a.as ? a.as : name);
 	free(r->name);
@@ -139,16 +177,19 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_import_entry = {
 	.name = "import",
-	.usage = "FILE.csv [as NAME]",
+	.usage = "FILE.csv [speed=UNIT ...] [as NAME]",
 	.summary = "load a CSV table (logged data, another tool's output) as a run",
 	.help = "The first row names the columns; each column becomes a series of a run of\n"
 	    "kind import, named after the file (or NAME). A header \"v (km/h)\" or\n"
 	    "\"v [km/h]\" gives series v with unit km/h (the form export writes); a name\n"
 	    "ending in a unit suffix such as speed_mps or time_s keeps its name and gets\n"
-	    "the unit (m/s, s). A relative FILE that does not exist is looked for in the\n"
+	    "the unit (m/s, s). Names and units are read as help files describes; a known\n"
+	    "column (speed, time, ...) without a unit is noted, and KEY=UNIT gives it\n"
+	    "(import log.csv speed=km/h); an unreadable unit is refused. ISO 8601 timestamps become seconds from\n"
+	    "the first row. A relative FILE that does not exist is looked for in the\n"
 	    "data folder (import logs/tsdc_trip42648.csv). Then plot and export it like any\n"
 	    "run, e.g. against a simulation kept with as NAME.",
-	.minargs = 1, .maxargs = 3,
+	.minargs = 1, .maxargs = 8,
 	.complete = { "@file", "as" },
 	.exec = cmd_import_exec,
 };

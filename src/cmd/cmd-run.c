@@ -55,13 +55,37 @@ leftover(struct session *s, const struct args *a, int i, enum ev_quantity q,
 	return sess_error(s, "usage: %s", usage);
 }
 
-/* A cycle given as a path, or as the name of a shipped one (data/cycles/NAME.csv). */
-static int
-load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
+/* Prints a reader's notes ("NAME: not used here, ignored: ...") as note: lines. */
+static void
+print_notes(struct session *s, const struct col_data *d)
 {
+	const char *p = d->notes.s;
+
+	while (p != NULL && *p) {
+		size_t n = strcspn(p, "\n");
+
+		sess_info(s, "note: %.*s\n", (int)n, p);
+		p += n + (p[n] == '\n');
+	}
+}
+
+/*
+ * A cycle given as a path, or as the name of a shipped one (data/cycles/NAME.csv),
+ * read through the column vocabulary; units=KEY=UNIT options (speed=km/h) of a.
+ */
+static int
+load_cycle(struct session *s, const struct args *a, const char *word, struct col_data *c,
+    char **name)
+{
+	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED),
+	    .use = COL_BIT(COL_GRADE) };
 	struct ev_err err;
 	char *path;
+	int i;
 
+	for (i = 0; i < a->nkv; i++)
+		if (columns_unit_option(a->key[i], a->val[i], &rq, &err) < 0)
+			return sess_error(s, "%s", err.msg);
 	if (strchr(word, '/') == NULL && access(word, R_OK) != 0) {
 		path = xasprintf("%s/cycles/%s%s", sess_datadir(), word,
 		    strstr(word, ".csv") ? "" : ".csv");
@@ -72,10 +96,11 @@ load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
 		}
 	} else
 		path = xstrdup(word);
-	if (ev_csv_load(path, c, &err) != 0) {
+	if (columns_load(path, &rq, c, &err) != 0) {
 		free(path);
 		return sess_error(s, "%s", err.msg);
 	}
+	print_notes(s, c);
 	free(path);
 	*name = xstrdup(word);
 	return 0;
@@ -124,7 +149,9 @@ run_kind(struct session *s, const char *kind, int argc, char **argv)
 	struct args a;
 	int i;
 
-	if (args_parse(s, argc, argv, "", &a) != 0)
+	/* A cycle's columns may be given units: run cycle log.csv speed=km/h. */
+	if (args_parse(s, argc, argv, strcmp(kind, "cycle") == 0 ? "time|speed|grade" : "",
+	    &a) != 0)
 		return -1;
 	i = 1;
 	if (strcmp(kind, "fullthrottle") == 0) {
@@ -159,16 +186,16 @@ run_kind(struct session *s, const char *kind, int argc, char **argv)
 		return finish(s, r, a.as, speed ? cs_names : cp_names);
 	}
 	if (strcmp(kind, "cycle") == 0) {
-		struct ev_csv cyc;
+		struct col_data cyc;
 		char *name = NULL;
 		int rc;
 
 		if (a.npos != 2)
-			return sess_error(s, "usage: run cycle FILE|NAME [as NAME]");
-		if (load_cycle(s, a.pos[1], &cyc, &name) != 0)
+			return sess_error(s, "usage: run cycle FILE|NAME [speed=UNIT ...] [as NAME]");
+		if (load_cycle(s, &a, a.pos[1], &cyc, &name) != 0)
 			return -1;
 		rc = ev_run_cycle(&s->par, &cyc, name, sess_title(s), &r, &err);
-		ev_csv_free(&cyc);
+		col_data_free(&cyc);
 		free(name);
 		if (rc != 0)
 			return sess_error(s, "%s", err.msg);
@@ -180,7 +207,7 @@ run_kind(struct session *s, const char *kind, int argc, char **argv)
 
 const struct cmd_entry cmd_run_entry = {
 	.name = "run",
-	.usage = "fullthrottle [DURATION]|constspeed SPEED|constpower POWER|cycle FILE|NAME [live] [as NAME]",
+	.usage = "fullthrottle [DURATION]|constspeed SPEED|constpower POWER|cycle FILE|NAME [speed=UNIT] [live] [as NAME]",
 	.summary = "simulate: full throttle, constant speed or power over the course, a speed trace",
 	.help = "fullthrottle: step the throttle (parameter throttle, default 1) from rest on a\n"
 	    "straight road of the grade parameter with the forward-looking DC motor model\n"
@@ -192,8 +219,10 @@ const struct cmd_entry cmd_run_entry = {
 	    "2.3). constpower POWER: constant motor output power over the course (eqs.\n"
 	    "2.53-2.55), from start_speed; below the speed where POWER needs more than the\n"
 	    "controller's current limit the force is capped there. cycle FILE|NAME: any\n"
-	    "speed trace (time_s,speed_mps, optional grade or grade_pct), or a shipped\n"
-	    "cycle by name (udds, hwfet, us06, ...). Course and cycle runs report energy_kWh,\n"
+	    "speed trace (a time and a speed column, optional grade: the names and units\n"
+	    "of help files, e.g. time_s,speed_kmh or \"t (s)\",\"v (km/h)\"), or a shipped\n"
+	    "cycle by name (udds, hwfet, us06, ...); speed=UNIT (time=, grade=) gives the\n"
+	    "unit of a column whose header names none (run cycle log.csv speed=km/h). Course and cycle runs report energy_kWh,\n"
 	    "wh_per_km, distance_km, time_s, avg_speed_kmh, avg/peak battery power,\n"
 	    "infeasible_steps, soc_end_pct and the breakdown e_aero_kWh e_roll_kWh\n"
 	    "e_grade_kWh e_inertia_kWh e_brake_kWh e_drive_loss_kWh e_motor_loss_kWh\n"
@@ -203,7 +232,7 @@ const struct cmd_entry cmd_run_entry = {
 	    "or psi_power) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit).\n"
 	    "live: then replay the run full screen (speed, battery power, currents and the\n"
 	    "current/voltage limit, energy, a speed chart; keys as in dte live).",
-	.minargs = 1, .maxargs = 5,
+	.minargs = 1, .maxargs = 8,
 	.complete = { "fullthrottle|constspeed|constpower|cycle", "@cycle @file @unit", "@unit|live|as" },
 	.exec = cmd_run_exec,
 };

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "columns.h"
 #include "course.h"
 #include "csv.h"
 #include "fileio.h"
@@ -22,6 +23,7 @@ course_free(struct course *c)
 	free(c->z);
 	free(c->zs);
 	free(c->sinb);
+	free(c->notes);
 	memset(c, 0, sizeof *c);
 }
 
@@ -87,38 +89,37 @@ int
 course_parse_csv(const char *text, size_t len, const char *name, struct course *c,
     struct ev_err *err)
 {
-	static const char *const dnames[] = { "distance_m", "distance", NULL };
-	static const char *const znames[] = { "elevation_m", "elevation", "ele", NULL };
-	struct ev_csv t;
+	static const struct col_request rq = {
+		.need = COL_BIT(COL_DISTANCE) | COL_BIT(COL_ELEVATION)
+	};
+	struct col_data d;
 	double *x, *z;
-	size_t i;
-	int cd, cz;
+	size_t i, n;
+	char *notes;
 
-	if (ev_csv_parse(text, len, name, &t, err) != 0)
+	memset(c, 0, sizeof *c);
+	if (columns_read(text, len, name, &rq, &d, err) != 0)
 		return -1;
-	cd = ev_csv_col(&t, dnames);
-	cz = ev_csv_col(&t, znames);
-	if (cd < 0 || cz < 0) {
-		ev_csv_free(&t);
-		return ev_err_set(err, "%s: expected columns distance_m,elevation_m", name);
-	}
-	x = xcalloc(t.nrows + 1, sizeof *x);
-	z = xcalloc(t.nrows + 1, sizeof *z);
-	for (i = 0; i < t.nrows; i++) {
-		x[i] = ev_csv_at(&t, i, cd);
-		z[i] = ev_csv_at(&t, i, cz);
-		if (i > 0 && !(x[i] > x[i - 1])) {
-			ev_err_set(err, "%s:%zu: distance_m %g does not increase (previous %g)",
-			    name, t.lineno[i], x[i], x[i - 1]);
-			ev_csv_free(&t);
-			free(x);
-			free(z);
+	x = d.v[COL_DISTANCE];
+	z = d.v[COL_ELEVATION];
+	for (i = 1; i < d.n; i++)
+		if (!(x[i] > x[i - 1])) {
+			ev_err_set(err, "%s:%zu: distance %g m does not increase (previous %g m)",
+			    name, d.lineno[i], x[i], x[i - 1]);
+			col_data_free(&d);
 			return -1;
 		}
+	/* course_set takes the arrays. */
+	d.v[COL_DISTANCE] = d.v[COL_ELEVATION] = NULL;
+	n = d.n;
+	notes = d.notes.n ? xstrdup(d.notes.s) : NULL;
+	col_data_free(&d);
+	if (course_set(c, name, x, z, n, err) != 0) {
+		free(notes);
+		return -1;
 	}
-	i = t.nrows;
-	ev_csv_free(&t);
-	return course_set(c, name, x, z, i, err);
+	c->notes = notes;
+	return 0;
 }
 
 double

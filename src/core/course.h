@@ -21,9 +21,13 @@ struct course {
 	double *zs;		/* smoothed elevation at each point, m */
 	double *sinb;		/* sin(beta) of each of the n - 1 segments */
 	double smooth, grade_max;
+	char *notes;		/* what loading ignored or filled in, "NAME: ..." lines, or NULL */
 };
 
-/* Loads a CSV (distance_m,elevation_m) or, by its content, a GPX track. */
+/*
+ * Loads a CSV (a distance and an elevation column, named as columns.h reads them:
+ * distance_m,elevation_m) or, by its content, a GPX track.
+ */
 int course_load(const char *path, struct course *c, struct ev_err *err);
 int course_parse_csv(const char *text, size_t len, const char *name, struct course *c,
     struct ev_err *err);

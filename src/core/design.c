@@ -378,42 +378,36 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 }
 
 int
-ev_run_cycle(const struct ev_params *p, const struct ev_csv *cyc, const char *name,
+ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *name,
     const char *title, struct ev_run **out, struct ev_err *err)
 {
-	static const char *const tn[] = { "time_s", "time", "t", NULL };
-	static const char *const vn[] = { "speed_mps", "speed", "v", NULL };
-	static const char *const gn[] = { "grade", NULL };
-	static const char *const gpn[] = { "grade_pct", NULL };
+	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
 	struct ev_vehicle veh;
 	struct ev_energy e;
 	struct bseries bs;
 	struct ev_bstep st;
 	struct ev_run *r;
-	double empty_x = -1, elev = 0, gscale = 1, total;
-	int ct = ev_csv_col(cyc, tn), cv = ev_csv_col(cyc, vn), cg = ev_csv_col(cyc, gn);
+	double empty_x = -1, elev = 0, total;
 	size_t i;
 	char *t;
 
 	*out = NULL;
-	if (cg < 0 && (cg = ev_csv_col(cyc, gpn)) >= 0)
-		gscale = 0.01;
-	if (ct < 0 || cv < 0)
-		return ev_err_set(err, "%s: expected columns time_s,speed_mps (and optionally "
-		    "grade or grade_pct)", name);
-	if (cyc->nrows < 2)
+	if (ct == NULL || cv == NULL)
+		return ev_err_set(err, "%s: expected a time and a speed column (time_s,speed_mps; "
+		    "optionally grade)", name);
+	if (cyc->n < 2)
 		return ev_err_set(err, "%s: a speed trace needs at least 2 rows", name);
-	for (i = 0; i < cyc->nrows; i++) {
-		double v = ev_csv_at(cyc, i, cv), g = cg >= 0 ? ev_csv_at(cyc, i, cg) * gscale : 0;
+	for (i = 0; i < cyc->n; i++) {
+		double v = cv[i], g = cg ? cg[i] : 0;
 
 		if (!(v >= 0) || v > 300)
-			return ev_err_set(err, "%s:%zu: speed_mps %g is not in [0, 300]", name,
+			return ev_err_set(err, "%s:%zu: speed %g m/s is not in [0, 300] m/s", name,
 			    cyc->lineno[i], v);
 		if (fabs(g) > 1)
 			return ev_err_set(err, "%s:%zu: grade %g is steeper than 100 %%", name,
 			    cyc->lineno[i], g);
-		if (i > 0 && !(ev_csv_at(cyc, i, ct) > ev_csv_at(cyc, i - 1, ct)))
-			return ev_err_set(err, "%s:%zu: time_s must increase", name,
+		if (i > 0 && !(ct[i] > ct[i - 1]))
+			return ev_err_set(err, "%s:%zu: time must increase", name,
 			    cyc->lineno[i]);
 	}
 	if (ev_vehicle_init(&veh, p, err) != 0)
@@ -422,16 +416,14 @@ ev_run_cycle(const struct ev_params *p, const struct ev_csv *cyc, const char *na
 	r = run_new("cycle", t);
 	free(t);
 	total = 0;
-	for (i = 0; i + 1 < cyc->nrows; i++)
-		total += 0.5 * (ev_csv_at(cyc, i, cv) + ev_csv_at(cyc, i + 1, cv)) *
-		    (ev_csv_at(cyc, i + 1, ct) - ev_csv_at(cyc, i, ct));
+	for (i = 0; i + 1 < cyc->n; i++)
+		total += 0.5 * (cv[i] + cv[i + 1]) * (ct[i + 1] - ct[i]);
 	bs_init(&bs, r, total > 0 ? total : 1);
 	ev_energy_start(&e, par(p, P_SOC_INIT));
-	bs_push(&bs, &e, ev_csv_at(cyc, 0, cv), 0, NULL, 1);
-	for (i = 0; i + 1 < cyc->nrows; i++) {
-		double v0 = ev_csv_at(cyc, i, cv), v1 = ev_csv_at(cyc, i + 1, cv);
-		double dt = ev_csv_at(cyc, i + 1, ct) - ev_csv_at(cyc, i, ct);
-		double g = cg >= 0 ? ev_csv_at(cyc, i, cg) * gscale : par(p, P_GRADE), dx;
+	bs_push(&bs, &e, cv[0], 0, NULL, 1);
+	for (i = 0; i + 1 < cyc->n; i++) {
+		double v0 = cv[i], v1 = cv[i + 1], dt = ct[i + 1] - ct[i];
+		double g = cg ? cg[i] : par(p, P_GRADE), dx;
 
 		dx = ev_backward_interval(&veh, v0, v1, dt, g, e.soc, veh.aux_w, &st);
 		ev_energy_add(&e, &veh, &st, dt, dx);

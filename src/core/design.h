@@ -8,6 +8,7 @@
 #ifndef EV_DESIGN_H
 #define EV_DESIGN_H
 
+#include "columns.h"
 #include "course.h"
 #include "csv.h"
 #include "err.h"
@@ -31,10 +32,11 @@ int ev_run_constpower(const struct ev_params *p, const struct course *c, double 
     const char *title, struct ev_run **out, struct ev_err *err);
 
 /*
- * A speed trace: columns time_s, speed_mps and optionally grade (rise/run) or
- * grade_pct; without one the `grade` parameter applies. name is used in messages.
+ * A speed trace read through the column vocabulary (columns.h): time and speed, and
+ * optionally grade; without one the `grade` parameter applies. name is used in
+ * messages.
  */
-int ev_run_cycle(const struct ev_params *p, const struct ev_csv *cyc, const char *name,
+int ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *name,
     const char *title, struct ev_run **out, struct ev_err *err);
 
 /*

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "columns.h"
 #include "csv.h"
 #include "fileio.h"
 #include "trace.h"
@@ -145,59 +146,22 @@ trace_add_samples(const char *name, const double *t, const double *vin,
 	return 0;
 }
 
-/* m/s per unit for a speed column name, 0 when the name carries no unit. */
-static double
-speed_unit_of(const char *h)
-{
-	static const struct { const char *suffix; double f; } u[] = {
-		{ "mps", 1 }, { "m/s", 1 }, { "ms", 1 },
-		{ "kmh", 1 / 3.6 }, { "kph", 1 / 3.6 }, { "km/h", 1 / 3.6 },
-		{ "mph", 0.44704 },
-	};
-	size_t i, n = strlen(h);
-
-	for (i = 0; i < sizeof u / sizeof u[0]; i++) {
-		size_t k = strlen(u[i].suffix);
-
-		if (n >= k && strcasecmp(h + n - k, u[i].suffix) == 0)
-			return u[i].f;
-	}
-	return 0;
-}
-
-static int
-is_time_col(const char *h)
-{
-	return strcasecmp(h, "time_s") == 0 || strcasecmp(h, "time") == 0 ||
-	    strcasecmp(h, "t") == 0 || strcasecmp(h, "t_s") == 0 || strcasecmp(h, "seconds") == 0;
-}
-
-static int
-is_speed_col(const char *h)
-{
-	return strncasecmp(h, "speed", 5) == 0 || strcasecmp(h, "v") == 0 ||
-	    strncasecmp(h, "v_", 2) == 0;
-}
-
-/* Checks the first non-comment line for time and speed columns. */
+/* Whether the file's header names a time and a speed column (1), or not (0). */
 int
 trace_has_trace_header(const char *path)
 {
-	char line[1024], *tok, *save;
-	int t = 0, v = 0;
-	FILE *f = fopen(path, "r");
+	struct ev_csv c;
+	struct col_header h;
+	int i, t = 0, v = 0;
 
-	if (f == NULL)
+	if (ev_csv_load_opts(path, CSV_HEADER_ONLY, &c, NULL) != 0)
 		return 1;	/* let the loader report why it cannot be read */
-	while (fgets(line, sizeof line, f) != NULL)
-		if (line[0] != '#' && strspn(line, " \t\r\n") != strlen(line))
-			break;
-	fclose(f);
-	for (tok = strtok_r(line, ",\r\n", &save); tok; tok = strtok_r(NULL, ",\r\n", &save)) {
-		tok += strspn(tok, " \t");
-		t |= is_time_col(tok);
-		v |= is_speed_col(tok);
+	for (i = 0; i < c.ncols; i++) {
+		columns_classify(c.header[i], &h);
+		t |= h.kind == COL_TIME;
+		v |= h.kind == COL_SPEED;
 	}
+	ev_csv_free(&c);
 	return t && v;
 }
 
@@ -217,49 +181,39 @@ trace_load(const char *path, const struct trace_opts *o, struct trace_set *ts,
 	return rc;
 }
 
+/* The symbol of the speed unit of factor f (m/s per unit), or NULL. */
+static const char *
+speed_unit_name(double f)
+{
+	const struct ev_unit *u;
+	size_t i;
+
+	for (i = 0; (u = units_at(i)) != NULL; i++)
+		if (u->q == Q_SPEED && fabs(u->factor - f) <= 1e-12 * f)
+			return u->name;
+	return NULL;
+}
+
 /* Parses a CSV trace held in memory (len bytes; name is used in messages). */
 int
 trace_parse(const char *text, size_t len, const char *path, const struct trace_opts *o,
     struct trace_set *ts, struct trace_report *rep, struct ev_err *err)
 {
-	static const char *const tnames[] = { "time_s", "time", "t", "t_s", "seconds", NULL };
-	struct ev_csv c;
-	double *t, *v, f;
-	int ct, cv = -1, i, rc;
-	size_t r;
+	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED),
+	    .hint = "set markov.speed_unit" };
+	struct col_data d;
+	int rc;
 
-	if (ev_csv_parse(text, len, path, &c, err) != 0)
+	/* markov.speed_unit: the unit of a speed column whose header names none. */
+	if (o->speed_factor > 0) {
+		rq.unit[COL_SPEED] = speed_unit_name(o->speed_factor);
+		rq.defaults_only = COL_BIT(COL_SPEED);
+	}
+	if (columns_read(text, len, path, &rq, &d, err) != 0)
 		return -1;
-	ct = ev_csv_col(&c, tnames);
-	for (i = 0; i < c.ncols; i++)
-		if (is_speed_col(c.header[i])) {
-			cv = i;
-			break;
-		}
-	if (ct < 0 || cv < 0) {
-		ev_csv_free(&c);
-		return ev_err_set(err, "%s: expected a header with a time column (time_s) and a "
-		    "speed column (speed_mps, speed_kmh or speed_mph)", path);
-	}
-	f = speed_unit_of(c.header[cv]);
-	if (f == 0)
-		f = o->speed_factor;
-	if (f == 0) {
-		rc = ev_err_set(err, "%s: the speed column \"%s\" names no unit; call it speed_mps, "
-		    "speed_kmh or speed_mph, or set markov.speed_unit", path, c.header[cv]);
-		ev_csv_free(&c);
-		return rc;
-	}
-	t = xmalloc(c.nrows * sizeof *t + 1);
-	v = xmalloc(c.nrows * sizeof *v + 1);
-	for (r = 0; r < c.nrows; r++) {
-		t[r] = ev_csv_at(&c, r, ct);
-		v[r] = ev_csv_at(&c, r, cv) * f;
-	}
-	rc = trace_add_samples(path, t, v, c.lineno, c.nrows, o, ts, rep, err);
-	free(t);
-	free(v);
-	ev_csv_free(&c);
+	rc = trace_add_samples(path, d.v[COL_TIME], d.v[COL_SPEED], d.lineno, d.n, o, ts, rep,
+	    err);
+	col_data_free(&d);
 	return rc;
 }
 

@@ -233,6 +233,18 @@ units_list_for(enum ev_quantity q, char *buf, size_t n)
 	}
 }
 
+const struct ev_unit *
+units_canonical(const struct ev_unit *u)
+{
+	size_t i;
+
+	for (i = 0; i < NUNITS; i++)
+		if (unit_table[i].q == u->q && unit_table[i].factor == u->factor &&
+		    unit_table[i].offset == u->offset)
+			return &unit_table[i];
+	return u;
+}
+
 double
 units_to_si(const struct ev_unit *u, double v)
 {

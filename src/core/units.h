@@ -56,6 +56,8 @@ void units_list_for(enum ev_quantity q, char *buf, size_t n);
 /* Iteration for completion: the i-th unit, or NULL past the end. */
 const struct ev_unit *units_at(size_t i);
 
+/* The first spelling of u in the table: kmh and kph are km/h, mps m/s. */
+const struct ev_unit *units_canonical(const struct ev_unit *u);
 double units_to_si(const struct ev_unit *u, double v);
 double units_from_si(const struct ev_unit *u, double si);
 /* Converts si to the unit named name (which must exist). */

@@ -91,7 +91,7 @@ out=$(evb -e 'course use nowhere' 2>&1)
 contains "$out" "no course \"nowhere\"" "unknown course"
 printf 'distance_m,elevation_m\n0,1\n10,2\n10,3\n' > bad.csv
 out=$(evb -e 'course load bad.csv' 2>&1)
-contains "$out" "bad.csv:4: distance_m 10 does not increase" "bad course names its line"
+contains "$out" "bad.csv:4: distance 10 m does not increase" "bad course names its line"
 out=$(evb -e 'set motor_map nofile.csv; run fullthrottle' 2>&1); rc=$?
 same "$rc" 1 "a missing motor map fails the run"
 contains "$out" "motor_map" "the error names motor_map"
