@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "columns.h"
 #include "doc.h"
 
 static void
@@ -57,13 +58,21 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 	int id, any = 0;
 
 	if (argc == 1) {
-		sess_out(s, "commands (help NAME for details; help syntax, help units, help params):\n");
+		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help params):\n");
 		for (i = 0; i < cmd_table_len; i++)
 			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
 		return 0;
 	}
 	if (strcmp(argv[1], "syntax") == 0) {
 		sess_out(s, "%s", doc_syntax_text);
+		return 0;
+	}
+	if (strcmp(argv[1], "files") == 0) {
+		struct ev_strbuf b = { 0 };
+
+		columns_describe(&b, 0);
+		sess_out(s, "%s%s", doc_files_text, b.s);
+		sb_free(&b);
 		return 0;
 	}
 	if (strcmp(argv[1], "units") == 0) {
@@ -125,7 +134,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_help_entry = {
 	.name = "help",
-	.usage = "[COMMAND|PARAMETER|GROUP|syntax|units|params|WORD]",
+	.usage = "[COMMAND|PARAMETER|GROUP|syntax|units|files|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
 	.minargs = 0, .maxargs = 1,
 	.complete = { "@topic" },

@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "columns.h"
 #include "doc.h"
 
 const char doc_syntax_text[] =
@@ -11,6 +12,22 @@ const char doc_syntax_text[] =
     "the line. Values carry optional units: set mass 311 kg, set speed 150 km/h,\n"
     "size 27:00 (mm:ss), set sprocket 53/16. Options are KEY=VALUE; 'as NAME' keeps\n"
     "a run under a name. In a script the first error stops it with FILE:LINE.\n";
+
+const char doc_files_text[] =
+    "Tables (run cycle, course load, markov build, import) are CSV files with a\n"
+    "header row. Each header names a column and its unit, read by one rule: NAME_UNIT\n"
+    "(speed_kmh, time_s), NAME (UNIT) or NAME [UNIT] (v (km/h), Velocity [km/h]);\n"
+    "names ignore case and blanks, units are the symbols of help units (case-\n"
+    "sensitive: m is milli, M mega). A physical column whose unit cannot be read\n"
+    "is refused, naming the column and the spellings accepted, unless the command\n"
+    "gives it: run cycle log.csv speed=km/h. Columns a command does not use, and\n"
+    "names it does not know, are listed in a note. Dialects: ',' ';' or tab\n"
+    "(detected from the header; decimal commas with ';' and tab), \"quoted\"\n"
+    "fields (RFC 4180), a UTF-8 byte-order mark, CRLF, title lines before the\n"
+    "header, '#' comment lines; time as seconds, ISO 8601 timestamps\n"
+    "(2024-03-01T08:00:00Z) or Unix seconds, both read as seconds from the first\n"
+    "row. An empty cell is refused (row and column named) in a column the command\n"
+    "needs, and interpolated (stated in a note) in an optional one. Columns:\n";
 
 /* Escapes text for mdoc: a leading '.' or ''' and backslashes. */
 static void
@@ -98,6 +115,16 @@ doc_man_params(FILE *f)
 		fputs(").\n", f);
 	}
 	fputs(".El\n", f);
+}
+
+void
+doc_man_columns(FILE *f)
+{
+	struct ev_strbuf b = { 0 };
+
+	columns_describe(&b, 1);
+	fputs(b.s, f);
+	sb_free(&b);
 }
 
 void

@@ -5,10 +5,14 @@
 #include <stdio.h>
 
 extern const char doc_syntax_text[];
+/* help files: the column vocabulary and CSV dialects (the list follows it). */
+extern const char doc_files_text[];
 
 /* The COMMANDS and PARAMETERS sections of man/evbench.1, in mdoc. */
 void doc_man_commands(FILE *f);
 void doc_man_params(FILE *f);
+/* The COLUMNS list (the column vocabulary of columns.h), in mdoc. */
+void doc_man_columns(FILE *f);
 /* One line per command / parameter, tab-separated, for tests and tools. */
 void doc_list_commands(FILE *f);
 void doc_list_params(FILE *f);

@@ -23,7 +23,7 @@ usage(FILE *f)
 	    "  -q             quiet: no banner or informational messages\n"
 	    "  -n             do not run the startup file (~/.config/evbench/init.evb)\n"
 	    "  --help, --version\n"
-	    "  --list-commands, --list-params, --dump-man commands|params\n"
+	    "  --list-commands, --list-params, --dump-man commands|params|columns\n"
 	    "Without FILE or -e: an interactive prompt on a terminal, else commands are\n"
 	    "read from standard input. Type help at the prompt.\n", f);
 }
@@ -107,8 +107,11 @@ main(int argc, char **argv)
 				doc_man_commands(stdout);
 			else if (strcmp(argv[i + 1], "params") == 0)
 				doc_man_params(stdout);
+			else if (strcmp(argv[i + 1], "columns") == 0)
+				doc_man_columns(stdout);
 			else {
-				fprintf(stderr, "evbench: --dump-man takes commands or params\n");
+				fprintf(stderr, "evbench: --dump-man takes commands, params or "
+				    "columns\n");
 				return 2;
 			}
 			return 0;

@@ -67,6 +67,9 @@ cmp -s man-cmds.txt gen-cmds.txt; ok "man page COMMANDS match the registry (run 
 awk '/BEGIN GENERATED PARAMETERS/{f=1;next}/END GENERATED PARAMETERS/{f=0}f' "$page" > man-pars.txt
 "$EVBENCH" --dump-man params > gen-pars.txt
 cmp -s man-pars.txt gen-pars.txt; ok "man page PARAMETERS match the registry (run scripts/update-man)"
+awk '/BEGIN GENERATED COLUMNS/{f=1;next}/END GENERATED COLUMNS/{f=0}f' "$page" > man-cols.txt
+"$EVBENCH" --dump-man columns > gen-cols.txt
+[ -s gen-cols.txt ] && cmp -s man-cols.txt gen-cols.txt; ok "man page INPUT FILES columns match the vocabulary (run scripts/update-man)"
 if command -v mandoc > /dev/null; then
 	mandoc -Tlint -Wwarning "$page" > lint.txt 2>&1
 	same "$(grep -v 'STYLE' lint.txt | grep -v 'mdoc date' | head -5)" "" "man page lints clean"
