@@ -8,6 +8,7 @@
 #include "course.h"
 #include "csv.h"
 #include "fileio.h"
+#include "geom.h"
 #include "xalloc.h"
 
 #define EARTH_RADIUS 6371000.0	/* mean radius, m */
@@ -24,6 +25,7 @@ course_free(struct course *c)
 	free(c->zs);
 	free(c->sinb);
 	free(c->notes);
+	geom_free(c->geom);
 	memset(c, 0, sizeof *c);
 }
 

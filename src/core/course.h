@@ -11,6 +11,8 @@
 
 #include "err.h"
 
+struct course_geom;
+
 struct course {
 	char *name;		/* "tt-mountain", "flat 10 km", file name */
 	size_t n;		/* points, >= 2 */
@@ -22,6 +24,7 @@ struct course {
 	double *sinb;		/* sin(beta) of each of the n - 1 segments */
 	double smooth, grade_max;
 	char *notes;		/* what loading ignored or filled in, "NAME: ..." lines, or NULL */
+	struct course_geom *geom;	/* curvature, caps, sectors (geom.h); NULL: none */
 };
 
 /*

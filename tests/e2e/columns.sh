@@ -56,6 +56,12 @@ same "$(cat ts2.csv)" "timestamp (s),Velocity (km/h),odd
 out=$("$EVBENCH" -n -e 'import ts.csv' 2>&1)
 contains "$out" "note: ts.csv: imported without a known unit" "import notes the unknown column"
 
+# The same argument forms everywhere: temp=5 degC and temp=5degC.
+a=$(evb -e 'discharge temp=5 degC seed=3; result temp_degC' 2>&1)
+b=$(evb -e 'discharge temp=5degC seed=3; result temp_degC' 2>&1)
+same "$a" "$b" "temp=5 degC is temp=5degC"
+near "$(echo "$a" | tail -1)" 5 0 "and it is 5 degC"
+
 # help files and the man page list the vocabulary.
 out=$(evb -e 'help files')
 for w in time_s speed_kmh grade_rad elevation_m soc_pct lat_deg "Velocity [km/h]"; do
