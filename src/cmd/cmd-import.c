@@ -72,6 +72,16 @@ split_header(const char *path, int col, const char *h, const struct col_request 
 	return 0;
 }
 
+/* A time column in seconds whose first value is a Unix time (after 1973). */
+static int
+is_unix_time(const char *header, double first)
+{
+	struct col_header ch;
+
+	columns_classify(header, &ch);
+	return ch.kind == COL_TIME && ch.u != NULL && ch.u->factor == 1 && first >= 1e8;
+}
+
 /* The run name for a file: its base name without the extension. */
 static char *
 base_name(const char *path)
@@ -96,6 +106,7 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 	char *path, *name, *title, keys[160];
 	size_t i;
 	int col, known;
+	double t0;
 
 	columns_keys(keys, sizeof keys);
 	if (args_parse(s, argc, argv, keys, &a) != 0)
@@ -153,10 +164,16 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 		}
 		se = run_series(r, sn, su);
 		series_reserve(se, c.nrows);
-		/* Timestamps become seconds from the first row. */
+		/* Timestamps and Unix seconds become seconds from the first row. */
+		t0 = 0;
+		if (c.stamp[col] || (known > 0 && is_unix_time(c.header[col],
+		    ev_csv_at(&c, 0, col)))) {
+			t0 = ev_csv_at(&c, 0, col);
+			sess_info(s, "note: %s: column %s read as seconds from the first row\n",
+			    path, c.header[col]);
+		}
 		for (i = 0; i < c.nrows; i++)
-			series_push(se, ev_csv_at(&c, i, col) - (c.stamp[col] ?
-			    ev_csv_at(&c, 0, col) : 0));
+			series_push(se, ev_csv_at(&c, i, col) - t0);
 		free(sn);
 		free(su);
 	}

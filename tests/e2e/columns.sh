@@ -56,11 +56,29 @@ same "$(cat ts2.csv)" "timestamp (s),Velocity (km/h),odd
 out=$("$EVBENCH" -n -e 'import ts.csv' 2>&1)
 contains "$out" "note: ts.csv: imported without a known unit" "import notes the unknown column"
 
+printf 'unix_time,v (km/h)\n1709280000.5,1\n1709280001.5,2\n' > ux.csv
+evb -e 'import ux.csv; export ux2.csv' > /dev/null
+same "$(cat ux2.csv)" "unix_time (s),v (km/h)
+0,1
+1,2" "import: Unix seconds to seconds from the start"
+
 # The same argument forms everywhere: temp=5 degC and temp=5degC.
 a=$(evb -e 'discharge temp=5 degC seed=3; result temp_degC' 2>&1)
 b=$(evb -e 'discharge temp=5degC seed=3; result temp_degC' 2>&1)
 same "$a" "$b" "temp=5 degC is temp=5degC"
 near "$(echo "$a" | tail -1)" 5 0 "and it is 5 degC"
+
+# A real logger file (TUM BMW i3 drive log: ';', 10 Hz, a Latin-1 degree sign), when
+# the shared data is there: run cycle's distance is the trapezoidal one of the file.
+bmw=/work/shared/data/logs/bmw_i3_tum/TripA01.csv
+if [ -r "$bmw" ]; then
+	want=$(awk -F';' 'NR > 1 { if (NR > 2) d += 0.5 * (v + $2) / 3.6 * ($1 - t); t = $1; v = $2 }
+	    END { printf "%.9f", d / 1000 }' "$bmw")
+	out=$("$EVBENCH" -n -e "run cycle $bmw" 2>&1)
+	contains "$out" "Ambient Temperature [" "BMW log: recognised columns noted as ignored"
+	near "$(echo "$out" | sed -n 's/^distance_km \([0-9.]*\) km/\1/p')" "$want" 1e-6 \
+	    "BMW log: run cycle drives its $want km"
+fi
 
 # help files and the man page list the vocabulary.
 out=$(evb -e 'help files')
