@@ -190,7 +190,8 @@ const struct cmd_entry cmd_course_entry = {
 	.summary = "choose the course (road profile) of constspeed, constpower and size",
 	.help = "use NAME loads a shipped course (data/courses/NAME.csv or .gpx; tt-mountain\n"
 	    "is the Isle of Man TT Mountain Course and the default). load FILE reads a CSV\n"
-	    "with columns distance_m,elevation_m or a GPX track with <ele> elevations\n"
+	    "with a distance and an elevation column (distance_m,elevation_m, or any\n"
+	    "spelling of help files: x (km), Altitude [ft]) or a GPX track with <ele> elevations\n"
 	    "(distances by haversine). flat KM is a level road of that length (\"flat 10\",\n"
 	    "\"flat 5 mi\"). show prints length, points, total climb and descent, lowest and\n"
 	    "highest elevation and the steepest grades. Grades come from the elevation\n"

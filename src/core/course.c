@@ -91,8 +91,10 @@ int
 course_parse_csv(const char *text, size_t len, const char *name, struct course *c,
     struct ev_err *err)
 {
+	/* lat/lon are read here for their units; geom.c attaches the track. */
 	static const struct col_request rq = {
-		.need = COL_BIT(COL_DISTANCE) | COL_BIT(COL_ELEVATION)
+		.need = COL_BIT(COL_DISTANCE) | COL_BIT(COL_ELEVATION),
+		.use = COL_BIT(COL_LAT) | COL_BIT(COL_LON)
 	};
 	struct col_data d;
 	double *x, *z;

@@ -270,9 +270,9 @@ test_course_matrix(void)
 		    1000, 20 },
 		{ "x (km),Altitude [ft]", "x (km),Altitude [ft]\n0,10\n0.5,20\n1,15\n", 1000,
 		    20 * 0.3048 },
-		{ "semicolons, decimal commas, lat/lon ignored",
-		    "lat_deg;lon_deg;distance_km;elevation_m\n54,1;-4,5;0;10\n54,2;-4,5;0,5;20\n"
-		    "54,3;-4,5;1;15\n", 1000, 20 },
+		{ "semicolons, decimal commas, lat/lon, speed ignored",
+		    "lat_deg;lon_deg;distance_km;elevation_m;speed_kmh\n54,1;-4,5;0;10;1\n"
+		    "54,2;-4,5;0,5;20;1\n54,3;-4,5;1;15;1\n", 1000, 20 },
 		{ "Odometer [mi], elev (m), CRLF, BOM",
 		    "\xef\xbb\xbfOdometer [mi],elev (m)\r\n0,10\r\n0.5,20\r\n1,15\r\n", 1609.344, 20 },
 	};
@@ -289,8 +289,9 @@ test_course_matrix(void)
 		near(c.x[c.n - 1], cases[i].len_m, 1e-9, "course, %s: length", cases[i].what);
 		near(c.z[1], cases[i].z1, 1e-12, "course, %s: elevation in m", cases[i].what);
 		if (strstr(cases[i].what, "lat/lon") != NULL)
-			ok(c.notes != NULL && strstr(c.notes, "lat_deg (lat), lon_deg (lon)") != NULL,
-			    "course: lat/lon recognised and reported as ignored: %s",
+			ok(c.notes != NULL && strstr(c.notes, "ignored: speed_kmh (speed)\n") != NULL &&
+			    strstr(c.notes, "lat_deg") == NULL,
+			    "course: lat/lon read (for the track), speed reported as ignored: %s",
 			    c.notes ? c.notes : "(none)");
 		course_free(&c);
 	}
