@@ -6,7 +6,7 @@
 #include "args.h"
 #include "cmd.h"
 #include "columns.h"
-#include "dash.h"
+#include "frontend.h"
 #include "csv.h"
 #include "design.h"
 #include "part1.h"
@@ -92,13 +92,13 @@ load_cycle(struct session *s, const struct args *a, const char *word, struct col
 		    columns_unit_option(keys[i], o->text, &rq, &err) < 0)
 			return sess_error(s, "%s", err.msg);
 	if (strchr(word, '/') == NULL && access(word, R_OK) != 0) {
-		path = xasprintf("%s/cycles/%s%s", sess_datadir(), word,
-		    strstr(word, ".csv") ? "" : ".csv");
-		if (access(path, R_OK) != 0) {
-			free(path);
+		char *file = xasprintf("%s%s", word, strstr(word, ".csv") ? "" : ".csv");
+
+		path = sess_find_data("cycles", file);	/* the user's cycles/, then ours */
+		free(file);
+		if (path == NULL)
 			return sess_error(s, "no file or shipped cycle \"%s\" (shipped: udds, "
 			    "hwfet, us06, ... in %s/cycles)", word, sess_datadir());
-		}
 	} else
 		path = xstrdup(word);
 	if (columns_load(path, &rq, c, &err) != 0) {
@@ -120,14 +120,14 @@ finish_live(struct session *s, const struct args *a, struct ev_run *r,
 		return -1;
 	if (args_opt(a, "live") == NULL)
 		return 0;
-	return dash_run(s, s->runs.last, scale);
+	return sess_live(s, s->runs.last, scale);
 }
 
 /* "run ... live" needs a terminal: refuse before computing the run, not after. */
 static int
 check_live(struct session *s, const struct args *a)
 {
-	return args_opt(a, "live") != NULL ? dash_check_terminal(s) : 0;
+	return args_opt(a, "live") != NULL ? sess_live_ready(s) : 0;
 }
 
 static int
@@ -219,7 +219,7 @@ run_cycle_run(struct session *s, const struct args *a)
 	return finish_live(s, a, r, NULL, 10);
 }
 
-static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, { NULL } };
+static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, CMD_OPT_END };
 /* The unit of a cycle column whose header names none: run cycle log.csv speed=km/h. */
 static const struct cmd_opt cycle_opts[] = { CMD_OPT_LIVE,
 	{ .key = "time", .meta = "UNIT", .type = OPT_WORD, .what = "unit of a time column "
@@ -228,7 +228,7 @@ static const struct cmd_opt cycle_opts[] = { CMD_OPT_LIVE,
 	  "whose header names none", .complete = "m/s|km/h|mph" },
 	{ .key = "grade", .meta = "UNIT", .type = OPT_WORD, .what = "unit of a grade column "
 	  "whose header names none (default: a fraction)", .complete = "%|rad|deg" },
-	{ NULL } };
+	CMD_OPT_END };
 
 /* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
 static const struct cmd_entry run_sub[] = {
@@ -265,7 +265,7 @@ static const struct cmd_entry run_sub[] = {
 	    "Time [s];Velocity [km/h]; grade, grade_pct, grade_rad), or a shipped cycle by\n"
 	    "name (udds, hwfet, us06, ...). speed=UNIT (time=, grade=) gives the unit of a\n"
 	    "column whose header names none: run cycle log.csv speed=km/h." },
-	{ NULL }
+	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_run_entry = {

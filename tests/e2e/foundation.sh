@@ -73,6 +73,8 @@ awk '/BEGIN GENERATED COLUMNS/{f=1;next}/END GENERATED COLUMNS/{f=0}f' "$page" >
 if command -v mandoc > /dev/null; then
 	mandoc -Tlint -Wwarning "$page" > lint.txt 2>&1
 	same "$(grep -v 'STYLE' lint.txt | grep -v 'mdoc date' | head -5)" "" "man page lints clean"
+else
+	skip "man page lints clean" "mandoc not installed"
 fi
 
 # startup file and -n

@@ -22,7 +22,7 @@ same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expec
 same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load or show (help dte)" "a missing sub-command lists the valid ones"
 same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
-same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [as NAME]" "too many arguments: the generated usage"
+same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"
 same "$(evb -e 'dte save' 2>&1)" "-e:1: dte: save: too few arguments; usage: dte save FILE" "too few arguments: the generated usage"
 same "$(evb -e 'dte run temp=100' 2>&1)" "-e:1: dte: temp=100: expected an ambient temperature in [-40, 60] degC" "a template option's own parser"
 same "$(evb -e 'dte live speed=0' 2>&1)" "-e:1: dte: speed=0: expected a time scale from 1 to 1000" "a number option out of range"
@@ -48,7 +48,7 @@ same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usag
 
 # course: flat takes a length with an optional unit
 same "$(comp 'course ')" "use load caps flat show " "course <Tab> lists the sub-commands"
-same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses"
+same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses (not their companion files)"
 same "$(evb -e 'course flat 5 mi' -e 'course' | sed -n 2p)" "  length      8.0467 km" "course flat 5 mi, then course alone shows it"
 same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many arguments; usage: course flat KM [UNIT]" "course flat: one length"
 same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
@@ -70,6 +70,13 @@ same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": 
 same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
 evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
 
+# generate: a command without sub-commands, its options in a template too
+same "$(comp 'generate 5 km ')" "city= aggressive= seed= as " "generate LENGTH UNIT <Tab>: its options"
+same "$(evb -e 'generate 5 km city=2' 2>&1)" "-e:1: generate: city=2: expected a fraction in [0, 1] (or a percentage like 30%)" "generate: a custom option parser names its key"
+
+# help WORD searches the sub-commands' summaries too
+contains "$(evb -e 'help shard')" "  dte merge      merge the shard files" "help WORD finds a sub-command"
+
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
 all=1
@@ -80,5 +87,6 @@ while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $
 # The man page: indented help lines are literal blocks, so plot's recipe table stays a table.
 "$EVBENCH" --dump-man commands > man.txt
 grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
+grep -q '^\.It Cm seed Ns = Ns Ar N$' man.txt; ok "the man page lists a row's options"
 awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
 done_testing

@@ -36,7 +36,8 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	int flags = (int)(size % 4);	/* CSV_EMPTY_OK, CSV_STAMPS_OK */
 	size_t i;
 
-	if (ev_csv_parse_opts((const char *)data, size, "fuzz.csv", flags, &c, &err) == 0) {
+	if (fuzz_tell(ev_csv_parse_opts((const char *)data, size, "fuzz.csv", flags, &c, &err),
+	    &err) == 0) {
 		size_t empty = 0;
 
 		for (i = 0; i < (size_t)c.ncols; i++)
