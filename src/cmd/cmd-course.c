@@ -148,6 +148,13 @@ course_load_run(struct session *s, const struct args *a)
 		free(c);
 		return sess_error(s, "%s", err.msg);
 	}
+	/* What the column reader ignored or filled in (columns.h). */
+	for (const char *p = c->notes; p != NULL && *p; ) {
+		size_t n = strcspn(p, "\n");
+
+		sess_info(s, "note: %.*s\n", (int)n, p);
+		p += n + (p[n] == '\n');
+	}
 	set_course(s, c);
 	return 0;
 }
@@ -196,8 +203,9 @@ static const struct cmd_entry course_sub[] = {
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_load_run,
 	  .summary = "read a course from a CSV or GPX file",
-	  .help = "A CSV with columns distance_m,elevation_m or a GPX track with <ele>\n"
-	    "elevations (distances by haversine)." },
+	  .help = "A CSV with a distance and an elevation column (distance_m,elevation_m,\n"
+	    "or any spelling of help files: x (km), Altitude [ft]) or a GPX track with\n"
+	    "<ele> elevations (distances by haversine)." },
 	{ .name = "caps", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_caps_run,
 	  .summary = "per-distance speed caps of the current course (distance_m,max_speed)",

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "csv.h"
+#include "columns.h"
 #include "dte-internal.h"
 #include "xalloc.h"
 
@@ -15,42 +15,39 @@ int
 dte_cyclemix_add(struct dte_cyclemix *m, const char *path, const char *name, int cls,
     struct ev_err *err)
 {
-	static const char *const tcol[] = { "time_s", NULL };
-	static const char *const vcol[] = { "speed_mps", NULL };
-	struct ev_csv csv;
+	static const struct col_request rq = {
+		.need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED)
+	};
+	struct col_data d;
 	struct dte_cycle *c;
-	int it, iv;
+	const double *t, *v;
 	size_t i;
 
-	if (ev_csv_load(path, &csv, err) != 0)
+	/* Any cycle file run cycle reads (columns.h), at 1 Hz. */
+	if (columns_load(path, &rq, &d, err) != 0)
 		return -1;
-	it = ev_csv_col(&csv, tcol);
-	iv = ev_csv_col(&csv, vcol);
-	if (it < 0 || iv < 0 || csv.nrows < 2) {
-		ev_csv_free(&csv);
-		return ev_err_set(err, "%s: expected columns time_s,speed_mps and at least "
-		    "two rows", path);
+	t = d.v[COL_TIME];
+	v = d.v[COL_SPEED];
+	if (d.n < 2) {
+		col_data_free(&d);
+		return ev_err_set(err, "%s: a cycle needs at least two rows", path);
 	}
-	for (i = 0; i < csv.nrows; i++) {
-		double t = ev_csv_at(&csv, i, it), v = ev_csv_at(&csv, i, iv);
+	for (i = 0; i < d.n; i++)
+		if (fabs(t[i] - (double)i - t[0]) > 1e-6 || v[i] < 0 || v[i] > 100) {
+			size_t line = d.lineno[i];
 
-		if (fabs(t - (double)i - ev_csv_at(&csv, 0, it)) > 1e-6 || v < 0 || v > 100) {
-			size_t line = csv.lineno[i];
-
-			ev_csv_free(&csv);
+			col_data_free(&d);
 			return ev_err_set(err, "%s:%zu: expected 1 Hz samples with speed in "
 			    "[0, 100] m/s", path, line);
 		}
-	}
 	m->c = xgrow(m->c, &m->cap, (size_t)m->n + 1, sizeof *m->c);
 	c = &m->c[m->n++];
 	c->name = xstrdup(name);
-	c->n = csv.nrows;
+	c->n = d.n;
 	c->cls = cls;
-	c->v = xmalloc(sizeof *c->v * c->n);
-	for (i = 0; i < c->n; i++)
-		c->v[i] = ev_csv_at(&csv, i, iv);
-	ev_csv_free(&csv);
+	c->v = d.v[COL_SPEED];
+	d.v[COL_SPEED] = NULL;	/* the cycle keeps it */
+	col_data_free(&d);
 	return 0;
 }
 

@@ -36,7 +36,7 @@ usage(FILE *f)
 	    "  -q, --quiet              no banner or informational messages\n"
 	    "  -n, --no-init            do not run the startup file (~/.config/evbench/init.evb)\n"
 	    "  -h, --help               this help;  --version  version and licence\n"
-	    "  --list-commands, --list-params, --dump-man=commands|params\n"
+	    "  --list-commands, --list-params, --dump-man=commands|params|columns\n"
 	    "  --complete=TEXT          what Tab offers after TEXT (used by bash completion)\n"
 	    "Short options combine (-qe 'show mass'). Without FILE or -e: an interactive\n"
 	    "prompt on a terminal, else commands are read from standard input.\n"
@@ -81,8 +81,10 @@ dump_man(const char *what)
 		doc_man_commands(stdout);
 	else if (strcmp(what, "params") == 0)
 		doc_man_params(stdout);
+	else if (strcmp(what, "columns") == 0)
+		doc_man_columns(stdout);
 	else {
-		fprintf(stderr, "evbench: --dump-man takes commands or params\n");
+		fprintf(stderr, "evbench: --dump-man takes commands, params or columns\n");
 		return 2;
 	}
 	return 0;

@@ -155,6 +155,7 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 				add(c, cmd_table[i]->name, prefix);
 			add(c, "syntax", prefix);
 			add(c, "units", prefix);
+			add(c, "files", prefix);
 			add(c, "params", prefix);
 			add_kind(c, "@group", prefix, prev, use_files);
 		}

@@ -61,7 +61,7 @@ same "$(evb -e 'run fullthrottle' -e 'result vmax_kmh')" "139.8347898" "run full
 evb -e 'run constspeed 100 km/h as live' -e 'runs' | grep -q '^live '; ok "as live names a run, it does not ask for the live view"
 same "$(evb -e 'run fullthrottle live' 2>&1 | cut -c1-40)" "-e:1: run: the live view needs a termina" "live without a terminal is refused"
 same "$(evb -e 'run constspeed' 2>&1)" "-e:1: run: expected a speed (150 km/h)" "run constspeed without a speed"
-same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [as NAME]" "run cycle: the generated usage"
+same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [time=UNIT] [speed=UNIT] [grade=UNIT] [as NAME]" "run cycle: the generated usage"
 same "$(evb -e 'run fullthrottle bogus=1' 2>&1)" "-e:1: run: unknown option \"bogus\" (run fullthrottle takes no KEY=value options)" "run: no KEY=value options"
 
 # curve: quantities parsed by the template; a bad aux load is named in the error
