@@ -200,7 +200,9 @@ static const struct cmd_entry course_sub[] = {
 	    "elevations (distances by haversine)." },
 	{ .name = "caps", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_caps_run,
-	  .summary = "speed caps (distance_m,max_speed_kmh) for the current course" },
+	  .summary = "per-distance speed caps of the current course (distance_m,max_speed)",
+	  .help = "Known slow corners as a CSV of distance_m,max_speed: the lap never goes\n"
+	    "faster than the cap at that distance." },
 	{ .name = "flat", .usage = "KM [UNIT]", .minargs = 1, .maxargs = 2,
 	  .complete = { "", "@unit" }, .run = course_flat_run,
 	  .summary = "a level road of that length (flat 10, flat 5 mi)" },

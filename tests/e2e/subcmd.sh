@@ -41,7 +41,7 @@ same "$(evb -e 'markov save a b' 2>&1)" "-e:1: markov: save: too many arguments;
 
 # vehicle: `vehicle` alone is `vehicle show`; extra words are refused, not ignored
 same "$(comp 'vehicle ')" "list use load save show " "vehicle <Tab> lists the sub-commands"
-same "$(comp 'vehicle use sed')" "sedan-ev " "vehicle use <Tab> completes presets"
+same "$(comp 'vehicle use sed')" "sedan-ev sedan-ev-thesis " "vehicle use <Tab> completes presets"
 same "$(evb -e 'vehicle' | head -1)" "vehicle ttzero2011" "vehicle alone shows the vehicle"
 same "$(evb -e 'vehicle show extra' 2>&1)" "-e:1: vehicle: show: too many arguments; usage: vehicle show" "vehicle show takes no argument"
 same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usage: vehicle use NAME" "vehicle use needs a name"
