@@ -55,9 +55,8 @@ help_options(struct session *s, const struct cmd_entry *e)
 			if (o->q == Q_NONE)
 				snprintf(kind, sizeof kind, "%s", o->what ? o->what : "a number");
 			else
-				snprintf(kind, sizeof kind, "%s%s%s (a number alone is in %s)",
-				    o->what ? o->what : "", o->what ? "; a " : "",
-				    units_quantity_name(o->q), o->unit);
+				snprintf(kind, sizeof kind, "%s%s(a number alone is in %s)",
+				    o->what ? o->what : units_quantity_name(o->q), " ", o->unit);
 			break;
 		case OPT_UINT:
 			snprintf(kind, sizeof kind, "%s%sa whole number >= 0", o->what ? o->what : "",

@@ -29,12 +29,9 @@ prepared_course(struct session *s)
 static int
 budget_of(struct session *s, const struct args *a, struct lap_ctx *x, double *e)
 {
-	int rc = args_opt_quantity(s, a, "energy", Q_ENERGY, "kWh", e);
+	const struct cmd_optval *o = args_opt(a, "energy");
 
-	if (rc < 0)
-		return -1;
-	if (rc == 0)
-		*e = lap_pack_energy(x);
+	*e = o != NULL ? o->v : lap_pack_energy(x);
 	if (!(*e > 0) || !isfinite(*e))
 		return sess_error(s, "energy=: expected an energy budget > 0 (e.g. 9.8 kWh)");
 	return 0;
@@ -93,7 +90,7 @@ set_results(struct ev_run *r, const struct strat_result *o)
 
 /* strategy [energy=E]: the answer, and the lap it drives kept as run strategy-lap. */
 static int
-solve(struct session *s, struct args *a)
+solve(struct session *s, const struct args *a)
 {
 	struct strat_result o;
 	struct ev_err err;
@@ -129,8 +126,8 @@ solve(struct session *s, struct args *a)
 
 /* Reads FROM TO STEP (numbers in unit defunit of quantity q) from positional *i. */
 static int
-range3(struct session *s, struct args *a, int *i, enum ev_quantity q, const char *unit,
-    double v[3])
+range3(struct session *s, const struct args *a, int *i, enum ev_quantity q,
+    const char *unit, double v[3])
 {
 	int j;
 
@@ -138,6 +135,8 @@ range3(struct session *s, struct args *a, int *i, enum ev_quantity q, const char
 		if (args_quantity(s, a, i, q, unit, j == 0 ? "FROM" : j == 1 ? "TO" : "STEP",
 		    &v[j]) != 0)
 			return -1;
+	if (*i != a->npos)
+		return args_usage_error(s, a, "too many arguments");
 	if (!(v[2] > 0) || !(v[1] >= v[0]) || (v[1] - v[0]) / v[2] > MAX_POINTS)
 		return sess_error(s, "expected FROM <= TO and 0 < STEP, at most %d points",
 		    MAX_POINTS);
@@ -146,14 +145,14 @@ range3(struct session *s, struct args *a, int *i, enum ev_quantity q, const char
 
 /* strategy sprocket FROM TO STEP: the best single-cap lap of each ratio. */
 static int
-sprockets(struct session *s, struct args *a)
+sprockets(struct session *s, const struct args *a)
 {
 	double v[3], z, best_t = INFINITY, best_z = 0, keep = par(&s->par, P_SPROCKET);
 	struct ev_series *sz, *st, *sc, *se;
 	struct ev_err err;
 	struct course *c;
 	struct ev_run *r;
-	int i = 1, rc = 0;
+	int i = 0, rc = 0;
 	long n;
 
 	if (range3(s, a, &i, Q_NONE, "", v) != 0)
@@ -213,7 +212,7 @@ sprockets(struct session *s, struct args *a)
 
 /* strategy curve FROM TO STEP: lap time against the energy budget. */
 static int
-curve(struct session *s, struct args *a)
+curve(struct session *s, const struct args *a)
 {
 	struct ev_series *sb, *s1, *s2, *sc;
 	struct ev_err err;
@@ -221,7 +220,7 @@ curve(struct session *s, struct args *a)
 	struct course *c;
 	struct ev_run *r;
 	double v[3], e;
-	int i = 1;
+	int i = 0;
 	long n;
 
 	if (range3(s, a, &i, Q_ENERGY, "kWh", v) != 0)
@@ -264,26 +263,30 @@ curve(struct session *s, struct args *a)
 	return sess_put_run(s, r, a->as);
 }
 
-static int
-cmd_strategy_exec(struct session *s, int argc, char **argv)
-{
-	struct args a;
+static const struct cmd_opt energy_opts[] = {
+	{ .key = "energy", .meta = "E", .type = OPT_QUANTITY, .q = Q_ENERGY, .unit = "kWh",
+	  .what = "the energy budget (default the pack from soc_init to soc_min)" },
+	CMD_OPT_END
+};
 
-	if (args_parse(s, argc, argv, "energy", &a) != 0)
-		return -1;
-	if (a.npos == 0)
-		return solve(s, &a);
-	if (strcmp(a.pos[0], "sprocket") == 0)
-		return sprockets(s, &a);
-	if (strcmp(a.pos[0], "curve") == 0)
-		return curve(s, &a);
-	return sess_error(s, "usage: strategy [energy=E] | strategy sprocket FROM TO STEP "
-	    "[energy=E] | strategy curve FROM TO STEP");
-}
+/* strategy alone solves for the budget; sprocket and curve are sub-command rows. */
+static const struct cmd_entry strategy_sub[] = {
+	/* minargs 0: a missing bound gets range3's "expected STEP". */
+	{ .name = "sprocket", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 3,
+	  .opts = energy_opts, .flags = CMD_AS, .run = sprockets,
+	  .summary = "the single-cap strategy of each sprocket ratio, and the best one",
+	  .help = "Sprocket ratios FROM to TO by STEP (plot sweep)." },
+	{ .name = "curve", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 6,
+	  .flags = CMD_AS, .complete = { "", "@unit" }, .run = curve,
+	  .summary = "lap time against the energy budget, single and per-sector caps",
+	  .help = "Budgets FROM to TO by STEP in kWh (or with units: 5 kWh 10 kWh 1 kWh);\n"
+	    "results include s_per_kWh, the seconds one more kWh buys over the range\n"
+	    "(plot budget)." },
+	CMD_SUB_END
+};
 
 const struct cmd_entry cmd_strategy_entry = {
 	.name = "strategy",
-	.usage = "[energy=E] | sprocket FROM TO STEP [energy=E] | curve FROM TO STEP [as NAME]",
 	.summary = "fastest lap on an energy budget: motor power caps, best sprocket, time vs budget",
 	.help = "The budget is energy=E, or the pack's usable energy from soc_init down to\n"
 	    "soc_min; the lap's energy is energy_kWh of lap (drawn from the cells). With no\n"
@@ -296,11 +299,8 @@ const struct cmd_entry cmd_strategy_entry = {
 	    "with the energy missing. Results budget_kWh feasible missing_kWh energy_min_kWh\n"
 	    "cap_kW time_single_s energy_single_kWh lap_time_s energy_kWh sectorN_cap_kW;\n"
 	    "the lap under the per-sector caps is kept as run strategy-lap (plot lap from\n"
-	    "strategy-lap). sprocket FROM TO STEP: the single-cap strategy of each sprocket\n"
-	    "ratio and the best one (plot sweep). curve FROM TO STEP: lap time against the\n"
-	    "budget in kWh, single and per-sector caps, and s_per_kWh, the seconds one more\n"
-	    "kWh buys over the range (plot budget).",
-	.minargs = 0, .maxargs = 8,
-	.complete = { "sprocket curve energy=", "@unit" },
-	.exec = cmd_strategy_exec,
+	    "strategy-lap).",
+	.minargs = 0, .maxargs = 0,
+	.opts = energy_opts, .flags = CMD_AS, .run = solve,
+	.sub = strategy_sub,
 };

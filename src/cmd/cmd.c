@@ -30,6 +30,16 @@ cmd_args_synopsis(const struct cmd_entry *e, char *buf, size_t n)
 
 	buf[0] = '\0';
 	if (e->sub != NULL) {
+		/* A parent that also runs by itself: its own words first. */
+		if (e->run != NULL) {
+			struct cmd_entry own = *e;
+
+			own.sub = NULL;
+			cmd_args_synopsis(&own, buf, n);
+			used = strlen(buf);
+			if (used < n)
+				used += snprintf(buf + used, n - used, "%s", used ? " | " : "");
+		}
 		for (k = 0; e->sub[k].name != NULL && used < n; k++)
 			used += snprintf(buf + used, n - used, "%s%s", k ? "|" : "",
 			    e->sub[k].name);
@@ -135,7 +145,24 @@ run_row(struct session *s, const struct cmd_entry *parent, const struct cmd_entr
 	return e->exec(s, argc, argv);
 }
 
-/* Picks the sub-command row named by argv[1] (or e->defsub) and runs it. */
+/* Whether word is an option, a flag or "as" of row e rather than a sub-command. */
+static int
+is_own_word(const struct cmd_entry *e, const char *word)
+{
+	int k;
+
+	if (strchr(word, '=') != NULL || ((e->flags & CMD_AS) && strcmp(word, "as") == 0))
+		return 1;
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++)
+		if (e->opts[k].type == OPT_FLAG && strcmp(e->opts[k].key, word) == 0)
+			return 1;
+	return 0;
+}
+
+/*
+ * Picks the sub-command row named by argv[1] (or e->defsub) and runs it. A parent
+ * with its own .run (strategy [energy=E]) runs itself when no sub-command is named.
+ */
 static int
 run_sub(struct session *s, const struct cmd_entry *e, int argc, char **argv)
 {
@@ -144,6 +171,12 @@ run_sub(struct session *s, const struct cmd_entry *e, int argc, char **argv)
 	char *def[2];
 
 	cmd_sub_list(e, list, sizeof list);
+	if (e->run != NULL && (argc < 2 || is_own_word(e, argv[1]))) {
+		struct cmd_entry own = *e;
+
+		own.sub = NULL;		/* so its usage is its own words */
+		return run_row(s, NULL, &own, argc, argv);
+	}
 	if (argc < 2) {
 		if (e->defsub == NULL)
 			return sess_error(s, "expected a sub-command: %s (help %s)", list, e->name);

@@ -310,10 +310,17 @@ repl_candidates(struct session *s, const char *line, int point, int *use_files)
 
 			for (i = 0; e->sub[i].name != NULL; i++)
 				add(&c, e->sub[i].name, words[1]);
-			e = NULL;
+			if (e->run == NULL)	/* else also the parent's own options */
+				e = NULL;
 		} else if (e->sub != NULL) {
-			e = cmd_find_sub(e, words[1]);
-			first = 2;
+			const struct cmd_entry *sub = cmd_find_sub(e, words[1]);
+
+			if (sub != NULL) {
+				e = sub;
+				first = 2;
+			} else if (e->run == NULL)
+				e = NULL;
+			/* else the parent's own words: strategy energy=5 <Tab> */
 		}
 		if (e != NULL && e->run != NULL)
 			add_row(&c, e, words + first, nw - first, use_files);

@@ -74,6 +74,14 @@ evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_k
 same "$(comp 'generate 5 km ')" "city= aggressive= seed= as " "generate LENGTH UNIT <Tab>: its options"
 same "$(evb -e 'generate 5 km city=2' 2>&1)" "-e:1: generate: city=2: expected a fraction in [0, 1] (or a percentage like 30%)" "generate: a custom option parser names its key"
 
+# strategy: a command that runs by itself and has sub-commands
+same "$(comp 'strategy ')" "sprocket curve energy= as " "strategy <Tab>: its sub-commands and its own options"
+same "$(comp 'strategy curve 8 10 1 e')" "" "strategy curve takes no energy="
+same "$(evb -e 'strategy frob' 2>&1)" "-e:1: strategy: unknown sub-command \"frob\"; expected sprocket or curve (help strategy)" "strategy: unknown sub-command"
+same "$(evb -e 'strategy curve 8 10' 2>&1)" "-e:1: strategy: expected STEP" "strategy curve: a missing bound"
+same "$(evb -e 'strategy sprocket 3 3.4 0.2 extra' 2>&1)" "-e:1: strategy: sprocket: too many arguments; usage: strategy sprocket FROM TO STEP [energy=E] [as NAME]" "strategy sprocket: extra words refused"
+contains "$(evb -e 'help strategy')" "usage: strategy [energy=E] [as NAME] | sprocket|curve ..." "help strategy: its own words and its sub-commands"
+
 # help WORD searches the sub-commands' summaries too
 contains "$(evb -e 'help shard')" "  dte merge      merge the shard files" "help WORD finds a sub-command"
 
