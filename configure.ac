@@ -119,7 +119,9 @@ AC_SUBST([SAN_CFLAGS])
 # gcov line coverage (CI's coverage step); unoptimised so lines map to code.
 AC_ARG_ENABLE([coverage],
   [AS_HELP_STRING([--enable-coverage], [build with gcov instrumentation (--coverage -O0)])],
-  [AS_IF([test "x$enableval" = xyes], [SAN_CFLAGS="$SAN_CFLAGS --coverage -O0"])])
+  [AS_IF([test "x$enableval" = xyes], [SAN_CFLAGS="$SAN_CFLAGS --coverage -O0"
+     # the .gcda files must keep their absolute paths: no prefix map here
+     PREFIX_MAP_CFLAGS=])])
 
 AC_CONFIG_FILES([Makefile])
 AC_OUTPUT

@@ -7,7 +7,7 @@ cd "$dir/san"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 EVBENCH_NO_INSTALL=1 scripts/bootstrap --enable-sanitizers > build.log 2>&1 || { tail -30 build.log; exit 1; }
 rc=0
-make check || rc=1
+make -j2 check || rc=1
 sed 's/^/sanitizers: /' tests/summary.txt >> "$CI_SUMMARIES"
 rm -rf "$dir"
 exit $rc
