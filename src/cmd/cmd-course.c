@@ -208,7 +208,7 @@ static const struct cmd_entry course_sub[] = {
 	  .summary = "a level road of that length (flat 10, flat 5 mi)" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = course_show_run,
 	  .summary = "length, points, climb, descent, elevations and steepest grades" },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_course_entry = {

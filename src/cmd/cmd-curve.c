@@ -109,13 +109,13 @@ static const struct cmd_opt consumption_opts[] = {
 	SPEED_OPT("from", "lowest speed (10 km/h)"),
 	SPEED_OPT("to", "highest speed (200 km/h)"),
 	SPEED_OPT("step", "speed step (1 km/h)"),
-	{ NULL }
+	{ 0 }
 };
 static const struct cmd_opt terminal_opts[] = {
 	GRADE_OPT("from", "smallest downhill grade, degrees (0)"),
 	GRADE_OPT("to", "steepest downhill grade, degrees (20)"),
 	GRADE_OPT("step", "grade step, degrees (0.5)"),
-	{ NULL }
+	{ 0 }
 };
 
 static const struct cmd_entry curve_sub[] = {
@@ -131,7 +131,7 @@ static const struct cmd_entry curve_sub[] = {
 	  .summary = "coasting terminal velocity versus downhill grade (Fig. 2.10)",
 	  .help = "The speed a coasting vehicle settles at on a downhill of 0-20 degrees by\n"
 	    "0.5: series grade_deg, v_terminal." },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_curve_entry = {

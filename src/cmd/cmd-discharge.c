@@ -87,7 +87,7 @@ cmd_discharge_run(struct session *s, const struct args *a)
 }
 
 /* A command without sub-commands can use an options template too. */
-static const struct cmd_opt discharge_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { NULL } };
+static const struct cmd_opt discharge_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { 0 } };
 
 const struct cmd_entry cmd_discharge_entry = {
 	.name = "discharge",

@@ -522,13 +522,13 @@ dte_load_run(struct session *s, const struct args *a)
 }
 
 /* The options templates: one per sub-command, parsed by cmd_exec before the handler. */
-static const struct cmd_opt train_opts[] = { DTE_OPT_TEMPS, CMD_OPT_SEED, { NULL } };
-static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { NULL } };
+static const struct cmd_opt train_opts[] = { DTE_OPT_TEMPS, CMD_OPT_SEED, { 0 } };
+static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, { 0 } };
 static const struct cmd_opt live_opts[] = {
 	DTE_OPT_TEMP, CMD_OPT_SEED,
 	{ .key = "speed", .meta = "X", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
 	  .what = "a time scale", .complete = "1|10|100" },
-	{ NULL }
+	{ 0 }
 };
 static const struct cmd_opt study_opts[] = {
 	DTE_OPT_TEMPS, CMD_OPT_SEED,
@@ -536,7 +536,7 @@ static const struct cmd_opt study_opts[] = {
 	  .what = "only shard I of K, 0 <= I < K (with out=)" },
 	{ .key = "out", .meta = "FILE", .type = OPT_WORD,
 	  .what = "the shard's records, for dte merge (with shard=)" },
-	{ NULL }
+	{ 0 }
 };
 
 /*
@@ -603,7 +603,7 @@ static const struct cmd_entry dte_sub[] = {
 	  .summary = "read a model written by dte save" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = dte_show_run,
 	  .summary = "print the trained model's coefficient table" },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_dte_entry = {

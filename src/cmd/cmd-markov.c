@@ -337,7 +337,7 @@ static const struct cmd_entry markov_sub[] = {
 	{ .name = "write", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = markov_write_run,
 	  .summary = "save the last generated profile as a time_s,speed_mps drive cycle" },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_markov_entry = {

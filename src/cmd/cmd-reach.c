@@ -115,7 +115,7 @@ static const struct cmd_opt reach_opts[] = {
 	{ .key = "noise", .meta = "T", .type = OPT_NUMBER, .lo = 0, .hi = 50,
 	  .what = "a temperature forecast error sd in degC (default reach.noise_temp)" },
 	CMD_OPT_SEED,
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_reach_entry = {

@@ -189,7 +189,7 @@ run_cycle_run(struct session *s, const struct args *a)
 	return finish_live(s, a, r, NULL, 10);
 }
 
-static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, { NULL } };
+static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, { 0 } };
 
 /* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
 static const struct cmd_entry run_sub[] = {
@@ -223,7 +223,7 @@ static const struct cmd_entry run_sub[] = {
 	  .summary = "follow a speed trace: a CSV file or a shipped cycle",
 	  .help = "Any speed trace (time_s,speed_mps, optional grade or grade_pct), or a\n"
 	    "shipped cycle by name (udds, hwfet, us06, ...)." },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_run_entry = {

@@ -225,7 +225,7 @@ static const struct cmd_entry vehicle_sub[] = {
 	  .summary = "write a script that restores every vehicle parameter exactly" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = vehicle_show_run,
 	  .summary = "print the vehicle parameters and the derived pack figures" },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_vehicle_entry = {

@@ -60,7 +60,7 @@ static const struct cmd_opt vstar_opts[] = {
 	  .what = "largest load of the series (default max(5 kW, 2 aux))" },
 	{ .key = "step", .meta = "P", .type = OPT_QUANTITY, .q = Q_POWER, .unit = "W",
 	  .what = "load step of the series (default to/50)" },
-	{ NULL }
+	{ 0 }
 };
 
 const struct cmd_entry cmd_vstar_entry = {

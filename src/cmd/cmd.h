@@ -14,7 +14,7 @@
  * completion, errors and the man page cannot disagree. Adding a sub-command, e.g.
  * `dte score`, is one row in dte's table plus one handler:
  *
- *	static const struct cmd_opt score_opts[] = { CMD_OPT_SEED, { NULL } };
+ *	static const struct cmd_opt score_opts[] = { CMD_OPT_SEED, { 0 } };
  *	static int dte_score_run(struct session *s, const struct args *a);
  *	...
  *	{ .name = "score", .usage = "FILE", .summary = "score the estimators on FILE",
@@ -93,9 +93,9 @@ struct cmd_entry {
 	/* Raw handler: the words as typed (argv[0] is the name). */
 	int (*exec)(struct session *s, int argc, char **argv);
 	/* Templated handler: words split and checked against .opts (may be NULL). */
-	const struct cmd_opt *opts;	/* ends with { NULL } */
+	const struct cmd_opt *opts;	/* ends with { 0 } */
 	int (*run)(struct session *s, const struct args *a);
-	/* Sub-commands: a table ending with { NULL }; .defsub runs without one. */
+	/* Sub-commands: a table ending with { 0 }; .defsub runs without one. */
 	const struct cmd_entry *sub;
 	const char *defsub;
 };

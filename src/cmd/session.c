@@ -79,7 +79,7 @@ sess_free(struct session *s)
 	}
 }
 
-static void
+static void __attribute__((format(printf, 2, 0)))
 vout(struct session *s, const char *fmt, va_list ap)
 {
 	char *p;
