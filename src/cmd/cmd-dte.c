@@ -355,6 +355,8 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 	if (shard) {
 		struct dte_shard_hdr h;
 		uint64_t first, count;
+		char *settings;
+		int rc;
 
 		memset(&h, 0, sizeof h);
 		h.n = n;
@@ -366,9 +368,12 @@ dte_study_cmd(struct session *s, int argc, char **argv)
 		h.h_params = dte_session_params_hash(s, &o);
 		h.h_model = dte_model_hash(DTE_HASH_INIT, &st->model);
 		h.h_source = dte_source_hash(s, &sk);
+		h.settings = settings = dte_session_settings(s);
 		dte_shard_range(n, sk_n, si, &first, &count);
-		if (dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL,
-		    (volatile int *)s->interrupted, &err) != 0)
+		rc = dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL,
+		    (volatile int *)s->interrupted, &err);
+		free(settings);
+		if (rc != 0)
 			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
 			    (unsigned long long)sk_n, err.msg);
 		run = run_new("dteshard", sess_title(s));

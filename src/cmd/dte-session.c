@@ -5,6 +5,7 @@
 
 #include "args.h"
 #include "dte-session.h"
+#include "fileio.h"
 #include "markov-session.h"
 #include "markov.h"
 
@@ -197,21 +198,65 @@ dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 	return 0;
 }
 
-uint64_t
-dte_session_params_hash(struct session *s, const struct dte_opts *o)
+/* Whether parameter id changes the numbers of a DTE discharge. */
+static int
+dte_relevant(int id)
 {
-	uint64_t h = DTE_HASH_INIT;
+	static const char *const groups[] = { "vehicle", "road", "drivetrain", "motor",
+		"controller", "battery", "aux", "braking", "dte", NULL };
+	static const char *const not_numbers[] = { "dte.train_n", "dte.train_lo",
+		"dte.train_hi", "dte.series_cap", "dte.temp_lo", "dte.temp_hi",
+		"dte.cycle_dir", NULL };
+	const struct param_def *d = &param_table[id];
+	int k;
+
+	if (strcmp(d->name, "dt") == 0 || strcmp(d->name, "integrator") == 0 ||
+	    (d->flags & PF_VEHICLE))
+		return 1;
+	for (k = 0; not_numbers[k]; k++)
+		if (strcmp(d->name, not_numbers[k]) == 0)
+			return 0;
+	for (k = 0; groups[k]; k++)
+		if (strcmp(d->group, groups[k]) == 0)
+			return 1;
+	return 0;
+}
+
+char *
+dte_session_settings(struct session *s)
+{
+	struct ev_strbuf b = { 0 };
 	int id;
 
 	for (id = 0; id < P__COUNT; id++) {
-		if (!(param_table[id].flags & PF_VEHICLE))
-			continue;
-		char *v = params_format_alloc(&s->par, id, 1);
+		char *v;
 
-		h = dte_hash(h, param_table[id].name, strlen(param_table[id].name) + 1);
-		h = dte_hash(h, v, strlen(v) + 1);
+		if (!dte_relevant(id))
+			continue;
+		v = params_format_alloc(&s->par, id, 1);
+		sb_printf(&b, "%s %s\n", param_table[id].name, v);
 		free(v);
 	}
+	/* A file's contents, not only its name: the same name may hold another map. */
+	if (s->par.s[P_MOTOR_MAP] != NULL && s->par.s[P_MOTOR_MAP][0] != '\0') {
+		size_t len;
+		char *text = ev_read_file(s->par.s[P_MOTOR_MAP], &len, 64u << 20, NULL);
+
+		if (text != NULL)
+			sb_printf(&b, "motor_map.contents %016llx\n",
+			    (unsigned long long)dte_hash(DTE_HASH_INIT, text, len));
+		free(text);
+	}
+	return b.s ? b.s : xstrdup("");
+}
+
+uint64_t
+dte_session_params_hash(struct session *s, const struct dte_opts *o)
+{
+	char *set = dte_session_settings(s);
+	uint64_t h = dte_hash(DTE_HASH_INIT, set, strlen(set));
+
+	free(set);
 	h = dte_hash_double(h, par(&s->par, P_DTE_SOURCE));
 	return dte_opts_hash(h, o);
 }

@@ -27,6 +27,12 @@ int dte_session_seed(struct session *s, const char *opt, uint64_t *seed);
  * and the speed source's data (the Markov model's text, or the cycle mix).
  */
 uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
+/*
+ * Every setting that changes a discharge's numbers, "NAME VALUE" lines (vehicle,
+ * road incl. gravity, battery, aux, braking, dte evaluation, dt, integrator, and
+ * the motor map's contents), for shards and models. Caller frees.
+ */
+char *dte_session_settings(struct session *s);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);

@@ -1568,33 +1568,47 @@ dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *c
  *   range FIRST COUNT              its indices, FIRST = floor(I N/K)
  *   temps LO HI                    degC, C99 hex floats
  *   hash_params|hash_model|hash_source HEX   FNV-1a fingerprints (see dte.h)
+ *   param NAME VALUE               each setting that changes the numbers
  *   r INDEX f1 .. f26              one per discharge, in index order (rec_line)
- *   end COUNT                      written last: a file without it is truncated
+ *   end COUNT                      a file without it is truncated
+ *   digest HEX                     FNV-1a of every line above but comments: an
+ *                                  edited record or header is refused
  * Reals are C99 hex floats (%a), so every record reads back to the same bits and
  * the merged sums are those of one study.
  */
-#define SHARD_MAGIC "# evbench dte shard 1"
+#define SHARD_MAGIC "# evbench dte shard 2"
 
 /* One record line: exact numbers as C99 hex floats. */
 static void
-rec_line(FILE *f, uint64_t index, const struct dte_rec *r)
+rec_line(struct ev_strbuf *b, uint64_t index, const struct dte_rec *r)
 {
 	int j;
 
-	fprintf(f, "r %llu %a %a %a %a %a", (unsigned long long)index, r->temp, r->x_f,
+	b->n = 0;
+	sb_printf(b, "r %llu %a %a %a %a %a", (unsigned long long)index, r->temp, r->x_f,
 	    r->xv.dT, r->xv.didle, r->xv.dv);
 	for (j = 0; j < DTE_NEST; j++)
-		fprintf(f, " %a", r->keyon[j]);
+		sb_printf(b, " %a", r->keyon[j]);
 	for (j = 0; j < DTE_NEST; j++)
-		fprintf(f, " %a", r->strand_dist[j]);
+		sb_printf(b, " %a", r->strand_dist[j]);
 	for (j = 0; j < DTE_NEST; j++)
-		fprintf(f, " %d", r->strand[j]);
-	fprintf(f, " %d %d %a %a %a %ld\n", r->in80, r->in95, r->in80_dist, r->in95_dist,
+		sb_printf(b, " %d", r->strand[j]);
+	sb_printf(b, " %d %d %a %a %a %ld\n", r->in80, r->in95, r->in80_dist, r->in95_dist,
 	    r->yhat0, r->infeasible);
+}
+
+/* Writes a line of the shard and adds it to the digest. */
+static void
+shard_put(FILE *f, uint64_t *digest, const char *line, size_t n)
+{
+	fwrite(line, 1, n, f);
+	*digest = dte_hash(*digest, line, n);
 }
 
 struct shard_out {
 	FILE *f;
+	uint64_t digest;
+	struct ev_strbuf line;
 	uint64_t next, written;
 	struct dte_acc *acc;
 	struct ev_run *run;
@@ -1608,7 +1622,8 @@ shard_fn(void *arg, uint64_t index, const struct dte_rec *rec, struct ev_err *er
 	if (index != so->next)
 		return ev_err_set(err, "internal: record %llu out of order",
 		    (unsigned long long)index);
-	rec_line(so->f, index, rec);
+	rec_line(&so->line, index, rec);
+	shard_put(so->f, &so->digest, so->line.s, so->line.n);
 	if (so->acc)
 		dte_acc_add(so->acc, rec, so->run);
 	so->next++;
@@ -1642,25 +1657,39 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 	    "strand_dist_m[5] strand[5] in80 in95 in80_dist_m in95_dist_m yhat0 infeasible\n",
 	    dte_est_name[0], dte_est_name[1], dte_est_name[2], dte_est_name[3],
 	    dte_est_name[4]);
-	fprintf(so.f, "n %llu\nseed %llu\nshard %llu/%llu\nrange %llu %llu\ntemps %a %a\n"
+	so.digest = DTE_HASH_INIT;
+	sb_printf(&so.line, "n %llu\nseed %llu\nshard %llu/%llu\nrange %llu %llu\ntemps %a %a\n"
 	    "hash_params %016llx\nhash_model %016llx\nhash_source %016llx\n",
 	    (unsigned long long)h->n, (unsigned long long)h->seed, (unsigned long long)h->i,
 	    (unsigned long long)h->k, (unsigned long long)first, (unsigned long long)count,
 	    h->temp_lo, h->temp_hi, (unsigned long long)h->h_params,
 	    (unsigned long long)h->h_model, (unsigned long long)h->h_source);
+	if (h->settings != NULL) {
+		const char *p, *e;
+
+		for (p = h->settings; *p; p = *e ? e + 1 : e) {
+			e = p + strcspn(p, "\n");
+			sb_printf(&so.line, "param %.*s\n", (int)(e - p), p);
+		}
+	}
+	shard_put(so.f, &so.digest, so.line.s, so.line.n);
 	so.next = first;
 	if (run && count >= 2)
 		so.acc = dte_acc_new(o->series_cap);
 	so.run = run;
 	rc = dte_study_range(c, sk, m, o, h->seed, first, count, shard_fn, &so, stop, err);
 	if (rc == 0) {
-		fprintf(so.f, "end %llu\n", (unsigned long long)so.written);
+		so.line.n = 0;
+		sb_printf(&so.line, "end %llu\n", (unsigned long long)so.written);
+		shard_put(so.f, &so.digest, so.line.s, so.line.n);
+		fprintf(so.f, "digest %016llx\n", (unsigned long long)so.digest);
 		rc = ev_atomic_commit(&tmp, err);
 	} else
 		ev_atomic_abort(&tmp);
 	if (rc == 0 && so.acc)
 		dte_acc_results(so.acc, run);
 	dte_acc_free(so.acc);
+	sb_free(&so.line);
 	return rc;
 }
 
@@ -1673,6 +1702,8 @@ struct shard_in {
 	long lineno;
 	struct dte_shard_hdr h;
 	uint64_t first, count;
+	uint64_t digest, prev_digest;	/* of the lines read so far (and before the last) */
+	struct ev_strbuf settings;	/* the param lines, "NAME VALUE\n" each */
 };
 
 static int
@@ -1683,6 +1714,9 @@ shard_getline(struct shard_in *s)
 	if (n < 0)
 		return -1;
 	s->lineno++;
+	s->prev_digest = s->digest;
+	if (s->line[0] != '#' && strncmp(s->line, "digest ", 7) != 0)
+		s->digest = dte_hash(s->digest, s->line, (size_t)n);
 	if (n > 0 && s->line[n - 1] == '\n')
 		s->line[n - 1] = '\0';
 	return 0;
@@ -1743,11 +1777,17 @@ shard_open(struct shard_in *s, const char *path, struct ev_err *err)
 
 	memset(s, 0, sizeof *s);
 	s->path = path;
+	if (ev_check_regular(path, err) != 0)
+		return -1;
 	if ((s->f = fopen(path, "r")) == NULL)
 		return ev_err_set(err, "%s: %s", path, strerror(errno));
 	if (shard_getline(s) != 0 || strncmp(s->line, SHARD_MAGIC, strlen(SHARD_MAGIC)) != 0)
 		return ev_err_set(err, "%s: not a dte shard file (expected a first line "
-		    "\"%s\", written by dte study N shard=I/K out=FILE)", path, SHARD_MAGIC);
+		    "\"%s\", written by dte study N shard=I/K out=FILE%s)", path, SHARD_MAGIC,
+		    strncmp(s->line ? s->line : "", "# evbench dte shard 1", 21) == 0 ?
+		    "; this one is from an older evbench, without a digest of its records: "
+		    "run its shard again" : "");
+	s->digest = DTE_HASH_INIT;
 	for (;;) {
 		long pos = ftell(s->f);
 		char *p;
@@ -1761,7 +1801,12 @@ shard_open(struct shard_in *s, const char *path, struct ev_err *err)
 		if (strncmp(p, "r ", 2) == 0 || strncmp(p, "end", 3) == 0) {
 			fseek(s->f, pos, SEEK_SET);	/* the records start here */
 			s->lineno--;
+			s->digest = s->prev_digest;
 			break;
+		}
+		if (strncmp(p, "param ", 6) == 0 && strchr(p + 6, ' ') != NULL) {
+			sb_printf(&s->settings, "%s\n", p + 6);
+			continue;
 		}
 		if (strncmp(p, "n ", 2) == 0) {
 			p += 2;
@@ -1831,6 +1876,7 @@ shard_close(struct shard_in *s)
 {
 	if (s->f)
 		fclose(s->f);
+	sb_free(&s->settings);
 	free(s->line);
 	s->f = NULL;
 	s->line = NULL;
@@ -1871,8 +1917,17 @@ shard_rec(struct shard_in *s, uint64_t want, struct dte_rec *r, struct ev_err *e
 		if (v[15 + j] != 0 && v[15 + j] != 1)
 			return shard_fail(s, err, "expected a 0/1 stranding flag");
 	if ((v[20] != 0 && v[20] != 1) || (v[21] != 0 && v[21] != 1) || !(v[25] >= 0) ||
-	    v[25] > 1e15)
+	    v[25] > 1e15 || v[25] != floor(v[25]))
 		return shard_fail(s, err, "expected 0/1 interval flags and an infeasible-step count");
+	/* Reals in physical range: no edited value may overflow the sums of the study. */
+	if (!(v[0] >= s->h.temp_lo - 1e-9 && v[0] <= s->h.temp_hi + 1e-9))
+		return shard_fail(s, err, "the ambient temperature is outside the shard's temps");
+	if (!(v[1] > 0 && v[1] <= 1e7))
+		return shard_fail(s, err, "the discharge distance is outside (0, 10000] km");
+	for (j = 2; j < 25; j++)
+		if (!(fabs(v[j]) <= 1e7) && !(j >= 15 && j <= 21))
+			return shard_fail(s, err, "a value is not finite or outside +-1e7 "
+			    "(edited?)");
 	memset(r, 0, sizeof *r);
 	r->temp = v[0];
 	r->x_f = v[1];
@@ -1907,6 +1962,18 @@ shard_finish(struct shard_in *s, struct ev_err *err)
 	p += 3;
 	if (get_u64(&p, &n) != 0 || !at_end(p) || n != s->count)
 		return shard_fail(s, err, "the record count of the end line does not match");
+	{
+		uint64_t want = s->digest, got;
+
+		if (shard_getline(s) != 0 || strncmp(s->line, "digest ", 7) != 0)
+			return shard_fail(s, err, "expected \"digest HEX\" after the end line");
+		p = s->line + 7;
+		if (get_hex64(&p, &got) != 0 || !at_end(p))
+			return shard_fail(s, err, "malformed digest line");
+		if (got != want)
+			return shard_fail(s, err, "the digest does not match the records and "
+			    "header: the file was edited or damaged; refused");
+	}
 	return 0;
 }
 
@@ -1942,6 +2009,59 @@ hdr_mismatch(const struct dte_shard_hdr *a, const struct dte_shard_hdr *b)
 	return NULL;
 }
 
+/* The value of setting name in "NAME VALUE\n" lines (length in *n), or NULL. */
+static const char *
+setting_find(const char *set, const char *name, size_t nl, size_t *n)
+{
+	const char *p;
+
+	for (p = set; *p; p += strcspn(p, "\n") + (p[strcspn(p, "\n")] != '\0')) {
+		size_t k = strcspn(p, " \n");
+
+		if (k == nl && strncmp(p, name, nl) == 0 && p[k] == ' ') {
+			*n = strcspn(p + k + 1, "\n");
+			return p + k + 1;
+		}
+	}
+	return NULL;
+}
+
+/* Appends "NAME (A vs B)" to b (the first 8); counts it in *nd. */
+static void
+diff_one(struct ev_strbuf *b, int *nd, const char *name, size_t nl, const char *va,
+    size_t na, const char *vb, size_t nb)
+{
+	if (*nd < 8)
+		sb_printf(b, "%s%.*s (%.*s vs %.*s)", *nd ? ", " : "", (int)nl, name,
+		    va ? (int)na : 6, va ? va : "absent", vb ? (int)nb : 6, vb ? vb : "absent");
+	(*nd)++;
+}
+
+/* Appends to b each setting that differs between a and b0, "NAME (A vs B0)". */
+static int
+settings_diff(const char *a, const char *b0, struct ev_strbuf *b)
+{
+	const char *p;
+	int nd = 0;
+
+	for (p = a; *p; p += strcspn(p, "\n") + (p[strcspn(p, "\n")] != '\0')) {
+		size_t k = strcspn(p, " \n"), nv = strcspn(p + k + 1, "\n"), no = 0;
+		const char *o = setting_find(b0, p, k, &no);
+
+		if (o == NULL || no != nv || strncmp(o, p + k + 1, nv) != 0)
+			diff_one(b, &nd, p, k, p + k + 1, nv, o, no);
+	}
+	for (p = b0; *p; p += strcspn(p, "\n") + (p[strcspn(p, "\n")] != '\0')) {
+		size_t k = strcspn(p, " \n"), nv = strcspn(p + k + 1, "\n"), no;
+
+		if (setting_find(a, p, k, &no) == NULL)
+			diff_one(b, &nd, p, k, NULL, 0, p + k + 1, nv);
+	}
+	if (nd > 8)
+		sb_printf(b, " and %d more", nd - 8);
+	return nd;
+}
+
 int
 dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
     struct ev_run *run, struct ev_err *err)
@@ -1952,6 +2072,8 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 	int *ord, i, rc = -1;
 	uint64_t j;
 
+	char *set0 = NULL;
+
 	if (npaths < 1)
 		return ev_err_set(err, "expected shard files");
 	h = xcalloc((size_t)npaths, sizeof *h);
@@ -1959,13 +2081,24 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 	/* Pass 1: every header, checked against the first; then by shard index. */
 	for (i = 0; i < npaths; i++) {
 		const char *what;
+		struct ev_strbuf d = { 0 };
 
 		rc = shard_open(&s, paths[i], err);
+		if (rc == 0 && i == 0)
+			set0 = xstrdup(s.settings.s ? s.settings.s : "");
+		if (rc == 0 && i > 0 &&
+		    settings_diff(s.settings.s ? s.settings.s : "", set0, &d) > 0) {
+			ev_err_set(err, "%s does not belong with %s: it was made with different "
+			    "settings: %s", paths[i], paths[0], d.s);
+			rc = -1;
+		}
+		sb_free(&d);
 		shard_close(&s);
 		if (rc != 0)
 			goto out;
 		rc = -1;
 		h[i] = s.h;
+		h[i].settings = NULL;
 		ord[i] = i;
 		if (i > 0 && (what = hdr_mismatch(&h[i], &h[0])) != NULL) {
 			ev_err_set(err, "%s does not belong with %s: it was made with %s "
@@ -2034,6 +2167,7 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 	rc = 0;
 out:
 	dte_acc_free(acc);
+	free(set0);
 	free(h);
 	free(ord);
 	return rc;

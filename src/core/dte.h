@@ -259,6 +259,12 @@ struct dte_shard_hdr {
 	uint64_t h_params;	/* vehicle and evaluation settings */
 	uint64_t h_model;	/* the trained model (dte_model_hash) */
 	uint64_t h_source;	/* the speed source's data */
+	/*
+	 * Every setting that changes a discharge's numbers, one "NAME VALUE" per line
+	 * (dte_session_settings), so dte merge can name what differs. Written by
+	 * dte_shard_run; dte_merge's *hdr gets none (NULL).
+	 */
+	const char *settings;
 };
 void dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first,
     uint64_t *count);

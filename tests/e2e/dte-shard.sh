@@ -48,7 +48,7 @@ out=$(evb -e "dte merge s0.dte s1.dte model3.dte" 2>&1)
 contains "$out" "a different trained model" "a shard of another model is refused"
 evb -e "$pre; set mass 1700 kg; dte load m.dte; dte study 40 seed=7 shard=2/3 out=mass.dte" > /dev/null
 out=$(evb -e "dte merge s0.dte s1.dte mass.dte" 2>&1)
-contains "$out" "different vehicle or dte parameters" "a shard of another vehicle is refused"
+contains "$out" "different settings: mass (1700 kg vs 1613 kg)" "a shard of another vehicle is refused, naming what differs"
 evb -e "$pre; dte load m.dte; dte study 41 seed=7 shard=2/3 out=n41.dte" > /dev/null
 out=$(evb -e "dte merge s0.dte s1.dte n41.dte" 2>&1)
 contains "$out" "a different number of discharges N" "a shard of another N is refused"
