@@ -10,6 +10,16 @@
 #include "dash.h"
 #include "dte-session.h"
 
+/* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
+static double
+result_or_nan(const struct ev_run *run, const char *name)
+{
+	const struct ev_scalar *x = run_get(run, name);
+
+	return x != NULL ? x->v : NAN;
+}
+
+
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
     "beta_speed" };
 static const char *const coef_unit[DTE_NX] = { "", "1/degC", "1/%", "1/(km/h)" };
@@ -105,7 +115,7 @@ do_train(struct session *s, int n, const double *lo, const double *hi, const cha
 		sess_out(s, "trained on %d discharges at %g..%g degC (seed %llu, %s source), "
 		    "history %.0f km at %g degC, %.1f Wh/km\n", o.train_n, o.train_lo, o.train_hi,
 		    (unsigned long long)seed, sk.name, o.window / 1e3, o.hist_temp,
-		    run_get(run, "history_wh_per_km")->v);
+		    result_or_nan(run, "history_wh_per_km"));
 		print_model(s, &st->model);
 	}
 	return sess_put_run(s, run, as);
@@ -255,17 +265,17 @@ print_study(struct session *s, struct ev_run *run)
 		snprintf(n4, sizeof n4, "keyon_abs_err_sd_%s_km", dte_est_name[j]);
 		snprintf(n5, sizeof n5, "strand_share_%s", dte_est_name[j]);
 		sess_out(s, "%-9s %12.2f %12.2f %12.2f %12.2f %8.1f%%\n", dte_est_name[j],
-		    run_get(run, n1)->v, run_get(run, n2)->v, run_get(run, n3)->v,
-		    run_get(run, n4)->v, 100 * run_get(run, n5)->v);
+		    result_or_nan(run, n1), result_or_nan(run, n2), result_or_nan(run, n3),
+		    result_or_nan(run, n4), 100 * result_or_nan(run, n5));
 	}
 	sess_out(s, "regression better in %.1f %% of discharges; paired t-test on |key-on "
 	    "error| p = %.3g; mean reduction (9.3) %.1f %%\n",
-	    100 * run_get(run, "regr_better_frac")->v, run_get(run, "paired_t_p")->v,
-	    run_get(run, "reduction_mean_pct")->v);
+	    100 * result_or_nan(run, "regr_better_frac"), result_or_nan(run, "paired_t_p"),
+	    result_or_nan(run, "reduction_mean_pct"));
 	if (run_get(run, "reduction_median_pct"))
 		sess_out(s, "median reduction %.1f %%; reduction of the mean |key-on error| %.1f %%\n",
-		    run_get(run, "reduction_median_pct")->v,
-		    run_get(run, "reduction_of_means_pct")->v);
+		    result_or_nan(run, "reduction_median_pct"),
+		    result_or_nan(run, "reduction_of_means_pct"));
 	sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr", "p(differ)");
 	for (v = 0; v < 3; v++) {
 		char nb[64], nr[64], np[64];
@@ -281,7 +291,7 @@ print_study(struct session *s, struct ev_run *run)
 			sess_out(s, "  %-21s %10.4g %10.4g %12.3g\n", lab[v], b->v, r->v, pp->v);
 	}
 	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
-	    100 * run_get(run, "coverage80")->v, 100 * run_get(run, "coverage95")->v);
+	    100 * result_or_nan(run, "coverage80"), 100 * result_or_nan(run, "coverage95"));
 }
 
 /* Parses shard=I/K: 0 <= I < K <= n. */
