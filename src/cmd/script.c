@@ -1,5 +1,7 @@
 /* The script runner: line splitting, continuation, error locations, recording. */
 #include <errno.h>
+#include <stdio.h>
+#include <sys/stat.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -9,6 +11,12 @@
 #include "script.h"
 
 static int error_reported;
+
+void
+script_reset_error(void)
+{
+	error_reported = 0;
+}
 
 void
 script_report_error(struct session *s)
@@ -77,6 +85,42 @@ script_run_line(struct session *s, const char *line)
 	return rc;
 }
 
+/*
+ * Reads one line of at most SCRIPT_MAX_LINE bytes into *buf (like getline). Returns
+ * its length, -1 at end of input, -2 for a line too long (the rest of it is not
+ * read: /dev/zero has no end), -3 when memory runs out or reading fails.
+ */
+static ssize_t
+read_script_line(FILE *f, char **buf, size_t *cap)
+{
+	size_t n = 0;
+	int c;
+
+	errno = 0;
+	while ((c = getc_unlocked(f)) != EOF) {
+		if (n + 2 > *cap) {
+			size_t nc = *cap < 256 ? 256 : *cap * 2;
+			char *nb = realloc(*buf, nc);
+
+			if (nb == NULL)
+				return -3;
+			*buf = nb;
+			*cap = nc;
+		}
+		(*buf)[n++] = (char)c;
+		if (c == '\n')
+			break;
+		if (n > SCRIPT_MAX_LINE)
+			return -2;
+	}
+	if (c == EOF && ferror(f))
+		return -3;
+	if (n == 0)
+		return -1;
+	(*buf)[n] = '\0';
+	return (ssize_t)n;
+}
+
 int
 script_run_stream(struct session *s, FILE *f, const char *name, int first_line)
 {
@@ -88,8 +132,21 @@ script_run_stream(struct session *s, FILE *f, const char *name, int first_line)
 	ssize_t n;
 
 	s->file = name;
-	while (!s->quit && (n = getline(&buf, &cap, f)) >= 0) {
+	while (!s->quit && (n = read_script_line(f, &buf, &cap)) != -1) {
 		lineno++;
+		if (n < 0) {
+			if (logical.n == 0)
+				s->line = lineno;
+			if (n == -2)
+				sess_error(s, "line longer than %d bytes (the limit for a command "
+				    "line); is this a command script?", SCRIPT_MAX_LINE);
+			else
+				sess_error(s, "cannot read the script: %s",
+				    strerror(errno ? errno : ENOMEM));
+			script_report_error(s);
+			rc = -1;
+			break;
+		}
 		if (logical.n == 0)
 			s->line = lineno;
 		if (memchr(buf, '\0', (size_t)n) != NULL) {
@@ -133,6 +190,22 @@ script_run_file(struct session *s, const char *path)
 	if (s->depth >= SESS_MAX_DEPTH)
 		return sess_error(s, "%s: scripts nested more than %d deep", path,
 		    SESS_MAX_DEPTH);
+	/*
+	 * A directory or a device is never a script (source DIR used to succeed
+	 * silently, /dev/zero to read forever), nor a FIFO, which would block
+	 * (main reads a FIFO given on its command line, evbench <(...), as a stream).
+	 */
+	{
+		struct stat st;
+
+		if (stat(path, &st) == 0 && (S_ISDIR(st.st_mode) || S_ISCHR(st.st_mode) ||
+		    S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode) || S_ISFIFO(st.st_mode))) {
+			struct ev_err err;
+
+			ev_check_regular(path, &err);
+			return sess_error(s, "%s", err.msg);
+		}
+	}
 	f = fopen(path, "r");
 	if (f == NULL)
 		return sess_error(s, "%s: %s", path, strerror(errno));

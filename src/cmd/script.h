@@ -10,6 +10,9 @@
 
 #include "session.h"
 
+/* The longest line a script or -e text may have (bytes, without continuations). */
+#define SCRIPT_MAX_LINE (1 << 20)
+
 /* Runs the commands of one logical line (continuations already joined). */
 int script_run_line(struct session *s, const char *line);
 /* Runs a file of commands. name is used in messages. */
@@ -18,5 +21,7 @@ int script_run_file(struct session *s, const char *path);
 int script_run_stream(struct session *s, FILE *f, const char *name, int first_line);
 /* Prints s->errbuf with the current location, once. */
 void script_report_error(struct session *s);
+/* Forgets that an error was printed (before the next file main runs). */
+void script_reset_error(void);
 
 #endif

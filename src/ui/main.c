@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cancel.h"
@@ -38,6 +39,15 @@ startup_path(void)
 	if (home != NULL && *home != '\0')
 		return xasprintf("%s/.config/evbench/init.evb", home);
 	return NULL;
+}
+
+/* A pipe given as a script (evbench <(...)): read as a stream. */
+static int
+is_fifo(const char *path)
+{
+	struct stat st;
+
+	return stat(path, &st) == 0 && S_ISFIFO(st.st_mode);
 }
 
 /* Runs -e text: each -e is numbered on from the last ("-e:3" is its third line). */
@@ -155,8 +165,18 @@ main(int argc, char **argv)
 	if (!noinit) {
 		char *init = startup_path();
 
-		if (init != NULL && access(init, R_OK) == 0 && script_run_file(&s, init) != 0)
-			rc = 1;
+		/*
+		 * A bad line in the startup file is reported (FILE:LINE:) and the rest of
+		 * the file skipped, but the workbench still starts: otherwise one typo
+		 * makes evbench unusable until the user finds -n.
+		 */
+		if (init != NULL && access(init, F_OK) == 0 && script_run_file(&s, init) != 0) {
+			script_report_error(&s);	/* unless the script already did */
+			fprintf(stderr, "evbench: %s: the rest of the startup file was skipped "
+			    "(evbench -n starts without it)\n", init);
+			s.quit = 0;
+		}
+		script_reset_error();
 		free(init);
 	}
 	for (i = 0; rc == 0 && i < nfiles && !s.quit && !sess_interrupted(&s); i++) {
@@ -168,8 +188,17 @@ main(int argc, char **argv)
 		else if (access(files[i], R_OK) != 0) {
 			fprintf(stderr, "evbench: %s: %s\n", files[i], strerror(errno));
 			rc = 1;
-		} else if (script_run_file(&s, files[i]) != 0)
+		} else if (is_fifo(files[i])) {
+			FILE *f = fopen(files[i], "r");
+
+			if (f == NULL || script_run_stream(&s, f, files[i], 1) != 0)
+				rc = 1;
+			if (f != NULL)
+				fclose(f);
+		} else if (script_reset_error(), script_run_file(&s, files[i]) != 0) {
+			script_report_error(&s);	/* unless the script already did */
 			rc = 1;
+		}
 	}
 	if (rc == 0 && !s.quit && !repl_sigterm && (interactive || nfiles == 0)) {
 		if (isatty(STDIN_FILENO)) {
