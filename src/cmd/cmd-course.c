@@ -49,7 +49,7 @@ use_course(struct session *s, const char *name)
 		free(path);
 		free(c->name);
 		c->name = xstrdup(name);
-		if (p1_course_companions(s, c, name) != 0) {
+		if (course_geom_load_companions(s, c, name) != 0) {
 			course_free(c);
 			free(c);
 			return -1;
@@ -62,7 +62,7 @@ use_course(struct session *s, const char *name)
 }
 
 struct course *
-p1_course(struct session *s)
+design_course(struct session *s)
 {
 	if (s->course == NULL) {
 		if (use_course(s, DEFAULT_COURSE) != 0)
@@ -74,7 +74,7 @@ p1_course(struct session *s)
 }
 
 void
-p1_print(struct session *s, const struct ev_run *r, const char *const *names)
+design_print_results(struct session *s, const struct ev_run *r, const char *const *names)
 {
 	size_t i;
 
@@ -87,7 +87,7 @@ p1_print(struct session *s, const struct ev_run *r, const char *const *names)
 }
 
 void
-p1_warn(struct session *s, const struct ev_run *r, const char *speed_name)
+design_warn_cruise(struct session *s, const struct ev_run *r, const char *speed_name)
 {
 	const struct ev_scalar *ok = run_get(r, "cruise_ok"), *top = run_get(r, "top_speed_kmh");
 	const struct ev_scalar *v = run_get(r, speed_name), *pack = run_get(r, "pack_energy_kWh");
@@ -106,7 +106,7 @@ static int
 show_course(struct session *s)
 {
 	struct course_stats st;
-	struct course *c = p1_course(s);
+	struct course *c = design_course(s);
 
 	if (c == NULL)
 		return -1;
@@ -122,7 +122,7 @@ show_course(struct session *s)
 	sess_out(s, "  elev_max    %.1f m\n", st.z_max);
 	sess_out(s, "  grade_max   %.2f %%\n", 100 * st.grade_max);
 	sess_out(s, "  grade_min   %.2f %%\n", 100 * st.grade_min);
-	return p1_course_show_geom(s, c);
+	return course_geom_show(s, c);
 }
 
 static int
@@ -158,7 +158,7 @@ course_caps_run(struct session *s, const struct args *a)
 	struct ev_err err;
 	struct course *c;
 
-	if ((c = p1_course(s)) == NULL)
+	if ((c = design_course(s)) == NULL)
 		return -1;
 	if (geom_load_caps(a->pos[0], c, &err) != 0)
 		return sess_error(s, "%s", err.msg);

@@ -72,7 +72,7 @@ cmd_lap_exec(struct session *s, int argc, char **argv)
 			return sess_error(s, "power=: expected a motor power > 0 (e.g. 30 kW)");
 		pol.cap = pw;
 	}
-	if ((c = p1_course(s)) == NULL)
+	if ((c = design_course(s)) == NULL)
 		return -1;
 	if (c->zs == NULL || c->smooth != par(&s->par, P_COURSE_SMOOTH) ||
 	    c->grade_max != par(&s->par, P_COURSE_GRADE_MAX))
@@ -81,7 +81,7 @@ cmd_lap_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "%s", err.msg);
 	if (sess_put_run(s, r, a.as) != 0)
 		return -1;
-	p1_print(s, s->runs.last, lap_names);
+	design_print_results(s, s->runs.last, lap_names);
 	lap_print_details(s, s->runs.last, c);
 	if (c->geom == NULL)
 		sess_info(s, "note: course %s has no curvature: a road without corners\n", c->name);

@@ -27,17 +27,17 @@ finish(struct session *s, struct ev_run *r, const char *as, const char *const *e
 		return -1;
 	kept = s->runs.last;
 	if (extra)
-		p1_print(s, kept, extra);
+		design_print_results(s, kept, extra);
 	if (strcmp(kept->kind, "fullthrottle") != 0)
-		p1_print(s, kept, energy_names);
+		design_print_results(s, kept, energy_names);
 	else
-		p1_print(s, kept, energy_names + 7);
+		design_print_results(s, kept, energy_names + 7);
 	if (sc != NULL)
 		sess_info(s, "note: the pack reached soc_min at %.3f km\n", sc->v);
 	if (inf != NULL && inf->v > 0)
 		sess_info(s, "note: %.0f steps asked more than the motor or pack can give "
 		    "(infeasible_steps)\n", inf->v);
-	p1_warn(s, kept, "speed_kmh");
+	design_warn_cruise(s, kept, "speed_kmh");
 	return 0;
 }
 
@@ -148,7 +148,7 @@ run_course(struct session *s, const struct args *a, int speed)
 		return -1;
 	if (i != a->npos)
 		return leftover(s, a, i, speed ? Q_SPEED : Q_POWER);
-	if ((c = p1_course(s)) == NULL)
+	if ((c = design_course(s)) == NULL)
 		return -1;
 	if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &err) :
 	    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &err)) != 0)

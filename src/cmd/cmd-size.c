@@ -39,7 +39,7 @@ cmd_size_exec(struct session *s, int argc, char **argv)
 		return -1;
 	if (i != a.npos)
 		return sess_error(s, "usage: size SPEED|TIME [as NAME]");
-	if ((c = p1_course(s)) == NULL)
+	if ((c = design_course(s)) == NULL)
 		return -1;
 	if (!(target > 0))
 		return sess_error(s, "target: expected a value > 0");
@@ -48,8 +48,8 @@ cmd_size_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "%s", err.msg);
 	if (sess_put_run(s, r, a.as) != 0)
 		return -1;
-	p1_print(s, s->runs.last, names);
-	p1_warn(s, s->runs.last, "speed_low_kmh");
+	design_print_results(s, s->runs.last, names);
+	design_warn_cruise(s, s->runs.last, "speed_low_kmh");
 	return 0;
 }
 

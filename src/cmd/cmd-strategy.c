@@ -17,7 +17,7 @@
 static struct course *
 prepared_course(struct session *s)
 {
-	struct course *c = p1_course(s);
+	struct course *c = design_course(s);
 
 	if (c != NULL && (c->zs == NULL || c->smooth != par(&s->par, P_COURSE_SMOOTH) ||
 	    c->grade_max != par(&s->par, P_COURSE_GRADE_MAX)))

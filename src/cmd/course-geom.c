@@ -12,7 +12,7 @@
 #define SHOW_SHARP 8	/* under-resolved corners listed by course show */
 
 int
-p1_course_companions(struct session *s, struct course *c, const char *name)
+course_geom_load_companions(struct session *s, struct course *c, const char *name)
 {
 	static const char *const ext[] = { ".track.csv", ".caps.csv", ".sectors.csv" };
 	struct ev_err err;
@@ -47,7 +47,7 @@ corner_speed(const struct ev_params *p, double k)
 
 /* course show's geometry lines, and the run "course" for plot course. */
 int
-p1_course_show_geom(struct session *s, struct course *c)
+course_geom_show(struct session *s, struct course *c)
 {
 	const struct course_geom *g = c->geom;
 	double sigma = par(&s->par, P_CURVE_SMOOTH), ds = 5, kmax = 0, xk = 0;
