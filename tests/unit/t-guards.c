@@ -1,5 +1,5 @@
 /*
- * Hardening (issue 9): the numeric guard for series, the in-memory trace parser,
+ * Guards against bad input and runaway work: the numeric guard for series, the in-memory trace parser,
  * course sanity limits found by fuzzing, the size cap of file reads, cancellation.
  */
 #include <math.h>
@@ -46,7 +46,7 @@ static void
 test_trace_parse(void)
 {
 	static const char text[] = "time_s,speed_kmh\n0,0\n1,3.6\n2,7.2\n3,7.2\n";
-	char path[] = "/tmp/t-harden-XXXXXX";
+	char path[] = "/tmp/t-guards-XXXXXX";
 	struct trace_opts o;
 	struct trace_set a = { 0 }, b = { 0 };
 	struct trace_report ra = { 0 }, rb = { 0 };
@@ -106,7 +106,7 @@ test_course_limits(void)
 static void
 test_read_cap(void)
 {
-	char path[] = "/tmp/t-harden-XXXXXX";
+	char path[] = "/tmp/t-guards-XXXXXX";
 	struct ev_err err;
 	int fd = mkstemp(path);
 	char *t;
