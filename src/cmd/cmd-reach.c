@@ -1,4 +1,4 @@
-/* reach: the probability of arriving DIST away with X % left (issue 20). */
+/* reach: the probability of arriving DIST away with X % left. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* vstar: the range-optimal cruising speed against the auxiliary load (issue 20). */
+/* vstar: the range-optimal cruising speed against the auxiliary load. */
 #include <math.h>
 #include <string.h>
 

@@ -1,5 +1,5 @@
 /*
- * The quasi-steady-state lap simulation (issue 19). The course is cut into a grid of
+ * The quasi-steady-state lap simulation. The course is cut into a grid of
  * lap.ds steps. Each grid point has a speed limit from the curvature (lean angle,
  * lateral grip, lateral acceleration) and the course's speed caps. A forward pass
  * accelerates as hard as the motor and controller (the forward-looking model of eqs.

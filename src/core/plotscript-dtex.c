@@ -1,5 +1,5 @@
 /*
- * Plot recipes of issue 20: v* against the auxiliary load (with the consumption
+ * Plot recipes of the DTE extensions: v* against the auxiliary load (with the consumption
  * curves of Fig. 7.5's form), the reachability ("range anxiety") curve, and the
  * DTE scoreboard. Rows in ps_recipes (plotscript.c) point here.
  */

@@ -1,4 +1,4 @@
-/* Plot recipes of the lap simulation: plot lap, plot course, plot budget (issue 19). */
+/* Plot recipes of the lap simulation: plot lap, plot course, plot budget. */
 #include <stdlib.h>
 #include <string.h>
 

@@ -856,12 +856,12 @@ const struct ps_recipe ps_recipes[] = {
 	    "dtestudy", "dte study 200", rec_keyon },
 	{ "errcurve", "DTE error vs error in the future average power (eq. 7.15)",
 	    "errcurve", "dte errcurve", rec_errcurve },
-	/* issue 20 (plotscript-dtex.c) */
+	/* DTE extensions (plotscript-dtex.c) */
 	{ "vstar", "energy per km vs speed at four loads (Fig. 7.5); v* and range vs auxiliary load",
 	    "vstar", "vstar", ps_rec_vstar },
 	{ "reach", "probability of arriving against distance, with its 95 % interval",
 	    "reach", "reach 100 km", ps_rec_reach },
-	/* lap (issue 19) */
+	/* lap simulation (plotscript-lap.c) */
 	{ "lap", "lap speed and corner limit vs distance, with the elevation (Fig. 4.2)",
 	    "lap", "lap", ps_rec_lap },
 	{ "course", "course elevation and corner speed limit vs distance",

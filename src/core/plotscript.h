@@ -70,7 +70,7 @@ struct ps_recipe {
 	    struct ev_err *err);
 };
 
-/* Recipes of issue 20 (plotscript-dtex.c): vstar, reach, score. */
+/* Recipes of the DTE extensions (plotscript-dtex.c): vstar, reach, score. */
 int ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
 int ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,

@@ -1,4 +1,4 @@
-/* Reachability from Monte Carlo futures (issue 20). */
+/* Reachability from Monte Carlo futures. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,5 +1,5 @@
 /*
- * "Will I make it?" (issue 20): the probability of arriving DIST away with at least
+ * "Will I make it?": the probability of arriving DIST away with at least
  * X % of the usable energy left, from Monte Carlo futures. Each future draws from
  * its own random stream (seed, DTE_TAG_REACH, index): a forecast error of the
  * ambient temperature (normal, sd noise_temp), the auxiliary load of Fig. 6.13 at

@@ -1,5 +1,5 @@
 /*
- * Recursive least squares with a forgetting factor (issue 20): the regression of
+ * Recursive least squares with a forgetting factor: the regression of
  * thesis Ch. 8 (y = p_f / p_long on 1, dT, dt_idle, dv) learnt sample by sample as a
  * vehicle is driven, so it adapts to this car and this driver.
  *

@@ -1,5 +1,5 @@
 /*
- * Race strategy (issue 19): the motor-power policy that minimises lap time while the
+ * Race strategy: the motor-power policy that minimises lap time while the
  * lap's energy (drawn from the cells, energy_kWh) stays within a budget.
  * - Single cap: one motor output power cap for the whole lap, found by bisection on
  *   the lap energy, which grows with the cap. The lowest-energy cap is found first

@@ -1,4 +1,4 @@
-/* The range-optimal cruising speed v* and the range at it (issue 20). */
+/* The range-optimal cruising speed v* and the range at it. */
 #include <math.h>
 #include <stdio.h>
 

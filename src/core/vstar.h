@@ -1,5 +1,5 @@
 /*
- * The range-optimal cruising speed (issue 20): v* = argmin (P_drive(v) + P_aux) / v
+ * The range-optimal cruising speed: v* = argmin (P_drive(v) + P_aux) / v
  * on a level road with the backward-looking model of Chapter 2 / Sec. 6.3, and the
  * range at it. With drag and rolling only and a constant drivetrain efficiency eta,
  * v* = (eta P_aux / (rho CdA))^(1/3), independent of rolling resistance: a larger

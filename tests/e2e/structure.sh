@@ -1,10 +1,10 @@
-# Structure of the source tree (issue 13): the layers include only downwards, and no
+# Structure of the source tree: the layers include only downwards, and no
 # source file grows past 1000 lines. Each rule is first shown to catch a planted
 # violation in a scratch tree, then applied to the real src/.
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
 
-# UI libraries: the core does no terminal I/O (issue 13, house rules).
+# UI libraries: the core does no terminal I/O (house rules).
 ui_system='^(curses|ncurses|ncursesw/[^>]*|ncurses/[^>]*|term|termios|sys/ioctl|readline/[^>]*|editline/[^>]*|histedit)\.h$'
 
 # bad_includes ROOT LAYER ALLOWED...: prints "FILE: #include X" for every include in

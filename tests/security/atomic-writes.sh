@@ -1,4 +1,4 @@
-# Issue 12: files are written safely. Rewrites keep permission bits; a full disk
+# Files are written safely. Rewrites keep permission bits; a full disk
 # (a 64 KiB tmpfs when mount works here, else ulimit -f) leaves the old file and
 # fails with the reason, for results, shards and plots; SIGTERM, SIGHUP and SIGXFSZ
 # in the middle of a dte study out=F leave F absent and no F.tmp.*; results that

@@ -1,4 +1,4 @@
-# Issue 12: no string from data reaches gnuplot as a command. Every source of text
+# No string from data reaches gnuplot as a command. Every source of text
 # that ends up in a gnuplot script (CSV headers, run names, CSV/course/vehicle file
 # names, output paths, plot.dir, plot.font, titles and labels) is fed backquotes,
 # system(...), both quotes, backslashes, semicolons and newlines; the plot must

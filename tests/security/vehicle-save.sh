@@ -1,4 +1,4 @@
-# Issue 12: vehicle save restores exactly what was saved. Generated values (random
+# vehicle save restores exactly what was saved. Generated values (random
 # reals with 17 digits, a 128-point ocv_curve, text with quotes, backslashes,
 # semicolons, '#' and a would-be "set" command, a vehicle file whose name holds a
 # newline and a command): save -> load in a fresh session -> show all identical,

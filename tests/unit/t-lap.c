@@ -1,4 +1,4 @@
-/* Course geometry, the lap simulation and the strategy (issue 19). */
+/* Course geometry, the lap simulation and the strategy. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* Unit tests of reachability from Monte Carlo futures (src/core/reach.c, issue 20). */
+/* Unit tests of reachability from Monte Carlo futures (src/core/reach.c). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* Unit tests of recursive least squares with forgetting (src/core/rls.c, issue 20). */
+/* Unit tests of recursive least squares with forgetting (src/core/rls.c). */
 #include <math.h>
 #include <stdlib.h>
 

@@ -1,5 +1,5 @@
 /*
- * Issue 12, the file-writing holes closed in the core: a planted symlink or file at
+ * The file-writing holes closed in the core: a planted symlink or file at
  * the temporary name cannot redirect or clobber (O_EXCL|O_NOFOLLOW), temporaries
  * are private (0600) with unguessable names, a rewrite keeps the permission bits,
  * a fatal signal's cleanup removes every open temporary, and plot files are only

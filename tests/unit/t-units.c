@@ -1,5 +1,5 @@
 /*
- * Unit symbols (issue 14): case-sensitive as SI writes them, never confused; a ratio
+ * Unit symbols: case-sensitive as SI writes them, never confused; a ratio
  * A:B is not a duration outside time; values that could only fail later are refused
  * when set. Each silent misread of the issue is a test here.
  */

@@ -1,4 +1,4 @@
-/* Unit tests of the range-optimal speed (src/core/vstar.c, issue 20). */
+/* Unit tests of the range-optimal speed (src/core/vstar.c). */
 #include <math.h>
 #include <stdlib.h>
 
