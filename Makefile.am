@@ -19,7 +19,7 @@ check_PROGRAMS =
 UNIT_TESTS =
 CORE_LDADD = src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
-EXTRA_DIST = README.md COPYING scripts tests/scripts tests/e2e tests/bin \
+EXTRA_DIST = README.md HACKING.md COPYING scripts tests/scripts tests/e2e tests/bin \
 	tests/bad-input tests/security man/evbench.1 docs
 CLEANFILES =
 
