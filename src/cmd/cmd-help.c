@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "columns.h"
 #include "doc.h"
 
 static void
@@ -55,9 +56,8 @@ help_options(struct session *s, const struct cmd_entry *e)
 			if (o->q == Q_NONE)
 				snprintf(kind, sizeof kind, "%s", o->what ? o->what : "a number");
 			else
-				snprintf(kind, sizeof kind, "%s%s%s (a number alone is in %s)",
-				    o->what ? o->what : "", o->what ? "; a " : "",
-				    units_quantity_name(o->q), o->unit);
+				snprintf(kind, sizeof kind, "%s%s(a number alone is in %s)",
+				    o->what ? o->what : units_quantity_name(o->q), " ", o->unit);
 			break;
 		case OPT_UINT:
 			snprintf(kind, sizeof kind, "%s%sa whole number >= 0", o->what ? o->what : "",
@@ -114,13 +114,21 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 	int id, any = 0;
 
 	if (argc == 1) {
-		sess_out(s, "commands (help NAME for details; help syntax, help units, help params):\n");
+		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help params):\n");
 		for (i = 0; i < cmd_table_len; i++)
 			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
 		return 0;
 	}
 	if (strcmp(argv[1], "syntax") == 0) {
 		sess_out(s, "%s", doc_syntax_text);
+		return 0;
+	}
+	if (strcmp(argv[1], "files") == 0) {
+		struct ev_strbuf b = { 0 };
+
+		columns_describe(&b, 0);
+		sess_out(s, "%s%s", doc_files_text, b.s);
+		sb_free(&b);
 		return 0;
 	}
 	if (strcmp(argv[1], "units") == 0) {
@@ -175,13 +183,27 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		return 0;
 	}
 	/* Fall back to a search of the summaries (SQLite's .help does this). */
-	for (i = 0; i < cmd_table_len; i++)
-		if (strstr(cmd_table[i]->summary, argv[1]) != NULL) {
+	for (i = 0; i < cmd_table_len; i++) {
+		const struct cmd_entry *c = cmd_table[i];
+		size_t k;
+
+		if (strstr(c->summary, argv[1]) != NULL) {
 			if (!any)
 				sess_out(s, "commands about \"%s\":\n", argv[1]);
-			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
+			sess_out(s, "  %-10s %s\n", c->name, c->summary);
 			any = 1;
 		}
+		for (k = 0; c->sub != NULL && c->sub[k].name != NULL; k++)
+			if (strstr(c->sub[k].summary, argv[1]) != NULL) {
+				char name[64];
+
+				if (!any)
+					sess_out(s, "commands about \"%s\":\n", argv[1]);
+				snprintf(name, sizeof name, "%s %s", c->name, c->sub[k].name);
+				sess_out(s, "  %-14s %s\n", name, c->sub[k].summary);
+				any = 1;
+			}
+	}
 	for (id = 0; id < P__COUNT; id++)
 		if (strstr(param_table[id].help, argv[1]) != NULL) {
 			if (!any)
@@ -197,7 +219,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_help_entry = {
 	.name = "help",
-	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|params|WORD]",
+	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|files|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
 	.minargs = 0, .maxargs = 2,
 	.complete = { "@topic", "@sub" },

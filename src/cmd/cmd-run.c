@@ -5,7 +5,8 @@
 
 #include "args.h"
 #include "cmd.h"
-#include "dash.h"
+#include "columns.h"
+#include "frontend.h"
 #include "csv.h"
 #include "design.h"
 #include "part1.h"
@@ -55,13 +56,41 @@ leftover(struct session *s, const struct args *a, int i, enum ev_quantity q)
 	return args_usage_error(s, a, "too many arguments");
 }
 
-/* A cycle given as a path, or as the name of a shipped one (data/cycles/NAME.csv). */
-static int
-load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
+/* Prints a reader's notes ("NAME: not used here, ignored: ...") as note: lines. */
+static void
+print_notes(struct session *s, const struct col_data *d)
 {
+	const char *p = d->notes.s;
+
+	while (p != NULL && *p) {
+		size_t n = strcspn(p, "\n");
+
+		sess_info(s, "note: %.*s\n", (int)n, p);
+		p += n + (p[n] == '\n');
+	}
+}
+
+/*
+ * A cycle given as a path, or as the name of a shipped one (data/cycles/NAME.csv),
+ * read through the column vocabulary (columns.h), with the units given as
+ * time=, speed=, grade= options for columns whose headers name none.
+ */
+static int
+load_cycle(struct session *s, const struct args *a, const char *word, struct col_data *c,
+    char **name)
+{
+	static const char *const keys[] = { "time", "speed", "grade" };
+	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED),
+	    .use = COL_BIT(COL_GRADE) };
+	const struct cmd_optval *o;
 	struct ev_err err;
 	char *path;
+	size_t i;
 
+	for (i = 0; i < sizeof keys / sizeof keys[0]; i++)
+		if ((o = args_opt(a, keys[i])) != NULL &&
+		    columns_unit_option(keys[i], o->text, &rq, &err) < 0)
+			return sess_error(s, "%s", err.msg);
 	if (strchr(word, '/') == NULL && access(word, R_OK) != 0) {
 		char *file = xasprintf("%s%s", word, strstr(word, ".csv") ? "" : ".csv");
 
@@ -72,10 +101,11 @@ load_cycle(struct session *s, const char *word, struct ev_csv *c, char **name)
 			    "hwfet, us06, ... in %s/cycles)", word, sess_datadir());
 	} else
 		path = xstrdup(word);
-	if (ev_csv_load(path, c, &err) != 0) {
+	if (columns_load(path, &rq, c, &err) != 0) {
 		free(path);
 		return sess_error(s, "%s", err.msg);
 	}
+	print_notes(s, c);
 	free(path);
 	*name = xstrdup(word);
 	return 0;
@@ -90,14 +120,14 @@ finish_live(struct session *s, const struct args *a, struct ev_run *r,
 		return -1;
 	if (args_opt(a, "live") == NULL)
 		return 0;
-	return dash_run(s, s->runs.last, scale);
+	return sess_live(s, s->runs.last, scale);
 }
 
 /* "run ... live" needs a terminal: refuse before computing the run, not after. */
 static int
 check_live(struct session *s, const struct args *a)
 {
-	return args_opt(a, "live") != NULL ? dash_check_terminal(s) : 0;
+	return args_opt(a, "live") != NULL ? sess_live_ready(s) : 0;
 }
 
 static int
@@ -173,23 +203,32 @@ run_cycle_run(struct session *s, const struct args *a)
 {
 	struct ev_run *r = NULL;
 	struct ev_err err;
-	struct ev_csv cyc;
+	struct col_data cyc;
 	char *name = NULL;
 	int rc;
 
 	if (check_live(s, a) != 0)
 		return -1;
-	if (load_cycle(s, a->pos[0], &cyc, &name) != 0)
+	if (load_cycle(s, a, a->pos[0], &cyc, &name) != 0)
 		return -1;
 	rc = ev_run_cycle(&s->par, &cyc, name, sess_title(s), &r, &err);
-	ev_csv_free(&cyc);
+	col_data_free(&cyc);
 	free(name);
 	if (rc != 0)
 		return sess_error(s, "%s", err.msg);
 	return finish_live(s, a, r, NULL, 10);
 }
 
-static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, { NULL } };
+static const struct cmd_opt run_opts[] = { CMD_OPT_LIVE, CMD_OPT_END };
+/* The unit of a cycle column whose header names none: run cycle log.csv speed=km/h. */
+static const struct cmd_opt cycle_opts[] = { CMD_OPT_LIVE,
+	{ .key = "time", .meta = "UNIT", .type = OPT_WORD, .what = "unit of a time column "
+	  "whose header names none", .complete = "s|min|h" },
+	{ .key = "speed", .meta = "UNIT", .type = OPT_WORD, .what = "unit of a speed column "
+	  "whose header names none", .complete = "m/s|km/h|mph" },
+	{ .key = "grade", .meta = "UNIT", .type = OPT_WORD, .what = "unit of a grade column "
+	  "whose header names none (default: a fraction)", .complete = "%|rad|deg" },
+	CMD_OPT_END };
 
 /* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
 static const struct cmd_entry run_sub[] = {
@@ -218,12 +257,15 @@ static const struct cmd_entry run_sub[] = {
 	    "controller's current limit the force is capped there. Also gives the braking\n"
 	    "estimates of Sec. 2.5: avg_speed_braking_kmh (psi_power) and braking_ke_kWh." },
 	{ .name = "cycle", .usage = "FILE|NAME", .minargs = 1, .maxargs = 1,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "@cycle @file" },
+	  .opts = cycle_opts, .flags = CMD_AS, .complete = { "@cycle @file" },
 	  .run = run_cycle_run,
 	  .summary = "follow a speed trace: a CSV file or a shipped cycle",
-	  .help = "Any speed trace (time_s,speed_mps, optional grade or grade_pct), or a\n"
-	    "shipped cycle by name (udds, hwfet, us06, ...)." },
-	{ NULL }
+	  .help = "Any speed trace: a time and a speed column, optionally a grade, named and\n"
+	    "with units as help files describes (time_s,speed_mps; \"t (s)\",\"v (km/h)\";\n"
+	    "Time [s];Velocity [km/h]; grade, grade_pct, grade_rad), or a shipped cycle by\n"
+	    "name (udds, hwfet, us06, ...). speed=UNIT (time=, grade=) gives the unit of a\n"
+	    "column whose header names none: run cycle log.csv speed=km/h." },
+	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_run_entry = {

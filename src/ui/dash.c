@@ -17,11 +17,11 @@
 #include "cancel.h"
 #include "dash.h"
 #include "dashframe.h"
+#include "plot.h"
 
 #define MIN_W 80
 #define MIN_H 24
 
-int (*dash_plot_hook)(struct session *s, const struct ev_run *run);
 
 /* Ctrl-C or SIGTERM closes the dashboard (and stops a plot it is making). */
 static void
@@ -162,6 +162,8 @@ draw_estimators(const struct dash_frame *f, int y, int x)
 		printw("%+6.1f km", f->err_km[i]);
 		if (f->shown[i])
 			style_off(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
+		if (isfinite(f->conf_pct[i]))
+			printw(" conf %3.0f%%", f->conf_pct[i]);
 		if (!f->shown[i])
 			style_off(C_DIM, A_DIM);
 	}
@@ -399,9 +401,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 			m.help = !m.help;
 			break;
 		case 'p':
-			if (dash_plot_hook == NULL)
-				snprintf(msg, sizeof msg, "plotting is not available in this build");
-			else if (dash_plot_hook(s, run) != 0)
+			if (plot_dash(s, run) != 0)
 				snprintf(msg, sizeof msg, "plot: %.140s", s->errbuf);
 			else
 				snprintf(msg, sizeof msg, "sent the series to gnuplot");
