@@ -4,7 +4,7 @@
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
 
-# UI libraries: the core does no terminal I/O (issue 13, house rules).
+# UI libraries: the core does no terminal I/O (house rules).
 ui_system='^(curses|ncurses|ncursesw/[^>]*|ncurses/[^>]*|term|termios|sys/ioctl|readline/[^>]*|editline/[^>]*|histedit)\.h$'
 
 # bad_includes ROOT LAYER ALLOWED...: prints "FILE: #include X" for every include in
