@@ -192,22 +192,34 @@ static const struct cmd_entry course_sub[] = {
 	  .complete = { "@course" }, .run = course_use_run,
 	  .summary = "load a shipped course by name",
 	  .help = "data/courses/NAME.csv or .gpx; tt-mountain is the Isle of Man TT\n"
-	    "Mountain Course and the default." },
+	    "Mountain Course and the default. NAME.track.csv (curvature from lat/lon),\n"
+	    "NAME.caps.csv and NAME.sectors.csv beside it are attached when present." },
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_load_run,
 	  .summary = "read a course from a CSV or GPX file",
 	  .help = "A CSV with columns distance_m,elevation_m or a GPX track with <ele>\n"
-	    "elevations (distances by haversine)." },
+	    "elevations (distances by haversine). With lat_deg,lon_deg columns (or a GPX\n"
+	    "track) the road's curvature comes too: headings on the local tangent plane,\n"
+	    "each vertex's turn spread over its half-chords, smoothed by a Gaussian of\n"
+	    "course.curve_smooth; turn angles are kept exactly, radii below about 2.5\n"
+	    "sigma or a vertex's chords do not show, and such vertices are listed by\n"
+	    "course show. A CSV with columns type,length_m,radius_m (straight, left,\n"
+	    "right) is an OpenLAP-style segment table: a level road, exact curvature." },
 	{ .name = "caps", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_caps_run,
-	  .summary = "per-distance speed caps of the current course (distance_m,max_speed)",
-	  .help = "Known slow corners as a CSV of distance_m,max_speed: the lap never goes\n"
-	    "faster than the cap at that distance." },
+	  .summary = "per-distance speed caps of the current course (distance_m,max_speed_kmh)",
+	  .help = "Known slow corners as a CSV of distance_m,max_speed_kmh (or\n"
+	    "max_speed_mps; a bare max_speed is refused, it names no unit): the lap never\n"
+	    "goes faster than the cap at that distance." },
 	{ .name = "flat", .usage = "KM [UNIT]", .minargs = 1, .maxargs = 2,
 	  .complete = { "", "@unit" }, .run = course_flat_run,
 	  .summary = "a level road of that length (flat 10, flat 5 mi)" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = course_show_run,
-	  .summary = "length, points, climb, descent, elevations and steepest grades" },
+	  .summary = "length, points, climb, descent, elevations, grades and curvature",
+	  .help = "With geometry also: how the curvature was made and its resolution, the\n"
+	    "under-resolved corners, the corners and the tightest one with its corner\n"
+	    "speed (lean_max_deg, mu_tyre, lat_accel_max), speed caps and sectors; keeps\n"
+	    "the run course (x elev kappa radius v_corner) for plot course." },
 	{ NULL }
 };
 

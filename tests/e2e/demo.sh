@@ -10,11 +10,11 @@ unset DISPLAY WAYLAND_DISPLAY
 out=$("$EVBENCH" -n -e "set plot.dir $TESTTMP/demo; set plot.size 640x400" "$srcdir/scripts/demo.evb" 2>&1); rc=$?
 same "$rc" 0 "demo runs to the end"
 # Every figure the demo writes (one per plot line of scripts/demo.evb).
-for f in fullthrottle.png sweep.png energy.png speed-e_b-power-e_b.png tpm.png \
+for f in fullthrottle.png sweep.png energy.png lap.png speed-e_b-power-e_b.png tpm.png \
     profile.png dte.png keyon.png errcurve.png speed_mps-vs-time_s-trip.png; do
 	png_ok "demo/$f" 640 400; ok "demo wrote $f, a 640x400 PNG (plot.size)"
 	contains "$out" "wrote $TESTTMP/demo/$f" "demo announced $f"
 done
 same "$(ls demo | grep -c '\.tmp\.')" "0" "demo leaves no temporary files"
-same "$(ls demo | wc -l | tr -d ' ')" "10" "demo writes ten figures, no more"
+same "$(ls demo | wc -l | tr -d ' ')" "11" "demo writes eleven figures (lap.png of issue 19), no more"
 done_testing
