@@ -543,6 +543,12 @@ geom_parse_segments(const char *text, size_t len, const char *name, struct cours
 		}
 		for (q = p; q < le && nf < 8; nf++)
 			q = field(q, le, f[nf], sizeof f[nf]);
+		/* "left,10," ends with an empty field. */
+		q = le;
+		while (q > p && (q[-1] == '\r' || q[-1] == ' ' || q[-1] == '\t'))
+			q--;
+		if (q > p && q[-1] == ',' && nf < 8)
+			f[nf++][0] = '\0';
 		if (header) {
 			for (i = 0; i < nf; i++) {
 				if (strcmp(f[i], "type") == 0)

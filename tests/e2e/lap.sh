@@ -1,0 +1,39 @@
+# End-to-end tests of issue 19: course geometry, lap, strategy and their errors.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+
+out=$(evb -e 'course use tt-mountain; course show')
+contains "$out" "turning     -360.0 deg over the lap" "the TT track turns once, clockwise"
+contains "$out" "unresolved  4 vertices" "under-resolved corners are counted, not hidden"
+contains "$out" "at 12.409 km: -54 deg, half-chord 72 m" "Ballacraine is listed as under-resolved"
+contains "$out" "sector 4    39.503 km Ramsey Hairpin - Bungalow" "the shipped sectors"
+
+# A 200 m straight, a left-hander of R = 50 m over a quarter circle, a straight.
+printf 'type,length_m,radius_m\nstraight,200,0\nleft,78.53981633974483,50\nstraight,300,0\n' > seg.csv
+out=$(evb -e 'course load seg.csv; course show')
+contains "$out" "tightest    radius 50.0 m" "segment table: the radius is exact"
+# A whole circle of R = 50 m: the lean limit sqrt(g R tan 48 deg) is the top speed.
+printf 'type,length_m,radius_m\nleft,314.1592653589793,50\n' > circle.csv
+near "$(evb -e 'course load circle.csv; lap; result vmax_kmh')" \
+    "$(awk 'BEGIN { printf "%.12g", 3.6 * sqrt(9.81 * 50 * sin(48 * atan2(1, 1) / 45) / cos(48 * atan2(1, 1) / 45)) }')" \
+    1e-6 "circle: the top speed is sqrt(g R tan lean_max_deg)"
+
+printf 'distance_m,max_speed\n100,50\n' > bare.csv
+same "$(evb -e 'course load seg.csv; course caps bare.csv' 2>&1)" \
+    "-e:1: course: bare.csv: expected columns distance_m,max_speed_kmh (or max_speed_mps); max_speed alone does not say its unit" \
+    "a speed cap without a unit is refused"
+printf 'distance_m,max_speed_kmh\n9000,50\n' > far.csv
+contains "$(evb -e 'course load seg.csv; course caps far.csv' 2>&1)" \
+    "far.csv:2: distance_m 9000 is not on the course" "a cap off the course names its row"
+printf 'type,length_m,radius_m\nleft,10,\n' > bad.csv
+contains "$(evb -e 'course load bad.csv' 2>&1)" "bad.csv:2: column radius_m" \
+    "a corner without a radius names row and column"
+same "$(evb -e 'lap 3' 2>&1)" "-e:1: lap: usage: lap [power=P] [as NAME]" "lap takes no words"
+contains "$(evb -e 'course flat 5; lap power=0kW' 2>&1)" "expected a motor power > 0" \
+    "a zero power cap is refused"
+contains "$(evb -e 'course flat 5; strategy energy=0.01kWh' 2>&1)" "infeasible: the budget is 0.010 kWh" \
+    "an infeasible budget says so"
+contains "$(evb -e 'course flat 5; strategy energy=0.01kWh' 2>&1)" "kWh missing" \
+    "... and how much energy is missing"
+contains "$(evb -e 'course flat 5; strategy' 2>&1)" "full power fits" "the pack covers a 5 km lap"
+done_testing
