@@ -62,6 +62,11 @@ EVB_LOG_COMPILER = $(TEST_ENV) sh $(srcdir)/tests/bin/run-evb
 SH_LOG_COMPILER = $(TEST_ENV) sh
 AM_TESTS_ENVIRONMENT = srcdir='$(abs_srcdir)' builddir='$(abs_builddir)'; export srcdir builddir;
 
+# The test folders are distributed whole: leave out the results of an in-tree run
+# (a stale .log in a read-only source would stand for the test in a VPATH build).
+dist-hook:
+	rm -f $(distdir)/tests/*/*.log $(distdir)/tests/*/*.trs
+
 # check-TESTS fails when a test fails; its errors are ignored so that check-local
 # still prints the closing line, and fails in its place.
 .IGNORE: check-TESTS
