@@ -98,7 +98,7 @@ endif
 # it (see sess_datadir); it is never installed, so an installed copy cannot.
 noinst_DATA = src/evbench-datadir
 src/evbench-datadir: Makefile
-	$(AM_V_GEN)echo '$(abs_top_srcdir)/data' > $@
+	$(AM_V_GEN)(cd '$(srcdir)/data' && pwd) > $@
 CLEANFILES += src/evbench-datadir
 
 # The test runner leaves its log and summary in the build folder.

@@ -55,13 +55,16 @@ rm -r "$u"
 # Which shipped data: the build tree's program finds the source tree's data/ through
 # src/evbench-datadir beside it; a copy elsewhere (as installed) never does.
 if [ -z "${VALGRIND:-}" ]; then
-	same "$(env -u EVBENCH_DATADIR "$EVBENCH" -nq -e 'vehicle list' | grep '^ttzero2011 ' | awk '{ print $2 }')" \
-	    "$srcdir/data/vehicles" "the build tree's program reads the source tree's data/"
+	srcdata=$(cd "$srcdir/data" && pwd -P)
+	dir=$(env -u EVBENCH_DATADIR "$EVBENCH" -nq -e 'vehicle list' | awk '$1 == "ttzero2011" { print $2 }')
+	same "$(cd "$dir" 2> /dev/null && pwd -P)" "$srcdata/vehicles" \
+	    "the build tree's program reads the source tree's data/"
 	mkdir -p copy && cp "$builddir/src/evbench" copy/
 	out=$(env -u EVBENCH_DATADIR copy/evbench -nq -e 'vehicle list' 2>&1)
-	case $out in *"$srcdir"*) false ;; *) true ;; esac
+	dir=$(echo "$out" | awk '$1 == "ttzero2011" { print $2 }')
+	[ -z "$dir" ] || [ "$(cd "$dir" && pwd -P)" != "$srcdata/vehicles" ]
 	ok "a copy outside the build tree does not read it (it reads the installed data)"
-	! grep -qF "$builddir" copy/evbench && ! grep -qF "$srcdir" copy/evbench
+	! grep -qF "$builddir" copy/evbench && ! grep -qF "$(cat "$builddir/src/evbench-datadir")" copy/evbench
 	ok "no build or source path is compiled into the program"
 else
 	skip "which data folder the program finds" "under valgrind /proc/self/exe is valgrind"
