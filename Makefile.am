@@ -72,6 +72,11 @@ EVB_LOG_COMPILER = $(TEST_ENV) sh $(srcdir)/tests/bin/run-evb
 SH_LOG_COMPILER = $(TEST_ENV) sh
 AM_TESTS_ENVIRONMENT = srcdir='$(abs_srcdir)' builddir='$(abs_builddir)'; export srcdir builddir;
 
+# The test folders are distributed whole: leave out the results of an in-tree run
+# (a stale .log in a read-only source would stand for the test in a VPATH build).
+dist-hook:
+	rm -f $(distdir)/tests/*/*.log $(distdir)/tests/*/*.trs
+
 # check-TESTS fails when a test fails; its errors are ignored so that check-local
 # still prints the closing line, and fails in its place.
 .IGNORE: check-TESTS
@@ -103,7 +108,7 @@ endif
 # it (see sess_datadir); it is never installed, so an installed copy cannot.
 noinst_DATA = src/evbench-datadir
 src/evbench-datadir: Makefile
-	$(AM_V_GEN)echo '$(abs_top_srcdir)/data' > $@
+	$(AM_V_GEN)(cd '$(srcdir)/data' && pwd) > $@
 CLEANFILES += src/evbench-datadir
 
 # The test runner leaves its log and summary in the build folder.
