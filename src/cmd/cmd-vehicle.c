@@ -4,6 +4,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "args.h"
 #include "cmd.h"
 #include "curve.h"
 #include "fileio.h"
@@ -36,31 +37,46 @@ load_vehicle(struct session *s, const char *path, const char *name)
 	return 0;
 }
 
+/* Lists the presets of the user's folder, then the shipped ones, with the folder of
+ * each; a user preset hides a shipped one of its name (vehicle use takes it). */
 static int
 list_presets(struct session *s)
 {
-	char *dir = sess_datapath("vehicles");
-	struct dirent **ents;
-	int n, i;
+	char *dirs[2];
+	int nd = sess_data_dirs("vehicles", dirs), d, shown = 0;
 
-	n = scandir(dir, &ents, NULL, alphasort);
-	if (n < 0) {
-		sess_error(s, "cannot read %s", dir);
-		free(dir);
-		return -1;
-	}
-	for (i = 0; i < n; i++) {
-		size_t len = strlen(ents[i]->d_name);
+	for (d = 0; d < nd; d++) {
+		struct dirent **ents;
+		int n = scandir(dirs[d], &ents, NULL, alphasort), i;
 
-		if (len > 4 && strcmp(ents[i]->d_name + len - 4, ".evb") == 0)
-			sess_out(s, "%.*s%s\n", (int)(len - 4), ents[i]->d_name,
-			    strncmp(ents[i]->d_name, s->vehicle, len - 4) == 0 &&
-			    s->vehicle[len - 4] == '\0' ? " (in use)" : "");
-		free(ents[i]);
+		if (n < 0 && d == nd - 1 && shown == 0)
+			sess_error(s, "cannot read %s", dirs[d]);
+		for (i = 0; i < n; i++) {
+			const char *f = ents[i]->d_name;
+			size_t len = strlen(f);
+			char *hidden = NULL;
+
+			if (d > 0) {	/* shadowed by the user's preset of that name? */
+				char *p = xasprintf("%s/%s", dirs[0], f);
+
+				hidden = access(p, R_OK) == 0 ? p : (free(p), (char *)NULL);
+			}
+			if (len > 4 && strcmp(f + len - 4, ".evb") == 0) {
+				int inuse = strncmp(f, s->vehicle, len - 4) == 0 &&
+				    s->vehicle[len - 4] == '\0' && hidden == NULL;
+
+				sess_out(s, "%-20.*s %s%s%s\n", (int)(len - 4), f, dirs[d],
+				    hidden ? " (hidden by the user's)" : "", inuse ? " (in use)" : "");
+				shown++;
+			}
+			free(hidden);
+			free(ents[i]);
+		}
+		free(n >= 0 ? ents : NULL);
 	}
-	free(ents);
-	free(dir);
-	return 0;
+	for (d = 0; d < nd; d++)
+		free(dirs[d]);
+	return shown > 0 || nd == 0 ? 0 : -1;
 }
 
 /* s with control bytes as '?' (for a comment line). Caller frees. */
@@ -141,57 +157,84 @@ show_vehicle(struct session *s)
 }
 
 static int
-cmd_vehicle_exec(struct session *s, int argc, char **argv)
+vehicle_list_run(struct session *s, const struct args *a)
 {
-	const char *sub = argc > 1 ? argv[1] : "show";
-	char *path, *name, *dot, *slash;
+	(void)a;
+	return list_presets(s);
+}
+
+static int
+vehicle_show_run(struct session *s, const struct args *a)
+{
+	(void)a;
+	return show_vehicle(s);
+}
+
+static int
+vehicle_use_run(struct session *s, const struct args *a)
+{
+	const char *name = a->pos[0];
+	char *path, *file;
 	int rc;
 
-	if (strcmp(sub, "list") == 0)
-		return list_presets(s);
-	if (strcmp(sub, "show") == 0)
-		return show_vehicle(s);
-	if (argc < 3)
-		return sess_error(s, "usage: vehicle %s %s", sub,
-		    strcmp(sub, "use") == 0 ? "NAME" : "FILE");
-	if (strcmp(sub, "use") == 0) {
-		if (strchr(argv[2], '/') != NULL)
-			return sess_error(s, "\"%s\": a preset name, not a path (vehicle load FILE loads files)",
-			    argv[2]);
-		path = xasprintf("%s/vehicles/%s.evb", sess_datadir(), argv[2]);
-		if (access(path, R_OK) != 0) {
-			free(path);
-			return sess_error(s, "no preset \"%s\" (vehicle list shows them)", argv[2]);
-		}
-		rc = load_vehicle(s, path, argv[2]);
-		free(path);
-		return rc;
-	}
-	if (strcmp(sub, "load") == 0) {
-		slash = strrchr(argv[2], '/');
-		name = xstrdup(slash ? slash + 1 : argv[2]);
-		if ((dot = strrchr(name, '.')) != NULL)
-			*dot = '\0';
-		rc = load_vehicle(s, argv[2], name);
-		free(name);
-		return rc;
-	}
-	if (strcmp(sub, "save") == 0)
-		return save_vehicle(s, argv[2]);
-	return sess_error(s, "unknown sub-command \"%s\"; expected list, use, load, save or show",
-	    sub);
+	if (strchr(name, '/') != NULL)
+		return sess_error(s, "\"%s\": a preset name, not a path (vehicle load FILE loads files)",
+		    name);
+	file = xasprintf("%s.evb", name);
+	path = sess_find_data("vehicles", file);
+	free(file);
+	if (path == NULL)
+		return sess_error(s, "no preset \"%s\" (vehicle list shows them)", name);
+	rc = load_vehicle(s, path, name);
+	free(path);
+	return rc;
 }
+
+static int
+vehicle_load_run(struct session *s, const struct args *a)
+{
+	const char *slash = strrchr(a->pos[0], '/');
+	char *name = xstrdup(slash ? slash + 1 : a->pos[0]), *dot;
+	int rc;
+
+	if ((dot = strrchr(name, '.')) != NULL)
+		*dot = '\0';
+	rc = load_vehicle(s, a->pos[0], name);
+	free(name);
+	return rc;
+}
+
+static int
+vehicle_save_run(struct session *s, const struct args *a)
+{
+	return save_vehicle(s, a->pos[0]);
+}
+
+/* The sub-commands of vehicle; `vehicle` alone is `vehicle show`. */
+static const struct cmd_entry vehicle_sub[] = {
+	{ .name = "list", .minargs = 0, .maxargs = 0, .run = vehicle_list_run,
+	  .summary = "list the presets (the one in use is marked)" },
+	{ .name = "use", .usage = "NAME", .minargs = 1, .maxargs = 1,
+	  .complete = { "@preset" }, .run = vehicle_use_run,
+	  .summary = "load a preset by name" },
+	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = vehicle_load_run,
+	  .summary = "load a vehicle script (a preset or a file of vehicle save)" },
+	{ .name = "save", .usage = "FILE", .minargs = 1, .maxargs = 1,
+	  .complete = { "@file" }, .run = vehicle_save_run,
+	  .summary = "write a script that restores every vehicle parameter exactly" },
+	{ .name = "show", .minargs = 0, .maxargs = 0, .run = vehicle_show_run,
+	  .summary = "print the vehicle parameters and the derived pack figures" },
+	{ NULL }
+};
 
 const struct cmd_entry cmd_vehicle_entry = {
 	.name = "vehicle",
-	.usage = "list|use NAME|load FILE|save FILE|show",
 	.summary = "choose, load, save or show the vehicle",
 	.help = "Presets are command scripts in the data folder's vehicles/ (ttzero2011, the\n"
 	    "default, and sedan-ev). use and load first reset every vehicle parameter to\n"
 	    "its default, so a preset is complete by itself; a preset with an error leaves\n"
 	    "the previous vehicle intact. save writes a script that restores every vehicle\n"
-	    "parameter exactly.",
-	.minargs = 0, .maxargs = 2,
-	.complete = { "list|use|load|save|show", "@preset @file" },
-	.exec = cmd_vehicle_exec,
+	    "parameter exactly. vehicle alone is vehicle show.",
+	.sub = vehicle_sub, .defsub = "show",
 };

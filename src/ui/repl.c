@@ -17,13 +17,13 @@
 #include <readline/readline.h>
 
 #include "config.h"
-#include "fileio.h"
+#include "cancel.h"
 #include "cmd.h"
+#include "fileio.h"
 #include "lex.h"
 #include "repl.h"
 #include "script.h"
 
-volatile sig_atomic_t repl_sigint;
 volatile sig_atomic_t repl_sigterm;
 static volatile sig_atomic_t got_winch;
 
@@ -37,14 +37,14 @@ on_term(int sig)
 {
 	ev_atomic_cleanup();
 	repl_sigterm = sig;
-	repl_sigint = 1;
+	ev_cancel();
 }
 
 static void
 on_sigint(int sig)
 {
 	(void)sig;
-	repl_sigint = 1;
+	ev_cancel();
 }
 
 static void
@@ -97,22 +97,22 @@ add(struct cands *c, const char *word, const char *prefix)
 	c->v[c->n] = NULL;
 }
 
-/* Adds the basenames (without ext) of the files in data/SUB ending in ext. */
+/* Adds the basenames (without ext) of the files in DIR ending in ext. */
 static void
-add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
+add_dir(struct cands *c, const char *dir, const char *ext, const char *prefix)
 {
-	char *dir = sess_datapath(sub);
 	DIR *d = opendir(dir);
 	struct dirent *e;
 	size_t el = strlen(ext);
 
-	free(dir);
 	if (d == NULL)
 		return;
 	while ((e = readdir(d)) != NULL) {
 		size_t n = strlen(e->d_name);
 
-		if (n > el && strcmp(e->d_name + n - el, ext) == 0) {
+		/* NAME.track.csv and the like are companions of NAME, not names. */
+		if (n > el && strcmp(e->d_name + n - el, ext) == 0 &&
+		    memchr(e->d_name, '.', n - el) == NULL) {
 			char *w = xasprintf("%.*s", (int)(n - el), e->d_name);
 
 			add(c, w, prefix);
@@ -120,6 +120,22 @@ add_data(struct cands *c, const char *sub, const char *ext, const char *prefix)
 		}
 	}
 	closedir(d);
+}
+
+/* The same for SUB of the shipped data folder, and first of the user's one too when
+ * USER (presets and cycles are looked up there; courses are not). */
+static void
+add_data(struct cands *c, const char *sub, const char *ext, const char *prefix, int user)
+{
+	char *dirs[2];
+	int i, n = user ? sess_data_dirs(sub, dirs) : 1;
+
+	if (!user)
+		dirs[0] = sess_datapath(sub);
+	for (i = 0; i < n; i++) {
+		add_dir(c, dirs[i], ext, prefix);
+		free(dirs[i]);
+	}
 }
 
 static void
@@ -164,12 +180,12 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 			if (u->name[0] && (id < 0 || u->q == param_table[id].q))
 				add(c, u->name, prefix);
 	} else if (strcmp(kind, "@preset") == 0)
-		add_data(c, "vehicles", ".evb", prefix);
+		add_data(c, "vehicles", ".evb", prefix, 1);
 	else if (strcmp(kind, "@course") == 0) {
-		add_data(c, "courses", ".csv", prefix);
-		add_data(c, "courses", ".gpx", prefix);
+		add_data(c, "courses", ".csv", prefix, 0);
+		add_data(c, "courses", ".gpx", prefix, 0);
 	} else if (strcmp(kind, "@cycle") == 0)
-		add_data(c, "cycles", ".csv", prefix);
+		add_data(c, "cycles", ".csv", prefix, 1);
 	else if (strcmp(kind, "@run") == 0) {
 		for (i = 0; i < cur->runs.n; i++)
 			add(c, cur->runs.v[i]->name, prefix);
@@ -177,6 +193,12 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 		if (cur->runs.last)
 			for (i = 0; i < cur->runs.last->nse; i++)
 				add(c, cur->runs.last->se[i].name, prefix);
+	} else if (strcmp(kind, "@sub") == 0) {
+		char msg[256];
+		const struct cmd_entry *e = prev ? cmd_find(prev, 1, msg, sizeof msg) : NULL;
+
+		for (i = 0; e != NULL && e->sub != NULL && e->sub[i].name != NULL; i++)
+			add(c, e->sub[i].name, prefix);
 	} else if (strcmp(kind, "@result") == 0) {
 		if (cur->runs.last)
 			for (i = 0; i < cur->runs.last->nsc; i++)
@@ -200,13 +222,78 @@ add_spec(struct cands *c, const char *spec, const char *prefix, const char *prev
 	}
 }
 
+/*
+ * A templated row (options template): the positional's completion, the option keys
+ * not yet given ("temp="), flag words and "as"; after "key=" the key's values.
+ * words[0..n-1] are the words after the row's name, the last being completed.
+ */
+static void
+add_row(struct cands *c, const struct cmd_entry *e, char **words, int n, int *use_files)
+{
+	const char *cur_word = words[n - 1], *eq = strchr(cur_word, '=');
+	int i, k, pos = 0, last = 0;
+
+	if (n >= 2 && (e->flags & CMD_AS) && strcmp(words[n - 2], "as") == 0)
+		return;		/* a new name: nothing to offer */
+	if (eq != NULL) {
+		for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+			const struct cmd_opt *o = &e->opts[k];
+			char buf[256], *save = NULL, *tok;
+
+			if (o->complete == NULL || strlen(o->key) != (size_t)(eq - cur_word) ||
+			    strncmp(o->key, cur_word, (size_t)(eq - cur_word)) != 0)
+				continue;
+			snprintf(buf, sizeof buf, "%s", o->complete);
+			for (tok = strtok_r(buf, "|", &save); tok; tok = strtok_r(NULL, "|", &save)) {
+				char *w = xasprintf("%s=%s", o->key, tok);
+
+				add(c, w, cur_word);
+				free(w);
+			}
+		}
+		return;
+	}
+	/* Count the positionals before this word: options, flags and "as X" do not count. */
+	for (i = 0; i < n - 1; i++) {
+		if ((e->flags & CMD_AS) && strcmp(words[i], "as") == 0) {
+			i++;
+			continue;
+		}
+		if (strchr(words[i], '=') == NULL) {
+			for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++)
+				if (e->opts[k].type == OPT_FLAG && strcmp(e->opts[k].key, words[i]) == 0)
+					break;
+			if (e->opts == NULL || e->opts[k].key == NULL)
+				pos++;
+		}
+	}
+	while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
+		last++;
+	if (e->complete[0] != NULL && (e->maxargs < 0 || pos < e->maxargs))
+		add_spec(c, e->complete[pos > last ? last : pos], cur_word,
+		    n >= 2 ? words[n - 2] : NULL, use_files);
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+		char *w = xasprintf("%s%s", e->opts[k].key, e->opts[k].type == OPT_FLAG ? "" : "=");
+
+		for (i = 0; i < n - 1; i++)
+			if (strncmp(words[i], w, strlen(w)) == 0 && (e->opts[k].type != OPT_FLAG ||
+			    words[i][strlen(w)] == '\0'))
+				break;
+		if (i == n - 1)
+			add(c, w, cur_word);
+		free(w);
+	}
+	if (e->flags & CMD_AS)
+		add(c, "as", cur_word);
+}
+
 char **
 repl_candidates(struct session *s, const char *line, int point, int *use_files)
 {
 	struct cands c = { 0 };
 	char *text = xasprintf("%.*s", point, line), *start = text, *p;
 	char *words[64];
-	int nw = 0, inq = 0;
+	int nw = 0, inq = 0, first = 1;
 	const struct cmd_entry *e;
 	char msg[256];
 
@@ -231,13 +318,26 @@ repl_candidates(struct session *s, const char *line, int point, int *use_files)
 		for (i = 0; i < cmd_table_len; i++)
 			add(&c, cmd_table[i]->name, words[0]);
 	} else if ((e = cmd_find(words[0], 1, msg, sizeof msg)) != NULL) {
-		int pos = nw - 2, last = 0;
+		/* A command with sub-commands: first their names, then the row's own. */
+		if (e->sub != NULL && nw == 2) {
+			size_t i;
 
-		while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
-			last++;
-		if (e->complete[0] != NULL) {
-			const char *spec = e->complete[pos > last ? last : pos];
+			for (i = 0; e->sub[i].name != NULL; i++)
+				add(&c, e->sub[i].name, words[1]);
+			e = NULL;
+		} else if (e->sub != NULL) {
+			e = cmd_find_sub(e, words[1]);
+			first = 2;
+		}
+		if (e != NULL && e->run != NULL)
+			add_row(&c, e, words + first, nw - first, use_files);
+		else if (e != NULL && e->complete[0] != NULL) {
+			int pos = nw - 1 - first, last = 0;
+			const char *spec;
 
+			while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
+				last++;
+			spec = e->complete[pos > last ? last : pos];
 			if (strcmp(e->name, "set") == 0 && pos == 1)
 				spec = "@value";
 			/* For set, the value and unit completions depend on the parameter. */
@@ -280,6 +380,9 @@ attempt(const char *text, int start, int end)
 	}
 	cands = repl_candidates(cur, rl_line_buffer, end, &use_files);
 	m = rl_completion_matches(text, generator);
+	/* "temp=" waits for its value: no space after it. */
+	if (m != NULL && m[1] == NULL && m[0][0] && m[0][strlen(m[0]) - 1] == '=')
+		rl_completion_suppress_append = 1;
 	if (m == NULL && use_files) {
 		rl_attempted_completion_over = 0;	/* readline's file names */
 		return NULL;
@@ -372,8 +475,8 @@ read_line(const char *prompt)
 				got_winch = 0;
 				rl_resize_terminal();
 			}
-			if (repl_sigint) {
-				repl_sigint = 0;
+			if (ev_cancelled()) {
+				ev_cancel_reset();
 				rl_free_line_state();
 				rl_callback_sigcleanup();
 				rl_crlf();
@@ -433,10 +536,10 @@ repl_run(struct session *s)
 		free(line);
 		if (logical.s[strspn(logical.s, " \t")] != '\0') {
 			add_history(logical.s);
-			repl_sigint = 0;
+			ev_cancel_reset();
 			s->line++;
 			script_run_line(s, logical.s);
-			repl_sigint = 0;
+			ev_cancel_reset();
 			fflush(stdout);
 		}
 		logical.n = 0;
