@@ -84,9 +84,14 @@ vout(struct session *s, const char *fmt, va_list ap)
 {
 	char *p;
 
+	char *e;
+
 	if (vasprintf(&p, fmt, ap) < 0)
 		return;
-	s->out(s, p);
+	/* Names and headers from files may hold ESC or BEL: never sent raw. */
+	e = ev_escape_ctrl(p, 1);
+	s->out(s, e ? e : p);
+	free(e);
 	free(p);
 }
 
@@ -117,9 +122,15 @@ sess_error(struct session *s, const char *fmt, ...)
 {
 	va_list ap;
 
+	char *e;
+
 	va_start(ap, fmt);
 	vsnprintf(s->errbuf, sizeof s->errbuf, fmt, ap);
 	va_end(ap);
+	e = ev_escape_ctrl(s->errbuf, 0);
+	if (e != NULL)
+		snprintf(s->errbuf, sizeof s->errbuf, "%s", e);
+	free(e);
 	return -1;
 }
 

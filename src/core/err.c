@@ -1,6 +1,7 @@
 /* Error message helpers. */
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "err.h"
@@ -34,4 +35,35 @@ ev_err_prefix(struct ev_err *e, const char *fmt, ...)
 	n = snprintf(e->msg, sizeof e->msg, "%.200s: ", pre);
 	if (n > 0 && (size_t)n < sizeof e->msg)
 		snprintf(e->msg + n, sizeof e->msg - (size_t)n, "%s", old);
+}
+
+char *
+ev_escape_ctrl(const char *s, int keep_newlines)
+{
+	size_t n = strlen(s), i, o = 0;
+	char *out = malloc(4 * n + 1);
+	const unsigned char *u = (const unsigned char *)s;
+
+	if (out == NULL)
+		return NULL;
+	for (i = 0; i < n; i++) {
+		unsigned c = u[i];
+		int esc = (c < 0x20 && c != '\t' && !(keep_newlines && c == '\n')) || c == 0x7f;
+
+		/* U+0080..U+009F is C2 80..C2 9F in UTF-8: both bytes escaped. */
+		if (c == 0xc2 && i + 1 < n && u[i + 1] >= 0x80 && u[i + 1] <= 0x9f) {
+			o += (size_t)sprintf(out + o, "\\x%02x\\x%02x", c, u[i + 1]);
+			i++;
+			continue;
+		}
+		/* A continuation byte without a lead byte before it is a raw C1 control. */
+		if (c >= 0x80 && c <= 0x9f && (i == 0 || u[i - 1] < 0x80))
+			esc = 1;
+		if (esc)
+			o += (size_t)sprintf(out + o, "\\x%02x", c);
+		else
+			out[o++] = (char)c;
+	}
+	out[o] = '\0';
+	return out;
 }

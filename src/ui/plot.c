@@ -217,7 +217,7 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 		if (text != NULL)
 			sb_append(text, out.s, out.n);
 		else
-			sess_out(s, "%s", out.s);
+			s->out(s, out.s);	/* gnuplot's ansi colours, raw */
 	}
 	if (tmp.tmp != NULL) {
 		/* A full disk or a killed gnuplot leaves a short file: never announced. */
