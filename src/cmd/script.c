@@ -1,7 +1,9 @@
 /* The script runner: line splitting, continuation, error locations, recording. */
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,28 +33,113 @@ script_report_error(struct session *s)
 		fprintf(stderr, "error: %s\n", s->errbuf);
 }
 
-/* Appends a successful top-level command to the record file (rewritten atomically). */
+/* ---- recording ---- */
+
+/* The record file, open for appending: each command costs one write(). */
+static int record_fd = -1;
+/* The script depth of the record command: deeper commands are noted, not replayed. */
+static int record_depth;
+
+/* The scripts being run, innermost last (to refuse recording into one of them). */
+#define SCRIPT_STACK 64
+static struct { dev_t dev; ino_t ino; } running[SCRIPT_STACK];
+static int nrunning;
+
+static int
+is_running(const struct stat *st)
+{
+	int i;
+
+	for (i = 0; i < nrunning && i < SCRIPT_STACK; i++)
+		if (running[i].dev == st->st_dev && running[i].ino == st->st_ino)
+			return 1;
+	return 0;
+}
+
+int
+script_record_start(struct session *s, const char *path)
+{
+	struct ev_strbuf b = { 0 };
+	struct ev_err err;
+	struct stat st;
+	int fd;
+
+	if (stat(path, &st) == 0 && is_running(&st))
+		return sess_error(s, "%s is a script being run; recording into it would "
+		    "rewrite it under its reader", path);
+	sb_printf(&b, "# evbench session recorded by `record`; replay with: evbench %s\n",
+	    path);
+	/* Created atomically with its first line, then appended to (never followed). */
+	if (ev_write_atomic(path, b.s, b.n, &err) != 0) {
+		sb_free(&b);
+		return sess_error(s, "%s", err.msg);
+	}
+	sb_free(&b);
+	fd = open(path, O_WRONLY | O_APPEND | O_NOFOLLOW | O_CLOEXEC);
+	if (fd < 0)
+		return sess_error(s, "%s: %s", path, strerror(errno));
+	script_record_stop(s);
+	record_fd = fd;
+	record_depth = s->depth;
+	s->record_path = xstrdup(path);
+	return 0;
+}
+
+void
+script_record_stop(struct session *s)
+{
+	if (record_fd >= 0)
+		close(record_fd);
+	record_fd = -1;
+	free(s->record_path);
+	s->record_path = NULL;
+	sb_free(&s->record);
+}
+
+static void
+record_append(struct session *s, const char *text, size_t n)
+{
+	while (n > 0) {
+		ssize_t w = write(record_fd, text, n);
+
+		if (w < 0 && errno == EINTR)
+			continue;
+		if (w < 0) {
+			fprintf(stderr, "record: %s: %s; recording stopped\n", s->record_path,
+			    strerror(errno));
+			script_record_stop(s);
+			return;
+		}
+		text += w;
+		n -= (size_t)w;
+	}
+}
+
+/*
+ * Appends a successful command to the record file: a top-level one to be replayed,
+ * one run by a sourced script as a comment naming FILE:LINE (replaying the source
+ * line runs it again).
+ */
 static void
 record_command(struct session *s, const struct lex_cmd *c)
 {
 	const struct cmd_entry *e;
-	struct ev_err err;
+	struct ev_strbuf b = { 0 };
 	char msg[256];
 
-	if (s->record_path == NULL || s->depth > 0)
+	if (s->record_path == NULL || record_fd < 0)
 		return;
 	e = cmd_find(c->argv[0], 1, msg, sizeof msg);
 	if (e == NULL || (e->flags & CMD_NORECORD))
 		return;
 	/* Record the full command name, so a prefix typed at the prompt replays. */
-	sb_printf(&s->record, "%s", e->name);
-	{
-		const char *rest = c->text + strlen(c->argv[0]);
-
-		sb_printf(&s->record, "%s\n", rest);
-	}
-	if (ev_write_atomic(s->record_path, s->record.s, s->record.n, &err) != 0)
-		fprintf(stderr, "record: %s\n", err.msg);
+	if (s->depth < record_depth)
+		record_depth = s->depth;	/* the script that started it has ended */
+	if (s->depth > record_depth)
+		sb_printf(&b, "#   %s:%d: ", s->file ? s->file : "?", s->line);
+	sb_printf(&b, "%s%s\n", e->name, c->text + strlen(c->argv[0]));
+	record_append(s, b.s, b.n);
+	sb_free(&b);
 }
 
 int
@@ -185,6 +272,7 @@ int
 script_run_file(struct session *s, const char *path)
 {
 	FILE *f;
+	struct stat sst;
 	int rc, was_interactive = s->interactive;
 
 	if (s->depth >= SESS_MAX_DEPTH)
@@ -209,9 +297,24 @@ script_run_file(struct session *s, const char *path)
 	f = fopen(path, "r");
 	if (f == NULL)
 		return sess_error(s, "%s: %s", path, strerror(errno));
+	{
+		struct stat st;
+
+		if (record_fd >= 0 && fstat(record_fd, &st) == 0 && fstat(fileno(f), &sst) == 0 &&
+		    st.st_dev == sst.st_dev && st.st_ino == sst.st_ino) {
+			fclose(f);
+			return sess_error(s, "%s is being recorded into (record stop first)", path);
+		}
+	}
+	if (fstat(fileno(f), &sst) == 0 && nrunning < SCRIPT_STACK) {
+		running[nrunning].dev = sst.st_dev;
+		running[nrunning].ino = sst.st_ino;
+	}
+	nrunning++;
 	s->depth++;
 	s->interactive = 0;
 	rc = script_run_stream(s, f, path, 1);
+	nrunning--;
 	s->interactive = was_interactive;
 	s->depth--;
 	fclose(f);

@@ -21,6 +21,12 @@ int script_run_file(struct session *s, const char *path);
 int script_run_stream(struct session *s, FILE *f, const char *name, int first_line);
 /* Prints s->errbuf with the current location, once. */
 void script_report_error(struct session *s);
+/*
+ * record FILE: refused if FILE is a script being run; FILE is created with a header
+ * and each later command appended (a sourced script's as a FILE:LINE comment).
+ */
+int script_record_start(struct session *s, const char *path);
+void script_record_stop(struct session *s);
 /* Forgets that an error was printed (before the next file main runs). */
 void script_reset_error(void);
 

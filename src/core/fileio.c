@@ -126,6 +126,12 @@ ev_atomic_test_name(const char *name)
 	snprintf(forced_name, sizeof forced_name, "%s", name);
 }
 
+void
+ev_atomic_resume(void)
+{
+	dying = 0;
+}
+
 /* 12 letters nobody can guess: the kernel's random bytes. */
 static void
 random_name(char out[13])
@@ -275,7 +281,7 @@ ev_atomic_commit(struct ev_atomic *a, struct ev_err *err)
 {
 	int fd = a->fd, e = 0;
 
-	if (fd < 0 && a->dir != NULL)
+	if (fd < 0)	/* written by name (gnuplot, readline): opened to sync it */
 		fd = open(a->tmp, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
 	if (fd < 0)
 		e = errno;

@@ -44,6 +44,8 @@ void ev_atomic_abort(struct ev_atomic *a);
  * open and makes later commits fail, so the targets stay absent or complete.
  */
 void ev_atomic_cleanup(void);
+/* After the command a signal stopped has returned: new atomic writes (history) again. */
+void ev_atomic_resume(void);
 /* Tests only: the next temporary name is PATH.tmp.name (12 letters), once. */
 void ev_atomic_test_name(const char *name);
 /* Refuses a directory, FIFO or device where a file to read is expected. */

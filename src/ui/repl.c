@@ -9,6 +9,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/select.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -421,20 +423,57 @@ history_path(void)
 	return p;
 }
 
-/* write_history() truncates in place; write a temporary and rename instead. */
+/* How many history entries were read at start: the later ones are this session's. */
+static int hist_base;
+
+/*
+ * Saves this session's new lines on top of what other sessions saved meanwhile:
+ * under a lock (PATH.lock), read the file again, append ours, keep the last 2000,
+ * write a temporary (created exclusively) and rename it over the file. Two
+ * sessions open at once thus both keep their history.
+ */
 static void
 save_history(const char *path)
 {
-	char *tmp;
+	struct ev_atomic a;
+	struct ev_err err;
+	char **mine, *lock;
+	int nmine = 0, i, lfd;
 
 	if (path == NULL || strcmp(path, "/dev/null") == 0)
 		return;
-	tmp = xasprintf("%s.tmp.%ld", path, (long)getpid());
-	if (write_history(tmp) == 0 && history_truncate_file(tmp, 2000) == 0)
-		rename(tmp, path);
-	else
-		unlink(tmp);
-	free(tmp);
+	mine = xcalloc((size_t)(history_length > hist_base ? history_length - hist_base : 0) + 1,
+	    sizeof *mine);
+	for (i = hist_base; i < history_length; i++) {
+		HIST_ENTRY *h = history_get(history_base + i);
+
+		if (h != NULL && h->line != NULL)
+			mine[nmine++] = xstrdup(h->line);
+	}
+	lock = xasprintf("%s.lock", path);
+	lfd = open(lock, O_WRONLY | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0600);
+	if (lfd >= 0)
+		flock(lfd, LOCK_EX);
+	clear_history();
+	read_history(path);
+	for (i = 0; i < nmine; i++) {
+		add_history(mine[i]);
+		free(mine[i]);
+	}
+	free(mine);
+	stifle_history(2000);
+	if (ev_atomic_open(&a, path, 0, &err) == 0) {
+		close(a.fd);
+		a.fd = -1;
+		if (write_history(a.tmp) == 0)
+			ev_atomic_commit(&a, &err);
+		else
+			ev_atomic_abort(&a);
+	}
+	hist_base = history_length;
+	if (lfd >= 0)
+		close(lfd);	/* releases the lock */
+	free(lock);
 }
 
 /* ---- the loop ---- */
@@ -509,6 +548,7 @@ repl_run(struct session *s)
 	using_history();
 	if (hist)
 		read_history(hist);
+	hist_base = history_length;
 	if (!s->quiet)
 		printf("evbench %s — EV design and distance-to-empty workbench. "
 		    "Type help, or quit.\nvehicle %s (vehicle list shows the presets)\n",
@@ -545,6 +585,8 @@ repl_run(struct session *s)
 		logical.n = 0;
 		logical.s[0] = '\0';
 	}
+	if (repl_sigterm)
+		ev_atomic_resume();	/* the stopped command is over: history may be saved */
 	save_history(hist);
 	free(hist);
 	sb_free(&logical);
