@@ -49,7 +49,7 @@ use_course(struct session *s, const char *name)
 		free(path);
 		free(c->name);
 		c->name = xstrdup(name);
-		if (p1_course_companions(s, c, name) != 0) {
+		if (course_geom_load_companions(s, c, name) != 0) {
 			course_free(c);
 			free(c);
 			return -1;
@@ -62,7 +62,7 @@ use_course(struct session *s, const char *name)
 }
 
 struct course *
-p1_course(struct session *s)
+design_course(struct session *s)
 {
 	if (s->course == NULL) {
 		if (use_course(s, DEFAULT_COURSE) != 0)
@@ -74,7 +74,7 @@ p1_course(struct session *s)
 }
 
 void
-p1_print(struct session *s, const struct ev_run *r, const char *const *names)
+design_print_results(struct session *s, const struct ev_run *r, const char *const *names)
 {
 	size_t i;
 
@@ -87,7 +87,7 @@ p1_print(struct session *s, const struct ev_run *r, const char *const *names)
 }
 
 void
-p1_warn(struct session *s, const struct ev_run *r, const char *speed_name)
+design_warn_cruise(struct session *s, const struct ev_run *r, const char *speed_name)
 {
 	const struct ev_scalar *ok = run_get(r, "cruise_ok"), *top = run_get(r, "top_speed_kmh");
 	const struct ev_scalar *v = run_get(r, speed_name), *pack = run_get(r, "pack_energy_kWh");
@@ -106,7 +106,7 @@ static int
 show_course(struct session *s)
 {
 	struct course_stats st;
-	struct course *c = p1_course(s);
+	struct course *c = design_course(s);
 
 	if (c == NULL)
 		return -1;
@@ -122,7 +122,7 @@ show_course(struct session *s)
 	sess_out(s, "  elev_max    %.1f m\n", st.z_max);
 	sess_out(s, "  grade_max   %.2f %%\n", 100 * st.grade_max);
 	sess_out(s, "  grade_min   %.2f %%\n", 100 * st.grade_min);
-	return p1_course_show_geom(s, c);
+	return course_geom_show(s, c);
 }
 
 static int
@@ -148,6 +148,13 @@ course_load_run(struct session *s, const struct args *a)
 		free(c);
 		return sess_error(s, "%s", err.msg);
 	}
+	/* What the column reader ignored or filled in (columns.h). */
+	for (const char *p = c->notes; p != NULL && *p; ) {
+		size_t n = strcspn(p, "\n");
+
+		sess_info(s, "note: %.*s\n", (int)n, p);
+		p += n + (p[n] == '\n');
+	}
 	set_course(s, c);
 	return 0;
 }
@@ -158,7 +165,7 @@ course_caps_run(struct session *s, const struct args *a)
 	struct ev_err err;
 	struct course *c;
 
-	if ((c = p1_course(s)) == NULL)
+	if ((c = design_course(s)) == NULL)
 		return -1;
 	if (geom_load_caps(a->pos[0], c, &err) != 0)
 		return sess_error(s, "%s", err.msg);
@@ -192,23 +199,36 @@ static const struct cmd_entry course_sub[] = {
 	  .complete = { "@course" }, .run = course_use_run,
 	  .summary = "load a shipped course by name",
 	  .help = "data/courses/NAME.csv or .gpx; tt-mountain is the Isle of Man TT\n"
-	    "Mountain Course and the default." },
+	    "Mountain Course and the default. NAME.track.csv (curvature from lat/lon),\n"
+	    "NAME.caps.csv and NAME.sectors.csv beside it are attached when present." },
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_load_run,
 	  .summary = "read a course from a CSV or GPX file",
-	  .help = "A CSV with columns distance_m,elevation_m or a GPX track with <ele>\n"
-	    "elevations (distances by haversine)." },
+	  .help = "A CSV with a distance and an elevation column (distance_m,elevation_m,\n"
+	    "or any spelling of help files: x (km), Altitude [ft]) or a GPX track with\n"
+	    "<ele> elevations (distances by haversine). With lat_deg,lon_deg columns (or a GPX\n"
+	    "track) the road's curvature comes too: headings on the local tangent plane,\n"
+	    "each vertex's turn spread over its half-chords, smoothed by a Gaussian of\n"
+	    "course.curve_smooth; turn angles are kept exactly, radii below about 2.5\n"
+	    "sigma or a vertex's chords do not show, and such vertices are listed by\n"
+	    "course show. A CSV with columns type,length_m,radius_m (straight, left,\n"
+	    "right) is an OpenLAP-style segment table: a level road, exact curvature." },
 	{ .name = "caps", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_caps_run,
-	  .summary = "per-distance speed caps of the current course (distance_m,max_speed)",
-	  .help = "Known slow corners as a CSV of distance_m,max_speed: the lap never goes\n"
-	    "faster than the cap at that distance." },
+	  .summary = "per-distance speed caps of the current course (distance_m,max_speed_kmh)",
+	  .help = "Known slow corners as a CSV of distance_m,max_speed_kmh (or\n"
+	    "max_speed_mps; a bare max_speed is refused, it names no unit): the lap never\n"
+	    "goes faster than the cap at that distance." },
 	{ .name = "flat", .usage = "KM [UNIT]", .minargs = 1, .maxargs = 2,
 	  .complete = { "", "@unit" }, .run = course_flat_run,
 	  .summary = "a level road of that length (flat 10, flat 5 mi)" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = course_show_run,
-	  .summary = "length, points, climb, descent, elevations and steepest grades" },
-	{ NULL }
+	  .summary = "length, points, climb, descent, elevations, grades and curvature",
+	  .help = "With geometry also: how the curvature was made and its resolution, the\n"
+	    "under-resolved corners, the corners and the tightest one with its corner\n"
+	    "speed (lean_max_deg, mu_tyre, lat_accel_max), speed caps and sectors; keeps\n"
+	    "the run course (x elev kappa radius v_corner) for plot course." },
+	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_course_entry = {

@@ -112,7 +112,7 @@ add_dir(struct cands *c, const char *dir, const char *ext, const char *prefix)
 	while ((e = readdir(d)) != NULL) {
 		size_t n = strlen(e->d_name);
 
-		/* NAME.track.csv and the like are companions of NAME, not names. */
+		/* NAME.track.csv and the like are companions of NAME, not courses. */
 		if (n > el && strcmp(e->d_name + n - el, ext) == 0 &&
 		    memchr(e->d_name, '.', n - el) == NULL) {
 			char *w = xasprintf("%.*s", (int)(n - el), e->d_name);
@@ -157,6 +157,7 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 				add(c, cmd_table[i]->name, prefix);
 			add(c, "syntax", prefix);
 			add(c, "units", prefix);
+			add(c, "files", prefix);
 			add(c, "params", prefix);
 			add_kind(c, "@group", prefix, prev, use_files);
 		}
@@ -326,10 +327,17 @@ repl_candidates(struct session *s, const char *line, int point, int *use_files)
 
 			for (i = 0; e->sub[i].name != NULL; i++)
 				add(&c, e->sub[i].name, words[1]);
-			e = NULL;
+			if (e->run == NULL)	/* else also the parent's own options */
+				e = NULL;
 		} else if (e->sub != NULL) {
-			e = cmd_find_sub(e, words[1]);
-			first = 2;
+			const struct cmd_entry *sub = cmd_find_sub(e, words[1]);
+
+			if (sub != NULL) {
+				e = sub;
+				first = 2;
+			} else if (e->run == NULL)
+				e = NULL;
+			/* else the parent's own words: strategy energy=5 <Tab> */
 		}
 		if (e != NULL && e->run != NULL)
 			add_row(&c, e, words + first, nw - first, use_files);

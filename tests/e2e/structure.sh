@@ -1,10 +1,10 @@
-# Structure of the source tree (issue 13): the layers include only downwards, and no
+# Structure of the source tree: the layers include only downwards, and no
 # source file grows past 1000 lines. Each rule is first shown to catch a planted
 # violation in a scratch tree, then applied to the real src/.
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
 
-# UI libraries: the core does no terminal I/O (issue 13, house rules).
+# UI libraries: the core does no terminal I/O (house rules).
 ui_system='^(curses|ncurses|ncursesw/[^>]*|ncurses/[^>]*|term|termios|sys/ioctl|readline/[^>]*|editline/[^>]*|histedit)\.h$'
 
 # bad_includes ROOT LAYER ALLOWED...: prints "FILE: #include X" for every include in
@@ -61,6 +61,11 @@ contains "$got" 'src/core/b.c: #include "session.h"' "include check: a command-l
 contains "$got" 'src/core/c.h: #include "../ui/plot.h"' "include check: a path up into src/ui is caught"
 contains "$got" 'src/core/d.c: #include <ncursesw/curses.h>' "include check: curses in the core is caught"
 contains "$got" 'src/core/d.c: #include <readline/readline.h>' "include check: readline in the core is caught"
+printf '#include "session.h"\n#include "ok.h"\n' > fake/src/cmd/good.c
+same "$(bad_includes fake cmd cmd core)" "" "include check: the command layer may include itself and the core"
+printf '#include "plot.h"\n' > fake/src/cmd/e.c
+contains "$(bad_includes fake cmd cmd core)" 'src/cmd/e.c: #include "plot.h"' \
+    "include check: a UI header in the command layer is caught"
 awk 'BEGIN { for (i = 0; i < 1001; i++) print "x" }' > fake/src/ui/long.c
 awk 'BEGIN { for (i = 0; i < 1000; i++) print "x" }' > fake/src/ui/limit.c
 same "$(big_files fake 1000)" "src/ui/long.c 1001" "size check: 1001 lines caught, 1000 allowed"
@@ -69,5 +74,13 @@ same "$(big_files fake 1000)" "src/ui/long.c 1001" "size check: 1001 lines caugh
 [ -d "$srcdir/src/core" ] || { echo "no $srcdir/src/core"; exit 1; }
 same "$(bad_includes "$srcdir" core core)" "" \
     "src/core includes nothing from src/cmd or src/ui, and no terminal library"
+same "$(bad_includes "$srcdir" cmd cmd core)" "" \
+    "src/cmd includes nothing from src/ui, and no terminal library"
+# The build gives the command library no UI include path either (tests/unit/t-cmd-link
+# shows it links without the UI).
+grep -q '^src_cmd_libevcmd_a_CPPFLAGS = $(CMD_CPPFLAGS)$' "$srcdir/Makefile.am"
+ok "libevcmd.a is compiled with the command layer's include path"
+sed -n '/^CMD_CPPFLAGS =/,/[^\\]$/p;/^AM_CPPFLAGS =/,/[^\\]$/p' "$srcdir/Makefile.am" | grep -q 'src/ui'
+[ $? -ne 0 ]; ok "neither AM_CPPFLAGS nor CMD_CPPFLAGS names src/ui"
 same "$(big_files "$srcdir" 1000)" "" "no source file in src/ is over 1000 lines"
 done_testing

@@ -5,7 +5,7 @@ cd "$TESTTMP" || exit 1
 comp() { "$EVBENCH" -n --complete "$1" | tr '\n' ' '; }
 
 # dte
-same "$(comp 'dte ')" "train run live study merge errcurve save load show " "dte <Tab> lists the sub-commands"
+same "$(comp 'dte ')" "train run live study merge errcurve save load score adapt show " "dte <Tab> lists the sub-commands"
 same "$(comp 'dte run ')" "temp= seed= as " "dte run <Tab> offers its options"
 same "$(comp 'dte run temp=5 ')" "seed= as " "an option given is not offered again"
 same "$(comp 'dte live speed=1')" "speed=1 speed=10 speed=100 " "an option's values complete after key="
@@ -15,14 +15,14 @@ out=$(evb -e 'help dte study' 2>&1)
 contains "$out" "usage: dte study N [temps=LO:HI] [seed=N] [shard=I/K] [out=FILE] [as NAME]" "help dte study: the usage from the row"
 contains "$out" "seed=N         seed of the random draws" "help dte study: the options from the template"
 out=$(evb -e 'help dte' 2>&1)
-contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|show ..." "help dte: the sub-commands in the usage"
+contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|score|adapt|show ..." "help dte: the sub-commands in the usage"
 contains "$out" "  sub-commands (help dte NAME for details):" "help dte lists the sub-commands"
-same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load or show" "help of an unknown sub-command"
-same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load or show (help dte)" "unknown sub-command lists the valid ones"
-same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load or show (help dte)" "a missing sub-command lists the valid ones"
+same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show" "help of an unknown sub-command"
+same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "unknown sub-command lists the valid ones"
+same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
 same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
-same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [as NAME]" "too many arguments: the generated usage"
+same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"
 same "$(evb -e 'dte save' 2>&1)" "-e:1: dte: save: too few arguments; usage: dte save FILE" "too few arguments: the generated usage"
 same "$(evb -e 'dte run temp=100' 2>&1)" "-e:1: dte: temp=100: expected an ambient temperature in [-40, 60] degC" "a template option's own parser"
 same "$(evb -e 'dte live speed=0' 2>&1)" "-e:1: dte: speed=0: expected a time scale from 1 to 1000" "a number option out of range"
@@ -48,7 +48,7 @@ same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usag
 
 # course: flat takes a length with an optional unit
 same "$(comp 'course ')" "use load caps flat show " "course <Tab> lists the sub-commands"
-same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses"
+same "$(comp 'course use tt')" "tt-mountain " "course use <Tab> completes courses (not their companion files)"
 same "$(evb -e 'course flat 5 mi' -e 'course' | sed -n 2p)" "  length      8.0467 km" "course flat 5 mi, then course alone shows it"
 same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many arguments; usage: course flat KM [UNIT]" "course flat: one length"
 same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
@@ -61,7 +61,7 @@ same "$(evb -e 'run fullthrottle' -e 'result vmax_kmh')" "139.8347898" "run full
 evb -e 'run constspeed 100 km/h as live' -e 'runs' | grep -q '^live '; ok "as live names a run, it does not ask for the live view"
 same "$(evb -e 'run fullthrottle live' 2>&1 | cut -c1-40)" "-e:1: run: the live view needs a termina" "live without a terminal is refused"
 same "$(evb -e 'run constspeed' 2>&1)" "-e:1: run: expected a speed (150 km/h)" "run constspeed without a speed"
-same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [as NAME]" "run cycle: the generated usage"
+same "$(evb -e 'run cycle udds extra' 2>&1)" "-e:1: run: cycle: too many arguments; usage: run cycle FILE|NAME [live] [time=UNIT] [speed=UNIT] [grade=UNIT] [as NAME]" "run cycle: the generated usage"
 same "$(evb -e 'run fullthrottle bogus=1' 2>&1)" "-e:1: run: unknown option \"bogus\" (run fullthrottle takes no KEY=value options)" "run: no KEY=value options"
 
 # curve: quantities parsed by the template; a bad aux load is named in the error
@@ -69,6 +69,21 @@ same "$(comp 'curve consumption ')" "aux= from= to= step= as " "curve consumptio
 same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": expected a power >= 0 (W)" "a bad aux load is named (it printed freed memory before)"
 same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
 evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
+
+# generate: a command without sub-commands, its options in a template too
+same "$(comp 'generate 5 km ')" "city= aggressive= seed= as " "generate LENGTH UNIT <Tab>: its options"
+same "$(evb -e 'generate 5 km city=2' 2>&1)" "-e:1: generate: city=2: expected a fraction in [0, 1] (or a percentage like 30%)" "generate: a custom option parser names its key"
+
+# strategy: a command that runs by itself and has sub-commands
+same "$(comp 'strategy ')" "sprocket curve energy= as " "strategy <Tab>: its sub-commands and its own options"
+same "$(comp 'strategy curve 8 10 1 e')" "" "strategy curve takes no energy="
+same "$(evb -e 'strategy frob' 2>&1)" "-e:1: strategy: unknown sub-command \"frob\"; expected sprocket or curve (help strategy)" "strategy: unknown sub-command"
+same "$(evb -e 'strategy curve 8 10' 2>&1)" "-e:1: strategy: expected STEP" "strategy curve: a missing bound"
+same "$(evb -e 'strategy sprocket 3 3.4 0.2 extra' 2>&1)" "-e:1: strategy: sprocket: too many arguments; usage: strategy sprocket FROM TO STEP [energy=E] [as NAME]" "strategy sprocket: extra words refused"
+contains "$(evb -e 'help strategy')" "usage: strategy [energy=E] [as NAME] | sprocket|curve ..." "help strategy: its own words and its sub-commands"
+
+# help WORD searches the sub-commands' summaries too
+contains "$(evb -e 'help shard')" "  dte merge      merge the shard files" "help WORD finds a sub-command"
 
 # --list-commands has a line per sub-command, and every one has help
 "$EVBENCH" --list-commands | cut -f1 | grep -q '^dte study$'; ok "--list-commands lists dte study"
@@ -80,5 +95,6 @@ while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $
 # The man page: indented help lines are literal blocks, so plot's recipe table stays a table.
 "$EVBENCH" --dump-man commands > man.txt
 grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
+grep -q '^\.It Cm seed Ns = Ns Ar N$' man.txt; ok "the man page lists a row's options"
 awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
 done_testing

@@ -18,8 +18,9 @@ grep -q '^param dte.noise_temp ' s0.dte && grep -q '^param aux.per_degc ' s0.dte
 same "$(tail -1 s0.dte | cut -c1-7)" "digest " "the shard ends with its digest"
 
 merge() { evb -e "dte merge $*" 2>&1; }
-# Line numbers in s0.dte: records r 0..2, then end, then digest.
-L0=$(grep -n '^r 0 ' s0.dte | cut -d: -f1); L2=$((L0 + 2)); LEND=$((L0 + 3)); LDIG=$((L0 + 4))
+# line PATTERN FILE: the number of the first line matching (the header grows with
+# every new setting, so the tests do not hard-code line numbers).
+line() { grep -n "$1" "$2" | head -1 | cut -d: -f1; }
 # Settings that differ are refused by name, with both values.
 evb -e "$pre; set gravity 9.7; dte load m.dte; dte study 6 seed=1 shard=1/2 out=g1.dte" > /dev/null 2>&1
 same "$(merge s0.dte g1.dte)" "-e:1: dte: dte merge: g1.dte does not belong with s0.dte: it was made with different settings: gravity (9.7 m/s^2 vs 9.81 m/s^2)" "a shard made with another gravity is refused by name"
@@ -29,7 +30,7 @@ contains "$(merge s0.dte g2.dte)" "different settings: mass (1700 kg vs 1613 kg)
 # Edited records: the old segfault (a key-on error of 1e308), a finite edit, NaN.
 status_of() { evb -e "dte merge $*" > /dev/null 2>&1; echo $?; }
 awk '/^r 2 /{$8="1e308"} {print}' s0.dte > e1.dte
-same "$(merge e1.dte s1.dte)" "-e:1: dte: dte merge: e1.dte:$L2: a value is not finite or outside +-1e7 (edited?)" "an edited key-on error of 1e308 is refused with file and line"
+same "$(merge e1.dte s1.dte)" "-e:1: dte: dte merge: e1.dte:$(line "^r 2 " s0.dte): a value is not finite or outside +-1e7 (edited?)" "an edited key-on error of 1e308 is refused with file and line"
 same "$(status_of e1.dte s1.dte)" "1" "exit 1, not a crash"
 for v in nan inf -inf 0x1p+1000; do
 	awk -v v=$v '/^r 1 /{$9=v} {print}' s0.dte > e2.dte
@@ -37,19 +38,21 @@ for v in nan inf -inf 0x1p+1000; do
 done
 awk '/^r 1 /{$3="0x1.63d59844a6853p+3"} {print}' s0.dte > e3.dte
 cmp -s s0.dte e3.dte && echo "# warning: edit did not apply"
-contains "$(merge e3.dte s1.dte)" "e3.dte:$LDIG: the digest does not match the records and header: the file was edited or damaged; refused" "a plausible edited value is caught by the digest"
+contains "$(merge e3.dte s1.dte)" "e3.dte:$(line "^digest" s0.dte): the digest does not match the records and header: the file was edited or damaged; refused" "a plausible edited value is caught by the digest"
 awk '/^r 0 /{$3="0x1.8p+7"} {print}' s0.dte > e4.dte
-contains "$(merge e4.dte s1.dte)" "e4.dte:$L0: the ambient temperature is outside the shard's temps" "a record out of range is refused with its line"
-awk '/^r 0 /{$23="2"} {print}' s0.dte > e5.dte
-contains "$(merge e5.dte s1.dte)" "e5.dte:$L0: expected 0/1 interval flags" "a flag of 2 is refused"
+contains "$(merge e4.dte s1.dte)" "e4.dte:$(line "^r 0 " s0.dte): the ambient temperature is outside the shard's temps" "a record out of range is refused with its line"
+# The in80 flag: the sixth number from the end of a record (in80 in95 in80_dist
+# in95_dist yhat0 infeasible), whatever the number of estimators.
+awk '/^r 0 /{$(NF-5)="2"} {print}' s0.dte > e5.dte
+contains "$(merge e5.dte s1.dte)" "e5.dte:$(line "^r 0 " s0.dte): expected 0/1 interval flags" "a flag of 2 is refused"
 
 # Headers: changed in both shards alike (still consistent), digest removed, old format.
 sed 's/^seed 1$/seed 2/' s0.dte > h0.dte; sed 's/^seed 1$/seed 2/' s1.dte > h1.dte
-contains "$(merge h0.dte h1.dte)" "h0.dte:$LDIG: the digest does not match" "a changed header is caught by the digest"
+contains "$(merge h0.dte h1.dte)" "h0.dte:$(line "^digest" s0.dte): the digest does not match" "a changed header is caught by the digest"
 sed 's/^param gravity .*/param gravity 9.7 m\/s^2/' s0.dte > h2.dte
 contains "$(merge h2.dte s1.dte)" "different settings: gravity (9.81 m/s^2 vs 9.7 m/s^2)" "an edited setting line is named"
 grep -v '^digest' s0.dte > h3.dte
-contains "$(merge h3.dte s1.dte)" "h3.dte:$LEND: expected \"digest HEX\" after the end line" "a removed digest is refused"
+contains "$(merge h3.dte s1.dte)" "h3.dte:$(line "^end" s0.dte): expected \"digest HEX\" after the end line" "a removed digest is refused"
 sed '1s/shard 2/shard 1/' s0.dte > h4.dte
 contains "$(merge h4.dte s1.dte)" "older evbench, without a digest of its records" "a shard of the old format (no digest) is refused, with why"
 sed 's/^n 6$/n 99999999999999999999999/' s0.dte > h5.dte
