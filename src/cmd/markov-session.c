@@ -111,6 +111,12 @@ markov_session_build(struct session *s, char *const *files, int nfiles, struct e
 		if (trace_load(paths[i], &to, &ts, &rep, err) != 0)
 			goto out;
 		used++;
+		for (const char *p = rep.notes; *p; ) {
+			size_t n = strcspn(p, "\n");
+
+			sess_info(s, "note: %.*s\n", (int)n, p);
+			p += n + (p[n] == '\n');
+		}
 		if (rep.gaps_filled || rep.gaps_split || rep.spikes || rep.resampled)
 			sess_info(s, "markov: %s: %zu gap%s interpolated, %zu long gap%s split, "
 			    "%zu spike%s repaired%s\n", paths[i], rep.gaps_filled,

@@ -10,7 +10,8 @@
 
 static const struct col_vocab vocab[COL__COUNT] = {
 	[COL_TIME] = { "time", Q_TIME, { "time", "t", "elapsed_time", "test_time",
-	    "timestamp", "datetime", "date_time", "epoch_time", "unix_time", NULL }, NULL,
+	    "timestamp", "datetime", "date_time", "epoch_time", "unix_time", "seconds" },
+	    NULL,
 	    "time_s, t (s), Time [s], timestamp (ISO 8601 or Unix seconds)" },
 	[COL_SPEED] = { "speed", Q_SPEED, { "speed", "v", "velocity", "vehicle_speed",
 	    "veh_speed", "spd", "gps_speed", NULL }, NULL,
@@ -48,7 +49,7 @@ static const struct col_vocab vocab[COL__COUNT] = {
 
 /* Names that say their unit: a Unix time is in seconds. */
 static const struct { const char *name; const char *unit; } implied[] = {
-	{ "epoch_time", "s" }, { "unix_time", "s" }, { "timestamp", "s" },
+	{ "epoch_time", "s" }, { "unix_time", "s" }, { "timestamp", "s" }, { "seconds", "s" },
 };
 
 static int no_unit(const char *name, int col, const char *header, int k,
@@ -249,11 +250,24 @@ no_unit(const char *name, int col, const char *header, int k, const struct col_h
 		    units_quantity_name(vocab[k].q), list, k == COL_GRADE ? ", rad, deg" : "",
 		    vocab[k].example);
 	if (hint != NULL)
-		return ev_err_set(err, "%s: column %d (%s) names no unit; write it as %s, or %s",
-		    name, col + 1, header, vocab[k].example, hint);
+		return ev_err_set(err, "%s: column %d (%s) names no unit; write it as %s%s%s",
+		    name, col + 1, header, vocab[k].example, hint[0] ? ", or " : "", hint);
 	return ev_err_set(err, "%s: column %d (%s) names no unit; write it as %s, or give "
 	    "the unit: %s=UNIT (one of: %s)", name, col + 1, header, vocab[k].example,
 	    vocab[k].key, list);
+}
+
+/*
+ * How the user gives the unit of kind k: NULL for KEY=UNIT; a reader without such
+ * options has a hint for the kinds a setting fills in ("set markov.speed_unit"),
+ * nothing ("") for the others.
+ */
+static const char *
+hint_for(const struct col_request *rq, int k)
+{
+	if (rq->hint == NULL)
+		return NULL;
+	return (rq->defaults_only & COL_BIT(k)) ? rq->hint : "";
 }
 
 /* The unit of column col of kind k: from its header, the command, or the default. */
@@ -267,7 +281,7 @@ pick_unit(const char *name, const struct ev_csv *c, int col, int k,
 	*u = NULL;
 	if (h->unit[0] != '\0') {
 		if (h->u == NULL)
-			return no_unit(name, col, c->header[col], k, h, rq->hint, err);
+			return no_unit(name, col, c->header[col], k, h, hint_for(rq, k), err);
 		if (given != NULL && !(rq->defaults_only & COL_BIT(k)) &&
 		    unit_for(k, given) != h->u &&
 		    (unit_for(k, given) == NULL || unit_for(k, given)->factor != h->u->factor))
@@ -283,7 +297,7 @@ pick_unit(const char *name, const struct ev_csv *c, int col, int k,
 	else if (vocab[k].defunit != NULL)
 		*u = unit_for(k, vocab[k].defunit);
 	if (*u == NULL)
-		return no_unit(name, col, c->header[col], k, h, rq->hint, err);
+		return no_unit(name, col, c->header[col], k, h, hint_for(rq, k), err);
 	return 0;
 }
 

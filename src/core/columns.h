@@ -41,7 +41,7 @@ enum col_kind {
 struct col_vocab {
 	const char *key;	/* "speed": also the KEY of KEY=UNIT options */
 	enum ev_quantity q;
-	const char *names[10];	/* recognised names, lower case, '_' for blanks */
+	const char *names[11];	/* recognised names, lower case, '_' for blanks */
 	const char *defunit;	/* unit when none is written; NULL: one must be */
 	const char *example;	/* "speed_kmh, v (km/h), Velocity [km/h]" */
 };

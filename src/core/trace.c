@@ -230,12 +230,13 @@ trace_parse(const char *text, size_t len, const char *path, const struct trace_o
 	int rc;
 
 	/* markov.speed_unit: the unit of a speed column whose header names none. */
-	if (o->speed_factor > 0) {
+	rq.defaults_only = COL_BIT(COL_SPEED);
+	if (o->speed_factor > 0)
 		rq.unit[COL_SPEED] = speed_unit_name(o->speed_factor);
-		rq.defaults_only = COL_BIT(COL_SPEED);
-	}
 	if (columns_read(text, len, path, &rq, &d, err) != 0)
 		return -1;
+	if (d.notes.n > 0)
+		snprintf(rep->notes, sizeof rep->notes, "%s", d.notes.s);
 	rc = trace_add_samples(path, d.v[COL_TIME], d.v[COL_SPEED], d.lineno, d.n, o, ts, rep,
 	    err);
 	col_data_free(&d);

@@ -23,6 +23,7 @@ struct trace_report {
 	size_t gaps_split;	/* gaps longer than max_gap: the trace was split there */
 	size_t spikes;		/* single-sample acceleration spikes replaced */
 	size_t resampled;	/* 1 if the time base was not whole seconds */
+	char notes[512];	/* the column reader's notes (columns.h), lines, may be cut */
 };
 
 /* A continuous piece at 1 Hz. */

@@ -46,6 +46,9 @@ out=$("$EVBENCH" -n -e 'run cycle semi.csv' 2>&1)
 contains "$out" "note: semi.csv: not used here, ignored: elevation_m (elevation)" "unused columns noted"
 contains "$out" "note: semi.csv: not recognised, ignored: Heater [kW]" "unknown columns noted"
 contains "$out" "distance_km 0.002 km" "decimal commas with ';': 3,6 km/h is 1 m/s, 2 m in all"
+out=$("$EVBENCH" -n -e 'markov build semi.csv' 2>&1)
+contains "$out" "note: semi.csv: not used here, ignored: elevation_m (elevation)" \
+    "markov build notes them too"
 
 # import: timestamps to seconds from the start; units through the vocabulary.
 printf 'timestamp,Velocity [kph],odd\n2024-03-01T08:00:00Z,36,1\n2024-03-01T08:00:02.5Z,72,2\n' > ts.csv
