@@ -148,6 +148,13 @@ course_load_run(struct session *s, const struct args *a)
 		free(c);
 		return sess_error(s, "%s", err.msg);
 	}
+	/* What the column reader ignored or filled in (columns.h). */
+	for (const char *p = c->notes; p != NULL && *p; ) {
+		size_t n = strcspn(p, "\n");
+
+		sess_info(s, "note: %.*s\n", (int)n, p);
+		p += n + (p[n] == '\n');
+	}
 	set_course(s, c);
 	return 0;
 }
@@ -197,11 +204,12 @@ static const struct cmd_entry course_sub[] = {
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = course_load_run,
 	  .summary = "read a course from a CSV or GPX file",
-	  .help = "A CSV with columns distance_m,elevation_m or a GPX track with <ele>\n"
-	    "elevations (distances by haversine). With lat_deg,lon_deg columns (or a GPX\n"
-	    "track) the road's curvature comes too: headings on the local tangent plane,\n"
-	    "each vertex's turn spread over its half-chords, smoothed by a Gaussian of\n"
-	    "course.curve_smooth; turn angles are kept exactly, radii below about 2.5\n"
+	  .help = "A CSV with a distance and an elevation column (distance_m,elevation_m,\n"
+	    "or any spelling of help files: x (km), Altitude [ft]) or a GPX track with\n"
+	    "<ele> elevations (distances by haversine). With lat_deg,lon_deg columns (or\n"
+	    "a GPX track) the road's curvature comes too: headings on the local tangent\n"
+	    "plane, each vertex's turn spread over its half-chords, smoothed by a Gaussian\n"
+	    "of course.curve_smooth; turn angles are kept exactly, radii below about 2.5\n"
 	    "sigma or a vertex's chords do not show, and such vertices are listed by\n"
 	    "course show. A CSV with columns type,length_m,radius_m (straight, left,\n"
 	    "right) is an OpenLAP-style segment table: a level road, exact curvature." },
@@ -220,7 +228,7 @@ static const struct cmd_entry course_sub[] = {
 	    "under-resolved corners, the corners and the tightest one with its corner\n"
 	    "speed (lean_max_deg, mu_tyre, lat_accel_max), speed caps and sectors; keeps\n"
 	    "the run course (x elev kappa radius v_corner) for plot course." },
-	{ NULL }
+	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_course_entry = {

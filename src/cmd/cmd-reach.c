@@ -74,7 +74,7 @@ cmd_reach_run(struct session *s, const struct args *a)
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	if (dte_session_conf(s, &c, &dopt) != 0 || dte_open_source(s, &sk) != 0)
 		return -1;
-	rc = dte_reach(&c, &sk, &o, seed, &sum, (volatile int *)s->interrupted, &err);
+	rc = dte_reach(&c, &sk, &o, seed, &sum, &err);
 	ev_vehicle_free(&c.veh);
 	if (rc != 0)
 		return sess_error(s, "%s", err.msg);
@@ -115,7 +115,7 @@ static const struct cmd_opt reach_opts[] = {
 	{ .key = "noise", .meta = "T", .type = OPT_NUMBER, .lo = 0, .hi = 50,
 	  .what = "a temperature forecast error sd in degC (default reach.noise_temp)" },
 	CMD_OPT_SEED,
-	{ NULL }
+	CMD_OPT_END
 };
 
 const struct cmd_entry cmd_reach_entry = {

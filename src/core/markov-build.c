@@ -24,15 +24,33 @@ const double markov_thesis_tpm[MARKOV_MODES][MARKOV_MODES] = {
 };
 
 
-/* Fills o with the build defaults (Sec. 6.2.2 and 6.2.4 values). */
+void
+markov_conf_init(struct markov_build_opts *bo, struct markov_gen_opts *go,
+    const struct ev_params *p)
+{
+	if (bo != NULL) {
+		bo->idle_speed = par(p, P_MARKOV_IDLE_SPEED);
+		bo->highway_speed = par(p, P_MARKOV_HIGHWAY_SPEED);
+		bo->max_accel = par(p, P_MARKOV_MAX_ACCEL);
+		bo->min_snippet = (int)par(p, P_MARKOV_MIN_SNIPPET);
+		bo->restarts = (int)par(p, P_MARKOV_RESTARTS);
+	}
+	if (go != NULL) {
+		go->city_frac = -1;
+		go->calm_frac = -1;
+		go->tol = par(p, P_MARKOV_TOL);
+		go->segment_s = par(p, P_MARKOV_SEGMENT);
+	}
+}
+
 void
 markov_build_opts_default(struct markov_build_opts *o)
 {
-	o->idle_speed = 1 / 3.6;
-	o->highway_speed = 65 / 3.6;
-	o->max_accel = 5;
-	o->min_snippet = 3;
-	o->restarts = 10;
+	struct ev_params p;
+
+	params_init(&p);
+	markov_conf_init(o, NULL, &p);
+	params_free(&p);
 }
 
 /* Labels each step by its fractional speed change (eq. 6.1, Table 6.1). */
@@ -112,17 +130,37 @@ markov_model_free(struct markov_model *m)
 
 /* ---- building ---- */
 
-static const struct markov_model *sort_model;
+/* A snippet's index with its sort key, so the comparison needs no outside state. */
+struct entry_key {
+	double v_entry;
+	size_t k;
+};
 
 static int
 by_entry(const void *a, const void *b)
 {
-	size_t i = *(const size_t *)a, j = *(const size_t *)b;
-	double x = sort_model->sn[i].v_entry, y = sort_model->sn[j].v_entry;
+	const struct entry_key *x = a, *y = b;
 
-	if (x != y)
-		return x < y ? -1 : 1;
-	return i < j ? -1 : i > j;
+	if (x->v_entry != y->v_entry)
+		return x->v_entry < y->v_entry ? -1 : 1;
+	return x->k < y->k ? -1 : x->k > y->k;
+}
+
+/* Sorts the n snippet indices in list by entry speed, ties by index. */
+static void
+sort_by_entry(const struct markov_model *m, size_t *list, size_t n)
+{
+	struct entry_key *key = xmalloc(n * sizeof *key);
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		key[i].v_entry = m->sn[list[i]].v_entry;
+		key[i].k = list[i];
+	}
+	qsort(key, n, sizeof *key, by_entry);
+	for (i = 0; i < n; i++)
+		list[i] = key[i].k;
+	free(key);
 }
 
 /* Snippet lists per mode, sorted by entry speed (ties by index: deterministic). */
@@ -142,11 +180,9 @@ markov_index_modes(struct markov_model *m)
 		m->by_mode[k] = xgrow(m->by_mode[k], &cap[k], m->nby[k] + 1, sizeof(size_t));
 		m->by_mode[k][m->nby[k]++] = i;
 	}
-	sort_model = m;
 	for (k = 0; k < MARKOV_MODES; k++)
 		if (m->nby[k] > 1)
-			qsort(m->by_mode[k], m->nby[k], sizeof(size_t), by_entry);
-	sort_model = NULL;
+			sort_by_entry(m, m->by_mode[k], m->nby[k]);
 }
 
 /* Row normalisation of eq. 6.2; rows without observations get the class marginal. */
