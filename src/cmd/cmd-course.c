@@ -206,10 +206,10 @@ static const struct cmd_entry course_sub[] = {
 	  .summary = "read a course from a CSV or GPX file",
 	  .help = "A CSV with a distance and an elevation column (distance_m,elevation_m,\n"
 	    "or any spelling of help files: x (km), Altitude [ft]) or a GPX track with\n"
-	    "<ele> elevations (distances by haversine). With lat_deg,lon_deg columns (or a GPX\n"
-	    "track) the road's curvature comes too: headings on the local tangent plane,\n"
-	    "each vertex's turn spread over its half-chords, smoothed by a Gaussian of\n"
-	    "course.curve_smooth; turn angles are kept exactly, radii below about 2.5\n"
+	    "<ele> elevations (distances by haversine). With lat_deg,lon_deg columns (or\n"
+	    "a GPX track) the road's curvature comes too: headings on the local tangent\n"
+	    "plane, each vertex's turn spread over its half-chords, smoothed by a Gaussian\n"
+	    "of course.curve_smooth; turn angles are kept exactly, radii below about 2.5\n"
 	    "sigma or a vertex's chords do not show, and such vertices are listed by\n"
 	    "course show. A CSV with columns type,length_m,radius_m (straight, left,\n"
 	    "right) is an OpenLAP-style segment table: a level road, exact curvature." },
