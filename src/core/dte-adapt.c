@@ -95,5 +95,5 @@ dte_adapt_study(const struct dte_conf *c, const struct dte_source_kind *sk,
 	ac.seed = seed;
 	ac.out = out;
 	ac.final = final;
-	return parallel_for((size_t)ao->reps, dte_threads(o->threads), adapt_task, &ac, err);
+	return pool_for((size_t)ao->reps, dte_threads(o->threads), adapt_task, &ac, err);
 }

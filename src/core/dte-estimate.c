@@ -106,7 +106,7 @@ dte_hist_build(struct dte_hist *h, const struct dte_trace *const *tr, int ntr,
 
 /* The sums of the past driving from the start of the history to s (m). */
 static void
-hist_at(const struct dte_hist *h, double s, struct cum *c)
+hist_at(const struct dte_hist *h, double s, struct dte_cum *c)
 {
 	double q = s / h->dx, f;
 	int k;
@@ -133,7 +133,7 @@ hist_at(const struct dte_hist *h, double s, struct cum *c)
 
 /* Sums from the start of the history to s metres into the discharge (s may be < 0). */
 static void
-past_at(struct evalctx *ec, struct window *w, double s, struct cum *c)
+past_at(struct dte_evalctx *ec, struct dte_window *w, double s, struct dte_cum *c)
 {
 	const struct dte_trace *tr = ec->tr;
 	size_t k;
@@ -174,10 +174,10 @@ past_at(struct evalctx *ec, struct window *w, double s, struct cum *c)
 
 /* The sums over the window [x_k - len, x_k] ending at trace point k. */
 static void
-window_sums(struct evalctx *ec, struct window *w, size_t k, struct cum *out)
+window_sums(struct dte_evalctx *ec, struct dte_window *w, size_t k, struct dte_cum *out)
 {
 	const struct dte_trace *tr = ec->tr;
-	struct cum a;
+	struct dte_cum a;
 
 	past_at(ec, w, tr->x[k] - w->len, &a);
 	out->e = ec->htot.e + tr->e0 - tr->eb[k] - a.e;
@@ -187,7 +187,7 @@ window_sums(struct evalctx *ec, struct window *w, size_t k, struct cum *out)
 }
 
 void
-dte_evalctx_init(struct evalctx *ec, const struct dte_hist *h, const struct dte_trace *tr,
+dte_evalctx_init(struct dte_evalctx *ec, const struct dte_hist *h, const struct dte_trace *tr,
     double wlong, double wshort)
 {
 	memset(ec, 0, sizeof *ec);
@@ -201,11 +201,11 @@ dte_evalctx_init(struct evalctx *ec, const struct dte_hist *h, const struct dte_
 }
 
 void
-dte_eval_point(struct evalctx *ec, size_t k, struct point *pt)
+dte_eval_point(struct dte_evalctx *ec, size_t k, struct dte_point *pt)
 {
 	const struct dte_trace *tr = ec->tr;
 	size_t f = tr->n - 1;
-	struct cum wl, w1, ws;
+	struct dte_cum wl, w1, ws;
 	double ft;
 
 	window_sums(ec, &ec->wl, k, &wl);
@@ -231,7 +231,7 @@ dte_eval_point(struct evalctx *ec, size_t k, struct point *pt)
 
 /* Eqs. 8.16-8.18 from the past and the (estimated) future. */
 void
-dte_xvars_of(const struct point *pt, double t_ref, const double *noise, struct dte_xvars *xv)
+dte_xvars_of(const struct dte_point *pt, double t_ref, const double *noise, struct dte_xvars *xv)
 {
 	double tf = pt->tf, idlef = pt->idlef, vf = pt->vf;
 
@@ -308,7 +308,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	    "degC", "1", "1" };
 	struct ev_series *s_rec[NREC];
 	struct ev_series *s_conf = NULL, *s_alo = NULL, *s_ahi = NULL;
-	struct evalctx ec;
+	struct dte_evalctx ec;
 	double xf = tr->x[tr->n - 1], next = 0, last_est[DTE_NEST], last_x = 0;
 	size_t k;
 	int j;
@@ -368,7 +368,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		}
 	}
 	for (k = 0; k < tr->n; k++) {
-		struct point pt;
+		struct dte_point pt;
 		struct dte_xvars xv, xv_true;
 		struct dte_view view;
 		double p[DTE_NEST], plo[DTE_NEST], phi[DTE_NEST], conf[DTE_NEST];

@@ -6,38 +6,38 @@
 
 /* ---- the estimators' view of a discharge (dte-estimate.c; training reads it too) */
 
-struct cum {
+struct dte_cum {
 	double e, t, idle, tint;
 };
 
 /* A window over the past that only moves forward (a cursor into the trace). */
-struct window {
+struct dte_window {
 	double len;
 	size_t cur;
 };
 
-struct evalctx {
+struct dte_evalctx {
 	const struct dte_hist *h;
 	const struct dte_trace *tr;
 	double hlen;		/* history length, m */
-	struct cum htot;	/* sums over the whole history */
-	struct window w1, wl, ws;
+	struct dte_cum htot;	/* sums over the whole history */
+	struct dte_window w1, wl, ws;
 };
 
 /* The state of the past and the future at trace point k. */
-struct point {
+struct dte_point {
 	double plong, p1, pshort;	/* J/m */
 	double tp, idlep, vp;		/* past window: degC, %, m/s */
 	double tf, idlef, vf;		/* future: degC, %, m/s */
 };
 
 /* The sums of the history, and windows of the given lengths (m), over trace tr. */
-void dte_evalctx_init(struct evalctx *ec, const struct dte_hist *h, const struct dte_trace *tr,
+void dte_evalctx_init(struct dte_evalctx *ec, const struct dte_hist *h, const struct dte_trace *tr,
     double wlong, double wshort);
 /* The state of the past and the future at trace point k. */
-void dte_eval_point(struct evalctx *ec, size_t k, struct point *pt);
+void dte_eval_point(struct dte_evalctx *ec, size_t k, struct dte_point *pt);
 /* Eqs. 8.16-8.18 from the past and the (estimated) future; noise may be NULL. */
-void dte_xvars_of(const struct point *pt, double t_ref, const double *noise,
+void dte_xvars_of(const struct dte_point *pt, double t_ref, const double *noise,
     struct dte_xvars *xv);
 #define DTE_YHAT_MIN 0.05	/* the adjustment factor is kept above this (eq. 8.5) */
 #define DTE_P_MIN 1e-3		/* J/m: a consumption estimate is kept above this */

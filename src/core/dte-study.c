@@ -222,7 +222,7 @@ dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 		size_t len = count - b < STUDY_BLOCK ? (size_t)(count - b) : STUDY_BLOCK;
 
 		sc.base = first + b;
-		rc = parallel_for(len, nt, study_task, &sc, err);
+		rc = pool_for(len, nt, study_task, &sc, err);
 		if (rc != 0 && sc.base > 0 && !ev_cancelled())
 			ev_err_prefix(err, "discharge %llu..", (unsigned long long)sc.base);
 		for (k = 0; k < len && rc == 0; k++)

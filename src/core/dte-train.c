@@ -94,14 +94,14 @@ int
 dte_samples(const struct dte_hist *h, const struct dte_opts *o, double window,
     double t_ref, const struct dte_trace *tr, double *x, double *y, double *soc)
 {
-	struct evalctx ec;
+	struct dte_evalctx ec;
 	size_t k = 0;
 	int lvl;
 
 	dte_evalctx_init(&ec, h, tr, window, o->short_window);
 	for (lvl = 0; lvl < DTE_SAMPLES; lvl++) {
 		double level = 100 - lvl, xf = tr->x[tr->n - 1], *row = x + lvl * DTE_NX;
-		struct point pt;
+		struct dte_point pt;
 		struct dte_xvars xv;
 
 		/* t_i: the first point at or below SOC_i (eq. 8.22). */
@@ -191,7 +191,7 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
 	tc.y = xmalloc(sizeof *tc.y * n);
 	tc.soc = xmalloc(sizeof *tc.soc * n);
-	rc = parallel_for((size_t)o->train_n, nt, train_task, &tc, err);
+	rc = pool_for((size_t)o->train_n, nt, train_task, &tc, err);
 	for (i = 0; i < nt; i++)
 		dte_trace_free(&tc.ws[i].tr);
 	free(tc.ws);

@@ -26,7 +26,7 @@ dte_threads(int threads)
 struct pool {
 	size_t n;
 	atomic_size_t next;
-	task_fn fn;
+	pool_task_fn fn;
 	void *ctx;
 	pthread_mutex_t mu;
 	int failed;
@@ -67,7 +67,7 @@ pool_run(void *arg)
 
 /* Runs fn for every index in [0, n) on nthreads workers; results go by index. */
 int
-parallel_for(size_t n, int nthreads, task_fn fn, void *ctx, struct ev_err *err)
+pool_for(size_t n, int nthreads, pool_task_fn fn, void *ctx, struct ev_err *err)
 {
 	struct pool p;
 	struct worker *w;

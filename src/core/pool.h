@@ -10,12 +10,12 @@
 
 #include "err.h"
 
-typedef int (*task_fn)(void *ctx, int worker, size_t index, struct ev_err *err);
+typedef int (*pool_task_fn)(void *ctx, int worker, size_t index, struct ev_err *err);
 
 /*
  * Runs fn for every index in [0, n) on nthreads workers; stops early (returning
  * "interrupted") once ev_cancelled(). Returns 0, or -1 with err set.
  */
-int parallel_for(size_t n, int nthreads, task_fn fn, void *ctx, struct ev_err *err);
+int pool_for(size_t n, int nthreads, pool_task_fn fn, void *ctx, struct ev_err *err);
 
 #endif

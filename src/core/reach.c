@@ -142,7 +142,7 @@ dte_reach(const struct dte_conf *c, const struct dte_source_kind *sk,
 	rc.seed = seed;
 	rc.dist = xcalloc(o->n, sizeof *rc.dist);
 	rc.infeasible = xcalloc(o->n, sizeof *rc.infeasible);
-	rc2 = parallel_for(o->n, dte_threads(o->threads), reach_task, &rc, err);
+	rc2 = pool_for(o->n, dte_threads(o->threads), reach_task, &rc, err);
 	if (rc2 != 0) {
 		free(rc.dist);
 		free(rc.infeasible);

@@ -150,17 +150,17 @@ test_cancel(void)
 	ev_cancel_reset();
 	ok(!ev_cancelled(), "cancel: clear again after the reset");
 	atomic_init(&ran, 0);
-	ok(parallel_for(1000, 1, count_task, &ran, &err) == -1 &&
+	ok(pool_for(1000, 1, count_task, &ran, &err) == -1 &&
 	    strcmp(err.msg, "interrupted") == 0, "cancel: the pool stops with \"interrupted\"");
 	ok(atomic_load(&ran) == 4, "cancel: one worker runs no task after the request (%d ran)",
 	    atomic_load(&ran));
 	ev_cancel_reset();
 	atomic_init(&ran, 0);
-	ok(parallel_for(1000, 2, count_task, &ran, &err) == -1 && atomic_load(&ran) < 1000,
+	ok(pool_for(1000, 2, count_task, &ran, &err) == -1 && atomic_load(&ran) < 1000,
 	    "cancel: two workers stop early too (%d of 1000 ran)", atomic_load(&ran));
 	ev_cancel_reset();
 	atomic_init(&ran, 0);
-	ok(parallel_for(3, 2, count_task, &ran, &err) == 0 && atomic_load(&ran) == 3,
+	ok(pool_for(3, 2, count_task, &ran, &err) == 0 && atomic_load(&ran) == 3,
 	    "cancel: an uncancelled loop runs every task");
 }
 
