@@ -38,7 +38,7 @@ const struct cmd_opt dte_adapt_opts[] = {
 	  .what = "start the adaptive regression from the offline model or from nothing",
 	  .complete = "offline|nothing" },
 	CMD_OPT_SEED,
-	{ NULL }
+	CMD_OPT_END
 };
 
 int
@@ -341,7 +341,7 @@ const struct cmd_opt dte_score_opts[] = {
 	DTE_OPT_TEMPS, CMD_OPT_SEED,
 	{ .key = "out", .meta = "FILE", .type = OPT_WORD,
 	  .what = "the table as FILE.csv or FILE.json" },
-	{ NULL }
+	CMD_OPT_END
 };
 
 int

@@ -28,6 +28,12 @@ void dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t 
  * and the speed source's data (the Markov model's text, or the cycle mix).
  */
 uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
+/*
+ * Every setting that changes a discharge's numbers, "NAME VALUE" lines (vehicle,
+ * road incl. gravity, battery, aux, braking, dte evaluation, dt, integrator, and
+ * the motor map's contents), for shards and models. Caller frees.
+ */
+char *dte_session_settings(struct session *s);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /*
  * Issue 20 (cmd-dte-score.c): restarts the model's adaptive regression from the

@@ -30,7 +30,7 @@ contains "$(cat err.txt)" "unrecognized option '--bogus'" "an unknown long optio
 "$EVBENCH" -x > /dev/null 2> err.txt; same $? 2 "an unknown short option: exit 2"
 "$EVBENCH" -n -e > /dev/null 2> err.txt; same $? 2 "-e without commands: exit 2"
 contains "$(cat err.txt)" "requires an argument" "-e without commands says so"
-same "$("$EVBENCH" --dump-man=bogus 2>&1)" "evbench: --dump-man takes commands or params" "--dump-man=WHAT checked"
+same "$("$EVBENCH" --dump-man=bogus 2>&1)" "evbench: --dump-man takes commands, params or columns" "--dump-man=WHAT checked"
 
 # The user's presets and cycles ($XDG_DATA_HOME/evbench), listed with their folder.
 u="$XDG_DATA_HOME/evbench"
@@ -55,13 +55,16 @@ rm -r "$u"
 # Which shipped data: the build tree's program finds the source tree's data/ through
 # src/evbench-datadir beside it; a copy elsewhere (as installed) never does.
 if [ -z "${VALGRIND:-}" ]; then
-	same "$(env -u EVBENCH_DATADIR "$EVBENCH" -nq -e 'vehicle list' | grep '^ttzero2011 ' | awk '{ print $2 }')" \
-	    "$srcdir/data/vehicles" "the build tree's program reads the source tree's data/"
+	srcdata=$(cd "$srcdir/data" && pwd -P)
+	dir=$(env -u EVBENCH_DATADIR "$EVBENCH" -nq -e 'vehicle list' | awk '$1 == "ttzero2011" { print $2 }')
+	same "$(cd "$dir" 2> /dev/null && pwd -P)" "$srcdata/vehicles" \
+	    "the build tree's program reads the source tree's data/"
 	mkdir -p copy && cp "$builddir/src/evbench" copy/
 	out=$(env -u EVBENCH_DATADIR copy/evbench -nq -e 'vehicle list' 2>&1)
-	case $out in *"$srcdir"*) false ;; *) true ;; esac
+	dir=$(echo "$out" | awk '$1 == "ttzero2011" { print $2 }')
+	[ -z "$dir" ] || [ "$(cd "$dir" && pwd -P)" != "$srcdata/vehicles" ]
 	ok "a copy outside the build tree does not read it (it reads the installed data)"
-	! grep -qF "$builddir" copy/evbench && ! grep -qF "$srcdir" copy/evbench
+	! grep -qF "$builddir" copy/evbench && ! grep -qF "$(cat "$builddir/src/evbench-datadir")" copy/evbench
 	ok "no build or source path is compiled into the program"
 else
 	skip "which data folder the program finds" "under valgrind /proc/self/exe is valgrind"
