@@ -29,7 +29,7 @@ UNIT_TESTS =
 CORE_LDADD = src/core/libevcore.a -lm
 CMD_LDADD = src/cmd/libevcmd.a src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
-EXTRA_DIST = README.md COPYING scripts tests/scripts tests/e2e tests/bin \
+EXTRA_DIST = README.md HACKING.md COPYING scripts tests/scripts tests/e2e tests/bin \
 	tests/bad-input tests/security man/evbench.1 docs
 CLEANFILES =
 

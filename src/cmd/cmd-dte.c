@@ -10,6 +10,16 @@
 #include "frontend.h"
 #include "dte-session.h"
 
+/* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
+static double
+result_or_nan(const struct ev_run *run, const char *name)
+{
+	const struct ev_scalar *x = run_get(run, name);
+
+	return x != NULL ? x->v : NAN;
+}
+
+
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
     "beta_speed" };
 static const char *const coef_unit[DTE_NX] = { "", "1/degC", "1/%", "1/(km/h)" };
@@ -207,6 +217,10 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		run_free(run);
 		return sess_error(s, "dte train: %s", err.msg);
 	}
+	if (dte_session_adapt_reset(s) != 0) {
+		run_free(run);
+		return -1;
+	}
 	model_results(run, &st->model);
 	if (seeds > 1 && seed_study(s, &c, &sk, &o, seed, seeds, run) != 0) {
 		run_free(run);
@@ -216,7 +230,7 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		sess_out(s, "trained on %d discharges at %g..%g degC (seed %llu, %s source), "
 		    "history %.0f km at %g degC, %.1f Wh/km\n", o.train_n, o.train_lo, o.train_hi,
 		    (unsigned long long)seed, sk.name, o.window / 1e3, o.hist_temp,
-		    run_get(run, "history_wh_per_km")->v);
+		    result_or_nan(run, "history_wh_per_km"));
 		print_model(s, &st->model);
 		if (seeds > 1)
 			print_seed_stats(s, run, seed, seeds);
@@ -225,8 +239,8 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 }
 
 /* dte run and dte study train with the defaults first when there is no model. */
-static int
-ensure_model(struct session *s)
+int
+dte_ensure_model(struct session *s)
 {
 	struct dte_state *st = dte_state_get(s);
 
@@ -274,7 +288,7 @@ dte_run_run(struct session *s, const struct args *a)
 	char name[64];
 
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
-	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)
 		return -1;
 	st = dte_state_get(s);
@@ -359,17 +373,17 @@ print_study(struct session *s, struct ev_run *run)
 		snprintf(n4, sizeof n4, "keyon_abs_err_sd_%s_km", dte_est_name[j]);
 		snprintf(n5, sizeof n5, "strand_share_%s", dte_est_name[j]);
 		sess_out(s, "%-9s %12.2f %12.2f %12.2f %12.2f %8.1f%%\n", dte_est_name[j],
-		    run_get(run, n1)->v, run_get(run, n2)->v, run_get(run, n3)->v,
-		    run_get(run, n4)->v, 100 * run_get(run, n5)->v);
+		    result_or_nan(run, n1), result_or_nan(run, n2), result_or_nan(run, n3),
+		    result_or_nan(run, n4), 100 * result_or_nan(run, n5));
 	}
 	sess_out(s, "regression better in %.1f %% of discharges; paired t-test on |key-on "
 	    "error| p = %.3g; mean reduction (9.3) %.1f %%\n",
-	    100 * run_get(run, "regr_better_frac")->v, run_get(run, "paired_t_p")->v,
-	    run_get(run, "reduction_mean_pct")->v);
+	    100 * result_or_nan(run, "regr_better_frac"), result_or_nan(run, "paired_t_p"),
+	    result_or_nan(run, "reduction_mean_pct"));
 	if (run_get(run, "reduction_median_pct"))
 		sess_out(s, "median reduction %.1f %%; reduction of the mean |key-on error| %.1f %%\n",
-		    run_get(run, "reduction_median_pct")->v,
-		    run_get(run, "reduction_of_means_pct")->v);
+		    result_or_nan(run, "reduction_median_pct"),
+		    result_or_nan(run, "reduction_of_means_pct"));
 	sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr", "p(differ)");
 	for (v = 0; v < 3; v++) {
 		char nb[64], nr[64], np[64];
@@ -385,7 +399,7 @@ print_study(struct session *s, struct ev_run *run)
 			sess_out(s, "  %-21s %10.4g %10.4g %12.3g\n", lab[v], b->v, r->v, pp->v);
 	}
 	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
-	    100 * run_get(run, "coverage80")->v, 100 * run_get(run, "coverage95")->v);
+	    100 * result_or_nan(run, "coverage80"), 100 * result_or_nan(run, "coverage95"));
 }
 
 /* Parses shard=I/K: 0 <= I < K <= n. */
@@ -442,7 +456,7 @@ dte_study_run(struct session *s, const struct args *a)
 		return out[0] ? -1 : sess_error(s, "out=: expected a file name");
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	t0 = now_s();
-	if (ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
+	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)
 		return -1;
 	if (t != NULL) {
@@ -453,6 +467,8 @@ dte_study_run(struct session *s, const struct args *a)
 	if (shard) {
 		struct dte_shard_hdr h;
 		uint64_t first, count;
+		char *settings;
+		int rc;
 
 		memset(&h, 0, sizeof h);
 		h.n = n;
@@ -464,8 +480,11 @@ dte_study_run(struct session *s, const struct args *a)
 		h.h_params = dte_session_params_hash(s, &o);
 		h.h_model = dte_model_hash(DTE_HASH_INIT, &st->model);
 		h.h_source = dte_source_hash(s, &sk);
+		h.settings = settings = dte_session_settings(s);
 		dte_shard_range(n, sk_n, si, &first, &count);
-		if (dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &err) != 0)
+		rc = dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &err);
+		free(settings);
+		if (rc != 0)
 			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
 			    (unsigned long long)sk_n, err.msg);
 		run = run_new("dteshard", sess_title(s));
@@ -629,6 +648,8 @@ dte_load_run(struct session *s, const struct args *a)
 
 	if (dte_model_load(&st->model, a->pos[0], &err) != 0)
 		return sess_error(s, "%s", err.msg);
+	if (dte_session_adapt_reset(s) != 0)
+		return -1;
 	if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
 		sess_info(s, "the model's long-term window is %g km (dte.long_window %g km "
 		    "is used only when training)\n", st->model.window / 1e3,
@@ -727,6 +748,35 @@ static const struct cmd_entry dte_sub[] = {
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_load_run,
 	  .summary = "read a model written by dte save" },
+	/* issue 20 (cmd-dte-score.c) */
+	{ .name = "score", .usage = "[N]", .minargs = 0, .maxargs = 1, .opts = dte_score_opts,
+	  .flags = CMD_AS, .run = dte_score_run,
+	  .summary = "rank every estimator on the same N seeded discharges (default 200)",
+	  .help = "The discharges of dte study N with the same seed, each scored for every\n"
+	    "estimator of the table (paired): key-on error (mean, |mean|, sd), mean absolute\n"
+	    "error over the start, middle and end thirds of the distance (Sec. 9.1), the\n"
+	    "worst overestimate in the last 20 km (mean over discharges, and the largest:\n"
+	    "stranding risk), jitter (how far the displayed estimate moves beyond the\n"
+	    "distance driven, m per km), key-on coverage of the 80 % interval where an\n"
+	    "estimator has one (regr, adapt), and a rank by the mean of its ranks over\n"
+	    "|key-on|, the three MAEs, worst end and jitter. Results <column>_<estimator>;\n"
+	    "one series per column over the estimators (plot score); out=FILE.csv or\n"
+	    "FILE.json writes the table. Identical for any thread count." },
+	{ .name = "adapt", .usage = "[N]", .minargs = 0, .maxargs = 1, .opts = dte_adapt_opts,
+	  .flags = CMD_AS, .run = dte_adapt_run,
+	  .summary = "offline vs adaptive regression as a different driver drives N discharges",
+	  .help = "A driver unlike the training data (temps=LO:HI: another season;\n"
+	    "mass=M: a heavier vehicle; aggressive: aggressive driving throughout) drives N\n"
+	    "discharges in a row (default 20). Before each, the offline regression and the\n"
+	    "adaptive one (recursive least squares, forgetting factor dte.rls_lambda,\n"
+	    "started from the offline model or from=nothing) are scored on it; after it,\n"
+	    "the adaptive one learns the discharge's 100 samples (one per 1 % SOC, known\n"
+	    "once the discharge has ended). Mean over reps=R replications (default 20):\n"
+	    "series discharge, keyon_abs_offline, keyon_abs_adapt, mae_offline, mae_adapt,\n"
+	    "confidence (plot adapt). The confidence is the SOC-weighted recent share of\n"
+	    "its forecasts of the future consumption within dte.rls_tol. Afterwards the\n"
+	    "session's adaptive estimator is replication 1's. The long-term average stays\n"
+	    "the model's history: the study isolates what the coefficients learn." },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = dte_show_run,
 	  .summary = "print the trained model's coefficient table" },
 	CMD_SUB_END

@@ -1,4 +1,4 @@
-/* reach: the probability of arriving DIST away with X % left (issue 20). */
+/* reach: the probability of arriving DIST away with X % left. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,7 +115,7 @@ static const struct cmd_opt reach_opts[] = {
 	{ .key = "noise", .meta = "T", .type = OPT_NUMBER, .lo = 0, .hi = 50,
 	  .what = "a temperature forecast error sd in degC (default reach.noise_temp)" },
 	CMD_OPT_SEED,
-	{ NULL }
+	CMD_OPT_END
 };
 
 const struct cmd_entry cmd_reach_entry = {

@@ -70,10 +70,14 @@ struct ps_recipe {
 	    struct ev_err *err);
 };
 
-/* Recipes of issue 20 (plotscript-dtex.c): vstar, reach, score. */
+/* Recipes of the DTE extensions (plotscript-dtex.c): vstar, reach, score. */
 int ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
 int ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err);
+int ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err);
+int ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
 
 extern const struct ps_recipe ps_recipes[];
