@@ -64,8 +64,13 @@ if [ -z "${VALGRIND:-}" ]; then
 	dir=$(echo "$out" | awk '$1 == "ttzero2011" { print $2 }')
 	[ -z "$dir" ] || [ "$(cd "$dir" && pwd -P)" != "$srcdata/vehicles" ]
 	ok "a copy outside the build tree does not read it (it reads the installed data)"
-	! grep -qF "$builddir" copy/evbench && ! grep -qF "$(cat "$builddir/src/evbench-datadir")" copy/evbench
-	ok "no build or source path is compiled into the program"
+	if grep -q '\.gcda' copy/evbench; then
+		# gcc's -fprofile-arcs writes each object's absolute .gcda path into the program.
+		skip "no build or source path is compiled into the program" "a coverage build holds its .gcda paths"
+	else
+		! grep -qF "$builddir" copy/evbench && ! grep -qF "$(cat "$builddir/src/evbench-datadir")" copy/evbench
+		ok "no build or source path is compiled into the program"
+	fi
 else
 	skip "which data folder the program finds" "under valgrind /proc/self/exe is valgrind"
 fi
