@@ -24,6 +24,29 @@ key_allowed(const char *allowed, const char *key)
 	return 0;
 }
 
+/*
+ * Stores KEY=VALUE (argv[*i], split at eq) as the next option; "temp=5 degC" is
+ * taken as "temp=5degC" (a unit word after a bare number joins it, *i moves on).
+ */
+static int
+take_option(struct session *s, struct args *a, int argc, char **argv, int *i, char *eq)
+{
+	if (a->nkv == ARGS_MAX)
+		return sess_error(s, "too many options");
+	a->key[a->nkv] = argv[*i];
+	a->val[a->nkv] = eq + 1;
+	if (*i + 1 < argc && units_find(argv[*i + 1]) != NULL &&
+	    units_parse_number(eq + 1, &(double){0}, NULL) == 0 &&
+	    strlen(eq + 1) + strlen(argv[*i + 1]) < sizeof a->joined[0]) {
+		size_t n1 = strlen(eq + 1);
+
+		memcpy(a->joined[a->nkv], eq + 1, n1);
+		strcpy(a->joined[a->nkv] + n1, argv[++*i]);
+		a->val[a->nkv] = a->joined[a->nkv];
+	}
+	return 0;
+}
+
 int
 args_parse(struct session *s, int argc, char **argv, const char *allowed,
     struct args *a)
@@ -52,20 +75,8 @@ args_parse(struct session *s, int argc, char **argv, const char *allowed,
 				*eq = '=';
 				return -1;
 			}
-			if (a->nkv == ARGS_MAX)
-				return sess_error(s, "too many options");
-			a->key[a->nkv] = argv[i];
-			a->val[a->nkv] = eq + 1;
-			/* "temp=5 degC" as "temp=5degC": a unit word after a bare number. */
-			if (i + 1 < argc && units_find(argv[i + 1]) != NULL &&
-			    units_parse_number(eq + 1, &(double){0}, NULL) == 0 &&
-			    strlen(eq + 1) + strlen(argv[i + 1]) < sizeof a->joined[0]) {
-				size_t n1 = strlen(eq + 1);
-
-				memcpy(a->joined[a->nkv], eq + 1, n1);
-				strcpy(a->joined[a->nkv] + n1, argv[++i]);
-				a->val[a->nkv] = a->joined[a->nkv];
-			}
+			if (take_option(s, a, argc, argv, &i, eq) != 0)
+				return -1;
 			a->nkv++;
 			continue;
 		}
@@ -256,20 +267,8 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 				*eq = '=';
 				return -1;
 			}
-			if (a->nkv == ARGS_MAX)
-				return sess_error(s, "too many options");
-			a->key[a->nkv] = argv[i];
-			a->val[a->nkv] = eq + 1;
-			/* "temp=5 degC" as "temp=5degC": a unit word after a bare number. */
-			if (i + 1 < argc && units_find(argv[i + 1]) != NULL &&
-			    units_parse_number(eq + 1, &(double){0}, NULL) == 0 &&
-			    strlen(eq + 1) + strlen(argv[i + 1]) < sizeof a->joined[0]) {
-				size_t n1 = strlen(eq + 1);
-
-				memcpy(a->joined[a->nkv], eq + 1, n1);
-				strcpy(a->joined[a->nkv] + n1, argv[++i]);
-				a->val[a->nkv] = a->joined[a->nkv];
-			}
+			if (take_option(s, a, argc, argv, &i, eq) != 0)
+				return -1;
 			/* Parsed in order, so the last of a repeated key wins. */
 			if (opt_value(s, &e->opts[k], a->val[a->nkv], &a->opt[k]) != 0)
 				return -1;
