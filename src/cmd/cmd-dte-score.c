@@ -162,6 +162,7 @@ dte_adapt_run(struct session *s, const struct args *a)
 	st->model.adapt = final;
 	sess_info(s, "the adaptive estimator now holds replication 1's regression after %d "
 	    "discharges (dte run, dte score and dte live use it)\n", ao.n);
+	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }
 
@@ -451,5 +452,6 @@ dte_score_run(struct session *s, const struct args *a)
 		return -1;
 	}
 	free(sa);
+	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }

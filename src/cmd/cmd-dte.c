@@ -200,6 +200,7 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 	struct ev_run *run;
 	struct ev_err err;
 	uint64_t seed;
+	char *settings;
 
 	dte_session_seed(s, seedopt, &seed);
 	if (dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
@@ -217,6 +218,9 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		run_free(run);
 		return sess_error(s, "dte train: %s", err.msg);
 	}
+	settings = dte_session_settings(s);
+	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
+	free(settings);
 	if (dte_session_adapt_reset(s) != 0) {
 		run_free(run);
 		return -1;
@@ -341,6 +345,7 @@ dte_run_run(struct session *s, const struct args *a)
 			    rg->v[0], lo->v[0], hi->v[0]);
 	}
 	dte_trace_free(&tr);
+	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }
 
@@ -488,7 +493,7 @@ dte_study_run(struct session *s, const struct args *a)
 			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
 			    (unsigned long long)sk_n, err.msg);
 		run = run_new("dteshard", sess_title(s));
-		run_set(run, "discharges", (double)count, "");
+			run_set(run, "discharges", (double)count, "");
 		run_set(run, "first", (double)first, "");
 		run_set(run, "shard", (double)si, "");
 		run_set(run, "shards", (double)sk_n, "");
@@ -499,6 +504,7 @@ dte_study_run(struct session *s, const struct args *a)
 		    (unsigned long long)(first + count - 1), (unsigned long long)count, n,
 		    (unsigned long long)seed, sk.name, out);
 		sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+		dte_model_vehicle_note(s, NULL, run);
 		return sess_put_run(s, run, a->as);
 	}
 	run = run_new("dtestudy", sess_title(s));
@@ -516,6 +522,7 @@ dte_study_run(struct session *s, const struct args *a)
 		sess_info(s, "per-discharge series kept for the first %zu discharges "
 		    "(dte.series_cap)\n", o.series_cap);
 	sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }
 
@@ -648,6 +655,7 @@ dte_load_run(struct session *s, const struct args *a)
 
 	if (dte_model_load(&st->model, a->pos[0], &err) != 0)
 		return sess_error(s, "%s", err.msg);
+	dte_model_vehicle_note(s, a->pos[0], NULL);
 	if (dte_session_adapt_reset(s) != 0)
 		return -1;
 	if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
@@ -744,10 +752,20 @@ static const struct cmd_entry dte_sub[] = {
 	  .summary = "DTE error versus power error, eq. 7.15, as a series" },
 	{ .name = "save", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_save_run,
-	  .summary = "write the trained model as exact text" },
+	  .summary = "write the trained model as exact text",
+	  .help = "The file also records the vehicle the model was trained for: its name,\n"
+	    "every setting that changes a discharge's numbers (param lines, as in shards)\n"
+	    "and their fingerprint (vehicle_hash).\n" },
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_load_run,
-	  .summary = "read a model written by dte save" },
+	  .summary = "read a model written by dte save",
+	  .help = "Warns when the model was trained for other settings than the session's,\n"
+	    "naming each (trained vs now), and \"trained vehicle unknown\" for a file\n"
+	    "without the vehicle record; an edited record is refused. dte run, study,\n"
+	    "score and adapt repeat the warning and set the result model_vehicle_match:\n"
+	    "  1   trained for these settings\n"
+	    "  0   trained for other settings\n"
+	    "  -1  not known (an older model file)\n" },
 	/* issue 20 (cmd-dte-score.c) */
 	{ .name = "score", .usage = "[N]", .minargs = 0, .maxargs = 1, .opts = dte_score_opts,
 	  .flags = CMD_AS, .run = dte_score_run,

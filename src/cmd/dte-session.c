@@ -278,6 +278,47 @@ dte_session_settings(struct session *s)
 	return b.s ? b.s : xstrdup("");
 }
 
+int
+dte_model_vehicle(struct session *s, char **why)
+{
+	const struct dte_model *m = &dte_state_get(s)->model;
+	struct ev_strbuf d = { 0 };
+	char *now;
+	int nd;
+
+	*why = NULL;
+	if (m->settings == NULL)
+		return -1;
+	now = dte_session_settings(s);
+	nd = dte_settings_diff(m->settings, now, &d);
+	free(now);
+	if (nd == 0) {
+		sb_free(&d);
+		return 1;
+	}
+	*why = d.s;
+	return 0;
+}
+
+int
+dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run)
+{
+	const struct dte_model *m = &dte_state_get(s)->model;
+	char *why;
+	int match = dte_model_vehicle(s, &why);
+
+	if (match < 0)
+		sess_out(s, "warning: %s%strained vehicle unknown (the model file has no vehicle "
+		    "record)\n", file ? file : "", file ? ": " : "");
+	else if (match == 0)
+		sess_out(s, "warning: %s was trained for vehicle %s with other settings "
+		    "(trained vs now): %s\n", file ? file : "the DTE model", m->vehicle, why);
+	free(why);
+	if (run != NULL)
+		run_set(run, "model_vehicle_match", match, "");
+	return match;
+}
+
 uint64_t
 dte_session_params_hash(struct session *s, const struct dte_opts *o)
 {

@@ -34,6 +34,19 @@ uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
  * the motor map's contents), for shards and models. Caller frees.
  */
 char *dte_session_settings(struct session *s);
+/*
+ * The model's vehicle record against the session: 1 trained for these settings,
+ * 0 for other ones (*why: "NAME (TRAINED vs NOW), ...", caller frees), -1 unknown
+ * (a model file without the record).
+ */
+int dte_model_vehicle(struct session *s, char **why);
+/*
+ * Says in the output when the model was trained for another vehicle or an unknown
+ * one (file: the model file, or NULL after a command's own output) and sets the
+ * result model_vehicle_match (1, 0 or -1 as above) in run (may be NULL), for
+ * scripts to test. Every command that uses the model calls it last.
+ */
+int dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /*
  * Issue 20 (cmd-dte-score.c): restarts the model's adaptive regression from the

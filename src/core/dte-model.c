@@ -22,9 +22,45 @@ put_vec(struct ev_strbuf *b, const char *key, const double *v, int n)
 	sb_printf(b, "\n");
 }
 
-/* The model file's text (also what dte_model_hash fingerprints). */
+/* The fingerprint of a vehicle record: its name (as written) and settings. */
+static uint64_t
+vehicle_hash(const char *name, const char *settings, size_t n)
+{
+	return dte_hash(dte_hash(DTE_HASH_INIT, name, strlen(name) + 1), settings, n);
+}
+
+/*
+ * The vehicle record: "vehicle NAME", one "param NAME VALUE" per setting and
+ * "vehicle_hash HEX", the FNV-1a of the name and the settings, so an edited record is
+ * refused rather than believed. A model without a record writes none.
+ */
 static void
-model_text(const struct dte_model *m, struct ev_strbuf *b)
+vehicle_text(const struct dte_model *m, struct ev_strbuf *b)
+{
+	const char *p, *e;
+	char *name;
+
+	if (m->vehicle == NULL || m->settings == NULL)
+		return;
+	name = ev_escape_ctrl(m->vehicle, 0);
+
+	/* A name from a file name may hold a newline: escaped, it stays one line. */
+	sb_printf(b, "vehicle %s\n", name ? name : m->vehicle);
+	for (p = m->settings; *p; p = *e ? e + 1 : e) {
+		e = p + strcspn(p, "\n");
+		sb_printf(b, "param %.*s\n", (int)(e - p), p);
+	}
+	sb_printf(b, "vehicle_hash %016llx\n", (unsigned long long)vehicle_hash(name ?
+	    name : m->vehicle, m->settings, strlen(m->settings)));
+	free(name);
+}
+
+/*
+ * The model file's text; without the vehicle record it is what dte_model_hash
+ * fingerprints (the numbers, not the name they were trained for).
+ */
+static void
+model_text(const struct dte_model *m, struct ev_strbuf *b, int with_vehicle)
 {
 	const struct ols_fit *f = &m->fit;
 	double r[OLS_MAXP * OLS_MAXP], sc[12];
@@ -55,6 +91,8 @@ model_text(const struct dte_model *m, struct ev_strbuf *b)
 	for (i = 0; i < m->hist.n; i++)
 		sb_printf(b, "%.17g %.17g %.17g %.17g\n", m->hist.e[i], m->hist.t[i],
 		    m->hist.idle[i], m->hist.tint[i]);
+	if (with_vehicle)
+		vehicle_text(m, b);
 	sb_printf(b, "end\n");
 }
 
@@ -66,7 +104,7 @@ dte_model_save(const struct dte_model *m, const char *path, struct ev_err *err)
 
 	if (!m->trained)
 		return ev_err_set(err, "no trained model to save (dte train)");
-	model_text(m, &b);
+	model_text(m, &b, 1);
 	rc = ev_write_atomic(path, b.s, b.n, err);
 	sb_free(&b);
 	return rc;
@@ -80,7 +118,7 @@ dte_model_hash(uint64_t h, const struct dte_model *m)
 	if (!m->trained)
 		return h;
 	/* The exact text a save writes: a loaded model hashes like the one trained. */
-	model_text(m, &b);
+	model_text(m, &b, 0);
 	h = dte_hash(h, b.s, b.n);
 	sb_free(&b);
 	/* The adaptive regression as it stands (dte adapt changes it, not the file). */
@@ -117,9 +155,11 @@ int
 dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 {
 	struct dte_model nm;
+	struct ev_strbuf set = { 0 };
 	char *text, *line, *next, *p;
 	size_t len;
-	int lineno = 0, hrow = -1, seen = 0, i, j, rc = -1;
+	int lineno = 0, hrow = -1, seen = 0, i, j, rc = -1, have_vhash = 0;
+	unsigned long long vhash = 0;
 	double r[OLS_MAXP * OLS_MAXP], sc[12], np = 0, nn = 0;
 
 	if ((text = ev_read_file(path, &len, 64u << 20, err)) == NULL)
@@ -210,6 +250,22 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 			}
 		} else if (strcmp(key, "end") == 0)
 			ok = hrow == nm.hist.n && hrow > 0;
+		else if (strcmp(key, "vehicle") == 0 && nm.vehicle == NULL) {
+			ok = p[0] == ' ' && p[1] != '\0';
+			if (ok)
+				nm.vehicle = xstrdup(p + 1);
+		} else if (strcmp(key, "param") == 0) {
+			/* "param NAME VALUE": a name, one space, the value (may be empty). */
+			ok = p[0] == ' ' && p[1] != ' ' && strchr(p + 1, ' ') != NULL;
+			if (ok)
+				sb_printf(&set, "%s\n", p + 1);
+		} else if (strcmp(key, "vehicle_hash") == 0 && !have_vhash) {
+			char *end;
+
+			errno = 0;
+			vhash = strtoull(p, &end, 16);
+			ok = have_vhash = end != p && *end == '\0' && errno == 0;
+		}
 		if (!ok) {
 			char shown[41];
 			int k;
@@ -230,6 +286,19 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 		    "end lines)", path);
 		goto out;
 	}
+	if ((nm.vehicle || set.s || have_vhash) && !(nm.vehicle && set.s && have_vhash)) {
+		ev_err_set(err, "%s: incomplete vehicle record (expected vehicle, param and "
+		    "vehicle_hash lines, or none of them)", path);
+		goto out;
+	}
+	if (have_vhash && vehicle_hash(nm.vehicle, set.s, set.n) != vhash) {
+		ev_err_set(err, "%s: the vehicle record does not match its vehicle_hash (edited "
+		    "by hand?); delete the vehicle, param and vehicle_hash lines to load the "
+		    "model with its vehicle unknown", path);
+		goto out;
+	}
+	nm.settings = set.s;
+	set.s = NULL;
 	nm.fit.n = (int)nn;
 	nm.fit.p = DTE_NX;
 	nm.fit.df = nm.fit.n - nm.fit.p;
@@ -240,6 +309,9 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 	rc = 0;
 out:
 	dte_hist_free(&nm.hist);
+	free(nm.vehicle);
+	free(nm.settings);
+	sb_free(&set);
 	free(text);
 	return rc;
 }

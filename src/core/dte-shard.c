@@ -535,9 +535,8 @@ diff_one(struct ev_strbuf *b, int *nd, const char *name, size_t nl, const char *
 	(*nd)++;
 }
 
-/* Appends to b each setting that differs between a and b0, "NAME (A vs B0)". */
-static int
-settings_diff(const char *a, const char *b0, struct ev_strbuf *b)
+int
+dte_settings_diff(const char *a, const char *b0, struct ev_strbuf *b)
 {
 	const char *p;
 	int nd = 0;
@@ -585,7 +584,7 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 		if (rc == 0 && i == 0)
 			set0 = xstrdup(s.settings.s ? s.settings.s : "");
 		if (rc == 0 && i > 0 &&
-		    settings_diff(s.settings.s ? s.settings.s : "", set0, &d) > 0) {
+		    dte_settings_diff(s.settings.s ? s.settings.s : "", set0, &d) > 0) {
 			ev_err_set(err, "%s does not belong with %s: it was made with different "
 			    "settings: %s", paths[i], paths[0], d.s);
 			rc = -1;

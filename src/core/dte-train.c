@@ -162,7 +162,18 @@ void
 dte_model_free(struct dte_model *m)
 {
 	dte_hist_free(&m->hist);
+	free(m->vehicle);
+	free(m->settings);
 	memset(m, 0, sizeof *m);
+}
+
+void
+dte_model_set_vehicle(struct dte_model *m, const char *name, const char *settings)
+{
+	free(m->vehicle);
+	free(m->settings);
+	m->vehicle = name ? xstrdup(name) : NULL;
+	m->settings = settings ? xstrdup(settings) : NULL;
 }
 
 int

@@ -155,8 +155,24 @@ struct dte_model {
 	 * then updated by dte adapt as discharges are driven. Not in the model file.
 	 */
 	struct rls adapt;
+	/*
+	 * The vehicle it was trained for: its name and every setting that changes a
+	 * discharge's numbers ("NAME VALUE" lines, as in shards). Both NULL when not
+	 * known (a model file written before the record existed). Saved, but not part
+	 * of dte_model_hash (the numbers are).
+	 */
+	char *vehicle;
+	char *settings;
 };
 void dte_model_free(struct dte_model *m);
+struct ev_strbuf;
+/* Records the vehicle the model was trained for (copies both strings). */
+void dte_model_set_vehicle(struct dte_model *m, const char *name, const char *settings);
+/*
+ * Appends to b the settings that differ between a and b0 ("NAME VALUE" lines), as
+ * "NAME (A vs B0)", the first 8 and "and N more"; returns how many differ.
+ */
+int dte_settings_diff(const char *a, const char *b0, struct ev_strbuf *b);
 /*
  * (Re)starts the adaptive regression: from the offline fit (from_fit) or from
  * nothing, forgetting factor lambda, calibration tolerance tol (relative).

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "dte.h"
+#include "fileio.h"
 #include "preset.h"
 #include "tap.h"
 #include "xalloc.h"
@@ -160,6 +161,43 @@ exact_discharge(const struct dte_conf *c, long off, double temp, double *t, doub
 		if (eb <= 0)
 			return k + 1;
 	}
+}
+
+/* The vehicle record: saved, loaded back, not in the hash; an edited one refused. */
+static void
+test_vehicle_record(struct dte_model *m, const char *path)
+{
+	struct dte_model m2;
+	struct ev_err err;
+	uint64_t h0 = dte_model_hash(DTE_HASH_INIT, m);
+	char *text;
+	size_t len;
+	FILE *f;
+
+	dte_model_set_vehicle(m, "sedan\nx", "mass 1800 kg\ngravity 9.81 m/s^2\n");
+	ok(dte_model_hash(DTE_HASH_INIT, m) == h0, "the vehicle record is not in the model hash");
+	ok(dte_model_save(m, path, &err) == 0, "save with a vehicle record");
+	memset(&m2, 0, sizeof m2);
+	ok(dte_model_load(&m2, path, &err) == 0, "load it: %s", err.msg);
+	ok(m2.vehicle && strcmp(m2.vehicle, "sedan\\x0ax") == 0,
+	    "the name comes back, its newline escaped (%s)", m2.vehicle ? m2.vehicle : "NULL");
+	ok(m2.settings && strcmp(m2.settings, m->settings) == 0, "the settings come back exactly");
+	ok(dte_model_hash(DTE_HASH_INIT, &m2) == h0, "and the loaded model hashes the same");
+	/* Edited by hand: 1800 -> 1900. Refused, and m2 keeps what it had. */
+	text = ev_read_file(path, &len, 1u << 26, &err);
+	ok(text && strstr(text, "param mass 1800 kg\n"), "the file has the param line");
+	if (text && strstr(text, "param mass 1800 kg\n"))
+		strstr(text, "param mass 1800 kg\n")[12] = '9';
+	f = fopen(path, "w");
+	fputs(text ? text : "", f);
+	fclose(f);
+	free(text);
+	ok(dte_model_load(&m2, path, &err) != 0 && strstr(err.msg, "does not match its "
+	    "vehicle_hash"), "an edited setting is refused: %s", err.msg);
+	ok(m2.settings && strstr(m2.settings, "mass 1800 kg") && m2.trained,
+	    "a refused load keeps the model that was there");
+	dte_model_free(&m2);
+	dte_model_set_vehicle(m, NULL, NULL);
 }
 
 int
@@ -364,6 +402,9 @@ main(void)
 	r2 = run_new("dtestudy", "t");
 	ok(dte_study(&c, &sk, &m2, &o, 9, 24, r2, &err) == 0 && same_runs(r1, r2),
 	    "a loaded model gives the identical study");
+	ok(m2.vehicle == NULL && m2.settings == NULL, "a model saved without a vehicle "
+	    "record loads with the vehicle unknown");
+	test_vehicle_record(&m, path);
 	remove(path);
 	free(path);
 	run_free(r1);
