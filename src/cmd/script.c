@@ -27,9 +27,13 @@ script_report_error(struct session *s)
 		return;
 	error_reported = 1;
 	fflush(stdout);
-	if (s->file != NULL && !(s->interactive && s->depth == 0))
-		fprintf(stderr, "%s:%d: %s\n", s->file, s->line, s->errbuf);
-	else
+	if (s->file != NULL && !(s->interactive && s->depth == 0)) {
+		/* The script's name is a file name: its control bytes escaped (errbuf's are). */
+		char *file = ev_escape_ctrl(s->file, 0);
+
+		fprintf(stderr, "%s:%d: %s\n", file ? file : s->file, s->line, s->errbuf);
+		free(file);
+	} else
 		fprintf(stderr, "error: %s\n", s->errbuf);
 }
 
@@ -105,8 +109,12 @@ record_append(struct session *s, const char *text, size_t n)
 		if (w < 0 && errno == EINTR)
 			continue;
 		if (w < 0) {
-			fprintf(stderr, "record: %s: %s; recording stopped\n", s->record_path,
-			    strerror(errno));
+			int e = errno;
+			char *path = ev_escape_ctrl(s->record_path, 0);
+
+			fprintf(stderr, "record: %s: %s; recording stopped\n", path ? path :
+			    s->record_path, strerror(e));
+			free(path);
 			script_record_stop(s);
 			return;
 		}

@@ -17,6 +17,7 @@
 #include "cancel.h"
 #include "dash.h"
 #include "dashframe.h"
+#include "err.h"
 #include "plot.h"
 
 #define MIN_W 80
@@ -257,6 +258,7 @@ draw(struct session *s, const struct dash_model *m, const char *msg)
 {
 	struct dash_frame f;
 	int chart_y = 11, left;
+	char *title, *name;
 
 	erase();
 	if (COLS < MIN_W || LINES < MIN_H) {
@@ -269,9 +271,14 @@ draw(struct session *s, const struct dash_model *m, const char *msg)
 	dash_frame_at(m, &f);
 	style_on(C_TITLE, A_REVERSE);
 	mvprintw(0, 0, "%-*s", COLS, "");
+	/* The title and run name may come from file names: never raw ESC or BEL. */
+	title = ev_escape_ctrl(sess_title(s), 0);
+	name = ev_escape_ctrl(m->run->name, 0);
 	mvprintw(0, 1, "evbench live %s  %s  run %s   x%g%s%s", m->dte ? "DTE" : "run",
-	    sess_title(s), m->run->name, f.scale, f.paused ? "  [paused]" : "",
+	    title, name, f.scale, f.paused ? "  [paused]" : "",
 	    f.done ? (m->dte ? "  [end of discharge]" : "  [end of run]") : "");
+	free(title);
+	free(name);
 	style_off(C_TITLE, A_REVERSE);
 	/* Gauges on the left 58 %, estimators beside them: 46 + 34 columns at 80. */
 	left = COLS * 58 / 100;

@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <locale.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include "config.h"
 #include "dash.h"
 #include "doc.h"
+#include "err.h"
 #include "frontend.h"
 #include "plot.h"
 #include "repl.h"
@@ -25,6 +27,53 @@ static const struct ev_frontend terminal_frontend = {
 	.live_ready = dash_check_terminal,
 	.live = dash_run,
 };
+
+/*
+ * "evbench: MESSAGE" on stderr with control bytes escaped: file names and options
+ * come from the command line or the environment and may hold ESC or BEL.
+ */
+static void __attribute__((format(printf, 1, 2)))
+complain(const char *fmt, ...)
+{
+	va_list ap;
+	char *p, *e;
+
+	va_start(ap, fmt);
+	if (vasprintf(&p, fmt, ap) < 0)
+		p = NULL;
+	va_end(ap);
+	if (p == NULL)
+		return;
+	e = ev_escape_ctrl(p, 0);
+	fprintf(stderr, "evbench: %s\n", e ? e : p);
+	free(e);
+	free(p);
+}
+
+/* What getopt_long would have said (opterr is off: it prints arguments raw). */
+static void
+option_error(int c, char **argv, const struct option *longopts)
+{
+	const char *arg = argv[optind - 1];
+	int islong = strncmp(arg, "--", 2) == 0;
+	int nl = (int)strcspn(arg, "="), k, nmatch = 0;
+
+	for (k = 0; islong && longopts[k].name; k++)
+		nmatch += strncmp(longopts[k].name, arg + 2, (size_t)nl - 2) == 0;
+
+	if (c == ':' && !islong)
+		complain("option requires an argument -- '%c'", optopt);
+	else if (c == ':')
+		complain("option '%s' requires an argument", arg);
+	else if (islong && optopt == 0 && nmatch > 1)
+		complain("option '%.*s' is ambiguous", nl, arg);
+	else if (islong && optopt != 0)
+		complain("option '%.*s' doesn't allow an argument", nl, arg);
+	else if (islong)
+		complain("unrecognized option '%s'", arg);
+	else
+		complain("invalid option -- '%c'", optopt);
+}
 
 static void
 usage(FILE *f)
@@ -85,7 +134,7 @@ dump_man(const char *what)
 	else if (strcmp(what, "columns") == 0)
 		doc_man_columns(stdout);
 	else {
-		fprintf(stderr, "evbench: --dump-man takes commands, params or columns\n");
+		complain("--dump-man takes commands, params or columns");
 		return 2;
 	}
 	return 0;
@@ -124,8 +173,12 @@ parse_options(int argc, char **argv, struct options *o)
 	};
 	int c;
 
-	/* A leading '-': FILEs come back as option 1, in order with the -e texts. */
-	while ((c = getopt_long(argc, argv, "-e:iqnh", longopts, NULL)) != -1) {
+	opterr = 0;
+	/*
+	 * A leading '-': FILEs come back as option 1, in order with the -e texts; then
+	 * ':', a missing argument is told apart from an unknown option.
+	 */
+	while ((c = getopt_long(argc, argv, "-:e:iqnh", longopts, NULL)) != -1) {
 		switch (c) {
 		case 1:
 		case 'e':
@@ -141,7 +194,8 @@ parse_options(int argc, char **argv, struct options *o)
 		case OPT_LIST_PARAMS: doc_list_params(stdout); return 0;
 		case OPT_DUMP_MAN: return dump_man(optarg);
 		case OPT_COMPLETE: return print_completions(optarg);
-		default:	/* getopt_long has said what is wrong */
+		default:
+			option_error(c, argv, longopts);
 			usage(stderr);
 			return 2;
 		}
@@ -222,8 +276,8 @@ main(int argc, char **argv)
 		 */
 		if (init != NULL && access(init, F_OK) == 0 && script_run_file(&s, init) != 0) {
 			script_report_error(&s);	/* unless the script already did */
-			fprintf(stderr, "evbench: %s: the rest of the startup file was skipped "
-			    "(evbench -n starts without it)\n", init);
+			complain("%s: the rest of the startup file was skipped (evbench -n starts "
+			    "without it)", init);
 			s.quit = 0;
 		}
 		script_reset_error();
@@ -236,7 +290,7 @@ main(int argc, char **argv)
 		} else if (strcmp(files[i], "-") == 0)
 			rc = script_run_stream(&s, stdin, "stdin", 1) != 0;
 		else if (access(files[i], R_OK) != 0) {
-			fprintf(stderr, "evbench: %s: %s\n", files[i], strerror(errno));
+			complain("%s: %s", files[i], strerror(errno));
 			rc = 1;
 		} else if (is_fifo(files[i])) {
 			FILE *f = fopen(files[i], "r");
@@ -263,8 +317,7 @@ main(int argc, char **argv)
 	if (repl_sigterm)
 		rc = 128 + repl_sigterm;
 	if (sess_stdout_check() != 0) {
-		fprintf(stderr, "evbench: standard output: %s; results lost\n",
-		    strerror(sess_stdout_check()));
+		complain("standard output: %s; results lost", strerror(sess_stdout_check()));
 		rc = 1;
 	}
 	if (rc == 0)
