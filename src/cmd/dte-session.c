@@ -27,17 +27,17 @@ markov_close(void *ctx)
 	markov_gen_free(ctx);
 }
 
+/* Opens a generator on the model with the session's markov.tol and markov.segment. */
 static int
-markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
-    struct ev_err *err)
+markov_start(const struct dte_markov_source *ms, double calm_frac, struct ev_rng *rng,
+    struct dte_source *src, struct ev_err *err)
 {
-	struct markov_gen_opts o;
+	struct markov_gen_opts o = ms->go;
 	struct markov_gen *g;
 
-	markov_gen_opts_default(&o);
-	o.city_frac = -1;	/* a random city/highway and calm/aggressive mix per discharge */
-	o.calm_frac = -1;
-	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
+	o.city_frac = -1;	/* a random city/highway mix per discharge */
+	o.calm_frac = calm_frac;
+	if ((g = markov_gen_new(ms->m, &o, rng)) == NULL)
 		return ev_err_set(err, "the Markov generator could not start a profile");
 	src->ctx = g;
 	src->next = markov_next;
@@ -46,24 +46,20 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 	return 0;
 }
 
+static int
+markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err)
+{
+	/* A random calm/aggressive mix per discharge. */
+	return markov_start(cfg, -1, rng, src, err);
+}
+
 /* The same with aggressive driving throughout (dte adapt aggressive; calm share 0). */
 static int
 markov_open_aggressive(const void *cfg, struct ev_rng *rng, struct dte_source *src,
     struct ev_err *err)
 {
-	struct markov_gen_opts o;
-	struct markov_gen *g;
-
-	markov_gen_opts_default(&o);
-	o.city_frac = -1;
-	o.calm_frac = 0;
-	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
-		return ev_err_set(err, "the Markov generator could not start a profile");
-	src->ctx = g;
-	src->next = markov_next;
-	src->close = markov_close;
-	src->city_frac = -1;
-	return 0;
+	return markov_start(cfg, 0, rng, src, err);
 }
 
 int
@@ -165,8 +161,10 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 
 		if (mm == NULL)
 			return sess_error(s, "%s", err.msg);
+		st->markov.m = mm;
+		markov_conf_init(NULL, &st->markov.go, &s->par);
 		sk->open = markov_open;
-		sk->cfg = mm;
+		sk->cfg = &st->markov;
 		sk->name = "markov";
 		return 0;
 	}
@@ -228,7 +226,7 @@ dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 
 /* Whether parameter id changes the numbers of a DTE discharge. */
 static int
-dte_relevant(int id)
+dte_relevant(const struct session *s, int id)
 {
 	static const char *const groups[] = { "vehicle", "road", "drivetrain", "motor",
 		"controller", "battery", "aux", "braking", "dte", NULL };
@@ -241,6 +239,9 @@ dte_relevant(int id)
 	if (strcmp(d->name, "dt") == 0 || strcmp(d->name, "integrator") == 0 ||
 	    (d->flags & PF_VEHICLE))
 		return 1;
+	/* The generator's own settings (markov_conf_init), when it is the source. */
+	if (id == P_MARKOV_TOL || id == P_MARKOV_SEGMENT)
+		return par(&s->par, P_DTE_SOURCE) == PC_DTE_SOURCE_MARKOV;
 	for (k = 0; not_numbers[k]; k++)
 		if (strcmp(d->name, not_numbers[k]) == 0)
 			return 0;
@@ -259,7 +260,7 @@ dte_session_settings(struct session *s)
 	for (id = 0; id < P__COUNT; id++) {
 		char *v;
 
-		if (!dte_relevant(id))
+		if (!dte_relevant(s, id))
 			continue;
 		v = params_format_alloc(&s->par, id, 1);
 		sb_printf(&b, "%s %s\n", param_table[id].name, v);
@@ -348,11 +349,14 @@ dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 		}
 	} else {
 		size_t len;
-		char *text = markov_format(sk->cfg, &len);
+		const struct dte_markov_source *ms = sk->cfg;
+		char *text = markov_format(ms->m, &len);
 
 		/* The model's exact (hex float) text: the same model, the same profiles. */
 		h = dte_hash(h, text, len);
 		free(text);
+		h = dte_hash_double(h, ms->go.tol);
+		h = dte_hash_double(h, ms->go.segment_s);
 	}
 	return h;
 }

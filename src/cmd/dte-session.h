@@ -4,10 +4,18 @@
 
 #include "cmd.h"
 #include "dte.h"
+#include "markov.h"
 #include "session.h"
+
+/* The Markov source's configuration: the session's model and generator options. */
+struct dte_markov_source {
+	const struct markov_model *m;
+	struct markov_gen_opts go;	/* markov.tol, markov.segment (markov_conf_init) */
+};
 
 struct dte_state {
 	struct dte_model model;
+	struct dte_markov_source markov;	/* dte_open_source's cfg for dte.source markov */
 	struct dte_cyclemix mix;
 	char *mix_dir;		/* folder the cycle mix was loaded from */
 };
