@@ -6,24 +6,6 @@
 
 #include "args.h"
 
-static int
-key_allowed(const char *allowed, const char *key)
-{
-	const char *p = allowed;
-	size_t n = strlen(key);
-
-	while (p && *p) {
-		size_t len = strcspn(p, "|");
-
-		if (len == n && strncmp(p, key, n) == 0)
-			return 1;
-		p += len;
-		if (*p == '|')
-			p++;
-	}
-	return 0;
-}
-
 /*
  * Stores KEY=VALUE (argv[*i], split at eq) as the next option; "temp=5 degC" is
  * taken as "temp=5degC" (a unit word after a bare number joins it, *i moves on).
@@ -48,57 +30,6 @@ take_option(struct session *s, struct args *a, int argc, char **argv, int *i, ch
 }
 
 int
-args_parse(struct session *s, int argc, char **argv, const char *allowed,
-    struct args *a)
-{
-	int i;
-
-	memset(a, 0, sizeof *a);
-	for (i = 1; i < argc; i++) {
-		char *eq = strchr(argv[i], '=');
-
-		if (strcmp(argv[i], "as") == 0) {
-			if (i + 1 >= argc)
-				return sess_error(s, "\"as\" needs a name: ... as NAME");
-			a->as = argv[++i];
-			continue;
-		}
-		if (eq != NULL && eq != argv[i]) {
-			*eq = '\0';
-			if (!key_allowed(allowed, argv[i])) {
-				char *key = argv[i];
-
-				*eq = '=';
-				*strchr(argv[i], '=') = '\0';
-				sess_error(s, "unknown option \"%s\"; expected one of: %s", key,
-				    allowed && *allowed ? allowed : "(none)");
-				*eq = '=';
-				return -1;
-			}
-			if (take_option(s, a, argc, argv, &i, eq) != 0)
-				return -1;
-			a->nkv++;
-			continue;
-		}
-		if (a->npos == ARGS_MAX)
-			return sess_error(s, "too many arguments");
-		a->pos[a->npos++] = argv[i];
-	}
-	return 0;
-}
-
-const char *
-args_get(const struct args *a, const char *key)
-{
-	int i;
-
-	for (i = a->nkv - 1; i >= 0; i--)
-		if (strcmp(a->key[i], key) == 0)
-			return a->val[i];
-	return NULL;
-}
-
-int
 args_quantity(struct session *s, const struct args *a, int *i, enum ev_quantity q,
     const char *defunit, const char *what, double *si)
 {
@@ -116,20 +47,6 @@ args_quantity(struct session *s, const struct args *a, int *i, enum ev_quantity 
 }
 
 int
-args_opt_quantity(struct session *s, const struct args *a, const char *key,
-    enum ev_quantity q, const char *defunit, double *si)
-{
-	const char *v = args_get(a, key);
-	struct ev_err err;
-
-	if (v == NULL)
-		return 0;
-	if (units_parse(v, NULL, q, defunit, si, &err) != 0)
-		return sess_error(s, "%s=%s: %s", key, v, err.msg);
-	return 1;
-}
-
-int
 args_u64(struct session *s, const char *word, const char *what, unsigned long long *v)
 {
 	char *end;
@@ -142,17 +59,6 @@ args_u64(struct session *s, const char *word, const char *what, unsigned long lo
 	if (*end != '\0' || errno == ERANGE)
 		return sess_error(s, "%s: expected a whole number >= 0, got \"%s\"", what, word);
 	return 0;
-}
-
-int
-args_opt_u64(struct session *s, const struct args *a, const char *key,
-    unsigned long long *v)
-{
-	const char *w = args_get(a, key);
-
-	if (w == NULL)
-		return 0;
-	return args_u64(s, w, key, v) == 0 ? 1 : -1;
 }
 
 /* ---- the options template of a command row ---- */

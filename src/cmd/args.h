@@ -18,7 +18,6 @@ struct args {
 	char *key[ARGS_MAX];
 	char *val[ARGS_MAX];
 	const char *as;		/* "as NAME", or NULL */
-	/* Filled by args_parse_row (templated rows): */
 	const struct cmd_entry *parent, *cmd;	/* "dte" (NULL for a command), "run" */
 	struct cmd_optval opt[CMD_MAX_OPTS];	/* by index in cmd->opts */
 	char joined[ARGS_MAX][64];	/* "temp=5 degC" joined as "5degC" */
@@ -39,25 +38,11 @@ const struct cmd_optval *args_opt(const struct args *a, const char *key);
 int args_usage_error(struct session *s, const struct args *a, const char *why);
 
 /*
- * Splits argv[1..] into positionals, KEY=VALUE options (keys must appear in the
- * "|"-separated list allowed) and "as NAME". Modifies argv's strings (splits at '=').
- */
-int args_parse(struct session *s, int argc, char **argv, const char *allowed,
-    struct args *a);
-/* The value of option key, or NULL. */
-const char *args_get(const struct args *a, const char *key);
-/*
  * Reads a quantity starting at positional *i: "100 km" (two words) or "100km" or
  * "27:00"; advances *i past what it used.
  */
 int args_quantity(struct session *s, const struct args *a, int *i, enum ev_quantity q,
     const char *defunit, const char *what, double *si);
-/* An option KEY=VALUE as a quantity; returns 1 if present, 0 if absent, -1 on error. */
-int args_opt_quantity(struct session *s, const struct args *a, const char *key,
-    enum ev_quantity q, const char *defunit, double *si);
-/* An option as an unsigned integer (seed=N, N=...). Same returns. */
-int args_opt_u64(struct session *s, const struct args *a, const char *key,
-    unsigned long long *v);
 /* Parses an unsigned integer word. */
 int args_u64(struct session *s, const char *word, const char *what, unsigned long long *v);
 

@@ -483,7 +483,7 @@ dte_study_run(struct session *s, const struct args *a)
 		h.temp_lo = o.temp_lo;
 		h.temp_hi = o.temp_hi;
 		h.h_params = dte_session_params_hash(s, &o);
-		h.h_model = dte_model_hash(DTE_HASH_INIT, &st->model);
+		h.h_model = dte_model_hash(EV_HASH_INIT, &st->model);
 		h.h_source = dte_source_hash(s, &sk);
 		h.settings = settings = dte_session_settings(s);
 		dte_shard_range(n, sk_n, si, &first, &count);

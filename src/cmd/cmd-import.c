@@ -94,30 +94,41 @@ base_name(const char *path)
 	return n;
 }
 
+/*
+ * KEY=UNIT for a known column whose header names no unit: one row per key of the
+ * column vocabulary (columns.h), in its order; tests/unit/t-cmd-link checks that
+ * the two lists agree.
+ */
+#define COL_UNIT_OPT(k) { .key = k, .meta = "UNIT", .type = OPT_WORD, \
+	.what = "unit of the " k " column when its header names none" }
+const struct cmd_opt import_opts[] = {
+	COL_UNIT_OPT("time"), COL_UNIT_OPT("speed"), COL_UNIT_OPT("grade"),
+	COL_UNIT_OPT("elevation"), COL_UNIT_OPT("distance"), COL_UNIT_OPT("soc"),
+	COL_UNIT_OPT("power"), COL_UNIT_OPT("voltage"), COL_UNIT_OPT("current"),
+	COL_UNIT_OPT("temp"), COL_UNIT_OPT("accel"), COL_UNIT_OPT("energy"),
+	COL_UNIT_OPT("lat"), COL_UNIT_OPT("lon"),
+	CMD_OPT_END
+};
+
 static int
-cmd_import_exec(struct session *s, int argc, char **argv)
+cmd_import_run(struct session *s, const struct args *a)
 {
-	struct args a;
 	struct ev_csv c;
 	struct ev_err err;
 	struct ev_run *r;
 	struct col_request rq = { 0 };
 	struct ev_strbuf unknown = { 0 };
-	char *path, *name, *title, keys[160];
+	char *path, *name, *title;
 	size_t i;
 	int col, known;
 	double t0;
 
-	columns_keys(keys, sizeof keys);
-	if (args_parse(s, argc, argv, keys, &a) != 0)
-		return -1;
-	if (a.npos != 1)
-		return sess_error(s, "usage: import FILE.csv [speed=UNIT ...] [as NAME]");
-	for (col = 0; col < a.nkv; col++)
-		if (columns_unit_option(a.key[col], a.val[col], &rq, &err) < 0)
+	for (col = 0; import_opts[col].key != NULL; col++)
+		if (a->opt[col].text != NULL &&
+		    columns_unit_option(import_opts[col].key, a->opt[col].text, &rq, &err) < 0)
 			return sess_error(s, "%s", err.msg);
 	/* A relative name not found here may be shipped data ("logs/trip.csv"). */
-	path = xstrdup(a.pos[0]);
+	path = xstrdup(a->pos[0]);
 	if (access(path, F_OK) != 0 && path[0] != '/') {
 		char *d = sess_datapath(path);
 
@@ -131,7 +142,7 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 		free(path);
 		return sess_error(s, "%s", err.msg);
 	}
-	name = base_name(a.pos[0]);
+	name = base_name(a->pos[0]);
 	title = xasprintf("imported %s", name);
 	r = run_new("import", title);
 	free(title);
@@ -184,17 +195,17 @@ cmd_import_exec(struct session *s, int argc, char **argv)
 		    "gives one): %s\n", path, unknown.s);
 	sb_free(&unknown);
 	sess_info(s, "imported %zu rows of %d series from %s as run %s\n", c.nrows, c.ncols,
-	    path, a.as ? a.as : name);
+	    path, a->as ? a->as : name);
 	free(r->name);
 	r->name = name;
 	ev_csv_free(&c);
 	free(path);
-	return sess_put_run(s, r, a.as);
+	return sess_put_run(s, r, a->as);
 }
 
 const struct cmd_entry cmd_import_entry = {
 	.name = "import",
-	.usage = "FILE.csv [speed=UNIT ...] [as NAME]",
+	.usage = "FILE.csv",
 	.summary = "load a CSV table (logged data, another tool's output) as a run",
 	.help = "The first row names the columns; each column becomes a series of a run of\n"
 	    "kind import, named after the file (or NAME). A header \"v (km/h)\" or\n"
@@ -206,7 +217,7 @@ const struct cmd_entry cmd_import_entry = {
 	    "the first row. A relative FILE that does not exist is looked for in the\n"
 	    "data folder (import logs/tsdc_trip42648.csv). Then plot and export it like any\n"
 	    "run, e.g. against a simulation kept with as NAME.",
-	.minargs = 1, .maxargs = 8,
-	.complete = { "@file", "as" },
-	.exec = cmd_import_exec,
+	.minargs = 1, .maxargs = 1, .opts = import_opts, .flags = CMD_AS,
+	.complete = { "@file" },
+	.run = cmd_import_run,
 };

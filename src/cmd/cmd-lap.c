@@ -51,26 +51,18 @@ lap_print_details(struct session *s, const struct ev_run *r, const struct course
 }
 
 static int
-cmd_lap_exec(struct session *s, int argc, char **argv)
+cmd_lap_run(struct session *s, const struct args *a)
 {
+	const struct cmd_optval *power = args_opt(a, "power");
 	struct lap_policy pol = { INFINITY, NULL };
 	struct ev_run *r = NULL;
 	struct ev_err err;
 	struct course *c;
-	struct args a;
-	double pw;
-	int rc;
 
-	if (args_parse(s, argc, argv, "power", &a) != 0)
-		return -1;
-	if (a.npos != 0)
-		return sess_error(s, "usage: lap [power=P] [as NAME]");
-	if ((rc = args_opt_quantity(s, &a, "power", Q_POWER, "kW", &pw)) < 0)
-		return -1;
-	if (rc == 1) {
-		if (!(pw > 0) || !isfinite(pw))
+	if (power != NULL) {
+		if (!(power->v > 0) || !isfinite(power->v))
 			return sess_error(s, "power=: expected a motor power > 0 (e.g. 30 kW)");
-		pol.cap = pw;
+		pol.cap = power->v;
 	}
 	if ((c = design_course(s)) == NULL)
 		return -1;
@@ -79,7 +71,7 @@ cmd_lap_exec(struct session *s, int argc, char **argv)
 		course_prepare(c, par(&s->par, P_COURSE_SMOOTH), par(&s->par, P_COURSE_GRADE_MAX));
 	if (ev_run_lap(&s->par, c, &pol, sess_title(s), &r, &err) != 0)
 		return sess_error(s, "%s", err.msg);
-	if (sess_put_run(s, r, a.as) != 0)
+	if (sess_put_run(s, r, a->as) != 0)
 		return -1;
 	design_print_results(s, s->runs.last, lap_names);
 	lap_print_details(s, s->runs.last, c);
@@ -88,9 +80,15 @@ cmd_lap_exec(struct session *s, int argc, char **argv)
 	return 0;
 }
 
+static const struct cmd_opt lap_opts[] = {
+	{ .key = "power", .meta = "P", .type = OPT_QUANTITY, .q = Q_POWER, .unit = "kW",
+	  .what = "a motor output power cap (as run constpower)", .complete = "20|30|50" },
+	CMD_OPT_END
+};
+
 const struct cmd_entry cmd_lap_entry = {
 	.name = "lap",
-	.usage = "[power=P] [as NAME]",
+	.usage = "",
 	.summary = "quasi-steady-state lap: corners, braking, traction limits over the course",
 	.help = "Simulates the current vehicle over the current course on a grid of lap.ds\n"
 	    "steps. Corner speed from the lean angle (sqrt(g R tan lean_max_deg)), the tyre\n"
@@ -114,7 +112,6 @@ const struct cmd_entry cmd_lap_entry = {
 	    "braking_ke_kWh (eq. 2.61 with turns, turn_entry, turn_exit). Series t x v\n"
 	    "v_limit elev kappa p_b i_b e_b soc limit; plot lap draws speed and the corner\n"
 	    "limit against distance with the elevation (thesis Fig. 4.2).",
-	.minargs = 0, .maxargs = 4,
-	.complete = { "power= as", "@unit as" },
-	.exec = cmd_lap_exec,
+	.minargs = 0, .maxargs = 0, .opts = lap_opts, .flags = CMD_AS,
+	.run = cmd_lap_run,
 };

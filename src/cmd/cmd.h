@@ -43,7 +43,7 @@
  * Templated rows also complete their option keys ("temp=") and flag words.
  */
 #define CMD_MAX_COMPLETE 4
-#define CMD_MAX_OPTS 12
+#define CMD_MAX_OPTS 16	/* tests/unit/t-cmd-link checks every row fits */
 
 /* How the central parser reads a KEY=value option. */
 enum cmd_opt_type {

@@ -273,7 +273,7 @@ dte_session_settings(struct session *s)
 
 		if (text != NULL)
 			sb_printf(&b, "motor_map.contents %016llx\n",
-			    (unsigned long long)dte_hash(DTE_HASH_INIT, text, len));
+			    (unsigned long long)ev_hash(EV_HASH_INIT, text, len));
 		free(text);
 	}
 	return b.s ? b.s : xstrdup("");
@@ -324,10 +324,10 @@ uint64_t
 dte_session_params_hash(struct session *s, const struct dte_opts *o)
 {
 	char *set = dte_session_settings(s);
-	uint64_t h = dte_hash(DTE_HASH_INIT, set, strlen(set));
+	uint64_t h = ev_hash(EV_HASH_INIT, set, strlen(set));
 
 	free(set);
-	h = dte_hash_double(h, par(&s->par, P_DTE_SOURCE));
+	h = ev_hash_double(h, par(&s->par, P_DTE_SOURCE));
 	return dte_opts_hash(h, o);
 }
 
@@ -335,17 +335,17 @@ uint64_t
 dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 {
 	struct dte_state *st = dte_state_get(s);
-	uint64_t h = DTE_HASH_INIT;
+	uint64_t h = EV_HASH_INIT;
 	int i;
 
-	h = dte_hash(h, sk->name, strlen(sk->name) + 1);
+	h = ev_hash(h, sk->name, strlen(sk->name) + 1);
 	if (sk->open == dte_cyclemix_open) {
 		const struct dte_cyclemix *m = &st->mix;
 
-		h = dte_hash_double(h, m->aggr_max);
+		h = ev_hash_double(h, m->aggr_max);
 		for (i = 0; i < m->n; i++) {
-			h = dte_hash(h, &m->c[i].cls, sizeof m->c[i].cls);
-			h = dte_hash(h, m->c[i].v, sizeof *m->c[i].v * m->c[i].n);
+			h = ev_hash(h, &m->c[i].cls, sizeof m->c[i].cls);
+			h = ev_hash(h, m->c[i].v, sizeof *m->c[i].v * m->c[i].n);
 		}
 	} else {
 		size_t len;
@@ -353,10 +353,10 @@ dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 		char *text = markov_format(ms->m, &len);
 
 		/* The model's exact (hex float) text: the same model, the same profiles. */
-		h = dte_hash(h, text, len);
+		h = ev_hash(h, text, len);
 		free(text);
-		h = dte_hash_double(h, ms->go.tol);
-		h = dte_hash_double(h, ms->go.segment_s);
+		h = ev_hash_double(h, ms->go.tol);
+		h = ev_hash_double(h, ms->go.segment_s);
 	}
 	return h;
 }

@@ -505,12 +505,12 @@ uint64_t
 dte_opts_hash(uint64_t h, const struct dte_opts *o)
 {
 	/* What dte_actual and dte_evaluate read (the rest is training's). */
-	h = dte_hash_double(h, o->short_window);
-	h = dte_hash_double(h, o->eval_dx);
-	h = dte_hash_double(h, o->noise_temp);
-	h = dte_hash_double(h, o->noise_idle);
-	h = dte_hash_double(h, o->noise_speed);
-	h = dte_hash_double(h, o->strand);
-	h = dte_hash_double(h, o->temp_lo);
-	return dte_hash_double(h, o->temp_hi);
+	h = ev_hash_double(h, o->short_window);
+	h = ev_hash_double(h, o->eval_dx);
+	h = ev_hash_double(h, o->noise_temp);
+	h = ev_hash_double(h, o->noise_idle);
+	h = ev_hash_double(h, o->noise_speed);
+	h = ev_hash_double(h, o->strand);
+	h = ev_hash_double(h, o->temp_lo);
+	return ev_hash_double(h, o->temp_hi);
 }

@@ -26,7 +26,7 @@ put_vec(struct ev_strbuf *b, const char *key, const double *v, int n)
 static uint64_t
 vehicle_hash(const char *name, const char *settings, size_t n)
 {
-	return dte_hash(dte_hash(DTE_HASH_INIT, name, strlen(name) + 1), settings, n);
+	return ev_hash(ev_hash(EV_HASH_INIT, name, strlen(name) + 1), settings, n);
 }
 
 /*
@@ -119,13 +119,13 @@ dte_model_hash(uint64_t h, const struct dte_model *m)
 		return h;
 	/* The exact text a save writes: a loaded model hashes like the one trained. */
 	model_text(m, &b, 0);
-	h = dte_hash(h, b.s, b.n);
+	h = ev_hash(h, b.s, b.n);
 	sb_free(&b);
 	/* The adaptive regression as it stands (dte adapt changes it, not the file). */
 	if (m->adapt.p > 0) {
-		h = dte_hash(h, m->adapt.r, sizeof m->adapt.r);
-		h = dte_hash(h, m->adapt.z, sizeof m->adapt.z);
-		h = dte_hash_double(h, m->adapt.lambda);
+		h = ev_hash(h, m->adapt.r, sizeof m->adapt.r);
+		h = ev_hash(h, m->adapt.z, sizeof m->adapt.z);
+		h = ev_hash_double(h, m->adapt.lambda);
 	}
 	return h;
 }

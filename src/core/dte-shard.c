@@ -71,7 +71,7 @@ static void
 shard_put(FILE *f, uint64_t *digest, const char *line, size_t n)
 {
 	fwrite(line, 1, n, f);
-	*digest = dte_hash(*digest, line, n);
+	*digest = ev_hash(*digest, line, n);
 }
 
 struct shard_out {
@@ -127,7 +127,7 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 		fprintf(so.f, "%s%s", j ? " " : "", dte_est_name[j]);
 	fprintf(so.f, "] strand_dist_m[%d] strand[%d] in80 in95 in80_dist_m in95_dist_m "
 	    "yhat0 infeasible\n", DTE_NEST, DTE_NEST);
-	so.digest = DTE_HASH_INIT;
+	so.digest = EV_HASH_INIT;
 	sb_printf(&so.line, "n %llu\nseed %llu\nshard %llu/%llu\nrange %llu %llu\ntemps %a %a\n"
 	    "hash_params %016llx\nhash_model %016llx\nhash_source %016llx\n",
 	    (unsigned long long)h->n, (unsigned long long)h->seed, (unsigned long long)h->i,
@@ -186,7 +186,7 @@ shard_getline(struct shard_in *s)
 	s->lineno++;
 	s->prev_digest = s->digest;
 	if (s->line[0] != '#' && strncmp(s->line, "digest ", 7) != 0)
-		s->digest = dte_hash(s->digest, s->line, (size_t)n);
+		s->digest = ev_hash(s->digest, s->line, (size_t)n);
 	if (n > 0 && s->line[n - 1] == '\n')
 		s->line[n - 1] = '\0';
 	return 0;
@@ -257,7 +257,7 @@ shard_open(struct shard_in *s, const char *path, struct ev_err *err)
 		    strncmp(s->line ? s->line : "", "# evbench dte shard 1", 21) == 0 ?
 		    "; this one is from an older evbench, without a digest of its records: "
 		    "run its shard again" : "");
-	s->digest = DTE_HASH_INIT;
+	s->digest = EV_HASH_INIT;
 	for (;;) {
 		long pos = ftell(s->f);
 		char *p;

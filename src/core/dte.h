@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "err.h"
+#include "hash.h"
 #include "params.h"
 #include "results.h"
 #include "rng.h"
@@ -364,10 +365,6 @@ int dte_shard_run(const char *path, const struct dte_shard_hdr *h,
 int dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
     struct ev_run *run, struct ev_err *err);
 
-/* FNV-1a fingerprints (start from DTE_HASH_INIT). */
-#define DTE_HASH_INIT 0xcbf29ce484222325ULL
-uint64_t dte_hash(uint64_t h, const void *data, size_t n);
-uint64_t dte_hash_double(uint64_t h, double x);
 /* The settings of dte_opts that the evaluation of actual discharges reads. */
 uint64_t dte_opts_hash(uint64_t h, const struct dte_opts *o);
 /* The model as dte save writes it (so a loaded model hashes as the trained one). */

@@ -1,10 +1,10 @@
 /* FNV-1a fingerprints of bytes and doubles (shard and model digests). */
 #include <string.h>
 
-#include "dte.h"
+#include "hash.h"
 
 uint64_t
-dte_hash(uint64_t h, const void *data, size_t n)
+ev_hash(uint64_t h, const void *data, size_t n)
 {
 	const unsigned char *p = data;
 	size_t i;
@@ -18,10 +18,10 @@ dte_hash(uint64_t h, const void *data, size_t n)
 }
 
 uint64_t
-dte_hash_double(uint64_t h, double x)
+ev_hash_double(uint64_t h, double x)
 {
 	uint64_t u;
 
 	memcpy(&u, &x, sizeof u);
-	return dte_hash(h, &u, sizeof u);
+	return ev_hash(h, &u, sizeof u);
 }

@@ -28,7 +28,7 @@ contains "$(evb -e 'course load seg.csv; course caps far.csv' 2>&1)" \
 printf 'type,length_m,radius_m\nleft,10,\n' > bad.csv
 contains "$(evb -e 'course load bad.csv' 2>&1)" "bad.csv:2: column radius_m" \
     "a corner without a radius names row and column"
-same "$(evb -e 'lap 3' 2>&1)" "-e:1: lap: usage: lap [power=P] [as NAME]" "lap takes no words"
+same "$(evb -e 'lap 3' 2>&1)" "-e:1: lap: too many arguments; usage: lap [power=P] [as NAME]" "lap takes no words"
 contains "$(evb -e 'course flat 5; lap power=0kW' 2>&1)" "expected a motor power > 0" \
     "a zero power cap is refused"
 contains "$(evb -e 'course flat 5; strategy energy=0.01kWh' 2>&1)" "infeasible: the budget is 0.010 kWh" \

@@ -97,4 +97,18 @@ while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $
 grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
 grep -q '^\.It Cm seed Ns = Ns Ar N$' man.txt; ok "the man page lists a row's options"
 awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
+# lap, size and import are templated rows too (no command parses its own options).
+same "$("$EVBENCH" --complete 'lap ')" "$(printf 'power=\nas')" "lap completes power= and as"
+same "$(evb -e 'lap power=30 kW; result lap_time_s' | tail -n 1)" \
+    "$(evb -e 'lap power=30000W; result lap_time_s' | tail -n 1)" "lap power=30 kW is power=30000W"
+contains "$(evb -e 'lap power=30 kg' 2>&1)" 'lap: power=30kg: unit "kg" is not a unit of power' "lap power= checks its unit"
+contains "$(evb -e 'size 137 km/h seed=1' 2>&1)" 'unknown option "seed" (size takes no KEY=value options)' "size takes no options"
+same "$(evb -e 'size 137 km/h as s1; result motor_power_kW from s1' | tail -n 1)" \
+    "$(evb -e 'size 137 km/h; result motor_power_kW' | tail -n 1)" "size ... as NAME keeps the run"
+printf 't,v\n0,0\n1,36\n' > nounit.csv
+contains "$(evb -e 'import nounit.csv bogus=1' 2>&1)" 'expected one of: time=, speed=, grade=' "import lists its KEY=UNIT options"
+contains "$(evb -e 'import nounit.csv speed=kW' 2>&1)" 'speed=kW: not a unit of speed' "import speed= checks the unit"
+contains "$("$EVBENCH" -n -e 'import nounit.csv' 2>&1)" "t (no unit), v (no unit)" "import without KEY=UNIT: no units"
+evb -e 'import nounit.csv time=s speed=km/h as q; export q.csv from q' > /dev/null 2>&1
+same "$(head -n 1 q.csv)" "t (s),v (km/h)" "import time=s speed=km/h as q: the units given, the run named"
 done_testing

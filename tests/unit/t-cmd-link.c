@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "columns.h"
 #include "frontend.h"
 #include "script.h"
 #include "tap.h"
@@ -68,6 +69,52 @@ result(struct session *s, const char *name)
 	return sc ? sc->v : NAN;
 }
 
+/* import's KEY=UNIT rows are the column vocabulary's keys, in order. */
+static void
+test_import_keys(void)
+{
+	extern const struct cmd_opt import_opts[];
+	char keys[256], rows[256];
+	size_t used = 0;
+	int k;
+
+	columns_keys(keys, sizeof keys);
+	rows[0] = '\0';
+	for (k = 0; import_opts[k].key != NULL; k++)
+		used += (size_t)snprintf(rows + used, sizeof rows - used, "%s%s", k ? "|" : "",
+		    import_opts[k].key);
+	ok(strcmp(keys, rows) == 0, "import's options are the column keys (%s vs %s)", rows,
+	    keys);
+}
+
+/* Every options template fits struct args (CMD_MAX_OPTS), commands and sub-commands. */
+static int
+opts_count(const struct cmd_entry *e)
+{
+	int k = 0;
+
+	while (e->opts != NULL && e->opts[k].key != NULL)
+		k++;
+	return k;
+}
+
+static void
+test_opts_fit(void)
+{
+	int worst = 0, n;
+	size_t i, j;
+
+	for (i = 0; i < cmd_table_len; i++) {
+		if ((n = opts_count(cmd_table[i])) > worst)
+			worst = n;
+		for (j = 0; cmd_table[i]->sub != NULL && cmd_table[i]->sub[j].name != NULL; j++)
+			if ((n = opts_count(&cmd_table[i]->sub[j])) > worst)
+				worst = n;
+	}
+	ok(worst >= 14 && worst <= CMD_MAX_OPTS, "the largest options template (%d) fits "
+	    "CMD_MAX_OPTS %d", worst, CMD_MAX_OPTS);
+}
+
 int
 main(void)
 {
@@ -120,5 +167,7 @@ main(void)
 	    "unknown option refused: %s", s.errbuf);
 	sb_free(&text);
 	sess_free(&s);
+	test_import_keys();
+	test_opts_fit();
 	return tap_done();
 }

@@ -169,20 +169,20 @@ test_vehicle_record(struct dte_model *m, const char *path)
 {
 	struct dte_model m2;
 	struct ev_err err;
-	uint64_t h0 = dte_model_hash(DTE_HASH_INIT, m);
+	uint64_t h0 = dte_model_hash(EV_HASH_INIT, m);
 	char *text;
 	size_t len;
 	FILE *f;
 
 	dte_model_set_vehicle(m, "sedan\nx", "mass 1800 kg\ngravity 9.81 m/s^2\n");
-	ok(dte_model_hash(DTE_HASH_INIT, m) == h0, "the vehicle record is not in the model hash");
+	ok(dte_model_hash(EV_HASH_INIT, m) == h0, "the vehicle record is not in the model hash");
 	ok(dte_model_save(m, path, &err) == 0, "save with a vehicle record");
 	memset(&m2, 0, sizeof m2);
 	ok(dte_model_load(&m2, path, &err) == 0, "load it: %s", err.msg);
 	ok(m2.vehicle && strcmp(m2.vehicle, "sedan\\x0ax") == 0,
 	    "the name comes back, its newline escaped (%s)", m2.vehicle ? m2.vehicle : "NULL");
 	ok(m2.settings && strcmp(m2.settings, m->settings) == 0, "the settings come back exactly");
-	ok(dte_model_hash(DTE_HASH_INIT, &m2) == h0, "and the loaded model hashes the same");
+	ok(dte_model_hash(EV_HASH_INIT, &m2) == h0, "and the loaded model hashes the same");
 	/* Edited by hand: 1800 -> 1900. Refused, and m2 keeps what it had. */
 	text = ev_read_file(path, &len, 1u << 26, &err);
 	ok(text && strstr(text, "param mass 1800 kg\n"), "the file has the param line");
