@@ -27,7 +27,6 @@ use_course(struct session *s, const char *name)
 {
 	static const char *const ext[] = { ".csv", ".gpx" };
 	struct course *c;
-	struct ev_err err;
 	size_t i;
 
 	if (strchr(name, '/') != NULL)
@@ -41,10 +40,10 @@ use_course(struct session *s, const char *name)
 			continue;
 		}
 		c = xcalloc(1, sizeof *c);
-		if (course_load(path, c, &err) != 0) {
+		if (course_load(path, c, &s->err) != 0) {
 			free(path);
 			free(c);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 		free(path);
 		free(c->name);
@@ -142,11 +141,10 @@ static int
 course_load_run(struct session *s, const struct args *a)
 {
 	struct course *c = xcalloc(1, sizeof *c);
-	struct ev_err err;
 
-	if (geom_course_load(a->pos[0], c, &err) != 0) {
+	if (geom_course_load(a->pos[0], c, &s->err) != 0) {
 		free(c);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	/* What the column reader ignored or filled in (columns.h). */
 	for (const char *p = c->notes; p != NULL && *p; ) {
@@ -162,20 +160,18 @@ course_load_run(struct session *s, const struct args *a)
 static int
 course_caps_run(struct session *s, const struct args *a)
 {
-	struct ev_err err;
 	struct course *c;
 
 	if ((c = design_course(s)) == NULL)
 		return -1;
-	if (geom_load_caps(a->pos[0], c, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (geom_load_caps(a->pos[0], c, &s->err) != 0)
+		return sess_fail(s);
 	return 0;
 }
 
 static int
 course_flat_run(struct session *s, const struct args *a)
 {
-	struct ev_err err;
 	struct course *c;
 	double len;
 	int i = 0;
@@ -185,9 +181,9 @@ course_flat_run(struct session *s, const struct args *a)
 	if (i != a->npos)
 		return args_usage_error(s, a, "too many arguments");
 	c = xcalloc(1, sizeof *c);
-	if (course_flat(len, c, &err) != 0) {
+	if (course_flat(len, c, &s->err) != 0) {
 		free(c);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	set_course(s, c);
 	return 0;

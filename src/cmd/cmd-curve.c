@@ -38,7 +38,6 @@ static int
 parse_aux(struct session *s, const char *list, double *aux, int *naux)
 {
 	char *copy = xstrdup(list), *save = NULL, *tok;
-	struct ev_err err;
 
 	*naux = 0;
 	for (tok = strtok_r(copy, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
@@ -46,7 +45,7 @@ parse_aux(struct session *s, const char *list, double *aux, int *naux)
 			free(copy);
 			return sess_error(s, "aux: at most %d loads", AUX_MAX);
 		}
-		if (units_parse(tok, NULL, Q_POWER, "W", &aux[*naux], &err) != 0 ||
+		if (units_parse(tok, NULL, Q_POWER, "W", &aux[*naux], &s->err) != 0 ||
 		    aux[*naux] < 0) {
 			/* The message names tok: write it before tok's copy is freed. */
 			sess_error(s, "aux: \"%s\": expected a power >= 0 (W)", tok);
@@ -67,7 +66,6 @@ curve_consumption_run(struct session *s, const struct args *a)
 	const struct cmd_optval *list = args_opt(a, "aux");
 	double aux[AUX_MAX], from = 10 / 3.6, to = 200 / 3.6, step = 1 / 3.6;
 	struct ev_run *r;
-	struct ev_err err;
 	int naux = 0;
 
 	opt(a, "from", &from);
@@ -78,8 +76,8 @@ curve_consumption_run(struct session *s, const struct args *a)
 	else if (parse_aux(s, list->text, aux, &naux) != 0)
 		return -1;
 	if (ev_curve_consumption(&s->par, aux, naux, from, to, step, sess_title(s), &r,
-	    &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	    &s->err) != 0)
+		return sess_fail(s);
 	return finish(s, r, a->as);
 }
 
@@ -88,13 +86,12 @@ curve_terminal_run(struct session *s, const struct args *a)
 {
 	double from = 0, to = 20, step = 0.5;
 	struct ev_run *r;
-	struct ev_err err;
 
 	opt(a, "from", &from);
 	opt(a, "to", &to);
 	opt(a, "step", &step);
-	if (ev_curve_terminal(&s->par, from, to, step, sess_title(s), &r, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (ev_curve_terminal(&s->par, from, to, step, sess_title(s), &r, &s->err) != 0)
+		return sess_fail(s);
 	return finish(s, r, a->as);
 }
 

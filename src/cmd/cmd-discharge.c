@@ -15,7 +15,6 @@ cmd_discharge_run(struct session *s, const struct args *a)
 	struct dte_source_kind sk;
 	struct dte_trace tr;
 	struct ev_run *run;
-	struct ev_err err;
 	struct ev_series *se[12];
 	static const char *const names[12] = { "t", "x", "v", "e_b", "soc", "p_b", "p_aux",
 	    "temp", "idle", "dte_true", "mode", "segment" };
@@ -32,9 +31,9 @@ cmd_discharge_run(struct session *s, const struct args *a)
 	memset(&tr, 0, sizeof tr);
 	tr.record = 1;
 	if (dte_actual(&c, &sk, NULL, &o, seed, 0, have_temp ? &temp : NULL, &tr, NULL, NULL,
-	    &err) != 0) {
+	    &s->err) != 0) {
 		dte_trace_free(&tr);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	run = run_new("discharge", sess_title(s));
 	for (i = 0; i < 12; i++)

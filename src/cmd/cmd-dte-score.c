@@ -16,11 +16,10 @@ int
 dte_session_adapt_reset(struct session *s)
 {
 	struct dte_state *st = dte_state_get(s);
-	struct ev_err err;
 
 	if (dte_adapt_reset(&st->model, par(&s->par, P_DTE_RLS_LAMBDA), par(&s->par,
-	    P_DTE_RLS_TOL), par(&s->par, P_DTE_RLS_START) == 0, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	    P_DTE_RLS_TOL), par(&s->par, P_DTE_RLS_START) == 0, &s->err) != 0)
+		return sess_fail(s);
 	return 0;
 }
 
@@ -53,7 +52,6 @@ dte_adapt_run(struct session *s, const struct args *a)
 	struct dte_source_kind sk;
 	struct ev_series *se[6];
 	struct ev_run *run;
-	struct ev_err err;
 	struct rls final;
 	unsigned long long n = 20;
 	uint64_t seed;
@@ -101,9 +99,9 @@ dte_adapt_run(struct session *s, const struct args *a)
 	}
 	st = dte_state_get(s);
 	out = xcalloc((size_t)ao.n * (size_t)ao.reps, sizeof *out);
-	if (dte_adapt_study(&c, &sk, &st->model, &o, &ao, seed, out, &final, &err) != 0) {
+	if (dte_adapt_study(&c, &sk, &st->model, &o, &ao, seed, out, &final, &s->err) != 0) {
 		free(out);
-		return sess_error(s, "dte adapt: %s", err.msg);
+		return sess_fail_prefix(s, "dte adapt");
 	}
 	run = run_new("dteadapt", sess_title(s));
 	for (j = 0; j < 6; j++)
@@ -297,7 +295,6 @@ write_score(struct session *s, const char *path, const struct score_acc *sa,
 	const char *dot = strrchr(path, '.');
 	int json = dot && strcmp(dot, ".json") == 0, j;
 	size_t c;
-	struct ev_err err;
 
 	if (!json && !(dot && strcmp(dot, ".csv") == 0))
 		return sess_error(s, "out=%s: expected a .csv or .json file", path);
@@ -330,9 +327,9 @@ write_score(struct session *s, const char *path, const struct score_acc *sa,
 	}
 	if (json)
 		sb_printf(&b, "]}\n");
-	if (ev_write_atomic(path, b.s, b.n, &err) != 0) {
+	if (ev_write_atomic(path, b.s, b.n, &s->err) != 0) {
 		sb_free(&b);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	sb_free(&b);
 	return 0;
@@ -355,7 +352,6 @@ dte_score_run(struct session *s, const struct args *a)
 	struct dte_source_kind sk;
 	struct score_acc *sa;
 	struct ev_run *run;
-	struct ev_err err;
 	unsigned long long n = 200;
 	double mr[DTE_NEST];
 	int rk[DTE_NEST], j, order[DTE_NEST];
@@ -384,9 +380,9 @@ dte_score_run(struct session *s, const struct args *a)
 	st = dte_state_get(s);
 	sa = xcalloc(1, sizeof *sa);
 	/* The discharges of dte study N with this seed: every estimator on the same ones. */
-	if (dte_study_range(&c, &sk, &st->model, &o, seed, 0, n, score_fn, sa, &err) != 0) {
+	if (dte_study_range(&c, &sk, &st->model, &o, seed, 0, n, score_fn, sa, &s->err) != 0) {
 		free(sa);
-		return sess_error(s, "dte score: %s", err.msg);
+		return sess_fail_prefix(s, "dte score");
 	}
 	ranks(sa, mr, rk);
 	run = run_new("dtescore", sess_title(s));

@@ -198,7 +198,6 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 	struct dte_opts o;
 	struct dte_source_kind sk;
 	struct ev_run *run;
-	struct ev_err err;
 	uint64_t seed;
 	char *settings;
 
@@ -214,9 +213,9 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 	if (o.train_lo > o.train_hi)
 		return sess_error(s, "dte.train_lo is above dte.train_hi");
 	run = run_new("dtetrain", sess_title(s));
-	if (dte_train(&c, &sk, &o, seed, &st->model, run, &err) != 0) {
+	if (dte_train(&c, &sk, &o, seed, &st->model, run, &s->err) != 0) {
 		run_free(run);
-		return sess_error(s, "dte train: %s", err.msg);
+		return sess_fail_prefix(s, "dte train");
 	}
 	settings = dte_session_settings(s);
 	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
@@ -285,7 +284,6 @@ dte_run_run(struct session *s, const struct args *a)
 	struct dte_trace tr;
 	struct dte_rec rec;
 	struct ev_run *run;
-	struct ev_err err;
 	double temp = topt ? topt->v : 0;
 	int have_temp = topt != NULL, j, k;
 	uint64_t seed;
@@ -300,10 +298,10 @@ dte_run_run(struct session *s, const struct args *a)
 	tr.record = 1;		/* t, v, soc ... beside the estimators, for the dashboard */
 	run = run_new("dte", sess_title(s));
 	if (dte_actual(&c, &sk, &st->model, &o, seed, 0, have_temp ? &temp : NULL, &tr, &rec,
-	    run, &err) != 0) {
+	    run, &s->err) != 0) {
 		dte_trace_free(&tr);
 		run_free(run);
-		return sess_error(s, "dte run: %s", err.msg);
+		return sess_fail_prefix(s, "dte run");
 	}
 	run_set(run, "seed", (double)seed, "");
 	run_set(run, "temp_degC", rec.temp, "degC");
@@ -444,7 +442,6 @@ dte_study_run(struct session *s, const struct args *a)
 	struct dte_opts o;
 	struct dte_source_kind sk;
 	struct ev_run *run;
-	struct ev_err err;
 	unsigned long long n;
 	const char *shard = so ? so->text : NULL, *out = oo ? oo->text : NULL;
 	uint64_t seed, si = 0, sk_n = 0;
@@ -487,11 +484,11 @@ dte_study_run(struct session *s, const struct args *a)
 		h.h_source = dte_source_hash(s, &sk);
 		h.settings = settings = dte_session_settings(s);
 		dte_shard_range(n, sk_n, si, &first, &count);
-		rc = dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &err);
+		rc = dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &s->err);
 		free(settings);
 		if (rc != 0)
-			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
-			    (unsigned long long)sk_n, err.msg);
+			return sess_fail_prefix(s, "dte study shard %llu/%llu",
+			    (unsigned long long)si, (unsigned long long)sk_n);
 		run = run_new("dteshard", sess_title(s));
 			run_set(run, "discharges", (double)count, "");
 		run_set(run, "first", (double)first, "");
@@ -508,9 +505,9 @@ dte_study_run(struct session *s, const struct args *a)
 		return sess_put_run(s, run, a->as);
 	}
 	run = run_new("dtestudy", sess_title(s));
-	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run, &err) != 0) {
+	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run, &s->err) != 0) {
 		run_free(run);
-		return sess_error(s, "dte study: %s", err.msg);
+		return sess_fail_prefix(s, "dte study");
 	}
 	run_set(run, "seed", (double)seed, "");
 	run_set(run, "temp_lo_degC", o.temp_lo, "degC");
@@ -532,7 +529,6 @@ dte_merge_run(struct session *s, const struct args *a)
 {
 	struct dte_shard_hdr h;
 	struct ev_run *run;
-	struct ev_err err;
 	const char *as = a->as;
 	char **files = NULL;
 	size_t nf = 0, cap = 0, cap_series = (size_t)par(&s->par, P_DTE_SERIES_CAP);
@@ -562,9 +558,9 @@ dte_merge_run(struct session *s, const struct args *a)
 		goto out;
 	}
 	run = run_new("dtestudy", sess_title(s));
-	if (dte_merge(files, (int)nf, cap_series, &h, run, &err) != 0) {
+	if (dte_merge(files, (int)nf, cap_series, &h, run, &s->err) != 0) {
 		run_free(run);
-		sess_error(s, "dte merge: %s", err.msg);
+		sess_fail_prefix(s, "dte merge");
 		goto out;
 	}
 	run_set(run, "seed", (double)h.seed, "");
@@ -639,10 +635,9 @@ static int
 dte_save_run(struct session *s, const struct args *a)
 {
 	struct dte_state *st = dte_state_get(s);
-	struct ev_err err;
 
-	if (dte_model_save(&st->model, a->pos[0], &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (dte_model_save(&st->model, a->pos[0], &s->err) != 0)
+		return sess_fail(s);
 	sess_info(s, "saved %s\n", a->pos[0]);
 	return 0;
 }
@@ -651,10 +646,9 @@ static int
 dte_load_run(struct session *s, const struct args *a)
 {
 	struct dte_state *st = dte_state_get(s);
-	struct ev_err err;
 
-	if (dte_model_load(&st->model, a->pos[0], &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (dte_model_load(&st->model, a->pos[0], &s->err) != 0)
+		return sess_fail(s);
 	dte_model_vehicle_note(s, a->pos[0], NULL);
 	if (dte_session_adapt_reset(s) != 0)
 		return -1;

@@ -9,13 +9,12 @@ static int
 cmd_expect_exec(struct session *s, int argc, char **argv)
 {
 	const struct ev_scalar *sc;
-	struct ev_err err;
 	double want, tol = 0, got;
 	int rel = 0, id;
 	char g[48], w[48];
 
-	if (units_parse_number(argv[2], &want, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (units_parse_number(argv[2], &want, &s->err) != 0)
+		return sess_fail(s);
 	if (argc > 3) {
 		char buf[64];
 		size_t n;
@@ -26,7 +25,7 @@ cmd_expect_exec(struct session *s, int argc, char **argv)
 			buf[n - 1] = '\0';
 			rel = 1;
 		}
-		if (units_parse_number(buf, &tol, &err) != 0 || tol < 0)
+		if (units_parse_number(buf, &tol, &s->err) != 0 || tol < 0)
 			return sess_error(s, "tolerance: expected a number >= 0 (or N%%)");
 		if (rel)
 			tol = fabs(want) * tol / 100;

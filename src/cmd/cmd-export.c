@@ -26,12 +26,11 @@ csv_head(struct ev_strbuf *b, const char *name, const char *unit)
 static int
 write_out(struct session *s, const char *file, struct ev_strbuf *b)
 {
-	struct ev_err err;
-	int rc = ev_write_atomic(file, b->s, b->n, &err);
+	int rc = ev_write_atomic(file, b->s, b->n, &s->err);
 
 	sb_free(b);
 	if (rc != 0)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	sess_info(s, "wrote %s\n", file);
 	return 0;
 }

@@ -13,7 +13,6 @@ parse_length(struct session *s, const struct args *a, double *dist, double *dur)
 {
 	int i = 0;
 	double x;
-	struct ev_err err;
 
 	*dist = *dur = 0;
 	if (a->npos == 0)
@@ -25,10 +24,10 @@ parse_length(struct session *s, const struct args *a, double *dist, double *dur)
 	} else if (strchr(a->pos[0], ':') != NULL) {
 		if (args_quantity(s, a, &i, Q_TIME, "s", "duration", dur) != 0)
 			return -1;
-	} else if (a->npos == 2 || units_parse(a->pos[0], NULL, Q_LENGTH, NULL, &x, &err) == 0) {
+	} else if (a->npos == 2 || units_parse(a->pos[0], NULL, Q_LENGTH, NULL, &x, &s->err) == 0) {
 		if (args_quantity(s, a, &i, Q_LENGTH, "km", "distance", dist) != 0)
 			return -1;
-	} else if (units_parse(a->pos[0], NULL, Q_TIME, NULL, &x, &err) == 0 &&
+	} else if (units_parse(a->pos[0], NULL, Q_TIME, NULL, &x, &s->err) == 0 &&
 	    strspn(a->pos[0], "0123456789.eE+-") != strlen(a->pos[0])) {
 		*dur = x;
 		i = 1;
@@ -48,9 +47,7 @@ static int
 opt_frac(struct session *s, const struct cmd_opt *o, const char *text,
     struct cmd_optval *v)
 {
-	struct ev_err err;
-
-	if (units_parse(text, NULL, Q_NONE, "", &v->v, &err) != 0 || v->v < 0 || v->v > 1)
+	if (units_parse(text, NULL, Q_NONE, "", &v->v, &s->err) != 0 || v->v < 0 || v->v > 1)
 		return sess_error(s, "%s=%s: expected a fraction in [0, 1] (or a percentage "
 		    "like 30%%)", o->key, text);
 	return 0;
@@ -67,7 +64,6 @@ cmd_generate_run(struct session *s, const struct args *a)
 	struct markov_gen *g;
 	struct markov_sample smp;
 	struct ev_rng own, *rng = &s->rng;
-	struct ev_err err;
 	struct ev_run *r;
 	struct ev_series *st, *sv, *sa, *smo, *sse, *sx;
 	double dist, dur, x = 0, vmax = 0, idle = 0, city = 0, normal = 0;
@@ -84,8 +80,8 @@ cmd_generate_run(struct session *s, const struct args *a)
 		ev_rng_seed(&own, so->u);
 		rng = &own;
 	}
-	if ((m = markov_session_model(s, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((m = markov_session_model(s, &s->err)) == NULL)
+		return sess_fail(s);
 	ms = markov_state_get(s);
 	ms->n = 0;
 	memset(ms->trans, 0, sizeof ms->trans);
@@ -95,9 +91,9 @@ cmd_generate_run(struct session *s, const struct args *a)
 			markov_gen_free(g);
 			return sess_error(s, "interrupted");
 		}
-		if (markov_gen_next_sample(g, &smp, &err) != 0) {
+		if (markov_gen_next_sample(g, &smp, &s->err) != 0) {
 			markov_gen_free(g);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 		if (ms->n + 1 > ms->cap) {
 			size_t cap = ms->cap;

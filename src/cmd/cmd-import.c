@@ -114,7 +114,6 @@ static int
 cmd_import_run(struct session *s, const struct args *a)
 {
 	struct ev_csv c;
-	struct ev_err err;
 	struct ev_run *r;
 	struct col_request rq = { 0 };
 	struct ev_strbuf unknown = { 0 };
@@ -125,8 +124,8 @@ cmd_import_run(struct session *s, const struct args *a)
 
 	for (col = 0; import_opts[col].key != NULL; col++)
 		if (a->opt[col].text != NULL &&
-		    columns_unit_option(import_opts[col].key, a->opt[col].text, &rq, &err) < 0)
-			return sess_error(s, "%s", err.msg);
+		    columns_unit_option(import_opts[col].key, a->opt[col].text, &rq, &s->err) < 0)
+			return sess_fail(s);
 	/* A relative name not found here may be shipped data ("logs/trip.csv"). */
 	path = xstrdup(a->pos[0]);
 	if (access(path, F_OK) != 0 && path[0] != '/') {
@@ -138,9 +137,9 @@ cmd_import_run(struct session *s, const struct args *a)
 		} else
 			free(d);
 	}
-	if (ev_csv_load_opts(path, CSV_STAMPS_OK, &c, &err) != 0) {
+	if (ev_csv_load_opts(path, CSV_STAMPS_OK, &c, &s->err) != 0) {
 		free(path);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	name = base_name(a->pos[0]);
 	title = xasprintf("imported %s", name);
@@ -150,8 +149,8 @@ cmd_import_run(struct session *s, const struct args *a)
 		char *sn = NULL, *su = NULL;
 		struct ev_series *se;
 
-		if (split_header(path, col, c.header[col], &rq, &sn, &su, &known, &err) != 0) {
-			sess_error(s, "%s", err.msg);
+		if (split_header(path, col, c.header[col], &rq, &sn, &su, &known, &s->err) != 0) {
+			sess_fail(s);
 			sb_free(&unknown);
 			free(name);
 			free(path);

@@ -56,7 +56,6 @@ cmd_lap_run(struct session *s, const struct args *a)
 	const struct cmd_optval *power = args_opt(a, "power");
 	struct lap_policy pol = { INFINITY, NULL };
 	struct ev_run *r = NULL;
-	struct ev_err err;
 	struct course *c;
 
 	if (power != NULL) {
@@ -69,8 +68,8 @@ cmd_lap_run(struct session *s, const struct args *a)
 	if (c->zs == NULL || c->smooth != par(&s->par, P_COURSE_SMOOTH) ||
 	    c->grade_max != par(&s->par, P_COURSE_GRADE_MAX))
 		course_prepare(c, par(&s->par, P_COURSE_SMOOTH), par(&s->par, P_COURSE_GRADE_MAX));
-	if (ev_run_lap(&s->par, c, &pol, sess_title(s), &r, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (ev_run_lap(&s->par, c, &pol, sess_title(s), &r, &s->err) != 0)
+		return sess_fail(s);
 	if (sess_put_run(s, r, a->as) != 0)
 		return -1;
 	design_print_results(s, s->runs.last, lap_names);

@@ -63,12 +63,11 @@ show_model(struct session *s, const char *as)
 {
 	struct markov_state *ms = markov_state_get(s);
 	const struct markov_model *m;
-	struct ev_err err;
 	double ntr[2] = { 0, 0 };
 	int k, c, i, j;
 
-	if ((m = markov_session_model(s, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((m = markov_session_model(s, &s->err)) == NULL)
+		return sess_fail(s);
 	for (c = 0; c < 2; c++)
 		for (i = 0; i < MARKOV_MODES; i++)
 			for (j = 0; j < MARKOV_MODES; j++)
@@ -225,10 +224,9 @@ static int
 markov_build_run(struct session *s, const struct args *a)
 {
 	struct markov_state *ms = markov_state_get(s);
-	struct ev_err err;
 
-	if (markov_session_build(s, a->pos, a->npos, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (markov_session_build(s, a->pos, a->npos, &s->err) != 0)
+		return sess_fail(s);
 	sess_info(s, "markov: built from %s: %zu snippets\n", ms->source, ms->model->nsn);
 	return store_tpm(s, ms->model->tpm, MARKOV_SEGMENTS, "markov TPMs", a->as);
 }
@@ -254,11 +252,10 @@ markov_compare_run(struct session *s, const struct args *a)
 static int
 markov_save_run(struct session *s, const struct args *a)
 {
-	struct ev_err err;
-	const struct markov_model *m = markov_session_model(s, &err);
+	const struct markov_model *m = markov_session_model(s, &s->err);
 
-	if (m == NULL || markov_save(m, a->pos[0], &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (m == NULL || markov_save(m, a->pos[0], &s->err) != 0)
+		return sess_fail(s);
 	sess_info(s, "saved %s\n", a->pos[0]);
 	return 0;
 }
@@ -267,11 +264,10 @@ static int
 markov_load_run(struct session *s, const struct args *a)
 {
 	struct markov_state *ms = markov_state_get(s);
-	struct ev_err err;
-	struct markov_model *m = markov_load(a->pos[0], &err);
+	struct markov_model *m = markov_load(a->pos[0], &s->err);
 
 	if (m == NULL)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	markov_model_free(ms->model);
 	ms->model = m;
 	free(ms->source);
@@ -284,12 +280,11 @@ static int
 markov_write_run(struct session *s, const struct args *a)
 {
 	struct markov_state *ms = markov_state_get(s);
-	struct ev_err err;
 
 	if (ms->n == 0)
 		return sess_error(s, "no generated profile to write (try generate 50 km)");
-	if (trace_write_csv(a->pos[0], ms->v, ms->n, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (trace_write_csv(a->pos[0], ms->v, ms->n, &s->err) != 0)
+		return sess_fail(s);
 	sess_info(s, "wrote %s (%zu s)\n", a->pos[0], ms->n);
 	return 0;
 }

@@ -74,7 +74,6 @@ plot_overlay(struct session *s, struct ev_run *deflt, const char *const *ys, int
 	const char *names[PLOT_MAX_Y];
 	char *words[PLOT_MAX_Y];
 	struct ev_strbuf b = { 0 }, nm = { 0 };
-	struct ev_err err;
 	int i, ret = -1;
 
 	memset(words, 0, sizeof words);
@@ -93,8 +92,8 @@ plot_overlay(struct session *s, struct ev_run *deflt, const char *const *ys, int
 		}
 		sb_printf(&nm, "%s%s-%s", i ? "-" : "", runs[i]->name, names[i]);
 	}
-	if (ps_overlay_plot(&b, runs, names, ny, x, sess_title(s), &err) != 0) {
-		sess_error(s, "%s", err.msg);
+	if (ps_overlay_plot(&b, runs, names, ny, x, sess_title(s), &s->err) != 0) {
+		sess_fail(s);
 		goto out;
 	}
 	{
@@ -117,7 +116,6 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 	const char *ys[PLOT_MAX_Y], *x = NULL, *from = NULL, *to = NULL;
 	const struct ps_recipe *rc;
 	struct ev_strbuf b = { 0 }, nm = { 0 };
-	struct ev_err err;
 	struct ev_run *r;
 	int ny = 0, i, ret;
 
@@ -152,9 +150,9 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 		;
 	if (i < ny)
 		return plot_overlay(s, r, ys, ny, x, to);
-	if (ps_series_plot(&b, r, ys, ny, x, sess_title(s), &err) != 0) {
+	if (ps_series_plot(&b, r, ys, ny, x, sess_title(s), &s->err) != 0) {
 		sb_free(&b);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	for (i = 0; i < ny; i++)
 		sb_printf(&nm, "%s%s", i ? "-" : "", ys[i]);

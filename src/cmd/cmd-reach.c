@@ -50,7 +50,6 @@ cmd_reach_run(struct session *s, const struct args *a)
 	struct dte_opts dopt;
 	struct dte_source_kind sk;
 	struct ev_run *r;
-	struct ev_err err;
 	double dist, p, lo, hi;
 	uint64_t seed;
 	int i = 0, rc;
@@ -74,10 +73,10 @@ cmd_reach_run(struct session *s, const struct args *a)
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
 	if (dte_session_conf(s, &c, &dopt) != 0 || dte_open_source(s, &sk) != 0)
 		return -1;
-	rc = dte_reach(&c, &sk, &o, seed, &sum, &err);
+	rc = dte_reach(&c, &sk, &o, seed, &sum, &s->err);
 	ev_vehicle_free(&c.veh);
 	if (rc != 0)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	p = reach_prob(&sum, dist, &lo, &hi);
 	r = run_new("reach", sess_title(s));
 	run_set(r, "reach_prob", p, "");

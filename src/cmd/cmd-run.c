@@ -83,14 +83,13 @@ load_cycle(struct session *s, const struct args *a, const char *word, struct col
 	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED),
 	    .use = COL_BIT(COL_GRADE) };
 	const struct cmd_optval *o;
-	struct ev_err err;
 	char *path;
 	size_t i;
 
 	for (i = 0; i < sizeof keys / sizeof keys[0]; i++)
 		if ((o = args_opt(a, keys[i])) != NULL &&
-		    columns_unit_option(keys[i], o->text, &rq, &err) < 0)
-			return sess_error(s, "%s", err.msg);
+		    columns_unit_option(keys[i], o->text, &rq, &s->err) < 0)
+			return sess_fail(s);
 	if (strchr(word, '/') == NULL && access(word, R_OK) != 0) {
 		char *file = xasprintf("%s%s", word, strstr(word, ".csv") ? "" : ".csv");
 
@@ -101,9 +100,9 @@ load_cycle(struct session *s, const struct args *a, const char *word, struct col
 			    "hwfet, us06, ... in %s/cycles)", word, sess_datadir());
 	} else
 		path = xstrdup(word);
-	if (columns_load(path, &rq, c, &err) != 0) {
+	if (columns_load(path, &rq, c, &s->err) != 0) {
 		free(path);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	print_notes(s, c);
 	free(path);
@@ -138,7 +137,6 @@ run_fullthrottle_run(struct session *s, const struct args *a)
 		"peak_motor_power_kW", "energy_kWh", NULL
 	};
 	struct ev_run *r = NULL;
-	struct ev_err err;
 	double d = 0;
 	int i = 0;
 
@@ -150,8 +148,8 @@ run_fullthrottle_run(struct session *s, const struct args *a)
 		return leftover(s, a, i, Q_TIME);
 	if (a->npos > 0 && !(d > 0))
 		return sess_error(s, "duration: expected a time > 0");
-	if (ev_run_fullthrottle(&s->par, d, sess_title(s), &r, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (ev_run_fullthrottle(&s->par, d, sess_title(s), &r, &s->err) != 0)
+		return sess_fail(s);
 	return finish_live(s, a, r, ft_names, 1);
 }
 
@@ -166,7 +164,6 @@ run_course(struct session *s, const struct args *a, int speed)
 		"motor_power_kW", "max_speed_kmh", "avg_speed_braking_kmh", "braking_ke_kWh", NULL
 	};
 	struct ev_run *r = NULL;
-	struct ev_err err;
 	struct course *c;
 	double v;
 	int i = 0;
@@ -180,9 +177,9 @@ run_course(struct session *s, const struct args *a, int speed)
 		return leftover(s, a, i, speed ? Q_SPEED : Q_POWER);
 	if ((c = design_course(s)) == NULL)
 		return -1;
-	if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &err) :
-	    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &err)) != 0)
-		return sess_error(s, "%s", err.msg);
+	if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &s->err) :
+	    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &s->err)) != 0)
+		return sess_fail(s);
 	return finish_live(s, a, r, speed ? cs_names : cp_names, 10);
 }
 
@@ -202,7 +199,6 @@ static int
 run_cycle_run(struct session *s, const struct args *a)
 {
 	struct ev_run *r = NULL;
-	struct ev_err err;
 	struct col_data cyc;
 	char *name = NULL;
 	int rc;
@@ -211,11 +207,11 @@ run_cycle_run(struct session *s, const struct args *a)
 		return -1;
 	if (load_cycle(s, a, a->pos[0], &cyc, &name) != 0)
 		return -1;
-	rc = ev_run_cycle(&s->par, &cyc, name, sess_title(s), &r, &err);
+	rc = ev_run_cycle(&s->par, &cyc, name, sess_title(s), &r, &s->err);
 	col_data_free(&cyc);
 	free(name);
 	if (rc != 0)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	return finish_live(s, a, r, NULL, 10);
 }
 

@@ -7,13 +7,12 @@
 static int
 cmd_set_exec(struct session *s, int argc, char **argv)
 {
-	struct ev_err err;
 	int id = param_find(argv[1]);
 
 	if (id < 0)
 		return sess_error(s, "unknown parameter \"%s\" (show all lists them)", argv[1]);
-	if (params_set(&s->par, id, argv[2], argc > 3 ? argv[3] : NULL, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (params_set(&s->par, id, argv[2], argc > 3 ? argv[3] : NULL, &s->err) != 0)
+		return sess_fail(s);
 	return 0;
 }
 

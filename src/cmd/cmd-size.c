@@ -18,7 +18,6 @@ cmd_size_run(struct session *s, const struct args *a)
 	const struct ev_unit *u = NULL;
 	struct ev_run *r;
 	struct course *c;
-	struct ev_err err;
 	double target, avg;
 	int i = 0, is_time;
 
@@ -26,8 +25,8 @@ cmd_size_run(struct session *s, const struct args *a)
 	if (a->npos > 1)
 		u = units_find_for(a->pos[1], Q_TIME);
 	is_time = strchr(a->pos[0], ':') != NULL || u != NULL ||
-	    (units_parse(a->pos[0], NULL, Q_TIME, NULL, &target, &err) == 0 &&
-	    units_parse(a->pos[0], NULL, Q_SPEED, "km/h", &target, &err) != 0);
+	    (units_parse(a->pos[0], NULL, Q_TIME, NULL, &target, &s->err) == 0 &&
+	    units_parse(a->pos[0], NULL, Q_SPEED, "km/h", &target, &s->err) != 0);
 	if (args_quantity(s, a, &i, is_time ? Q_TIME : Q_SPEED, is_time ? "min" : "km/h",
 	    is_time ? "a finishing time (27:00)" : "an average race speed (137 km/h)",
 	    &target) != 0)
@@ -39,8 +38,8 @@ cmd_size_run(struct session *s, const struct args *a)
 	if (!(target > 0))
 		return sess_error(s, "target: expected a value > 0");
 	avg = is_time ? course_length(c) / target : target;
-	if (ev_run_size(&s->par, c, avg, sess_title(s), &r, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (ev_run_size(&s->par, c, avg, sess_title(s), &r, &s->err) != 0)
+		return sess_fail(s);
 	if (sess_put_run(s, r, a->as) != 0)
 		return -1;
 	design_print_results(s, s->runs.last, names);

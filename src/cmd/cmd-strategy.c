@@ -93,7 +93,6 @@ static int
 solve(struct session *s, const struct args *a)
 {
 	struct strat_result o;
-	struct ev_err err;
 	struct lap_ctx *x;
 	struct ev_run *r, *lr;
 	struct course *c;
@@ -101,11 +100,11 @@ solve(struct session *s, const struct args *a)
 
 	if ((c = prepared_course(s)) == NULL)
 		return -1;
-	if ((x = lap_ctx_new(&s->par, c, 1, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((x = lap_ctx_new(&s->par, c, 1, &s->err)) == NULL)
+		return sess_fail(s);
 	if (budget_of(s, a, x, &budget) != 0 ||
-	    (strat_solve(x, budget, 1, SECTOR_ITER, &o, &err) != 0 &&
-	    sess_error(s, "%s", err.msg))) {
+	    (strat_solve(x, budget, 1, SECTOR_ITER, &o, &s->err) != 0 &&
+	    sess_fail(s))) {
 		lap_ctx_free(x);
 		return -1;
 	}
@@ -114,8 +113,8 @@ solve(struct session *s, const struct args *a)
 	if (o.feasible) {
 		struct lap_policy pol = { INFINITY, o.uncapped ? NULL : o.sec_cap };
 
-		if (ev_run_lap(&s->par, c, &pol, sess_title(s), &lr, &err) != 0)
-			return sess_error(s, "%s", err.msg);
+		if (ev_run_lap(&s->par, c, &pol, sess_title(s), &lr, &s->err) != 0)
+			return sess_fail(s);
 		if (sess_put_run(s, lr, "strategy-lap") != 0)
 			return -1;
 	}
@@ -149,7 +148,6 @@ sprockets(struct session *s, const struct args *a)
 {
 	double v[3], z, best_t = INFINITY, best_z = 0, keep = par(&s->par, P_SPROCKET);
 	struct ev_series *sz, *st, *sc, *se;
-	struct ev_err err;
 	struct course *c;
 	struct ev_run *r;
 	int i = 0, rc = 0;
@@ -171,13 +169,13 @@ sprockets(struct session *s, const struct args *a)
 		struct lap_ctx *x;
 		double budget;
 
-		if (params_set_si(&s->par, P_SPROCKET, z, &err) != 0 ||
-		    (x = lap_ctx_new(&s->par, c, 1, &err)) == NULL) {
-			rc = sess_error(s, "%s", err.msg);
+		if (params_set_si(&s->par, P_SPROCKET, z, &s->err) != 0 ||
+		    (x = lap_ctx_new(&s->par, c, 1, &s->err)) == NULL) {
+			rc = sess_fail(s);
 			break;
 		}
 		if (budget_of(s, a, x, &budget) != 0 ||
-		    strat_solve(x, budget, 0, 0, &o, &err) != 0) {
+		    strat_solve(x, budget, 0, 0, &o, &s->err) != 0) {
 			lap_ctx_free(x);
 			rc = sess_interrupted(s) ? sess_error(s, "interrupted") : -1;
 			break;
@@ -197,7 +195,7 @@ sprockets(struct session *s, const struct args *a)
 			best_z = z;
 		}
 	}
-	params_set_si(&s->par, P_SPROCKET, keep, &err);
+	params_set_si(&s->par, P_SPROCKET, keep, &s->err);
 	if (rc != 0) {
 		run_free(r);
 		return rc;
@@ -215,7 +213,6 @@ static int
 curve(struct session *s, const struct args *a)
 {
 	struct ev_series *sb, *s1, *s2, *sc;
-	struct ev_err err;
 	struct lap_ctx *x;
 	struct course *c;
 	struct ev_run *r;
@@ -227,8 +224,8 @@ curve(struct session *s, const struct args *a)
 		return -1;
 	if ((c = prepared_course(s)) == NULL)
 		return -1;
-	if ((x = lap_ctx_new(&s->par, c, 1, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((x = lap_ctx_new(&s->par, c, 1, &s->err)) == NULL)
+		return sess_fail(s);
 	r = run_new("budget", sess_title(s));
 	r->se = xgrow(r->se, &r->capse, 4, sizeof *r->se);
 	sb = run_series(r, "budget", "kWh");
@@ -239,10 +236,10 @@ curve(struct session *s, const struct args *a)
 	for (n = 0; (e = v[0] + (double)n * v[2]) <= v[1] * (1 + 1e-12); n++) {
 		struct strat_result o;
 
-		if (strat_solve(x, e, 1, CURVE_ITER, &o, &err) != 0) {
+		if (strat_solve(x, e, 1, CURVE_ITER, &o, &s->err) != 0) {
 			lap_ctx_free(x);
 			run_free(r);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 		if (!o.feasible) {
 			sess_out(s, "%g\tinfeasible (%.3f kWh missing)\n", e / 3.6e6,

@@ -95,7 +95,6 @@ static int
 save_vehicle(struct session *s, const char *path)
 {
 	struct ev_strbuf b = { 0 };
-	struct ev_err err;
 	char *name = plain_text(s->vehicle), *file = plain_text(path), *q = lex_quote(file);
 	int i, rc;
 
@@ -114,10 +113,10 @@ save_vehicle(struct session *s, const char *path)
 		sb_printf(&b, "set %s %s\n", param_table[i].name, v);
 		free(v);
 	}
-	rc = ev_write_atomic(path, b.s, b.n, &err);
+	rc = ev_write_atomic(path, b.s, b.n, &s->err);
 	sb_free(&b);
 	if (rc != 0)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	sess_info(s, "saved %s\n", path);
 	return 0;
 }
@@ -128,7 +127,6 @@ show_vehicle(struct session *s)
 {
 	const struct ev_params *p = &s->par;
 	struct ev_curve c;
-	struct ev_err err;
 	double k = par(p, P_CELLS_SERIES), l = par(p, P_CELLS_PARALLEL);
 	double q = par(p, P_CELL_CAPACITY) * l, vmean, rpack, iw;
 	int i;
@@ -141,8 +139,8 @@ show_vehicle(struct session *s)
 			params_format(p, i, buf, sizeof buf);
 			sess_out(s, "  %-16s %s\n", param_table[i].name, buf);
 		}
-	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &c, &err) != 0)
-		return sess_error(s, "ocv_curve: %s", err.msg);
+	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &c, &s->err) != 0)
+		return sess_fail_prefix(s, "ocv_curve");
 	vmean = ev_curve_mean(&c, 0, 1);
 	rpack = k / l * par(p, P_R_CELL);
 	iw = par(p, P_WHEEL_MASS) * par(p, P_WHEEL_RADIUS) * par(p, P_WHEEL_RADIUS) / 2;

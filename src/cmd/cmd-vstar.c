@@ -16,7 +16,6 @@ cmd_vstar_run(struct session *s, const struct args *a)
 	const struct cmd_optval *va = args_opt(a, "aux"), *vt = args_opt(a, "temp"), *v;
 	double aux = va ? va->v : par(&s->par, P_AUX_POWER), temp = vt ? vt->v : 0, to, step;
 	struct ev_run *r;
-	struct ev_err err;
 	size_t i;
 
 	if (va && vt)
@@ -27,8 +26,8 @@ cmd_vstar_run(struct session *s, const struct args *a)
 	if (vt) {
 		struct dte_conf c;
 
-		if (dte_conf_init(&c, &s->par, &err) != 0)
-			return sess_error(s, "%s", err.msg);
+		if (dte_conf_init(&c, &s->par, &s->err) != 0)
+			return sess_fail(s);
 		aux = dte_aux_power(&c, temp);	/* the auxiliary model of Fig. 6.13 */
 		ev_vehicle_free(&c.veh);
 	}
@@ -37,8 +36,8 @@ cmd_vstar_run(struct session *s, const struct args *a)
 	if (!(to > 0 && to <= 1e6) || !(step > 0) || to / step > 10000)
 		return sess_error(s, "vstar: expected 0 < to <= 1000 kW and 0 < step with at most "
 		    "10000 loads");
-	if (ev_vstar_run(&s->par, aux, to, step, sess_title(s), &r, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (ev_vstar_run(&s->par, aux, to, step, sess_title(s), &r, &s->err) != 0)
+		return sess_fail(s);
 	if (vt)
 		run_set(r, "temp_degC", temp, "degC");
 	if (sess_put_run(s, r, a->as) != 0)

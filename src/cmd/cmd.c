@@ -204,19 +204,12 @@ cmd_exec(struct session *s, int argc, char **argv, const char *text)
 	s->errbuf[0] = '\0';
 	rc = e->sub != NULL ? run_sub(s, e, argc, argv) : run_row(s, NULL, e, argc, argv);
 	if (rc != 0) {
-		char tmp[sizeof s->errbuf];
-
 		if (s->errbuf[0] == '\0')
 			snprintf(s->errbuf, sizeof s->errbuf, "failed");
 		/* Prefix the command name unless the message already starts with it. */
 		if (strncmp(s->errbuf, e->name, strlen(e->name)) != 0 ||
-		    s->errbuf[strlen(e->name)] != ':') {
-			size_t k = strlen(e->name) + 2;
-
-			memcpy(tmp, s->errbuf, sizeof tmp);
-			snprintf(s->errbuf, sizeof s->errbuf, "%s: ", e->name);
-			snprintf(s->errbuf + k, sizeof s->errbuf - k, "%s", tmp);
-		}
+		    s->errbuf[strlen(e->name)] != ':')
+			ev_err_prefix(&s->err, "%s", e->name);
 		return -1;
 	}
 	return 0;

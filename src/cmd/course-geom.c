@@ -15,7 +15,6 @@ int
 course_geom_load_companions(struct session *s, struct course *c, const char *name)
 {
 	static const char *const ext[] = { ".track.csv", ".caps.csv", ".sectors.csv" };
-	struct ev_err err;
 	size_t i;
 
 	for (i = 0; i < 3; i++) {
@@ -23,11 +22,11 @@ course_geom_load_companions(struct session *s, struct course *c, const char *nam
 		int rc = 0;
 
 		if (access(path, R_OK) == 0)
-			rc = i == 0 ? geom_attach_track(path, c, &err) : i == 1 ?
-			    geom_load_caps(path, c, &err) : geom_load_sectors(path, c, &err);
+			rc = i == 0 ? geom_attach_track(path, c, &s->err) : i == 1 ?
+			    geom_load_caps(path, c, &s->err) : geom_load_sectors(path, c, &s->err);
 		free(path);
 		if (rc != 0)
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 	}
 	return 0;
 }

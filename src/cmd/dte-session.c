@@ -179,10 +179,8 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 int
 dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o)
 {
-	struct ev_err err;
-
-	if (dte_conf_init(c, &s->par, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (dte_conf_init(c, &s->par, &s->err) != 0)
+		return sess_fail(s);
 	dte_opts_init(o, &s->par);
 	if (o->temp_lo > o->temp_hi)
 		return sess_error(s, "dte.temp_lo (%g degC) is above dte.temp_hi (%g degC)",

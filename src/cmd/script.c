@@ -64,7 +64,6 @@ int
 script_record_start(struct session *s, const char *path)
 {
 	struct ev_strbuf b = { 0 };
-	struct ev_err err;
 	struct stat st;
 	int fd;
 
@@ -74,9 +73,9 @@ script_record_start(struct session *s, const char *path)
 	sb_printf(&b, "# evbench session recorded by `record`; replay with: evbench %s\n",
 	    path);
 	/* Created atomically with its first line, then appended to (never followed). */
-	if (ev_write_atomic(path, b.s, b.n, &err) != 0) {
+	if (ev_write_atomic(path, b.s, b.n, &s->err) != 0) {
 		sb_free(&b);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	sb_free(&b);
 	fd = open(path, O_WRONLY | O_APPEND | O_NOFOLLOW | O_CLOEXEC);
@@ -154,13 +153,12 @@ int
 script_run_line(struct session *s, const char *line)
 {
 	struct lex_line l;
-	struct ev_err err;
 	int i, rc = 0;
 
 	if (s->depth == 0)
 		error_reported = 0;
-	if (lex_split(line, &l, &err) != 0) {
-		snprintf(s->errbuf, sizeof s->errbuf, "%s", err.msg);
+	if (lex_split(line, &l, &s->err) != 0) {
+		sess_fail(s);
 		script_report_error(s);
 		return -1;
 	}
@@ -296,10 +294,8 @@ script_run_file(struct session *s, const char *path)
 
 		if (stat(path, &st) == 0 && (S_ISDIR(st.st_mode) || S_ISCHR(st.st_mode) ||
 		    S_ISBLK(st.st_mode) || S_ISSOCK(st.st_mode) || S_ISFIFO(st.st_mode))) {
-			struct ev_err err;
-
-			ev_check_regular(path, &err);
-			return sess_error(s, "%s", err.msg);
+			ev_check_regular(path, &s->err);
+			return sess_fail(s);
 		}
 	}
 	f = fopen(path, "r");

@@ -122,16 +122,36 @@ sess_error(struct session *s, const char *fmt, ...)
 {
 	va_list ap;
 
-	char *e;
-
 	va_start(ap, fmt);
 	vsnprintf(s->errbuf, sizeof s->errbuf, fmt, ap);
 	va_end(ap);
+	return sess_fail(s);
+}
+
+int
+sess_fail(struct session *s)
+{
+	char *e;
+
+	/* Names and headers from files may hold ESC or BEL: never shown raw. */
 	e = ev_escape_ctrl(s->errbuf, 0);
 	if (e != NULL)
 		snprintf(s->errbuf, sizeof s->errbuf, "%s", e);
 	free(e);
 	return -1;
+}
+
+int
+sess_fail_prefix(struct session *s, const char *fmt, ...)
+{
+	char pre[204];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(pre, 201, fmt, ap);
+	va_end(ap);
+	ev_err_prefix(&s->err, "%s", pre);
+	return sess_fail(s);
 }
 
 int

@@ -45,7 +45,15 @@ struct session {
 	int quit;		/* `quit` was run */
 	int exit_code;
 
-	char errbuf[1024];	/* message of the last failed command */
+	/*
+	 * The message of the last failed command: one buffer, two names. Core functions
+	 * write it directly (pass &s->err, then return sess_fail(s)); sess_error formats
+	 * into it; readers take s->errbuf.
+	 */
+	union {
+		struct ev_err err;
+		char errbuf[EV_ERR_MAX];
+	};
 
 	/* Output sinks; default stdout/stderr. */
 	void (*out)(struct session *, const char *);
@@ -78,6 +86,14 @@ void sess_out(struct session *s, const char *fmt, ...) __attribute__((format(pri
 void sess_info(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Records the error message; returns -1 for "return sess_error(...)". */
 int sess_error(struct session *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/*
+ * Takes the message a core function wrote into s->err as the command's error (its
+ * control bytes escaped, as sess_error does); returns -1. sess_fail_prefix first
+ * puts "CONTEXT: " before it.
+ */
+int sess_fail(struct session *s);
+int sess_fail_prefix(struct session *s, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 /* True once Ctrl-C was pressed during a long command. */
 int sess_interrupted(const struct session *s);
 /* Flushes stdout; the errno of the first failed write of results, else 0. */

@@ -22,19 +22,30 @@ ev_err_set(struct ev_err *e, const char *fmt, ...)
 void
 ev_err_prefix(struct ev_err *e, const char *fmt, ...)
 {
-	char pre[EV_ERR_MAX], old[EV_ERR_MAX];
-	int n;
+	char pre[204];
+	size_t n, len;
+	int k;
 	va_list ap;
 
 	if (e == NULL)
 		return;
 	va_start(ap, fmt);
-	vsnprintf(pre, sizeof pre, fmt, ap);
+	k = vsnprintf(pre, 201, fmt, ap);	/* at most 200 bytes of context */
 	va_end(ap);
-	memcpy(old, e->msg, sizeof old);
-	n = snprintf(e->msg, sizeof e->msg, "%.200s: ", pre);
-	if (n > 0 && (size_t)n < sizeof e->msg)
-		snprintf(e->msg + n, sizeof e->msg - (size_t)n, "%s", old);
+	if (k < 0)
+		return;
+	n = strlen(pre);
+	memcpy(pre + n, ": ", 3);
+	n += 2;
+	if (n >= sizeof e->msg)
+		return;
+	/* In place: the message moves right (its end cut if it no longer fits). */
+	len = strnlen(e->msg, sizeof e->msg - 1);
+	if (len > sizeof e->msg - 1 - n)
+		len = sizeof e->msg - 1 - n;
+	memmove(e->msg + n, e->msg, len);
+	memcpy(e->msg, pre, n);
+	e->msg[n + len] = '\0';
 }
 
 char *

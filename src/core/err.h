@@ -1,10 +1,16 @@
-/* Error reports of the core library: a message buffer the caller owns. */
+/*
+ * Error reports: one message buffer, owned by whoever asks. A core function takes a
+ * struct ev_err * and writes its message there with ev_err_set; a caller adds its
+ * context with ev_err_prefix; the command layer hands core its session's own
+ * (&s->err), so a message reaches the user without being copied from buffer to
+ * buffer (sess_fail in session.h).
+ */
 #ifndef EV_ERR_H
 #define EV_ERR_H
 
 #include <stddef.h>
 
-#define EV_ERR_MAX 512
+#define EV_ERR_MAX 1024
 
 struct ev_err {
 	char msg[EV_ERR_MAX];
@@ -13,7 +19,7 @@ struct ev_err {
 /* Sets the message and returns -1, so "return ev_err_set(e, ...)" reads well. */
 int ev_err_set(struct ev_err *e, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
-/* Prepends "context: " to an existing message. */
+/* Prepends "context: " (at most 200 bytes of it) to the message, in place. */
 void ev_err_prefix(struct ev_err *e, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 

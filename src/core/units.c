@@ -388,7 +388,6 @@ units_parse(const char *value, const char *unit, enum ev_quantity q,
 	char num[128], list[256], cases[160];
 	const char *suffix = NULL;
 	double v;
-	struct ev_err tmp;
 
 	if (value == NULL || *value == '\0')
 		return ev_err_set(err, "expected a value");
@@ -397,12 +396,11 @@ units_parse(const char *value, const char *unit, enum ev_quantity q,
 		    "expected a %s", value, units_quantity_name(q));
 	if (strchr(value, ':') != NULL && q == Q_NONE)
 		return parse_ratio(value, si, err);
-	if (units_parse_number(value, &v, &tmp) != 0) {
+	/* A failure's message stays in err; a number with a unit suffix goes on. */
+	if (units_parse_number(value, &v, err) != 0) {
 		if (split_suffix(value, num, sizeof num, &suffix) != 0 ||
-		    units_parse_number(num, &v, NULL) != 0) {
-			memcpy(err ? err->msg : tmp.msg, tmp.msg, sizeof tmp.msg);
+		    units_parse_number(num, &v, NULL) != 0)
 			return -1;
-		}
 		if (unit != NULL)
 			return ev_err_set(err, "\"%s\" already has a unit; \"%s\" is extra",
 			    value, unit);

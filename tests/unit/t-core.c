@@ -1,9 +1,11 @@
 /* Unit tests of the core foundation: tokenizer, units, parameters, tables, results. */
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "csv.h"
 #include "curve.h"
+#include "err.h"
 #include "fileio.h"
 #include "lex.h"
 #include "params.h"
@@ -291,6 +293,39 @@ test_fileio(void)
 	unlink(path);
 }
 
+/* One error buffer: set, prefixed in place by each layer, cut (never overrun) at its end. */
+static void
+test_err(void)
+{
+	struct ev_err e;
+	char want[EV_ERR_MAX];
+	size_t k;
+
+	ok(ev_err_set(&e, "%s:%d: bad %s", "f.csv", 3, "row") == -1 && strcmp(e.msg,
+	    "f.csv:3: bad row") == 0, "ev_err_set formats and returns -1");
+	ev_err_prefix(&e, "import");
+	ev_err_prefix(&e, "%s %d", "shard", 2);
+	ok(strcmp(e.msg, "shard 2: import: f.csv:3: bad row") == 0, "prefixes stack in place: %s",
+	    e.msg);
+	ok(ev_err_set(NULL, "x") == -1, "a NULL ev_err is allowed (the message is dropped)");
+	ev_err_prefix(NULL, "x");
+	/* A full buffer: the prefix goes in front, the message's end is cut. */
+	memset(want, 'a', sizeof want - 1);
+	want[sizeof want - 1] = '\0';
+	ev_err_set(&e, "%s", want);
+	ok(strlen(e.msg) == EV_ERR_MAX - 1, "a message fills the buffer at most");
+	ev_err_prefix(&e, "ctx");
+	k = strlen(e.msg);
+	ok(k == EV_ERR_MAX - 1 && strncmp(e.msg, "ctx: aaa", 8) == 0 && e.msg[k - 1] == 'a',
+	    "a prefix on a full buffer cuts the end, stays terminated (%zu bytes)", k);
+	memset(want, 'p', 300);
+	want[300] = '\0';
+	ev_err_set(&e, "m");
+	ev_err_prefix(&e, "%s", want);
+	ok(strlen(e.msg) == 200 + 3 && strcmp(e.msg + 200, ": m") == 0,
+	    "a context is cut at 200 bytes");
+}
+
 int
 main(void)
 {
@@ -303,5 +338,6 @@ main(void)
 	test_rng();
 	test_csv();
 	test_fileio();
+	test_err();
 	return tap_done();
 }
