@@ -4,6 +4,7 @@
 #include "cmd.h"
 #include "columns.h"
 #include "doc.h"
+#include "result-schemas.h"
 
 static void
 help_param(struct session *s, int id)
@@ -150,6 +151,8 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		return 0;
 	}
 	e = cmd_find(argv[1], 0, msg, sizeof msg);
+	if (argc == 3 && strcmp(argv[1], "results") == 0)
+		return result_schema_help(s, argv[2]);
 	if (argc == 3) {
 		char list[512];
 		const struct cmd_entry *sub;
@@ -221,6 +224,8 @@ const struct cmd_entry cmd_help_entry = {
 	.name = "help",
 	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|files|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
+	.help = "help results KIND lists the results a KIND run sets, with units, from the\n"
+	    "schema its producer declares (size and lap so far).\n",
 	.minargs = 0, .maxargs = 2,
 	.complete = { "@topic", "@sub" },
 	.flags = CMD_NORECORD,

@@ -185,6 +185,14 @@ sess_put_run(struct session *s, struct ev_run *r, const char *as_name)
 		run_free(r);
 		return -1;
 	}
+	/* A result its producer's schema does not declare: refused where it is checked. */
+	if (r->unlisted > 0 && getenv("EVBENCH_CHECK_RESULTS") != NULL) {
+		sess_error(s, "internal: result %s is not in the result schema of %s runs (%d "
+		    "such); declare it beside the producer", r->unlisted_name, r->kind,
+		    r->unlisted);
+		run_free(r);
+		return -1;
+	}
 	/* Series too: plots and exports must never meet a NaN (numeric guard). */
 	if ((bad = run_series_nonfinite(r, &se, &at)) > 0) {
 		sess_error(s, "series %s, value %zu, is not a finite number (%zu non-finite "

@@ -496,6 +496,42 @@ cp_avg(const struct ev_vehicle *veh, const struct ev_params *p, const struct cou
 	return e.t > 0 ? e.x / e.t : 0;
 }
 
+/* The results of ev_run_size (size SPEED|TIME), thesis Sec. 2.6. */
+static const struct run_schema_row size_rows[] = {
+	{ "target_speed_kmh", "km/h", "the race average speed asked for (with braking)" },
+	{ "avg_speed_kmh", "km/h", "the same, the average speed of the sizing" },
+	{ "time_s", "s", "the race time at that average (eq. 2.58)" },
+	{ "distance_km", "km", "the course's length" },
+	{ "psi_speed", "", "average over cruise speed of the constant-speed bound (psi_speed)" },
+	{ "psi_power", "", "average over cruise speed of the constant-power bound (psi_power)" },
+	{ "speed_low_kmh", "km/h", "the constant speed of the lower bound (eq. 2.60)" },
+	{ "speed_high_avg_kmh", "km/h", "the average speed of the constant-power run" },
+	{ "energy_low_kWh", "kWh", "battery energy of the constant-speed run (lower bound)" },
+	{ "energy_high_kWh", "kWh", "battery energy of the constant-power run (upper bound)" },
+	{ "energy_mean_kWh", "kWh", "the mean of the two bounds" },
+	{ "motor_power_kW", "kW", "the constant motor power whose average is the target" },
+	{ "avg_battery_power_kW", "kW", "average battery power of the constant-power run" },
+	{ "peak_battery_power_kW", "kW", "peak battery power of either bound" },
+	{ "max_speed_high_kmh", "km/h", "top speed reached in the constant-power run" },
+	{ "infeasible_steps", "", "steps the vehicle could not follow, both bounds" },
+	{ "braking_ke_kWh", "kWh", "kinetic energy braked away in the turns (eq. 2.61)" },
+	{ "pack_energy_kWh", "kWh", "usable pack energy, soc_init to soc_min" },
+	{ "battery_empty", "", "1 when either bound empties the pack" },
+	{ "terminal_low_kWh", "kWh", "lower bound at the pack terminals (without I^2 R_b)" },
+	{ "terminal_high_kWh", "kWh", "upper bound at the pack terminals" },
+	{ "terminal_mean_kWh", "kWh", "their mean" },
+	{ "top_speed_kmh", "km/h", "full-throttle top speed on the grade parameter" },
+	{ "cruise_ok", "", "1 when the lower bound's speed is below that top speed" },
+	{ "pack_short_kWh", "kWh", "energy the pack lacks for the upper bound (0: it fits)" },
+	{ "ft_vmax_kmh", "km/h", "top speed of the full-throttle check" },
+	{ "speed_ok", "", "1 when max_speed_high_kmh is within ft_vmax_kmh" },
+	{ "ft_max_motor_power_kW", "kW", "peak motor power of the full-throttle check" },
+	{ "power_ok", "", "1 when motor_power_kW is within ft_max_motor_power_kW" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_size_schema = { "size", "motor power and energy sizing "
+	"(size SPEED|TIME, thesis Sec. 2.6)", size_rows };
+
 int
 ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
     const char *title, struct ev_run **out, struct ev_err *err)
@@ -579,6 +615,7 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 	}
 	t = course_title(title, c);
 	r = run_new("size", t);
+	run_use_schema(r, &ev_size_schema);
 	free(t);
 	run_set(r, "target_speed_kmh", avg_b * KMH, "km/h");
 	run_set(r, "avg_speed_kmh", avg_b * KMH, "km/h");

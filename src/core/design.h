@@ -47,6 +47,8 @@ int ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const ch
  */
 int ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
     const char *title, struct ev_run **out, struct ev_err *err);
+/* The results ev_run_size sets (results.h): `help results size`. */
+extern const struct run_schema ev_size_schema;
 
 /*
  * Battery energy per distance at constant speed on a flat road (the `grade`

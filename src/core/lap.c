@@ -536,6 +536,52 @@ set_lap_results(struct ev_run *r, const struct lap_ctx *x, const struct lap_sum 
 	run_set(r, "braking_ke_lap_kWh", tr->ke_sum / 3.6e6, "kWh");
 }
 
+/* The results of ev_run_lap (lap, and the lap of strategy), with the energy breakdown. */
+static const struct run_schema_row lap_rows[] = {
+	{ "lap_time_s", "s", "the lap time" },
+	{ "energy_kWh", "kWh", "battery energy over the lap" },
+	{ "wh_per_km", "Wh/km", "battery energy per distance" },
+	{ "distance_km", "km", "the lap's length" },
+	{ "time_s", "s", "the lap time (as every energy run reports it)" },
+	{ "avg_speed_kmh", "km/h", "average speed" },
+	{ "avg_battery_power_kW", "kW", "average battery power" },
+	{ "peak_battery_power_kW", "kW", "peak battery power" },
+	{ "infeasible_steps", "", "steps the vehicle could not follow" },
+	{ "outside_map_steps", "", "steps outside the motor map" },
+	{ "soc_end_pct", "%", "state of charge at the end of the lap" },
+	{ "e_aero_kWh", "kWh", "energy breakdown: aerodynamic drag" },
+	{ "e_roll_kWh", "kWh", "rolling resistance" },
+	{ "e_grade_kWh", "kWh", "climbing (net)" },
+	{ "e_inertia_kWh", "kWh", "acceleration (net)" },
+	{ "e_brake_kWh", "kWh", "friction braking" },
+	{ "e_drive_loss_kWh", "kWh", "drivetrain losses" },
+	{ "e_motor_loss_kWh", "kWh", "motor losses" },
+	{ "e_ctrl_loss_kWh", "kWh", "controller losses" },
+	{ "e_batt_loss_kWh", "kWh", "battery I^2 R losses" },
+	{ "e_aux_kWh", "kWh", "auxiliary loads" },
+	{ "regen_kWh", "kWh", "braking energy back into the pack (not a summand)" },
+	{ "vmax_kmh", "km/h", "top speed on the lap" },
+	{ "avg_battery_current_A", "A", "average battery current" },
+	{ "peak_battery_current_A", "A", "peak battery current" },
+	{ "motor_power_cap_kW", "kW", "the power= cap (0: none)" },
+	{ "t_*_s", "s", "time limited by each constraint (corner, speed_cap, brake_grip, ...)" },
+	{ "sectors", "", "number of the course's sectors" },
+	{ "sector*_s", "s", "time in sector N" },
+	{ "sector*_kWh", "kWh", "battery energy in sector N" },
+	{ "sector*_cap_kW", "kW", "the sector's power cap (strategy; 0: none)" },
+	{ "braking_events", "", "braking events on the lap" },
+	{ "brake_entry_kmh", "km/h", "mean speed at the start of braking" },
+	{ "brake_exit_kmh", "km/h", "mean speed at the end of braking" },
+	{ "braking_ke_lap_kWh", "kWh", "kinetic energy of the lap's braking events (eq. 2.61)" },
+	{ "avg_speed_no_corners_kmh", "km/h", "average speed of the lap without corners" },
+	{ "psi_lap", "", "average speed with corners over that without (eq. 2.56)" },
+	{ "energy_no_corners_kWh", "kWh", "battery energy of the lap without corners" },
+	{ "braking_ke_kWh", "kWh", "eq. 2.61 with turns, turn_entry, turn_exit" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_lap_schema = { "lap", "quasi-steady-state lap (lap, strategy)",
+	lap_rows };
+
 int
 ev_run_lap(const struct ev_params *p, const struct course *c,
     const struct lap_policy *pol, const char *title, struct ev_run **out,
@@ -553,6 +599,7 @@ ev_run_lap(const struct ev_params *p, const struct course *c,
 		return -1;
 	t = xasprintf("%s, %s", title ? title : "evbench", c->name);
 	r = run_new("lap", t);
+	run_use_schema(r, &ev_lap_schema);
 	free(t);
 	tr = trace_new(r);
 	if (lap_run_e(x, pol, &s, &e, &tr) != 0 || !s.ok) {

@@ -39,6 +39,8 @@ enum lap_limit {
 };
 
 extern const char *const lap_limit_name[LIM__COUNT];
+/* The results ev_run_lap sets (results.h): `help results lap`. */
+extern const struct run_schema ev_lap_schema;
 
 struct lap_ctx;
 

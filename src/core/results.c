@@ -39,6 +39,7 @@ run_free(struct ev_run *r)
 	free(r->kind);
 	free(r->title);
 	free(r->nonfinite_name);
+	free(r->unlisted_name);
 	free(r);
 }
 
@@ -51,6 +52,13 @@ run_set(struct ev_run *r, const char *name, double v, const char *unit)
 		if (r->nonfinite++ == 0)
 			r->nonfinite_name = xstrdup(name);
 		return -1;
+	}
+	if (r->schema != NULL) {
+		const struct run_schema_row *row = run_schema_find(r->schema, name);
+
+		if ((row == NULL || strcmp(row->unit, unit ? unit : "") != 0) &&
+		    r->unlisted++ == 0)
+			r->unlisted_name = xasprintf("%s (%s)", name, unit && *unit ? unit : "no unit");
 	}
 	for (i = 0; i < r->nsc; i++)
 		if (strcmp(r->sc[i].name, name) == 0) {
@@ -65,6 +73,38 @@ run_set(struct ev_run *r, const char *name, double v, const char *unit)
 	r->sc[r->nsc].v = v;
 	r->nsc++;
 	return 0;
+}
+
+void
+run_use_schema(struct ev_run *r, const struct run_schema *s)
+{
+	r->schema = s;
+}
+
+/* Whether name matches pattern, where '*' stands for any text (none included). */
+static int
+name_matches(const char *pat, const char *name)
+{
+	const char *star = strchr(pat, '*');
+	size_t pre, post, n = strlen(name);
+
+	if (star == NULL)
+		return strcmp(pat, name) == 0;
+	pre = (size_t)(star - pat);
+	post = strlen(star + 1);
+	return n >= pre + post && strncmp(pat, name, pre) == 0 &&
+	    strcmp(name + n - post, star + 1) == 0;
+}
+
+const struct run_schema_row *
+run_schema_find(const struct run_schema *s, const char *name)
+{
+	const struct run_schema_row *row;
+
+	for (row = s->rows; row->name != NULL; row++)
+		if (name_matches(row->name, name))
+			return row;
+	return NULL;
 }
 
 const struct ev_scalar *
@@ -150,6 +190,7 @@ run_dup(const struct ev_run *r)
 
 	free(d->name);
 	d->name = xstrdup(r->name);
+	d->schema = r->schema;
 	for (i = 0; i < r->nsc; i++)
 		run_set(d, r->sc[i].name, r->sc[i].v, r->sc[i].unit);
 	for (i = 0; i < r->nse; i++) {

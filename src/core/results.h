@@ -23,6 +23,25 @@ struct ev_series {
 	size_t n, cap;
 };
 
+/*
+ * A producer's result schema, declared beside its code: one row per scalar result
+ * it may set, with its unit and one line of help. A '*' in a row's name stands for
+ * any text (results named per sector or estimator: "sector*_s"). `help results
+ * KIND` prints it. A run given a schema counts every run_set outside it (a name
+ * not listed, or another unit) in unlisted; with EVBENCH_CHECK_RESULTS set (the
+ * test suite sets it) sess_put_run refuses such a run, so a test fails as soon as a
+ * producer sets a result its schema does not declare.
+ */
+struct run_schema_row {
+	const char *name, *unit, *help;
+};
+struct run_schema {
+	const char *kind;	/* run_new's kind */
+	const char *summary;
+	const struct run_schema_row *rows;	/* ends with RUN_SCHEMA_END */
+};
+#define RUN_SCHEMA_END { NULL, NULL, NULL }
+
 struct ev_run {
 	char *name;	/* how it is referred to ("fullthrottle", or the `as` name) */
 	char *kind;	/* which command made it */
@@ -33,6 +52,9 @@ struct ev_run {
 	size_t nse, capse;
 	int nonfinite;	/* count of refused non-finite scalars (numeric guard) */
 	char *nonfinite_name;
+	const struct run_schema *schema;	/* NULL: none declared */
+	int unlisted;	/* run_set calls outside the schema; the first named below */
+	char *unlisted_name;
 };
 
 struct ev_run *run_new(const char *kind, const char *title);
@@ -43,6 +65,10 @@ void run_free(struct ev_run *r);
  */
 int run_set(struct ev_run *r, const char *name, double v, const char *unit);
 const struct ev_scalar *run_get(const struct ev_run *r, const char *name);
+/* Declares r's schema (before its first run_set). */
+void run_use_schema(struct ev_run *r, const struct run_schema *s);
+/* The row of s that declares name (its '*' matching any text), or NULL. */
+const struct run_schema_row *run_schema_find(const struct run_schema *s, const char *name);
 /* Creates the series name (or returns the existing one). */
 struct ev_series *run_series(struct ev_run *r, const char *name, const char *unit);
 struct ev_series *run_series_find(const struct ev_run *r, const char *name);

@@ -115,6 +115,30 @@ test_opts_fit(void)
 	    "CMD_MAX_OPTS %d", worst, CMD_MAX_OPTS);
 }
 
+/* Under EVBENCH_CHECK_RESULTS a run with a result outside its schema is not stored. */
+static void
+test_schema_refusal(void)
+{
+	extern const struct run_schema ev_size_schema;
+	struct session s;
+	struct ev_run *r;
+
+	sess_init(&s);
+	setenv("EVBENCH_CHECK_RESULTS", "1", 1);
+	r = run_new("size", "t");
+	run_use_schema(r, &ev_size_schema);
+	run_set(r, "motor_power_kW", 30, "kW");
+	ok(sess_put_run(&s, r, NULL) == 0, "a size run within its schema is stored");
+	r = run_new("size", "t");
+	run_use_schema(r, &ev_size_schema);
+	run_set(r, "motor_power_kW", 30, "kW");
+	run_set(r, "bogus_kW", 1, "kW");
+	ok(sess_put_run(&s, r, NULL) != 0 && strstr(s.errbuf, "internal: result bogus_kW (kW) "
+	    "is not in the result schema of size runs") != NULL,
+	    "one with an undeclared result is refused: %s", s.errbuf);
+	sess_free(&s);
+}
+
 int
 main(void)
 {
@@ -169,5 +193,6 @@ main(void)
 	sess_free(&s);
 	test_import_keys();
 	test_opts_fit();
+	test_schema_refusal();
 	return tap_done();
 }

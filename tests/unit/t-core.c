@@ -326,6 +326,34 @@ test_err(void)
 	    "a context is cut at 200 bytes");
 }
 
+/* A result schema: exact and '*' rows, a name or unit outside it counted, never stored. */
+static void
+test_schema(void)
+{
+	static const struct run_schema_row rows[] = {
+		{ "time_s", "s", "t" }, { "sector*_kWh", "kWh", "e" }, { "flag", "", "f" },
+		RUN_SCHEMA_END
+	};
+	static const struct run_schema sc = { "demo", "a demo", rows };
+	struct ev_run *r = run_new("demo", "t");
+
+	ok(run_schema_find(&sc, "sector12_kWh") == &rows[1] &&
+	    run_schema_find(&sc, "sector_kWh") == &rows[1], "'*' matches any text, none too");
+	ok(run_schema_find(&sc, "sector1_s") == NULL && run_schema_find(&sc, "time") == NULL &&
+	    run_schema_find(&sc, "xtime_s") == NULL, "and nothing else");
+	run_use_schema(r, &sc);
+	run_set(r, "time_s", 1, "s");
+	run_set(r, "sector3_kWh", 2, "kWh");
+	run_set(r, "flag", 1, NULL);
+	ok(r->unlisted == 0, "results the schema declares pass");
+	run_set(r, "time_s", 60, "min");
+	run_set(r, "speed_kmh", 3, "km/h");
+	ok(r->unlisted == 2 && strcmp(r->unlisted_name, "time_s (min)") == 0,
+	    "another unit and an undeclared name are counted, the first named (%s)",
+	    r->unlisted_name ? r->unlisted_name : "NULL");
+	run_free(r);
+}
+
 int
 main(void)
 {
@@ -339,5 +367,6 @@ main(void)
 	test_csv();
 	test_fileio();
 	test_err();
+	test_schema();
 	return tap_done();
 }

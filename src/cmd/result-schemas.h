@@ -1,0 +1,15 @@
+/* The producers' result schemas (results.h), looked up by run kind. */
+#ifndef EV_RESULT_SCHEMAS_H
+#define EV_RESULT_SCHEMAS_H
+
+#include "results.h"
+#include "session.h"
+
+/* The schema of runs of kind, or NULL when its producer declares none. */
+const struct run_schema *result_schema_find(const char *kind);
+/* "size, lap": the kinds with a schema. */
+void result_schema_kinds(char *buf, size_t n);
+/* `help results KIND`: the schema's rows, name, unit and help. */
+int result_schema_help(struct session *s, const char *kind);
+
+#endif

@@ -1,0 +1,24 @@
+# The result schemas beside their producers: help results KIND prints one, every
+# result of a real run is in it (tests run with EVBENCH_CHECK_RESULTS=1, which
+# refuses a run with an undeclared result), and an unknown kind is refused.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+same "$EVBENCH_CHECK_RESULTS" "1" "the suite checks results against their schemas"
+h=$(evb -e 'help results size')
+contains "$h" "results of size runs: motor power and energy sizing" "help results size has a title"
+contains "$h" "motor_power_kW             kW     the constant motor power whose average is the target" \
+    "and a row per result: name, unit, help"
+# Every result a size run sets is listed (exactly, by name).
+missing=
+for r in $(evb -e 'size 137 km/h; results' | awk '{print $1}'); do
+	echo "$h" | grep -q "^  $r " || missing="$missing $r"
+done
+same "$missing" "" "every result of size 137 km/h is in its schema"
+hl=$(evb -e 'help results lap')
+contains "$hl" "sector*_s" "a lap's per-sector results are one row with *"
+same "$(evb -e 'lap; results' | grep -c '^sector[0-9]*_s ')" "6" "the course's six sectors set sectorN_s"
+contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: size, lap' \
+    "an unknown kind is refused, naming the kinds with a schema"
+# Without the check a user's run is never refused for a schema omission.
+EVBENCH_CHECK_RESULTS= evb -e 'size 137 km/h' > /dev/null; ok "size runs with the check off too"
+done_testing
