@@ -1,0 +1,114 @@
+/*
+ * Logged trips: a measured drive (TUM BMW i3 data, LeafSpy, TeslaMate, OVMS ...)
+ * read into SI arrays on one time base. Which column of which file means what is
+ * not written in C: a log format is a small KEY=VALUE text file
+ * (data/logformats/NAME.evb) naming the header cells, their units, the sign of the
+ * current and scale factors; the reader detects the format from the header when
+ * none is given. Channels a file lacks are NaN and their LOG_HAS_* bit is clear.
+ */
+#ifndef EV_EVLOG_H
+#define EV_EVLOG_H
+
+#include <stddef.h>
+
+#include "err.h"
+#include "xalloc.h"
+
+/* Channels beyond time and speed (which every log has). */
+enum log_chan {
+	LOG_ELEV,	/* elevation, m */
+	LOG_VOLT,	/* battery voltage, V */
+	LOG_CURR,	/* battery current, A, discharge positive */
+	LOG_POWER,	/* battery power, W, discharge positive */
+	LOG_SOC,	/* state of charge, 0..1 */
+	LOG_AUX,	/* auxiliary (heater + A/C) power, W */
+	LOG_AMBIENT,	/* ambient temperature, degC */
+	LOG__NCHAN
+};
+
+#define LOG_HAS(c) (1u << (c))
+
+#define LOG_NAME_MAX 64
+
+struct ev_log {
+	char name[LOG_NAME_MAX];	/* "TripB13": file stem, or the `as` name */
+	char format[LOG_NAME_MAX];	/* the format it was read with: "tum-i3" */
+	char *path;			/* the file read */
+	size_t n;			/* samples */
+	double *t_s;			/* from the first sample, increasing */
+	double *speed_mps;
+	double *elev_m;
+	double *batt_V;
+	double *batt_A;			/* discharge positive */
+	double *batt_W;			/* discharge positive; V*I when no power column */
+	double *soc;			/* 0..1 */
+	double *aux_W;			/* heater + A/C */
+	double *ambient_C;
+	unsigned has;			/* LOG_HAS(c) for each channel the file has */
+	unsigned power_from_vi;		/* 1: batt_W was computed as V*I */
+	size_t *lineno;			/* source line of each sample */
+	size_t *nempty;			/* per channel: empty cells (NaN left in) */
+};
+
+/* A log format, as read from its .evb file. */
+struct ev_logfmt;
+
+/* The registry of formats: every NAME.evb of the given folders (first wins). */
+struct ev_logfmts {
+	int n;
+	struct ev_logfmt **f;
+};
+
+int ev_logfmts_load_dirs(struct ev_logfmts *fs, char *const *dirs, int ndirs,
+    struct ev_err *err);
+/* Parses one format (text of len bytes; name is the format's name). */
+int ev_logfmts_add_text(struct ev_logfmts *fs, const char *name, const char *text,
+    size_t len, struct ev_err *err);
+void ev_logfmts_free(struct ev_logfmts *fs);
+const char *ev_logfmt_name(const struct ev_logfmts *fs, int i);
+const char *ev_logfmt_desc(const struct ev_logfmts *fs, int i);
+/* "leafspy, ovms, teslamate, tum-i3": for refusals and `help logs`. */
+void ev_logfmts_list(const struct ev_logfmts *fs, char *buf, size_t n);
+
+/*
+ * Reads a log file (or text) with format fmt (NULL: detected from the header; a
+ * header no format matches is refused with the list of formats). A file without
+ * its time or speed column is refused naming the missing column; a non-number
+ * names its row and column.
+ */
+int ev_log_read(const char *text, size_t len, const char *name,
+    const struct ev_logfmts *fs, const char *fmt, struct ev_log *log,
+    struct ev_err *err);
+int ev_log_load(const char *path, const struct ev_logfmts *fs, const char *fmt,
+    struct ev_log *log, struct ev_err *err);
+void ev_log_free(struct ev_log *log);
+const char *ev_log_chan_name(int c);	/* "elevation", "voltage", ... */
+
+/* What `log show` reports. */
+struct ev_log_summary {
+	double duration_s;
+	double distance_m;	/* trapezoid of speed over time */
+	double energy_J;	/* trapezoid of battery power (NaN without power) */
+	double wh_per_km;
+	double soc_start, soc_end;	/* first and last non-empty (NaN if none) */
+	double ambient_mean_C;		/* time-weighted (NaN if none) */
+	double aux_mean_W;
+	double vmax_mps;
+};
+
+void ev_log_summarise(const struct ev_log *log, struct ev_log_summary *s);
+
+/*
+ * Artefact checks: frozen channels, values beyond physical limits, time gaps and
+ * empty cells, each one line naming the channel and rows ("elevation: frozen at
+ * 582 m over the whole trip (rows 2-4125)"), appended to out. Returns the count.
+ */
+int ev_log_check(const struct ev_log *log, struct ev_strbuf *out);
+
+/*
+ * Cumulative trapezoid of y over t into out (n values, out[0] = 0); pairs with a
+ * NaN contribute nothing.
+ */
+void ev_log_cumtrapz(const double *t, const double *y, size_t n, double *out);
+
+#endif
