@@ -43,6 +43,7 @@ include mk/bench.am
 include mk/fuzz.am
 include mk/lap.am
 include mk/security.am
+include mk/logs.am
 
 dist_man_MANS = man/evbench.1
 
@@ -95,6 +96,8 @@ coursesdir = $(pkgdatadir)/courses
 dist_courses_DATA = $(call data_files,courses)
 logsdir = $(pkgdatadir)/logs
 dist_logs_DATA = $(call data_files,logs)
+logformatsdir = $(pkgdatadir)/logformats
+dist_logformats_DATA = $(call data_files,logformats)
 
 # bash completion (configure --with-bash-completion-dir).
 if BASH_COMPLETION
