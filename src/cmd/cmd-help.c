@@ -4,6 +4,7 @@
 #include "cmd.h"
 #include "columns.h"
 #include "doc.h"
+#include "log-session.h"
 
 static void
 help_param(struct session *s, int id)
@@ -114,7 +115,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 	int id, any = 0;
 
 	if (argc == 1) {
-		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help params):\n");
+		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help logs, help params):\n");
 		for (i = 0; i < cmd_table_len; i++)
 			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
 		return 0;
@@ -143,6 +144,8 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 				    units_quantity_name(u->q), u->desc);
 		return 0;
 	}
+	if (strcmp(argv[1], "logs") == 0)
+		return log_help_formats(s);
 	if (strcmp(argv[1], "params") == 0) {
 		for (id = 0; id < P__COUNT; id++)
 			sess_out(s, "  %-18s %-10s %s\n", param_table[id].name,

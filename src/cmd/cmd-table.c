@@ -9,6 +9,7 @@
 #include "commands-plot.def"
 #include "commands-dash.def"
 #include "commands-perf.def"
+#include "commands-logs.def"
 #undef CMD
 
 const struct cmd_entry *const cmd_table[] = {
@@ -20,6 +21,7 @@ const struct cmd_entry *const cmd_table[] = {
 #include "commands-plot.def"
 #include "commands-dash.def"
 #include "commands-perf.def"
+#include "commands-logs.def"
 #undef CMD
 };
 const size_t cmd_table_len = sizeof cmd_table / sizeof cmd_table[0];

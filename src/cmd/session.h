@@ -19,6 +19,7 @@
 struct course;
 struct markov_state;
 struct dte_state;
+struct log_state;
 struct ev_frontend;
 
 #define SESS_MAX_DEPTH 25
@@ -58,6 +59,7 @@ struct session {
 	struct course *course;
 	struct markov_state *markov;
 	struct dte_state *dte;
+	struct log_state *logs;
 
 	/*
 	 * The front end running the session (plots, live views: frontend.h), set by

@@ -88,12 +88,16 @@ chan_data(const struct ev_log *log, int c)
 	return arr[c];
 }
 
-/* "lines 12-14, 20, 31-40 and 3 more": up to three runs of the flagged samples. */
+/* "lines 12-14, 20, 31-40 and 3 more" (or "line 7"): up to three runs of flagged samples. */
 static void
 line_runs(const struct ev_log *log, const unsigned char *flag, struct ev_strbuf *out)
 {
-	size_t i = 0, runs = 0, more = 0;
+	size_t i = 0, runs = 0, more = 0, total = 0;
 
+	for (i = 0; i < log->n; i++)
+		total += flag[i] != 0;
+	sb_printf(out, total == 1 ? "line " : "lines ");
+	i = 0;
 	while (i < log->n) {
 		size_t j;
 
@@ -130,10 +134,22 @@ check_empty(const struct ev_log *log, int c, unsigned char *flag, struct ev_strb
 		n += flag[i] = !isfinite(y[i]);
 	if (n == 0)
 		return 0;
-	sb_printf(out, "%s: %zu empty cell%s (lines ", ev_log_chan_name(c), n, n == 1 ? "" : "s");
+	sb_printf(out, "%s: %zu empty cell%s (", ev_log_chan_name(c), n, n == 1 ? "" : "s");
 	line_runs(log, flag, out);
 	sb_printf(out, "); left out of its sums\n");
 	return 1;
+}
+
+/* Distance covered between samples a and b, m. */
+static double
+moved(const struct ev_log *log, size_t a, size_t b)
+{
+	double d = 0;
+	size_t i;
+
+	for (i = a + 1; i <= b; i++)
+		d += 0.5 * (log->speed_mps[i] + log->speed_mps[i - 1]) * (log->t_s[i] - log->t_s[i - 1]);
+	return d;
 }
 
 /*
@@ -167,7 +183,9 @@ check_frozen(const struct ev_log *log, int c, double dist, struct ev_strbuf *out
 		if (i == log->n || y[i] != y[start] || !isfinite(y[i])) {
 			double d = log->t_s[i - 1] - log->t_s[start];
 
-			if (d > best && i - start >= 5) {
+			/* A pack at rest holds its voltage: voltage counts only while moving. */
+			if (d > best && i - start >= 5 && (c != LOG_VOLT ||
+			    moved(log, start, i - 1) > 100)) {
 				best = d;
 				bs = start;
 				be = i - 1;
@@ -202,7 +220,7 @@ check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_str
 	}
 	if (n == 0)
 		return 0;
-	sb_printf(out, "%s: %zu value%s beyond %g to %g %s, up to %.6g (lines ",
+	sb_printf(out, "%s: %zu value%s beyond %g to %g %s, up to %.6g (",
 	    ev_log_chan_name(c), n, n == 1 ? "" : "s", lim_lo[c], lim_hi[c], lim_unit[c], worst);
 	line_runs(log, flag, out);
 	sb_printf(out, ")\n");
@@ -246,7 +264,7 @@ check_pulses(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *ou
 	}
 	if (n == 0)
 		return 0;
-	sb_printf(out, "aux: %zu pulse%s up to %.3g kW lasting 3 s or less (lines ", n,
+	sb_printf(out, "aux: %zu pulse%s up to %.3g kW lasting 3 s or less (", n,
 	    n == 1 ? "" : "s", peak / 1e3);
 	line_runs(log, flag, out);
 	sb_printf(out, "); a sensor artefact unless battery power moved with them\n");
@@ -287,7 +305,7 @@ check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 	if (n == 0)
 		return 0;
 	sb_printf(out, "time: %zu gap%s of more than %.3g s (the usual step is %.3g s), up to "
-	    "%.1f s, before lines ", n, n == 1 ? "" : "s", fmax(10 * med, 1), med, worst);
+	    "%.1f s, before ", n, n == 1 ? "" : "s", fmax(10 * med, 1), med, worst);
 	line_runs(log, flag, out);
 	sb_printf(out, "\n");
 	return 1;
@@ -313,7 +331,7 @@ check_speed_spikes(const struct ev_log *log, unsigned char *flag, struct ev_strb
 	}
 	if (n == 0)
 		return 0;
-	sb_printf(out, "speed: %zu step%s beyond 12 m/s^2, up to %.3g m/s^2 (lines ", n,
+	sb_printf(out, "speed: %zu step%s beyond 12 m/s^2, up to %.3g m/s^2 (", n,
 	    n == 1 ? "" : "s", worst);
 	line_runs(log, flag, out);
 	sb_printf(out, ")\n");

@@ -1,0 +1,203 @@
+/* log: load, summarise and list logged trips (formats in data/logformats). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "args.h"
+#include "cmd.h"
+#include "log-session.h"
+
+/* "elevation voltage current power soc aux ambient". */
+static void
+channel_list(const struct ev_log *log, char *buf, size_t n)
+{
+	size_t used = 0;
+	int c;
+
+	buf[0] = '\0';
+	for (c = 0; c < LOG__NCHAN; c++)
+		if (log->has & LOG_HAS(c)) {
+			int w = snprintf(buf + used, n - used, "%s%s%s", used ? " " : "",
+			    ev_log_chan_name(c), c == LOG_POWER && log->power_from_vi ? "(V*I)" :
+			    "");
+
+			if (w < 0 || (size_t)w >= n - used)
+				break;
+			used += (size_t)w;
+		}
+	if (used == 0)
+		snprintf(buf, n, "time and speed only");
+}
+
+/* Artefact lines, each prefixed (warning: on load, artefact: in show). */
+static int
+print_checks(struct session *s, const struct ev_log *log, int info)
+{
+	struct ev_strbuf b = { 0 };
+	const char *p;
+	int n = ev_log_check(log, &b);
+
+	for (p = b.s; p != NULL && *p;) {
+		size_t l = strcspn(p, "\n");
+		char *line = xasprintf("%.*s", (int)l, p), *e = ev_escape_ctrl(line, 0);
+
+		if (info)
+			sess_info(s, "warning: %s: %s\n", log->name, e);
+		else
+			sess_out(s, "artefact %s\n", e);
+		free(line);
+		free(e);
+		p += l + (p[l] == '\n');
+	}
+	sb_free(&b);
+	return n;
+}
+
+static void
+out_value(struct session *s, const char *name, double v, const char *unit)
+{
+	if (isfinite(v))
+		sess_out(s, "%-20s %.6g %s\n", name, v, unit);
+	else
+		sess_out(s, "%-20s -    (no such channel)\n", name);
+}
+
+static int
+log_load_run(struct session *s, const struct args *a)
+{
+	const struct cmd_optval *f = args_opt(a, "format");
+	const struct ev_log *log;
+	struct ev_log_summary sm;
+	struct ev_err err;
+	char ch[160];
+
+	if ((log = log_session_load(s, a->pos[0], f ? f->text : NULL, a->as, &err)) == NULL)
+		return sess_error(s, "%s", err.msg);
+	ev_log_summarise(log, &sm);
+	channel_list(log, ch, sizeof ch);
+	sess_info(s, "log %s: %zu samples, %.2f min, %.3f km, format %s; channels: %s\n",
+	    log->name, log->n, sm.duration_s / 60, sm.distance_m / 1e3, log->format, ch);
+	print_checks(s, log, 1);
+	return 0;
+}
+
+static int
+log_show_run(struct session *s, const struct args *a)
+{
+	const struct ev_log *log;
+	struct ev_log_summary sm;
+	struct ev_err err;
+	char ch[160], *path;
+
+	if ((log = log_session_get(s, a->npos ? a->pos[0] : NULL, &err)) == NULL)
+		return sess_error(s, "%s", err.msg);
+	ev_log_summarise(log, &sm);
+	channel_list(log, ch, sizeof ch);
+	path = ev_escape_ctrl(log->path, 0);
+	sess_out(s, "log %s: %s, format %s, %zu samples\nchannels: %s\n", log->name, path,
+	    log->format, log->n, ch);
+	free(path);
+	out_value(s, "duration_min", sm.duration_s / 60, "min");
+	out_value(s, "distance_km", sm.distance_m / 1e3, "km");
+	out_value(s, "energy_kWh", sm.energy_J / 3.6e6, "kWh");
+	out_value(s, "wh_per_km", sm.wh_per_km, "Wh/km");
+	out_value(s, "soc_start_pct", sm.soc_start * 100, "%");
+	out_value(s, "soc_end_pct", sm.soc_end * 100, "%");
+	out_value(s, "soc_used_pct", (sm.soc_start - sm.soc_end) * 100, "%");
+	out_value(s, "ambient_mean_degC", sm.ambient_mean_C, "degC");
+	out_value(s, "aux_mean_kW", sm.aux_mean_W / 1e3, "kW");
+	out_value(s, "vmax_kmh", sm.vmax_mps * 3.6, "km/h");
+	if (print_checks(s, log, 0) == 0)
+		sess_out(s, "artefacts: none found (frozen channels, limits, pulses, gaps, empty "
+		    "cells)\n");
+	return 0;
+}
+
+static int
+log_list_run(struct session *s, const struct args *a)
+{
+	const struct log_state *ls = s->logs;
+	int i;
+
+	(void)a;
+	if (ls == NULL || ls->n == 0) {
+		sess_out(s, "no logs loaded (log load FILE)\n");
+		return 0;
+	}
+	for (i = 0; i < ls->n; i++) {
+		const struct ev_log *log = ls->log[i];
+		struct ev_log_summary sm;
+		char *path = ev_escape_ctrl(log->path, 0);
+
+		ev_log_summarise(log, &sm);
+		sess_out(s, "%s%-16s %-10s %7zu samples %8.3f km  %s\n", i == ls->last ? "*" : " ",
+		    log->name, log->format, log->n, sm.distance_m / 1e3, path);
+		free(path);
+	}
+	return 0;
+}
+
+/* help logs: the formats found, with their files' descriptions. */
+int
+log_help_formats(struct session *s)
+{
+	const struct ev_logfmts *fs;
+	struct ev_err err;
+	int i;
+
+	if ((fs = log_session_formats(s, &err)) == NULL)
+		return sess_error(s, "%s", err.msg);
+	sess_out(s, "log formats (log load FILE [format=NAME]; detected from the header when "
+	    "not given):\n");
+	for (i = 0; i < fs->n; i++)
+		sess_out(s, "  %-10s %s\n", ev_logfmt_name(fs, i), ev_logfmt_desc(fs, i));
+	sess_out(s, "A format is a file NAME.evb in data/logformats (or logformats/ of the "
+	    "user's data\nfolder, which wins): KEY=VALUE lines naming the header cells:\n"
+	    "  time=Time [s]   time.kind=seconds|unix|iso8601|us-datetime\n"
+	    "  speed= elevation= voltage= current= power= soc= aux= ambient=\n"
+	    "  CHANNEL.unit=km/h   CHANNEL.scale=0.0001   current.sign=discharge-negative\n"
+	    "  delimiter=;   encoding=latin1   detect=HEADER CELL (all must be present)\n"
+	    "A column may be spelled \"A|B\" (either), and aux may be a sum \"A + B\".\n"
+	    "Units not given are read from the header (\"Velocity [km/h]\").\n");
+	return 0;
+}
+
+static const struct cmd_opt load_opts[] = {
+	{ .key = "format", .meta = "NAME", .type = OPT_WORD,
+	  .what = "the log format (help logs); detected from the header when not given",
+	  .complete = "leafspy|ovms|teslamate|tum-i3" },
+	CMD_OPT_END
+};
+
+static const struct cmd_entry log_sub[] = {
+	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1, .opts = load_opts,
+	  .flags = CMD_AS, .complete = { "@file" }, .run = log_load_run,
+	  .summary = "read a logged trip (TUM, LeafSpy, TeslaMate, OVMS ...)",
+	  .help = "Reads time, speed and whatever the file has of elevation, battery\n"
+	    "voltage, current and power, SoC, auxiliary (heater + A/C) power and ambient\n"
+	    "temperature, in SI, through a log format (help logs). The log is kept under\n"
+	    "the file's stem, or NAME with as NAME; loading a name again replaces it.\n"
+	    "Artefacts (frozen channels, values beyond physical limits, short pulses,\n"
+	    "time gaps, empty cells) are reported as warnings with their lines. A file\n"
+	    "without a time or speed column, or with a non-number in a column used, is\n"
+	    "refused naming the line and column." },
+	{ .name = "show", .usage = "[NAME]", .minargs = 0, .maxargs = 1, .run = log_show_run,
+	  .summary = "summarise a loaded log and list its artefacts",
+	  .help = "Duration, distance (trapezoid of speed), battery energy (trapezoid of the\n"
+	    "power column or of V*I, standstill included), Wh/km, SoC at start and end\n"
+	    "(first and last non-empty cells), time-weighted mean ambient temperature and\n"
+	    "auxiliary power, top speed, then one line per artefact found. NAME is a\n"
+	    "loaded log or a file (loaded on the way); without it, the last loaded." },
+	{ .name = "list", .minargs = 0, .maxargs = 0, .run = log_list_run,
+	  .summary = "list the loaded logs (* the last)" },
+	CMD_SUB_END
+};
+
+const struct cmd_entry cmd_log_entry = {
+	.name = "log",
+	.summary = "logged trips: load, show, list (run log re-simulates one)",
+	.help = "Measured drives as input: log load reads one through a log format kept as\n"
+	    "data (help logs lists them); run log drives its speed trace with the current\n"
+	    "vehicle and compares the energies. log alone is log show.",
+	.sub = log_sub, .defsub = "show",
+};

@@ -1,0 +1,141 @@
+/* Logged trips held by the session, and the log formats they are read with. */
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "log-session.h"
+
+static struct log_state *
+state_get(struct session *s)
+{
+	if (s->logs == NULL) {
+		s->logs = xcalloc(1, sizeof *s->logs);
+		s->logs->last = -1;
+		sess_atfree(s, log_state_free);
+	}
+	return s->logs;
+}
+
+void
+log_state_free(struct session *s)
+{
+	struct log_state *ls = s->logs;
+	int i;
+
+	if (ls == NULL)
+		return;
+	for (i = 0; i < ls->n; i++) {
+		ev_log_free(ls->log[i]);
+		free(ls->log[i]);
+	}
+	free(ls->log);
+	ev_logfmts_free(&ls->fmts);
+	free(ls);
+	s->logs = NULL;
+}
+
+const struct ev_logfmts *
+log_session_formats(struct session *s, struct ev_err *err)
+{
+	struct log_state *ls = state_get(s);
+	char *dirs[2];
+	int n, i, rc;
+
+	if (ls->fmts_loaded)
+		return &ls->fmts;
+	n = sess_data_dirs("logformats", dirs);
+	rc = ev_logfmts_load_dirs(&ls->fmts, dirs, n, err);
+	for (i = 0; i < n; i++)
+		free(dirs[i]);
+	if (rc != 0) {
+		ev_logfmts_free(&ls->fmts);
+		return NULL;
+	}
+	ls->fmts_loaded = 1;
+	return &ls->fmts;
+}
+
+static int
+find(const struct log_state *ls, const char *name)
+{
+	int i;
+
+	for (i = 0; i < ls->n; i++)
+		if (strcmp(ls->log[i]->name, name) == 0)
+			return i;
+	return -1;
+}
+
+const struct ev_log *
+log_session_load(struct session *s, const char *path, const char *format, const char *name,
+    struct ev_err *err)
+{
+	const struct ev_logfmts *fs = log_session_formats(s, err);
+	struct log_state *ls = s->logs;
+	struct ev_log *log;
+	int i;
+
+	if (fs == NULL)
+		return NULL;
+	if (name != NULL && strlen(name) >= LOG_NAME_MAX) {
+		ev_err_set(err, "as %s: a log name has at most %d characters", name,
+		    LOG_NAME_MAX - 1);
+		return NULL;
+	}
+	log = xcalloc(1, sizeof *log);
+	/* A relative name not found here may be shipped data ("logs/trip.csv"). */
+	if (access(path, F_OK) != 0 && path[0] != '/') {
+		char *d = sess_datapath(path);
+		int rc = access(d, F_OK) == 0 ? ev_log_load(d, fs, format, log, err) :
+		    ev_log_load(path, fs, format, log, err);
+
+		free(d);
+		if (rc != 0) {
+			free(log);
+			return NULL;
+		}
+	} else if (ev_log_load(path, fs, format, log, err) != 0) {
+		free(log);
+		return NULL;
+	}
+	if (name != NULL)
+		snprintf(log->name, sizeof log->name, "%s", name);
+	if ((i = find(ls, log->name)) >= 0) {	/* a reload replaces the log of that name */
+		ev_log_free(ls->log[i]);
+		free(ls->log[i]);
+	} else {
+		ls->log = xrealloc(ls->log, (size_t)(ls->n + 1) * sizeof *ls->log);
+		i = ls->n++;
+	}
+	ls->log[i] = log;
+	ls->last = i;
+	return log;
+}
+
+const struct ev_log *
+log_session_get(struct session *s, const char *word, struct ev_err *err)
+{
+	struct log_state *ls = state_get(s);
+	int i;
+
+	if (word == NULL) {
+		if (ls->last < 0)
+			ev_err_set(err, "no log loaded (log load FILE)");
+		return ls->last < 0 ? NULL : ls->log[ls->last];
+	}
+	if ((i = find(ls, word)) >= 0)
+		return ls->log[i];
+	if (access(word, F_OK) == 0)
+		return log_session_load(s, word, NULL, NULL, err);
+	if (ls->n == 0)
+		ev_err_set(err, "no log or file \"%s\" (log load FILE first)", word);
+	else {
+		struct ev_strbuf b = { 0 };
+
+		for (i = 0; i < ls->n; i++)
+			sb_printf(&b, "%s%s", i ? ", " : "", ls->log[i]->name);
+		ev_err_set(err, "no log or file \"%s\" (loaded: %s)", word, b.s);
+		sb_free(&b);
+	}
+	return NULL;
+}

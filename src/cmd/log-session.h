@@ -1,0 +1,32 @@
+/* Session state of logged trips: the loaded logs and the log formats. */
+#ifndef EV_LOG_SESSION_H
+#define EV_LOG_SESSION_H
+
+#include "evlog.h"
+#include "session.h"
+
+struct log_state {
+	struct ev_logfmts fmts;		/* loaded on first use */
+	int fmts_loaded;
+	struct ev_log **log;
+	int n;
+	int last;			/* index of the last loaded, -1: none */
+};
+
+/* The formats: the user's data folder's logformats/ first, then the shipped ones. */
+const struct ev_logfmts *log_session_formats(struct session *s, struct ev_err *err);
+/*
+ * A log by the name it was loaded as, else a file read with its detected format
+ * (and kept under its stem, so `run log FILE` then `log show` work); NULL for the
+ * last loaded. NULL with err set (the names loaded, or the file's error).
+ */
+const struct ev_log *log_session_get(struct session *s, const char *word,
+    struct ev_err *err);
+/* Loads path (format NULL: detected) as name (NULL: the file's stem). */
+const struct ev_log *log_session_load(struct session *s, const char *path,
+    const char *format, const char *name, struct ev_err *err);
+void log_state_free(struct session *s);
+/* help logs: the formats and how to write one. */
+int log_help_formats(struct session *s);
+
+#endif

@@ -1,0 +1,70 @@
+#!/bin/sh
+# Logged trips: log load/show/list on the shipped LeafSpy log and, when the project's
+# shared data is beside the source tree (../shared, or $EVBENCH_SHARED), on the
+# eight TUM BMW i3 trips, against the per-trip figures of its summary.csv.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+
+# The shipped LeafSpy trip: mph, ft, degF and SOC x 10000 converted (PROVENANCE:
+# 143.26 km from GPS speed over the epoch stamps; the Date/Time stamps used here
+# give 143.29 km), V*I energy 20.06 kWh.
+out=$(evb -e 'log load logs/leafspy_2025-06-29_2109.csv as leaf; log show leaf' 2>&1)
+val() { echo "$out" | sed -n "s/^$1  *\([-0-9.e]*\) .*/\1/p"; }
+near "$(val distance_km)" 143.26 0.07 "LeafSpy: distance from GPS speed in mph is 143.3 km"
+near "$(val energy_kWh)" 20.062 0.05 "LeafSpy: V*I energy 20.06 kWh"
+near "$(val soc_start_pct)" 86.972 1e-9 "LeafSpy: SOC x 10000 read as 86.972 %"
+near "$(val soc_end_pct)" 34.363 1e-9 "LeafSpy: end SOC 34.363 %"
+near "$(val ambient_mean_degC)" 24.24 0.01 "LeafSpy: Ambient degF to a mean of 24.24 degC"
+near "$(val aux_mean_kW)" 0.367 0.001 "LeafSpy: climate power in 250 W counts, mean 0.367 kW"
+contains "$out" "format leafspy" "LeafSpy: format detected from the header"
+contains "$out" "artefacts: none found" "LeafSpy: no artefacts"
+out=$(evb -e 'log load logs/leafspy_2025-06-29_2109.csv as a; log load logs/leafspy_2025-06-29_2109.csv as b; log list')
+same "$(echo "$out" | awk '{ print $1 }' | tr '\n' ' ')" "a *b " "log list: both names, the last marked"
+out=$(evb -e 'help logs')
+for f in tum-i3 leafspy teslamate ovms; do contains "$out" "$f" "help logs lists $f"; done
+
+# A user format without C: the user's data folder's logformats/ is read too.
+mkdir -p xdg/evbench/logformats
+printf 'description=my logger\ntime=secs\nspeed=kph\nspeed.unit=km/h\npower=watts\npower.unit=W\n' \
+    > xdg/evbench/logformats/mine.evb
+printf 'secs,kph,watts\n0,36,1000\n10,36,3000\n' > mine.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'log show mine.csv' 2>&1)
+contains "$out" "format mine" "a user's format file is detected"
+near "$(val distance_km)" 0.1 1e-12 "user format: 10 m/s for 10 s"
+near "$(val energy_kWh)" "$(awk 'BEGIN { printf "%.9g", 20000 / 3.6e6 }')" 1e-8 \
+    "user format: trapezoid of the power column"
+
+shared=""
+for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
+	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
+done
+if [ -z "$shared" ]; then
+	skip "TUM trips reproduce summary.csv" "no shared data beside the source (set EVBENCH_SHARED)"
+	done_testing
+	exit
+fi
+# summary.csv columns: 3 file, 11 distance_km, 21 battery_energy_VI_kWh, 22 Wh_per_km
+# (the TUM rows hold no quoted commas before column 22).
+grep '^TUM' "$shared/summary.csv" | cut -d, -f3,11,21,22 > tum.txt
+ntrips=0
+while IFS=, read -r file dist energy whkm; do
+	ntrips=$((ntrips + 1))
+	out=$(evb -e "log show $shared/$file" 2>&1)
+	t=$(basename "$file" .csv)
+	near "$(val distance_km)" "$dist" "$(awk -v w="$dist" 'BEGIN { print 0.005 * w }')" \
+	    "$t: distance $dist km within 0.5 %"
+	near "$(val energy_kWh)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
+	    "$t: V*I energy $energy kWh within 0.5 %"
+	near "$(val wh_per_km)" "$whkm" "$(awk -v w="$whkm" 'BEGIN { print 0.005 * w }')" \
+	    "$t: $whkm Wh/km within 0.5 %"
+	case $t in
+	TripA04) contains "$out" "artefact elevation: frozen at 582 m over the whole trip (lines 2-4125" \
+	    "A04: frozen elevation flagged with its lines" ;;
+	TripB13) contains "$out" "artefact soc: 13 empty cells (lines 3534-3546)" \
+	    "B13: the 13 empty SoC cells flagged with their lines" ;;
+	TripA17) contains "$out" "artefact aux: 24 pulses up to" "A17: heater pulses flagged" ;;
+	TripB37) contains "$out" "ambient_mean_degC    -3.27" "B37: mean ambient -3.27 degC" ;;
+	esac
+done < tum.txt
+same "$ntrips" 8 "eight TUM trips checked"
+done_testing
