@@ -6,6 +6,7 @@
 #include "args.h"
 #include "cmd.h"
 #include "log-session.h"
+#include "part1.h"
 
 /* "elevation voltage current power soc aux ambient". */
 static void
@@ -161,6 +162,100 @@ log_help_formats(struct session *s)
 	    "Units not given are read from the header (\"Velocity [km/h]\").\n");
 	return 0;
 }
+
+/* Prints a core function's note lines as note: lines. */
+static void
+print_notes(struct session *s, const char *text)
+{
+	const char *p = text;
+
+	while (p != NULL && *p) {
+		size_t l = strcspn(p, "\n");
+
+		sess_info(s, "note: %.*s\n", (int)l, p);
+		p += l + (p[l] == '\n');
+	}
+}
+
+int
+run_log_run(struct session *s, const struct args *a)
+{
+	static const char *const names[] = { "energy_kWh", "log_energy_kWh", "energy_err_pct",
+	    "distance_km", "wh_per_km", "log_wh_per_km", "power_rms_err_kW", "e_aux_kWh",
+	    "infeasible_steps", NULL };
+	const struct cmd_optval *aux = args_opt(a, "aux"), *gr = args_opt(a, "grade");
+	struct ev_log_run_opts o;
+	const struct ev_log *log;
+	struct ev_strbuf notes = { 0 };
+	const struct ev_scalar *inf;
+	struct ev_run *r;
+	struct ev_err err;
+
+	if ((log = log_session_get(s, a->npos ? a->pos[0] : NULL, &err)) == NULL)
+		return sess_error(s, "%s", err.msg);
+	ev_log_run_opts_default(&o);
+	if (aux != NULL)
+		o.aux = strcmp(aux->text, "log") == 0 ? LOG_AUX_LOG :
+		    strcmp(aux->text, "const") == 0 ? LOG_AUX_CONST : LOG_AUX_MODEL;
+	if (gr != NULL)
+		o.grade = strcmp(gr->text, "param") != 0;
+	if (ev_run_log(&s->par, log, &o, sess_title(s), &r, &notes, &err) != 0) {
+		sb_free(&notes);
+		return sess_error(s, "%s", err.msg);
+	}
+	print_notes(s, notes.s);
+	sb_free(&notes);
+	if (sess_put_run(s, r, a->as) != 0)
+		return -1;
+	design_print_results(s, s->runs.last, names);
+	inf = run_get(s->runs.last, "infeasible_steps");
+	if (inf != NULL && inf->v > 0)
+		sess_info(s, "note: %.0f steps asked more than the motor or pack can give: this "
+		    "vehicle cannot drive the log as recorded\n", inf->v);
+	return 0;
+}
+
+static int
+parse_choice(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v, const char *const *choices)
+{
+	int i;
+
+	for (i = 0; choices[i] != NULL; i++)
+		if (strcmp(text, choices[i]) == 0) {
+			v->text = text;
+			return 0;
+		}
+	return sess_error(s, "%s=%s: expected %s", o->key, text, o->complete);
+}
+
+static int
+parse_aux(struct session *s, const struct cmd_opt *o, const char *text, struct cmd_optval *v)
+{
+	static const char *const c[] = { "model", "log", "const", NULL };
+
+	return parse_choice(s, o, text, v, c);
+}
+
+static int
+parse_grade(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
+{
+	static const char *const c[] = { "elevation", "param", NULL };
+
+	return parse_choice(s, o, text, v, c);
+}
+
+const struct cmd_opt run_log_opts[] = {
+	{ .key = "aux", .meta = "SOURCE", .type = OPT_CUSTOM, .parse = parse_aux,
+	  .what = "auxiliary load: model (aux_power + aux.per_degc at the logged ambient, the "
+	  "default), log (aux_power + the logged heater/A/C) or const (aux_power)",
+	  .complete = "model|log|const" },
+	{ .key = "grade", .meta = "SOURCE", .type = OPT_CUSTOM, .parse = parse_grade,
+	  .what = "elevation (the logged elevation smoothed over 100 m, when valid; the "
+	  "default) or param (the grade parameter)", .complete = "elevation|param" },
+	CMD_OPT_END
+};
 
 static const struct cmd_opt load_opts[] = {
 	{ .key = "format", .meta = "NAME", .type = OPT_WORD,

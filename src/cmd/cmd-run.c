@@ -9,6 +9,7 @@
 #include "frontend.h"
 #include "csv.h"
 #include "design.h"
+#include "log-session.h"
 #include "part1.h"
 
 static const char *const energy_names[] = {
@@ -265,6 +266,17 @@ static const struct cmd_entry run_sub[] = {
 	    "Time [s];Velocity [km/h]; grade, grade_pct, grade_rad), or a shipped cycle by\n"
 	    "name (udds, hwfet, us06, ...). speed=UNIT (time=, grade=) gives the unit of a\n"
 	    "column whose header names none: run cycle log.csv speed=km/h." },
+	{ .name = "log", .usage = "[NAME]", .minargs = 0, .maxargs = 1, .opts = run_log_opts,
+	  .flags = CMD_AS, .complete = { "@file" }, .run = run_log_run,
+	  .summary = "re-simulate a logged trip with the current vehicle and compare energies",
+	  .help = "Drives the log's speed (log load; NAME a loaded log or a file, default the\n"
+	    "last loaded) backward through the vehicle model, step by step on the log's own\n"
+	    "timestamps, with the grade from its elevation (smoothed over 100 m; the grade\n"
+	    "parameter when the elevation is absent or frozen) and the start SoC from its\n"
+	    "first SoC. Results energy_kWh (modelled battery terminal energy, what V*I\n"
+	    "measures), log_energy_kWh, energy_err_pct (model minus log, % of log),\n"
+	    "wh_per_km, log_wh_per_km, power_rms_err_kW, cell_energy_kWh; series t x v\n"
+	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them)." },
 	CMD_SUB_END
 };
 

@@ -3,6 +3,7 @@
 #define EV_LOG_SESSION_H
 
 #include "evlog.h"
+#include "cmd.h"
 #include "session.h"
 
 struct log_state {
@@ -26,6 +27,10 @@ const struct ev_log *log_session_get(struct session *s, const char *word,
 const struct ev_log *log_session_load(struct session *s, const char *path,
     const char *format, const char *name, struct ev_err *err);
 void log_state_free(struct session *s);
+/* run log [NAME]: the row's handler and options (the row is in cmd-run.c). */
+struct args;
+int run_log_run(struct session *s, const struct args *a);
+extern const struct cmd_opt run_log_opts[];
 /* help logs: the formats and how to write one. */
 int log_help_formats(struct session *s);
 

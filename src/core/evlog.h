@@ -111,4 +111,38 @@ int ev_log_check(const struct ev_log *log, struct ev_strbuf *out);
  */
 void ev_log_cumtrapz(const double *t, const double *y, size_t n, double *out);
 
+/* run log: the logged speed (and grade from elevation) driven by the vehicle. */
+enum ev_log_aux {
+	LOG_AUX_MODEL,	/* aux_power + aux.per_degc |T - aux.t_comfort|, T the logged ambient */
+	LOG_AUX_LOG,	/* aux_power + the logged heater + A/C power */
+	LOG_AUX_CONST,	/* aux_power alone */
+};
+
+struct ev_log_run_opts {
+	enum ev_log_aux aux;
+	int grade;		/* 1: from elevation when valid, 0: the grade parameter */
+	double window_m;	/* elevation smoothed over this distance for grades */
+};
+
+void ev_log_run_opts_default(struct ev_log_run_opts *o);
+
+/*
+ * Grades along the log (n values, rise over run, interval i from sample i to i+1)
+ * from the elevation smoothed over window metres. Returns 0, or -1 with *why
+ * ("no elevation channel", "elevation frozen ...") when it cannot be used.
+ */
+int ev_log_grade(const struct ev_log *log, double window, double *grade, const char **why);
+
+struct ev_params;
+struct ev_run;
+/*
+ * Re-simulates the log with the vehicle of p: results energy_kWh (modelled battery
+ * terminal energy, as V*I measures), log_energy_kWh, energy_err_pct and the series
+ * t, x, v, p_b, p_b_log, e_b, e_b_log, p_aux, soc, soc_log along the trip. notes
+ * gets one line per assumption made (grade source, aux source, start SoC).
+ */
+int ev_run_log(const struct ev_params *p, const struct ev_log *log,
+    const struct ev_log_run_opts *o, const char *title, struct ev_run **out,
+    struct ev_strbuf *notes, struct ev_err *err);
+
 #endif

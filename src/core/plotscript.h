@@ -80,6 +80,10 @@ int ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *contex
 int ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
 
+/* Logged vs modelled battery power and energy of run log (plotscript-log.c). */
+int ps_rec_logpower(struct ev_strbuf *b, const struct ev_run *r, const char *context,
+    struct ev_err *err);
+
 extern const struct ps_recipe ps_recipes[];
 extern const size_t ps_nrecipes;
 

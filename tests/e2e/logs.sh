@@ -34,6 +34,33 @@ near "$(val distance_km)" 0.1 1e-12 "user format: 10 m/s for 10 s"
 near "$(val energy_kWh)" "$(awk 'BEGIN { printf "%.9g", 20000 / 3.6e6 }')" 1e-8 \
     "user format: trapezoid of the power column"
 
+# run log drives the same backward step as run cycle: a log of the UDDS trace (a
+# user format over time_s,speed_mps; no SoC, elevation or ambient) gives run
+# cycle's cell energy to the last digit.
+printf 'time=time_s\nspeed=speed_mps\nspeed.unit=m/s\n' > xdg/evbench/logformats/plain.evb
+want=$(evb -e 'run cycle udds; result energy_kWh')
+got=$(XDG_DATA_HOME="$PWD/xdg" evb -e "log load $srcdir/data/cycles/udds.csv; run log; result cell_energy_kWh")
+same "$got" "$want" "run log of the UDDS trace: run cycle's energy $want kWh"
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load $srcdir/data/cycles/udds.csv; run log" 2>&1)
+contains "$out" "note: grade: the grade parameter (0 %): the log has no elevation" \
+    "run log notes the grade it used"
+contains "$out" "nothing to compare with" "run log notes a log without battery power"
+
+# energy_err_pct is (model - log) / log of the energies printed, and the series
+# along the trip end at those energies.
+out=$("$EVBENCH" -n -e 'vehicle use sedan-ev; log load logs/leafspy_2025-06-29_2109.csv as leaf; run log leaf aux=log as rl; export rl.csv' 2>&1)
+rv() { echo "$out" | sed -n "s/^$1  *\([-0-9.e]*\).*/\1/p" | head -1; }
+em=$(rv energy_kWh); el=$(rv log_energy_kWh)
+near "$el" 20.062 0.05 "run log: the log's energy is log show's 20.06 kWh"
+near "$(rv energy_err_pct)" "$(awk -v m="$em" -v l="$el" 'BEGIN { printf "%.10g", (m - l) / l * 100 }')" 1e-6 \
+    "run log: energy_err_pct = (energy_kWh - log_energy_kWh) / log_energy_kWh"
+last=$(tail -1 rl.csv)
+near "$(echo "$last" | cut -d, -f7)" "$el" 1e-6 "run log: series e_b_log ends at log_energy_kWh"
+near "$(echo "$last" | cut -d, -f6)" "$em" 1e-6 "run log: series e_b ends at energy_kWh"
+same "$(head -1 rl.csv)" "t (s),x (km),v (km/h),p_b (kW),p_b_log (kW),e_b (kWh),e_b_log (kWh),p_aux (kW),soc (%),soc_log (%)" \
+    "run log: series along the trip"
+same "$(wc -l < rl.csv | tr -d ' ')" 965 "run log: one row per sample (964) and the header"
+
 shared=""
 for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
 	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
@@ -57,8 +84,18 @@ while IFS=, read -r file dist energy whkm; do
 	    "$t: V*I energy $energy kWh within 0.5 %"
 	near "$(val wh_per_km)" "$whkm" "$(awk -v w="$whkm" 'BEGIN { print 0.005 * w }')" \
 	    "$t: $whkm Wh/km within 0.5 %"
+	rl=$(evb -e "vehicle use sedan-ev; log load $shared/$file; run log aux=log; result log_energy_kWh; result energy_err_pct" 2>&1)
+	near "$(echo "$rl" | sed -n 1p)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
+	    "$t: run log compares with the logged $energy kWh"
+	err=$(echo "$rl" | sed -n 2p)
+	near "$err" 0 60 "$t: run log on sedan-ev reports its error ($err %)"
+	echo "# $t sedan-ev aux=log energy_err_pct $err"
 	case $t in
-	TripA04) contains "$out" "artefact elevation: frozen at 582 m over the whole trip (lines 2-4125" \
+	TripA04) out=$("$EVBENCH" -n -e "log load $shared/$file; run log" 2>&1)
+	    contains "$out" "grade: the grade parameter (0 %): the elevation is frozen" \
+	    "A04: run log does not take grades from the frozen elevation"
+	    out=$(evb -e "log show $shared/$file")
+	    contains "$out" "artefact elevation: frozen at 582 m over the whole trip (lines 2-4125" \
 	    "A04: frozen elevation flagged with its lines" ;;
 	TripB13) contains "$out" "artefact soc: 13 empty cells (lines 3534-3546)" \
 	    "B13: the 13 empty SoC cells flagged with their lines" ;;

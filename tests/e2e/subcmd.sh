@@ -54,7 +54,7 @@ same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many argumen
 same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
 
 # run: live is a flag word of the template; "as live" still names a run
-same "$(comp 'run ')" "fullthrottle constspeed constpower cycle " "run <Tab> lists the kinds"
+same "$(comp 'run ')" "fullthrottle constspeed constpower cycle log " "run <Tab> lists the kinds"
 same "$(comp 'run constspeed 100 km/h ')" "live as " "run constspeed SPEED UNIT <Tab>: the flag and as"
 same "$(comp 'run cycle ud')" "udds (files) " "run cycle <Tab> completes shipped cycles and files"
 same "$(evb -e 'run fullthrottle' -e 'result vmax_kmh')" "139.8347898" "run fullthrottle: the same numbers"

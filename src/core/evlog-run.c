@@ -1,0 +1,249 @@
+/*
+ * run log: the logged speed trace driven backward through the vehicle model of
+ * thesis Chapter 2 (the same step as run cycle, ev_backward_interval), with the
+ * grade from the logged elevation and the auxiliary load from the vehicle's model
+ * at the logged ambient temperature (or the logged heater + A/C), compared with the
+ * logged battery power sample by sample and in total.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cancel.h"
+#include "evlog-internal.h"
+#include "params.h"
+#include "results.h"
+#include "vehicle.h"
+
+#define KMH 3.6
+#define GRADE_MAX 0.3	/* steeper than any road: a smoothing artefact at a jump */
+
+void
+ev_log_run_opts_default(struct ev_log_run_opts *o)
+{
+	o->aux = LOG_AUX_MODEL;
+	o->grade = 1;
+	o->window_m = 100;
+}
+
+int
+ev_log_grade(const struct ev_log *log, double window, double *grade, const char **why)
+{
+	double *x = xmalloc(log->n * sizeof *x);
+	size_t i, lo = 0, hi = 0, same = 1;
+
+	*why = NULL;
+	if (!(log->has & LOG_HAS(LOG_ELEV)))
+		*why = "the log has no elevation";
+	for (i = 0; *why == NULL && i < log->n; i++) {
+		if (!isfinite(log->elev_m[i]))
+			*why = "the elevation has empty cells";
+		same &= log->elev_m[i] == log->elev_m[0];
+	}
+	if (*why == NULL && same)
+		*why = "the elevation is frozen (one value over the whole trip)";
+	if (*why != NULL) {
+		free(x);
+		return -1;
+	}
+	x[0] = 0;
+	for (i = 1; i < log->n; i++)
+		x[i] = x[i - 1] + 0.5 * (log->speed_mps[i] + log->speed_mps[i - 1]) *
+		    (log->t_s[i] - log->t_s[i - 1]);
+	/* The slope of the elevation between the samples window/2 behind and ahead. */
+	for (i = 0; i < log->n; i++) {
+		double xm = i + 1 < log->n ? 0.5 * (x[i] + x[i + 1]) : x[i], dx, g = 0;
+
+		while (x[lo] < xm - window / 2)
+			lo++;
+		if (hi < lo)
+			hi = lo;
+		while (hi + 1 < log->n && x[hi + 1] <= xm + window / 2)
+			hi++;
+		dx = x[hi] - x[lo];
+		if (dx > window / 4)
+			g = (log->elev_m[hi] - log->elev_m[lo]) / dx;
+		grade[i] = fmax(-GRADE_MAX, fmin(GRADE_MAX, g));
+	}
+	free(x);
+	return 0;
+}
+
+static double
+aux_at(const struct ev_params *p, const struct ev_log *log, const struct ev_log_run_opts *o,
+    size_t i)
+{
+	double base = par(p, P_AUX_POWER);
+
+	if (o->aux == LOG_AUX_LOG) {
+		double a = 0.5 * (log->aux_W[i] + log->aux_W[i + 1]);
+
+		return base + (isfinite(a) ? a : 0);
+	}
+	if (o->aux == LOG_AUX_MODEL) {
+		double t = 0.5 * (log->ambient_C[i] + log->ambient_C[i + 1]);
+
+		if (!isfinite(t))
+			return base;
+		return base + par(p, P_AUX_PER_DEGC) * fabs(t - par(p, P_AUX_T_COMFORT));
+	}
+	return base;
+}
+
+struct log_series {
+	struct ev_series *t, *x, *v, *pb, *pbl, *eb, *ebl, *paux, *soc, *socl;
+};
+
+static void
+series_start(struct ev_run *r, struct log_series *s, size_t n)
+{
+	struct ev_series **all[] = { &s->t, &s->x, &s->v, &s->pb, &s->pbl, &s->eb, &s->ebl,
+	    &s->paux, &s->soc, &s->socl };
+	size_t k;
+
+	/* run_series may move the array: room for all ten first, so the pointers hold. */
+	r->se = xgrow(r->se, &r->capse, r->nse + 10, sizeof *r->se);
+	s->t = run_series(r, "t", "s");
+	s->x = run_series(r, "x", "km");
+	s->v = run_series(r, "v", "km/h");
+	s->pb = run_series(r, "p_b", "kW");
+	s->pbl = run_series(r, "p_b_log", "kW");
+	s->eb = run_series(r, "e_b", "kWh");
+	s->ebl = run_series(r, "e_b_log", "kWh");
+	s->paux = run_series(r, "p_aux", "kW");
+	s->soc = run_series(r, "soc", "%");
+	s->socl = run_series(r, "soc_log", "%");
+	for (k = 0; k < sizeof all / sizeof all[0]; k++)
+		series_reserve(*all[k], n);
+}
+
+/* Sample i's row: the model's power is that of the step ending there. */
+static void
+series_row(const struct log_series *s, const struct ev_log *log, size_t i, double x,
+    double pb, double eb, double ebl, double paux, double soc)
+{
+	double pl = log->batt_W[i];
+
+	series_push(s->t, log->t_s[i]);
+	series_push(s->x, x / 1e3);
+	series_push(s->v, log->speed_mps[i] * KMH);
+	series_push(s->pb, pb / 1e3);
+	/* An empty logged cell plots as the model's gap would: as 0, noted by log show. */
+	series_push(s->pbl, isfinite(pl) ? pl / 1e3 : 0);
+	series_push(s->eb, eb / 3.6e6);
+	series_push(s->ebl, ebl / 3.6e6);
+	series_push(s->paux, paux / 1e3);
+	series_push(s->soc, soc * 100);
+	series_push(s->socl, isfinite(log->soc[i]) ? log->soc[i] * 100 : 0);
+}
+
+static void
+set_results(struct ev_run *r, const struct ev_log *log, const struct ev_energy *e,
+    double e_term, double e_log, double e_model_known, double sq_err, double t_known)
+{
+	run_set(r, "energy_kWh", e_term / 3.6e6, "kWh");
+	run_set(r, "cell_energy_kWh", e->e_bn / 3.6e6, "kWh");
+	run_set(r, "distance_km", e->x / 1e3, "km");
+	run_set(r, "time_s", e->t, "s");
+	if (e->x > 0)
+		run_set(r, "wh_per_km", e_term / 3.6 / e->x, "Wh/km");
+	run_set(r, "e_aux_kWh", e->e_aux / 3.6e6, "kWh");
+	run_set(r, "soc_end_pct", e->soc * 100, "%");
+	run_set(r, "infeasible_steps", (double)e->infeasible, "");
+	if (!(log->has & LOG_HAS(LOG_POWER)) || !(t_known > 0))
+		return;
+	run_set(r, "log_energy_kWh", e_log / 3.6e6, "kWh");
+	if (e->x > 0)
+		run_set(r, "log_wh_per_km", e_log / 3.6 / e->x, "Wh/km");
+	if (e_log != 0)
+		run_set(r, "energy_err_pct", (e_model_known - e_log) / fabs(e_log) * 100, "%");
+	run_set(r, "power_rms_err_kW", sqrt(sq_err / t_known) / 1e3, "kW");
+}
+
+static void
+note_choices(const struct ev_params *p, const struct ev_log *log,
+    const struct ev_log_run_opts *o, const char *why, double soc0, struct ev_strbuf *notes)
+{
+	if (!o->grade)
+		sb_printf(notes, "grade: the grade parameter (%.4g %%), not the elevation\n",
+		    par(p, P_GRADE) * 100);
+	else if (why != NULL)
+		sb_printf(notes, "grade: the grade parameter (%.4g %%): %s\n", par(p, P_GRADE) * 100,
+		    why);
+	else
+		sb_printf(notes, "grade: from the logged elevation, smoothed over %.0f m\n",
+		    o->window_m);
+	if (o->aux == LOG_AUX_LOG && !(log->has & LOG_HAS(LOG_AUX)))
+		sb_printf(notes, "aux: the log has no heater/A/C power: aux_power alone\n");
+	else if (o->aux == LOG_AUX_MODEL && !(log->has & LOG_HAS(LOG_AMBIENT)))
+		sb_printf(notes, "aux: the log has no ambient temperature: aux_power alone\n");
+	sb_printf(notes, "start SoC %.4g %% (%s)\n", soc0 * 100, isfinite(log->soc[0]) ?
+	    "the log's first" : "soc_init: the log has none on its first row");
+	if (!(log->has & LOG_HAS(LOG_POWER)))
+		sb_printf(notes, "the log has no battery power (nor voltage and current): nothing "
+		    "to compare with\n");
+}
+
+int
+ev_run_log(const struct ev_params *p, const struct ev_log *log,
+    const struct ev_log_run_opts *o, const char *title, struct ev_run **out,
+    struct ev_strbuf *notes, struct ev_err *err)
+{
+	struct ev_vehicle veh;
+	struct ev_energy e;
+	struct log_series ls;
+	struct ev_run *r;
+	double *grade, soc0, e_term = 0, e_log = 0, e_known = 0, sq = 0, t_known = 0, pb0 = 0;
+	const char *why = NULL;
+	size_t i;
+	char *t;
+
+	*out = NULL;
+	if (log->n < 2)
+		return ev_err_set(err, "log %s: needs at least 2 samples", log->name);
+	grade = xcalloc(log->n, sizeof *grade);
+	if (!o->grade || ev_log_grade(log, o->window_m, grade, &why) != 0)
+		for (i = 0; i < log->n; i++)
+			grade[i] = par(p, P_GRADE);
+	if (ev_vehicle_init(&veh, p, err) != 0) {
+		free(grade);
+		return -1;
+	}
+	soc0 = isfinite(log->soc[0]) ? fmin(1, fmax(0, log->soc[0])) : par(p, P_SOC_INIT);
+	note_choices(p, log, o, why, soc0, notes);
+	t = xasprintf("%s, log %s", title ? title : "evbench", log->name);
+	r = run_new("log", t);
+	free(t);
+	series_start(r, &ls, log->n);
+	ev_energy_start(&e, soc0);
+	for (i = 0; i + 1 < log->n && !ev_cancelled(); i++) {
+		double dt = log->t_s[i + 1] - log->t_s[i], aux = aux_at(p, log, o, i), pl, dx;
+		struct ev_bstep st;
+
+		dx = ev_backward_interval(&veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
+		    grade[i], e.soc, aux, &st);
+		ev_energy_add(&e, &veh, &st, dt, dx);
+		if (i == 0) {
+			pb0 = st.p_batt;
+			series_row(&ls, log, 0, 0, pb0, 0, 0, aux, soc0);
+		}
+		e_term += st.p_batt * dt;
+		pl = 0.5 * (log->batt_W[i] + log->batt_W[i + 1]);
+		if (isfinite(pl)) {
+			e_log += pl * dt;
+			e_known += st.p_batt * dt;
+			sq += (st.p_batt - pl) * (st.p_batt - pl) * dt;
+			t_known += dt;
+		}
+		series_row(&ls, log, i + 1, e.x, st.p_batt, e_term, e_log, aux, e.soc);
+	}
+	ev_vehicle_free(&veh);
+	free(grade);
+	if (ev_cancelled()) {
+		run_free(r);
+		return ev_err_set(err, "interrupted");
+	}
+	set_results(r, log, &e, e_term, e_log, e_known, sq, t_known);
+	*out = r;
+	return 0;
+}
