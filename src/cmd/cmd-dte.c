@@ -9,6 +9,7 @@
 #include "cmd.h"
 #include "frontend.h"
 #include "dte-session.h"
+#include "log-session.h"
 
 /* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
 static double
@@ -606,8 +607,14 @@ dte_errcurve_run(struct session *s, const struct args *a)
 static int
 dte_live_run(struct session *s, const struct args *a)
 {
-	const struct cmd_optval *speed = args_opt(a, "speed");
+	const struct cmd_optval *speed = args_opt(a, "speed"), *log = args_opt(a, "log");
 
+	if (log != NULL) {
+		if (args_opt(a, "temp") != NULL || args_opt(a, "seed") != NULL)
+			return sess_error(s, "log=%s: a logged trip has its own temperature and no "
+			    "seed (temp= and seed= are for simulated discharges)", log->text);
+		return dte_live_log(s, log->text, a->as, speed ? speed->v : 10);
+	}
 	/* Refuse before the discharge is computed, not after. */
 	if (sess_live_ready(s) != 0)
 		return -1;
@@ -670,6 +677,9 @@ static const struct cmd_opt live_opts[] = {
 	DTE_OPT_TEMP, CMD_OPT_SEED,
 	{ .key = "speed", .meta = "X", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
 	  .what = "a time scale", .complete = "1|10|100" },
+	{ .key = "log", .meta = "FILE", .type = OPT_WORD,
+	  .what = "replay a logged trip (a file, or a log loaded by log load) instead of a "
+	  "simulated discharge, as dte replay" },
 	CMD_OPT_END
 };
 static const struct cmd_opt study_opts[] = {
@@ -718,6 +728,21 @@ static const struct cmd_entry dte_sub[] = {
 	    "space pause, n or right one step, N one km, + and - time scale, a estimators\n"
 	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
 	    "terminal of at least 80x24; elsewhere use dte run." },
+	{ .name = "replay", .usage = "[LOG]", .minargs = 0, .maxargs = 1, .flags = CMD_AS,
+	  .complete = { "@file" }, .run = dte_replay_run,
+	  .summary = "every estimator along a logged trip, on the logged energy",
+	  .help = "LOG is a log loaded by log load, or a file (default: the last loaded). The\n"
+	    "trip's logged battery energy (not a simulated one) is taken as all the pack\n"
+	    "holds, so at each point the true DTE is the rest of the trip and an\n"
+	    "estimator's error (7.9), in km, is its error in the rest of the trip's energy\n"
+	    "per km scaled by the distance left. Prints per estimator the key-on error, the\n"
+	    "key-on error of the future consumption p_f (%), the mean absolute error and\n"
+	    "the over/under-estimation by third (9.1-9.2): results keyon_err_EST_km,\n"
+	    "keyon_pf_err_EST_pct, mae_EST_km, over_/under_EST_THIRD_km; the series of dte\n"
+	    "run (plot dte). The long-term window starts in the model's history (simulated\n"
+	    "with the current vehicle); the regression's future temperature, idle share\n"
+	    "and mean speed are the trip's own. Trains with the defaults first if no model\n"
+	    "is trained." },
 	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
 	  .flags = CMD_AS, .run = dte_study_run,
 	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",

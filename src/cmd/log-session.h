@@ -31,6 +31,9 @@ void log_state_free(struct session *s);
 struct args;
 int run_log_run(struct session *s, const struct args *a);
 extern const struct cmd_opt run_log_opts[];
+/* dte replay [LOG], and dte live log=FILE (cmd-dte-replay.c). */
+int dte_replay_run(struct session *s, const struct args *a);
+int dte_live_log(struct session *s, const char *file, const char *as, double speed);
 /* help logs: the formats and how to write one. */
 int log_help_formats(struct session *s);
 

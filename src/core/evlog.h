@@ -145,4 +145,14 @@ int ev_run_log(const struct ev_params *p, const struct ev_log *log,
     const struct ev_log_run_opts *o, const char *title, struct ev_run **out,
     struct ev_strbuf *notes, struct ev_err *err);
 
+/*
+ * dte replay: the log as a DTE discharge (dte.h) whose pack holds exactly the
+ * trip's logged energy, so that an estimator's DTE error at a point is its error in
+ * the rest of the trip's energy per km, in km. idle below idle_v (m/s); ambient
+ * temp_default (degC) where the log has none. Needs a battery power channel.
+ */
+struct dte_trace;
+int dte_trace_from_log(const struct ev_log *log, double idle_v, double temp_default,
+    struct dte_trace *tr, struct ev_err *err);
+
 #endif

@@ -61,6 +61,24 @@ same "$(head -1 rl.csv)" "t (s),x (km),v (km/h),p_b (kW),p_b_log (kW),e_b (kWh),
     "run log: series along the trip"
 same "$(wc -l < rl.csv | tr -d ' ')" 965 "run log: one row per sample (964) and the header"
 
+# dte replay: a trip at a constant 36 km/h and 5 kW uses 138.9 Wh/km throughout, so
+# once the running average has 1 km behind it, it is the rest of the trip's exactly
+# (no over- or underestimate in the middle and end thirds); the key-on error of the
+# future consumption is x_f / (x_f + e) - 1.
+awk 'BEGIN { print "secs,kph,watts"; for (i = 0; i <= 2000; i++) print i ",36,5000" }' > const.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'vehicle use sedan-ev; dte replay const.csv' \
+    -e 'result log_wh_per_km; result over_running_middle_km; result under_running_end_km; result over_1km_end_km; result keyon_err_long_km; result keyon_pf_err_long_pct; result distance_km')
+r() { echo "$out" | sed -n "$1p"; }
+contains "$out" "dte replay of log const (mine): 20.00 km, 2.778 kWh logged (138.9 Wh/km)" \
+    "dte replay: the trip's distance and logged energy"
+near "$(r 9)" 138.8888889 1e-6 "dte replay: 5 kW at 10 m/s is 138.9 Wh/km"
+near "$(r 10)" 0 1e-9 "dte replay: running average exact in the middle third"
+near "$(r 11)" 0 1e-9 "dte replay: running average exact in the end third"
+near "$(r 12)" 0 1e-9 "dte replay: 1 km average exact in the end third"
+near "$(r 14)" "$(awk -v e="$(r 13)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1) * 100 }')" 1e-6 \
+    "dte replay: key-on p_f error from the key-on DTE error"
+same "$(r 15)" 20 "dte replay: 20 km"
+
 shared=""
 for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
 	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
@@ -90,6 +108,10 @@ while IFS=, read -r file dist energy whkm; do
 	err=$(echo "$rl" | sed -n 2p)
 	near "$err" 0 60 "$t: run log on sedan-ev reports its error ($err %)"
 	echo "# $t sedan-ev aux=log energy_err_pct $err"
+	rp=$(evb -e "vehicle use sedan-ev; dte replay $shared/$file; result log_energy_kWh; result mae_regr_km" 2>&1)
+	near "$(echo "$rp" | tail -2 | head -1)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
+	    "$t: dte replay on the logged $energy kWh"
+	echo "# $t dte replay mae_regr_km $(echo "$rp" | tail -1)"
 	case $t in
 	TripA04) out=$("$EVBENCH" -n -e "log load $shared/$file; run log" 2>&1)
 	    contains "$out" "grade: the grade parameter (0 %): the elevation is frozen" \

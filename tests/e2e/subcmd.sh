@@ -5,7 +5,7 @@ cd "$TESTTMP" || exit 1
 comp() { "$EVBENCH" -n --complete "$1" | tr '\n' ' '; }
 
 # dte
-same "$(comp 'dte ')" "train run live study merge errcurve save load score adapt show " "dte <Tab> lists the sub-commands"
+same "$(comp 'dte ')" "train run live replay study merge errcurve save load score adapt show " "dte <Tab> lists the sub-commands"
 same "$(comp 'dte run ')" "temp= seed= as " "dte run <Tab> offers its options"
 same "$(comp 'dte run temp=5 ')" "seed= as " "an option given is not offered again"
 same "$(comp 'dte live speed=1')" "speed=1 speed=10 speed=100 " "an option's values complete after key="
@@ -15,11 +15,11 @@ out=$(evb -e 'help dte study' 2>&1)
 contains "$out" "usage: dte study N [temps=LO:HI] [seed=N] [shard=I/K] [out=FILE] [as NAME]" "help dte study: the usage from the row"
 contains "$out" "seed=N         seed of the random draws" "help dte study: the options from the template"
 out=$(evb -e 'help dte' 2>&1)
-contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|score|adapt|show ..." "help dte: the sub-commands in the usage"
+contains "$out" "usage: dte train|run|live|replay|study|merge|errcurve|save|load|score|adapt|show ..." "help dte: the sub-commands in the usage"
 contains "$out" "  sub-commands (help dte NAME for details):" "help dte lists the sub-commands"
-same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show" "help of an unknown sub-command"
-same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "unknown sub-command lists the valid ones"
-same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
+same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show" "help of an unknown sub-command"
+same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show (help dte)" "unknown sub-command lists the valid ones"
+same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
 same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
 same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"

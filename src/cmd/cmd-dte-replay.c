@@ -1,0 +1,135 @@
+/*
+ * dte replay LOG and dte live log=FILE: every DTE estimator along a logged trip, on
+ * the logged energy (dte_trace_from_log: the pack taken to hold exactly the trip's
+ * energy), scored as dte run scores a simulated discharge.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "args.h"
+#include "cmd.h"
+#include "dte-session.h"
+#include "frontend.h"
+#include "log-session.h"
+
+static const char *const third_name[3] = { "start", "middle", "end" };
+
+/* The key-on error in the rest of the trip's energy per km, from the DTE error. */
+static double
+pf_err_pct(double x_f, double keyon)
+{
+	/* est = E/p_f, truth = x_f = E/p_true: p_f/p_true = x_f/(x_f + err). */
+	return (x_f / (x_f + keyon) - 1) * 100;
+}
+
+static void
+replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
+    const struct ev_log *log, double e_trip)
+{
+	int j, k, n = rec->n_third[0] + rec->n_third[1] + rec->n_third[2];
+	char name[80];
+
+	run_set(run, "distance_km", rec->x_f / 1e3, "km");
+	run_set(run, "log_energy_kWh", e_trip / 3.6e6, "kWh");
+	run_set(run, "log_wh_per_km", e_trip / 3.6 / rec->x_f, "Wh/km");
+	run_set(run, "temp_degC", rec->temp, "degC");
+	run_set(run, "yhat_keyon", rec->yhat0, "");
+	run_set(run, "points", n, "");
+	sess_out(s, "dte replay of log %s (%s): %.2f km, %.3f kWh logged (%.1f Wh/km), mean "
+	    "ambient %.1f degC; the pack taken to hold exactly the trip's energy, so an error "
+	    "is the estimate of the rest of the trip's energy per km, in km\n", log->name,
+	    log->format, rec->x_f / 1e3, e_trip / 3.6e6, e_trip / 3.6 / rec->x_f, rec->temp);
+	sess_out(s, "%-9s %9s %10s %9s %17s %17s %17s\n", "estimator", "key-on", "p_f err",
+	    "MAE", "start", "middle", "end");
+	for (j = 0; j < DTE_NEST; j++) {
+		double mae = 0;
+
+		for (k = 0; k < 3; k++)
+			mae += rec->abs_err[j][k];
+		mae = n > 0 ? mae / n : 0;
+		snprintf(name, sizeof name, "keyon_err_%s_km", dte_est_name[j]);
+		run_set(run, name, rec->keyon[j] / 1e3, "km");
+		snprintf(name, sizeof name, "keyon_pf_err_%s_pct", dte_est_name[j]);
+		run_set(run, name, pf_err_pct(rec->x_f, rec->keyon[j]), "%");
+		snprintf(name, sizeof name, "mae_%s_km", dte_est_name[j]);
+		run_set(run, name, mae / 1e3, "km");
+		sess_out(s, "%-9s %9.3f %9.1f%% %9.3f", dte_est_name[j], rec->keyon[j] / 1e3,
+		    pf_err_pct(rec->x_f, rec->keyon[j]), mae / 1e3);
+		for (k = 0; k < 3; k++) {
+			double ov = rec->n_over[j][k] ? rec->over[j][k] / rec->n_over[j][k] / 1e3 : 0;
+			double un = rec->n_under[j][k] ? rec->under[j][k] / rec->n_under[j][k] /
+			    1e3 : 0;
+
+			snprintf(name, sizeof name, "over_%s_%s_km", dte_est_name[j], third_name[k]);
+			run_set(run, name, ov, "km");
+			snprintf(name, sizeof name, "under_%s_%s_km", dte_est_name[j], third_name[k]);
+			run_set(run, name, un, "km");
+			sess_out(s, "  %+7.3f/%+7.3f", ov, un);
+		}
+		sess_out(s, "\n");
+	}
+}
+
+/* The replay of one log into a stored run (kind "dte", so plot dte and the live view work). */
+static int
+replay(struct session *s, const char *word, const char *as)
+{
+	const struct ev_log *log;
+	struct dte_state *st;
+	struct dte_conf c;
+	struct dte_opts o;
+	struct dte_trace tr;
+	struct dte_rec rec;
+	struct ev_run *run;
+	struct ev_err err;
+	char *title;
+	int rc;
+
+	if ((log = log_session_get(s, word, &err)) == NULL)
+		return sess_error(s, "%s", err.msg);
+	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0)
+		return -1;
+	st = dte_state_get(s);
+	memset(&tr, 0, sizeof tr);
+	rc = dte_trace_from_log(log, c.idle_v, o.hist_temp, &tr, &err);
+	ev_vehicle_free(&c.veh);
+	if (rc != 0) {
+		dte_trace_free(&tr);
+		return sess_error(s, "%s", err.msg);
+	}
+	title = xasprintf("%s, log %s", sess_title(s), log->name);
+	run = run_new("dte", title);
+	free(title);
+	if (dte_evaluate(&st->model, &o, &tr, NULL, &rec, run, &err) != 0) {
+		dte_trace_free(&tr);
+		run_free(run);
+		return sess_error(s, "%s", err.msg);
+	}
+	replay_results(s, run, &rec, log, tr.e0);
+	if (tr.x[tr.n - 1] < o.eval_dx * 3)
+		sess_info(s, "note: a %.2f km trip holds only %d evaluation points (dte.eval_dx "
+		    "%.0f m)\n", tr.x[tr.n - 1] / 1e3, rec.n_third[0] + rec.n_third[1] +
+		    rec.n_third[2], o.eval_dx);
+	sess_info(s, "note: the long-term and regression estimators start from the model's "
+	    "history (%.0f km simulated with the current vehicle at %.0f degC)\n",
+	    st->model.window / 1e3, o.hist_temp);
+	dte_trace_free(&tr);
+	return sess_put_run(s, run, as);
+}
+
+int
+dte_replay_run(struct session *s, const struct args *a)
+{
+	return replay(s, a->npos ? a->pos[0] : NULL, a->as);
+}
+
+int
+dte_live_log(struct session *s, const char *file, const char *as, double speed)
+{
+	if (sess_live_ready(s) != 0)
+		return -1;
+	if (replay(s, file, as) != 0)
+		return -1;
+	return sess_live(s, s->runs.last, speed);
+}
