@@ -43,6 +43,7 @@ include mk/bench.am
 include mk/fuzz.am
 include mk/lap.am
 include mk/security.am
+include mk/calib.am
 
 dist_man_MANS = man/evbench.1
 
