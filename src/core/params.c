@@ -52,6 +52,15 @@ from_si(const struct param_def *d, double v)
 	return u ? units_from_si(u, v) : v;
 }
 
+void
+params_bounds_si(int id, double *lo, double *hi)
+{
+	const struct param_def *d = &param_table[id];
+
+	*lo = d->type == PT_REAL ? to_si(d, d->min) : d->min;
+	*hi = d->type == PT_REAL ? to_si(d, d->max) : d->max;
+}
+
 const char *
 params_choice(int id, int i, char *buf, size_t n)
 {

@@ -100,6 +100,8 @@ int param_group_exists(const char *group);
 int params_plot_size(const char *v, int *w, int *h, struct ev_err *err);
 int params_set(struct ev_params *p, int id, const char *value, const char *unit,
     struct ev_err *err);
+/* The bounds of parameter id in SI (what params_set_si accepts). */
+void params_bounds_si(int id, double *lo, double *hi);
 /* Sets from an SI number, with the same bounds check. */
 int params_set_si(struct ev_params *p, int id, double si, struct ev_err *err);
 /* "311 kg", "0.025", "semi-implicit", "\"0:3 100:4\"". */

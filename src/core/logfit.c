@@ -1,0 +1,171 @@
+/* Vehicle parameters fitted to logged trips (logfit.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "logfit.h"
+#include "xalloc.h"
+
+static const int fittable_ids[] = {
+	P_CDA, P_CRR, P_ETA_M, P_ETA_D, P_ETA_MC, P_REGEN_EFF, P_AUX_POWER,
+	P_AUX_PER_DEGC, P_AUX_T_COMFORT, P_MASS,
+};
+const char logfit_fittable[] =
+    "cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc aux.t_comfort mass";
+
+int
+ev_logfit_is_fittable(int id)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof fittable_ids / sizeof fittable_ids[0]; i++)
+		if (fittable_ids[i] == id)
+			return 1;
+	return 0;
+}
+
+struct logfit_ctx {
+	struct ev_params work;
+	const struct ev_logmodel *m;
+	int nm, np;
+	const int *ids;
+	double *pm;		/* scratch: modelled window powers of the longest trip */
+};
+
+/* The vehicle of parameters x (SI) into c->work, compiled. */
+static int
+vehicle_at(struct logfit_ctx *c, const double *x, struct ev_vehicle *veh,
+    struct ev_err *err)
+{
+	int j;
+
+	for (j = 0; j < c->np; j++)
+		if (params_set_si(&c->work, c->ids[j], x[j], err) != 0)
+			return -1;
+	return ev_vehicle_init(veh, &c->work, err);
+}
+
+static int
+logfit_resid(const double *x, double *r, void *ctx, struct ev_err *err)
+{
+	struct logfit_ctx *c = ctx;
+	struct ev_vehicle veh;
+	size_t k = 0, w;
+	int t;
+
+	if (vehicle_at(c, x, &veh, err) != 0)
+		return -1;
+	for (t = 0; t < c->nm; t++) {
+		const struct ev_logmodel *m = &c->m[t];
+
+		ev_logmodel_eval(m, &veh, &c->work, c->pm);
+		for (w = 0; w < m->nw; w++)
+			r[k++] = c->pm[w] - m->w[w].p_log;
+	}
+	ev_vehicle_free(&veh);
+	return 0;
+}
+
+int
+ev_logfit_compare(const struct ev_logmodel *m, const struct ev_params *p,
+    struct ev_logfit_trip *t, struct ev_err *err)
+{
+	struct ev_vehicle veh;
+	double *pm;
+	size_t w;
+
+	memset(t, 0, sizeof *t);
+	if (ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	pm = xmalloc(m->nw * sizeof *pm);
+	t->infeasible = ev_logmodel_eval(m, &veh, p, pm);
+	ev_vehicle_free(&veh);
+	t->nw = m->nw;
+	for (w = 0; w < m->nw; w++) {
+		double d = pm[w] - m->w[w].p_log;
+
+		t->duration_s += m->w[w].dt;
+		t->e_model_J += pm[w] * m->w[w].dt;
+		t->e_log_J += m->w[w].p_log * m->w[w].dt;
+		t->rms_W += d * d;
+	}
+	t->rms_W = sqrt(t->rms_W / m->nw);
+	t->mean_W = (t->e_model_J - t->e_log_J) / t->duration_s;
+	free(pm);
+	return 0;
+}
+
+static int
+check_ids(const struct ev_params *p, const int *ids, int np, struct ev_err *err)
+{
+	int j, k;
+
+	for (j = 0; j < np; j++) {
+		if (!ev_logfit_is_fittable(ids[j]))
+			return ev_err_set(err, "%s cannot be fitted (fittable: %s)",
+			    param_table[ids[j]].name, logfit_fittable);
+		for (k = 0; k < j; k++)
+			if (ids[k] == ids[j])
+				return ev_err_set(err, "%s is named twice",
+				    param_table[ids[j]].name);
+		if (ids[j] == P_ETA_M && p->s[P_MOTOR_MAP] && p->s[P_MOTOR_MAP][0])
+			return ev_err_set(err, "eta_m is not used while motor_map is set "
+			    "(the map gives the efficiency): unset motor_map to fit eta_m");
+	}
+	return 0;
+}
+
+int
+ev_logfit_run(const struct ev_params *p, const struct ev_logmodel *m, int nm,
+    const int *ids, int np, struct fit_result *res, struct ev_logfit_trip *trips,
+    struct ev_err *err)
+{
+	struct fit_param fp[FIT_MAXP];
+	struct logfit_ctx c = { .m = m, .nm = nm, .np = np, .ids = ids };
+	struct fit_problem pb = { .np = np, .par = fp, .fn = logfit_resid, .ctx = &c,
+		.ngroups = nm, .data_noun = "these trips" };
+	size_t nmax = 0, k = 0, w;
+	int *group, j, t, rc = -1;
+
+	if (nm < 1)
+		return ev_err_set(err, "no logs to fit to");
+	if (np < 1 || np > FIT_MAXP)
+		return ev_err_set(err, "%d parameters: name 1 to %d", np, FIT_MAXP);
+	if (check_ids(p, ids, np, err) != 0)
+		return -1;
+	for (j = 0; j < np; j++) {
+		fp[j].name = param_table[ids[j]].name;
+		fp[j].x0 = par(p, ids[j]);
+		params_bounds_si(ids[j], &fp[j].lo, &fp[j].hi);
+	}
+	for (t = 0; t < nm; t++) {
+		pb.nr += m[t].nw;
+		if (m[t].nw > nmax)
+			nmax = m[t].nw;
+	}
+	group = xmalloc(pb.nr * sizeof *group);
+	for (t = 0; t < nm; t++)
+		for (w = 0; w < m[t].nw; w++)
+			group[k++] = t;
+	pb.group = group;
+	params_init(&c.work);
+	params_copy(&c.work, p);
+	c.pm = xmalloc(nmax * sizeof *c.pm);
+	if (fit_run(&pb, res, err) != 0)
+		goto out;
+	for (j = 0; j < np; j++)
+		if (params_set_si(&c.work, ids[j], res->x[j], err) != 0)
+			goto fail;
+	for (t = 0; t < nm; t++)
+		if (ev_logfit_compare(&m[t], &c.work, &trips[t], err) != 0)
+			goto fail;
+	rc = 0;
+	goto out;
+fail:
+	fit_result_free(res);
+out:
+	free(c.pm);
+	free(group);
+	params_free(&c.work);
+	return rc;
+}

@@ -1,0 +1,211 @@
+/* A logged trip re-simulated with a vehicle, window by window (logmodel.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "logmodel.h"
+#include "xalloc.h"
+
+#define GRADE_HALF_M 50.0	/* grade from elevation over +-50 m of road */
+#define GRADE_MAX 0.3
+#define GAP_S 60.0		/* a longer interval is a gap, not driving */
+
+/*
+ * Grade per interval from the elevation over +-GRADE_HALF_M of distance: GPS
+ * elevation in whole metres differentiated per 0.1 s sample would be steps of
+ * +-100 %, while its change over 100 m is the road.
+ */
+static void
+grade_from_elevation(const struct ev_log *log, double *grade)
+{
+	size_t n = log->n, i, lo = 0, hi = 0;
+	double *x = xmalloc(n * sizeof *x);
+
+	x[0] = 0;
+	for (i = 1; i < n; i++) {
+		double v = 0.5 * (log->speed_mps[i] + log->speed_mps[i - 1]);
+
+		x[i] = x[i - 1] + (isfinite(v) ? v : 0) * (log->t_s[i] - log->t_s[i - 1]);
+	}
+	for (i = 0; i + 1 < n; i++) {
+		double xm = 0.5 * (x[i] + x[i + 1]), g = 0;
+
+		while (lo + 1 < n && x[lo + 1] <= xm - GRADE_HALF_M)
+			lo++;
+		while (hi + 1 < n && x[hi] < xm + GRADE_HALF_M)
+			hi++;
+		if (x[hi] - x[lo] > GRADE_HALF_M && isfinite(log->elev_m[hi]) &&
+		    isfinite(log->elev_m[lo]))
+			g = (log->elev_m[hi] - log->elev_m[lo]) / (x[hi] - x[lo]);
+		grade[i] = fmax(-GRADE_MAX, fmin(GRADE_MAX, g));
+	}
+	free(x);
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return x < y ? -1 : x > y;
+}
+
+static double
+window_median(const double *y, size_t i0, size_t i1, double *tmp)
+{
+	size_t i, k = 0;
+
+	for (i = i0; i <= i1; i++)
+		if (isfinite(y[i]))
+			tmp[k++] = y[i];
+	if (k == 0)
+		return NAN;
+	qsort(tmp, k, sizeof *tmp, cmp_double);
+	return k % 2 ? tmp[k / 2] : 0.5 * (tmp[k / 2 - 1] + tmp[k / 2]);
+}
+
+/* Closes window [i0, i1]: its logged power, or -1 when a cell is empty. */
+static int
+close_window(const struct ev_log *log, size_t i0, size_t i1, double *tmp,
+    struct ev_logwin *w)
+{
+	double e = 0, dt = 0, ta = 0;
+	size_t i;
+	int has_t = (log->has & LOG_HAS(LOG_AMBIENT)) != 0;
+
+	for (i = i0; i < i1; i++) {
+		double h = log->t_s[i + 1] - log->t_s[i];
+
+		if (!isfinite(log->batt_W[i]) || !isfinite(log->batt_W[i + 1]) ||
+		    !isfinite(log->speed_mps[i]) || !isfinite(log->speed_mps[i + 1]))
+			return -1;
+		e += 0.5 * (log->batt_W[i] + log->batt_W[i + 1]) * h;
+		if (has_t)
+			ta += 0.5 * (log->ambient_C[i] + log->ambient_C[i + 1]) * h;
+		dt += h;
+	}
+	w->i0 = i0;
+	w->i1 = i1;
+	w->dt = dt;
+	w->p_log = e / dt;
+	w->ambient_C = has_t && isfinite(ta) ? ta / dt : NAN;
+	w->hvac_w = (log->has & LOG_HAS(LOG_AUX)) ?
+	    window_median(log->aux_W, i0, i1, tmp) : NAN;
+	return 0;
+}
+
+int
+ev_logmodel_init(struct ev_logmodel *m, const struct ev_log *log, double window_s,
+    struct ev_err *err)
+{
+	size_t i0 = 0, i, cap;
+	double *tmp;
+
+	memset(m, 0, sizeof *m);
+	if (!(log->has & LOG_HAS(LOG_POWER)))
+		return ev_err_set(err, "%s has no battery power (neither a power column nor "
+		    "voltage and current): nothing to compare the model with", log->name);
+	if (log->n < 2 || log->t_s[log->n - 1] - log->t_s[0] < window_s)
+		return ev_err_set(err, "%s lasts %.1f s, shorter than one %.0f s window",
+		    log->name, log->n ? log->t_s[log->n - 1] - log->t_s[0] : 0, window_s);
+	m->log = log;
+	m->grade = xcalloc(log->n, sizeof *m->grade);
+	if (log->has & LOG_HAS(LOG_ELEV))
+		grade_from_elevation(log, m->grade);
+	cap = (size_t)((log->t_s[log->n - 1] - log->t_s[0]) / window_s) + 2;
+	m->w = xcalloc(cap, sizeof *m->w);
+	tmp = xmalloc(log->n * sizeof *tmp);
+	for (i = 1; i < log->n; i++) {
+		int gap = log->t_s[i] - log->t_s[i - 1] > GAP_S;
+
+		if (gap) {
+			i0 = i;
+			continue;
+		}
+		if (log->t_s[i] - log->t_s[i0] < window_s - 1e-9 && i + 1 < log->n)
+			continue;
+		if (m->nw < cap && close_window(log, i0, i, tmp, &m->w[m->nw]) == 0) {
+			m->duration_s += m->w[m->nw].dt;
+			m->nw++;
+		} else {
+			m->dropped++;
+		}
+		i0 = i;
+	}
+	free(tmp);
+	if (m->nw == 0) {
+		ev_logmodel_free(m);
+		return ev_err_set(err, "%s: no %.0f s window with battery power and speed in "
+		    "every sample", log->name, window_s);
+	}
+	return 0;
+}
+
+void
+ev_logmodel_free(struct ev_logmodel *m)
+{
+	free(m->grade);
+	free(m->w);
+	memset(m, 0, sizeof *m);
+}
+
+double
+ev_logmodel_aux(const struct ev_logmodel *m, size_t w, const struct ev_params *p)
+{
+	const struct ev_logwin *win = &m->w[w];
+	double base = par(p, P_AUX_POWER);
+
+	if (isfinite(win->hvac_w))
+		return base + win->hvac_w;
+	if (isfinite(win->ambient_C))
+		return base + par(p, P_AUX_PER_DEGC) *
+		    fabs(win->ambient_C - par(p, P_AUX_T_COMFORT));
+	return base;
+}
+
+/*
+ * Dry air at the logged ambient temperature and the pressure of the logged
+ * altitude (standard atmosphere), so one drag area serves winter and summer
+ * trips: between -3 and 31 degC the density changes by 12 %.
+ */
+double
+ev_logmodel_rho(double ambient_C, double elev_m)
+{
+	double h = isfinite(elev_m) ? elev_m : 0;
+	double pa = 101325 * pow(1 - 2.25577e-5 * h, 5.25588);
+
+	return pa / (287.05 * (ambient_C + 273.15));
+}
+
+long
+ev_logmodel_eval(const struct ev_logmodel *m, const struct ev_vehicle *veh0,
+    const struct ev_params *p, double *p_model)
+{
+	const struct ev_log *log = m->log;
+	struct ev_vehicle vw = *veh0;
+	const struct ev_vehicle *veh = &vw;
+	long bad = 0;
+	size_t w, i;
+
+	for (w = 0; w < m->nw; w++) {
+		const struct ev_logwin *win = &m->w[w];
+		double e = 0;
+
+		vw.rho = isfinite(win->ambient_C) ?
+		    ev_logmodel_rho(win->ambient_C, m->log->elev_m ?
+		    m->log->elev_m[win->i0] : NAN) : veh0->rho;
+		for (i = win->i0; i < win->i1; i++) {
+			struct ev_bstep st;
+			double dt = log->t_s[i + 1] - log->t_s[i];
+			double soc = (log->has & LOG_HAS(LOG_SOC)) && isfinite(log->soc[i]) ?
+			    log->soc[i] : 0.5;
+
+			ev_backward_interval(veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
+			    m->grade[i], soc, 0, &st);
+			e += st.p_batt * dt;
+			bad += st.infeasible != 0;
+		}
+		p_model[w] = e / win->dt + ev_logmodel_aux(m, w, p);
+	}
+	return bad;
+}
