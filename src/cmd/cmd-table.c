@@ -10,6 +10,7 @@
 #include "commands-dash.def"
 #include "commands-perf.def"
 #include "commands-logs.def"
+#include "commands-calib.def"
 #undef CMD
 
 const struct cmd_entry *const cmd_table[] = {
@@ -22,6 +23,7 @@ const struct cmd_entry *const cmd_table[] = {
 #include "commands-dash.def"
 #include "commands-perf.def"
 #include "commands-logs.def"
+#include "commands-calib.def"
 #undef CMD
 };
 const size_t cmd_table_len = sizeof cmd_table / sizeof cmd_table[0];

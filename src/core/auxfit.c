@@ -4,7 +4,9 @@
  * heating and cooling cost the same per degree away from a comfort temperature)
  * and a two-slope model (a heating slope below a balance temperature, a cooling
  * slope above it). The V is the two-slope model with equal slopes, so the extra
- * parameter has to pay for itself: the choice is by AICc.
+ * parameter has to pay for itself: the choice is by AICc, and the two-slope
+ * model must lower it by more than AUX_DAIC_MIN (the usual "substantial
+ * support" margin of 2), else the vehicle's simpler shape is kept.
  */
 #include <math.h>
 #include <string.h>
@@ -104,15 +106,15 @@ aux_fit_run(const double *temp_C, const double *power_W, const int *group,
 	{
 		double pspan = fmax(pmax, 1000);
 		struct fit_param pv[3] = {
-			{ "base power", fmax(pmin, 0), -pspan, pspan },
+			{ "base_W", fmax(pmin, 0), 0, pspan },
 			{ "per_degc", 50, 0, 10 * pspan / (thi - tlo) },
-			{ "t_comfort", 0, tlo, thi },
+			{ "t_comfort_C", 0, tlo, thi },
 		};
 		struct fit_param p2[4] = {
-			{ "base power", fmax(pmin, 0), -pspan, pspan },
-			{ "heat per_degc", 50, 0, 10 * pspan / (thi - tlo) },
-			{ "cool per_degc", 50, 0, 10 * pspan / (thi - tlo) },
-			{ "t_balance", 0, tlo, thi },
+			{ "base_W", fmax(pmin, 0), 0, pspan },
+			{ "heat_per_degc", 50, 0, 10 * pspan / (thi - tlo) },
+			{ "cool_per_degc", 50, 0, 10 * pspan / (thi - tlo) },
+			{ "t_balance_C", 0, tlo, thi },
 		};
 
 		c.m = AUX_MODEL_V;
@@ -126,7 +128,7 @@ aux_fit_run(const double *temp_C, const double *power_W, const int *group,
 		}
 	}
 	af->daic = af->v.aic - af->two.aic;
-	af->best = af->daic > 0 ? AUX_MODEL_TWO_SLOPE : AUX_MODEL_V;
+	af->best = af->daic > AUX_DAIC_MIN ? AUX_MODEL_TWO_SLOPE : AUX_MODEL_V;
 	return 0;
 }
 

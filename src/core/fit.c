@@ -304,7 +304,9 @@ uncertainty(const struct fit_problem *pb, const double *jac, const double *r,
 	}
 	for (i = 0; i < np; i++) {
 		use[i] = a[i * np + i] > 1e-20 * amax && a[i * np + i] > 0;
-		if (!use[i]) {
+		if (res->at_bound[i]) {
+			use[i] = 0;
+		} else if (!use[i]) {
 			res->verdict |= FIT_NOEFFECT;
 			warn_add(res, "%s does not change the model on %s", pb->par[i].name, noun);
 		} else {
@@ -356,11 +358,11 @@ uncertainty(const struct fit_problem *pb, const double *jac, const double *r,
 	}
 }
 
+/* Estimates on a bound: held there, outside the covariance. */
 static void
-bounds_and_groups(const struct fit_problem *pb, const double *r, struct fit_result *res)
+mark_bounds(const struct fit_problem *pb, struct fit_result *res)
 {
-	int j, ng = pb->group ? pb->ngroups : 1;
-	size_t i;
+	int j;
 
 	for (j = 0; j < pb->np; j++) {
 		const struct fit_param *p = &pb->par[j];
@@ -370,10 +372,17 @@ bounds_and_groups(const struct fit_problem *pb, const double *r, struct fit_resu
 			res->at_bound[j] = 1;
 			res->verdict |= FIT_ATBOUND;
 			warn_add(res, "%s stopped at its bound %g (the data want it beyond; "
-			    "its SE is not meaningful)", p->name,
-			    res->x[j] <= p->lo + tol ? p->lo : p->hi);
+			    "no SE)", p->name, res->x[j] <= p->lo + tol ? p->lo : p->hi);
 		}
 	}
+}
+
+static void
+groups(const struct fit_problem *pb, const double *r, struct fit_result *res)
+{
+	int j, ng = pb->group ? pb->ngroups : 1;
+	size_t i;
+
 	res->ngroups = ng;
 	res->groups = xcalloc(ng, sizeof *res->groups);
 	for (i = 0; i < pb->nr; i++) {
@@ -430,8 +439,9 @@ fit_run(const struct fit_problem *pb, struct fit_result *res, struct ev_err *err
 	}
 	if (jacobian(pb, res->x, r, jac, rt, err) != 0)
 		goto out;
+	mark_bounds(pb, res);
 	uncertainty(pb, jac, r, res);
-	bounds_and_groups(pb, r, res);
+	groups(pb, r, res);
 	rc = 0;
 out:
 	free(r);

@@ -93,9 +93,11 @@ enum aux_model {
 	AUX_MODEL_TWO_SLOPE,	/* P = base + h (T_b - T)+ + c (T - T_b)+ */
 };
 
+#define AUX_DAIC_MIN 2.0	/* two slopes must lower AICc by more than this */
+
 struct aux_fit {
 	struct fit_result v, two;	/* both fits */
-	enum aux_model best;		/* lower AICc */
+	enum aux_model best;		/* two-slope if daic > AUX_DAIC_MIN, else V */
 	double daic;			/* AICc(V) - AICc(two-slope) */
 	size_t n;			/* windows used */
 	double t_min, t_max;		/* ambient range covered, degC */
@@ -103,7 +105,8 @@ struct aux_fit {
 
 /*
  * Fits both aux models to points (temp_C[i], power_W[i]) of group group[i]
- * (may be NULL) and picks the one of lower AICc. Parameters: V = base_W,
+ * (may be NULL) and picks one by AICc (two slopes only when they lower it by
+ * more than AUX_DAIC_MIN). Parameters: V = base_W,
  * per_degc, t_comfort_C; two-slope = base_W, heat_per_degc, cool_per_degc,
  * t_balance_C. Refuses fewer than 8 points or an ambient range under 10 degC
  * (neither slope can be told from the other).

@@ -169,3 +169,83 @@ out:
 	params_free(&c.work);
 	return rc;
 }
+
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return x < y ? -1 : x > y;
+}
+
+/* Median and mean of the finite aux and ambient samples in [i0, i1). */
+static int
+aux_window(const struct ev_log *log, size_t i0, size_t i1, double *tmp, double *p,
+    double *t)
+{
+	size_t i, k = 0, nt = 0;
+	double st = 0;
+
+	for (i = i0; i < i1; i++) {
+		if (isfinite(log->aux_W[i]))
+			tmp[k++] = log->aux_W[i];
+		if (isfinite(log->ambient_C[i])) {
+			st += log->ambient_C[i];
+			nt++;
+		}
+	}
+	if (k == 0 || nt == 0)
+		return -1;
+	qsort(tmp, k, sizeof *tmp, cmp_double);
+	*p = k % 2 ? tmp[k / 2] : 0.5 * (tmp[k / 2 - 1] + tmp[k / 2]);
+	*t = st / nt;
+	return 0;
+}
+
+int
+ev_logaux_add(struct ev_logaux *a, const struct ev_log *log, int group, double window_s,
+    struct ev_err *err)
+{
+	size_t i0 = 0, i, before = a->n;
+	double *tmp;
+
+	if (!(log->has & LOG_HAS(LOG_AUX)))
+		return ev_err_set(err, "%s has no auxiliary (heater + A/C) power channel",
+		    log->name);
+	if (!(log->has & LOG_HAS(LOG_AMBIENT)))
+		return ev_err_set(err, "%s has no ambient temperature channel", log->name);
+	tmp = xmalloc(log->n * sizeof *tmp);
+	for (i = 1; i <= log->n; i++) {
+		double p, t;
+
+		if (i < log->n && log->t_s[i] - log->t_s[i0] < window_s)
+			continue;
+		if (i - i0 >= 2 && aux_window(log, i0, i, tmp, &p, &t) == 0) {
+			if (a->n == a->cap) {
+				a->cap = a->cap ? 2 * a->cap : 256;
+				a->t = xrealloc(a->t, a->cap * sizeof *a->t);
+				a->p = xrealloc(a->p, a->cap * sizeof *a->p);
+				a->group = xrealloc(a->group, a->cap * sizeof *a->group);
+			}
+			a->t[a->n] = t;
+			a->p[a->n] = p;
+			a->group[a->n] = group;
+			a->n++;
+		}
+		i0 = i;
+	}
+	free(tmp);
+	if (a->n == before)
+		return ev_err_set(err, "%s: no %.0f s window with aux power and ambient "
+		    "temperature", log->name, window_s);
+	return 0;
+}
+
+void
+ev_logaux_free(struct ev_logaux *a)
+{
+	free(a->t);
+	free(a->p);
+	free(a->group);
+	memset(a, 0, sizeof *a);
+}

@@ -38,4 +38,20 @@ int ev_logfit_run(const struct ev_params *p, const struct ev_logmodel *m, int nm
     const int *ids, int np, struct fit_result *res, struct ev_logfit_trip *trips,
     struct ev_err *err);
 
+/* Points of logged heater + A/C power against ambient temperature. */
+struct ev_logaux {
+	double *t, *p;		/* degC, W */
+	int *group;
+	size_t n, cap;
+};
+
+/*
+ * Adds log's windows of window_s seconds as points of group: the median of the
+ * aux channel (so pulses of 1-3 s do not count) at the mean ambient. Refuses a
+ * log without aux or ambient channel.
+ */
+int ev_logaux_add(struct ev_logaux *a, const struct ev_log *log, int group,
+    double window_s, struct ev_err *err);
+void ev_logaux_free(struct ev_logaux *a);
+
 #endif

@@ -1,0 +1,375 @@
+/*
+ * fit PARAM... to LOG...: vehicle parameters calibrated on logged trips;
+ * aux fit LOG...: the auxiliary-load model from logged heater + A/C power.
+ * The numbers come from src/core (logfit.c, auxfit.c); this file parses,
+ * prints, keeps the results and, unless told not to, sets the vehicle.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "args.h"
+#include "cmd.h"
+#include "log-session.h"
+#include "logfit.h"
+
+#define AUX_WINDOW_S 60.0
+
+/* SI to the parameter's display unit (the offset of degC cancels in an SE). */
+static double
+to_display(int id, double si)
+{
+	const struct param_def *d = &param_table[id];
+	const struct ev_unit *u = d->type == PT_REAL ? units_find_for(d->unit, d->q) : NULL;
+
+	return u ? units_from_si(u, si) : si;
+}
+
+static double
+se_display(int id, double x, double se)
+{
+	return fabs(to_display(id, x + se) - to_display(id, x));
+}
+
+/* The logs named by words[0..n-1]: loaded names or files (loaded on the way). */
+static int
+get_logs(struct session *s, char *const *words, int n, const struct ev_log **logs)
+{
+	struct ev_err err;
+	int i;
+
+	for (i = 0; i < n; i++)
+		if ((logs[i] = log_session_get(s, words[i], &err)) == NULL)
+			return sess_error(s, "%s", err.msg);
+	return 0;
+}
+
+static int
+window_logs(struct session *s, const struct ev_log **logs, int n, double window_s,
+    struct ev_logmodel *m)
+{
+	struct ev_err err;
+	int i;
+
+	for (i = 0; i < n; i++)
+		if (ev_logmodel_init(&m[i], logs[i], window_s, &err) != 0) {
+			while (i-- > 0)
+				ev_logmodel_free(&m[i]);
+			return sess_error(s, "%s", err.msg);
+		}
+	return 0;
+}
+
+/* "cda crr to A B": the parameter ids before "to", the logs after. */
+static int
+split_to(struct session *s, const struct args *a, int *ids, int *np, int *first_log)
+{
+	int i, to = -1;
+
+	for (i = 0; i < a->npos; i++)
+		if (strcmp(a->pos[i], "to") == 0) {
+			to = i;
+			break;
+		}
+	if (to < 0)
+		return args_usage_error(s, a, "no \"to\" between the parameters and the logs");
+	if (to == 0)
+		return sess_error(s, "no parameter to fit (fittable: %s)", logfit_fittable);
+	if (to == a->npos - 1)
+		return sess_error(s, "no logs to fit to: name loaded logs or log files after "
+		    "\"to\"");
+	if (to > FIT_MAXP)
+		return sess_error(s, "%d parameters: at most %d at once", to, FIT_MAXP);
+	for (i = 0; i < to; i++) {
+		int id = param_find(a->pos[i]);
+
+		if (id < 0 || !ev_logfit_is_fittable(id)) {
+			char *e = ev_escape_ctrl(a->pos[i], 0);
+			int rc = sess_error(s, "%s %s: fittable parameters are %s", e,
+			    id < 0 ? "is not a parameter" : "cannot be fitted", logfit_fittable);
+
+			free(e);
+			return rc;
+		}
+		ids[i] = id;
+	}
+	*np = to;
+	*first_log = to + 1;
+	return 0;
+}
+
+static int
+apply_wanted(struct session *s, const struct args *a, int *apply)
+{
+	const struct cmd_optval *o = args_opt(a, "apply");
+
+	*apply = 1;
+	if (o == NULL || strcmp(o->text, "yes") == 0)
+		return 0;
+	if (strcmp(o->text, "no") == 0) {
+		*apply = 0;
+		return 0;
+	}
+	return sess_error(s, "apply=%s: expected yes or no", o->text);
+}
+
+static void
+print_estimates(struct session *s, struct ev_run *run, const int *ids,
+    const struct fit_result *r)
+{
+	int j, k;
+
+	for (j = 0; j < r->np; j++) {
+		const struct param_def *d = &param_table[ids[j]];
+		double x = to_display(ids[j], r->x[j]);
+		double se = isfinite(r->se[j]) ? se_display(ids[j], r->x[j], r->se[j]) : NAN;
+		char name[96];
+
+		if (isfinite(se))
+			sess_out(s, "  %-14s %10.5g +- %-9.3g %s%s\n", d->name, x, se, d->unit,
+			    r->at_bound[j] ? "  (at its bound)" : "");
+		else
+			sess_out(s, "  %-14s %10.5g +- ?         %s (%s)\n", d->name, x, d->unit,
+			    r->at_bound[j] ? "at its bound" : "not determined");
+		run_set(run, d->name, x, d->unit);
+		snprintf(name, sizeof name, "%s_se", d->name);
+		if (isfinite(se))
+			run_set(run, name, se, d->unit);
+	}
+	for (j = 0, k = 0; j < r->np * r->np; j++)
+		k += j / r->np < j % r->np && isfinite(r->corr[j]) &&
+		    fabs(r->corr[j]) >= 0.5;
+	if (k == 0)
+		return;
+	sess_out(s, "  correlations of 0.5 or more:");
+	for (j = 0; j < r->np; j++)
+		for (k = j + 1; k < r->np; k++) {
+			double c = r->corr[j * r->np + k];
+
+			if (isfinite(c) && fabs(c) >= 0.5)
+				sess_out(s, " %s/%s %+.2f", param_table[ids[j]].name,
+				    param_table[ids[k]].name, c);
+		}
+	sess_out(s, "\n");
+}
+
+static void
+print_trips(struct session *s, struct ev_run *run, const struct ev_log **logs, int n,
+    const struct ev_logfit_trip *t)
+{
+	int i;
+
+	sess_out(s, "  %-16s %7s %9s %9s %8s %9s\n", "trip", "windows", "model_kWh",
+	    "log_kWh", "err_%", "rms_kW");
+	for (i = 0; i < n; i++) {
+		double err = 100 * (t[i].e_model_J / t[i].e_log_J - 1);
+		char name[LOG_NAME_MAX + 32];
+
+		sess_out(s, "  %-16s %7zu %9.3f %9.3f %+8.2f %9.2f\n", logs[i]->name, t[i].nw,
+		    t[i].e_model_J / 3.6e6, t[i].e_log_J / 3.6e6, err, t[i].rms_W / 1e3);
+		snprintf(name, sizeof name, "%s.energy_err_pct", logs[i]->name);
+		run_set(run, name, err, "%");
+		snprintf(name, sizeof name, "%s.rms_kW", logs[i]->name);
+		run_set(run, name, t[i].rms_W / 1e3, "kW");
+	}
+}
+
+static int
+fit_run_cmd(struct session *s, const struct args *a)
+{
+	const struct cmd_optval *wo = args_opt(a, "window");
+	double window_s = wo ? wo->v : LOGMODEL_WINDOW_S;
+	const struct ev_log *logs[ARGS_MAX];
+	struct ev_logmodel m[ARGS_MAX];
+	struct ev_logfit_trip trips[ARGS_MAX];
+	struct fit_result r;
+	struct ev_run *run;
+	struct ev_err err;
+	int ids[FIT_MAXP], np = 0, first = 0, nlog, apply, i, rc;
+
+	if (split_to(s, a, ids, &np, &first) != 0 || apply_wanted(s, a, &apply) != 0)
+		return -1;
+	nlog = a->npos - first;
+	if (get_logs(s, a->pos + first, nlog, logs) != 0 ||
+	    window_logs(s, logs, nlog, window_s, m) != 0)
+		return -1;
+	rc = ev_logfit_run(&s->par, m, nlog, ids, np, &r, trips, &err);
+	for (i = 0; i < nlog; i++)
+		ev_logmodel_free(&m[i]);
+	if (rc != 0)
+		return sess_error(s, "%s", err.msg);
+	run = run_new("fit", s->vehicle);
+	sess_out(s, "fit to %d trip%s, %zu windows of %.0f s: battery power residual %.2f kW "
+	    "rms\n", nlog, nlog == 1 ? "" : "s", r.n, window_s, sqrt(r.s2) / 1e3);
+	print_estimates(s, run, ids, &r);
+	print_trips(s, run, logs, nlog, trips);
+	run_set(run, "trips", nlog, "");
+	run_set(run, "windows", (double)r.n, "");
+	run_set(run, "rms_kW", sqrt(r.s2) / 1e3, "kW");
+	run_set(run, "identifiable", r.verdict == FIT_OK, "");
+	if (r.verdict != FIT_OK)
+		sess_out(s, "warning: %s\n", r.warning);
+	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
+	    "correlated, so treat them as lower bounds)\n");
+	if (apply) {
+		for (i = 0; i < np; i++)
+			if (params_set_si(&s->par, ids[i], r.x[i], &err) != 0) {
+				fit_result_free(&r);
+				run_free(run);
+				return sess_error(s, "%s", err.msg);
+			}
+		sess_info(s, "the vehicle's parameters are now set to the fit (apply=no only "
+		    "reports)\n");
+	} else {
+		sess_info(s, "apply=no: the vehicle's parameters are unchanged\n");
+	}
+	fit_result_free(&r);
+	return sess_put_run(s, run, a->as);
+}
+
+static void
+print_aux_model(struct session *s, struct ev_run *run, const char *tag,
+    const struct fit_result *r, const char *const *names, const char *const *units)
+{
+	int j;
+
+	sess_out(s, "  %s: residual %.0f W rms, AICc %.1f\n", tag, sqrt(r->s2), r->aic);
+	for (j = 0; j < r->np; j++) {
+		char name[64];
+
+		if (isfinite(r->se[j]))
+			sess_out(s, "    %-16s %8.4g +- %-8.3g %s\n", names[j], r->x[j], r->se[j],
+			    units[j]);
+		else
+			sess_out(s, "    %-16s %8.4g +- ?        %s\n", names[j], r->x[j],
+			    units[j]);
+		snprintf(name, sizeof name, "%s.%s", tag, names[j]);
+		run_set(run, name, r->x[j], units[j]);
+		snprintf(name, sizeof name, "%s.%s_se", tag, names[j]);
+		if (isfinite(r->se[j]))
+			run_set(run, name, r->se[j], units[j]);
+	}
+	if (r->verdict != FIT_OK)
+		sess_out(s, "    warning: %s\n", r->warning);
+}
+
+static int
+aux_fit_cmd(struct session *s, const struct args *a)
+{
+	static const char *const vn[] = { "base_W", "per_degc", "t_comfort_C" };
+	static const char *const vu[] = { "W", "W/degC", "degC" };
+	static const char *const tn[] = { "base_W", "heat_per_degc", "cool_per_degc",
+		"t_balance_C" };
+	static const char *const tu[] = { "W", "W/degC", "W/degC", "degC" };
+	const struct ev_log *logs[ARGS_MAX];
+	struct ev_logaux pts = { 0 };
+	struct aux_fit af;
+	struct ev_run *run;
+	struct ev_err err;
+	int i, apply;
+
+	if (apply_wanted(s, a, &apply) != 0 || get_logs(s, a->pos, a->npos, logs) != 0)
+		return -1;
+	for (i = 0; i < a->npos; i++)
+		if (ev_logaux_add(&pts, logs[i], i, AUX_WINDOW_S, &err) != 0) {
+			ev_logaux_free(&pts);
+			return sess_error(s, "%s", err.msg);
+		}
+	if (aux_fit_run(pts.t, pts.p, pts.group, a->npos, pts.n, &af, &err) != 0) {
+		ev_logaux_free(&pts);
+		return sess_error(s, "%s", err.msg);
+	}
+	ev_logaux_free(&pts);
+	run = run_new("aux fit", s->vehicle);
+	sess_out(s, "aux fit: heater + A/C power of %d log%s, %zu windows of %.0f s "
+	    "(medians), ambient %.1f to %.1f degC\n", a->npos, a->npos == 1 ? "" : "s", af.n,
+	    AUX_WINDOW_S, af.t_min, af.t_max);
+	print_aux_model(s, run, "v", &af.v, vn, vu);
+	print_aux_model(s, run, "two", &af.two, tn, tu);
+	if (af.best == AUX_MODEL_TWO_SLOPE)
+		sess_out(s, "  best: two slopes, heating below t_balance and cooling above "
+		    "(AICc lower by %.1f)\n", af.daic);
+	else
+		sess_out(s, "  best: v, the vehicle's shape aux_power + aux.per_degc "
+		    "|T - aux.t_comfort| (two slopes change AICc by %+.1f; they need -%.0f)\n",
+		    -af.daic, AUX_DAIC_MIN);
+	run_set(run, "best_two_slope", af.best == AUX_MODEL_TWO_SLOPE, "");
+	run_set(run, "daic", af.daic, "");
+	run_set(run, "windows", (double)af.n, "");
+	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
+	    "correlated, so treat them as lower bounds)\n");
+	if (apply) {
+		if (params_set_si(&s->par, P_AUX_PER_DEGC, af.v.x[1], &err) != 0 ||
+		    params_set_si(&s->par, P_AUX_T_COMFORT,
+		    units_to_si(units_find_for("degC", Q_TEMP), af.v.x[2]), &err) != 0) {
+			aux_fit_free(&af);
+			run_free(run);
+			return sess_error(s, "%s", err.msg);
+		}
+		sess_info(s, "set aux.per_degc %.4g W/degC and aux.t_comfort %.3g degC from the "
+		    "v model (aux_power keeps the non-climate load; apply=no only reports)\n",
+		    af.v.x[1], af.v.x[2]);
+	}
+	aux_fit_free(&af);
+	return sess_put_run(s, run, a->as);
+}
+
+static const struct cmd_opt fit_opts[] = {
+	{ .key = "apply", .meta = "yes|no", .type = OPT_WORD, .complete = "yes|no",
+	  .what = "set the vehicle's parameters to the fit (default yes)" },
+	{ .key = "window", .meta = "S", .type = OPT_NUMBER, .lo = 1, .hi = 600,
+	  .what = "seconds of each compared window (default 10)" },
+	CMD_OPT_END
+};
+
+static const struct cmd_opt aux_fit_opts[] = {
+	{ .key = "apply", .meta = "yes|no", .type = OPT_WORD, .complete = "yes|no",
+	  .what = "set aux.per_degc and aux.t_comfort to the v model (default yes)" },
+	CMD_OPT_END
+};
+
+const struct cmd_entry cmd_fit_entry = {
+	.name = "fit", .usage = "PARAM... to LOG...", .minargs = 3, .maxargs = ARGS_MAX,
+	.opts = fit_opts, .flags = CMD_AS, .run = fit_run_cmd,
+	.summary = "fit vehicle parameters to logged trips (least squares, with SEs)",
+	.help = "Moves the named vehicle parameters, within their bounds (show PARAM),\n"
+	    "until the modelled battery power matches the logs: each trip's logged speed\n"
+	    "and grade (from elevation over 100 m) drive the backward model, and the mean\n"
+	    "battery power of every window (window=10 s) is compared with the log's (V*I).\n"
+	    "The auxiliary load of a window is aux_power plus the logged heater + A/C power\n"
+	    "(window median, so short pulses of a bad channel do not count), or the aux\n"
+	    "model at the logged ambient when the log has no such channel; the air density\n"
+	    "is the logged ambient's. Bounded Levenberg-Marquardt; prints each estimate\n"
+	    "+- its standard error, the correlations, the energy error and rms residual\n"
+	    "per trip, and a warning naming parameters the trips cannot separate\n"
+	    "(|correlation| > 0.95, a near-singular problem, SE over 50 %, no effect, or an\n"
+	    "estimate stopped on its bound). LOG is a loaded log or a file.\n"
+	    "Fittable: cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc\n"
+	    "aux.t_comfort mass. The vehicle is left set to the fit; apply=no only reports.\n"
+	    "Results: each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
+	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0). Check a trip not\n"
+	    "used in the fit with run log TRIP.\n"
+	    "  fit cda crr aux_power to TripA32 TripB37\n",
+};
+
+static const struct cmd_entry aux_sub[] = {
+	{ .name = "fit", .usage = "LOG...", .minargs = 1, .maxargs = ARGS_MAX,
+	  .opts = aux_fit_opts, .flags = CMD_AS, .run = aux_fit_cmd,
+	  .summary = "fit the auxiliary (heater + A/C) load against ambient temperature",
+	  .help = "Fits the logged heater + A/C power (medians of 60 s windows) against\n"
+	    "the logged ambient temperature with two shapes: v, the vehicle's model\n"
+	    "base + per_degc |T - t_comfort| (heating and cooling alike), and two slopes,\n"
+	    "base + heat (T_b - T)+ + cool (T - T_b)+; prints both with standard errors\n"
+	    "and picks the one of lower AICc. Needs logs with aux and ambient channels\n"
+	    "covering at least 10 degC. Sets aux.per_degc and aux.t_comfort to the v model\n"
+	    "(the shape the vehicle uses) unless apply=no. Results: v.*, two.*, with _se,\n"
+	    "best_two_slope (1 or 0), daic (AICc of v minus two), windows.\n" },
+	CMD_SUB_END
+};
+
+const struct cmd_entry cmd_aux_entry = {
+	.name = "aux", .summary = "the auxiliary-load model: aux fit LOG...",
+	.help = "The auxiliary (heater + A/C) load model of the vehicle (aux_power,\n"
+	    "aux.per_degc, aux.t_comfort), fitted from logged trips with aux fit.",
+	.sub = aux_sub, .defsub = NULL,
+};
