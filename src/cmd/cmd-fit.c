@@ -309,6 +309,9 @@ aux_fit_cmd(struct session *s, const struct args *a)
 		sess_info(s, "set aux.per_degc %.4g W/degC and aux.t_comfort %.3g degC from the "
 		    "v model (aux_power keeps the non-climate load; apply=no only reports)\n",
 		    af.v.x[1], af.v.x[2]);
+		if (af.best == AUX_MODEL_TWO_SLOPE)
+			sess_info(s, "note: the two-slope model fits these logs better, but the "
+			    "vehicle's aux model is the v: the values set are the v's\n");
 	}
 	aux_fit_free(&af);
 	return sess_put_run(s, run, a->as);

@@ -285,12 +285,47 @@ most_parallel(const double *a, int np, const int *use, int *pi, int *pj)
 	return best;
 }
 
+/*
+ * A parameter held on its bound has no SE, but it may be there because the
+ * data cannot tell it from another (city trips push crr to 0 and drag up):
+ * the correlations as if every parameter were free name such pairs.
+ */
+static void
+bound_pairs(const struct fit_problem *pb, const double *a, const int *effect,
+    struct fit_result *res)
+{
+	int np = pb->np, idx[FIT_MAXP], n = 0, i, j;
+	double sub[FIT_MAXP * FIT_MAXP], inv[FIT_MAXP * FIT_MAXP];
+	const char *noun = pb->data_noun ? pb->data_noun : "these data";
+
+	for (i = 0; i < np; i++)
+		if (effect[i])
+			idx[n++] = i;
+	for (i = 0; i < n; i++)
+		for (j = 0; j < n; j++)
+			sub[i * n + j] = a[idx[i] * np + idx[j]];
+	if (n < 2 || fit_invert_sym(sub, n, inv, SING_TOL) != 0)
+		return;
+	for (i = 0; i < n; i++)
+		for (j = i + 1; j < n; j++) {
+			double c = inv[i * n + j] / sqrt(inv[i * n + i] * inv[j * n + j]);
+
+			if ((res->at_bound[idx[i]] || res->at_bound[idx[j]]) &&
+			    fabs(c) > FIT_CORR_MAX) {
+				res->verdict |= FIT_CORRELATED;
+				warn_add(res, "%s and %s cannot be told apart from %s "
+				    "(correlation %.2f with both free)", pb->par[idx[i]].name,
+				    pb->par[idx[j]].name, noun, c);
+			}
+		}
+}
+
 /* Standard errors, correlations and the verdict at the estimate. */
 static void
 uncertainty(const struct fit_problem *pb, const double *jac, const double *r,
     struct fit_result *res)
 {
-	int np = pb->np, idx[FIT_MAXP], use[FIT_MAXP], nu = 0, i, j;
+	int np = pb->np, idx[FIT_MAXP], use[FIT_MAXP], effect[FIT_MAXP], nu = 0, i, j;
 	double a[FIT_MAXP * FIT_MAXP], g[FIT_MAXP], amax = 0;
 	double sub[FIT_MAXP * FIT_MAXP], inv[FIT_MAXP * FIT_MAXP];
 	const char *noun = pb->data_noun ? pb->data_noun : "these data";
@@ -303,8 +338,8 @@ uncertainty(const struct fit_problem *pb, const double *jac, const double *r,
 		amax = fmax(amax, a[i * np + i]);
 	}
 	for (i = 0; i < np; i++) {
-		use[i] = a[i * np + i] > 1e-20 * amax && a[i * np + i] > 0;
-		if (res->at_bound[i]) {
+		use[i] = effect[i] = a[i * np + i] > 1e-20 * amax && a[i * np + i] > 0;
+		if (res->at_bound[i] && use[i]) {
 			use[i] = 0;
 		} else if (!use[i]) {
 			res->verdict |= FIT_NOEFFECT;
@@ -313,6 +348,7 @@ uncertainty(const struct fit_problem *pb, const double *jac, const double *r,
 			idx[nu++] = i;
 		}
 	}
+	bound_pairs(pb, a, effect, res);
 	for (i = 0; i < nu; i++)
 		for (j = 0; j < nu; j++)
 			sub[i * nu + j] = a[idx[i] * np + idx[j]];

@@ -6,41 +6,8 @@
 #include "logmodel.h"
 #include "xalloc.h"
 
-#define GRADE_HALF_M 50.0	/* grade from elevation over +-50 m of road */
-#define GRADE_MAX 0.3
+#define GRADE_WINDOW_M 100.0	/* grade from elevation over 100 m, as run log */
 #define GAP_S 60.0		/* a longer interval is a gap, not driving */
-
-/*
- * Grade per interval from the elevation over +-GRADE_HALF_M of distance: GPS
- * elevation in whole metres differentiated per 0.1 s sample would be steps of
- * +-100 %, while its change over 100 m is the road.
- */
-static void
-grade_from_elevation(const struct ev_log *log, double *grade)
-{
-	size_t n = log->n, i, lo = 0, hi = 0;
-	double *x = xmalloc(n * sizeof *x);
-
-	x[0] = 0;
-	for (i = 1; i < n; i++) {
-		double v = 0.5 * (log->speed_mps[i] + log->speed_mps[i - 1]);
-
-		x[i] = x[i - 1] + (isfinite(v) ? v : 0) * (log->t_s[i] - log->t_s[i - 1]);
-	}
-	for (i = 0; i + 1 < n; i++) {
-		double xm = 0.5 * (x[i] + x[i + 1]), g = 0;
-
-		while (lo + 1 < n && x[lo + 1] <= xm - GRADE_HALF_M)
-			lo++;
-		while (hi + 1 < n && x[hi] < xm + GRADE_HALF_M)
-			hi++;
-		if (x[hi] - x[lo] > GRADE_HALF_M && isfinite(log->elev_m[hi]) &&
-		    isfinite(log->elev_m[lo]))
-			g = (log->elev_m[hi] - log->elev_m[lo]) / (x[hi] - x[lo]);
-		grade[i] = fmax(-GRADE_MAX, fmin(GRADE_MAX, g));
-	}
-	free(x);
-}
 
 static int
 cmp_double(const void *a, const void *b)
@@ -110,8 +77,8 @@ ev_logmodel_init(struct ev_logmodel *m, const struct ev_log *log, double window_
 		    log->name, log->n ? log->t_s[log->n - 1] - log->t_s[0] : 0, window_s);
 	m->log = log;
 	m->grade = xcalloc(log->n, sizeof *m->grade);
-	if (log->has & LOG_HAS(LOG_ELEV))
-		grade_from_elevation(log, m->grade);
+	if (ev_log_grade(log, GRADE_WINDOW_M, m->grade, &m->grade_why) != 0)
+		memset(m->grade, 0, log->n * sizeof *m->grade);
 	cap = (size_t)((log->t_s[log->n - 1] - log->t_s[0]) / window_s) + 2;
 	m->w = xcalloc(cap, sizeof *m->w);
 	tmp = xmalloc(log->n * sizeof *tmp);
@@ -163,27 +130,11 @@ ev_logmodel_aux(const struct ev_logmodel *m, size_t w, const struct ev_params *p
 	return base;
 }
 
-/*
- * Dry air at the logged ambient temperature and the pressure of the logged
- * altitude (standard atmosphere), so one drag area serves winter and summer
- * trips: between -3 and 31 degC the density changes by 12 %.
- */
-double
-ev_logmodel_rho(double ambient_C, double elev_m)
-{
-	double h = isfinite(elev_m) ? elev_m : 0;
-	double pa = 101325 * pow(1 - 2.25577e-5 * h, 5.25588);
-
-	return pa / (287.05 * (ambient_C + 273.15));
-}
-
 long
-ev_logmodel_eval(const struct ev_logmodel *m, const struct ev_vehicle *veh0,
+ev_logmodel_eval(const struct ev_logmodel *m, const struct ev_vehicle *veh,
     const struct ev_params *p, double *p_model)
 {
 	const struct ev_log *log = m->log;
-	struct ev_vehicle vw = *veh0;
-	const struct ev_vehicle *veh = &vw;
 	long bad = 0;
 	size_t w, i;
 
@@ -191,9 +142,6 @@ ev_logmodel_eval(const struct ev_logmodel *m, const struct ev_vehicle *veh0,
 		const struct ev_logwin *win = &m->w[w];
 		double e = 0;
 
-		vw.rho = isfinite(win->ambient_C) ?
-		    ev_logmodel_rho(win->ambient_C, m->log->elev_m ?
-		    m->log->elev_m[win->i0] : NAN) : veh0->rho;
 		for (i = win->i0; i < win->i1; i++) {
 			struct ev_bstep st;
 			double dt = log->t_s[i + 1] - log->t_s[i];

@@ -8,8 +8,8 @@
  * The auxiliary load of a window is aux_power plus the logged heater + A/C power
  * (its median over the window, so the 1-3 s pulses of a bad heater channel do not
  * count) when the log has that channel, else the vehicle's aux model at the
- * logged ambient temperature, else aux_power alone. The air density is the
- * logged ambient temperature's (ev_logmodel_rho) when the log has it.
+ * logged ambient temperature, else aux_power alone. The grade is run log's
+ * (ev_log_grade: elevation over 100 m), 0 where the elevation is unusable.
  */
 #ifndef EV_LOGMODEL_H
 #define EV_LOGMODEL_H
@@ -32,6 +32,7 @@ struct ev_logwin {
 struct ev_logmodel {
 	const struct ev_log *log;
 	double *grade;		/* per interval, rise/run */
+	const char *grade_why;	/* why the elevation was not used, or NULL */
 	size_t nw;
 	struct ev_logwin *w;
 	double duration_s;	/* of the windows kept */
@@ -50,13 +51,6 @@ void ev_logmodel_free(struct ev_logmodel *m);
 
 /* The auxiliary load of window w with the vehicle's parameters p, W. */
 double ev_logmodel_aux(const struct ev_logmodel *m, size_t w, const struct ev_params *p);
-
-/*
- * Air density for a window, kg/m^3: dry air at ambient_C and the standard
- * atmosphere's pressure at elev_m (NaN: sea level). Used instead of the vehicle's
- * rho whenever the log has ambient temperature.
- */
-double ev_logmodel_rho(double ambient_C, double elev_m);
 
 /*
  * Modelled mean battery power of every window (p_model[nw], W) with vehicle veh

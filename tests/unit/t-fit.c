@@ -192,6 +192,17 @@ test_unidentifiable(void)
 	    "(correlation -") != NULL, "warning names both: %s", r.warning);
 	fit_result_free(&r);
 
+	/* Data that want crr below 0: held on the bound, yet named with cda. */
+	for (i = 0; i < 40; i++)
+		p[i] = 0.6 * 0.6 * v[i] * v[i] * v[i] - 1500 * 9.81 * 0.0002 * v[i] +
+		    (i % 2 ? 40 : -40);
+	ok(fit_run(&pb, &r, &err) == 0, "road-load fit with crr pushed below 0 runs");
+	ok(r.at_bound[1] && r.x[1] == 0, "crr held at 0");
+	ok(isnan(r.se[1]) && r.se[0] > 0, "no SE for crr, one for cda");
+	ok(strstr(r.warning, "cda and crr cannot be told apart from these trips "
+	    "(correlation -1.00 with both free)") != NULL, "pair named: %s", r.warning);
+	fit_result_free(&r);
+
 	/* The same two parameters over 5-35 m/s are told apart. */
 	for (i = 0; i < 40; i++) {
 		v[i] = 5 + 30 * i / 39.0;
