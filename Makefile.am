@@ -44,6 +44,7 @@ include mk/fuzz.am
 include mk/lap.am
 include mk/security.am
 include mk/logs.am
+include mk/calib.am
 
 dist_man_MANS = man/evbench.1
 
