@@ -121,6 +121,7 @@ markov_model_free(struct markov_model *m)
 
 	if (m == NULL)
 		return;
+	markov_gen_tables_free(m);
 	free(m->v);
 	free(m->sn);
 	for (i = 0; i < MARKOV_MODES; i++)
@@ -170,6 +171,7 @@ markov_index_modes(struct markov_model *m)
 	size_t i, cap[MARKOV_MODES] = { 0 };
 	int k;
 
+	markov_gen_tables_free(m);
 	for (k = 0; k < MARKOV_MODES; k++) {
 		free(m->by_mode[k]);
 		m->by_mode[k] = NULL;

@@ -1,5 +1,6 @@
 /* The Markov speed-profile generator of thesis Section 6.2.5. */
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -47,10 +48,38 @@ struct gen_ent {
 	double v_entry, v_first, v_exit, max_step;
 	size_t k;		/* index into markov_model.sn */
 	int from_rest;
+	unsigned follow;	/* bit mode-1: can_follow(mode, v_exit) */
+};
+
+/* Width of the entry-speed index's buckets, m/s. */
+#define ENTRY_BUCKET 0.25
+#define ENTRY_BUCKETS_MAX 4096
+
+/*
+ * What every generator on one model with one join tolerance looks up: built once
+ * (the first markov_gen_new needing it) and then only read, by any thread. Before,
+ * each generator (one per discharge) rebuilt the lists and memoised can_follow
+ * afresh, which was most of its cost.
+ */
+struct markov_gen_tables {
+	const struct markov_model *m;
+	struct markov_gen_opts o;	/* only o.tol matters here */
+	struct markov_gen_tables *next;	/* the model's tables for other tolerances */
+	double min_ratio[MARKOV_MODES];	/* min max_step / v0 of moving snippets */
+	double step_cap;	/* largest step a scaled snippet may take, m/s */
+	struct gen_ent *ent[MARKOV_MODES];	/* per mode, entry-sorted (one block) */
+	double *entry[MARKOV_MODES];		/* their entry speeds alone, for searching */
+	/*
+	 * The entry-speed index: first[mode-1][b] is the first position with entry >=
+	 * b * ENTRY_BUCKET, so a lower bound is a bisection of one bucket, not the list.
+	 */
+	size_t *first[MARKOV_MODES];
+	size_t nbucket[MARKOV_MODES];
 };
 
 struct markov_gen {
 	const struct markov_model *m;
+	const struct markov_gen_tables *t;
 	struct markov_gen_opts o;
 	struct ev_rng *rng;
 	double city_frac, calm_frac;
@@ -66,18 +95,8 @@ struct markov_gen {
 	double pending_expected, pending_entry;
 	int pending_from;
 	struct markov_gen_stats st;
-	double min_ratio[MARKOV_MODES];	/* min max_step / v0 of moving snippets */
-	double step_cap;	/* largest step a scaled snippet may take, m/s */
 	size_t *cand;
 	size_t ncand, capcand;
-	struct gen_ent *ent[MARKOV_MODES];	/* per mode, entry-sorted (one block) */
-	double *entry[MARKOV_MODES];		/* their entry speeds alone, for searching */
-	/*
-	 * can_follow(mode, exit speed of snippet k) memoised per snippet: bit mode-1
-	 * known (bits 16-25) and its value (bits 0-9). Exact: the same function of the
-	 * same arguments, computed once per generator instead of once per candidate.
-	 */
-	uint32_t *follow;
 };
 
 static int
@@ -96,106 +115,10 @@ new_segment(struct markov_gen *g)
 	g->seg_elapsed = 0;
 }
 
-/* Builds the generator's packed per-mode snippet lists (one allocation each). */
-static void
-index_gen(struct markov_gen *g)
-{
-	const struct markov_model *m = g->m;
-	size_t tot = 0, i, n = 0;
-	int k;
-
-	for (k = 0; k < MARKOV_MODES; k++)
-		tot += m->nby[k];
-	g->ent[0] = xmalloc(sizeof *g->ent[0] * (tot ? tot : 1));
-	g->entry[0] = xmalloc(sizeof *g->entry[0] * (tot ? tot : 1));
-	for (k = 0; k < MARKOV_MODES; k++) {
-		g->ent[k] = g->ent[0] + n;
-		g->entry[k] = g->entry[0] + n;
-		for (i = 0; i < m->nby[k]; i++) {
-			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
-			struct gen_ent *e = &g->ent[k][i];
-
-			e->v_entry = s->v_entry;
-			e->v_first = m->v[s->off];
-			e->v_exit = s->v_exit;
-			e->max_step = s->max_step;
-			e->k = m->by_mode[k][i];
-			e->from_rest = s->from_rest;
-			g->entry[k][i] = s->v_entry;
-		}
-		n += m->nby[k];
-	}
-	g->follow = xcalloc(m->nsn ? m->nsn : 1, sizeof *g->follow);
-	/* At most every snippet is a candidate: no growth while generating. */
-	g->capcand = m->nsn ? m->nsn : 1;
-	g->cand = xmalloc(sizeof *g->cand * g->capcand);
-}
-
-/* Starts a generator; shares not given are drawn from rng. */
-struct markov_gen *
-markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
-    struct ev_rng *rng)
-{
-	struct markov_gen *g = xcalloc(1, sizeof *g);
-	size_t i;
-	int k;
-
-	g->m = m;
-	g->o = *o;
-	g->rng = rng;
-	/* Shares not given are drawn (thesis: "set using a random number generator"). */
-	g->city_frac = o->city_frac >= 0 ? o->city_frac : ev_rng_uniform(rng);
-	g->calm_frac = o->calm_frac >= 0 ? o->calm_frac : ev_rng_uniform(rng);
-	g->st.city_frac = g->city_frac;
-	g->st.calm_frac = g->calm_frac;
-	/* Scaling must not create accelerations the source traces never show. */
-	g->step_cap = 0;
-	for (i = 0; i < m->nsn; i++)
-		if (m->sn[i].max_step > g->step_cap)
-			g->step_cap = m->sn[i].max_step;
-	if (g->step_cap > m->o.max_accel)
-		g->step_cap = m->o.max_accel;
-	for (k = 0; k < MARKOV_MODES; k++) {
-		g->min_ratio[k] = INFINITY;
-		for (i = 0; i < m->nby[k]; i++) {
-			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
-
-			if (s->v_entry >= m->o.idle_speed && s->max_step / s->v_entry < g->min_ratio[k])
-				g->min_ratio[k] = s->max_step / s->v_entry;
-		}
-	}
-	index_gen(g);
-	new_segment(g);
-	return g;
-}
-
-/* Frees a generator. */
-void
-markov_gen_free(struct markov_gen *g)
-{
-	if (g == NULL)
-		return;
-	free(g->cand);
-	free(g->ent[0]);
-	free(g->entry[0]);
-	free(g->follow);
-	free(g);
-}
-
-/* Copies the join and fallback counts. */
-void
-markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
-{
-	*st = g->st;
-}
-
-/* First index in mode's list (sorted by entry speed) with entry >= x. */
+/* First index in e[lo, hi) (sorted) with e[i] >= x, else hi. */
 static size_t
-lower_entry(const struct markov_gen *g, int mode, double x)
+bisect(const double *e, size_t lo, size_t hi, double x)
 {
-	const double *e = g->entry[mode - 1];
-	size_t lo = 0, hi = g->m->nby[mode - 1];
-
 	while (lo < hi) {
 		size_t mid = lo + (hi - lo) / 2;
 
@@ -207,28 +130,204 @@ lower_entry(const struct markov_gen *g, int mode, double x)
 	return lo;
 }
 
-/* Whether some snippet of mode can follow exit speed target, as is or scaled. */
-static int
-can_follow(const struct markov_gen *g, int mode, double target)
+/*
+ * First index in mode's list (sorted by entry speed) with entry >= x: the same
+ * index as a bisection of the whole list, found within x's bucket. Bucket b holds
+ * the positions [first[b], first[b + 1]), those with b * W <= entry < (b + 1) * W.
+ */
+static size_t
+lower_entry(const struct markov_gen_tables *t, int mode, double x)
 {
-	const struct markov_model *m = g->m;
-	double tol = markov_join_tol(m, &g->o, target);
-	size_t i = lower_entry(g, mode, target - tol);
+	const double *e = t->entry[mode - 1];
+	size_t n = t->m->nby[mode - 1], nb = t->nbucket[mode - 1], b;
+	const size_t *f = t->first[mode - 1];
 
-	if (i < m->nby[mode - 1] && g->entry[mode - 1][i] <= target + tol)
-		return 1;
-	return target >= m->o.idle_speed && g->min_ratio[mode - 1] * target <= g->step_cap;
+	if (n == 0 || !(x > e[0]))	/* also NaN, as the bisection: e[mid] < NaN fails */
+		return 0;
+	if (!(x > 0))	/* below the index (no speed is negative, but be exact) */
+		return bisect(e, 0, n, x);
+	b = x / ENTRY_BUCKET < (double)nb ? (size_t)(x / ENTRY_BUCKET) : nb - 1;
+	/* Rounding of the quotient: make b * W <= x <= (b + 1) * W exactly. */
+	while (b > 0 && (double)b * ENTRY_BUCKET > x)
+		b--;
+	while (b + 1 < nb && (double)(b + 1) * ENTRY_BUCKET < x)
+		b++;
+	return bisect(e, f[b], b + 1 < nb ? f[b + 1] : n, x);
 }
 
-/* can_follow(mode, the unscaled exit speed of e), memoised per snippet. */
+/* Whether some snippet of mode can follow exit speed target, as is or scaled. */
 static int
-follows(struct markov_gen *g, const struct gen_ent *e, int mode)
+can_follow(const struct markov_gen_tables *t, int mode, double target)
 {
-	uint32_t bit = 1u << (mode - 1), *f = &g->follow[e->k];
+	const struct markov_model *m = t->m;
+	double tol = markov_join_tol(m, &t->o, target);
+	size_t i = lower_entry(t, mode, target - tol);
 
-	if (!(*f & bit << 16))
-		*f |= bit << 16 | (can_follow(g, mode, e->v_exit) ? bit : 0);
-	return (*f & bit) != 0;
+	if (i < m->nby[mode - 1] && t->entry[mode - 1][i] <= target + tol)
+		return 1;
+	return target >= m->o.idle_speed && t->min_ratio[mode - 1] * target <= t->step_cap;
+}
+
+/* The packed per-mode lists and their entry-speed index (one allocation each). */
+static void
+tables_index(struct markov_gen_tables *t)
+{
+	const struct markov_model *m = t->m;
+	size_t tot = 0, i, n = 0, b;
+	int k;
+
+	for (k = 0; k < MARKOV_MODES; k++)
+		tot += m->nby[k];
+	t->ent[0] = xmalloc(sizeof *t->ent[0] * (tot ? tot : 1));
+	t->entry[0] = xmalloc(sizeof *t->entry[0] * (tot ? tot : 1));
+	for (k = 0; k < MARKOV_MODES; k++) {
+		size_t nk = m->nby[k];
+
+		t->ent[k] = t->ent[0] + n;
+		t->entry[k] = t->entry[0] + n;
+		for (i = 0; i < nk; i++) {
+			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
+			struct gen_ent *e = &t->ent[k][i];
+
+			e->v_entry = s->v_entry;
+			e->v_first = m->v[s->off];
+			e->v_exit = s->v_exit;
+			e->max_step = s->max_step;
+			e->k = m->by_mode[k][i];
+			e->from_rest = s->from_rest;
+			e->follow = 0;
+			t->entry[k][i] = s->v_entry;
+		}
+		n += nk;
+		/* Buckets up to the largest entry (capped: the last one then holds the rest). */
+		t->nbucket[k] = 1;
+		if (nk > 0 && t->entry[k][nk - 1] > 0)
+			t->nbucket[k] = t->entry[k][nk - 1] / ENTRY_BUCKET + 2 < ENTRY_BUCKETS_MAX ?
+			    (size_t)(t->entry[k][nk - 1] / ENTRY_BUCKET) + 2 : ENTRY_BUCKETS_MAX;
+		t->first[k] = xmalloc(sizeof *t->first[k] * t->nbucket[k]);
+		for (b = 0; b < t->nbucket[k]; b++)
+			t->first[k][b] = bisect(t->entry[k], 0, nk, (double)b * ENTRY_BUCKET);
+	}
+}
+
+/* Builds the tables of m for the tolerance of o. */
+static struct markov_gen_tables *
+tables_new(const struct markov_model *m, const struct markov_gen_opts *o)
+{
+	struct markov_gen_tables *t = xcalloc(1, sizeof *t);
+	size_t i;
+	int k, j;
+
+	t->m = m;
+	t->o = *o;
+	/* Scaling must not create accelerations the source traces never show. */
+	t->step_cap = 0;
+	for (i = 0; i < m->nsn; i++)
+		if (m->sn[i].max_step > t->step_cap)
+			t->step_cap = m->sn[i].max_step;
+	if (t->step_cap > m->o.max_accel)
+		t->step_cap = m->o.max_accel;
+	for (k = 0; k < MARKOV_MODES; k++) {
+		t->min_ratio[k] = INFINITY;
+		for (i = 0; i < m->nby[k]; i++) {
+			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
+
+			if (s->v_entry >= m->o.idle_speed && s->max_step / s->v_entry < t->min_ratio[k])
+				t->min_ratio[k] = s->max_step / s->v_entry;
+		}
+	}
+	tables_index(t);
+	/* can_follow of every snippet's exit into every mode: the same function of the same
+	   arguments as computed per candidate before, so the same answers. */
+	for (k = 0; k < MARKOV_MODES; k++)
+		for (i = 0; i < m->nby[k]; i++)
+			for (j = 1; j <= MARKOV_MODES; j++)
+				if (can_follow(t, j, t->ent[k][i].v_exit))
+					t->ent[k][i].follow |= 1u << (j - 1);
+	return t;
+}
+
+/* Builds and frees are rare (once per model and tolerance): one lock for all models. */
+static pthread_mutex_t tables_mu = PTHREAD_MUTEX_INITIALIZER;
+
+/* The tables of m for o's tolerance, built on first use. */
+static const struct markov_gen_tables *
+tables_get(const struct markov_model *m, const struct markov_gen_opts *o)
+{
+	/* The cache is not part of the model's value: filling it leaves m as it was. */
+	struct markov_model *mm = (struct markov_model *)m;
+	struct markov_gen_tables *t;
+
+	pthread_mutex_lock(&tables_mu);
+	for (t = mm->gen_tables; t != NULL; t = t->next)
+		if (memcmp(&t->o.tol, &o->tol, sizeof o->tol) == 0)
+			break;
+	if (t == NULL) {
+		t = tables_new(m, o);
+		t->next = mm->gen_tables;
+		mm->gen_tables = t;
+	}
+	pthread_mutex_unlock(&tables_mu);
+	return t;
+}
+
+void
+markov_gen_tables_free(struct markov_model *m)
+{
+	struct markov_gen_tables *t, *next;
+	int k;
+
+	pthread_mutex_lock(&tables_mu);
+	for (t = m->gen_tables; t != NULL; t = next) {
+		next = t->next;
+		for (k = 0; k < MARKOV_MODES; k++)
+			free(t->first[k]);
+		free(t->ent[0]);
+		free(t->entry[0]);
+		free(t);
+	}
+	m->gen_tables = NULL;
+	pthread_mutex_unlock(&tables_mu);
+}
+
+/* Starts a generator; shares not given are drawn from rng. */
+struct markov_gen *
+markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
+    struct ev_rng *rng)
+{
+	struct markov_gen *g = xcalloc(1, sizeof *g);
+
+	g->m = m;
+	g->t = tables_get(m, o);
+	g->o = *o;
+	g->rng = rng;
+	/* Shares not given are drawn (thesis: "set using a random number generator"). */
+	g->city_frac = o->city_frac >= 0 ? o->city_frac : ev_rng_uniform(rng);
+	g->calm_frac = o->calm_frac >= 0 ? o->calm_frac : ev_rng_uniform(rng);
+	g->st.city_frac = g->city_frac;
+	g->st.calm_frac = g->calm_frac;
+	/* At most every snippet is a candidate: no growth while generating. */
+	g->capcand = m->nsn ? m->nsn : 1;
+	g->cand = xmalloc(sizeof *g->cand * g->capcand);
+	new_segment(g);
+	return g;
+}
+
+/* Frees a generator. */
+void
+markov_gen_free(struct markov_gen *g)
+{
+	if (g == NULL)
+		return;
+	free(g->cand);
+	free(g);
+}
+
+/* Copies the join and fallback counts. */
+void
+markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
+{
+	*st = g->st;
 }
 
 /*
@@ -239,21 +338,21 @@ static size_t
 find_cands(struct markov_gen *g, int mode, double target, int want)
 {
 	const struct markov_model *m = g->m;
-	const struct gen_ent *e = g->ent[mode - 1];
-	double tol = markov_join_tol(m, &g->o, target);
-	size_t i, n = m->nby[mode - 1];
+	const struct gen_ent *e = g->t->ent[mode - 1];
+	double tol = markov_join_tol(m, &g->o, target), hi = target + tol;
+	double last = g->last, amax = m->o.max_accel;
+	unsigned bit = want > 0 ? 1u << (want - 1) : 0;
+	size_t i, n = m->nby[mode - 1], nc = 0;
 
-	g->ncand = 0;
-	for (i = lower_entry(g, mode, target - tol); i < n; i++) {
-		if (e[i].v_entry > target + tol)
-			break;
-		if (fabs(e[i].v_first - g->last) > m->o.max_accel)
+	for (i = lower_entry(g->t, mode, target - tol); i < n && !(e[i].v_entry > hi); i++) {
+		if (fabs(e[i].v_first - last) > amax)
 			continue;
-		if (want > 0 && !follows(g, &e[i], want))
+		if (bit && !(e[i].follow & bit))
 			continue;
-		g->cand[g->ncand++] = e[i].k;
+		g->cand[nc++] = e[i].k;
 	}
-	return g->ncand;
+	g->ncand = nc;
+	return nc;
 }
 
 /*
@@ -279,10 +378,10 @@ scalable(const struct markov_gen *g, const struct gen_ent *e, double target, int
 	if (e->v_entry < m->o.idle_speed || e->from_rest)
 		return 0;
 	k = target / e->v_entry;
-	if ((!anyk && (k < SCALE_MIN || k > SCALE_MAX)) || k * e->max_step > g->step_cap ||
+	if ((!anyk && (k < SCALE_MIN || k > SCALE_MAX)) || k * e->max_step > g->t->step_cap ||
 	    fabs(e->v_first * k - g->last) > m->o.max_accel)
 		return 0;
-	return want <= 0 || can_follow(g, want, e->v_exit * k);
+	return want <= 0 || can_follow(g->t, want, e->v_exit * k);
 }
 
 /*
@@ -297,12 +396,12 @@ find_scalable(const struct markov_gen *g, int mode, double target, int want,
     int anyk, double *scale)
 {
 	const struct markov_model *m = g->m;
-	const struct gen_ent *e = g->ent[mode - 1];
+	const struct gen_ent *e = g->t->ent[mode - 1];
 	size_t n = m->nby[mode - 1], hi, lo, j, i;	/* lo: one past the next below */
 
 	if (target < m->o.idle_speed)
 		return (size_t)-1;
-	hi = lower_entry(g, mode, target);
+	hi = lower_entry(g->t, mode, target);
 	lo = hi;
 	while (lo > 0 || hi < n) {
 		double dl = lo > 0 ? fabs(e[lo - 1].v_entry - target) : INFINITY;

@@ -10,5 +10,7 @@
 
 /* Snippet lists per mode, sorted by entry speed (ties by index: deterministic). */
 void markov_index_modes(struct markov_model *m);
+/* Frees the generator's tables of m (they follow by_mode: rebuilt on next use). */
+void markov_gen_tables_free(struct markov_model *m);
 
 #endif

@@ -128,6 +128,12 @@ struct markov_model {
 	struct markov_stats src;	/* of the source traces */
 	size_t ntraces;			/* continuous pieces used */
 	size_t dropped;			/* snippets shorter than min_snippet */
+	/*
+	 * The generator's read-only lookup tables, one per join tolerance, built by the
+	 * first markov_gen_new that needs them and shared by every later generator on
+	 * this model (markov-gen.c; freed with the model).
+	 */
+	struct markov_gen_tables *gen_tables;
 };
 
 /* One input trace piece: continuous 1 Hz speeds, m/s. */
