@@ -6,6 +6,7 @@
 #include "args.h"
 #include "cmd.h"
 #include "markov-session.h"
+#include "progress.h"
 
 /* LENGTH: a distance ("50 km", "50km") or a duration ("30 min", "1:00:00"). */
 static int
@@ -71,6 +72,7 @@ cmd_generate_run(struct session *s, const struct args *a)
 	struct ev_run *r;
 	struct ev_series *st, *sv, *sa, *smo, *sse, *sx;
 	double dist, dur, x = 0, vmax = 0, idle = 0, city = 0, normal = 0;
+	uint64_t counted = 0, reached;
 	size_t i;
 
 	if (parse_length(s, a, &dist, &dur) != 0)
@@ -90,12 +92,16 @@ cmd_generate_run(struct session *s, const struct args *a)
 	ms->n = 0;
 	memset(ms->trans, 0, sizeof ms->trans);
 	g = markov_gen_new(m, &go, rng);
+	/* Progress in whole km of a distance, or in seconds of a duration. */
+	ev_progress_begin(dist > 0 ? "km" : "s", (uint64_t)ceil(dist > 0 ? dist / 1000 : dur));
 	for (;;) {
 		if (sess_interrupted(s)) {
+			ev_progress_end();
 			markov_gen_free(g);
 			return sess_error(s, "interrupted");
 		}
 		if (markov_gen_next_sample(g, &smp, &err) != 0) {
+			ev_progress_end();
 			markov_gen_free(g);
 			return sess_error(s, "%s", err.msg);
 		}
@@ -119,7 +125,13 @@ cmd_generate_run(struct session *s, const struct args *a)
 			ms->trans[smp.segment][smp.from - 1][smp.mode - 1]++;
 		if (dist > 0 ? x >= dist : (double)ms->n > dur)
 			break;
+		reached = dist > 0 ? (uint64_t)(x / 1000) : ms->n & ~(uint64_t)1023;
+		if (reached > counted) {
+			ev_progress_add(reached - counted);
+			counted = reached;
+		}
 	}
+	ev_progress_end();
 	markov_gen_get_stats(g, &ms->gst);
 	markov_gen_free(g);
 	r = run_new("profile", "generated speed profile");

@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "cmd.h"
+#include "frontend.h"
 
 void
 cmd_sub_list(const struct cmd_entry *e, char *buf, size_t n)
@@ -194,15 +195,21 @@ int
 cmd_exec(struct session *s, int argc, char **argv, const char *text)
 {
 	const struct cmd_entry *e;
-	char msg[600];
-	int rc;
+	const char *sub;
+	char msg[600], label[48];
+	int rc, progress;
 
 	(void)text;
 	e = cmd_find(argv[0], s->interactive && s->depth == 0, msg, sizeof msg);
 	if (e == NULL)
 		return sess_error(s, "%s", msg);
 	s->errbuf[0] = '\0';
+	sub = e->sub != NULL && argc > 1 && cmd_find_sub(e, argv[1]) ? argv[1] : NULL;
+	snprintf(label, sizeof label, "%s%s%s", e->name, sub ? " " : "", sub ? sub : "");
+	progress = sess_progress_start(s, label);	/* 0 inside a script's command */
 	rc = e->sub != NULL ? run_sub(s, e, argc, argv) : run_row(s, NULL, e, argc, argv);
+	if (progress)
+		sess_progress_stop(s);
 	if (rc != 0) {
 		char tmp[sizeof s->errbuf];
 

@@ -66,6 +66,11 @@ struct session {
 	 */
 	const struct ev_frontend *fe;
 	void *fe_state;
+
+	/* The progress line of the command being run (frontend.c). */
+	char progress_label[48];	/* "dte study" */
+	int progress_on;		/* the core's progress sink is this session's */
+	int progress_hold;		/* a full-screen view runs: show nothing */
 };
 
 void sess_init(struct session *s);

@@ -8,6 +8,7 @@
 #include "cancel.h"
 #include "dte-internal.h"
 #include "pool.h"
+#include "progress.h"
 #include "xalloc.h"
 
 /* ------------------------------------------------------ actual discharges */
@@ -218,6 +219,7 @@ dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 	sc.ws = xcalloc((size_t)nt, sizeof *sc.ws);
 	sc.rec = xmalloc(sizeof *sc.rec * STUDY_BLOCK);
 	/* Blocks of discharges on the pool, each handed on in index order. */
+	ev_progress_begin("discharges", count);
 	for (b = 0; b < count && rc == 0; b += STUDY_BLOCK) {
 		size_t len = count - b < STUDY_BLOCK ? (size_t)(count - b) : STUDY_BLOCK;
 
@@ -228,6 +230,7 @@ dte_study_range(const struct dte_conf *c, const struct dte_source_kind *sk,
 		for (k = 0; k < len && rc == 0; k++)
 			rc = fn(arg, sc.base + k, &sc.rec[k], err);
 	}
+	ev_progress_end();
 	for (i = 0; i < nt; i++)
 		dte_trace_free(&sc.ws[i].tr);
 	free(sc.ws);

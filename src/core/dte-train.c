@@ -10,6 +10,7 @@
 
 #include "dte-internal.h"
 #include "pool.h"
+#include "progress.h"
 #include "xalloc.h"
 
 /* ------------------------------------------------------- datasets, training */
@@ -191,7 +192,9 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
 	tc.y = xmalloc(sizeof *tc.y * n);
 	tc.soc = xmalloc(sizeof *tc.soc * n);
+	ev_progress_begin("training discharges", (uint64_t)o->train_n);
 	rc = pool_for((size_t)o->train_n, nt, train_task, &tc, err);
+	ev_progress_end();
 	for (i = 0; i < nt; i++)
 		dte_trace_free(&tc.ws[i].tr);
 	free(tc.ws);

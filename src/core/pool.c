@@ -8,6 +8,7 @@
 #include "cancel.h"
 #include "dte.h"
 #include "pool.h"
+#include "progress.h"
 #include "xalloc.h"
 
 /* ------------------------------------------------------------ thread pool */
@@ -51,7 +52,9 @@ pool_run(void *arg)
 
 		if (ev_cancelled())
 			break;
-		if (p->fn(p->ctx, w->id, i, &e) != 0) {
+		if (p->fn(p->ctx, w->id, i, &e) == 0) {
+			ev_progress_add(1);	/* the caller's phase, if it opened one */
+		} else {
 			pthread_mutex_lock(&p->mu);
 			/* Report the lowest failing index: the same error for any thread count. */
 			if (!p->failed || i < p->err_index) {

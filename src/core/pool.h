@@ -2,6 +2,7 @@
  * A small thread pool for the core's parallel loops (internal to src/core): every
  * index in [0, n) runs once, on any worker; results go by index, so they are the
  * same for any thread count, and so is the error (the lowest failing index's).
+ * Each task done counts one unit of the caller's progress phase (progress.h).
  */
 #ifndef EV_POOL_H
 #define EV_POOL_H

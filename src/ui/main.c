@@ -17,6 +17,7 @@
 #include "plot.h"
 #include "repl.h"
 #include "script.h"
+#include "statusline.h"
 
 /* What the command layer may ask of this front end: gnuplot plots and the ncurses view. */
 static const struct ev_frontend terminal_frontend = {
@@ -24,6 +25,7 @@ static const struct ev_frontend terminal_frontend = {
 	.plot_text = plot_render_text,
 	.live_ready = dash_check_terminal,
 	.live = dash_run,
+	.progress = statusline_progress,
 };
 
 static void
