@@ -194,7 +194,7 @@ col_data_free(struct col_data *d)
 		free(d->v[k]);
 		free(d->header[k]);
 	}
-	free(d->lineno);
+	free(d->lines.line);
 	sb_free(&d->notes);
 	memset(d, 0, sizeof *d);
 }
@@ -334,48 +334,43 @@ fill_gaps(double *v, const double *t, size_t n)
 	return filled;
 }
 
-/* Converts column col of kind k to SI in d->v[k]; refuses empty required cells. */
+/*
+ * Converts column col of kind k to SI, in place, and hands its array to d->v[k];
+ * refuses empty required cells.
+ */
 static int
-take_column(const char *name, const struct ev_csv *c, int col, int k,
-    const struct ev_unit *u, int required, struct col_data *d, struct ev_err *err)
+take_column(const char *name, struct ev_csv *c, int col, int k, const struct ev_unit *u,
+    int required, struct col_data *d, struct ev_err *err)
 {
 	size_t r;
-	double *v = xmalloc((c->nrows + 1) * sizeof *v);
+	double *v = c->col[col], f = u->factor, o = u->offset;
 
-	if (c->stamp[col] && k != COL_TIME) {
-		free(v);
+	if (c->stamp[col] && k != COL_TIME)
 		return ev_err_set(err, "%s: column %d (%s) holds timestamps; expected a %s", name,
 		    col + 1, c->header[col], units_quantity_name(vocab[k].q));
-	}
 	for (r = 0; r < c->nrows; r++) {
-		double x = ev_csv_at(c, r, col);
+		double x = v[r];
 
 		if (isnan(x)) {
-			if (required) {
-				free(v);
+			if (required)
 				return ev_err_set(err, "%s:%zu: column %d (%s): empty field; the %s "
-				    "is needed in every row", name, c->lineno[r], col + 1,
+				    "is needed in every row", name, ev_csv_line(c, r), col + 1,
 				    c->header[col], vocab[k].key);
-			}
-			v[r] = NAN;
 			continue;
 		}
-		v[r] = units_to_si(u, x);
+		v[r] = x * f + o;	/* units_to_si, inline */
 		if (k == COL_GRADE && u->q == Q_ANGLE) {
-			if (!(fabs(v[r]) < M_PI / 2)) {
-				free(v);
+			if (!(fabs(v[r]) < M_PI / 2))
 				return ev_err_set(err, "%s:%zu: column %d (%s): %g is not a road's "
-				    "angle", name, c->lineno[r], col + 1, c->header[col], x);
-			}
+				    "angle", name, ev_csv_line(c, r), col + 1, c->header[col], x);
 			v[r] = tan(v[r]);
 		}
-		if (!isfinite(v[r])) {
-			free(v);
+		if (!isfinite(v[r]))
 			return ev_err_set(err, "%s:%zu: column %d (%s): %g is out of range", name,
-			    c->lineno[r], col + 1, c->header[col], x);
-		}
+			    ev_csv_line(c, r), col + 1, c->header[col], x);
 	}
 	d->v[k] = v;
+	c->col[col] = NULL;	/* d owns it now */
 	d->col[k] = col;
 	d->header[k] = xstrdup(c->header[col]);
 	return 0;
@@ -422,7 +417,7 @@ note_unused(const char *name, const struct ev_csv *c, const struct col_header *h
 }
 
 static int
-read_table(const struct ev_csv *c, const char *name, const struct col_request *rq,
+read_table(struct ev_csv *c, const char *name, const struct col_request *rq,
     struct col_data *d, struct ev_err *err)
 {
 	struct col_header *hs = xcalloc((size_t)c->ncols, sizeof *hs);
@@ -432,8 +427,8 @@ read_table(const struct ev_csv *c, const char *name, const struct col_request *r
 	for (i = 0; i < c->ncols; i++)
 		columns_classify(c->header[i], &hs[i]);
 	d->n = c->nrows;
-	d->lineno = xmalloc((c->nrows + 1) * sizeof *d->lineno);
-	memcpy(d->lineno, c->lineno, c->nrows * sizeof *d->lineno);
+	d->lines = c->lines;	/* d owns the line numbers now */
+	c->lines.line = NULL;
 	for (i = 0; i < c->ncols; i++) {
 		k = hs[i].kind;
 		if (k < 0 || d->col[k] >= 0 || !((rq->need | rq->use) & COL_BIT(k)))
@@ -474,6 +469,27 @@ read_table(const struct ev_csv *c, const char *name, const struct col_request *r
 	return 0;
 }
 
+/*
+ * Which columns read_table takes: the first of each kind rq asks for. The others
+ * are checked by the reader but not stored.
+ */
+static void
+keep_columns(void *ctx, const struct ev_csv *c, unsigned char *mask)
+{
+	const struct col_request *rq = ctx;
+	unsigned taken = 0;
+	struct col_header h;
+	int i;
+
+	for (i = 0; i < c->ncols; i++) {
+		columns_classify(c->header[i], &h);
+		mask[i] = h.kind >= 0 && !(taken & COL_BIT(h.kind)) &&
+		    ((rq->need | rq->use) & COL_BIT(h.kind));
+		if (h.kind >= 0)
+			taken |= COL_BIT(h.kind);
+	}
+}
+
 int
 columns_read(const char *text, size_t len, const char *name, const struct col_request *rq,
     struct col_data *d, struct ev_err *err)
@@ -484,7 +500,8 @@ columns_read(const char *text, size_t len, const char *name, const struct col_re
 	memset(d, 0, sizeof *d);
 	for (k = 0; k < COL__COUNT; k++)
 		d->col[k] = -1;
-	if (ev_csv_parse_opts(text, len, name, CSV_EMPTY_OK | CSV_STAMPS_OK, &c, err) != 0)
+	if (ev_csv_parse_cols(text, len, name, CSV_EMPTY_OK | CSV_STAMPS_OK, keep_columns,
+	    (void *)rq, &c, err) != 0)
 		return -1;
 	rc = read_table(&c, name, rq, d, err);
 	if (rc == 0 && c.title_lines > 0)

@@ -74,7 +74,7 @@ struct col_data {
 	size_t n;
 	double *v[COL__COUNT];		/* NULL for an absent optional column */
 	int col[COL__COUNT];		/* its column (0-based), or -1 */
-	size_t *lineno;			/* line of each row */
+	struct ev_rowlines lines;	/* line of each row: col_data_line */
 	char *header[COL__COUNT];	/* the header cell as written */
 	struct ev_strbuf notes;		/* "NAME: column ... ignored" lines, one per note */
 };
@@ -91,6 +91,12 @@ int columns_read(const char *text, size_t len, const char *name,
 int columns_load(const char *path, const struct col_request *rq, struct col_data *d,
     struct ev_err *err);
 void col_data_free(struct col_data *d);
+/* The source line of row i. */
+static inline size_t
+col_data_line(const struct col_data *d, size_t i)
+{
+	return ev_rowline(&d->lines, i);
+}
 
 /*
  * A KEY=UNIT option ("speed=km/h"): sets rq->unit for the column key. Returns 1 if

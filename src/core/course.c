@@ -109,7 +109,7 @@ course_parse_csv(const char *text, size_t len, const char *name, struct course *
 	for (i = 1; i < d.n; i++)
 		if (!(x[i] > x[i - 1])) {
 			ev_err_set(err, "%s:%zu: distance %g m does not increase (previous %g m)",
-			    name, d.lineno[i], x[i], x[i - 1]);
+			    name, col_data_line(&d, i), x[i], x[i - 1]);
 			col_data_free(&d);
 			return -1;
 		}

@@ -1,11 +1,15 @@
 /*
  * Numeric CSV reader. A short look at the first lines finds the header and its
- * delimiter; then one pass over the text reads every record (RFC 4180 quoting) into
- * a reused field buffer and converts each cell once.
+ * delimiter; one pass counts the lines (so the column arrays are sized once); then
+ * one pass over the text reads every record. A record of plain decimals is read in
+ * place and converted exactly without strtod (fast_row); any other record (quotes,
+ * blanks, comments, timestamps, empty cells, anything wrong) goes through a reused
+ * field buffer and the general checks (general_row), which word every refusal.
  */
 #include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -198,24 +202,68 @@ ev_csv_timestamp(const char *s, double *t)
 	return 0;
 }
 
+/* Exact powers of ten: every one up to 1e22 is a double. */
+static const double pow10_exact[23] = {
+	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14,
+	1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
+};
+
 /*
- * A decimal number over the whole of s: no hex, NaN or infinities. With decimal_comma
- * "0,5" is 0.5 (but "1,234.5" is refused: which mark is the decimal one?).
+ * A plain decimal at s (before end): [+-]digits[.digits], mark2 also a decimal mark
+ * (',' in decimal-comma files). Returns 1 with the value in *out and the first byte
+ * after it in *stop when it is exact here: at most 19 digits in all, an integer
+ * mantissa w <= 2^53 and at most 22 decimals, so w and 10^f are doubles and the one
+ * IEEE division w / 10^f is correctly rounded -- the bits strtod gives. Returns 0
+ * (nothing set) for anything else: the caller takes the general path.
  */
-static int
-cell_number(const char *s, int decimal_comma, double *out)
+static inline int
+plain_decimal(const char *s, const char *end, char mark2, const char **stop, double *out)
+{
+	const char *p = s;
+	unsigned long long w = 0;
+	int neg = 0, nd = 0, nf = 0;
+	double v;
+
+	if (p < end && (*p == '-' || *p == '+')) {
+		neg = *p == '-';
+		p++;
+	}
+	for (; p < end && (unsigned)(*p - '0') < 10 && nd < 20; p++, nd++)
+		w = w * 10 + (unsigned)(*p - '0');
+	if (p < end && (*p == '.' || *p == mark2))
+		for (p++; p < end && (unsigned)(*p - '0') < 10 && nd + nf < 20; p++, nf++)
+			w = w * 10 + (unsigned)(*p - '0');
+	if (nd + nf == 0 || nd + nf > 19 || nf > 22 || w > (1ull << 53))
+		return 0;
+	v = (double)w;
+	if (nf > 0)
+		v /= pow10_exact[nf];
+	*out = neg ? -v : v;
+	*stop = p;
+	return 1;
+}
+
+/*
+ * A decimal number over the whole of s (n bytes): no hex, NaN or infinities. With
+ * decimal_comma "0,5" is 0.5 (but "1,234.5" is refused: which mark is the decimal one?).
+ */
+int
+ev_csv_number(const char *s, size_t n, int decimal_comma, double *out)
 {
 	char buf[64], *end;
-	const char *p;
-	size_t n = strlen(s);
+	const char *stop;
+	size_t i;
 
 	if (n == 0 || n >= sizeof buf)
 		return -1;
-	for (p = s; *p; p++)
-		if (!isdigit((unsigned char)*p) && *p != '.' && *p != '-' && *p != '+' &&
-		    *p != 'e' && *p != 'E' && !(decimal_comma && *p == ','))
+	if (plain_decimal(s, s + n, decimal_comma ? ',' : '.', &stop, out) && stop == s + n)
+		return 0;
+	for (i = 0; i < n; i++)
+		if (!isdigit((unsigned char)s[i]) && s[i] != '.' && s[i] != '-' && s[i] != '+' &&
+		    s[i] != 'e' && s[i] != 'E' && !(decimal_comma && s[i] == ','))
 			return -1;
-	memcpy(buf, s, n + 1);
+	memcpy(buf, s, n);
+	buf[n] = '\0';
 	if (decimal_comma) {
 		char *comma = strchr(buf, ',');
 
@@ -229,6 +277,12 @@ cell_number(const char *s, int decimal_comma, double *out)
 	return end != buf && *end == '\0' && isfinite(*out) ? 0 : -1;
 }
 
+static int
+cell_number(const char *s, int decimal_comma, double *out)
+{
+	return ev_csv_number(s, strlen(s), decimal_comma, out);
+}
+
 void
 ev_csv_free(struct ev_csv *c)
 {
@@ -237,8 +291,10 @@ ev_csv_free(struct ev_csv *c)
 	for (i = 0; c->header != NULL && i < c->ncols; i++)
 		free(c->header[i]);
 	free(c->header);
-	free(c->data);
-	free(c->lineno);
+	for (i = 0; c->col != NULL && i < c->ncols; i++)
+		free(c->col[i]);
+	free(c->col);
+	free(c->lines.line);
 	free(c->nempty);
 	free(c->stamp);
 	memset(c, 0, sizeof *c);
@@ -429,18 +485,200 @@ read_cell(struct ev_csv *c, const char *cell, int col, int flags, unsigned char 
 	return 0;
 }
 
+/*
+ * The text's newlines (an upper bound on its rows, so arrays are sized once) and
+ * whether it holds a NUL byte, eight bytes at a time.
+ */
+static size_t
+scan_text(const char *t, size_t len, int *nul)
+{
+	const uint64_t ones = 0x0101010101010101ull, high = 0x8080808080808080ull;
+	const uint64_t low7 = 0x7f7f7f7f7f7f7f7full, nl = 0x0a * ones;
+	uint64_t anyzero = 0;
+	size_t i = 0, n = 0;
+
+	while (i + 8 <= len) {
+		uint64_t acc = 0;
+		size_t stop = i + 8 * 255 <= len ? i + 8 * 255 : len - (len - i) % 8;
+
+		/* Byte counters of at most 255 words, then folded into n. */
+		for (; i < stop; i += 8) {
+			uint64_t x, y;
+
+			memcpy(&x, t + i, 8);
+			anyzero |= (x - ones) & ~x & high;
+			y = x ^ nl;
+			acc += (~(((y & low7) + low7) | y) & high) >> 7;
+		}
+		acc = (acc & 0x00ff00ff00ff00ffull) + ((acc >> 8) & 0x00ff00ff00ff00ffull);
+		n += (size_t)((acc * 0x0001000100010001ull) >> 48);
+	}
+	for (; i < len; i++) {
+		n += t[i] == '\n';
+		anyzero |= t[i] == '\0';
+	}
+	*nul = anyzero != 0;
+	return n;
+}
+
+/* The parse in progress: where rows go. */
+struct rows {
+	double **col;		/* c->col: kept columns' arrays, NULL for the others */
+	size_t cap;		/* rows each array holds */
+	unsigned char *seen_num;	/* per column: a number was read (vs timestamps) */
+};
+
+/*
+ * Reads the record at *pos if it is the common case, every field a plain decimal
+ * (plain_decimal) with the right number of fields, storing row row. Returns 1, or 0
+ * with nothing consumed: the general path (read_record) reads it and explains.
+ * Reads the text in place: no copy of the line.
+ */
+static int
+fast_row(const char *t, size_t len, size_t *pos, const struct ev_csv *c, struct rows *rs,
+    size_t row)
+{
+	const char *s = t + *pos, *end = t + len, *q;
+	char d = c->delim, mark2 = c->decimal_comma ? ',' : '.';
+	int tab_blank = d != '\t', k;
+	double v;
+
+	for (k = 0; k < c->ncols; k++) {
+		while (s < end && (*s == ' ' || (*s == '\t' && tab_blank)))
+			s++;
+		if (!plain_decimal(s, end, mark2, &q, &v) || c->stamp[k])
+			return 0;
+		s = q;
+		while (s < end && (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank)))
+			s++;
+		if (k + 1 < c->ncols) {
+			if (s >= end || *s != d)
+				return 0;
+			s++;
+		} else if (s < end) {
+			if (*s != '\n')
+				return 0;
+			s++;
+		}
+		if (rs->col[k] != NULL)
+			rs->col[k][row] = v;
+		rs->seen_num[k] = 1;
+	}
+	*pos = (size_t)(s - t);
+	return 1;
+}
+
+/*
+ * Reads the record at *pos through the record buffer (quotes, blanks, comments,
+ * timestamps, empty cells, every refusal). Returns 1 for a row stored as row, 0 for
+ * a blank or comment line, -1 with err set (the caller frees).
+ */
+static int
+general_row(const char *t, size_t len, size_t *pos, size_t *lineno, const char *name,
+    int flags, struct ev_csv *c, struct rec *r, struct rows *rs, size_t row,
+    struct ev_err *err)
+{
+	size_t line = *lineno + 1;
+	const char *f0;
+	double v;
+	int col;
+
+	if (read_record(t, len, pos, c->delim, r, lineno) != 0)
+		return ev_err_set(err, "%s:%zu: a quoted field is not closed", name, line);
+	f0 = field(r, 0);
+	if (r->n == 1 && !r->quoted_any && (f0[0] == '\0' || f0[0] == '#'))
+		return 0;	/* blank or comment line */
+	if (f0[0] == '#' && !r->quoted_any)
+		return 0;
+	if (r->n > c->ncols)
+		return ev_err_set(err, "%s:%zu: too many fields (header has %d columns)", name,
+		    line, c->ncols);
+	if (r->n != c->ncols)
+		return ev_err_set(err, "%s:%zu: expected %d fields, found %d", name, line,
+		    c->ncols, r->n);
+	for (col = 0; col < c->ncols; col++) {
+		if (read_cell(c, field(r, col), col, flags, rs->seen_num, name, line, &v,
+		    err) != 0)
+			return -1;
+		if (rs->col[col] != NULL)
+			rs->col[col][row] = v;
+	}
+	return 1;
+}
+
+/* Notes that row row is on line line (first + row unless rows were skipped). */
+static void
+set_line(struct ev_rowlines *l, size_t row, size_t line, size_t cap)
+{
+	size_t i;
+
+	if (row == 0)
+		l->first = line;
+	if (l->line == NULL && line != l->first + row) {
+		l->line = xmalloc(cap * sizeof *l->line);
+		for (i = 0; i < row; i++)
+			l->line[i] = l->first + i;
+	}
+	if (l->line != NULL)
+		l->line[row] = line;
+}
+
+/* Reads the data rows after the header; 0, or -1 with err set (the caller frees). */
+static int
+read_rows(const char *text, size_t len, size_t pos, size_t lineno, const char *name,
+    int flags, struct ev_csv *c, struct rec *r, struct rows *rs, struct ev_err *err)
+{
+	size_t row = 0;
+	int rc;
+
+	while (pos < len) {
+		size_t line = lineno + 1;
+
+		if (fast_row(text, len, &pos, c, rs, row)) {
+			lineno++;
+			rc = 1;
+		} else if ((rc = general_row(text, len, &pos, &lineno, name, flags, c, r, rs,
+		    row, err)) < 0)
+			return -1;
+		if (rc == 1) {
+			set_line(&c->lines, row, line, rs->cap);
+			row++;
+		}
+	}
+	c->nrows = row;
+	return 0;
+}
+
+/* Gives back the unused tail of arrays sized for the worst case. */
+static void
+trim_arrays(struct ev_csv *c, size_t cap)
+{
+	int i;
+
+	if (c->nrows + 1 >= cap / 2 + 1)
+		return;
+	for (i = 0; i < c->ncols; i++)
+		if (c->col[i] != NULL)
+			c->col[i] = xrealloc(c->col[i], (c->nrows + 1) * sizeof **c->col);
+	if (c->lines.line != NULL)
+		c->lines.line = xrealloc(c->lines.line, (c->nrows + 1) * sizeof *c->lines.line);
+}
+
 int
-ev_csv_parse_opts(const char *text, size_t len, const char *name, int flags,
+ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
+    void (*keep)(void *ctx, const struct ev_csv *c, unsigned char *mask), void *ctx,
     struct ev_csv *c, struct ev_err *err)
 {
 	struct peek pk[CSV_MAX_TITLE_LINES + 2];
 	struct rec r = { 0 };
-	size_t pos = 0, lineno, cap = 0, lcap = 0;
-	unsigned char *seen_num;
-	int h, npk, col;
+	struct rows rs = { 0 };
+	size_t pos = 0, lineno, nl;
+	unsigned char *mask;
+	int h, npk, col, nul, rc;
 
 	memset(c, 0, sizeof *c);
-	if (memchr(text, '\0', len) != NULL)
+	nl = scan_text(text, len, &nul);
+	if (nul)
 		return ev_err_set(err, "%s: binary data (NUL byte), not a CSV file", name);
 	if (len >= 3 && memcmp(text, "\xef\xbb\xbf", 3) == 0)
 		pos = 3;	/* UTF-8 byte-order mark */
@@ -458,58 +696,45 @@ ev_csv_parse_opts(const char *text, size_t len, const char *name, int flags,
 		    pk[h].lineno);
 	if (read_header(c, &r, name, pk[h].lineno, err) != 0)
 		return -1;
+	c->col = xcalloc((size_t)c->ncols, sizeof *c->col);
 	if (flags & CSV_HEADER_ONLY) {
 		free(r.buf);
 		free(r.off);
 		return 0;
 	}
-	seen_num = xcalloc((size_t)c->ncols, 1);
-	while (pos < len) {
-		size_t line = lineno + 1;
-		const char *f0;
-
-		if (read_record(text, len, &pos, c->delim, &r, &lineno) != 0) {
-			free(seen_num);
-			return fail(c, &r, err, "%s:%zu: a quoted field is not closed", name, line);
-		}
-		f0 = field(&r, 0);
-		if (r.n == 1 && !r.quoted_any && (f0[0] == '\0' || f0[0] == '#'))
-			continue;	/* blank or comment line */
-		if (f0[0] == '#' && !r.quoted_any)
-			continue;
-		if (r.n > c->ncols) {
-			free(seen_num);
-			return fail(c, &r, err, "%s:%zu: too many fields (header has %d columns)",
-			    name, line, c->ncols);
-		}
-		if (r.n != c->ncols) {
-			free(seen_num);
-			return fail(c, &r, err, "%s:%zu: expected %d fields, found %d", name, line,
-			    c->ncols, r.n);
-		}
-		c->data = xgrow(c->data, &cap, (c->nrows + 1) * (size_t)c->ncols,
-		    sizeof *c->data);
-		c->lineno = xgrow(c->lineno, &lcap, c->nrows + 1, sizeof *c->lineno);
-		for (col = 0; col < c->ncols; col++)
-			if (read_cell(c, field(&r, col), col, flags, seen_num, name, line,
-			    &c->data[c->nrows * (size_t)c->ncols + (size_t)col], err) != 0) {
-				free(seen_num);
-				free(r.buf);
-				free(r.off);
-				ev_csv_free(c);
-				return -1;
-			}
-		c->lineno[c->nrows] = line;
-		c->nrows++;
-	}
-	free(seen_num);
+	mask = xmalloc((size_t)c->ncols);
+	memset(mask, 1, (size_t)c->ncols);
+	if (keep != NULL)
+		keep(ctx, c, mask);
+	/* Every row ends at a newline but perhaps the last: nl + 1 rows at most. */
+	rs.cap = nl + 2;
+	rs.col = c->col;
+	for (col = 0; col < c->ncols; col++)
+		if (mask[col])
+			c->col[col] = xmalloc_large(rs.cap * sizeof **c->col);
+	free(mask);
+	rs.seen_num = xcalloc((size_t)c->ncols, 1);
+	rc = read_rows(text, len, pos, lineno, name, flags, c, &r, &rs, err);
+	free(rs.seen_num);
 	free(r.buf);
 	free(r.off);
+	if (rc != 0) {
+		ev_csv_free(c);
+		return -1;
+	}
 	if (c->nrows == 0) {
 		ev_csv_free(c);
 		return ev_err_set(err, "%s: no data rows after the header", name);
 	}
+	trim_arrays(c, rs.cap);
 	return 0;
+}
+
+int
+ev_csv_parse_opts(const char *text, size_t len, const char *name, int flags,
+    struct ev_csv *c, struct ev_err *err)
+{
+	return ev_csv_parse_cols(text, len, name, flags, NULL, NULL, c, err);
 }
 
 int

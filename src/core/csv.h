@@ -12,6 +12,21 @@
 
 #include "err.h"
 
+/*
+ * The source line of each data row: first + row while rows are consecutive lines
+ * (no memory), line[row] once a blank, comment or multi-line row broke the run.
+ */
+struct ev_rowlines {
+	size_t first;
+	size_t *line;		/* NULL while every row is on the line after the last */
+};
+
+static inline size_t
+ev_rowline(const struct ev_rowlines *l, size_t row)
+{
+	return l->line != NULL ? l->line[row] : l->first + row;
+}
+
 #define CSV_MAX_COLS 1024
 #define CSV_MAX_BYTES (256u << 20)
 #define CSV_MAX_TITLE_LINES 16	/* title lines looked through for the header */
@@ -25,8 +40,8 @@ struct ev_csv {
 	int ncols;
 	char **header;		/* ncols names, unquoted and trimmed */
 	size_t nrows;
-	double *data;		/* row-major: data[row * ncols + col] */
-	size_t *lineno;		/* source line of each row, for later error messages */
+	double **col;		/* per column its nrows values; NULL: not kept (parse_cols) */
+	struct ev_rowlines lines;	/* source line of each row, for later messages */
 	size_t *nempty;		/* per column: empty cells (NaN in data) */
 	unsigned char *stamp;	/* per column: 1 if its cells were ISO 8601 timestamps */
 	char delim;		/* ',', ';' or '\t' */
@@ -44,6 +59,21 @@ int ev_csv_parse(const char *text, size_t len, const char *name, struct ev_csv *
 /* The same with CSV_* flags. */
 int ev_csv_parse_opts(const char *text, size_t len, const char *name, int flags,
     struct ev_csv *c, struct ev_err *err);
+/*
+ * The same, keeping only the columns that keep(ctx, c, mask) leaves marked in mask
+ * (all marked on entry; called once the header is read). Cells of the other columns
+ * are checked all the same, so a file is refused for the same reasons, but not
+ * stored: memory is the text plus 8 bytes per kept cell.
+ */
+int ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
+    void (*keep)(void *ctx, const struct ev_csv *c, unsigned char *mask), void *ctx,
+    struct ev_csv *c, struct ev_err *err);
+/*
+ * A cell as a number: the whole of s[0..n) a decimal (no hex, NaN, infinities;
+ * with decimal_comma "0,5" is 0.5). Plain decimals of up to 19 digits take an exact
+ * fast path (the same bits as strtod); others go through strtod. 0 or -1.
+ */
+int ev_csv_number(const char *s, size_t n, int decimal_comma, double *out);
 int ev_csv_load(const char *path, struct ev_csv *c, struct ev_err *err);
 int ev_csv_load_opts(const char *path, int flags, struct ev_csv *c, struct ev_err *err);
 void ev_csv_free(struct ev_csv *c);
@@ -56,7 +86,13 @@ const char *ev_csv_delim_name(char delim);
 static inline double
 ev_csv_at(const struct ev_csv *c, size_t row, int col)
 {
-	return c->data[row * (size_t)c->ncols + (size_t)col];
+	return c->col[col][row];
+}
+/* The source line of data row row. */
+static inline size_t
+ev_csv_line(const struct ev_csv *c, size_t row)
+{
+	return ev_rowline(&c->lines, row);
 }
 
 #endif

@@ -439,13 +439,13 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 
 		if (!(v >= 0) || v > 300)
 			return ev_err_set(err, "%s:%zu: speed %g m/s is not in [0, 300] m/s", name,
-			    cyc->lineno[i], v);
+			    col_data_line(cyc, i), v);
 		if (fabs(g) > 1)
 			return ev_err_set(err, "%s:%zu: grade %g is steeper than 100 %%", name,
-			    cyc->lineno[i], g);
+			    col_data_line(cyc, i), g);
 		if (i > 0 && !(ct[i] > ct[i - 1]))
 			return ev_err_set(err, "%s:%zu: time must increase", name,
-			    cyc->lineno[i]);
+			    col_data_line(cyc, i));
 	}
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;

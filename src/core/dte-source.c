@@ -34,7 +34,7 @@ dte_cyclemix_add(struct dte_cyclemix *m, const char *path, const char *name, int
 	}
 	for (i = 0; i < d.n; i++)
 		if (fabs(t[i] - (double)i - t[0]) > 1e-6 || v[i] < 0 || v[i] > 100) {
-			size_t line = d.lineno[i];
+			size_t line = col_data_line(&d, i);
 
 			col_data_free(&d);
 			return ev_err_set(err, "%s:%zu: expected 1 Hz samples with speed in "

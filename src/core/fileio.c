@@ -36,11 +36,14 @@ ev_read_file(const char *path, size_t *len, size_t maxlen, struct ev_err *err)
 		fclose(f);
 		return ev_err_set(err, "%s: file too large (over %zu bytes)", path, maxlen), NULL;
 	}
-	buf = NULL;
+	/* A regular file's buffer is sized once (growing by doubling would copy it). */
+	cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 2 : 65536 + 1;
+	buf = xmalloc_large(cap);
 	for (;;) {
 		size_t got;
 
-		buf = xgrow(buf, &cap, n + 65536 + 1, 1);
+		if (cap - n - 1 == 0)
+			buf = xgrow(buf, &cap, n + 65536 + 1, 1);
 		got = fread(buf + n, 1, cap - n - 1, f);
 		n += got;
 		if (n > maxlen) {

@@ -419,7 +419,7 @@ geom_attach_track(const char *path, struct course *c, struct ev_err *err)
 		lat[i] = ev_csv_at(&t, i, clat);
 		lon[i] = ev_csv_at(&t, i, clon);
 		if (i > 0 && !(s[i] > s[i - 1])) {
-			ev_err_set(err, "%s:%zu: distance_m %g does not increase", name, t.lineno[i],
+			ev_err_set(err, "%s:%zu: distance_m %g does not increase", name, ev_csv_line(&t, i),
 			    s[i]);
 			ev_csv_free(&t);
 			free(s);
@@ -654,13 +654,13 @@ geom_load_caps(const char *path, struct course *c, struct ev_err *err)
 
 		if (!(x >= 0) || !(x <= course_length(c))) {
 			ev_err_set(err, "%s:%zu: distance_m %g is not on the course [0, %g] m", name,
-			    t.lineno[i], x, course_length(c));
+			    ev_csv_line(&t, i), x, course_length(c));
 			ev_csv_free(&t);
 			return -1;
 		}
 		if (!(v >= 0.5) || !(v <= 300)) {
 			ev_err_set(err, "%s:%zu: max speed %g m/s is not in [0.5, 300] m/s", name,
-			    t.lineno[i], v);
+			    ev_csv_line(&t, i), v);
 			ev_csv_free(&t);
 			return -1;
 		}

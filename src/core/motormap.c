@@ -60,7 +60,7 @@ ev_motor_map_parse(const char *text, size_t len, const char *name,
 		m->tau[i] = ev_csv_at(&c, i, 0);
 		if (m->tau[i] < 0 || (i > 0 && !(m->tau[i] > m->tau[i - 1]))) {
 			ev_err_set(err, "%s:%zu: column 1: torques must be >= 0 and increase",
-			    name, c.lineno[i]);
+			    name, ev_csv_line(&c, i));
 			goto out;
 		}
 		for (j = 0; j < m->nw; j++) {
@@ -68,7 +68,7 @@ ev_motor_map_parse(const char *text, size_t len, const char *name,
 
 			if (!(e > 0 && e <= 1)) {
 				ev_err_set(err, "%s:%zu: column %zu: efficiency %g is not in (0, 1]",
-				    name, c.lineno[i], j + 2, e);
+				    name, ev_csv_line(&c, i), j + 2, e);
 				goto out;
 			}
 			m->eta[i * m->nw + j] = e;

@@ -60,10 +60,9 @@ trace_set_free(struct trace_set *ts)
 }
 
 static size_t
-line_of(const size_t *lineno, size_t i)
+line_of(const struct ev_rowlines *lines, size_t i)
 {
-	/* Data rows start on line 2 when the caller has no line numbers. */
-	return lineno ? lineno[i] : i + 2;
+	return ev_rowline(lines, i);
 }
 
 /* Resamples samples a..b (inclusive) onto whole seconds and appends a piece. */
@@ -104,10 +103,10 @@ add_piece(const char *name, const double *t, const double *v, size_t a, size_t b
 }
 
 /* Validates, repairs, splits and resamples samples to 1 Hz pieces. */
-int
-trace_add_samples(const char *name, const double *t, const double *vin,
-    const size_t *lineno, size_t n, const struct trace_opts *o, struct trace_set *ts,
-    struct trace_report *rep, struct ev_err *err)
+static int
+add_samples(const char *name, const double *t, const double *vin,
+    const struct ev_rowlines *lineno, size_t n, const struct trace_opts *o,
+    struct trace_set *ts, struct trace_report *rep, struct ev_err *err)
 {
 	double *v;
 	size_t i, start;
@@ -169,6 +168,17 @@ trace_add_samples(const char *name, const double *t, const double *vin,
 	add_piece(name, t, v, start, n - 1, ts, rep);
 	free(v);
 	return 0;
+}
+
+int
+trace_add_samples(const char *name, const double *t, const double *v,
+    const size_t *lineno, size_t n, const struct trace_opts *o, struct trace_set *ts,
+    struct trace_report *rep, struct ev_err *err)
+{
+	/* Data rows start on line 2 when the caller has no line numbers. */
+	struct ev_rowlines lines = { .first = 2, .line = (size_t *)lineno };
+
+	return add_samples(name, t, v, &lines, n, o, ts, rep, err);
 }
 
 /* Whether the file's header names a time and a speed column (1), or not (0). */
@@ -237,8 +247,7 @@ trace_parse(const char *text, size_t len, const char *path, const struct trace_o
 		return -1;
 	if (d.notes.n > 0)
 		snprintf(rep->notes, sizeof rep->notes, "%s", d.notes.s);
-	rc = trace_add_samples(path, d.v[COL_TIME], d.v[COL_SPEED], d.lineno, d.n, o, ts, rep,
-	    err);
+	rc = add_samples(path, d.v[COL_TIME], d.v[COL_SPEED], &d.lines, d.n, o, ts, rep, err);
 	col_data_free(&d);
 	return rc;
 }

@@ -1,8 +1,10 @@
 /* Allocation wrappers and a string buffer. */
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "xalloc.h"
 
@@ -20,6 +22,24 @@ xmalloc(size_t n)
 
 	if (p == NULL)
 		oom();
+	return p;
+}
+
+void *
+xmalloc_large(size_t n)
+{
+	void *p = xmalloc(n);
+
+#ifdef MADV_HUGEPAGE
+	if (n >= (4u << 20)) {
+		/* The 2 MiB-aligned pages inside the block; free() takes it back as ever. */
+		uintptr_t a = ((uintptr_t)p + (2u << 20) - 1) & ~(uintptr_t)((2u << 20) - 1);
+		uintptr_t b = ((uintptr_t)p + n) & ~(uintptr_t)((2u << 20) - 1);
+
+		if (b > a)
+			madvise((void *)a, b - a, MADV_HUGEPAGE);
+	}
+#endif
 	return p;
 }
 

@@ -5,6 +5,12 @@
 #include <stddef.h>
 
 void *xmalloc(size_t n);
+/*
+ * xmalloc for a large array about to be filled: asks the kernel for transparent
+ * huge pages (one page fault per 2 MiB instead of per 4 kiB; on the build machine
+ * faulting fresh memory in costs more than parsing a CSV). Freed with free().
+ */
+void *xmalloc_large(size_t n);
 void *xcalloc(size_t n, size_t size);
 void *xrealloc(void *p, size_t n);
 /* Grows an array of *cap elements of size sz so that it holds at least need. */

@@ -42,9 +42,12 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 		for (i = 0; i < (size_t)c.ncols; i++)
 			empty += c.nempty[i];
-		for (i = 0; i < c.nrows * (size_t)c.ncols; i++)
-			if (!isfinite(c.data[i]) && !(isnan(c.data[i]) && empty-- > 0))
+		for (i = 0; i < c.nrows * (size_t)c.ncols; i++) {
+			double x = ev_csv_at(&c, i / (size_t)c.ncols, (int)(i % (size_t)c.ncols));
+
+			if (!isfinite(x) && !(isnan(x) && empty-- > 0))
 				abort();
+		}
 		ev_csv_free(&c);
 	}
 	check_columns((const char *)data, size);

@@ -375,7 +375,7 @@ test_csv_dialects(void)
 	if (c.ncols == 2) {
 		is_str(c.header[0], "say \"hi\", ok", "doubled quotes are one quote");
 		is_str(c.header[1], "v\nkm/h", "a quoted newline is kept");
-		ok(c.lineno[0] == 3 && ev_csv_at(&c, 0, 0) == 1, "and the row is line 3");
+		ok(ev_csv_line(&c, 0) == 3 && ev_csv_at(&c, 0, 0) == 1, "and the row is line 3");
 	}
 	ev_csv_free(&c);
 	/* The issue: a semicolon file read as commas said "column 1 (time_s;speed_mps)". */

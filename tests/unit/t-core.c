@@ -255,7 +255,7 @@ test_csv(void)
 	ok(ev_csv_parse(good, sizeof good - 1, "g.csv", &c, &e) == 0 && c.nrows == 3 &&
 	    c.ncols == 2, "csv: parse 3 rows");
 	ok(ev_csv_col(&c, names) == 1 && ev_csv_at(&c, 2, 1) == 3, "csv: column lookup");
-	ok(c.lineno[2] == 6, "csv: source line kept");
+	ok(ev_csv_line(&c, 2) == 6, "csv: source line kept");
 	ev_csv_free(&c);
 	ok(ev_csv_parse("t,v\n0,0\n1,x\n", 12, "b.csv", &c, &e) == -1, "csv: bad cell refused");
 	is_str(e.msg, "b.csv:3: column 2 (v): not a number \"x\"", "csv: names row and column");
