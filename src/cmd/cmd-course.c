@@ -86,19 +86,35 @@ design_print_results(struct session *s, const struct ev_run *r, const char *cons
 	}
 }
 
+/*
+ * Says in words what the 0/1 checks of a run mean (scripts test the results:
+ * cruise_ok, speed_ok, power_ok, pack_short_kWh). Like the other notes, -q
+ * silences them.
+ */
 void
 design_warn_cruise(struct session *s, const struct ev_run *r, const char *speed_name)
 {
 	const struct ev_scalar *ok = run_get(r, "cruise_ok"), *top = run_get(r, "top_speed_kmh");
 	const struct ev_scalar *v = run_get(r, speed_name), *pack = run_get(r, "pack_energy_kWh");
 	const struct ev_scalar *shrt = run_get(r, "pack_short_kWh");
+	const struct ev_scalar *sok = run_get(r, "speed_ok"), *ft = run_get(r, "ft_vmax_kmh");
+	const struct ev_scalar *vhi = run_get(r, "max_speed_high_kmh");
+	const struct ev_scalar *pok = run_get(r, "power_ok"), *pm = run_get(r, "motor_power_kW");
+	const struct ev_scalar *ftp = run_get(r, "ft_max_motor_power_kW");
 
-	/* Said like the other notes (-q silences them); scripts test the results. */
 	if (ok != NULL && ok->v == 0 && top != NULL && v != NULL)
-		sess_info(s, "warning: the cruise speed %.4g km/h is above the full-throttle top "
-		    "speed %.4g km/h: this vehicle cannot hold it (cruise_ok 0)\n", v->v, top->v);
+		sess_info(s, "warning: needs %.1f km/h cruising (%s), above the full-throttle top "
+		    "speed of %.1f km/h (top_speed_kmh): this vehicle cannot hold it (cruise_ok 0)\n",
+		    v->v, speed_name, top->v);
+	if (sok != NULL && sok->v == 0 && ft != NULL && vhi != NULL)
+		sess_info(s, "warning: the constant-power bound reaches %.1f km/h "
+		    "(max_speed_high_kmh), above the full-throttle top speed of %.1f km/h "
+		    "(ft_vmax_kmh) (speed_ok 0)\n", vhi->v, ft->v);
+	if (pok != NULL && pok->v == 0 && pm != NULL && ftp != NULL)
+		sess_info(s, "warning: the sized motor power %.1f kW is above the %.1f kW the motor "
+		    "gives at full throttle (ft_max_motor_power_kW) (power_ok 0)\n", pm->v, ftp->v);
 	if (shrt != NULL && shrt->v > 0 && pack != NULL)
-		sess_info(s, "note: the pack (%.3g kWh) is short by %.3g kWh at this speed "
+		sess_info(s, "warning: the pack (%.1f kWh) is short by %.2f kWh at this speed "
 		    "(pack_short_kWh)\n", pack->v, shrt->v);
 }
 

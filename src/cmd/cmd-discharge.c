@@ -75,8 +75,9 @@ cmd_discharge_run(struct session *s, const struct args *a)
 		run_set(run, "city_frac", tr.city_frac, "");
 	run_set(run, "soc_end_pct", 100 * tr.en.soc, "%");
 	run_set(run, "infeasible_steps", (double)tr.infeasible, "");
-	sess_out(s, "discharge at %.1f degC (seed %llu, %s): %.1f km in %.2f h, %.1f Wh/km, "
-	    "aux %.2f kW, idle %.1f %%\n", tr.temp, (unsigned long long)seed, sk.name, xf / 1e3,
+	sess_out(s, "discharge at %.1f degC (seed %llu%s, %s): %.1f km in %.2f h, %.1f Wh/km, "
+	    "aux %.2f kW, idle %.1f %%\n", tr.temp, (unsigned long long)seed,
+	    dte_seed_origin(s, args_opt(a, "seed")), sk.name, xf / 1e3,
 	    tr.t[tr.n - 1] / 3600, e_kwh * 1e6 / xf, dte_aux_power(&c, tr.temp) / 1e3,
 	    100 * tr.idle[tr.n - 1] / tr.t[tr.n - 1]);
 	if (tr.infeasible > 0)

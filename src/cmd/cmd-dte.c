@@ -24,6 +24,26 @@ static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle"
     "beta_speed" };
 static const char *const coef_unit[DTE_NX] = { "", "1/degC", "1/%", "1/(km/h)" };
 
+/* A p-value as every table prints it: 3 significant digits, below the double range a bound. */
+static const char *
+pval_str(char *buf, size_t n, double p)
+{
+	if (p < 1e-300)
+		snprintf(buf, n, "<1e-300");
+	else
+		snprintf(buf, n, "%.3g", p);
+	return buf;
+}
+
+/* A per-cent change of |error| said both ways: "-24.6 % (smaller)". */
+static const char *
+change_str(char *buf, size_t n, double pct)
+{
+	snprintf(buf, n, "%+.1f %% (%s)", pct, pct < 0 ? "smaller: better" :
+	    pct > 0 ? "larger: worse" : "the same");
+	return buf;
+}
+
 static void
 print_model(struct session *s, const struct dte_model *m)
 {
@@ -37,18 +57,17 @@ print_model(struct session *s, const struct dte_model *m)
 	for (j = 0; j < DTE_NX; j++) {
 		char pv[32];
 
-		/* A p-value below the double range prints as a bound, not as 0. */
-		if (f->pval[j] < 1e-300)
-			snprintf(pv, sizeof pv, "<1e-300");
-		else
-			snprintf(pv, sizeof pv, "%.3g", f->pval[j]);
 		sess_out(s, "%-14s %12.6g %12.4g %10.4g %10s\n", label[j], f->beta[j],
-		    f->se[j], f->t[j], pv);
+		    f->se[j], f->t[j], pval_str(pv, sizeof pv, f->pval[j]));
 	}
 	sess_out(s, "observations %d, error df %d, RMSE %.5g, R^2 %.4f (adjusted %.4f)\n",
 	    f->n, f->df, f->rmse, f->r2, f->r2_adj);
-	sess_out(s, "F statistic vs constant model %.5g, p-value %s%.3g\n", f->f_stat,
-	    f->f_p < 1e-300 ? "<" : "", f->f_p < 1e-300 ? 1e-300 : f->f_p);
+	{
+		char pv[32];
+
+		sess_out(s, "F statistic vs constant model %.5g, p-value %s\n", f->f_stat,
+		    pval_str(pv, sizeof pv, f->f_p));
+	}
 	sess_out(s, "Cook's distance > 3 x mean: %d of %d (%.2f %%)\n", m->cook_outliers, f->n,
 	    100.0 * m->cook_outliers / f->n);
 	if (m->has_fit_all) {
@@ -311,9 +330,11 @@ dte_run_run(struct session *s, const struct args *a)
 	run_set(run, "keyon_in80", rec.in80, "");
 	run_set(run, "keyon_in95", rec.in95, "");
 	run_set(run, "infeasible_steps", (double)rec.infeasible, "");
-	sess_out(s, "dte run at %.1f degC (seed %llu): true range %.1f km; key-on error (7.9) "
-	    "and mean over/under-estimation (9.1/9.2) by third, km\n", rec.temp,
-	    (unsigned long long)seed, rec.x_f / 1e3);
+	sess_out(s, "dte run at %.1f degC (seed %llu%s): true range %.1f km; errors in km are "
+	    "estimate minus truth\n(positive: an overestimate, the car gets less far than "
+	    "shown); key-on error, then the mean\noverestimate/underestimate in each third of "
+	    "the discharge\n", rec.temp, (unsigned long long)seed,
+	    dte_seed_origin(s, args_opt(a, "seed")), rec.x_f / 1e3);
 	sess_out(s, "%-9s %9s %17s %17s %17s\n", "estimator", "key-on", "start", "middle", "end");
 	for (j = 0; j < DTE_NEST; j++) {
 		snprintf(name, sizeof name, "keyon_err_%s_km", dte_est_name[j]);
@@ -362,8 +383,9 @@ print_study(struct session *s, struct ev_run *run)
 	    "dv [km/(km/h)]" };
 	int j, v;
 
-	sess_out(s, "%-9s %12s %12s %12s %12s %9s\n", "estimator", "key-on mean", "sd",
-	    "|key-on|", "sd", "stranded");
+	sess_out(s, "key-on error = estimate minus true range, km (positive: an overestimate)\n");
+	sess_out(s, "%-9s %12s %12s %12s %12s %12s\n", "estimator", "key-on mean", "sd",
+	    "|key-on|", "sd", "strand_share");
 	for (j = 0; j < DTE_NEST; j++) {
 		char n1[64], n2[64], n3[64], n4[64], n5[64];
 
@@ -372,18 +394,24 @@ print_study(struct session *s, struct ev_run *run)
 		snprintf(n3, sizeof n3, "keyon_abs_err_%s_km", dte_est_name[j]);
 		snprintf(n4, sizeof n4, "keyon_abs_err_sd_%s_km", dte_est_name[j]);
 		snprintf(n5, sizeof n5, "strand_share_%s", dte_est_name[j]);
-		sess_out(s, "%-9s %12.2f %12.2f %12.2f %12.2f %8.1f%%\n", dte_est_name[j],
+		/* The share as the result strand_share_EST holds it (a fraction). */
+		sess_out(s, "%-9s %12.2f %12.2f %12.2f %12.2f %12.3f\n", dte_est_name[j],
 		    result_or_nan(run, n1), result_or_nan(run, n2), result_or_nan(run, n3),
-		    result_or_nan(run, n4), 100 * result_or_nan(run, n5));
+		    result_or_nan(run, n4), result_or_nan(run, n5));
 	}
-	sess_out(s, "regression better in %.1f %% of discharges; paired t-test on |key-on "
-	    "error| p = %.3g; mean reduction (9.3) %.1f %%\n",
-	    100 * result_or_nan(run, "regr_better_frac"), result_or_nan(run, "paired_t_p"),
-	    result_or_nan(run, "reduction_mean_pct"));
-	if (run_get(run, "reduction_median_pct"))
-		sess_out(s, "median reduction %.1f %%; reduction of the mean |key-on error| %.1f %%\n",
-		    result_or_nan(run, "reduction_median_pct"),
-		    result_or_nan(run, "reduction_of_means_pct"));
+	{
+		char pv[32], c1[64], c2[64], c3[64];
+
+		sess_out(s, "regression better in %.1f %% of discharges; paired t-test on |key-on "
+		    "error| p = %s\n", 100 * result_or_nan(run, "regr_better_frac"),
+		    pval_str(pv, sizeof pv, result_or_nan(run, "paired_t_p")));
+		sess_out(s, "|key-on error| of the regression vs the blend: mean change %s\n",
+		    change_str(c1, sizeof c1, result_or_nan(run, "reduction_mean_pct")));
+		if (run_get(run, "reduction_median_pct"))
+			sess_out(s, "  median change %s; change of the mean %s\n",
+			    change_str(c2, sizeof c2, result_or_nan(run, "reduction_median_pct")),
+			    change_str(c3, sizeof c3, result_or_nan(run, "reduction_of_means_pct")));
+	}
 	sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr", "p(differ)");
 	for (v = 0; v < 3; v++) {
 		char nb[64], nr[64], np[64];
@@ -395,8 +423,12 @@ print_study(struct session *s, struct ev_run *run)
 		b = run_get(run, nb);
 		r = run_get(run, nr);
 		pp = run_get(run, np);
-		if (b && r && pp)
-			sess_out(s, "  %-21s %10.4g %10.4g %12.3g\n", lab[v], b->v, r->v, pp->v);
+		if (b && r && pp) {
+			char pv[32];
+
+			sess_out(s, "  %-21s %10.4g %10.4g %12s\n", lab[v], b->v, r->v,
+			    pval_str(pv, sizeof pv, pp->v));
+		}
 	}
 	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
 	    100 * result_or_nan(run, "coverage80"), 100 * result_or_nan(run, "coverage95"));
@@ -596,8 +628,8 @@ dte_errcurve_run(struct session *s, const struct args *a)
 	}
 	run_set(run, "e_dte_at_minus30_pct", 100 * dte_err_frac(-0.3), "%");
 	run_set(run, "e_dte_at_plus30_pct", 100 * dte_err_frac(0.3), "%");
-	sess_out(s, "eq. 7.15: p_f underestimated by 30 %% -> DTE error %+.3f %%; "
-	    "overestimated by 30 %% -> %+.3f %%\n", 100 * dte_err_frac(-0.3),
+	sess_out(s, "future consumption p_f underestimated by 30 %% -> DTE error %+.3f %% "
+	    "(an overestimate); overestimated by 30 %% -> %+.3f %%\n", 100 * dte_err_frac(-0.3),
 	    100 * dte_err_frac(0.3));
 	return sess_put_run(s, run, a->as);
 }

@@ -45,7 +45,13 @@ const struct cmd_entry cmd_seed_entry = {
 	.usage = "[N]",
 	.summary = "reseed the session's random generator (or print the seed)",
 	.help = "Every random draw comes from one generator seeded here (default 1): the\n"
-	    "same script and seed give the same numbers on any machine and thread count.",
+	    "same script and seed give the same numbers on any machine and thread count.\n"
+	    "A command that draws a discharge or a study (discharge, dte run, dte study)\n"
+	    "takes its own seed from this generator and prints it (seed 1247072105 drawn\n"
+	    "from session seed 5): that number, given as seed=N, repeats the draw. The\n"
+	    "default Markov model is built from the session seed too, so a repeat needs\n"
+	    "the same session seed (or the same markov load FILE). seed alone prints the\n"
+	    "session seed.",
 	.minargs = 0, .maxargs = 1,
 	.exec = cmd_seed_exec,
 };

@@ -5,6 +5,7 @@
 
 #include "cmd.h"
 #include "fileio.h"
+#include "results-fmt.h"
 
 /* A number as CSV text: %.17g (reads back exactly), "-0" as "0". */
 static void
@@ -37,18 +38,35 @@ write_out(struct session *s, const char *file, struct ev_strbuf *b)
 }
 
 static int
-export_results(struct session *s, const struct ev_run *r, const char *file)
+export_results(struct session *s, struct ev_run *const *runs, size_t n, const char *file)
 {
 	struct ev_strbuf b = { 0 };
-	size_t i;
 
-	sb_printf(&b, "name,value,unit\n");
-	for (i = 0; i < r->nsc; i++) {
-		sb_printf(&b, "%s,", r->sc[i].name);
-		csv_num(&b, r->sc[i].v);
-		sb_printf(&b, ",%s\n", r->sc[i].unit);
-	}
+	rfmt_runs(&b, runs, n, rfmt_for_file(file));
 	return write_out(s, file, &b);
+}
+
+/*
+ * The run's main table: the series as long as its first one. Says which series
+ * were written and which were left out (they belong to another table).
+ */
+static size_t
+main_table(struct session *s, const struct ev_run *r, const struct ev_series **c)
+{
+	struct ev_strbuf out = { 0 };
+	size_t k, nc = 0;
+
+	for (k = 0; k < r->nse; k++)
+		if (r->se[k].n == r->se[0].n)
+			c[nc++] = &r->se[k];
+		else
+			sb_printf(&out, "%s%s[%zu]", out.n ? ", " : "", r->se[k].name, r->se[k].n);
+	if (out.n > 0)
+		sess_info(s, "note: run \"%s\" holds series of different lengths; this is its main "
+		    "table (%zu series of %zu rows, from %s); left out: %s (name them to export "
+		    "them)\n", r->name, nc, r->se[0].n, r->se[0].name, out.s);
+	sb_free(&out);
+	return nc;
 }
 
 static int
@@ -64,8 +82,11 @@ export_series(struct session *s, const struct ev_run *r, const char *file,
 		    r->name, file);
 	nc = nnames > 0 ? (size_t)nnames : r->nse;
 	c = xcalloc(nc, sizeof *c);
+	if (nnames == 0)
+		nc = main_table(s, r, c);
 	for (k = 0; k < nc; k++) {
-		c[k] = nnames > 0 ? run_series_find(r, names[k]) : &r->se[k];
+		if (nnames > 0)
+			c[k] = run_series_find(r, names[k]);
 		if (c[k] == NULL) {
 			free(c);
 			return sess_error(s, "run \"%s\" has no series \"%s\" (runs lists them)",
@@ -105,22 +126,42 @@ export_series(struct session *s, const struct ev_run *r, const char *file,
 	return write_out(s, file, &b);
 }
 
+/* export results FILE [[from] RUN...]: the runs' results, CSV or (FILE.json) JSON. */
+static int
+export_results_exec(struct session *s, int argc, char **argv)
+{
+	struct ev_run *runs[64];
+	size_t n = 0;
+	int i;
+
+	if (argc < 3)
+		return sess_error(s, "usage: export results FILE.csv|FILE.json [[from] RUN...]");
+	for (i = 3; i < argc; i++) {
+		if (strcmp(argv[i], "from") == 0)
+			continue;
+		if (n == sizeof runs / sizeof runs[0])
+			return sess_error(s, "at most %zu runs", n);
+		if ((runs[n] = runs_find(&s->runs, argv[i])) == NULL)
+			return sess_error(s, "no run called \"%s\" (runs lists them)", argv[i]);
+		n++;
+	}
+	if (n == 0 && (runs[n++] = s->runs.last) == NULL)
+		return sess_error(s, "no run yet to export (import FILE.csv loads one)");
+	return export_results(s, runs, n, argv[2]);
+}
+
 static int
 cmd_export_exec(struct session *s, int argc, char **argv)
 {
 	const char *from = NULL;
 	struct ev_run *r;
-	int results = 0, first = 1, end = argc;
+	int first = 1, end = argc;
 
+	if (strcmp(argv[1], "results") == 0)
+		return export_results_exec(s, argc, argv);
 	if (argc >= 3 && strcmp(argv[argc - 2], "from") == 0) {
 		from = argv[argc - 1];
 		end = argc - 2;
-	}
-	if (strcmp(argv[1], "results") == 0) {
-		results = 1;
-		first = 2;
-		if (end != 3)
-			return sess_error(s, "usage: export results FILE.csv [from RUN]");
 	}
 	if (first >= end)
 		return sess_error(s, "expected a file name; usage: export FILE.csv [SERIES ...] "
@@ -130,23 +171,25 @@ cmd_export_exec(struct session *s, int argc, char **argv)
 			return sess_error(s, "no run called \"%s\" (runs lists them)", from);
 	} else if ((r = s->runs.last) == NULL)
 		return sess_error(s, "no run yet to export (import FILE.csv loads one)");
-	if (results)
-		return export_results(s, r, argv[first]);
 	return export_series(s, r, argv[first], argv + first + 1, end - first - 1);
 }
 
 const struct cmd_entry cmd_export_entry = {
 	.name = "export",
-	.usage = "FILE.csv [SERIES ...] [from RUN] | results FILE.csv [from RUN]",
-	.summary = "write series (or the scalar results) of a run to a CSV file",
-	.help = "Writes the named series of the last run, or of RUN, as columns (all series\n"
-	    "when none is named; they must have equal lengths). The header names each column\n"
+	.usage = "FILE.csv [SERIES ...] [from RUN] | results FILE.csv|FILE.json [[from] RUN...]",
+	.summary = "write series (or the scalar results) of a run to a CSV or JSON file",
+	.help = "Writes the named series of the last run, or of RUN, as columns. With no\n"
+	    "series named it writes the run's main table: every series as long as its first\n"
+	    "one (a run whose series differ in length, such as a dte run, says which were\n"
+	    "left out; name them to export them). The header names each column\n"
 	    "with its unit in parentheses, \"t (s),v (km/h)\", the form import reads back;\n"
 	    "numbers are written with 17 significant digits, so they read back exactly.\n"
-	    "export results writes name,value,unit lines. The file is written to a\n"
-	    "temporary name and renamed, so an existing file is replaced only by a complete\n"
-	    "one and is left untouched when anything fails.",
+	    "export results writes name,value,unit lines, or with FILE.json the JSON of\n"
+	    "`results format=json`; given several runs, their results side by side\n"
+	    "(name,unit,RUN... in CSV, empty where a run lacks a result; a JSON array).\n"
+	    "The file is written to a temporary name and renamed, so an existing file is\n"
+	    "replaced only by a complete one and is left untouched when anything fails.",
 	.minargs = 1, .maxargs = -1,
-	.complete = { "results @file", "@series from @run @file" },
+	.complete = { "results @file", "@series from @run @file", "@run", "@run" },
 	.exec = cmd_export_exec,
 };

@@ -42,10 +42,27 @@ help_text(struct session *s, const char *p)
 }
 
 /* One line per option of a templated row: its kind and, for quantities, its unit. */
+/* "key=META" (or the flag's key alone) as help lists an option. */
+static void
+opt_word(const struct cmd_opt *o, char *kv, size_t n)
+{
+	if (o->type == OPT_FLAG)
+		snprintf(kv, n, "%s", o->key);
+	else
+		snprintf(kv, n, "%s=%s", o->key, o->meta ? o->meta : "VALUE");
+}
+
 static void
 help_options(struct session *s, const struct cmd_entry *e)
 {
-	int k;
+	int k, w = 14;
+	char kv[64];
+
+	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
+		opt_word(&e->opts[k], kv, sizeof kv);
+		if ((int)strlen(kv) > w)
+			w = (int)strlen(kv);
+	}
 
 	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
 		const struct cmd_opt *o = &e->opts[k];
@@ -73,14 +90,8 @@ help_options(struct session *s, const struct cmd_entry *e)
 		}
 		if (k == 0)
 			sess_out(s, "  options:\n");
-		if (o->type == OPT_FLAG)
-			sess_out(s, "    %-14s %s\n", o->key, kind);
-		else {
-			char kv[64];
-
-			snprintf(kv, sizeof kv, "%s=%s", o->key, o->meta ? o->meta : "VALUE");
-			sess_out(s, "    %-14s %s\n", kv, kind);
-		}
+		opt_word(o, kv, sizeof kv);
+		sess_out(s, "    %-*s %s\n", w, kv, kind);
 	}
 }
 
@@ -114,13 +125,17 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 	int id, any = 0;
 
 	if (argc == 1) {
-		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help params):\n");
+		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help live, help params):\n");
 		for (i = 0; i < cmd_table_len; i++)
 			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
 		return 0;
 	}
 	if (strcmp(argv[1], "syntax") == 0) {
 		sess_out(s, "%s", doc_syntax_text);
+		return 0;
+	}
+	if (strcmp(argv[1], "live") == 0) {
+		sess_out(s, "%s", doc_live_text);
 		return 0;
 	}
 	if (strcmp(argv[1], "files") == 0) {
@@ -144,8 +159,17 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		return 0;
 	}
 	if (strcmp(argv[1], "params") == 0) {
+		int wn = 0, wg = 0;
+
+		/* Columns as wide as their longest entry, so no name runs into the next. */
+		for (id = 0; id < P__COUNT; id++) {
+			if ((int)strlen(param_table[id].name) > wn)
+				wn = (int)strlen(param_table[id].name);
+			if ((int)strlen(param_table[id].group) > wg)
+				wg = (int)strlen(param_table[id].group);
+		}
 		for (id = 0; id < P__COUNT; id++)
-			sess_out(s, "  %-18s %-10s %s\n", param_table[id].name,
+			sess_out(s, "  %-*s %-*s %s\n", wn, param_table[id].name, wg,
 			    param_table[id].group, param_table[id].help);
 		return 0;
 	}
@@ -219,7 +243,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 
 const struct cmd_entry cmd_help_entry = {
 	.name = "help",
-	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|files|params|WORD]",
+	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|files|live|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
 	.minargs = 0, .maxargs = 2,
 	.complete = { "@topic", "@sub" },

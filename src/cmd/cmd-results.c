@@ -1,7 +1,9 @@
 /* results, result, runs: the results registry at the command line. */
 #include <string.h>
 
+#include "args.h"
 #include "cmd.h"
+#include "results-fmt.h"
 
 /* The run named by "from RUN" (argv[i] == "from"), or the last run. */
 static struct ev_run *
@@ -20,27 +22,62 @@ pick_run(struct session *s, const char *name)
 	return r;
 }
 
+/*
+ * results [RUN...] [from RUN] [format=text|csv|json]: one run as "name value unit"
+ * lines, several side by side (results-fmt.c).
+ */
 static int
 cmd_results_exec(struct session *s, int argc, char **argv)
 {
-	struct ev_run *r = pick_run(s, argc > 1 ? argv[argc - 1] : NULL);
-	size_t i;
+	struct ev_run *runs[ARGS_MAX];
+	struct ev_strbuf b = { 0 };
+	enum rfmt f = RFMT_TEXT;
+	struct args a;
+	size_t n = 0;
+	int i;
 
-	if (argc == 3 && strcmp(argv[1], "from") != 0)
-		return sess_error(s, "usage: results [[from] RUN]");
-	if (r == NULL)
+	if (args_parse(s, argc, argv, "format", &a) != 0)
 		return -1;
-	for (i = 0; i < r->nsc; i++)
-		sess_print_scalar(s, &r->sc[i], 0);
+	if (a.as != NULL)
+		return sess_error(s, "results keeps no run (\"as\" is for commands that make one)");
+	if (args_get(&a, "format") != NULL && rfmt_parse(args_get(&a, "format"), &f) != 0)
+		return sess_error(s, "format=%s: expected text, csv or json", args_get(&a, "format"));
+	for (i = 0; i < a.npos; i++) {
+		if (strcmp(a.pos[i], "from") == 0)
+			continue;
+		if ((runs[n] = pick_run(s, a.pos[i])) == NULL)
+			return -1;
+		n++;
+	}
+	if (n == 0 && (runs[n++] = pick_run(s, NULL)) == NULL)
+		return -1;
+	rfmt_runs(&b, runs, n, f);
+	if (b.n > 0)
+		sess_out(s, "%s", b.s);
+	sb_free(&b);
 	return 0;
 }
 
 const struct cmd_entry cmd_results_entry = {
 	.name = "results",
-	.usage = "[[from] RUN]",
-	.summary = "print the scalar results of the last (or a named) run",
-	.minargs = 0, .maxargs = 2,
-	.complete = { "from @run", "@run" },
+	.usage = "[RUN...] [format=text|csv|json]",
+	.summary = "print the scalar results of the last run, or of runs side by side",
+	.help = "Without RUN, the results of the last run, one \"name value unit\" a line\n"
+	    "(`results from RUN` and `results RUN` name another). With two or more runs they\n"
+	    "are compared side by side: one row a result, one column a run, \"-\" where a run\n"
+	    "lacks that result; with exactly two, the last columns give the difference\n"
+	    "(second minus first) and that difference in per cent of the first, where the\n"
+	    "two differ. Keep runs under names with `as NAME` to compare them:\n"
+	    "  run fullthrottle as base\n"
+	    "  set sprocket 4\n"
+	    "  run fullthrottle as s4\n"
+	    "  results base s4\n"
+	    "format=csv prints name,value,unit lines (several runs: name,unit,RUN...);\n"
+	    "format=json one object {\"run\", \"kind\", \"results\": {NAME: {\"value\", \"unit\"}}}\n"
+	    "per run (an array for several). Numbers in CSV and JSON have 17 significant\n"
+	    "digits, so they read back exactly; export results FILE.json writes the same.",
+	.minargs = 0, .maxargs = ARGS_MAX - 1,
+	.complete = { "@run", "@run", "@run", "@run" },
 	.exec = cmd_results_exec,
 };
 

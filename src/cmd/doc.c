@@ -9,9 +9,36 @@
 const char doc_syntax_text[] =
     "One command per line; ';' separates commands; '#' starts a comment;\n"
     "\"double quotes\" group words (\\\" and \\\\ inside); a trailing '\\' continues\n"
-    "the line. Values carry optional units: set mass 311 kg, set speed 150 km/h,\n"
-    "size 27:00 (mm:ss), set sprocket 53/16. Options are KEY=VALUE; 'as NAME' keeps\n"
-    "a run under a name. In a script the first error stops it with FILE:LINE.\n";
+    "the line. Values carry optional units (help units lists them); every line\n"
+    "below runs as it stands:\n"
+    "  set mass 311 kg\n"
+    "  run constspeed 150 km/h\n"
+    "  size 27:00\n"
+    "  set sprocket 53/16\n"
+    "  dte run temp=5degC seed=7 as cold\n"
+    "  results cold\n"
+    "Options are KEY=VALUE (a unit may follow as its own word: temp=5 degC); 'as\n"
+    "NAME' keeps a run under a name (results A B compares kept runs). A file\n"
+    "argument may be a pattern (markov build logs/*.csv): it expands to the files\n"
+    "it matches, in name order, and one that matches nothing is an error. In a\n"
+    "script the first error stops it with FILE:LINE.\n";
+
+const char doc_live_text[] =
+    "Live views replay a run full screen in the terminal (they need one: not in a\n"
+    "script or a pipe). dte live [temp=T] [seed=N] [speed=X] replays a discharge:\n"
+    "the true DTE and the estimators as a strip chart, speed, SOC and the\n"
+    "regression's interval. run fullthrottle live, run constspeed V live and the\n"
+    "other design runs with the live flag replay a Part I run (speed, power, energy).\n"
+    "Keys:\n"
+    "  space   pause / resume\n"
+    "  n  ->   one step\n"
+    "  N       one kilometre\n"
+    "  + -     time scale (1x ... 1000x)\n"
+    "  a       cycle the estimators shown (dte live)\n"
+    "  p       plot the run the view shows\n"
+    "  ? h     the key help\n"
+    "  q       back to the prompt (the run is kept)\n"
+    "The run stays the last run afterwards: plot, export and results work on it.\n";
 
 const char doc_files_text[] =
     "Tables (run cycle, course load, markov build, import) are CSV files with a\n"

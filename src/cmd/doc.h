@@ -5,6 +5,8 @@
 #include <stdio.h>
 
 extern const char doc_syntax_text[];
+/* help live: the live views and their keys. */
+extern const char doc_live_text[];
 /* help files: the column vocabulary and CSV dialects (the list follows it). */
 extern const char doc_files_text[];
 

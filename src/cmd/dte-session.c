@@ -203,6 +203,18 @@ dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t *seed
 	*seed = ev_rng_below(&s->rng, 1ULL << 31);
 }
 
+const char *
+dte_seed_origin(struct session *s, const struct cmd_optval *opt)
+{
+	struct dte_state *st = dte_state_get(s);
+
+	if (opt != NULL)
+		return "";
+	snprintf(st->seed_origin, sizeof st->seed_origin, " drawn from session seed %llu",
+	    (unsigned long long)s->seed);
+	return st->seed_origin;
+}
+
 int
 dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 {

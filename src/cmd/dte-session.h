@@ -10,6 +10,7 @@ struct dte_state {
 	struct dte_model model;
 	struct dte_cyclemix mix;
 	char *mix_dir;		/* folder the cycle mix was loaded from */
+	char seed_origin[64];	/* the text of dte_seed_origin, kept for the caller */
 };
 
 /* The state, created on first use. */
@@ -22,6 +23,12 @@ int dte_open_source(struct session *s, struct dte_source_kind *sk);
 int dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o);
 /* A parsed seed= option, or (opt NULL) a fresh seed drawn from the session generator. */
 void dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t *seed);
+/*
+ * How a header says where its seed came from: "" when seed=N was given, else
+ * " drawn from session seed 5" (the `seed` command seeds that generator; the
+ * seed printed is the command's own, and seed=N repeats the draw).
+ */
+const char *dte_seed_origin(struct session *s, const struct cmd_optval *opt);
 /*
  * Fingerprints for shard files: the vehicle parameters, the source choice and the
  * evaluation settings (threads and the series cap excluded: they change no record);

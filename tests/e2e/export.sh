@@ -64,7 +64,7 @@ else
 fi
 same "$(ls | grep -c '\.tmp\.')" "0" "no temporary files left"
 same "$(evb -e 'export x.csv' 2>&1)" "-e:1: export: no run yet to export (import FILE.csv loads one)" "export with no run"
-same "$(evb -e 'import in.csv; export results' 2>&1)" "-e:1: export: usage: export results FILE.csv [from RUN]" "export results needs a file"
+same "$(evb -e 'import in.csv; export results' 2>&1)" "-e:1: export: usage: export results FILE.csv|FILE.json [[from] RUN...]" "export results needs a file"
 
 # import errors
 out=$(evb -e 'import nosuch.csv' 2>&1); rc=$?

@@ -1,0 +1,28 @@
+/*
+ * The scalar results of one or more runs as text (one run: "name value unit"
+ * lines; several: side by side, one row a result, one column a run), as CSV or as
+ * JSON. `results`, `results A B format=json` and `export results FILE` share it.
+ */
+#ifndef EV_RESULTS_FMT_H
+#define EV_RESULTS_FMT_H
+
+#include <stddef.h>
+
+#include "results.h"
+#include "xalloc.h"
+
+enum rfmt { RFMT_TEXT, RFMT_CSV, RFMT_JSON };
+
+/* The marker printed where a run lacks a result (tables of results and sweeps). */
+#define RFMT_MISSING "-"
+
+/* "text", "csv", "json" -> *f; -1 for anything else. */
+int rfmt_parse(const char *word, enum rfmt *f);
+/* The format a file name asks for: .json is JSON, anything else CSV. */
+enum rfmt rfmt_for_file(const char *path);
+/* Appends the results of runs[0..n) to b in format f. */
+void rfmt_runs(struct ev_strbuf *b, struct ev_run *const *runs, size_t n, enum rfmt f);
+/* A JSON string literal (quotes, backslashes and control characters escaped). */
+void rfmt_json_str(struct ev_strbuf *b, const char *s);
+
+#endif

@@ -1,0 +1,87 @@
+# End-to-end tests of the answers a new user reads: warnings in words, runs side by
+# side, JSON, sweeps over one and two parameters, help that runs, plain messages.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+loud() { "$EVBENCH" -n "$@"; }
+
+# size 137 km/h on tt-mountain: the checks said in words, and kept as results.
+out=$(loud -e 'size 137 km/h' 2>&1)
+contains "$out" "warning: needs 167.1 km/h cruising (speed_low_kmh), above the full-throttle top speed of 140.2 km/h (top_speed_kmh): this vehicle cannot hold it (cruise_ok 0)" \
+    "size: a cruise above the top speed is said in words"
+contains "$out" "warning: the pack (11.8 kWh) is short by 2.03 kWh at this speed (pack_short_kWh)" \
+    "size: a short pack is said with its shortfall"
+contains "$out" "above the full-throttle top speed of 139.8 km/h (ft_vmax_kmh) (speed_ok 0)" \
+    "size: speed_ok 0 is said in words"
+same "$(evb -e 'size 137 km/h; result cruise_ok; result speed_ok')" "0
+0" "the checks stay results a script can test"
+near "$(evb -e 'size 137 km/h; result pack_short_kWh')" 2.0338 0.0001 "pack_short_kWh"
+out=$(loud -e 'run constspeed 167 km/h' 2>&1)
+contains "$out" "warning: needs 167.0 km/h cruising (speed_kmh)" "constspeed says it too"
+contains "$out" "is short by 1.53 kWh" "constspeed: the pack's shortfall"
+same "$(evb -e 'size 137 km/h' 2>&1)" "" "-q silences the warnings (the results hold them)"
+same "$(loud -e 'course flat 10; size 70 km/h' 2>&1 | grep -c warning)" "0" \
+    "no warning where the checks pass"
+
+# results A B: one row a result, one column a run, the difference and its per cent.
+out=$(evb -e 'course flat 1; run fullthrottle as base; set sprocket 4; run fullthrottle as s4; results base s4')
+same "$(echo "$out" | sed -n 1p)" "result                 unit          base           s4      s4-base        %" \
+    "results A B: header names the runs and the difference"
+same "$(echo "$out" | grep '^vmax_kmh ')" "vmax_kmh               km/h       139.835      117.681      -22.154   -15.8%" \
+    "results A B: vmax row with difference and per cent"
+same "$(echo "$out" | grep '^max_motor_power_kW')" "max_motor_power_kW     kW         43.1136      43.1136" \
+    "results A B: no difference printed where the runs agree"
+out=$(evb -e 'course flat 1; run fullthrottle as a; run constspeed 50 km/h as b; results a b')
+same "$(echo "$out" | grep '^t_0_60mph_s')" "t_0_60mph_s            s          8.80685            -" \
+    "results A B: a result one run lacks is marked -"
+same "$(echo "$out" | grep -c '^cruise_ok ')" "1" "results A B: results of the second run are rows too"
+out=$(evb -e 'course flat 1; run fullthrottle as a; run constspeed 50 km/h as b; results a b format=csv' | grep '^vmax_kmh,')
+same "$out" "vmax_kmh,km/h,139.83478977912546," "results A B format=csv: empty cell where a run lacks it"
+same "$(evb -e 'run fullthrottle; results nope' 2>&1)" "-e:1: results: no run called \"nope\" (runs lists them)" \
+    "results of an unknown run"
+same "$(evb -e 'run fullthrottle; results format=xml' 2>&1)" "-e:1: results: format=xml: expected text, csv or json" \
+    "results format= refuses an unknown format"
+same "$(evb -e 'run fullthrottle; results from fullthrottle' | sed -n 1p)" "vmax_kmh 139.8347898 km/h" \
+    "results from RUN still works"
+
+# JSON for scripts: results format=json and export results FILE.json.
+if command -v python3 >/dev/null 2>&1; then
+	evb -e 'course flat 1; run fullthrottle as base; set sprocket 4; run fullthrottle as s4; results s4 format=json' > one.json
+	same "$(python3 -c 'import json; d = json.load(open("one.json")); print(d["run"], d["kind"], round(d["results"]["vmax_kmh"]["value"], 4), d["results"]["vmax_kmh"]["unit"])')" \
+	    "s4 fullthrottle 117.6811 km/h" "results format=json parses and holds value and unit"
+	evb -e 'course flat 1; run fullthrottle as base; set sprocket 4; run fullthrottle as s4; export results both.json base s4'
+	same "$(python3 -c 'import json; d = json.load(open("both.json")); print(len(d), d[0]["run"], d[1]["run"], d[0]["results"]["peak_motor_current_A"]["value"])')" \
+	    "2 base s4 540" "export results FILE.json RUN RUN writes an array"
+else
+	skip "results format=json parses" "no python3"
+	skip "export results FILE.json" "no python3"
+fi
+evb -e 'course flat 1; run fullthrottle as a; run constspeed 50 km/h as b; export results ab.csv a b'
+same "$(sed -n 1p ab.csv)" "name,unit,a,b" "export results FILE.csv A B: side by side"
+evb -e 'course flat 1; run fullthrottle; export results one.csv'
+same "$(sed -n 1,2p one.csv)" "name,value,unit
+vmax_kmh,139.83478977912546,km/h" "export results FILE.csv of one run keeps name,value,unit"
+
+# DTE wording: the sign of an error stated, changes of |error| read as better/worse,
+# p-values alike, stranding shares as the results hold them.
+out=$(evb -e 'vehicle use sedan-ev; dte train; dte run seed=7')
+contains "$out" "errors in km are estimate minus truth" "dte run: the sign convention"
+contains "$out" "(positive: an overestimate" "dte run: positive is an overestimate"
+contains "$(loud -e 'seed 5; discharge' 2>&1)" "(seed 1247072105 drawn from session seed 5, markov)" \
+    "discharge: a seed drawn from the session generator says so"
+contains "$(evb -e 'discharge seed=3')" "(seed 3, markov)" "discharge seed=3: the given seed"
+same "$(evb -e 'seed 5; discharge seed=1247072105; result distance_km' | tail -1)" \
+    "$(evb -e 'seed 5; discharge; result distance_km' | tail -1)" "the printed seed repeats the discharge"
+out=$(evb -e 'vehicle use sedan-ev; dte study 30 seed=4; result strand_share_regr; result slope_diff_p_temp')
+contains "$out" "key-on error = estimate minus true range, km (positive: an overestimate)" \
+    "dte study: the sign convention"
+share=$(echo "$out" | tail -2 | sed -n 1p)
+row=$(echo "$out" | awk '$1 == "regr" { print $6 }')
+near "$row" "$share" 0.0005 "dte study: the table's strand_share is the result strand_share_regr"
+contains "$out" "mean change -" "dte study: the change of |key-on error|"
+contains "$out" "(smaller: better)" "a reduction reads as an improvement"
+case "$out" in *"(9.3)"*|*"(7.9)"*) false ;; *) true ;; esac
+ok "no equation numbers beside the values"
+contains "$(evb -e 'dte errcurve')" "future consumption p_f underestimated by 30 % -> DTE error +42.857 % (an overestimate)" \
+    "dte errcurve: the sign in words"
+
+done_testing
