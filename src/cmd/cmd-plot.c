@@ -111,6 +111,40 @@ out:
 	return ret;
 }
 
+/*
+ * The X of "plot Y..." when none is named: t when it is in Y's table, else the
+ * first series of Y's table (the series as long as Y) that is not itself plotted;
+ * NULL leaves the choice (and any refusal) to the plot script. Says a choice
+ * other than the run's first table.
+ */
+static const char *
+default_x(struct session *s, const struct ev_run *r, const char *const *ys, int ny)
+{
+	const struct ev_series *y = run_series_find(r, ys[0]), *t = run_series_find(r, "t");
+	size_t k;
+	int i;
+
+	if (y == NULL || r->nse == 0)
+		return NULL;
+	if (t != NULL && t->n == y->n)
+		return "t";
+	if (t == NULL && r->se[0].n == y->n)
+		return NULL;
+	for (k = 0; k < r->nse; k++) {
+		if (r->se[k].n != y->n)
+			continue;
+		for (i = 0; i < ny && strcmp(ys[i], r->se[k].name) != 0; i++)
+			;
+		if (i < ny)
+			continue;
+		sess_info(s, "note: %s is not in the table of %s (%zu rows against %zu); plotted "
+		    "against %s, the first series of its own table\n", ys[0],
+		    t ? "t" : r->se[0].name, y->n, t ? t->n : r->se[0].n, r->se[k].name);
+		return r->se[k].name;
+	}
+	return NULL;
+}
+
 static int
 cmd_plot_exec(struct session *s, int argc, char **argv)
 {
@@ -152,6 +186,8 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 		;
 	if (i < ny)
 		return plot_overlay(s, r, ys, ny, x, to);
+	if (x == NULL)
+		x = default_x(s, r, ys, ny);
 	if (ps_series_plot(&b, r, ys, ny, x, sess_title(s), &err) != 0) {
 		sb_free(&b);
 		return sess_error(s, "%s", err.msg);
@@ -175,8 +211,10 @@ const struct cmd_entry cmd_plot_entry = {
 	.usage = "Y [Y2 ...] [vs X] [from RUN] [to FILE] | RECIPE [from RUN] [to FILE]",
 	.summary = "plot series of a run, or a thesis figure, with gnuplot",
 	.help = "Y and X name series of the last run, or of RUN (runs lists them); X defaults\n"
-	    "to t when the run has it, else to its first series. The series must have equal\n"
-	    "lengths; a second unit among the Y series gets the right-hand axis. Axis labels\n"
+	    "to t when the run has it, else to its first series; when Y belongs to another\n"
+	    "table of the run (fullthrottle's curve_p_motor), to the first series of that\n"
+	    "table (curve_v), with a note. The series must have equal lengths; a second\n"
+	    "unit among the Y series gets the right-hand axis. Axis labels\n"
 	    "carry the units; the title names the vehicle, course and run. RUN:Y names a\n"
 	    "series of another run, for overlays (each against its own run's X):\n"
 	    "  run constspeed 100 km/h as cs; run constpower 20 kW as cp\n"

@@ -517,15 +517,18 @@ layout(size_t n, size_t *rows, size_t *cols)
 	*rows = (n + *cols - 1) / *cols;
 }
 
+/* More than round-off: a spread above one part in 10^6 of the values' size. */
 static int
 varies(const struct ev_series *s)
 {
+	double lo = s->n ? s->v[0] : 0, hi = lo;
 	size_t i;
 
-	for (i = 1; i < s->n; i++)
-		if (s->v[i] != s->v[0])
-			return 1;
-	return 0;
+	for (i = 1; i < s->n; i++) {
+		lo = fmin(lo, s->v[i]);
+		hi = fmax(hi, s->v[i]);
+	}
+	return hi - lo > 1e-6 * fmax(fabs(lo), fabs(hi));
 }
 
 #define SWEEP_MAX_PANELS 6
@@ -540,11 +543,16 @@ rec_sweep(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err)
 {
 	const struct ev_series **c;
+	const struct ev_scalar *sc;
 	size_t i, rows, cols, np = 0, nvary = 0;
 	char *title, *what;
 
 	if (r->nse < 2)
 		return ev_err_set(err, "sweep run \"%s\" has no result columns", r->name);
+	if ((sc = run_get(r, "swept_params")) != NULL && sc->v == 2)
+		return ev_err_set(err, "run \"%s\" is a grid over %s and %s; plot RESULT vs "
+		    "%s from %s draws one result (export writes it for a surface plot)", r->name,
+		    r->se[0].name, r->se[1].name, r->se[0].name, r->name);
 	c = xcalloc(r->nse, sizeof *c);
 	c[0] = &r->se[0];
 	for (i = 1; i < r->nse; i++) {

@@ -84,4 +84,72 @@ ok "no equation numbers beside the values"
 contains "$(evb -e 'dte errcurve')" "future consumption p_f underestimated by 30 % -> DTE error +42.857 % (an overestimate)" \
     "dte errcurve: the sign in words"
 
+# Sweeps: chosen columns, the missing-result marker, a 2-D grid, tidy CSV, 80 columns.
+out=$(evb -e 'course flat 1; sweep sprocket 3 5 0.25 run fullthrottle show vmax_kmh t_0_100kmh_s')
+same "$(echo "$out" | sed -n 1p)" " sprocket  vmax_kmh t_0_100kmh_s" "sweep show: the chosen columns"
+same "$(echo "$out" | sed -n 2p)" "        3    152.51       10.285" "sweep show: first row"
+same "$(echo "$out" | tail -1)" "        5     95.19            -" \
+    "a result a point lacks keeps its column, marked -"
+out=$(loud -e 'course flat 1; sweep sprocket 3 5 0.5 run fullthrottle' 2>&1)
+contains "$out" "t_0_60mph_s (4 of 5)" "the note names the results some points lack"
+contains "$out" "(8 constant over the sweep" "constants are left out of the automatic table"
+width=$(echo "$out" | grep -v '^note' | awk '{ if (length($0) > w) w = length($0) } END { print w }')
+[ "$width" -le 80 ]; ok "the automatic sweep table fits 80 columns ($width)"
+case "$(echo "$out" | sed -n 1p)" in *max_motor_power_kW*) false ;; *) true ;; esac
+ok "a constant result (max_motor_power_kW) is not a column"
+out=$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 mass 250 350 50 run fullthrottle show vmax_kmh to grid.csv; runs')
+same "$(echo "$out" | sed -n 1,3p)" " sprocket      mass  vmax_kmh
+        3       250    152.84
+        3       300    152.57" "sweep over two parameters: a row per grid point"
+same "$(echo "$out" | grep -c '^ ')" "10" "3 x 3 grid: header and 9 rows"
+contains "$out" "sweep [last] (sweep): 2 results, series: sprocket[9] mass[9] vmax_kmh[9]" \
+    "the grid run: parameters, then the shown column"
+same "$(head -1 grid.csv | cut -d, -f1-4)" "sprocket,mass (kg),vmax_kmh (km/h),vmax_curve_kmh (km/h)" \
+    "tidy CSV: a column per parameter and result, with units"
+same "$(wc -l < grid.csv | tr -d ' ')" "10" "tidy CSV: a row per grid point"
+col=$(head -1 grid.csv | tr , '\n' | grep -n '^t_0_90mph_s' | cut -d: -f1)
+same "$(awk -F, -v c="$col" 'NR > 1 && $c == "" { n++ } END { print n + 0 }' grid.csv)" "6" \
+    "tidy CSV: empty cells where 90 mph is not reached (sprocket 3.5 and 4)"
+v=$(evb -e 'course flat 1; set sprocket 3.5; set mass 300 kg; run fullthrottle; result vmax_kmh')
+near "$(awk -F, '$1 == 3.5 && $2 == 300 { print $3 }' grid.csv)" "$v" 1e-6 \
+    "the grid point equals the single run"
+same "$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 mass 250 350 50 run fullthrottle show vmax_kmh; show sprocket; show mass' | tail -2)" \
+    "sprocket 3.3125
+mass 311 kg" "both parameters get their values back"
+same "$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 run fullthrottle show nope' 2>&1)" \
+    "-e:1: sweep: show nope: no point of the sweep produced it (results from sweep lists what the command gives)" \
+    "show of an unknown result"
+same "$(evb -e 'sweep sprocket 3 4 0.5 sprocket 3 4 0.5 run fullthrottle' 2>&1)" \
+    "-e:1: sweep: sprocket swept twice" "a parameter swept twice"
+same "$(evb -e 'sweep sprocket 3 4 0.5 mass 300 200 50 run fullthrottle' 2>&1)" \
+    "-e:1: sweep: mass: STEP must be non-zero and lead from FROM to TO" "the second range checked"
+same "$(evb -e 'set plot.terminal dumb; course flat 1; sweep sprocket 3 4 0.5 mass 250 300 50 run fullthrottle show vmax_kmh; plot sweep' 2>&1 | tail -1)" \
+    "-e:1: plot: sweep: run \"sweep\" is a grid over sprocket and mass; plot RESULT vs sprocket from sweep draws one result (export writes it for a surface plot)" \
+    "plot sweep of a grid says how to draw it"
+if command -v gnuplot >/dev/null 2>&1; then
+	out=$(evb -e 'set plot.terminal dumb; course flat 1; sweep sprocket 3 5 0.5 run fullthrottle; plot sweep')
+	contains "$out" "Sweep of sprocket (6 of 21 varying results)" "plot sweep counts only what varies"
+	out=$(evb -e 'set plot.terminal dumb; course flat 1; sweep sprocket 3 5 0.5 run fullthrottle show energy_kWh vmax_kmh; plot sweep')
+	contains "$out" "energy_kWh (kWh)" "plot sweep: the shown columns come first, with units"
+else
+	skip "plot sweep counts only what varies" "no gnuplot"
+	skip "plot sweep: shown columns first" "no gnuplot"
+fi
+
+# export / plot of a run whose series differ in length: the main table, said.
+out=$(loud -e 'course flat 1; run fullthrottle; export ft.csv' 2>&1)
+contains "$out" "note: run \"fullthrottle\" holds series of different lengths; this is its main table (11 series of 378 rows, from t); left out: curve_v[201]" \
+    "bare export: the main table, and which series were left out"
+same "$(head -1 ft.csv)" "t (s),x (m),v (km/h),a (m/s^2),i_m (A),i_b (A),v_b (V),p_b (kW),p_m (kW),p_drag (kW),mode" \
+    "bare export wrote the main table"
+evb -e 'course flat 1; run fullthrottle; export cv.csv curve_v curve_p_motor'
+same "$(wc -l < cv.csv | tr -d ' ')" "202" "the other table by name"
+if command -v gnuplot >/dev/null 2>&1; then
+	out=$(loud -e 'course flat 1; run fullthrottle; set plot.terminal dumb; plot curve_p_motor' 2>&1)
+	contains "$out" "note: curve_p_motor is not in the table of t (201 rows against 378); plotted against curve_v" \
+	    "plot of a series of the other table: against that table's first series"
+else
+	skip "plot of a series of the other table" "no gnuplot"
+fi
+
 done_testing

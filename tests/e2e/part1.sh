@@ -48,7 +48,8 @@ contains "$out" "sprocket[3] vmax_kmh[3]" "one series per swept value and per re
 same "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; show sprocket' | tail -1)" \
     "sprocket 3.3125" "sweep restores the parameter"
 v1=$(evb -e 'set sprocket 3.5; run fullthrottle; result vmax_kmh')
-contains "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle' | sed -n 3p)" "3.5	$v1" \
+evb -e 'sweep sprocket 3 4 0.5 run fullthrottle to sw.csv' > /dev/null
+near "$(awk -F, 'NR == 3 && $1 == 3.5 { print $2 }' sw.csv)" "$v1" 1e-6 \
     "the sweep row equals the single run"
 
 # Curves.
