@@ -2,6 +2,7 @@
 #include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cmd.h"
 #include "frontend.h"
@@ -35,6 +36,32 @@ file_name(const char *a, const char *b)
 	return n;
 }
 
+/*
+ * A figure to its destination: FILE.gp saves the script and its data (no gnuplot
+ * needed), anything else goes to the front end's gnuplot.
+ */
+static int
+plot_out(struct session *s, const char *body, const char *to, const char *name)
+{
+	size_t n = to != NULL ? strlen(to) : 0;
+	struct ev_strbuf wrote = { 0 };
+	struct ev_err err;
+	char *what;
+	int rc;
+
+	if (n < 4 || strcasecmp(to + n - 3, ".gp") != 0)
+		return sess_plot(s, body, to, name);
+	what = xasprintf("evbench figure %s", name);
+	rc = ps_save(body, to, what, &wrote, &err);
+	free(what);
+	if (rc != 0)
+		rc = sess_error(s, "%s", err.msg);
+	else
+		sess_info(s, "wrote %s\n", wrote.s);
+	sb_free(&wrote);
+	return rc;
+}
+
 static int
 plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
     const char *to)
@@ -59,7 +86,7 @@ plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
 		return sess_error(s, "%s: %s", rc->name, err.msg);
 	}
 	name = file_name(rc->name, from);
-	ret = sess_plot(s, b.s, to, name);
+	ret = plot_out(s, b.s, to, name);
 	free(name);
 	sb_free(&b);
 	return ret;
@@ -100,7 +127,7 @@ plot_overlay(struct session *s, struct ev_run *deflt, const char *const *ys, int
 	{
 		char *name = file_name(nm.s, NULL);
 
-		ret = sess_plot(s, b.s, to, name);
+		ret = plot_out(s, b.s, to, name);
 		free(name);
 	}
 out:
@@ -162,7 +189,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 	{
 		char *name = file_name(nm.s, from);
 
-		ret = sess_plot(s, b.s, to, name);
+		ret = plot_out(s, b.s, to, name);
 		free(name);
 	}
 	sb_free(&nm);
@@ -198,7 +225,10 @@ const struct cmd_entry cmd_plot_entry = {
 	    "  course        elevation and corner speed limit vs distance (course show)\n"
 	    "  budget        lap time vs energy budget (strategy curve)\n"
 	    "to FILE writes FILE by its extension: .png (pngcairo), .svg or .pdf, sized by\n"
-	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. Without to FILE\n"
+	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. FILE.gp saves\n"
+	    "the gnuplot script instead, its data beside it as FILE-NAME.dat (read by\n"
+	    "relative names: run gnuplot FILE.gp from that folder), to restyle the figure\n"
+	    "outside evbench; gnuplot is not needed for it. Without to FILE\n"
 	    "the plot follows plot.terminal: a window when DISPLAY is set (qt, wxt or x11),\n"
 	    "else text in the terminal (dumb), or files named after the plot in plot.dir.\n"
 	    "gnuplot is found through $EVBENCH_GNUPLOT, then PATH; one gnuplot serves the\n"

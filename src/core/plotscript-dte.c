@@ -61,7 +61,7 @@ ps_rec_dte(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	ps_preamble(b);
 	ps_set_title(b, r, "Distance to empty", context);
 	ps_set_label(b, "x", c[0]);
-	ps_label_unit(b, "y", "DTE", c[1]->unit);
+	ps_label_unit(b, "y", "distance to empty", c[1]->unit);
 	{
 		/* A noisy estimator (1 km) spikes far above; keep the true DTE readable. */
 		double top = 0;
@@ -80,10 +80,12 @@ ps_rec_dte(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 		sb_printf(b, ", \\\n");
 	}
 	sb_printf(b, " $dte using 1:2 with lines lw 3 lc \"black\"");
-	ps_elem_title(b, "true");
+	ps_elem_title(b, "true DTE");
 	for (k = 2; k < (int)n - (col_lo ? 2 : 0); k++) {
+		const char *w = ps_words(c[k]->name);
+
 		sb_printf(b, ", \\\n $dte using 1:%d with lines lw 2", k + 1);
-		ps_elem_title(b, c[k]->name + 4);
+		ps_elem_title(b, w != NULL ? w : c[k]->name + 4);
 	}
 	sb_printf(b, "\n");
 	free(c);

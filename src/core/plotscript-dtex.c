@@ -35,7 +35,7 @@ put_str(struct ev_strbuf *b, const char *cmd, const char *text)
 static void
 start(struct ev_strbuf *b)
 {
-	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\n"
+	sb_printf(b, "set grid\nset key below horizontal\nset autoscale fix\n"
 	    "set offsets 0, 0, graph 0.05, graph 0.05\n");
 }
 
@@ -173,7 +173,7 @@ ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	put_str(b, "set ylabel", "error (km)");
 	sb_printf(b, "set style data histogram\nset style histogram clustered gap 1\n"
 	    "set style fill solid 0.8 noborder\nset boxwidth 0.9\nset yrange [0:*]\n"
-	    "set key top right\nset xtics (");
+	    "set xtics (");
 	/* The 1 km estimator's errors are huge: a log axis keeps the rest readable. */
 	for (i = 0; i < c[0]->n; i++) {
 		int e = (int)c[0]->v[i] - 1;
@@ -216,7 +216,7 @@ ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	put_str(b, "set ylabel", "error (km)");
 	put_str(b, "set y2label", "confidence (%)");
 	sb_printf(b, "set yrange [0:*]\nset y2range [0:100]\nset y2tics\nset ytics nomirror\n"
-	    "set key bottom left\n"
+	    ""
 	    "plot $adapt using 1:2 with linespoints lw 2");
 	titled(b, "|key-on| offline");
 	sb_printf(b, ", $adapt using 1:3 with linespoints lw 2");

@@ -56,7 +56,7 @@ ps_rec_lap(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	for (i = 0; i < c[1]->n; i++)
 		vtop = c[1]->v[i] > vtop ? c[1]->v[i] : vtop;
 	ps_datablock(b, "lap", c, 4);
-	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\n"
+	sb_printf(b, "set grid\nset key below horizontal\nset autoscale fix\n"
 	    "set offsets 0, 0, graph 0.05, graph 0.05\n");
 	title_cmd(b, r, "Lap speed and elevation", context, "set title");
 	str_cmd(b, "set xlabel", "distance (km)");
@@ -84,7 +84,7 @@ ps_rec_course(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 		return -1;
 	ps_datablock(b, "course", c, 4);
 	title_cmd(b, r, "Course", context, "set multiplot layout 2,1 title");
-	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\n"
+	sb_printf(b, "set grid\nset key below horizontal\nset autoscale fix\n"
 	    "set offsets 0, 0, graph 0.05, graph 0.05\n");
 	str_cmd(b, "set title", "elevation");
 	str_cmd(b, "set ylabel", "elevation (m)");
@@ -110,7 +110,7 @@ ps_rec_budget(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	    !(c[2] = series(r, "time_sectors", c[0]->n, err)))
 		return -1;
 	ps_datablock(b, "budget", c, 3);
-	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\n"
+	sb_printf(b, "set grid\nset key below horizontal\nset autoscale fix\n"
 	    "set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n");
 	title_cmd(b, r, "Lap time vs energy budget", context, "set title");
 	str_cmd(b, "set xlabel", "energy budget (kWh)");

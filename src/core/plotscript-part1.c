@@ -1,4 +1,5 @@
 /* Recipes of the Part I runs: full throttle (Fig. 2.8), energy bounds (Fig. 2.12). */
+#include <math.h>
 #include <stdlib.h>
 
 #include "plotscript.h"
@@ -56,6 +57,7 @@ ps_rec_energy(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 {
 	const struct ev_series *c[4];
 	const char *names[] = { "x", "e_low", "e_high", "e_mean" };
+	const struct ev_scalar *pack = run_get(r, "pack_energy_kWh");
 	int i;
 
 	for (i = 0; i < 4; i++) {
@@ -68,8 +70,7 @@ ps_rec_energy(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	ps_preamble(b);
 	ps_set_title(b, r, "Energy bounds", context);
 	ps_set_label(b, "x", c[0]);
-	ps_label_unit(b, "y", "cumulative energy", c[1]->unit);
-	sb_printf(b, "set key top left\n");
+	ps_label_unit(b, "y", "battery energy used", c[1]->unit);
 	sb_printf(b, "plot $energy using 1:2:3 with filledcurves fillcolor \"#d0d8e8\" fillstyle solid 1.0 noborder");
 	ps_elem_title(b, "bounds");
 	sb_printf(b, ", \\\n $energy using 1:2 with lines lw 2");
@@ -78,6 +79,14 @@ ps_rec_energy(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	ps_elem_title(b, "upper bound (constant power)");
 	sb_printf(b, ", \\\n $energy using 1:4 with lines lw 2 dashtype 2");
 	ps_elem_title(b, "mean");
+	if (pack != NULL && isfinite(pack->v) && pack->v > 0 && ps_unit_eq(pack->unit, c[1]->unit)) {
+		/* Where the bounds cross the pack's capacity the battery is empty. */
+		char *t = xasprintf("pack capacity (%.3g %s)", pack->v, pack->unit);
+
+		sb_printf(b, ", \\\n %.17g with lines lw 2 dashtype 3 lc \"#c00000\"", pack->v);
+		ps_elem_title(b, t);
+		free(t);
+	}
 	sb_printf(b, "\n");
 	return 0;
 }

@@ -5,6 +5,15 @@
 #include "plotscript.h"
 #include "plotscript-internal.h"
 
+/* A series in words, else its name. */
+static const char *
+words(const char *name)
+{
+	const char *w = ps_words(name);
+
+	return w != NULL ? w : name;
+}
+
 int
 ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *ys,
     int ny, const char *x, const char *context, struct ev_err *err)
@@ -58,7 +67,7 @@ ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *y
 	for (i = 0; i < ny; i++) {
 		struct ev_strbuf *nb = ps_unit_eq(cols[i + 1]->unit, u1) ? &names1 : &names2;
 
-		sb_printf(nb, "%s%s", nb->n ? ", " : "", cols[i + 1]->name);
+		sb_printf(nb, "%s%s", nb->n ? ", " : "", words(cols[i + 1]->name));
 	}
 	{
 		char *l1 = u1[0] ? xasprintf("%s (%s)", names1.s, u1) : xstrdup(names1.s);
@@ -71,8 +80,6 @@ ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *y
 		free(l1);
 		free(l2);
 	}
-	/* Inside the plot a text key would be drawn over by the curves. */
-	sb_printf(b, "if (GPVAL_TERM eq \"dumb\") { set key below }\n");
 	sb_free(&names1);
 	sb_free(&names2);
 	sb_printf(b, "plot");
@@ -140,10 +147,10 @@ ps_overlay_plot(struct ev_strbuf *b, const struct ev_run *const *runs,
 			;
 		if (k == i)
 			sb_printf(ps_unit_eq(y[i]->unit, u1) ? &l1 : &l2, "%s%s",
-			    (ps_unit_eq(y[i]->unit, u1) ? l1.n : l2.n) ? ", " : "", ys[i]);
+			    (ps_unit_eq(y[i]->unit, u1) ? l1.n : l2.n) ? ", " : "", words(ys[i]));
 	}
 	what = xasprintf("%s%s%s vs %s: %s (runs %s)", l1.s, l2.n ? ", " : "",
-	    l2.n ? l2.s : "", x, context && *context ? context : "evbench", names.s);
+	    l2.n ? l2.s : "", words(x), context && *context ? context : "evbench", names.s);
 	ps_cmd_str(b, "set title", what);
 	free(what);
 	ps_set_label(b, "x", xs[0]);
@@ -157,9 +164,9 @@ ps_overlay_plot(struct ev_strbuf *b, const struct ev_run *const *runs,
 		free(a);
 		free(c2);
 	}
-	sb_printf(b, "if (GPVAL_TERM eq \"dumb\") { set key below }\nplot");
+	sb_printf(b, "plot");
 	for (i = 0; i < ny; i++) {
-		char *t = xasprintf("%s:%s", runs[i]->name, ys[i]);
+		char *t = xasprintf("%s: %s", runs[i]->name, words(ys[i]));
 
 		sb_printf(b, "%s $evb%d using 1:2 with lines lw 2 axes x1y%d", i ? ", \\\n " : "",
 		    i, ps_unit_eq(y[i]->unit, u1) ? 1 : 2);

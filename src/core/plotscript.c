@@ -91,12 +91,54 @@ ps_file_complete(const char *path, const char *ext, struct ev_err *err)
 	    strcmp(ext, ".svg") == 0 ? "</svg>" : "%%EOF");
 }
 
+/* What the series of the runs are, in words, for axis labels and legends. */
+static const struct {
+	const char *name, *words;
+} series_words[] = {
+	{ "t", "time" }, { "v", "speed" }, { "x", "distance" }, { "d", "distance" },
+	{ "a", "acceleration" }, { "elev", "elevation" }, { "soc", "state of charge" },
+	{ "e_b", "battery energy used" }, { "p_b", "battery power" },
+	{ "p_m", "motor power" }, { "p_wheel", "power at the wheel" },
+	{ "p_drag", "drag power" }, { "i_b", "battery current" },
+	{ "v_b", "battery voltage" }, { "i_m", "motor current" },
+	{ "f_w", "force at the wheel" }, { "grade_deg", "grade" },
+	{ "curve_v", "speed" }, { "curve_p_motor", "available motor power" },
+	{ "curve_p_drag", "drag power" }, { "curve_p_wheel", "power at the wheel" },
+	{ "e_low", "lower bound (constant speed)" },
+	{ "e_high", "upper bound (constant power)" }, { "e_mean", "mean" },
+	{ "v_limit", "corner limit" }, { "v_corner", "corner speed limit" },
+	{ "dte_true", "true DTE" }, { "dte_1km", "1 km average" },
+	{ "dte_running", "running average" }, { "dte_long", "long-term average" },
+	{ "dte_blend", "blended" }, { "dte_regr", "regression" },
+	{ "dte_adapt", "adaptive regression" },
+	{ "e_pf", "error in future average power" }, { "e_dte", "DTE error" },
+	{ "keyon_err_blend", "key-on error, blended" },
+	{ "keyon_err_regr", "key-on error, regression" },
+	{ "sprocket", "sprocket ratio" }, { "range", "range" }, { "v_star", "v*" },
+	{ "wh_per_km", "energy per distance" }, { "aux", "auxiliary load" },
+};
+
+const char *
+ps_words(const char *name)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof series_words / sizeof series_words[0]; i++)
+		if (strcmp(series_words[i].name, name) == 0)
+			return series_words[i].words;
+	return NULL;
+}
+
 char *
 ps_label(const struct ev_series *s)
 {
+	const char *w = ps_words(s->name);
+
+	if (w == NULL)
+		w = s->name;
 	if (s->unit == NULL || s->unit[0] == '\0')
-		return xstrdup(s->name);
-	return xasprintf("%s (%s)", s->name, s->unit);
+		return xstrdup(w);
+	return xasprintf("%s (%s)", w, s->unit);
 }
 
 void
@@ -255,7 +297,7 @@ ps_unit_eq(const char *a, const char *b)
 void
 ps_preamble(struct ev_strbuf *b)
 {
-	sb_printf(b, "set grid\nset key top right opaque\nset autoscale fix\nset offsets 0, 0, graph 0.05, graph 0.05\n");
+	sb_printf(b, "set grid\nset key below horizontal\nset autoscale fix\nset offsets 0, 0, graph 0.05, graph 0.05\n");
 }
 
 /* A multiplot grid big enough for n panels: rows and columns. */

@@ -28,7 +28,12 @@ int ps_has_ctrl(const char *s);
  * to what is wrong ("empty", "truncated (no IEND chunk): disk full?").
  */
 int ps_file_complete(const char *path, const char *ext, struct ev_err *err);
-/* "v (km/h)", or just "v" when the series has no unit. Caller frees. */
+/* A series name in words ("speed" for v, "regression" for dte_regr), or NULL. */
+const char *ps_words(const char *name);
+/*
+ * "speed (km/h)": the series in words (its name when it has none) and its unit, or
+ * just the words when it has no unit. Caller frees.
+ */
 char *ps_label(const struct ev_series *s);
 /*
  * Appends a datablock $name of ncols columns, one row per sample; the series must
@@ -94,5 +99,14 @@ const struct ps_recipe *ps_recipe_find(const char *name);
  */
 int ps_histogram(const struct ev_series *a, const struct ev_series *b, int nbins,
     double **centre, double **ca, double **cb);
+
+/*
+ * Saves the figure script body as the gnuplot script path (FILE.gp) with each
+ * datablock in a file beside it (FILE-NAME.dat), read by its relative name; a
+ * header comment says what it is (what) and how to run it. Files are written
+ * atomically. Appends to wrote what was written ("fig.gp (data: fig-energy.dat)").
+ */
+int ps_save(const char *body, const char *path, const char *what, struct ev_strbuf *wrote,
+    struct ev_err *err);
 
 #endif

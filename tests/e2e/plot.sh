@@ -12,8 +12,8 @@ printf 't (s),v (km/h),p (kW)\n0,0,1\n1,10,2.5\n2,25,4\n3,30,3\n4,32,1\n' > in.c
 # Text plots (no display): labels with units, title with the run, 80 columns.
 out=$(evb -e 'import in.csv; plot v' 2>&1); rc=$?
 same "$rc" 0 "dumb plot succeeds"
-contains "$out" "t (s)" "dumb plot shows the x label with unit"
-contains "$out" "v (km/h)" "dumb plot shows the y label with unit"
+contains "$out" "time (s)" "dumb plot shows the x label in words with unit"
+contains "$out" "speed (km/h)" "dumb plot shows the y label in words with unit"
 contains "$out" "v vs t: imported in (run in)" "dumb plot title names the run"
 same "$(echo "$out" | awk '{ if (length($0) > m) m = length($0) } END { print m }')" "80" "dumb plot is 80 columns wide off a terminal"
 out=$(evb -e 'import in.csv; plot v p vs t' 2>&1)
@@ -42,7 +42,7 @@ png_ok out/figs/p-vs-t-in.png 900 600; ok "from RUN adds the run to the name"
 # With DISPLAY set but no window terminal in this gnuplot, auto falls back to text.
 if ! gnuplot -e 'print GPVAL_TERMINALS' 2>&1 | grep -Eq '(^| )(qt|wxt|x11)( |$)'; then
 	out=$(DISPLAY=:99 evb -e 'import in.csv; plot v' 2>&1)
-	contains "$out" "v (km/h)" "DISPLAY without a window terminal: text plot"
+	contains "$out" "speed (km/h)" "DISPLAY without a window terminal: text plot"
 fi
 
 # Overlays: series of several runs, each against its own x.

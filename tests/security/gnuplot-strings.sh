@@ -41,7 +41,7 @@ EVB
 out=$(evb r.evb 2>&1); rc=$?
 same "$rc" 0 "plots of a hostile run name succeed"
 contains "$out" "(run r\`touch P4\`';system('touch P5');'\\)" "run name shown literally in the title"
-contains "$out" "r\`touch P4\`';system('touch P5');'\\:v" "run name shown literally in the key"
+contains "$out" "r\`touch P4\`';system('touch P5');'\\: speed" "run name shown literally in the key"
 same "$(planted)" 0 "no command from a run name ran"
 
 # File names: a CSV, a course and a vehicle file whose names carry commands

@@ -60,10 +60,14 @@ test_basics(void)
 	add(r, "v", "km/h", a, 3);
 	add(r, "x", "", t, 3);
 	l = ps_label(&r->se[0]);
-	is_str(l, "v (km/h)", "label carries the unit");
+	is_str(l, "speed (km/h)", "label: the series in words, with the unit");
 	free(l);
 	l = ps_label(&r->se[1]);
-	is_str(l, "x", "label without a unit is the bare name");
+	is_str(l, "distance", "label without a unit: the words alone");
+	free(l);
+	r->se[1].name[0] = 'q';
+	l = ps_label(&r->se[1]);
+	is_str(l, "q", "label of a series with no words: its name");
 	free(l);
 	c[0] = &r->se[0];
 	c[1] = &r->se[1];
@@ -112,12 +116,12 @@ test_series_plot(void)
 	add(r, "short", "", sh, 2);
 	ok(ps_series_plot(&b, r, ys2, 2, NULL, "ctx", &err) == 0, "plot v p: accepted");
 	has(b.s, "$evb << EOD\n0 0 1\n1 10 2\n2 20 3\nEOD\n", "plot v p: datablock t v p (default X is t)");
-	has(b.s, "set xlabel 't (s)'", "plot v p: x label with unit");
-	has(b.s, "set ylabel 'v (km/h)'", "plot v p: y label with unit");
+	has(b.s, "set xlabel 'time (s)'", "plot v p: x label in words with unit");
+	has(b.s, "set ylabel 'speed (km/h)'", "plot v p: y label in words with unit");
 	has(b.s, "set y2label 'p (kW)'", "plot v p: second unit on the right axis");
 	has(b.s, "using 1:3 with lines lw 2 axes x1y2 title 'p (kW)'", "plot v p: p drawn on y2");
 	has(b.s, "set title 'v, p vs t: log (run import)'", "plot v p: title names run");
-	has(b.s, "set label 901 'v (km/h)'", "plot v p: labels placed for text terminals too");
+	has(b.s, "set label 901 'speed (km/h)'", "plot v p: labels placed for text terminals too");
 	dump("series", &b);
 	sb_free(&b);
 	ok(ps_series_plot(&b, r, ys3, 3, NULL, "ctx", &err) == -1, "plot v p e: three units refused");
@@ -174,9 +178,9 @@ test_overlay(void)
 	    "overlay of two runs of different lengths");
 	has(b.s, "$evb0 << EOD\n0 0\n1 0.5\n2 1\nEOD\n$evb1 << EOD\n0 0\n2 1.5\nEOD\n",
 	    "overlay: one datablock per line, each with its run's x");
-	has(b.s, "title 'constspeed:e_b'", "overlay: lines titled RUN:SERIES");
+	has(b.s, "title 'constspeed: battery energy used'", "overlay: lines titled RUN: words");
 	has(b.s, "$evb2 using 1:2 with lines lw 2 axes x1y2", "overlay: the second unit on y2");
-	has(b.s, "set title 'e_b, v vs x: ttzero2011, tt-mountain (runs constspeed, constpower)'",
+	has(b.s, "set title 'battery energy used, speed vs distance: ttzero2011, tt-mountain (runs constspeed, constpower)'",
 	    "overlay: title names the runs once each");
 	dump("overlay", &b);
 	sb_free(&b);
@@ -251,8 +255,15 @@ test_recipes(void)
 	ok(rc->write(&b, r, "ttzero2011, tt-mountain", &err) == 0, "energy: written");
 	has(b.s, "$energy << EOD\n10 20 0.5 10\n", "energy: x, low, high, mean");
 	has(b.s, "using 1:2:3 with filledcurves", "energy: band between the bounds");
-	has(b.s, "set ylabel 'cumulative energy (kWh)'", "energy: axis in kWh");
-	has(b.s, "set xlabel 'x (km)'", "energy: distance axis");
+	has(b.s, "set ylabel 'battery energy used (kWh)'", "energy: axis in words, in kWh");
+	hasnt(b.s, "pack capacity", "energy: no capacity line without the pack's energy");
+	has(b.s, "set xlabel 'distance (km)'", "energy: distance axis");
+	has(b.s, "set key below", "energy: the key below the axes, off the data");
+	sb_free(&b);
+	run_set(r, "pack_energy_kWh", 11.8044, "kWh");
+	ok(rc->write(&b, r, "ttzero2011, tt-mountain", &err) == 0, "energy with the pack: written");
+	has(b.s, " 11.804399999999999 with lines lw 2 dashtype 3 lc \"#c00000\" title 'pack capacity (11.8 kWh)'",
+	    "energy: the pack's capacity drawn and named with its value");
 	has(b.s, "Energy bounds: ttzero2011, tt-mountain (run size)", "energy: title from the session");
 	dump("energy", &b);
 	sb_free(&b);
@@ -296,6 +307,11 @@ test_recipes(void)
 	ok(rc->write(&b, r, "", &err) == 0, "profile: written");
 	has(b.s, "$profile << EOD\n0 0 0\n1 5 1\nEOD\n", "profile: t, v, segment");
 	has(b.s, "using 1:2:($3 + 1) with lines lw 1.5 lc variable", "profile: coloured by segment");
+	has(b.s, ", NaN with lines lw 3 lt 1 title 'city', NaN with lines lw 3 lt 2 title 'city, less aggressive'\n",
+	    "profile: the key maps each colour to the segment types present");
+	hasnt(b.s, "title 'highway", "profile: absent segment types not in the key");
+	has(b.s, "plot $profile using 1:($3 == 0 ? $2 : NaN) with lines title 'city', $profile using 1:($3 == 1 ? $2 : NaN) with lines title 'city, less aggressive'",
+	    "profile on the text terminal: a line of its own per segment type");
 	dump("profile", &b);
 	sb_free(&b);
 	run_free(r);
@@ -317,6 +333,9 @@ test_recipes(void)
 	has(b.s, "$tpm1 << EOD\n5 5 0\n6 5 1\n\n5 6 1\n6 6 0\n\nEOD\n", "tpm: second matrix on its own states");
 	has(b.s, "set multiplot layout 1,2", "tpm: both matrices in a multiplot");
 	has(b.s, "plot $tpm1 using 1:2:3 with image", "tpm: heat map");
+	has(b.s, "set title 'matrix 1'", "tpm: two matrices: numbered");
+	has(b.s, "print 'from\\to    0  1", "tpm on the text terminal: a character heat map");
+	has(b.s, "print '      0 | @@ ..", "tpm text: 0.9 as @, 0.1 as .");
 	dump("tpm", &b);
 	sb_free(&b);
 	run_free(r);
@@ -330,8 +349,8 @@ test_recipes(void)
 	add(r, "dte_blend", "km", a3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "dte without band: written");
 	hasnt(b.s, "filledcurves", "dte without band: no band");
-	has(b.s, "using 1:3 with lines lw 2 title 'regr'", "dte: regression estimator");
-	has(b.s, "using 1:4 with lines lw 2 title 'blend'", "dte: blended estimator");
+	has(b.s, "using 1:3 with lines lw 2 title 'regression'", "dte: regression estimator, in words");
+	has(b.s, "using 1:4 with lines lw 2 title 'blended'", "dte: blended estimator, in words");
 	hasnt(b.s, "err_regr", "dte: non-estimator series left out");
 	sb_free(&b);
 	add(r, "dte_regr_lo80", "km", b3, 3);
@@ -342,7 +361,7 @@ test_recipes(void)
 	has(b.s, "$dte using 1:5:6 with filledcurves", "dte: 80 %% band from lo80 and hi80");
 	hasnt(b.s, "title 'regr_lo", "dte: band edges are not estimators");
 	has(b.s, "$dte << EOD\n10 20 0.5 10 20 0.5\n", "dte: x, true, regr, blend, lo80, hi80");
-	has(b.s, "set ylabel 'DTE (km)'", "dte: axis in km");
+	has(b.s, "set ylabel 'distance to empty (km)'", "dte: axis in km");
 	has(b.s, "set yrange [0:30]", "dte: y axis to 1.5 times the largest true DTE (20 km)");
 	dump("dte", &b);
 	sb_free(&b);
@@ -371,7 +390,7 @@ test_recipes(void)
 	add(r, "e_dte", "%", b3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "errcurve: written");
 	has(b.s, "$errcurve << EOD\n10 20\n", "errcurve: e_pf, e_dte");
-	has(b.s, "set xlabel 'e_pf (%)'", "errcurve: x is the power error");
+	has(b.s, "set xlabel 'error in future average power (%)'", "errcurve: x is the power error, in words");
 	dump("errcurve", &b);
 	sb_free(&b);
 	run_free(r);
