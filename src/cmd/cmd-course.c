@@ -220,7 +220,7 @@ static const struct cmd_entry course_sub[] = {
 	    "max_speed_mps; a bare max_speed is refused, it names no unit): the lap never\n"
 	    "goes faster than the cap at that distance." },
 	{ .name = "flat", .usage = "KM [UNIT]", .minargs = 1, .maxargs = 2,
-	  .complete = { "", "@unit" }, .run = course_flat_run,
+	  .complete = { "", "@unit:length" }, .run = course_flat_run,
 	  .summary = "a level road of that length (flat 10, flat 5 mi)" },
 	{ .name = "show", .minargs = 0, .maxargs = 0, .run = course_show_run,
 	  .summary = "length, points, climb, descent, elevations, grades and curvature",

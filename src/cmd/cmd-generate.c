@@ -194,6 +194,6 @@ const struct cmd_entry cmd_generate_entry = {
 	    "cycle). Uses the session's model, building the default one on first use.",
 	.minargs = 1, .maxargs = -1,	/* parse_length names a leftover word */
 	.opts = generate_opts, .flags = CMD_AS,
-	.complete = { "", "@unit", "" },
+	.complete = { "", "@unit:length", "" },
 	.run = cmd_generate_run,
 };

@@ -233,7 +233,7 @@ static const struct cmd_opt cycle_opts[] = { CMD_OPT_LIVE,
 /* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
 static const struct cmd_entry run_sub[] = {
 	{ .name = "fullthrottle", .usage = "[DURATION [UNIT]]", .minargs = 0, .maxargs = 2,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:time" },
 	  .run = run_fullthrottle_run,
 	  .summary = "full throttle from rest (forward-looking DC motor model)",
 	  .help = "Steps the throttle (parameter throttle, default 1) from rest on a\n"
@@ -244,13 +244,13 @@ static const struct cmd_entry run_sub[] = {
 	    "p_m p_drag mode and the curves curve_v curve_p_motor curve_p_wheel curve_p_drag." },
 	/* minargs 0: a missing SPEED gets the handler's "expected a speed (150 km/h)". */
 	{ .name = "constspeed", .usage = "SPEED [UNIT]", .minargs = 0, .maxargs = 2,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:speed" },
 	  .run = run_constspeed_run,
 	  .summary = "hold SPEED over the current course (backward-looking, Sec. 2.3)",
 	  .help = "Also gives the braking estimates of Sec. 2.5: avg_speed_braking_kmh\n"
 	    "(psi_speed) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit)." },
 	{ .name = "constpower", .usage = "POWER [UNIT]", .minargs = 0, .maxargs = 2,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:power" },
 	  .run = run_constpower_run,
 	  .summary = "constant motor output power over the course (eqs. 2.53-2.55)",
 	  .help = "From start_speed; below the speed where POWER needs more than the\n"

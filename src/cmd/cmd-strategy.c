@@ -277,7 +277,7 @@ static const struct cmd_entry strategy_sub[] = {
 	  .summary = "the single-cap strategy of each sprocket ratio, and the best one",
 	  .help = "Sprocket ratios FROM to TO by STEP (plot sweep)." },
 	{ .name = "curve", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 6,
-	  .flags = CMD_AS, .complete = { "", "@unit" }, .run = curve,
+	  .flags = CMD_AS, .complete = { "", "@unit:energy" }, .run = curve,
 	  .summary = "lap time against the energy budget, single and per-sector caps",
 	  .help = "Budgets FROM to TO by STEP in kWh (or with units: 5 kWh 10 kWh 1 kWh);\n"
 	    "results include s_per_kWh, the seconds one more kWh buys over the range\n"

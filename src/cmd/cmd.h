@@ -38,7 +38,8 @@
 
 /*
  * Completion of the argument at each position: "a|b|c" literal choices, or one of
- * @param @group @file @preset @series @run @result @topic @unit @course @cycle @sub,
+ * @param @group @file @preset @series @run @result @topic @unit (@unit:speed: of one
+ * quantity, by its units.h name) @course @cycle @sub,
  * several separated by spaces ("@param @group all"). The last entry repeats.
  * Templated rows also complete their option keys ("temp=") and flag words.
  */

@@ -175,12 +175,20 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 			add(c, "on", prefix);
 			add(c, "off", prefix);
 		}
-	} else if (strcmp(kind, "@unit") == 0) {
+	} else if (strncmp(kind, "@unit", 5) == 0) {
+		/* "@unit:speed" offers the units of one quantity; "@unit" those of the
+		 * parameter before it (set mass 400 <Tab>), else all. */
 		const struct ev_unit *u;
-		int id = prev ? param_find(prev) : -1;
+		int id = prev ? param_find(prev) : -1, q = -1;
 
+		if (kind[5] == ':')
+			for (k = 0; k < Q_QUANTITY_COUNT; k++)
+				if (strcmp(units_quantity_name((enum ev_quantity)k), kind + 6) == 0)
+					q = k;
+		if (q < 0 && id >= 0)
+			q = (int)param_table[id].q;
 		for (i = 0; (u = units_at(i)) != NULL; i++)
-			if (u->name[0] && (id < 0 || u->q == param_table[id].q))
+			if (u->name[0] && (q < 0 || (int)u->q == q))
 				add(c, u->name, prefix);
 	} else if (strcmp(kind, "@preset") == 0)
 		add_data(c, "vehicles", ".evb", prefix, 1);
@@ -375,6 +383,33 @@ generator(const char *text, int state)
 	return xstrdup(cands[cand_i++]);
 }
 
+/*
+ * A FILE position offers the file names beside the words (run cycle <Tab>: the
+ * shipped cycles and the CSV files here), readline marking folders with a slash.
+ */
+static void
+add_file_names(const char *text)
+{
+	size_t n = 0, k;
+	char *f;
+	int state;
+
+	while (cands != NULL && cands[n] != NULL)
+		n++;
+	for (state = 0; (f = rl_filename_completion_function(text, state)) != NULL; state++) {
+		for (k = 0; k < n && strcmp(cands[k], f) != 0; k++)
+			;
+		if (k < n) {
+			free(f);
+			continue;
+		}
+		cands = xrealloc(cands, (n + 2) * sizeof *cands);
+		cands[n++] = f;
+		cands[n] = NULL;
+	}
+	rl_filename_completion_desired = 1;
+}
+
 static char **
 attempt(const char *text, int start, int end)
 {
@@ -389,6 +424,8 @@ attempt(const char *text, int start, int end)
 		free(cands);
 	}
 	cands = repl_candidates(cur, rl_line_buffer, end, &use_files);
+	if (use_files)
+		add_file_names(text);
 	m = rl_completion_matches(text, generator);
 	/* "temp=" waits for its value: no space after it. */
 	if (m != NULL && m[1] == NULL && m[0][0] && m[0][strlen(m[0]) - 1] == '=')
