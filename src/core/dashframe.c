@@ -161,6 +161,23 @@ at(const struct ev_series *s, size_t r, double dflt)
 	return s ? s->v[r] : dflt;
 }
 
+/*
+ * A run without an energy series (full throttle): the battery energy so far from
+ * its power, trapezoids of p_b (kW) over t (s), in kWh; NaN without them.
+ */
+static double
+used_from_power(const struct dash_model *m, size_t r)
+{
+	double e = 0;
+	size_t i;
+
+	if (m->p_b == NULL || m->t == NULL)
+		return NAN;
+	for (i = 1; i <= r; i++)
+		e += 0.5 * (m->p_b->v[i] + m->p_b->v[i - 1]) * (m->t->v[i] - m->t->v[i - 1]);
+	return e / 3600;
+}
+
 void
 dash_frame_at(const struct dash_model *m, struct dash_frame *f)
 {
@@ -180,8 +197,11 @@ dash_frame_at(const struct dash_model *m, struct dash_frame *f)
 		f->e_rem_kwh = at(m->e_b, r, 0);
 		f->e_used_kwh = m->e_full_kwh - f->e_rem_kwh;
 	} else {
-		f->e_used_kwh = at(m->e_b, r, NAN);
-		f->e_rem_kwh = NAN;
+		const struct ev_scalar *pack = run_get(m->run, "pack_energy_kWh");
+
+		f->e_used_kwh = m->e_b ? m->e_b->v[r] : used_from_power(m, r);
+		f->e_rem_kwh = pack != NULL && isfinite(pack->v) && isfinite(f->e_used_kwh) ?
+		    pack->v - f->e_used_kwh : NAN;
 	}
 	f->i_m_a = at(m->i_m, r, NAN);
 	f->i_b_a = at(m->i_b, r, NAN);
@@ -226,8 +246,8 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 	 * The short-window estimators swing wildly early on; let them leave the top
 	 * rather than squash the curves that matter.
 	 */
-	if (m->dte && ymax > 1.6 * m->dte_true->v[0] && m->dte_true->v[0] > 0)
-		ymax = 1.6 * m->dte_true->v[0];
+	if (m->dte && ymax > 1.3 * m->dte_true->v[0] && m->dte_true->v[0] > 0)
+		ymax = 1.3 * m->dte_true->v[0];
 	ymax = ymax > 0 ? ymax * 1.05 : 1;
 	xmax = xmax > 0 ? xmax : 1;
 	*x_max_km = xmax;
@@ -248,8 +268,12 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 			if (!isfinite(y) || y < 0)
 				continue;
 			row = h - 1 - (int)floor(y / ymax * (h - 1) + 0.5);
-			if (row < 0)
-				continue;	/* off the top of the chart */
+			if (row < 0) {
+				/* Off the top: a marker on the top row, not a rescaled chart. */
+				if (i >= 0 && col >= 0 && col < w && cells[col] == '.')
+					cells[col] = '^';
+				continue;
+			}
 			if (col >= 0 && col < w)
 				cells[row * w + col] = (char)(i < 0 ? '*' : '1' + i);
 		}

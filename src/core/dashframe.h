@@ -74,7 +74,8 @@ void dash_frame_at(const struct dash_model *m, struct dash_frame *f);
 /*
  * The strip chart of DTE versus distance, true and shown estimators, up to the
  * current row, into a w x h grid of characters ('.' background, '*' true DTE,
- * '1'.. for the estimators) with the axis ranges returned. Cells row 0 is the top.
+ * '1'.. for the estimators, '^' on the top row where an estimator is above the
+ * scale) with the axis ranges returned. Cells row 0 is the top.
  */
 void dash_chart(const struct dash_model *m, int w, int h, char *cells,
     double *x_max_km, double *y_max_km);

@@ -196,6 +196,10 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 				style_on(C_TRUE, A_BOLD);
 				addch('*');
 				style_off(C_TRUE, A_BOLD);
+			} else if (ch == '^') {
+				style_on(C_BAD, A_BOLD);
+				addch('^');
+				style_off(C_BAD, A_BOLD);
 			} else if (ch != '.') {
 				style_on(C_EST, 0);
 				addch((chtype)ch);
@@ -204,12 +208,25 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 				addch(' ');
 		}
 	}
-	mvprintw(y + h, 0, "      0 km%*s%.3g km", cw - 8, "", xmax);
-	if (m->dte)
-		mvprintw(y - 1, 0, "DTE (km) versus distance: * true DTE, 1-%d estimators "
-		    "as numbered", m->nest);
-	else
-		mvprintw(y - 1, 0, "speed (km/h) versus distance (*)");
+	{
+		/* The x axis: 0, the distance's name and unit centred, the end right-aligned. */
+		char end[32];
+		int n = snprintf(end, sizeof end, "%.3g km", xmax);
+
+		mvprintw(y + h, 0, "%-*s", w - 1, "      0");
+		mvprintw(y + h, 6 + (cw - 13) / 2, "distance (km)");
+		mvprintw(y + h, w - 1 - n > 8 ? w - 1 - n : 8, "%s", end);
+	}
+	/* Cut to the width: a wrapped line would overwrite the chart's first row. */
+	if (m->dte) {
+		char head[128];
+
+		snprintf(head, sizeof head, "DTE (km) versus distance: * true DTE, 1-%d estimators, "
+		    "^ above the scale", m->nest);
+		mvprintw(y - 1, 0, "%.*s", w - 1 > 0 ? w - 1 : 0, head);
+	} else
+		mvprintw(y - 1, 0, "%.*s", w - 1 > 0 ? w - 1 : 0,
+		    "speed (km/h) versus distance (*)");
 }
 
 /*
@@ -222,38 +239,86 @@ follow_resize(void)
 	struct winsize ws;
 
 	if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 0 && ws.ws_col > 0 &&
-	    (ws.ws_row != LINES || ws.ws_col != COLS))
+	    (ws.ws_row != LINES || ws.ws_col != COLS)) {
 		resize_term(ws.ws_row, ws.ws_col);
+		/*
+		 * The terminal has reflowed (or cut) what was on it, so curses' idea of
+		 * the screen is wrong: repaint every cell rather than the differences.
+		 */
+		clearok(curscr, TRUE);
+	}
 }
 
-static const char *help_lines[] = {
-	"space   pause / resume",
-	"n  ->   one step",
-	"N       one kilometre",
-	"+ -     time scale (1x ... 1000x)",
-	"a       cycle the estimators shown",
-	"p       send the series to gnuplot",
-	"?       this help",
-	"q       back to the prompt (the run is kept)",
+/* What the a key now shows: "showing all 6 estimators", "showing 5 regression only". */
+static void
+shown_message(const struct dash_model *m, char *msg, size_t n)
+{
+	int i;
+
+	if (m->shown_set == 0) {
+		snprintf(msg, n, "showing all %d estimators (a: next)", m->nest);
+		return;
+	}
+	for (i = 0; i < m->nest && !((m->shown >> i) & 1); i++)
+		;
+	snprintf(msg, n, "showing estimator %d, %s, only (a: next)", i + 1,
+	    i < m->nest ? m->est[i].label : "?");
+}
+
+/* The keys; those marked 1 only in a DTE view (a run view has no estimators). */
+static const struct {
+	const char *line;
+	int dte_only;
+} help_lines[] = {
+	{ "space   pause / resume", 0 },
+	{ "n  ->   one step", 0 },
+	{ "N       one kilometre", 0 },
+	{ "+ -     time scale (1x ... 1000x)", 0 },
+	{ "a       cycle the estimators shown", 1 },
+	{ "p       plot the run (plot.terminal, plot.dir)", 0 },
+	{ "?       this help", 0 },
+	{ "q       back to the prompt (the run is kept)", 0 },
 };
 
 static void
-draw_help(void)
+draw_help(int dte)
 {
-	int i, n = (int)(sizeof help_lines / sizeof help_lines[0]);
-	int y = (LINES - n - 4) / 2, x = (COLS - 44) / 2;
+	int i, k, n = 0, nl = (int)(sizeof help_lines / sizeof help_lines[0]);
+	int y, x = (COLS - 50) / 2;
 
+	for (i = 0; i < nl; i++)
+		n += dte || !help_lines[i].dte_only;
+	y = (LINES - n - 4) / 2;
 	for (i = -1; i <= n + 1; i++)
-		mvprintw(y + 1 + i, x, "%-44s", "");
+		mvprintw(y + 1 + i, x, "%-50s", "");
 	style_on(C_TITLE, A_REVERSE);
-	mvprintw(y, x, "%-44s", " keys");
+	mvprintw(y, x, "%-50s", " keys");
 	style_off(C_TITLE, A_REVERSE);
-	for (i = 0; i < n; i++)
-		mvprintw(y + 2 + i, x + 2, "%s", help_lines[i]);
+	for (i = k = 0; i < nl; i++)
+		if (dte || !help_lines[i].dte_only)
+			mvprintw(y + 2 + k++, x + 2, "%s", help_lines[i].line);
+}
+
+/* A text plot over the view (the p key on the dumb terminal) until a key. */
+static void
+draw_text_plot(const char *text)
+{
+	int y = 1;
+	const char *p = text, *eol;
+
+	while (*p && y < LINES - 1) {
+		eol = strchr(p, '\n');
+		if (eol == NULL)
+			eol = p + strlen(p);
+		mvprintw(y++, 0, "%-*.*s", COLS, (int)(eol - p < COLS ? eol - p : COLS), p);
+		p = *eol ? eol + 1 : eol;
+	}
+	while (y < LINES - 1)
+		mvprintw(y++, 0, "%-*s", COLS, "");
 }
 
 static void
-draw(struct session *s, const struct dash_model *m, const char *msg)
+draw(struct session *s, const struct dash_model *m, const char *msg, const char *plot_text)
 {
 	struct dash_frame f;
 	int chart_y = 11, left;
@@ -281,10 +346,13 @@ draw(struct session *s, const struct dash_model *m, const char *msg)
 	else
 		draw_operating_point(&f, 2, left + 1);
 	draw_chart(m, chart_y, LINES - chart_y - 2, COLS);
-	mvprintw(LINES - 1, 0, "%s", msg && *msg ? msg :
-	    "space pause  n step  N +1 km  +/- speed  a estimators  p plot  ? help  q quit");
+	if (plot_text != NULL)
+		draw_text_plot(plot_text);
+	mvprintw(LINES - 1, 0, "%-*.*s", COLS - 1, COLS - 1, msg && *msg ? msg : m->dte ?
+	    "space pause  n step  N +1 km  +/- speed  a estimators  p plot  ? help  q quit" :
+	    "space pause  n step  N +1 km  +/- speed  p plot  ? help  q quit");
 	if (m->help)
-		draw_help();
+		draw_help(m->dte);
 	refresh();
 }
 
@@ -310,7 +378,8 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 	struct ev_err err;
 	SCREEN *scr;
 	const char *term = getenv("TERM");
-	char msg[160] = "";
+	char msg[200] = "";
+	struct ev_strbuf plot_text = { 0 };
 	double last;
 
 	if (dash_check_terminal(s) != 0)
@@ -363,16 +432,24 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 		int ch;
 
 		follow_resize();
-		draw(s, &m, msg);
+		draw(s, &m, msg, plot_text.n ? plot_text.s : NULL);
 		ch = getch();
 		t = now_s();
 		dash_model_advance(&m, t - last);
 		last = t;
 		if (ev_cancelled())
 			break;
+		if (ch == KEY_RESIZE)
+			clearok(curscr, TRUE);
 		if (ch == ERR || ch == KEY_RESIZE)
 			continue;
 		msg[0] = '\0';
+		if (plot_text.n) {
+			/* Any key closes the text plot; q still leaves. */
+			plot_text.n = 0;
+			if (ch != 'q' && ch != 'Q')
+				continue;
+		}
 		if (ch == 'q' || ch == 'Q')
 			break;
 		switch (ch) {
@@ -394,24 +471,35 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 			dash_model_rescale(&m, -1);
 			break;
 		case 'a':
+			if (!m.dte) {
+				snprintf(msg, sizeof msg, "a run view has no estimators (a is for "
+				    "dte live)");
+				break;
+			}
 			dash_model_cycle_shown(&m);
+			shown_message(&m, msg, sizeof msg);
 			break;
 		case '?':
 		case 'h':
 			m.help = !m.help;
 			break;
-		case 'p':
-			if (plot_dash(s, run) != 0)
-				snprintf(msg, sizeof msg, "plot: %.140s", s->errbuf);
+		case 'p': {
+			char where[140];
+
+			plot_text.n = 0;
+			if (plot_dash(s, run, COLS, LINES - 2, &plot_text, where, sizeof where) != 0)
+				snprintf(msg, sizeof msg, "plot: %.150s", s->errbuf);
 			else
-				snprintf(msg, sizeof msg, "sent the series to gnuplot");
+				snprintf(msg, sizeof msg, "plot %.40s: %s", run->name, where);
 			break;
+		}
 		default:
 			snprintf(msg, sizeof msg, "unknown key (press ? for help)");
 		}
 	}
 	endwin();
 	delscreen(scr);
+	sb_free(&plot_text);
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
 	sigaction(SIGWINCH, &old_winch, NULL);

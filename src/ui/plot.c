@@ -296,38 +296,75 @@ plot_render_text(struct session *s, const char *body, int cols, int rows,
 }
 
 /*
- * The dashboard's `p` key: the dte figure of the run on display, in a window when
- * there is one, else written to plot.dir/dash-RUN.png (or .svg/.pdf following
- * plot.terminal). Nothing may reach the screen while curses owns it, so the
- * "wrote" message is held back.
+ * The figure of the run a live view shows: its kind's recipe (dte, fullthrottle),
+ * else speed and the battery energy used against distance.
+ */
+static int
+dash_body(struct session *s, const struct ev_run *run, struct ev_strbuf *b,
+    struct ev_err *err)
+{
+	const char *ys[2] = { "v", "e_b" };
+	size_t i;
+
+	for (i = 0; i < ps_nrecipes; i++)
+		if (strcmp(ps_recipes[i].kind, run->kind) == 0)
+			return ps_recipes[i].write(b, run, sess_title(s), err);
+	if (run_series_find(run, "v") == NULL || run_series_find(run, "x") == NULL)
+		return ev_err_set(err, "run \"%s\" has no speed and distance to plot", run->name);
+	return ps_series_plot(b, run, ys, run_series_find(run, "e_b") ? 2 : 1, "x",
+	    sess_title(s), err);
+}
+
+/*
+ * The live view's `p` key: the figure of the run on display through plot.terminal,
+ * plot.dir and plot.size as plot would, but nothing may reach the screen while
+ * curses owns it: a text plot comes back in text (for the view to show), a file's
+ * name and a window in where.
  */
 int
-plot_dash(struct session *s, const struct ev_run *run)
+plot_dash(struct session *s, const struct ev_run *run, int cols, int rows,
+    struct ev_strbuf *text, char *where, size_t wn)
 {
-	const struct ps_recipe *rc = ps_recipe_find("dte");
 	struct ev_strbuf b = { 0 };
 	struct ev_err err;
 	struct plot_state *ps = gp_state(s);
 	int ret, quiet = s->quiet, term = (int)par(&s->par, P_PLOT_TERMINAL);
 
-	if (rc->write(&b, run, sess_title(s), &err) != 0)
+	where[0] = '\0';
+	if (dash_body(s, run, &b, &err) != 0) {
+		sb_free(&b);
 		return sess_error(s, "%s", err.msg);
+	}
 	s->quiet = 1;
-	if (ps->pid == 0 && gp_spawn(s, ps) != 0)
-		ret = -1;
-	else if (has_display() && window_term(ps) != NULL &&
-	    (term == PC_PLOT_TERMINAL_AUTO || term == PC_PLOT_TERMINAL_WINDOW))
-		ret = render(s, b.s, PLOT_WINDOW, NULL, 0, 0, NULL);
-	else {
+	if (term == PC_PLOT_TERMINAL_PNG || term == PC_PLOT_TERMINAL_SVG ||
+	    term == PC_PLOT_TERMINAL_PDF) {
 		const char *dir = s->par.s[P_PLOT_DIR];
-		const char *ext = term == PC_PLOT_TERMINAL_SVG ? "svg" :
-		    term == PC_PLOT_TERMINAL_PDF ? "pdf" : "png";
-		char *path = xasprintf("%s/dash-%s.%s", dir && *dir ? dir : ".", run->name, ext);
+		char ext[16], *path;
 
-		ret = make_dirs(dir && *dir ? dir : ".") != 0 ?
-		    sess_error(s, "plot.dir %s: %s", dir, strerror(errno)) :
-		    render(s, b.s, PLOT_FILE, path, 0, 0, NULL);
+		params_choice(P_PLOT_TERMINAL, term, ext, sizeof ext);
+		if (dir == NULL || *dir == '\0')
+			dir = ".";
+		path = xasprintf("%s/dash-%s.%s", dir, run->name, ext);
+		ret = make_dirs(dir) != 0 ? sess_error(s, "plot.dir %s: %s", dir,
+		    strerror(errno)) : render(s, b.s, PLOT_FILE, path, 0, 0, NULL);
+		if (ret == 0)
+			snprintf(where, wn, "wrote %s", path);
 		free(path);
+	} else if (term == PC_PLOT_TERMINAL_WINDOW && !has_display())
+		ret = sess_error(s, "plot.terminal is window, but there is no display; set "
+		    "plot.terminal dumb or png");
+	else if ((term == PC_PLOT_TERMINAL_WINDOW || (term == PC_PLOT_TERMINAL_AUTO &&
+	    has_display())) && (ps->pid != 0 || gp_spawn(s, ps) == 0) &&
+	    window_term(ps) != NULL) {
+		ret = render(s, b.s, PLOT_WINDOW, NULL, 0, 0, NULL);
+		if (ret == 0)
+			snprintf(where, wn, "opened a gnuplot %s window", window_term(ps));
+	} else {
+		ret = render(s, b.s, PLOT_DUMB, NULL, cols < 40 ? 40 : cols, rows < 12 ? 12 : rows,
+		    text);
+		if (ret == 0)
+			snprintf(where, wn, "text (plot.terminal %s); any key closes it",
+			    term == PC_PLOT_TERMINAL_AUTO ? "auto, no display" : "dumb");
 	}
 	s->quiet = quiet;
 	sb_free(&b);

@@ -45,10 +45,13 @@ int plot_render(struct session *s, const char *body, const char *file, const cha
 int plot_render_text(struct session *s, const char *body, int cols, int rows,
     struct ev_strbuf *out);
 /*
- * The dashboard's `p` key: the dte figure of run in a window when there is one,
- * else a file in plot.dir; prints nothing (curses owns the screen).
+ * The live view's `p` key: the figure of run (its recipe, else speed and energy vs
+ * distance) following plot.terminal, plot.dir and plot.size. Prints nothing (curses
+ * owns the screen): a text plot (cols x rows) is appended to text, and where says
+ * where the figure went ("wrote plots/dash-dte.png").
  */
-int plot_dash(struct session *s, const struct ev_run *run);
+int plot_dash(struct session *s, const struct ev_run *run, int cols, int rows,
+    struct ev_strbuf *text, char *where, size_t wn);
 /* Ends the session's gnuplot (closes its input and reaps it). */
 void plot_close(struct session *s);
 
