@@ -126,8 +126,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 	int id, any = 0;
 
 	if (argc == 1) {
-		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help logs, help live, help params):
-");
+		sess_out(s, "commands (help NAME for details; help syntax, help units, help files, help logs, help live, help params):\n");
 		for (i = 0; i < cmd_table_len; i++)
 			sess_out(s, "  %-10s %s\n", cmd_table[i]->name, cmd_table[i]->summary);
 		return 0;
