@@ -27,25 +27,21 @@ pick_run(struct session *s, const char *name)
  * lines, several side by side (results-fmt.c).
  */
 static int
-cmd_results_exec(struct session *s, int argc, char **argv)
+cmd_results_run(struct session *s, const struct args *a)
 {
 	struct ev_run *runs[ARGS_MAX];
 	struct ev_strbuf b = { 0 };
+	const struct cmd_optval *fo = args_opt(a, "format");
 	enum rfmt f = RFMT_TEXT;
-	struct args a;
 	size_t n = 0;
 	int i;
 
-	if (args_parse(s, argc, argv, "format", &a) != 0)
-		return -1;
-	if (a.as != NULL)
-		return sess_error(s, "results keeps no run (\"as\" is for commands that make one)");
-	if (args_get(&a, "format") != NULL && rfmt_parse(args_get(&a, "format"), &f) != 0)
-		return sess_error(s, "format=%s: expected text, csv or json", args_get(&a, "format"));
-	for (i = 0; i < a.npos; i++) {
-		if (strcmp(a.pos[i], "from") == 0)
+	if (fo != NULL && rfmt_parse(fo->text, &f) != 0)
+		return sess_error(s, "format=%s: expected text, csv or json", fo->text);
+	for (i = 0; i < a->npos; i++) {
+		if (strcmp(a->pos[i], "from") == 0)
 			continue;
-		if ((runs[n] = pick_run(s, a.pos[i])) == NULL)
+		if ((runs[n] = pick_run(s, a->pos[i])) == NULL)
 			return -1;
 		n++;
 	}
@@ -58,9 +54,15 @@ cmd_results_exec(struct session *s, int argc, char **argv)
 	return 0;
 }
 
+static const struct cmd_opt results_opts[] = {
+	{ .key = "format", .meta = "text|csv|json", .type = OPT_WORD,
+	    .what = "how the results are printed", .complete = "text|csv|json" },
+	CMD_OPT_END
+};
+
 const struct cmd_entry cmd_results_entry = {
 	.name = "results",
-	.usage = "[RUN...] [format=text|csv|json]",
+	.usage = "[RUN...]",
 	.summary = "print the scalar results of the last run, or of runs side by side",
 	.help = "Without RUN, the results of the last run, one \"name value unit\" a line\n"
 	    "(`results from RUN` and `results RUN` name another). With two or more runs they\n"
@@ -76,9 +78,9 @@ const struct cmd_entry cmd_results_entry = {
 	    "format=json one object {\"run\", \"kind\", \"results\": {NAME: {\"value\", \"unit\"}}}\n"
 	    "per run (an array for several). Numbers in CSV and JSON have 17 significant\n"
 	    "digits, so they read back exactly; export results FILE.json writes the same.",
-	.minargs = 0, .maxargs = ARGS_MAX - 1,
+	.minargs = 0, .maxargs = ARGS_MAX - 1, .opts = results_opts,
 	.complete = { "@run", "@run", "@run", "@run" },
-	.exec = cmd_results_exec,
+	.run = cmd_results_run,
 };
 
 static int
