@@ -6,6 +6,7 @@
 #include "args.h"
 #include "cmd.h"
 #include "markov-session.h"
+#include "progress.h"
 
 /* LENGTH: a distance ("50 km", "50km") or a duration ("30 min", "1:00:00"). */
 static int
@@ -67,6 +68,7 @@ cmd_generate_run(struct session *s, const struct args *a)
 	struct ev_run *r;
 	struct ev_series *st, *sv, *sa, *smo, *sse, *sx;
 	double dist, dur, x = 0, vmax = 0, idle = 0, city = 0, normal = 0;
+	uint64_t counted = 0, reached;
 	size_t i;
 
 	if (parse_length(s, a, &dist, &dur) != 0)
@@ -86,12 +88,16 @@ cmd_generate_run(struct session *s, const struct args *a)
 	ms->n = 0;
 	memset(ms->trans, 0, sizeof ms->trans);
 	g = markov_gen_new(m, &go, rng);
+	/* Progress in whole km of a distance, or in seconds of a duration. */
+	ev_progress_begin(dist > 0 ? "km" : "s", (uint64_t)ceil(dist > 0 ? dist / 1000 : dur));
 	for (;;) {
 		if (sess_interrupted(s)) {
+			ev_progress_end();
 			markov_gen_free(g);
 			return sess_error(s, "interrupted");
 		}
 		if (markov_gen_next_sample(g, &smp, &s->err) != 0) {
+			ev_progress_end();
 			markov_gen_free(g);
 			return sess_fail(s);
 		}
@@ -115,7 +121,13 @@ cmd_generate_run(struct session *s, const struct args *a)
 			ms->trans[smp.segment][smp.from - 1][smp.mode - 1]++;
 		if (dist > 0 ? x >= dist : (double)ms->n > dur)
 			break;
+		reached = dist > 0 ? (uint64_t)(x / 1000) : ms->n & ~(uint64_t)1023;
+		if (reached > counted) {
+			ev_progress_add(reached - counted);
+			counted = reached;
+		}
 	}
+	ev_progress_end();
 	markov_gen_get_stats(g, &ms->gst);
 	markov_gen_free(g);
 	r = run_new("profile", "generated speed profile");
@@ -180,9 +192,10 @@ const struct cmd_entry cmd_generate_entry = {
 	.help = "LENGTH is a distance (50 km) or a duration (30 min, 1:00:00). The profile\n"
 	    "starts at rest with an accelerating snippet from rest; each next mode is drawn\n"
 	    "from the current TPM row and a snippet of it entering within markov.tol of the\n"
-	    "current speed is appended (fallbacks: a snippet scaled to the speed, then a\n"
-	    "redraw; see src/core/markov-gen.c). Every markov.segment the matrix is drawn again: city\n"
-	    "with probability city=, normal (not less aggressive) with probability\n"
+	    "current speed is appended. When no snippet of that mode enters near the\n"
+	    "speed, the nearest one is scaled to it; when none can be, the mode is drawn\n"
+	    "again. Every markov.segment the matrix is drawn again: city with probability\n"
+	    "city=, normal (not less aggressive) with probability\n"
 	    "aggressive=; a share not given is itself drawn at random. seed=N uses a private\n"
 	    "generator seeded N (the same N gives the same profile), otherwise the session\n"
 	    "generator. Stores a run \"profile\" (series t, v, a, mode, segment, x) and\n"
@@ -190,6 +203,6 @@ const struct cmd_entry cmd_generate_entry = {
 	    "cycle). Uses the session's model, building the default one on first use.",
 	.minargs = 1, .maxargs = -1,	/* parse_length names a leftover word */
 	.opts = generate_opts, .flags = CMD_AS,
-	.complete = { "", "@unit", "" },
+	.complete = { "", "@unit:length", "" },
 	.run = cmd_generate_run,
 };

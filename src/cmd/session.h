@@ -19,6 +19,7 @@
 struct course;
 struct markov_state;
 struct dte_state;
+struct log_state;
 struct ev_frontend;
 
 #define SESS_MAX_DEPTH 25
@@ -66,6 +67,7 @@ struct session {
 	struct course *course;
 	struct markov_state *markov;
 	struct dte_state *dte;
+	struct log_state *logs;
 
 	/*
 	 * The front end running the session (plots, live views: frontend.h), set by
@@ -74,6 +76,11 @@ struct session {
 	 */
 	const struct ev_frontend *fe;
 	void *fe_state;
+
+	/* The progress line of the command being run (frontend.c). */
+	char progress_label[48];	/* "dte study" */
+	int progress_on;		/* the core's progress sink is this session's */
+	int progress_hold;		/* a full-screen view runs: show nothing */
 };
 
 void sess_init(struct session *s);

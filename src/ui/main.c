@@ -19,6 +19,7 @@
 #include "plot.h"
 #include "repl.h"
 #include "script.h"
+#include "statusline.h"
 
 /* What the command layer may ask of this front end: gnuplot plots and the ncurses view. */
 static const struct ev_frontend terminal_frontend = {
@@ -26,6 +27,7 @@ static const struct ev_frontend terminal_frontend = {
 	.plot_text = plot_render_text,
 	.live_ready = dash_check_terminal,
 	.live = dash_run,
+	.progress = statusline_progress,
 };
 
 /*
