@@ -300,7 +300,8 @@ static const struct cmd_entry markov_sub[] = {
 	  .flags = CMD_AS, .complete = { "@file" }, .run = markov_build_run,
 	  .summary = "build the model from speed traces (Sec. 6.2)",
 	  .help = "Reads speed traces (CSV time_s,speed_mps; speed_kmh and speed_mph\n"
-	    "headers, or markov.speed_unit, give other units), validates them (increasing\n"
+	    "headers, or markov.speed_unit, give other units; a FILE may also be a log\n"
+	    "loaded by log load, or a logger's file a log format reads), validates them (increasing\n"
 	    "time, no negative speed, steps within markov.max_accel; single-sample spikes\n"
 	    "are repaired, gaps up to markov.max_gap interpolated, longer ones split, all\n"
 	    "reported), resamples to 1 Hz, cuts snippets by the fractional speed change of\n"

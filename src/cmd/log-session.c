@@ -1,8 +1,10 @@
 /* Logged trips held by the session, and the log formats they are read with. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "fileio.h"
 #include "log-session.h"
 
 static struct log_state *
@@ -138,4 +140,37 @@ log_session_get(struct session *s, const char *word, struct ev_err *err)
 		sb_free(&b);
 	}
 	return NULL;
+}
+
+int
+log_session_trace(struct session *s, const char *word, const struct ev_log **log,
+    struct ev_err *err)
+{
+	struct log_state *ls = state_get(s);
+	const struct ev_logfmts *fs;
+	struct ev_err ignore;
+	const char *fmt;
+	size_t len;
+	char *text;
+	FILE *f;
+	int i;
+
+	if ((i = find(ls, word)) >= 0 && access(word, F_OK) != 0) {
+		*log = ls->log[i];
+		return 1;
+	}
+	if ((fs = log_session_formats(s, &ignore)) == NULL)
+		return 0;
+	if (ev_check_regular(word, &ignore) != 0 || (f = fopen(word, "rb")) == NULL)
+		return 0;
+	/* The header is all detection needs: the first 64 KiB hold it. */
+	text = xmalloc(65536);
+	len = fread(text, 1, 65536, f);
+	fclose(f);
+	fmt = ev_log_detect(fs, text, len);
+	free(text);
+	if (fmt == NULL)
+		return 0;
+	*log = log_session_load(s, word, fmt, NULL, err);
+	return *log != NULL ? 1 : -1;
 }

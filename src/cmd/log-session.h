@@ -27,6 +27,13 @@ const struct ev_log *log_session_get(struct session *s, const char *word,
 const struct ev_log *log_session_load(struct session *s, const char *path,
     const char *format, const char *name, struct ev_err *err);
 void log_state_free(struct session *s);
+/*
+ * For readers of speed traces (markov build): 1 and *log when word names a loaded
+ * log or a file whose header a log format matches (loaded then), 0 when it is
+ * neither (read it as a plain trace), -1 with err on a log that cannot be read.
+ */
+int log_session_trace(struct session *s, const char *word, const struct ev_log **log,
+    struct ev_err *err);
 /* run log [NAME]: the row's handler and options (the row is in cmd-run.c). */
 struct args;
 int run_log_run(struct session *s, const struct args *a);

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "log-session.h"
 #include "markov-session.h"
 #include "trace.h"
 
@@ -99,7 +100,9 @@ markov_session_build(struct session *s, char *const *files, int nfiles, struct e
 	}
 	for (i = 0; i < npaths; i++) {
 		struct trace_report rep = { 0 };
+		const struct ev_log *lg = NULL;
 		size_t before = ts.n;
+		int lr;
 
 		/* In the data folder, tables that are not traces (summary.csv) are skipped. */
 		if (nfiles == 0 && !trace_has_trace_header(paths[i]))
@@ -108,8 +111,17 @@ markov_session_build(struct session *s, char *const *files, int nfiles, struct e
 			ev_err_set(err, "interrupted");
 			goto out;
 		}
-		if (trace_load(paths[i], &to, &ts, &rep, err) != 0)
+		/* A logged trip (log load, or a file a log format reads) gives its speed. */
+		lr = nfiles > 0 ? log_session_trace(s, paths[i], &lg, err) : 0;
+		if (lr < 0)
 			goto out;
+		if (lr == 1 ? trace_add_samples(lg->name, lg->t_s, lg->speed_mps, lg->lineno,
+		    lg->n, &to, &ts, &rep, err) != 0 : trace_load(paths[i], &to, &ts, &rep,
+		    err) != 0)
+			goto out;
+		if (lr == 1)
+			sess_info(s, "markov: %s: the speed of log %s (format %s)\n", paths[i],
+			    lg->name, lg->format);
 		used++;
 		for (const char *p = rep.notes; *p; ) {
 			size_t n = strcspn(p, "\n");

@@ -572,6 +572,23 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 	return rc;
 }
 
+const char *
+ev_log_detect(const struct ev_logfmts *fs, const char *text, size_t len)
+{
+	const struct ev_logfmt *f = NULL;
+	struct lf_lines L;
+	struct ev_err err;
+	const char *name = NULL;
+
+	split_lines(text, len, &L);
+	if (L.n > 0 && pick_format(fs, NULL, L.line[0], "", &f, &err) == 0)
+		name = f->name;
+	free(L.buf);
+	free(L.line);
+	free(L.lineno);
+	return name;
+}
+
 int
 ev_log_load(const char *path, const struct ev_logfmts *fs, const char *fmt,
     struct ev_log *log, struct ev_err *err)

@@ -82,6 +82,8 @@ int ev_log_read(const char *text, size_t len, const char *name,
 int ev_log_load(const char *path, const struct ev_logfmts *fs, const char *fmt,
     struct ev_log *log, struct ev_err *err);
 void ev_log_free(struct ev_log *log);
+/* The format whose header the text's first line matches, or NULL (no refusal). */
+const char *ev_log_detect(const struct ev_logfmts *fs, const char *text, size_t len);
 const char *ev_log_chan_name(int c);	/* "elevation", "voltage", ... */
 
 /* What `log show` reports. */

@@ -79,6 +79,15 @@ near "$(r 14)" "$(awk -v e="$(r 13)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1
     "dte replay: key-on p_f error from the key-on DTE error"
 same "$(r 15)" 20 "dte replay: 20 km"
 
+# markov build takes logs: a loaded log by name, or a file a log format reads. The
+# LeafSpy trip's 5.2 s steps are gaps under markov.max_gap 10 s: one piece of its
+# 5024 s at 1 Hz (5025 samples).
+out=$(evb -e 'log load logs/leafspy_2025-06-29_2109.csv as leaf; set markov.max_gap 10; markov build leaf; markov show' 2>&1)
+contains "$out" "markov model from 1 file: 1 pieces, 5025 s" "markov build from a loaded log"
+out=$("$EVBENCH" -n -e "set markov.max_gap 10; markov build $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
+contains "$out" "the speed of log leafspy_2025-06-29_2109 (format leafspy)" \
+    "markov build reads a LeafSpy file through its log format (mph)"
+
 shared=""
 for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
 	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
