@@ -232,16 +232,17 @@ check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_str
  * within 3 s (the TUM summer trips' heater channel reads 5.5 kW for 1-2 s every
  * minute or two while battery power does not move): an artefact, not a load.
  */
-static int
-check_pulses(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
+size_t
+ev_log_aux_pulses(const struct ev_log *log, unsigned char *flag, double *clean)
 {
 	const double *y = log->aux_W;
 	size_t i, j, n = 0;
-	double peak = 0;
 
+	memset(flag, 0, log->n);
+	if (clean != NULL)
+		memcpy(clean, y, log->n * sizeof *clean);
 	if (!(log->has & LOG_HAS(LOG_AUX)))
 		return 0;
-	memset(flag, 0, log->n);
 	for (i = 1; i < log->n; i++) {
 		double base = y[i - 1];
 
@@ -255,15 +256,27 @@ check_pulses(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *ou
 
 			for (k = i; k < j; k++) {
 				flag[k] = 1;
-				if (y[k] > peak)
-					peak = y[k];
+				if (clean != NULL)
+					clean[k] = base;
 			}
 			n++;
 			i = j;
 		}
 	}
+	return n;
+}
+
+static int
+check_pulses(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
+{
+	size_t i, n = ev_log_aux_pulses(log, flag, NULL);
+	double peak = 0;
+
 	if (n == 0)
 		return 0;
+	for (i = 0; i < log->n; i++)
+		if (flag[i] && log->aux_W[i] > peak)
+			peak = log->aux_W[i];
 	sb_printf(out, "aux: %zu pulse%s up to %.3g kW lasting 3 s or less (", n,
 	    n == 1 ? "" : "s", peak / 1e3);
 	line_runs(log, flag, out);

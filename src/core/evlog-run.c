@@ -71,12 +71,12 @@ ev_log_grade(const struct ev_log *log, double window, double *grade, const char 
 
 static double
 aux_at(const struct ev_params *p, const struct ev_log *log, const struct ev_log_run_opts *o,
-    size_t i)
+    const double *aux_log, size_t i)
 {
 	double base = par(p, P_AUX_POWER);
 
 	if (o->aux == LOG_AUX_LOG) {
-		double a = 0.5 * (log->aux_W[i] + log->aux_W[i + 1]);
+		double a = 0.5 * (aux_log[i] + aux_log[i + 1]);
 
 		return base + (isfinite(a) ? a : 0);
 	}
@@ -193,7 +193,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	struct ev_energy e;
 	struct log_series ls;
 	struct ev_run *r;
-	double *grade, soc0, e_term = 0, e_log = 0, e_known = 0, sq = 0, t_known = 0, pb0 = 0;
+	double *grade, *aux_log, soc0, e_term = 0, e_log = 0, e_known = 0, sq = 0, t_known = 0, pb0 = 0;
 	const char *why = NULL;
 	size_t i;
 	char *t;
@@ -209,6 +209,16 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 		free(grade);
 		return -1;
 	}
+	aux_log = xmalloc(log->n * sizeof *aux_log);
+	{
+		unsigned char *flag = xmalloc(log->n);
+		size_t np = ev_log_aux_pulses(log, flag, aux_log);
+
+		if (np > 0 && o->aux == LOG_AUX_LOG)
+			sb_printf(notes, "aux: %zu short pulses of the logged aux power (a sensor "
+			    "artefact, see log show) replaced by the level before each\n", np);
+		free(flag);
+	}
 	soc0 = isfinite(log->soc[0]) ? fmin(1, fmax(0, log->soc[0])) : par(p, P_SOC_INIT);
 	note_choices(p, log, o, why, soc0, notes);
 	t = xasprintf("%s, log %s", title ? title : "evbench", log->name);
@@ -217,7 +227,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	series_start(r, &ls, log->n);
 	ev_energy_start(&e, soc0);
 	for (i = 0; i + 1 < log->n && !ev_cancelled(); i++) {
-		double dt = log->t_s[i + 1] - log->t_s[i], aux = aux_at(p, log, o, i), pl, dx;
+		double dt = log->t_s[i + 1] - log->t_s[i], aux = aux_at(p, log, o, aux_log, i), pl, dx;
 		struct ev_bstep st;
 
 		dx = ev_backward_interval(&veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
@@ -239,6 +249,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	}
 	ev_vehicle_free(&veh);
 	free(grade);
+	free(aux_log);
 	if (ev_cancelled()) {
 		run_free(r);
 		return ev_err_set(err, "interrupted");

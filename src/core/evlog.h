@@ -108,6 +108,14 @@ void ev_log_summarise(const struct ev_log *log, struct ev_log_summary *s);
 int ev_log_check(const struct ev_log *log, struct ev_strbuf *out);
 
 /*
+ * The auxiliary channel's short pulses (a rise of 2 kW or more back within 3 s:
+ * the TUM summer heater artefact): flag[i] = 1 on pulse samples (n bytes), and
+ * clean (n values, may be NULL) the channel with each pulse replaced by the level
+ * before it. Returns the number of pulses.
+ */
+size_t ev_log_aux_pulses(const struct ev_log *log, unsigned char *flag, double *clean);
+
+/*
  * Cumulative trapezoid of y over t into out (n values, out[0] = 0); pairs with a
  * NaN contribute nothing.
  */

@@ -155,6 +155,35 @@ test_format_files(void)
 	ev_logfmts_free(&f2);
 }
 
+/* A heater pulse: 5.5 kW for 2 s over a 1 kW load, and a real 3 kW step that stays. */
+static void
+test_pulses(void)
+{
+	const char *text = "timestamp,v.p.speed,v.b.soc,v.b.power\n"
+	    "0,10,80,5\n1,10,80,5\n2,10,80,5\n3,10,80,5\n4,10,80,5\n5,10,80,5\n"
+	    "6,10,80,5\n7,10,80,5\n";
+	double aux[8] = { 1000, 1000, 6500, 6500, 1000, 1000, 4000, 4000 }, clean[8];
+	unsigned char flag[8];
+	struct ev_log log;
+	struct ev_strbuf b = { 0 };
+	struct ev_err e;
+	int i;
+
+	ok(read_log(text, "ovms", &log, &e) == 0, "OVMS rows (%s)", e.msg);
+	for (i = 0; i < 8; i++)
+		log.aux_W[i] = aux[i];
+	log.has |= LOG_HAS(LOG_AUX);
+	ok(ev_log_aux_pulses(&log, flag, clean) == 1, "one pulse (the lasting step is a load)");
+	ok(flag[2] && flag[3] && !flag[1] && !flag[4] && !flag[6], "the pulse's samples flagged");
+	near(clean[2] + clean[3], 2000, 1e-12, "pulse replaced by the level before it");
+	near(clean[7], 4000, 1e-12, "a lasting step kept");
+	ev_log_check(&log, &b);
+	ok(b.s && strstr(b.s, "aux: 1 pulse up to 6.5 kW lasting 3 s or less (lines 4-5)"),
+	    "log check names the pulse's lines (%s)", b.s ? b.s : "");
+	sb_free(&b);
+	ev_log_free(&log);
+}
+
 int
 main(void)
 {
@@ -173,6 +202,7 @@ main(void)
 	test_teslamate_ovms();
 	test_refusals();
 	test_format_files();
+	test_pulses();
 	ev_logfmts_free(&fs);
 	return tap_done();
 }
