@@ -71,7 +71,7 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 	}
 }
 
-/* The replay of one log into a stored run (kind "dte", so plot dte and the live view work). */
+/* One log's replay into a stored run (kind "dte": plot dte and the live view work). */
 static int
 replay(struct session *s, const char *word, const char *as)
 {

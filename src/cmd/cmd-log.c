@@ -230,7 +230,8 @@ parse_choice(struct session *s, const struct cmd_opt *o, const char *text,
 }
 
 static int
-parse_aux(struct session *s, const struct cmd_opt *o, const char *text, struct cmd_optval *v)
+parse_aux(struct session *s, const struct cmd_opt *o, const char *text,
+    struct cmd_optval *v)
 {
 	static const char *const c[] = { "model", "log", "const", NULL };
 
@@ -249,7 +250,8 @@ parse_grade(struct session *s, const struct cmd_opt *o, const char *text,
 const struct cmd_opt run_log_opts[] = {
 	{ .key = "aux", .meta = "SOURCE", .type = OPT_CUSTOM, .parse = parse_aux,
 	  .what = "auxiliary load: model (aux_power + aux.per_degc at the logged ambient, the "
-	  "default), log (aux_power + the logged heater/A/C, its short pulses removed) or const (aux_power)",
+	  "default), log (aux_power + the logged heater/A/C, its short pulses removed) or "
+	  "const (aux_power)",
 	  .complete = "model|log|const" },
 	{ .key = "grade", .meta = "SOURCE", .type = OPT_CUSTOM, .parse = parse_grade,
 	  .what = "elevation (the logged elevation smoothed over 100 m, when valid; the "

@@ -88,7 +88,7 @@ chan_data(const struct ev_log *log, int c)
 	return arr[c];
 }
 
-/* "lines 12-14, 20, 31-40 and 3 more" (or "line 7"): up to three runs of flagged samples. */
+/* "lines 12-14, 20, 31-40 and 3 more" (or "line 7"): up to three runs of flags. */
 static void
 line_runs(const struct ev_log *log, const unsigned char *flag, struct ev_strbuf *out)
 {

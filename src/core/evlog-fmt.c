@@ -323,7 +323,8 @@ load_dir(struct ev_logfmts *fs, const char *dir, struct ev_err *err)
 }
 
 int
-ev_logfmts_load_dirs(struct ev_logfmts *fs, char *const *dirs, int ndirs, struct ev_err *err)
+ev_logfmts_load_dirs(struct ev_logfmts *fs, char *const *dirs, int ndirs,
+    struct ev_err *err)
 {
 	int i;
 

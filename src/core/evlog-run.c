@@ -193,7 +193,8 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	struct ev_energy e;
 	struct log_series ls;
 	struct ev_run *r;
-	double *grade, *aux_log, soc0, e_term = 0, e_log = 0, e_known = 0, sq = 0, t_known = 0, pb0 = 0;
+	double *grade, *aux_log, soc0, e_term = 0, e_log = 0, e_known = 0, sq = 0;
+	double t_known = 0;
 	const char *why = NULL;
 	size_t i;
 	char *t;
@@ -234,8 +235,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 		    grade[i], e.soc, aux, &st);
 		ev_energy_add(&e, &veh, &st, dt, dx);
 		if (i == 0) {
-			pb0 = st.p_batt;
-			series_row(&ls, log, 0, 0, pb0, 0, 0, aux, soc0);
+			series_row(&ls, log, 0, 0, st.p_batt, 0, 0, aux, soc0);
 		}
 		e_term += st.p_batt * dt;
 		pl = 0.5 * (log->batt_W[i] + log->batt_W[i + 1]);
