@@ -37,9 +37,10 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 	run_set(run, "yhat_keyon", rec->yhat0, "");
 	run_set(run, "points", n, "");
 	sess_out(s, "dte replay of log %s (%s): %.2f km, %.3f kWh logged (%.1f Wh/km), mean "
-	    "ambient %.1f degC; the pack taken to hold exactly the trip's energy, so an error "
-	    "is the estimate of the rest of the trip's energy per km, in km\n", log->name,
-	    log->format, rec->x_f / 1e3, e_trip / 3.6e6, e_trip / 3.6 / rec->x_f, rec->temp);
+	    "ambient %.1f degC\n", log->name, log->format, rec->x_f / 1e3, e_trip / 3.6e6,
+	    e_trip / 3.6 / rec->x_f, rec->temp);
+	sess_out(s, "the pack taken to hold the trip's energy: errors (km) are those of the "
+	    "rest of the trip's energy per km\n");
 	sess_out(s, "%-9s %9s %10s %9s %17s %17s %17s\n", "estimator", "key-on", "p_f err",
 	    "MAE", "start", "middle", "end");
 	for (j = 0; j < DTE_NEST; j++) {
