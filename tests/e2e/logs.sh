@@ -68,16 +68,16 @@ same "$(wc -l < rl.csv | tr -d ' ')" 965 "run log: one row per sample (964) and 
 awk 'BEGIN { print "secs,kph,watts"; for (i = 0; i <= 2000; i++) print i ",36,5000" }' > const.csv
 out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'vehicle use sedan-ev; dte replay const.csv' \
     -e 'result log_wh_per_km; result over_running_middle_km; result under_running_end_km; result over_1km_end_km; result keyon_err_long_km; result keyon_pf_err_long_pct; result distance_km')
-r() { echo "$out" | sed -n "$1p"; }
+r() { echo "$out" | tail -7 | sed -n "$1p"; }	# the 7 results after the table
 contains "$out" "dte replay of log const (mine): 20.00 km, 2.778 kWh logged (138.9 Wh/km)" \
     "dte replay: the trip's distance and logged energy"
-near "$(r 9)" 138.8888889 1e-6 "dte replay: 5 kW at 10 m/s is 138.9 Wh/km"
-near "$(r 10)" 0 1e-9 "dte replay: running average exact in the middle third"
-near "$(r 11)" 0 1e-9 "dte replay: running average exact in the end third"
-near "$(r 12)" 0 1e-9 "dte replay: 1 km average exact in the end third"
-near "$(r 14)" "$(awk -v e="$(r 13)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1) * 100 }')" 1e-6 \
+near "$(r 1)" 138.8888889 1e-6 "dte replay: 5 kW at 10 m/s is 138.9 Wh/km"
+near "$(r 2)" 0 1e-9 "dte replay: running average exact in the middle third"
+near "$(r 3)" 0 1e-9 "dte replay: running average exact in the end third"
+near "$(r 4)" 0 1e-9 "dte replay: 1 km average exact in the end third"
+near "$(r 6)" "$(awk -v e="$(r 5)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1) * 100 }')" 1e-6 \
     "dte replay: key-on p_f error from the key-on DTE error"
-same "$(r 15)" 20 "dte replay: 20 km"
+same "$(r 7)" 20 "dte replay: 20 km"
 
 # markov build takes logs: a loaded log by name, or a file a log format reads. The
 # LeafSpy trip's 5.2 s steps are gaps under markov.max_gap 10 s: one piece of its
