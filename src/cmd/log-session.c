@@ -79,6 +79,12 @@ log_session_load(struct session *s, const char *path, const char *format, const 
 
 	if (fs == NULL)
 		return NULL;
+	if (name != NULL && name[strcspn(name, "\001\002\003\004\005\006\007\010\011\012"
+	    "\013\014\015\016\017\020\021\022\023\024\025\026\027\030\031\032\033\034\035"
+	    "\036\037\177")] != '\0') {
+		ev_err_set(err, "as: a log name has no control characters");
+		return NULL;
+	}
 	if (name != NULL && strlen(name) >= LOG_NAME_MAX) {
 		ev_err_set(err, "as %s: a log name has at most %d characters", name,
 		    LOG_NAME_MAX - 1);

@@ -505,6 +505,10 @@ stem(const char *path, char *out, size_t n)
 		l = n - 1;
 	memcpy(out, b, l);
 	out[l] = '\0';
+	/* A name is shown on terminals: no control bytes in it. */
+	for (; *out; out++)
+		if ((unsigned char)*out < 0x20 || *out == 0x7f)
+			*out = '_';
 }
 
 static void
@@ -537,6 +541,8 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 	size_t i;
 
 	memset(log, 0, sizeof *log);
+	if (memchr(text, '\0', len) != NULL)
+		return ev_err_set(err, "%s: binary data (NUL byte), not a CSV file", name);
 	split_lines(text, len, &L);
 	if (L.n == 0)
 		rc = ev_err_set(err, "%s: empty file (expected a header and data rows)", name);
