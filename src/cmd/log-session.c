@@ -1,8 +1,10 @@
 /* Logged trips held by the session, and the log formats they are read with. */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "fileio.h"
 #include "log-session.h"
 
 static struct log_state *
@@ -77,6 +79,12 @@ log_session_load(struct session *s, const char *path, const char *format, const 
 
 	if (fs == NULL)
 		return NULL;
+	if (name != NULL && name[strcspn(name, "\001\002\003\004\005\006\007\010\011\012"
+	    "\013\014\015\016\017\020\021\022\023\024\025\026\027\030\031\032\033\034\035"
+	    "\036\037\177")] != '\0') {
+		ev_err_set(err, "as: a log name has no control characters");
+		return NULL;
+	}
 	if (name != NULL && strlen(name) >= LOG_NAME_MAX) {
 		ev_err_set(err, "as %s: a log name has at most %d characters", name,
 		    LOG_NAME_MAX - 1);
@@ -138,4 +146,37 @@ log_session_get(struct session *s, const char *word, struct ev_err *err)
 		sb_free(&b);
 	}
 	return NULL;
+}
+
+int
+log_session_trace(struct session *s, const char *word, const struct ev_log **log,
+    struct ev_err *err)
+{
+	struct log_state *ls = state_get(s);
+	const struct ev_logfmts *fs;
+	struct ev_err ignore;
+	const char *fmt;
+	size_t len;
+	char *text;
+	FILE *f;
+	int i;
+
+	if ((i = find(ls, word)) >= 0 && access(word, F_OK) != 0) {
+		*log = ls->log[i];
+		return 1;
+	}
+	if ((fs = log_session_formats(s, &ignore)) == NULL)
+		return 0;
+	if (ev_check_regular(word, &ignore) != 0 || (f = fopen(word, "rb")) == NULL)
+		return 0;
+	/* The header is all detection needs: the first 64 KiB hold it. */
+	text = xmalloc(65536);
+	len = fread(text, 1, 65536, f);
+	fclose(f);
+	fmt = ev_log_detect(fs, text, len);
+	free(text);
+	if (fmt == NULL)
+		return 0;
+	*log = log_session_load(s, word, fmt, NULL, err);
+	return *log != NULL ? 1 : -1;
 }

@@ -82,6 +82,8 @@ int ev_log_read(const char *text, size_t len, const char *name,
 int ev_log_load(const char *path, const struct ev_logfmts *fs, const char *fmt,
     struct ev_log *log, struct ev_err *err);
 void ev_log_free(struct ev_log *log);
+/* The format whose header the text's first line matches, or NULL (no refusal). */
+const char *ev_log_detect(const struct ev_logfmts *fs, const char *text, size_t len);
 const char *ev_log_chan_name(int c);	/* "elevation", "voltage", ... */
 
 /* What `log show` reports. */
@@ -104,6 +106,14 @@ void ev_log_summarise(const struct ev_log *log, struct ev_log_summary *s);
  * 582 m over the whole trip (rows 2-4125)"), appended to out. Returns the count.
  */
 int ev_log_check(const struct ev_log *log, struct ev_strbuf *out);
+
+/*
+ * The auxiliary channel's short pulses (a rise of 2 kW or more back within 3 s:
+ * the TUM summer heater artefact): flag[i] = 1 on pulse samples (n bytes), and
+ * clean (n values, may be NULL) the channel with each pulse replaced by the level
+ * before it. Returns the number of pulses.
+ */
+size_t ev_log_aux_pulses(const struct ev_log *log, unsigned char *flag, double *clean);
 
 /*
  * Cumulative trapezoid of y over t into out (n values, out[0] = 0); pairs with a
