@@ -1,0 +1,138 @@
+#!/bin/sh
+# Calibration from logs: fit and aux fit refuse bad input with why (always run),
+# and, when the project's shared data is beside the source tree (../shared, or
+# $EVBENCH_SHARED), the i3-tum preset is reproduced from its public starting
+# values on the TUM trips, with held-out run log errors.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+
+# --- bad input, on shipped data ---
+out=$(evb -e "fit cdx to $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
+contains "$out" "cdx is not a parameter: fittable parameters are cda crr eta_m" \
+    "unknown parameter refused with the fittable list"
+out=$(evb -e "fit sprocket to $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
+contains "$out" "sprocket cannot be fitted: fittable parameters are cda" \
+    "a parameter outside the fittable list refused"
+out=$(evb -e 'fit cda crr to' 2>&1)
+contains "$out" "fit: no logs to fit to" "fit with no logs refused"
+out=$(evb -e "fit cda crr $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
+contains "$out" "no \"to\" between the parameters and the logs" "fit without 'to' refused"
+out=$(evb -e 'fit cda to nosuch.csv' 2>&1)
+contains "$out" "nosuch.csv" "a missing log file refused by name"
+out=$(evb -e "fit cda crr to $srcdir/data/logs/leafspy_2025-06-29_2109.csv apply=maybe" 2>&1)
+contains "$out" "apply=maybe: expected yes or no" "apply=maybe refused"
+# A log of time and speed only (a user format over the UDDS trace).
+mkdir -p xdg/evbench/logformats
+printf 'time=time_s\nspeed=speed_mps\nspeed.unit=m/s\n' > xdg/evbench/logformats/plain.evb
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e "fit cda to $srcdir/data/cycles/udds.csv" 2>&1)
+contains "$out" "udds has no battery power (neither a power column nor voltage and current): nothing to compare the model with" \
+    "a log without battery channels refused with why"
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e "aux fit $srcdir/data/cycles/udds.csv" 2>&1)
+contains "$out" "udds has no auxiliary (heater + A/C) power channel" \
+    "aux fit on a log without aux power refused"
+# LeafSpy: 21-27 degC only, too narrow for two slopes.
+out=$(evb -e "aux fit $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
+contains "$out" "a heating and a cooling slope need at least 10 degC of spread" \
+    "aux fit over 6 degC of ambient refused"
+# A fit on the shipped LeafSpy trip runs and, with apply=no, changes nothing.
+out=$(evb -e "vehicle use sedan-ev; fit cda aux_power to $srcdir/data/logs/leafspy_2025-06-29_2109.csv apply=no; show cda; result trips; result leafspy_2025-06-29_2109.energy_err_pct" 2>&1)
+contains "$out" "cda 0.67 m^2" "apply=no leaves cda as it was"
+same "$(echo "$out" | tail -2 | head -1)" 1 "result trips = 1"
+near "$(echo "$out" | tail -1)" 0 20 "the LeafSpy trip's energy error after the fit is a result"
+
+shared=""
+for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
+	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs/bmw_i3_tum; break; fi
+done
+if [ -z "$shared" ]; then
+	skip "fit on the TUM trips" "no shared data beside the source (set EVBENCH_SHARED)"
+	done_testing
+	exit
+fi
+
+# --- the i3-tum preset, reproduced from its public starting values ---
+all=""
+for t in A01 A04 A17 A32 B13 B29 B32 B37; do all="$all $shared/Trip$t.csv"; done
+fitset="$shared/TripA01.csv $shared/TripA32.csv $shared/TripB32.csv $shared/TripB37.csv"
+public='vehicle use i3-tum; set cda 0.69; set crr 0.008; set eta_m 0.92; set regen_eff 0.65; set aux_power 300 W; set aux.per_degc 100; set aux.t_comfort 18'
+nres=9
+out=$(evb -e "$public; aux fit $all as af; result v.per_degc; result v.per_degc_se; result v.t_comfort_C; result two.heat_per_degc; result two.heat_per_degc_se; result two.cool_per_degc; result two.cool_per_degc_se; result best_two_slope; show aux.per_degc" 2>&1)
+r() { echo "$out" | tail -n "$nres" | sed -n "$1p"; }
+near "$(r 1)" 114.9 0.1 "aux fit: v slope 114.9 W/degC (the preset's)"
+ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { exit !(s > 0 && x > 3 * s) }')" \
+    "aux fit: v slope positive by more than 3 SE ($(r 1) +- $(r 2))"
+near "$(r 3)" 21.1 0.05 "aux fit: comfort 21.1 degC"
+ok "$(awk -v h="$(r 4)" -v hs="$(r 5)" -v c="$(r 6)" -v cs="$(r 7)" \
+    'BEGIN { exit !(h > 2 * hs && c > 2 * cs && h > c) }')" \
+    "two slopes: heating $(r 4) and cooling $(r 6) W/degC, both above 2 SE, heating steeper"
+same "$(r 8)" 0 "aux fit keeps the v: two slopes do not lower AICc by 2"
+contains "$(r 9)" "aux.per_degc 114.92" "aux fit sets aux.per_degc"
+
+nres=10
+out=$(evb -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset; result cda; result cda_se; result crr; result crr_se; result eta_m; result regen_eff; result aux_power; result aux_power_se; result identifiable; show cda" 2>&1)
+near "$(r 1)" 0.470 0.0025 "fit: cda 0.470 m^2 (the preset's)"
+near "$(r 3)" 0.0119 0.00006 "fit: crr 0.0119 (the preset's)"
+near "$(r 5)" 0.818 0.001 "fit: eta_m 0.818"
+near "$(r 6)" 0.913 0.001 "fit: regen_eff 0.913"
+near "$(r 7)" 947 5 "fit: aux_power 947 W"
+ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { exit !(x > 0.4 && x < 0.8 && s > 0 && s < 0.1) }')" \
+    "cda $(r 1) +- $(r 2) m^2: a car's drag area, with a stated SE"
+ok "$(awk -v x="$(r 3)" -v s="$(r 4)" 'BEGIN { exit !(x > 0.006 && x < 0.015 && s > 0 && s < x / 2) }')" \
+    "crr $(r 3) +- $(r 4): a tyre's, with a stated SE"
+ok "$(awk -v x="$(r 7)" -v s="$(r 8)" 'BEGIN { exit !(x > 0 && s > 0) }')" \
+    "aux_power $(r 7) +- $(r 8) W"
+same "$(r 9)" 1 "four summer and winter trips determine all five (identifiable 1)"
+contains "$(r 10)" "cda 0.4696" "the vehicle is left set to the fit"
+
+# The fit's own table, and the same numbers as the preset.
+out=$("$EVBENCH" -n -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset" 2>&1)
+contains "$out" "fit to 4 trips, 491 windows of 10 s" "fit says what it compared"
+contains "$out" "TripB37              142" "fit prints each trip's windows"
+contains "$out" "the vehicle's parameters are now set to the fit" "fit says it set the vehicle"
+plist="cda crr eta_m regen_eff aux_power aux.per_degc aux.t_comfort"
+shows=""; for p in $plist; do shows="$shows; show $p"; done
+want=$(evb -e "vehicle use i3-tum$shows")
+got=$(evb -e "$public; aux fit $all; fit cda crr eta_m regen_eff aux_power to $fitset$shows" | tail -7)
+i=0
+for p in $plist; do
+	i=$((i + 1))
+	a=$(echo "$got" | sed -n "${i}p" | awk '{ print $2 }')
+	b=$(echo "$want" | sed -n "${i}p" | awk '{ print $2 }')
+	near "$a" "$b" "$(awk -v b="$b" 'BEGIN { print 0.006 * (b < 0 ? -b : b) }')" \
+	    "i3-tum's $p ($b) is what the cited fit gives ($a)"
+done
+
+# Held out: run log on every trip after the fit reports its error.
+trips="A01 A04 A17 A32 B13 B29 B32 B37"
+runs=""; for t in $trips; do runs="$runs; run log $shared/Trip$t.csv aux=log; result energy_err_pct"; done
+errs=$(evb -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset$runs" 2>&1 | tail -8)
+i=0
+for t in $trips; do
+	i=$((i + 1))
+	err=$(echo "$errs" | sed -n "${i}p")
+	case $t in
+	A01|A32|B32|B37) lim=10; what=fitted ;;
+	B13) lim=40; what="held out (2.8 km)" ;;
+	*) lim=8; what="held out" ;;
+	esac
+	near "$err" 0 $lim "run log Trip$t after the fit ($what): energy error $err % within $lim %"
+	echo "# Trip$t energy_err_pct $err"
+done
+# The preset predicts a held-out trip with its own aux model (no logged heater).
+err=$(evb -e "vehicle use i3-tum; run log $shared/TripB29.csv; result energy_err_pct" 2>&1 | tail -1)
+near "$err" 0 10 "i3-tum on held-out B29 with its aux model: $err %"
+echo "# i3-tum B29 aux=model energy_err_pct $err"
+
+# City-only: one short trip cannot pin both drag and rolling resistance.
+out=$(evb -e "$public; fit cda crr to $shared/TripB13.csv apply=no; result identifiable" 2>&1)
+contains "$out" "warning: crr stopped at its bound 0" "B13 alone: crr driven to its bound, said"
+same "$(echo "$out" | tail -1)" 0 "B13 alone: identifiable 0"
+out=$(evb -e "$public; fit cda crr to $shared/TripA01.csv apply=no" 2>&1)
+contains "$out" "cda is poorly determined by these trips" "A01 (city, 53 km/h top) alone: cda flagged"
+
+# The preset loads from an installed copy: a data folder holding only it.
+mkdir -p inst/vehicles
+cp "$srcdir/data/vehicles/i3-tum.evb" inst/vehicles/
+same "$(EVBENCH_DATADIR="$PWD/inst" evb -e 'vehicle use i3-tum; show cda')" "cda 0.47 m^2" \
+    "i3-tum loads from a data folder without ../shared"
+done_testing
