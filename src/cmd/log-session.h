@@ -27,10 +27,20 @@ const struct ev_log *log_session_get(struct session *s, const char *word,
 const struct ev_log *log_session_load(struct session *s, const char *path,
     const char *format, const char *name, struct ev_err *err);
 void log_state_free(struct session *s);
+/*
+ * For readers of speed traces (markov build): 1 and *log when word names a loaded
+ * log or a file whose header a log format matches (loaded then), 0 when it is
+ * neither (read it as a plain trace), -1 with err on a log that cannot be read.
+ */
+int log_session_trace(struct session *s, const char *word, const struct ev_log **log,
+    struct ev_err *err);
 /* run log [NAME]: the row's handler and options (the row is in cmd-run.c). */
 struct args;
 int run_log_run(struct session *s, const struct args *a);
 extern const struct cmd_opt run_log_opts[];
+/* dte replay [LOG], and dte live log=FILE (cmd-dte-replay.c). */
+int dte_replay_run(struct session *s, const struct args *a);
+int dte_live_log(struct session *s, const char *file, const char *as, double speed);
 /* help logs: the formats and how to write one. */
 int log_help_formats(struct session *s);
 

@@ -82,6 +82,8 @@ int ev_log_read(const char *text, size_t len, const char *name,
 int ev_log_load(const char *path, const struct ev_logfmts *fs, const char *fmt,
     struct ev_log *log, struct ev_err *err);
 void ev_log_free(struct ev_log *log);
+/* The format whose header the text's first line matches, or NULL (no refusal). */
+const char *ev_log_detect(const struct ev_logfmts *fs, const char *text, size_t len);
 const char *ev_log_chan_name(int c);	/* "elevation", "voltage", ... */
 
 /* What `log show` reports. */
@@ -144,5 +146,15 @@ struct ev_run;
 int ev_run_log(const struct ev_params *p, const struct ev_log *log,
     const struct ev_log_run_opts *o, const char *title, struct ev_run **out,
     struct ev_strbuf *notes, struct ev_err *err);
+
+/*
+ * dte replay: the log as a DTE discharge (dte.h) whose pack holds exactly the
+ * trip's logged energy, so that an estimator's DTE error at a point is its error in
+ * the rest of the trip's energy per km, in km. idle below idle_v (m/s); ambient
+ * temp_default (degC) where the log has none. Needs a battery power channel.
+ */
+struct dte_trace;
+int dte_trace_from_log(const struct ev_log *log, double idle_v, double temp_default,
+    struct dte_trace *tr, struct ev_err *err);
 
 #endif
