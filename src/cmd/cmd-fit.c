@@ -209,6 +209,13 @@ fit_run_cmd(struct session *s, const struct args *a)
 	run_set(run, "identifiable", r.verdict == FIT_OK, "");
 	if (r.verdict != FIT_OK)
 		sess_out(s, "warning: %s\n", r.warning);
+	if (r.verdict & FIT_NOEFFECT)
+		for (i = 0; i < np; i++)
+			if (ids[i] == P_AUX_PER_DEGC || ids[i] == P_AUX_T_COMFORT) {
+				sess_out(s, "note: a log with heater/A-C power uses it instead of "
+				    "the aux model; fit that model with aux fit\n");
+				break;
+			}
 	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
 	    "correlated, so treat them as lower bounds)\n");
 	if (apply) {

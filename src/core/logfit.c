@@ -220,7 +220,10 @@ ev_logaux_add(struct ev_logaux *a, const struct ev_log *log, int group, double w
 
 		if (i < log->n && log->t_s[i] - log->t_s[i0] < window_s)
 			continue;
-		if (i - i0 >= 2 && aux_window(log, i0, i, tmp, &p, &t) == 0) {
+		/* The last, partial window counts if it is half a window. */
+		if (i - i0 >= 2 &&
+		    (i < log->n || log->t_s[i - 1] - log->t_s[i0] >= 0.5 * window_s) &&
+		    aux_window(log, i0, i, tmp, &p, &t) == 0) {
 			if (a->n == a->cap) {
 				a->cap = a->cap ? 2 * a->cap : 256;
 				a->t = xrealloc(a->t, a->cap * sizeof *a->t);

@@ -91,7 +91,10 @@ ev_logmodel_init(struct ev_logmodel *m, const struct ev_log *log, double window_
 		}
 		if (log->t_s[i] - log->t_s[i0] < window_s - 1e-9 && i + 1 < log->n)
 			continue;
-		if (m->nw < cap && close_window(log, i0, i, tmp, &m->w[m->nw]) == 0) {
+		/* The trip's last, partial window counts if it is half a window. */
+		if (log->t_s[i] - log->t_s[i0] < 0.5 * window_s - 1e-9)
+			m->dropped++;
+		else if (m->nw < cap && close_window(log, i0, i, tmp, &m->w[m->nw]) == 0) {
 			m->duration_s += m->w[m->nw].dt;
 			m->nw++;
 		} else {

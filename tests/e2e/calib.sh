@@ -58,15 +58,15 @@ public='vehicle use i3-tum; set cda 0.69; set crr 0.008; set eta_m 0.92; set reg
 nres=9
 out=$(evb -e "$public; aux fit $all as af; result v.per_degc; result v.per_degc_se; result v.t_comfort_C; result two.heat_per_degc; result two.heat_per_degc_se; result two.cool_per_degc; result two.cool_per_degc_se; result best_two_slope; show aux.per_degc" 2>&1)
 r() { echo "$out" | tail -n "$nres" | sed -n "$1p"; }
-near "$(r 1)" 114.9 0.1 "aux fit: v slope 114.9 W/degC (the preset's)"
+near "$(r 1)" 115.8 0.1 "aux fit: v slope 115.8 W/degC (the preset's)"
 ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { exit !(s > 0 && x > 3 * s) }')" \
     "aux fit: v slope positive by more than 3 SE ($(r 1) +- $(r 2))"
-near "$(r 3)" 21.1 0.05 "aux fit: comfort 21.1 degC"
+near "$(r 3)" 21.2 0.05 "aux fit: comfort 21.2 degC"
 ok "$(awk -v h="$(r 4)" -v hs="$(r 5)" -v c="$(r 6)" -v cs="$(r 7)" \
     'BEGIN { exit !(h > 2 * hs && c > 2 * cs && h > c) }')" \
     "two slopes: heating $(r 4) and cooling $(r 6) W/degC, both above 2 SE, heating steeper"
 same "$(r 8)" 0 "aux fit keeps the v: two slopes do not lower AICc by 2"
-contains "$(r 9)" "aux.per_degc 114.92" "aux fit sets aux.per_degc"
+contains "$(r 9)" "aux.per_degc 115.8" "aux fit sets aux.per_degc"
 
 nres=10
 out=$(evb -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset; result cda; result cda_se; result crr; result crr_se; result eta_m; result regen_eff; result aux_power; result aux_power_se; result identifiable; show cda" 2>&1)
@@ -74,7 +74,7 @@ near "$(r 1)" 0.470 0.0025 "fit: cda 0.470 m^2 (the preset's)"
 near "$(r 3)" 0.0119 0.00006 "fit: crr 0.0119 (the preset's)"
 near "$(r 5)" 0.818 0.001 "fit: eta_m 0.818"
 near "$(r 6)" 0.913 0.001 "fit: regen_eff 0.913"
-near "$(r 7)" 947 5 "fit: aux_power 947 W"
+near "$(r 7)" 952 5 "fit: aux_power 952 W"
 ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { exit !(x > 0.4 && x < 0.8 && s > 0 && s < 0.1) }')" \
     "cda $(r 1) +- $(r 2) m^2: a car's drag area, with a stated SE"
 ok "$(awk -v x="$(r 3)" -v s="$(r 4)" 'BEGIN { exit !(x > 0.006 && x < 0.015 && s > 0 && s < x / 2) }')" \
@@ -82,11 +82,11 @@ ok "$(awk -v x="$(r 3)" -v s="$(r 4)" 'BEGIN { exit !(x > 0.006 && x < 0.015 && 
 ok "$(awk -v x="$(r 7)" -v s="$(r 8)" 'BEGIN { exit !(x > 0 && s > 0) }')" \
     "aux_power $(r 7) +- $(r 8) W"
 same "$(r 9)" 1 "four summer and winter trips determine all five (identifiable 1)"
-contains "$(r 10)" "cda 0.4696" "the vehicle is left set to the fit"
+contains "$(r 10)" "cda 0.4699" "the vehicle is left set to the fit"
 
 # The fit's own table, and the same numbers as the preset.
 out=$("$EVBENCH" -n -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset" 2>&1)
-contains "$out" "fit to 4 trips, 491 windows of 10 s" "fit says what it compared"
+contains "$out" "fit to 4 trips, 490 windows of 10 s" "fit says what it compared"
 contains "$out" "TripB37              142" "fit prints each trip's windows"
 contains "$out" "the vehicle's parameters are now set to the fit" "fit says it set the vehicle"
 plist="cda crr eta_m regen_eff aux_power aux.per_degc aux.t_comfort"
@@ -129,6 +129,13 @@ contains "$out" "warning: crr stopped at its bound 0" "B13 alone: crr driven to 
 same "$(echo "$out" | tail -1)" 0 "B13 alone: identifiable 0"
 out=$(evb -e "$public; fit cda crr to $shared/TripA01.csv apply=no" 2>&1)
 contains "$out" "cda is poorly determined by these trips" "A01 (city, 53 km/h top) alone: cda flagged"
+
+# The aux model is not used where the log has heater/A-C power: said, not guessed.
+out=$(evb -e "vehicle use i3-tum; fit aux.per_degc cda to $shared/TripB37.csv apply=no; result identifiable" 2>&1)
+contains "$out" "warning: aux.per_degc does not change the model on these trips" \
+    "aux.per_degc on a log with heater power: no effect, said"
+contains "$out" "fit that model with aux fit" "and where to fit it instead"
+same "$(echo "$out" | tail -1)" 0 "identifiable 0"
 
 # The preset loads from an installed copy: a data folder holding only it.
 mkdir -p inst/vehicles
