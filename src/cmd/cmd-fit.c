@@ -349,7 +349,8 @@ const struct cmd_entry cmd_fit_entry = {
 	    "The auxiliary load of a window is aux_power plus the logged heater + A/C power\n"
 	    "(window median, so short pulses of a bad channel do not count), or the aux\n"
 	    "model at the logged ambient when the log has no such channel; the air density\n"
-	    "is the logged ambient's. Bounded Levenberg-Marquardt; prints each estimate\n"
+	    "is the vehicle's rho (set it for the trips' altitude and season). Bounded\n"
+	    "Levenberg-Marquardt (numeric Jacobian); prints each estimate\n"
 	    "+- its standard error, the correlations, the energy error and rms residual\n"
 	    "per trip, and a warning naming parameters the trips cannot separate\n"
 	    "(|correlation| > 0.95, a near-singular problem, SE over 50 %, no effect, or an\n"
@@ -358,7 +359,8 @@ const struct cmd_entry cmd_fit_entry = {
 	    "aux.t_comfort mass. The vehicle is left set to the fit; apply=no only reports.\n"
 	    "Results: each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
 	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0). Check a trip not\n"
-	    "used in the fit with run log TRIP.\n"
+	    "used in the fit with run log TRIP aux=log (the same model and grade; without\n"
+	    "aux=log, run log takes the aux model instead of the logged heater power).\n"
 	    "  fit cda crr aux_power to TripA32 TripB37\n",
 };
 
