@@ -172,6 +172,10 @@ print_trips(struct session *s, struct ev_run *run, const struct ev_log **logs, i
 		snprintf(name, sizeof name, "%s.rms_kW", logs[i]->name);
 		run_set(run, name, t[i].rms_W / 1e3, "kW");
 	}
+	for (i = 0; i < n; i++)
+		if (t[i].infeasible > 0)
+			sess_out(s, "note: %s: %ld steps beyond the motor or pack at the fit "
+			    "(clamped)\n", logs[i]->name, t[i].infeasible);
 }
 
 static int

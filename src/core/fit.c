@@ -460,6 +460,10 @@ fit_run(const struct fit_problem *pb, struct fit_result *res, struct ev_err *err
 	jac = xmalloc(n * pb->np * sizeof *jac);
 	if (pb->fn(res->x, r, pb->ctx, err) != 0)
 		goto out;
+	if (!isfinite(sumsq(r, n))) {
+		ev_err_set(err, "fit: the model gives no finite value at the start");
+		goto out;
+	}
 	if (lm_iterate(pb, res->x, r, jac, rt, res, err) != 0)
 		goto out;
 	res->n = n;

@@ -69,6 +69,18 @@ product(const double *p, double *r, void *ctx, struct ev_err *err)
 }
 
 static int
+nonfinite(const double *p, double *r, void *ctx, struct ev_err *err)
+{
+	const struct xy *d = ctx;
+	size_t i;
+
+	(void)err;
+	for (i = 0; i < d->n; i++)
+		r[i] = p[0] / 0.0 - d->y[i];
+	return 0;
+}
+
+static int
 failing(const double *p, double *r, void *ctx, struct ev_err *err)
 {
 	(void)p;
@@ -141,6 +153,10 @@ test_linear(void)
 	pb.fn = failing;
 	ok(fit_run(&pb, &r, &err) == -1 && strcmp(err.msg, "model broke") == 0,
 	    "model error passed through");
+	pb.fn = nonfinite;
+	par[0].x0 = 1;
+	ok(fit_run(&pb, &r, &err) == -1 && strstr(err.msg, "no finite value") != NULL,
+	    "a model giving Inf refused: %s", err.msg);
 }
 
 static void
