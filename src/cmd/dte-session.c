@@ -27,17 +27,17 @@ markov_close(void *ctx)
 	markov_gen_free(ctx);
 }
 
+/* Opens a generator on the model with the session's markov.tol and markov.segment. */
 static int
-markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
-    struct ev_err *err)
+markov_start(const struct dte_markov_source *ms, double calm_frac, struct ev_rng *rng,
+    struct dte_source *src, struct ev_err *err)
 {
-	struct markov_gen_opts o;
+	struct markov_gen_opts o = ms->go;
 	struct markov_gen *g;
 
-	markov_gen_opts_default(&o);
-	o.city_frac = -1;	/* a random city/highway and calm/aggressive mix per discharge */
-	o.calm_frac = -1;
-	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
+	o.city_frac = -1;	/* a random city/highway mix per discharge */
+	o.calm_frac = calm_frac;
+	if ((g = markov_gen_new(ms->m, &o, rng)) == NULL)
 		return ev_err_set(err, "the Markov generator could not start a profile");
 	src->ctx = g;
 	src->next = markov_next;
@@ -46,24 +46,20 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 	return 0;
 }
 
+static int
+markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
+    struct ev_err *err)
+{
+	/* A random calm/aggressive mix per discharge. */
+	return markov_start(cfg, -1, rng, src, err);
+}
+
 /* The same with aggressive driving throughout (dte adapt aggressive; calm share 0). */
 static int
 markov_open_aggressive(const void *cfg, struct ev_rng *rng, struct dte_source *src,
     struct ev_err *err)
 {
-	struct markov_gen_opts o;
-	struct markov_gen *g;
-
-	markov_gen_opts_default(&o);
-	o.city_frac = -1;
-	o.calm_frac = 0;
-	if ((g = markov_gen_new(cfg, &o, rng)) == NULL)
-		return ev_err_set(err, "the Markov generator could not start a profile");
-	src->ctx = g;
-	src->next = markov_next;
-	src->close = markov_close;
-	src->city_frac = -1;
-	return 0;
+	return markov_start(cfg, 0, rng, src, err);
 }
 
 int
@@ -165,8 +161,10 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 
 		if (mm == NULL)
 			return sess_error(s, "%s", err.msg);
+		st->markov.m = mm;
+		markov_conf_init(NULL, &st->markov.go, &s->par);
 		sk->open = markov_open;
-		sk->cfg = mm;
+		sk->cfg = &st->markov;
 		sk->name = "markov";
 		return 0;
 	}
@@ -203,6 +201,18 @@ dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t *seed
 	*seed = ev_rng_below(&s->rng, 1ULL << 31);
 }
 
+const char *
+dte_seed_origin(struct session *s, const struct cmd_optval *opt)
+{
+	struct dte_state *st = dte_state_get(s);
+
+	if (opt != NULL)
+		return "";
+	snprintf(st->seed_origin, sizeof st->seed_origin, " drawn from session seed %llu",
+	    (unsigned long long)s->seed);
+	return st->seed_origin;
+}
+
 int
 dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 {
@@ -228,7 +238,7 @@ dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 
 /* Whether parameter id changes the numbers of a DTE discharge. */
 static int
-dte_relevant(int id)
+dte_relevant(const struct session *s, int id)
 {
 	static const char *const groups[] = { "vehicle", "road", "drivetrain", "motor",
 		"controller", "battery", "aux", "braking", "dte", NULL };
@@ -241,6 +251,9 @@ dte_relevant(int id)
 	if (strcmp(d->name, "dt") == 0 || strcmp(d->name, "integrator") == 0 ||
 	    (d->flags & PF_VEHICLE))
 		return 1;
+	/* The generator's own settings (markov_conf_init), when it is the source. */
+	if (id == P_MARKOV_TOL || id == P_MARKOV_SEGMENT)
+		return par(&s->par, P_DTE_SOURCE) == PC_DTE_SOURCE_MARKOV;
 	for (k = 0; not_numbers[k]; k++)
 		if (strcmp(d->name, not_numbers[k]) == 0)
 			return 0;
@@ -259,7 +272,7 @@ dte_session_settings(struct session *s)
 	for (id = 0; id < P__COUNT; id++) {
 		char *v;
 
-		if (!dte_relevant(id))
+		if (!dte_relevant(s, id))
 			continue;
 		v = params_format_alloc(&s->par, id, 1);
 		sb_printf(&b, "%s %s\n", param_table[id].name, v);
@@ -272,20 +285,61 @@ dte_session_settings(struct session *s)
 
 		if (text != NULL)
 			sb_printf(&b, "motor_map.contents %016llx\n",
-			    (unsigned long long)dte_hash(DTE_HASH_INIT, text, len));
+			    (unsigned long long)ev_hash(EV_HASH_INIT, text, len));
 		free(text);
 	}
 	return b.s ? b.s : xstrdup("");
+}
+
+int
+dte_model_vehicle(struct session *s, char **why)
+{
+	const struct dte_model *m = &dte_state_get(s)->model;
+	struct ev_strbuf d = { 0 };
+	char *now;
+	int nd;
+
+	*why = NULL;
+	if (m->settings == NULL)
+		return -1;
+	now = dte_session_settings(s);
+	nd = dte_settings_diff(m->settings, now, &d);
+	free(now);
+	if (nd == 0) {
+		sb_free(&d);
+		return 1;
+	}
+	*why = d.s;
+	return 0;
+}
+
+int
+dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run)
+{
+	const struct dte_model *m = &dte_state_get(s)->model;
+	char *why;
+	int match = dte_model_vehicle(s, &why);
+
+	if (match < 0)
+		sess_out(s, "warning: %s%strained vehicle unknown (the model file has no vehicle "
+		    "record)\n", file ? file : "", file ? ": " : "");
+	else if (match == 0)
+		sess_out(s, "warning: %s was trained for vehicle %s with other settings "
+		    "(trained vs now): %s\n", file ? file : "the DTE model", m->vehicle, why);
+	free(why);
+	if (run != NULL)
+		run_set(run, "model_vehicle_match", match, "");
+	return match;
 }
 
 uint64_t
 dte_session_params_hash(struct session *s, const struct dte_opts *o)
 {
 	char *set = dte_session_settings(s);
-	uint64_t h = dte_hash(DTE_HASH_INIT, set, strlen(set));
+	uint64_t h = ev_hash(EV_HASH_INIT, set, strlen(set));
 
 	free(set);
-	h = dte_hash_double(h, par(&s->par, P_DTE_SOURCE));
+	h = ev_hash_double(h, par(&s->par, P_DTE_SOURCE));
 	return dte_opts_hash(h, o);
 }
 
@@ -293,25 +347,28 @@ uint64_t
 dte_source_hash(struct session *s, const struct dte_source_kind *sk)
 {
 	struct dte_state *st = dte_state_get(s);
-	uint64_t h = DTE_HASH_INIT;
+	uint64_t h = EV_HASH_INIT;
 	int i;
 
-	h = dte_hash(h, sk->name, strlen(sk->name) + 1);
+	h = ev_hash(h, sk->name, strlen(sk->name) + 1);
 	if (sk->open == dte_cyclemix_open) {
 		const struct dte_cyclemix *m = &st->mix;
 
-		h = dte_hash_double(h, m->aggr_max);
+		h = ev_hash_double(h, m->aggr_max);
 		for (i = 0; i < m->n; i++) {
-			h = dte_hash(h, &m->c[i].cls, sizeof m->c[i].cls);
-			h = dte_hash(h, m->c[i].v, sizeof *m->c[i].v * m->c[i].n);
+			h = ev_hash(h, &m->c[i].cls, sizeof m->c[i].cls);
+			h = ev_hash(h, m->c[i].v, sizeof *m->c[i].v * m->c[i].n);
 		}
 	} else {
 		size_t len;
-		char *text = markov_format(sk->cfg, &len);
+		const struct dte_markov_source *ms = sk->cfg;
+		char *text = markov_format(ms->m, &len);
 
 		/* The model's exact (hex float) text: the same model, the same profiles. */
-		h = dte_hash(h, text, len);
+		h = ev_hash(h, text, len);
 		free(text);
+		h = ev_hash_double(h, ms->go.tol);
+		h = ev_hash_double(h, ms->go.segment_s);
 	}
 	return h;
 }
