@@ -172,6 +172,10 @@ print_trips(struct session *s, struct ev_run *run, const struct ev_log **logs, i
 		snprintf(name, sizeof name, "%s.rms_kW", logs[i]->name);
 		run_set(run, name, t[i].rms_W / 1e3, "kW");
 	}
+	for (i = 0; i < n; i++)
+		if (t[i].infeasible > 0)
+			sess_out(s, "note: %s: %ld steps beyond the motor or pack at the fit "
+			    "(clamped)\n", logs[i]->name, t[i].infeasible);
 }
 
 static int
@@ -209,6 +213,13 @@ fit_run_cmd(struct session *s, const struct args *a)
 	run_set(run, "identifiable", r.verdict == FIT_OK, "");
 	if (r.verdict != FIT_OK)
 		sess_out(s, "warning: %s\n", r.warning);
+	if (r.verdict & FIT_NOEFFECT)
+		for (i = 0; i < np; i++)
+			if (ids[i] == P_AUX_PER_DEGC || ids[i] == P_AUX_T_COMFORT) {
+				sess_out(s, "note: a log with heater/A-C power uses it instead of "
+				    "the aux model; fit that model with aux fit\n");
+				break;
+			}
 	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
 	    "correlated, so treat them as lower bounds)\n");
 	if (apply) {
@@ -342,7 +353,8 @@ const struct cmd_entry cmd_fit_entry = {
 	    "The auxiliary load of a window is aux_power plus the logged heater + A/C power\n"
 	    "(window median, so short pulses of a bad channel do not count), or the aux\n"
 	    "model at the logged ambient when the log has no such channel; the air density\n"
-	    "is the logged ambient's. Bounded Levenberg-Marquardt; prints each estimate\n"
+	    "is the vehicle's rho (set it for the trips' altitude and season). Bounded\n"
+	    "Levenberg-Marquardt (numeric Jacobian); prints each estimate\n"
 	    "+- its standard error, the correlations, the energy error and rms residual\n"
 	    "per trip, and a warning naming parameters the trips cannot separate\n"
 	    "(|correlation| > 0.95, a near-singular problem, SE over 50 %, no effect, or an\n"
@@ -351,7 +363,8 @@ const struct cmd_entry cmd_fit_entry = {
 	    "aux.t_comfort mass. The vehicle is left set to the fit; apply=no only reports.\n"
 	    "Results: each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
 	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0). Check a trip not\n"
-	    "used in the fit with run log TRIP.\n"
+	    "used in the fit with run log TRIP aux=log (the same model and grade; without\n"
+	    "aux=log, run log takes the aux model instead of the logged heater power).\n"
 	    "  fit cda crr aux_power to TripA32 TripB37\n",
 };
 
