@@ -21,6 +21,12 @@ markov_next(void *ctx, double *v, int *mode, int *segment, struct ev_err *err)
 	return markov_gen_next(ctx, v, mode, segment, err);
 }
 
+static int
+markov_fill(void *ctx, double *v, int *mode, int *segment, int n, struct ev_err *err)
+{
+	return markov_gen_fill(ctx, v, mode, segment, n, err);
+}
+
 static void
 markov_close(void *ctx)
 {
@@ -41,6 +47,7 @@ markov_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 		return ev_err_set(err, "the Markov generator could not start a profile");
 	src->ctx = g;
 	src->next = markov_next;
+	src->fill = markov_fill;
 	src->close = markov_close;
 	src->city_frac = -1;
 	return 0;
@@ -61,6 +68,7 @@ markov_open_aggressive(const void *cfg, struct ev_rng *rng, struct dte_source *s
 		return ev_err_set(err, "the Markov generator could not start a profile");
 	src->ctx = g;
 	src->next = markov_next;
+	src->fill = markov_fill;
 	src->close = markov_close;
 	src->city_frac = -1;
 	return 0;

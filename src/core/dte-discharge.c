@@ -239,12 +239,16 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 
 		trace_fit(tr, k);
 		ch.failed = 0;
-		for (ch.m = 0; ch.m < DTE_CHUNK; ch.m++)
-			if (src->next(src->ctx, &ch.w[ch.m + 1], &ch.mode[ch.m + 1],
-			    &ch.seg[ch.m + 1], err) != 0) {
-				ch.failed = 1;
-				break;
-			}
+		if (src->fill != NULL) {
+			ch.m = src->fill(src->ctx, &ch.w[1], &ch.mode[1], &ch.seg[1], DTE_CHUNK, err);
+			ch.failed = ch.m < DTE_CHUNK;
+		} else
+			for (ch.m = 0; ch.m < DTE_CHUNK; ch.m++)
+				if (src->next(src->ctx, &ch.w[ch.m + 1], &ch.mode[ch.m + 1],
+				    &ch.seg[ch.m + 1], err) != 0) {
+					ch.failed = 1;
+					break;
+				}
 		if (fast && ch.m > 0) {
 			done = dte_chunk_fast(c, tr, k, &ch, aux, &eb);
 			if (done < ch.m)

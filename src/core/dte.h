@@ -26,6 +26,9 @@ struct dte_source {
 	    struct ev_err *err);
 	void (*close)(void *ctx);
 	void *ctx;
+	/* Optional: n samples at once as n calls of next; returns how many (< n: err). */
+	int (*fill)(void *ctx, double *v_mps, int *mode, int *segment, int n,
+	    struct ev_err *err);
 };
 
 /*

@@ -51,6 +51,13 @@ struct gen_ent {
 	unsigned follow;	/* bit mode-1: can_follow(mode, v_exit) */
 };
 
+/* What find_cands reads of each snippet, 24 bytes, so its scans stream through memory. */
+struct gen_scan {
+	double v_entry, v_first;
+	uint32_t k;		/* index into markov_model.sn */
+	uint32_t follow;	/* as gen_ent.follow */
+};
+
 /* Width of the entry-speed index's buckets, m/s. */
 #define ENTRY_BUCKET 0.25
 #define ENTRY_BUCKETS_MAX 4096
@@ -67,8 +74,10 @@ struct markov_gen_tables {
 	struct markov_gen_tables *next;	/* the model's tables for other tolerances */
 	double min_ratio[MARKOV_MODES];	/* min max_step / v0 of moving snippets */
 	double step_cap;	/* largest step a scaled snippet may take, m/s */
+	double rowsum[MARKOV_SEGMENTS][MARKOV_MODES];	/* sums of the TPM rows, in order */
 	struct gen_ent *ent[MARKOV_MODES];	/* per mode, entry-sorted (one block) */
 	double *entry[MARKOV_MODES];		/* their entry speeds alone, for searching */
+	struct gen_scan *scan[MARKOV_MODES];	/* the same lists, for find_cands */
 	/*
 	 * The entry-speed index: first[mode-1][b] is the first position with entry >=
 	 * b * ENTRY_BUCKET, so a lower bound is a bisection of one bucket, not the list.
@@ -180,11 +189,13 @@ tables_index(struct markov_gen_tables *t)
 		tot += m->nby[k];
 	t->ent[0] = xmalloc(sizeof *t->ent[0] * (tot ? tot : 1));
 	t->entry[0] = xmalloc(sizeof *t->entry[0] * (tot ? tot : 1));
+	t->scan[0] = xmalloc(sizeof *t->scan[0] * (tot ? tot : 1));
 	for (k = 0; k < MARKOV_MODES; k++) {
 		size_t nk = m->nby[k];
 
 		t->ent[k] = t->ent[0] + n;
 		t->entry[k] = t->entry[0] + n;
+		t->scan[k] = t->scan[0] + n;
 		for (i = 0; i < nk; i++) {
 			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
 			struct gen_ent *e = &t->ent[k][i];
@@ -208,6 +219,19 @@ tables_index(struct markov_gen_tables *t)
 		for (b = 0; b < t->nbucket[k]; b++)
 			t->first[k][b] = bisect(t->entry[k], 0, nk, (double)b * ENTRY_BUCKET);
 	}
+}
+
+/* The sum of row's weights (those allowed when allow is given), in column order. */
+static double
+row_sum(const double *row, const int *allow)
+{
+	double sum = 0;
+	int j;
+
+	for (j = 0; j < MARKOV_MODES; j++)
+		if (allow == NULL || allow[j])
+			sum += row[j];
+	return sum;
 }
 
 /* Builds the tables of m for the tolerance of o. */
@@ -237,6 +261,9 @@ tables_new(const struct markov_model *m, const struct markov_gen_opts *o)
 		}
 	}
 	tables_index(t);
+	for (k = 0; k < MARKOV_SEGMENTS; k++)
+		for (j = 0; j < MARKOV_MODES; j++)
+			t->rowsum[k][j] = row_sum(m->tpm[k][j], NULL);
 	/* can_follow of every snippet's exit into every mode: the same function of the same
 	   arguments as computed per candidate before, so the same answers. */
 	for (k = 0; k < MARKOV_MODES; k++)
@@ -244,6 +271,15 @@ tables_new(const struct markov_model *m, const struct markov_gen_opts *o)
 			for (j = 1; j <= MARKOV_MODES; j++)
 				if (can_follow(t, j, t->ent[k][i].v_exit))
 					t->ent[k][i].follow |= 1u << (j - 1);
+	for (k = 0; k < MARKOV_MODES; k++)
+		for (i = 0; i < m->nby[k]; i++) {
+			struct gen_scan *c = &t->scan[k][i];
+
+			c->v_entry = t->ent[k][i].v_entry;
+			c->v_first = t->ent[k][i].v_first;
+			c->k = (uint32_t)t->ent[k][i].k;
+			c->follow = t->ent[k][i].follow;
+		}
 	return t;
 }
 
@@ -284,6 +320,7 @@ markov_gen_tables_free(struct markov_model *m)
 			free(t->first[k]);
 		free(t->ent[0]);
 		free(t->entry[0]);
+		free(t->scan[0]);
 		free(t);
 	}
 	m->gen_tables = NULL;
@@ -338,18 +375,16 @@ static size_t
 find_cands(struct markov_gen *g, int mode, double target, int want)
 {
 	const struct markov_model *m = g->m;
-	const struct gen_ent *e = g->t->ent[mode - 1];
+	const struct gen_scan *e = g->t->scan[mode - 1];
 	double tol = markov_join_tol(m, &g->o, target), hi = target + tol;
 	double last = g->last, amax = m->o.max_accel;
-	unsigned bit = want > 0 ? 1u << (want - 1) : 0;
-	size_t i, n = m->nby[mode - 1], nc = 0;
+	uint32_t need = want > 0 ? 1u << (want - 1) : 0;
+	size_t i, n = m->nby[mode - 1], nc = 0, *cand = g->cand;
 
+	/* Branch-free: every snippet is written, the count moves only for a candidate. */
 	for (i = lower_entry(g->t, mode, target - tol); i < n && !(e[i].v_entry > hi); i++) {
-		if (fabs(e[i].v_first - last) > amax)
-			continue;
-		if (bit && !(e[i].follow & bit))
-			continue;
-		g->cand[nc++] = e[i].k;
+		cand[nc] = e[i].k;
+		nc += !(fabs(e[i].v_first - last) > amax) & ((e[i].follow & need) == need);
 	}
 	g->ncand = nc;
 	return nc;
@@ -438,15 +473,13 @@ find_scalable(const struct markov_gen *g, int mode, double target, int want,
 	return (size_t)-1;
 }
 
+/* Mode drawn from row (restricted to allow[] when given) whose weights sum to sum. */
 static int
-draw_row(struct ev_rng *rng, const double *row, const int *allow)
+draw_row_sum(struct ev_rng *rng, const double *row, const int *allow, double sum)
 {
-	double sum = 0, u;
+	double u;
 	int j, lastj = -1;
 
-	for (j = 0; j < MARKOV_MODES; j++)
-		if (allow == NULL || allow[j])
-			sum += row[j];
 	if (sum <= 0)
 		return -1;
 	u = ev_rng_uniform(rng) * sum;
@@ -459,6 +492,20 @@ draw_row(struct ev_rng *rng, const double *row, const int *allow)
 			return j + 1;
 	}
 	return lastj + 1;	/* rounding left u >= 0: the last allowed mode */
+}
+
+static int
+draw_row(struct ev_rng *rng, const double *row, const int *allow)
+{
+	return draw_row_sum(rng, row, allow, row_sum(row, allow));
+}
+
+/* The next mode after from in segment seg's TPM (its row sums are in the tables). */
+static int
+draw_tpm(const struct markov_gen *g, int from)
+{
+	return draw_row_sum(g->rng, g->m->tpm[g->seg][from - 1], NULL,
+	    g->t->rowsum[g->seg][from - 1]);
 }
 
 /*
@@ -482,9 +529,9 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 	if (g->seg_elapsed >= g->o.segment_s) {
 		/* A new segment: the next mode comes from its own matrix. */
 		new_segment(g);
-		mode = draw_row(g->rng, m->tpm[g->seg][from - 1], NULL);
+		mode = draw_tpm(g, from);
 	}
-	want = mode > 0 ? draw_row(g->rng, m->tpm[g->seg][mode - 1], NULL) : -1;
+	want = mode > 0 ? draw_tpm(g, mode) : -1;
 	if (mode > 0 && find_cands(g, mode, target, want) > 0)
 		pick = g->cand[ev_rng_below(g->rng, g->ncand)];
 	else if (mode > 0 && (pick = find_scalable(g, mode, target, want, 0, &scale)) !=
@@ -530,7 +577,7 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 				    "has too few cruise and idle snippets)", target);
 		}
 		mode = m->sn[pick].mode;
-		want = draw_row(g->rng, m->tpm[g->seg][mode - 1], NULL);
+		want = draw_tpm(g, mode);
 	}
 	g->cur = pick;
 	g->pos = 0;
@@ -570,7 +617,7 @@ first_snippet(struct markov_gen *g, struct ev_err *err)
 	g->cur = g->cand[ev_rng_below(g->rng, g->ncand)];
 	g->pos = 0;
 	g->scale = 1;
-	g->next_mode = draw_row(g->rng, m->tpm[g->seg][m->sn[g->cur].mode - 1], NULL);
+	g->next_mode = draw_tpm(g, m->sn[g->cur].mode);
 	return 0;
 }
 
@@ -639,4 +686,34 @@ markov_gen_next(struct markov_gen *g, double *v, int *mode, int *segment, struct
 	*mode = smp.mode;
 	*segment = smp.segment;
 	return 0;
+}
+
+int
+markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
+    struct ev_err *err)
+{
+	int i = 0;
+
+	while (i < n) {
+		const struct markov_snippet *s = &g->m->sn[g->cur];
+
+		if (g->started && g->pos > 0 && g->pos < s->len) {
+			/* The rest of the current snippet, or what fits. */
+			const double *sv = g->m->v + s->off;
+			double sc = g->scale;
+			int end = g->pos + (n - i < s->len - g->pos ? n - i : s->len - g->pos);
+
+			for (; g->pos < end; g->pos++, i++) {
+				v[i] = sv[g->pos] * sc;
+				mode[i] = s->mode;
+				segment[i] = g->seg;
+				g->seg_elapsed += 1;
+			}
+			g->last = v[i - 1];
+		} else if (markov_gen_next(g, &v[i], &mode[i], &segment[i], err) != 0)
+			return i;
+		else
+			i++;
+	}
+	return n;
 }

@@ -190,6 +190,12 @@ struct markov_gen_stats {
 
 int markov_gen_next_sample(struct markov_gen *g, struct markov_sample *smp,
     struct ev_err *err);
+/*
+ * The next n samples at once, exactly as n calls of markov_gen_next (snippets are
+ * copied a run at a time). Returns how many were written: n, or fewer with err set.
+ */
+int markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
+    struct ev_err *err);
 void markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st);
 /* Join tolerance at exit speed v: tol * v + idle_speed (m/s). */
 double markov_join_tol(const struct markov_model *m, const struct markov_gen_opts *o,

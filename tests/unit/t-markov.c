@@ -201,6 +201,49 @@ profile(const struct markov_model *m, const struct markov_gen_opts *o, uint64_t 
 	return 0;
 }
 
+/*
+ * markov_gen_fill against markov_gen_next: the same samples in chunks of awkward
+ * sizes (1, 2, 7, 256, 1000: inside snippets and across joins), and a second model
+ * tolerance on the same model (its own tables) agreeing with a fresh generator.
+ */
+static void
+test_fill(const struct markov_model *m)
+{
+	enum { N = 20000 };
+	static double v1[N], v2[N];
+	static int m1[N], m2[N], s1[N], s2[N];
+	static const int chunk[] = { 1, 2, 7, 256, 1000 };
+	struct markov_gen_opts o;
+	struct markov_gen *g;
+	struct ev_rng rng;
+	struct ev_err err;
+	size_t i = 0;
+	int c = 0, got = 1;
+
+	markov_gen_opts_default(&o);
+	ok(profile(m, &o, 7, N, v1, m1, s1) == 0, "a profile of 20000 s sample by sample");
+	ev_rng_seed(&rng, 7);
+	g = markov_gen_new(m, &o, &rng);
+	while (i < N && got > 0) {
+		int n = chunk[c++ % 5];
+
+		if (n > (int)(N - i))
+			n = (int)(N - i);
+		got = markov_gen_fill(g, v2 + i, m2 + i, s2 + i, n, &err);
+		i += (size_t)(got > 0 ? got : 0);
+	}
+	markov_gen_free(g);
+	ok(i == N && memcmp(v1, v2, sizeof v1) == 0 && memcmp(m1, m2, sizeof m1) == 0 &&
+	    memcmp(s1, s2, sizeof s1) == 0, "filled in chunks: byte-identical to sample by sample");
+	/* Another tolerance: other tables; the first tolerance's are kept and still right. */
+	o.tol *= 2;
+	ok(profile(m, &o, 7, N, v2, m2, s2) == 0 && memcmp(v1, v2, sizeof v1) != 0,
+	    "a wider join tolerance gives another profile");
+	o.tol /= 2;
+	ok(profile(m, &o, 7, N, v2, m2, s2) == 0 && memcmp(v1, v2, sizeof v1) == 0,
+	    "back to the first tolerance: the same profile again");
+}
+
 static void
 test_reproducible(const struct markov_model *m)
 {
@@ -386,6 +429,7 @@ main(void)
 	if (m != NULL) {
 		test_tpm_rows(m);
 		test_reproducible(m);
+		test_fill(m);
 		test_long_profile(m);
 		test_save_load(m);
 		markov_model_free(m);
