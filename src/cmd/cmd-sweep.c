@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cmd.h"
+#include "progress.h"
 
 #define SWEEP_MAX 10000
 
@@ -70,6 +71,7 @@ cmd_sweep_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "a sweep cannot run another sweep");
 	saved = s->par.v[id];
 	prev = s->runs.last;
+	ev_progress_begin("values", (uint64_t)n);	/* the runs inside are not counted */
 	for (i = 0; i < n; i++) {
 		double v = from + step * (double)i;
 
@@ -116,7 +118,9 @@ cmd_sweep_exec(struct session *s, int argc, char **argv)
 			sess_error(s, "interrupted");
 			goto out;
 		}
+		ev_progress_add(1);
 	}
+	ev_progress_end();	/* before the table is printed */
 	r = run_new("sweep", sess_title(s));
 	/* Room for every column first: run_series grows one array, moving the series. */
 	r->se = xgrow(r->se, &r->capse, nn + 1, sizeof *r->se);
@@ -156,6 +160,7 @@ cmd_sweep_exec(struct session *s, int argc, char **argv)
 	rc = sess_put_run(s, r, NULL);
 	goto done;
 out:
+	ev_progress_end();	/* only the loop jumps here, inside the phase */
 	s->par.v[id] = saved;
 	if (s->runs.last == NULL)
 		s->runs.last = prev;

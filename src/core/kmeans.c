@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "kmeans.h"
+#include "progress.h"
 #include "xalloc.h"
 
 static double
@@ -131,6 +132,7 @@ kmeans_rank(const double *feat, size_t n, int restarts, struct ev_rng *rng, int 
 		for (r = 0; r < (restarts > 0 ? restarts : 1); r++) {
 			double in = kmeans_once(x, n, rng, tmp, c);
 
+			ev_progress_add(1);	/* the caller's phase counts restarts */
 			if (in < best) {
 				best = in;
 				memcpy(lab, tmp, n * sizeof *lab);

@@ -7,6 +7,7 @@
 
 #include "kmeans.h"
 #include "markov-internal.h"
+#include "progress.h"
 #include "xalloc.h"
 
 /* Thesis Figure 6.7, rows 1..10 as printed (rounded to 3 decimals). */
@@ -386,8 +387,11 @@ markov_build(const struct markov_trace *tr, size_t ntr, const struct markov_buil
 		feat[gg][2 * nfeat[gg] + 1] = m->sn[i].mean_a;
 		nfeat[gg]++;
 	}
+	/* The restarts are the long part on many traces: counted for the progress line. */
+	ev_progress_begin("k-means restarts", 2 * (uint64_t)(o->restarts > 0 ? o->restarts : 1));
 	for (g = 0; g < 2; g++)
 		kmeans_rank(feat[g], nfeat[g], o->restarts, rng, lab[g]);
+	ev_progress_end();
 	nfeat[0] = nfeat[1] = 0;
 	for (i = 0; i < m->nsn; i++) {
 		static const int accel_mode[KM_K] = { 6, 7, 9, 8 };	/* by rank */

@@ -36,7 +36,7 @@ usage(FILE *f)
 	    "  -e, --eval=COMMANDS      run commands (';' separated), then exit; repeatable,\n"
 	    "                           run in order with the FILEs\n"
 	    "  -i, --interactive        stay interactive after -e and FILEs\n"
-	    "  -q, --quiet              no banner or informational messages\n"
+	    "  -q, --quiet              no banner, informational messages or progress line\n"
 	    "  -n, --no-init            do not run the startup file (~/.config/evbench/init.evb)\n"
 	    "  -h, --help               this help;  --version  version and licence\n"
 	    "  --list-commands, --list-params, --dump-man=commands|params|columns\n"
