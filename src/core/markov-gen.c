@@ -1,12 +1,11 @@
 /* The Markov speed-profile generator of thesis Section 6.2.5. */
 #include <math.h>
-#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "markov-internal.h"
+#include "markov-gentab.h"
 #include "xalloc.h"
 
 void
@@ -40,52 +39,6 @@ markov_join_tol(const struct markov_model *m, const struct markov_gen_opts *o, d
  * some mode-k snippet can continue. The chain of drawn modes is exactly the Markov
  * chain of the TPM; the constraint only picks among snippets.
  */
-/*
- * One snippet in its mode's list (sorted by entry speed as by_mode), packed so the
- * per-join scans read one contiguous array instead of chasing snippet indices.
- */
-struct gen_ent {
-	double v_entry, v_first, v_exit, max_step;
-	size_t k;		/* index into markov_model.sn */
-	int from_rest;
-	unsigned follow;	/* bit mode-1: can_follow(mode, v_exit) */
-};
-
-/* What find_cands reads of each snippet, 24 bytes, so its scans stream through memory. */
-struct gen_scan {
-	double v_entry, v_first;
-	uint32_t k;		/* index into markov_model.sn */
-	uint32_t follow;	/* as gen_ent.follow */
-};
-
-/* Width of the entry-speed index's buckets, m/s. */
-#define ENTRY_BUCKET 0.25
-#define ENTRY_BUCKETS_MAX 4096
-
-/*
- * What every generator on one model with one join tolerance looks up: built once
- * (the first markov_gen_new needing it) and then only read, by any thread. Before,
- * each generator (one per discharge) rebuilt the lists and memoised can_follow
- * afresh, which was most of its cost.
- */
-struct markov_gen_tables {
-	const struct markov_model *m;
-	struct markov_gen_opts o;	/* only o.tol matters here */
-	struct markov_gen_tables *next;	/* the model's tables for other tolerances */
-	double min_ratio[MARKOV_MODES];	/* min max_step / v0 of moving snippets */
-	double step_cap;	/* largest step a scaled snippet may take, m/s */
-	double rowsum[MARKOV_SEGMENTS][MARKOV_MODES];	/* sums of the TPM rows, in order */
-	struct gen_ent *ent[MARKOV_MODES];	/* per mode, entry-sorted (one block) */
-	double *entry[MARKOV_MODES];		/* their entry speeds alone, for searching */
-	struct gen_scan *scan[MARKOV_MODES];	/* the same lists, for find_cands */
-	/*
-	 * The entry-speed index: first[mode-1][b] is the first position with entry >=
-	 * b * ENTRY_BUCKET, so a lower bound is a bisection of one bucket, not the list.
-	 */
-	size_t *first[MARKOV_MODES];
-	size_t nbucket[MARKOV_MODES];
-};
-
 struct markov_gen {
 	const struct markov_model *m;
 	const struct markov_gen_tables *t;
@@ -106,6 +59,9 @@ struct markov_gen {
 	struct markov_gen_stats st;
 	size_t *cand;
 	size_t ncand, capcand;
+	/* Candidates counted, not listed (find_cands' long windows): pick_cand finds one. */
+	int lazy, lazy_mode, lazy_want;
+	size_t lazy_lo;
 };
 
 static int
@@ -124,209 +80,6 @@ new_segment(struct markov_gen *g)
 	g->seg_elapsed = 0;
 }
 
-/* First index in e[lo, hi) (sorted) with e[i] >= x, else hi. */
-static size_t
-bisect(const double *e, size_t lo, size_t hi, double x)
-{
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (e[mid] < x)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
-/*
- * First index in mode's list (sorted by entry speed) with entry >= x: the same
- * index as a bisection of the whole list, found within x's bucket. Bucket b holds
- * the positions [first[b], first[b + 1]), those with b * W <= entry < (b + 1) * W.
- */
-static size_t
-lower_entry(const struct markov_gen_tables *t, int mode, double x)
-{
-	const double *e = t->entry[mode - 1];
-	size_t n = t->m->nby[mode - 1], nb = t->nbucket[mode - 1], b;
-	const size_t *f = t->first[mode - 1];
-
-	if (n == 0 || !(x > e[0]))	/* also NaN, as the bisection: e[mid] < NaN fails */
-		return 0;
-	if (!(x > 0))	/* below the index (no speed is negative, but be exact) */
-		return bisect(e, 0, n, x);
-	b = x / ENTRY_BUCKET < (double)nb ? (size_t)(x / ENTRY_BUCKET) : nb - 1;
-	/* Rounding of the quotient: make b * W <= x <= (b + 1) * W exactly. */
-	while (b > 0 && (double)b * ENTRY_BUCKET > x)
-		b--;
-	while (b + 1 < nb && (double)(b + 1) * ENTRY_BUCKET < x)
-		b++;
-	return bisect(e, f[b], b + 1 < nb ? f[b + 1] : n, x);
-}
-
-/* Whether some snippet of mode can follow exit speed target, as is or scaled. */
-static int
-can_follow(const struct markov_gen_tables *t, int mode, double target)
-{
-	const struct markov_model *m = t->m;
-	double tol = markov_join_tol(m, &t->o, target);
-	size_t i = lower_entry(t, mode, target - tol);
-
-	if (i < m->nby[mode - 1] && t->entry[mode - 1][i] <= target + tol)
-		return 1;
-	return target >= m->o.idle_speed && t->min_ratio[mode - 1] * target <= t->step_cap;
-}
-
-/* The packed per-mode lists and their entry-speed index (one allocation each). */
-static void
-tables_index(struct markov_gen_tables *t)
-{
-	const struct markov_model *m = t->m;
-	size_t tot = 0, i, n = 0, b;
-	int k;
-
-	for (k = 0; k < MARKOV_MODES; k++)
-		tot += m->nby[k];
-	t->ent[0] = xmalloc(sizeof *t->ent[0] * (tot ? tot : 1));
-	t->entry[0] = xmalloc(sizeof *t->entry[0] * (tot ? tot : 1));
-	t->scan[0] = xmalloc(sizeof *t->scan[0] * (tot ? tot : 1));
-	for (k = 0; k < MARKOV_MODES; k++) {
-		size_t nk = m->nby[k];
-
-		t->ent[k] = t->ent[0] + n;
-		t->entry[k] = t->entry[0] + n;
-		t->scan[k] = t->scan[0] + n;
-		for (i = 0; i < nk; i++) {
-			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
-			struct gen_ent *e = &t->ent[k][i];
-
-			e->v_entry = s->v_entry;
-			e->v_first = m->v[s->off];
-			e->v_exit = s->v_exit;
-			e->max_step = s->max_step;
-			e->k = m->by_mode[k][i];
-			e->from_rest = s->from_rest;
-			e->follow = 0;
-			t->entry[k][i] = s->v_entry;
-		}
-		n += nk;
-		/* Buckets up to the largest entry (capped: the last one then holds the rest). */
-		t->nbucket[k] = 1;
-		if (nk > 0 && t->entry[k][nk - 1] > 0)
-			t->nbucket[k] = t->entry[k][nk - 1] / ENTRY_BUCKET + 2 < ENTRY_BUCKETS_MAX ?
-			    (size_t)(t->entry[k][nk - 1] / ENTRY_BUCKET) + 2 : ENTRY_BUCKETS_MAX;
-		t->first[k] = xmalloc(sizeof *t->first[k] * t->nbucket[k]);
-		for (b = 0; b < t->nbucket[k]; b++)
-			t->first[k][b] = bisect(t->entry[k], 0, nk, (double)b * ENTRY_BUCKET);
-	}
-}
-
-/* The sum of row's weights (those allowed when allow is given), in column order. */
-static double
-row_sum(const double *row, const int *allow)
-{
-	double sum = 0;
-	int j;
-
-	for (j = 0; j < MARKOV_MODES; j++)
-		if (allow == NULL || allow[j])
-			sum += row[j];
-	return sum;
-}
-
-/* Builds the tables of m for the tolerance of o. */
-static struct markov_gen_tables *
-tables_new(const struct markov_model *m, const struct markov_gen_opts *o)
-{
-	struct markov_gen_tables *t = xcalloc(1, sizeof *t);
-	size_t i;
-	int k, j;
-
-	t->m = m;
-	t->o = *o;
-	/* Scaling must not create accelerations the source traces never show. */
-	t->step_cap = 0;
-	for (i = 0; i < m->nsn; i++)
-		if (m->sn[i].max_step > t->step_cap)
-			t->step_cap = m->sn[i].max_step;
-	if (t->step_cap > m->o.max_accel)
-		t->step_cap = m->o.max_accel;
-	for (k = 0; k < MARKOV_MODES; k++) {
-		t->min_ratio[k] = INFINITY;
-		for (i = 0; i < m->nby[k]; i++) {
-			const struct markov_snippet *s = &m->sn[m->by_mode[k][i]];
-
-			if (s->v_entry >= m->o.idle_speed && s->max_step / s->v_entry < t->min_ratio[k])
-				t->min_ratio[k] = s->max_step / s->v_entry;
-		}
-	}
-	tables_index(t);
-	for (k = 0; k < MARKOV_SEGMENTS; k++)
-		for (j = 0; j < MARKOV_MODES; j++)
-			t->rowsum[k][j] = row_sum(m->tpm[k][j], NULL);
-	/* can_follow of every snippet's exit into every mode: the same function of the same
-	   arguments as computed per candidate before, so the same answers. */
-	for (k = 0; k < MARKOV_MODES; k++)
-		for (i = 0; i < m->nby[k]; i++)
-			for (j = 1; j <= MARKOV_MODES; j++)
-				if (can_follow(t, j, t->ent[k][i].v_exit))
-					t->ent[k][i].follow |= 1u << (j - 1);
-	for (k = 0; k < MARKOV_MODES; k++)
-		for (i = 0; i < m->nby[k]; i++) {
-			struct gen_scan *c = &t->scan[k][i];
-
-			c->v_entry = t->ent[k][i].v_entry;
-			c->v_first = t->ent[k][i].v_first;
-			c->k = (uint32_t)t->ent[k][i].k;
-			c->follow = t->ent[k][i].follow;
-		}
-	return t;
-}
-
-/* Builds and frees are rare (once per model and tolerance): one lock for all models. */
-static pthread_mutex_t tables_mu = PTHREAD_MUTEX_INITIALIZER;
-
-/* The tables of m for o's tolerance, built on first use. */
-static const struct markov_gen_tables *
-tables_get(const struct markov_model *m, const struct markov_gen_opts *o)
-{
-	/* The cache is not part of the model's value: filling it leaves m as it was. */
-	struct markov_model *mm = (struct markov_model *)m;
-	struct markov_gen_tables *t;
-
-	pthread_mutex_lock(&tables_mu);
-	for (t = mm->gen_tables; t != NULL; t = t->next)
-		if (memcmp(&t->o.tol, &o->tol, sizeof o->tol) == 0)
-			break;
-	if (t == NULL) {
-		t = tables_new(m, o);
-		t->next = mm->gen_tables;
-		mm->gen_tables = t;
-	}
-	pthread_mutex_unlock(&tables_mu);
-	return t;
-}
-
-void
-markov_gen_tables_free(struct markov_model *m)
-{
-	struct markov_gen_tables *t, *next;
-	int k;
-
-	pthread_mutex_lock(&tables_mu);
-	for (t = m->gen_tables; t != NULL; t = next) {
-		next = t->next;
-		for (k = 0; k < MARKOV_MODES; k++)
-			free(t->first[k]);
-		free(t->ent[0]);
-		free(t->entry[0]);
-		free(t->scan[0]);
-		free(t);
-	}
-	m->gen_tables = NULL;
-	pthread_mutex_unlock(&tables_mu);
-}
-
 /* Starts a generator; shares not given are drawn from rng. */
 struct markov_gen *
 markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
@@ -335,7 +88,7 @@ markov_gen_new(const struct markov_model *m, const struct markov_gen_opts *o,
 	struct markov_gen *g = xcalloc(1, sizeof *g);
 
 	g->m = m;
-	g->t = tables_get(m, o);
+	g->t = markov_tables_get(m, o);
 	g->o = *o;
 	g->rng = rng;
 	/* Shares not given are drawn (thesis: "set using a random number generator"). */
@@ -367,27 +120,87 @@ markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
 	*st = g->st;
 }
 
+/* Windows at least this long are counted from the tables instead of listed. */
+#define CAND_COUNT_MIN 24
+
 /*
  * Snippets of mode whose entry fits target within the tolerance and whose first step
  * stays within the bound; with want > 0, only those from which mode want can follow.
+ * Returns how many; pick_cand then draws one. A long window whose first steps all
+ * stay within the bound (checked from its v_first range: |v - last| is largest at
+ * the smallest or the largest v) is counted from the follow counts, not listed; the
+ * count and the candidate each draw names are those of the listing.
  */
 static size_t
 find_cands(struct markov_gen *g, int mode, double target, int want)
 {
 	const struct markov_model *m = g->m;
-	const struct gen_scan *e = g->t->scan[mode - 1];
+	const struct markov_gen_tables *t = g->t;
+	const struct gen_scan *e = t->scan[mode - 1];
 	double tol = markov_join_tol(m, &g->o, target), hi = target + tol;
 	double last = g->last, amax = m->o.max_accel;
 	uint32_t need = want > 0 ? 1u << (want - 1) : 0;
-	size_t i, n = m->nby[mode - 1], nc = 0, *cand = g->cand;
+	size_t i, n = m->nby[mode - 1], nc = 0, *cand = g->cand, lo, end;
 
+	g->lazy = 0;
+	lo = markov_lower_entry(t, mode, target - tol);
+	if (isfinite(hi) && (end = markov_upper_entry(t, mode, hi)) >= lo + CAND_COUNT_MIN) {
+		size_t len = end - lo, h;
+		int l = markov_log2_floor(len);
+		const double *mn = t->fmin[mode - 1] + (size_t)l * n;
+		const double *mx = t->fmax[mode - 1] + (size_t)l * n;
+
+		h = (size_t)1 << l;
+		if (!(fabs(fmin(mn[lo], mn[end - h]) - last) > amax) &&
+		    !(fabs(fmax(mx[lo], mx[end - h]) - last) > amax)) {
+			g->lazy = 1;
+			g->lazy_mode = mode;
+			g->lazy_want = want;
+			g->lazy_lo = lo;
+			g->ncand = len;
+			if (want > 0) {
+				const uint32_t *c = t->nfollow[mode - 1] + (size_t)(want - 1) * (n + 1);
+
+				g->ncand = c[end] - c[lo];
+			}
+			return g->ncand;
+		}
+	}
 	/* Branch-free: every snippet is written, the count moves only for a candidate. */
-	for (i = lower_entry(g->t, mode, target - tol); i < n && !(e[i].v_entry > hi); i++) {
+	for (i = lo; i < n && !(e[i].v_entry > hi); i++) {
 		cand[nc] = e[i].k;
 		nc += !(fabs(e[i].v_first - last) > amax) & ((e[i].follow & need) == need);
 	}
 	g->ncand = nc;
 	return nc;
+}
+
+/* Draws one of the candidates find_cands found (it found some). */
+static size_t
+pick_cand(struct markov_gen *g)
+{
+	size_t r = ev_rng_below(g->rng, g->ncand), lo, hi, n;
+	const struct markov_gen_tables *t = g->t;
+	const uint32_t *c;
+
+	if (!g->lazy)
+		return g->cand[r];
+	if (g->lazy_want <= 0)
+		return t->scan[g->lazy_mode - 1][g->lazy_lo + r].k;
+	/* The (r + 1)-th snippet from lazy_lo on that want can follow: c[j + 1] - c[lo] > r. */
+	n = t->m->nby[g->lazy_mode - 1];
+	c = t->nfollow[g->lazy_mode - 1] + (size_t)(g->lazy_want - 1) * (n + 1);
+	lo = g->lazy_lo;
+	hi = n;
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (c[mid + 1] - c[g->lazy_lo] > r)
+			hi = mid;
+		else
+			lo = mid + 1;
+	}
+	return t->scan[g->lazy_mode - 1][lo].k;
 }
 
 /*
@@ -416,7 +229,7 @@ scalable(const struct markov_gen *g, const struct gen_ent *e, double target, int
 	if ((!anyk && (k < SCALE_MIN || k > SCALE_MAX)) || k * e->max_step > g->t->step_cap ||
 	    fabs(e->v_first * k - g->last) > m->o.max_accel)
 		return 0;
-	return want <= 0 || can_follow(g->t, want, e->v_exit * k);
+	return want <= 0 || markov_can_follow(g->t, want, e->v_exit * k);
 }
 
 /*
@@ -436,7 +249,7 @@ find_scalable(const struct markov_gen *g, int mode, double target, int want,
 
 	if (target < m->o.idle_speed)
 		return (size_t)-1;
-	hi = lower_entry(g->t, mode, target);
+	hi = markov_lower_entry(g->t, mode, target);
 	lo = hi;
 	while (lo > 0 || hi < n) {
 		double dl = lo > 0 ? fabs(e[lo - 1].v_entry - target) : INFINITY;
@@ -497,7 +310,7 @@ draw_row_sum(struct ev_rng *rng, const double *row, const int *allow, double sum
 static int
 draw_row(struct ev_rng *rng, const double *row, const int *allow)
 {
-	return draw_row_sum(rng, row, allow, row_sum(row, allow));
+	return draw_row_sum(rng, row, allow, markov_row_sum(row, allow));
 }
 
 /* The next mode after from in segment seg's TPM (its row sums are in the tables). */
@@ -533,12 +346,12 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 	}
 	want = mode > 0 ? draw_tpm(g, mode) : -1;
 	if (mode > 0 && find_cands(g, mode, target, want) > 0)
-		pick = g->cand[ev_rng_below(g->rng, g->ncand)];
+		pick = pick_cand(g);
 	else if (mode > 0 && (pick = find_scalable(g, mode, target, want, 0, &scale)) !=
 	    (size_t)-1)
 		g->st.scaled++;
 	else if (mode > 0 && find_cands(g, mode, target, 0) > 0) {
-		pick = g->cand[ev_rng_below(g->rng, g->ncand)];
+		pick = pick_cand(g);
 		g->st.unplanned++;
 	} else if (mode > 0 && (pick = find_scalable(g, mode, target, 0, 0, &scale)) !=
 	    (size_t)-1) {
@@ -559,7 +372,7 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 			mode = draw_row(g->rng, row, allow);
 			g->st.redrawn++;
 			if (find_cands(g, mode, target, 0) > 0)
-				pick = g->cand[ev_rng_below(g->rng, g->ncand)];
+				pick = pick_cand(g);
 			else {
 				pick = find_scalable(g, mode, target, 0, 0, &scale);
 				g->st.scaled++;
@@ -567,9 +380,9 @@ next_snippet(struct markov_gen *g, struct ev_err *err)
 		} else {
 			g->st.last_resort++;
 			if (find_cands(g, MARKOV_IDLE, target, 0) > 0)
-				pick = g->cand[ev_rng_below(g->rng, g->ncand)];
+				pick = pick_cand(g);
 			else if (find_cands(g, MARKOV_CRUISE, target, 0) > 0)
-				pick = g->cand[ev_rng_below(g->rng, g->ncand)];
+				pick = pick_cand(g);
 			else
 				pick = find_scalable(g, MARKOV_CRUISE, target, 0, 1, &scale);
 			if (pick == (size_t)-1)
