@@ -8,6 +8,8 @@
 # measured the same way, interleaved, and the ratio printed.
 # Thread scaling: wall time of `dte study 4000` with threads=2 over threads=1 (the
 # issue's target is <= 0.55 on two idle cores; on a shared machine it is not).
+# STUDY_CALLGRIND=1: also instructions per discharge under callgrind (study 120
+# minus study 20, over 100), which other jobs on the machine do not disturb.
 evb=${1:?usage: bench/study.sh EVBENCH [DATADIR [BASE_EVBENCH]]}
 base=${3:-}
 export EVBENCH_DATADIR=${2:-$(dirname "$0")/../data} EVBENCH_HISTFILE=/dev/null
@@ -42,6 +44,23 @@ line dte_study_cpu_per_discharge "$best" "ms (1 thread, best of $RUNS)"
 if [ -n "$base" ]; then
 	line dte_study_cpu_per_discharge_base "$bbest" "ms ($base)"
 	line dte_study_cpu_base_over_this "$(awk -v a="$bbest" -v b="$best" 'BEGIN { printf "%.2f", a / b }')" "x"
+fi
+# callgrind BIN: instructions per discharge
+callgrind() {
+	for k in 20 120; do
+		valgrind --tool=callgrind --callgrind-out-file="$tmp/cg" "$1" -n -q -e "vehicle use sedan-ev; set threads 1; dte load $tmp/model.dte; dte study $k seed=42" 2> "$tmp/cgerr" > /dev/null
+		sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$tmp/cgerr" > "$tmp/ir$k"
+	done
+	awk -v a="$(cat "$tmp/ir20")" -v b="$(cat "$tmp/ir120")" 'BEGIN { printf "%.3f\n", (b - a) / 100 / 1e6 }'
+}
+if [ "${STUDY_CALLGRIND:-0}" = 1 ] && command -v valgrind > /dev/null; then
+	ci=$(callgrind "$evb")
+	line dte_study_instructions_per_discharge "$ci" "M (callgrind)"
+	if [ -n "$base" ]; then
+		cb=$(callgrind "$base")
+		line dte_study_instructions_per_discharge_base "$cb" "M (callgrind, $base)"
+		line dte_study_instructions_base_over_this "$(awk -v a="$cb" -v b="$ci" 'BEGIN { printf "%.2f", a / b }')" "x"
+	fi
 fi
 w1= w2=
 i=0
