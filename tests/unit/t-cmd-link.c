@@ -9,6 +9,7 @@
 
 #include "cmd.h"
 #include "frontend.h"
+#include "progress.h"
 #include "script.h"
 #include "tap.h"
 
@@ -55,10 +56,57 @@ fake_live(struct session *s, const struct ev_run *run, double scale)
 	return 0;
 }
 
+/* What the progress hook was told: calls, the last label and unit, counts, closes. */
+static int nprog, nprog_end;
+static char prog_label[48], prog_unit[48];
+static uint64_t prog_done, prog_total;
+
+static void
+fake_progress(struct session *s, const char *label, const char *unit, uint64_t done,
+    uint64_t total)
+{
+	(void)s;
+	nprog++;
+	if (unit == NULL) {
+		nprog_end++;
+		return;
+	}
+	snprintf(prog_label, sizeof prog_label, "%s", label);
+	snprintf(prog_unit, sizeof prog_unit, "%s", unit);
+	prog_done = done;
+	prog_total = total;
+}
+
 static const struct ev_frontend fake = {
 	.plot = fake_plot, .plot_text = fake_plot_text,
 	.live_ready = fake_live_ready, .live = fake_live,
+	.progress = fake_progress,
 };
+
+/*
+ * The progress hook: a sweep's values reach the front end with the command's name,
+ * the phase closes; nothing once the command is over, and nothing with -q.
+ */
+static void
+test_progress(struct session *s)
+{
+	s->quiet = 0;
+	ok(script_run_line(s, "course flat 1; sweep mass 300 400 50 run constspeed 50 km/h") == 0,
+	    "a sweep of 3 values runs");
+	ok(strcmp(prog_label, "sweep") == 0 && strcmp(prog_unit, "values") == 0 &&
+	    prog_done == 3 && prog_total == 3, "progress: %s: %llu/%llu %s", prog_label,
+	    (unsigned long long)prog_done, (unsigned long long)prog_total, prog_unit);
+	ok(nprog >= 5 && nprog_end >= 1, "progress: opened, counted 3 times, closed (%d calls, "
+	    "%d closes)", nprog, nprog_end);
+	nprog = 0;
+	ev_progress_begin("things", 2);
+	ev_progress_add(1);
+	ev_progress_end();
+	ok(nprog == 0, "progress: after the command the core's counts go nowhere");
+	s->quiet = 1;
+	ok(script_run_line(s, "sweep mass 300 400 50 run constspeed 50 km/h") == 0 && nprog == 0,
+	    "progress: nothing with -q (%d calls)", nprog);
+}
 
 static double
 result(struct session *s, const char *name)
@@ -118,6 +166,7 @@ main(void)
 	ok(script_run_line(&s, "dte run bogus=1") != 0 &&
 	    strstr(s.errbuf, "expected one of: temp=, seed=") != NULL,
 	    "unknown option refused: %s", s.errbuf);
+	test_progress(&s);
 	sb_free(&text);
 	sess_free(&s);
 	return tap_done();
