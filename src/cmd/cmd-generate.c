@@ -196,9 +196,10 @@ const struct cmd_entry cmd_generate_entry = {
 	.help = "LENGTH is a distance (50 km) or a duration (30 min, 1:00:00). The profile\n"
 	    "starts at rest with an accelerating snippet from rest; each next mode is drawn\n"
 	    "from the current TPM row and a snippet of it entering within markov.tol of the\n"
-	    "current speed is appended (fallbacks: a snippet scaled to the speed, then a\n"
-	    "redraw; see src/core/markov-gen.c). Every markov.segment the matrix is drawn again: city\n"
-	    "with probability city=, normal (not less aggressive) with probability\n"
+	    "current speed is appended. When no snippet of that mode enters near the\n"
+	    "speed, the nearest one is scaled to it; when none can be, the mode is drawn\n"
+	    "again. Every markov.segment the matrix is drawn again: city with probability\n"
+	    "city=, normal (not less aggressive) with probability\n"
 	    "aggressive=; a share not given is itself drawn at random. seed=N uses a private\n"
 	    "generator seeded N (the same N gives the same profile), otherwise the session\n"
 	    "generator. Stores a run \"profile\" (series t, v, a, mode, segment, x) and\n"
@@ -206,6 +207,6 @@ const struct cmd_entry cmd_generate_entry = {
 	    "cycle). Uses the session's model, building the default one on first use.",
 	.minargs = 1, .maxargs = -1,	/* parse_length names a leftover word */
 	.opts = generate_opts, .flags = CMD_AS,
-	.complete = { "", "@unit", "" },
+	.complete = { "", "@unit:length", "" },
 	.run = cmd_generate_run,
 };

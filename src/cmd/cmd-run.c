@@ -9,6 +9,7 @@
 #include "frontend.h"
 #include "csv.h"
 #include "design.h"
+#include "log-session.h"
 #include "part1.h"
 
 static const char *const energy_names[] = {
@@ -233,7 +234,7 @@ static const struct cmd_opt cycle_opts[] = { CMD_OPT_LIVE,
 /* The kinds of run; each is a row, so `help run cycle` and `run cycle <Tab>` work. */
 static const struct cmd_entry run_sub[] = {
 	{ .name = "fullthrottle", .usage = "[DURATION [UNIT]]", .minargs = 0, .maxargs = 2,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:time" },
 	  .run = run_fullthrottle_run,
 	  .summary = "full throttle from rest (forward-looking DC motor model)",
 	  .help = "Steps the throttle (parameter throttle, default 1) from rest on a\n"
@@ -244,13 +245,13 @@ static const struct cmd_entry run_sub[] = {
 	    "p_m p_drag mode and the curves curve_v curve_p_motor curve_p_wheel curve_p_drag." },
 	/* minargs 0: a missing SPEED gets the handler's "expected a speed (150 km/h)". */
 	{ .name = "constspeed", .usage = "SPEED [UNIT]", .minargs = 0, .maxargs = 2,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:speed" },
 	  .run = run_constspeed_run,
 	  .summary = "hold SPEED over the current course (backward-looking, Sec. 2.3)",
 	  .help = "Also gives the braking estimates of Sec. 2.5: avg_speed_braking_kmh\n"
 	    "(psi_speed) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit)." },
 	{ .name = "constpower", .usage = "POWER [UNIT]", .minargs = 0, .maxargs = 2,
-	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit" },
+	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:power" },
 	  .run = run_constpower_run,
 	  .summary = "constant motor output power over the course (eqs. 2.53-2.55)",
 	  .help = "From start_speed; below the speed where POWER needs more than the\n"
@@ -265,6 +266,17 @@ static const struct cmd_entry run_sub[] = {
 	    "Time [s];Velocity [km/h]; grade, grade_pct, grade_rad), or a shipped cycle by\n"
 	    "name (udds, hwfet, us06, ...). speed=UNIT (time=, grade=) gives the unit of a\n"
 	    "column whose header names none: run cycle log.csv speed=km/h." },
+	{ .name = "log", .usage = "[NAME]", .minargs = 0, .maxargs = 1, .opts = run_log_opts,
+	  .flags = CMD_AS, .complete = { "@file" }, .run = run_log_run,
+	  .summary = "re-simulate a logged trip with the current vehicle and compare energies",
+	  .help = "Drives the log's speed (log load; NAME a loaded log or a file, default the\n"
+	    "last loaded) backward through the vehicle model, step by step on the log's own\n"
+	    "timestamps, with the grade from its elevation (smoothed over 100 m; the grade\n"
+	    "parameter when the elevation is absent or frozen) and the start SoC from its\n"
+	    "first SoC. Results energy_kWh (modelled battery terminal energy, what V*I\n"
+	    "measures), log_energy_kWh, energy_err_pct (model minus log, % of log),\n"
+	    "wh_per_km, log_wh_per_km, power_rms_err_kW, cell_energy_kWh; series t x v\n"
+	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them)." },
 	CMD_SUB_END
 };
 

@@ -1,0 +1,129 @@
+#!/bin/sh
+# Logged trips: log load/show/list on the shipped LeafSpy log and, when the project's
+# shared data is beside the source tree (../shared, or $EVBENCH_SHARED), on the
+# eight TUM BMW i3 trips, against the per-trip figures of its summary.csv.
+. "$srcdir/tests/bin/testlib.sh"
+cd "$TESTTMP" || exit 1
+
+# The shipped LeafSpy trip: mph, ft, degF and SOC x 10000 converted (PROVENANCE:
+# 143.26 km from GPS speed over the epoch stamps; the Date/Time stamps used here
+# give 143.29 km), V*I energy 20.06 kWh.
+out=$(evb -e 'log load logs/leafspy_2025-06-29_2109.csv as leaf; log show leaf' 2>&1)
+val() { echo "$out" | sed -n "s/^$1  *\([-0-9.e]*\) .*/\1/p"; }
+near "$(val distance_km)" 143.26 0.07 "LeafSpy: distance from GPS speed in mph is 143.3 km"
+near "$(val energy_kWh)" 20.062 0.05 "LeafSpy: V*I energy 20.06 kWh"
+near "$(val soc_start_pct)" 86.972 1e-9 "LeafSpy: SOC x 10000 read as 86.972 %"
+near "$(val soc_end_pct)" 34.363 1e-9 "LeafSpy: end SOC 34.363 %"
+near "$(val ambient_mean_degC)" 24.24 0.01 "LeafSpy: Ambient degF to a mean of 24.24 degC"
+near "$(val aux_mean_kW)" 0.367 0.001 "LeafSpy: climate power in 250 W counts, mean 0.367 kW"
+contains "$out" "format leafspy" "LeafSpy: format detected from the header"
+contains "$out" "artefacts: none found" "LeafSpy: no artefacts"
+out=$(evb -e 'log load logs/leafspy_2025-06-29_2109.csv as a; log load logs/leafspy_2025-06-29_2109.csv as b; log list')
+same "$(echo "$out" | awk '{ print $1 }' | tr '\n' ' ')" "a *b " "log list: both names, the last marked"
+out=$(evb -e 'help logs')
+for f in tum-i3 leafspy teslamate ovms; do contains "$out" "$f" "help logs lists $f"; done
+
+# A user format without C: the user's data folder's logformats/ is read too.
+mkdir -p xdg/evbench/logformats
+printf 'description=my logger\ntime=secs\nspeed=kph\nspeed.unit=km/h\npower=watts\npower.unit=W\n' \
+    > xdg/evbench/logformats/mine.evb
+printf 'secs,kph,watts\n0,36,1000\n10,36,3000\n' > mine.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'log show mine.csv' 2>&1)
+contains "$out" "format mine" "a user's format file is detected"
+near "$(val distance_km)" 0.1 1e-12 "user format: 10 m/s for 10 s"
+near "$(val energy_kWh)" "$(awk 'BEGIN { printf "%.9g", 20000 / 3.6e6 }')" 1e-8 \
+    "user format: trapezoid of the power column"
+
+# run log drives the same backward step as run cycle: a log of the UDDS trace (a
+# user format over time_s,speed_mps; no SoC, elevation or ambient) gives run
+# cycle's cell energy to the last digit.
+printf 'time=time_s\nspeed=speed_mps\nspeed.unit=m/s\n' > xdg/evbench/logformats/plain.evb
+want=$(evb -e 'run cycle udds; result energy_kWh')
+got=$(XDG_DATA_HOME="$PWD/xdg" evb -e "log load $srcdir/data/cycles/udds.csv; run log; result cell_energy_kWh")
+same "$got" "$want" "run log of the UDDS trace: run cycle's energy $want kWh"
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load $srcdir/data/cycles/udds.csv; run log" 2>&1)
+contains "$out" "note: grade: the grade parameter (0 %): the log has no elevation" \
+    "run log notes the grade it used"
+contains "$out" "nothing to compare with" "run log notes a log without battery power"
+
+# energy_err_pct is (model - log) / log of the energies printed, and the series
+# along the trip end at those energies.
+out=$("$EVBENCH" -n -e 'vehicle use sedan-ev; log load logs/leafspy_2025-06-29_2109.csv as leaf; run log leaf aux=log as rl; export rl.csv' 2>&1)
+rv() { echo "$out" | sed -n "s/^$1  *\([-0-9.e]*\).*/\1/p" | head -1; }
+em=$(rv energy_kWh); el=$(rv log_energy_kWh)
+near "$el" 20.062 0.05 "run log: the log's energy is log show's 20.06 kWh"
+near "$(rv energy_err_pct)" "$(awk -v m="$em" -v l="$el" 'BEGIN { printf "%.10g", (m - l) / l * 100 }')" 1e-6 \
+    "run log: energy_err_pct = (energy_kWh - log_energy_kWh) / log_energy_kWh"
+last=$(tail -1 rl.csv)
+near "$(echo "$last" | cut -d, -f7)" "$el" 1e-6 "run log: series e_b_log ends at log_energy_kWh"
+near "$(echo "$last" | cut -d, -f6)" "$em" 1e-6 "run log: series e_b ends at energy_kWh"
+same "$(head -1 rl.csv)" "t (s),x (km),v (km/h),p_b (kW),p_b_log (kW),e_b (kWh),e_b_log (kWh),p_aux (kW),soc (%),soc_log (%)" \
+    "run log: series along the trip"
+same "$(wc -l < rl.csv | tr -d ' ')" 965 "run log: one row per sample (964) and the header"
+
+# dte replay: a trip at a constant 36 km/h and 5 kW uses 138.9 Wh/km throughout, so
+# once the running average has 1 km behind it, it is the rest of the trip's exactly
+# (no over- or underestimate in the middle and end thirds); the key-on error of the
+# future consumption is x_f / (x_f + e) - 1.
+awk 'BEGIN { print "secs,kph,watts"; for (i = 0; i <= 2000; i++) print i ",36,5000" }' > const.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'vehicle use sedan-ev; dte replay const.csv' \
+    -e 'result log_wh_per_km; result over_running_middle_km; result under_running_end_km; result over_1km_end_km; result keyon_err_long_km; result keyon_pf_err_long_pct; result distance_km')
+r() { echo "$out" | sed -n "$1p"; }
+contains "$out" "dte replay of log const (mine): 20.00 km, 2.778 kWh logged (138.9 Wh/km)" \
+    "dte replay: the trip's distance and logged energy"
+near "$(r 9)" 138.8888889 1e-6 "dte replay: 5 kW at 10 m/s is 138.9 Wh/km"
+near "$(r 10)" 0 1e-9 "dte replay: running average exact in the middle third"
+near "$(r 11)" 0 1e-9 "dte replay: running average exact in the end third"
+near "$(r 12)" 0 1e-9 "dte replay: 1 km average exact in the end third"
+near "$(r 14)" "$(awk -v e="$(r 13)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1) * 100 }')" 1e-6 \
+    "dte replay: key-on p_f error from the key-on DTE error"
+same "$(r 15)" 20 "dte replay: 20 km"
+
+shared=""
+for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
+	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
+done
+if [ -z "$shared" ]; then
+	skip "TUM trips reproduce summary.csv" "no shared data beside the source (set EVBENCH_SHARED)"
+	done_testing
+	exit
+fi
+# summary.csv columns: 3 file, 11 distance_km, 21 battery_energy_VI_kWh, 22 Wh_per_km
+# (the TUM rows hold no quoted commas before column 22).
+grep '^TUM' "$shared/summary.csv" | cut -d, -f3,11,21,22 > tum.txt
+ntrips=0
+while IFS=, read -r file dist energy whkm; do
+	ntrips=$((ntrips + 1))
+	out=$(evb -e "log show $shared/$file" 2>&1)
+	t=$(basename "$file" .csv)
+	near "$(val distance_km)" "$dist" "$(awk -v w="$dist" 'BEGIN { print 0.005 * w }')" \
+	    "$t: distance $dist km within 0.5 %"
+	near "$(val energy_kWh)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
+	    "$t: V*I energy $energy kWh within 0.5 %"
+	near "$(val wh_per_km)" "$whkm" "$(awk -v w="$whkm" 'BEGIN { print 0.005 * w }')" \
+	    "$t: $whkm Wh/km within 0.5 %"
+	rl=$(evb -e "vehicle use sedan-ev; log load $shared/$file; run log aux=log; result log_energy_kWh; result energy_err_pct" 2>&1)
+	near "$(echo "$rl" | sed -n 1p)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
+	    "$t: run log compares with the logged $energy kWh"
+	err=$(echo "$rl" | sed -n 2p)
+	near "$err" 0 60 "$t: run log on sedan-ev reports its error ($err %)"
+	echo "# $t sedan-ev aux=log energy_err_pct $err"
+	rp=$(evb -e "vehicle use sedan-ev; dte replay $shared/$file; result log_energy_kWh; result mae_regr_km" 2>&1)
+	near "$(echo "$rp" | tail -2 | head -1)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
+	    "$t: dte replay on the logged $energy kWh"
+	echo "# $t dte replay mae_regr_km $(echo "$rp" | tail -1)"
+	case $t in
+	TripA04) out=$("$EVBENCH" -n -e "log load $shared/$file; run log" 2>&1)
+	    contains "$out" "grade: the grade parameter (0 %): the elevation is frozen" \
+	    "A04: run log does not take grades from the frozen elevation"
+	    out=$(evb -e "log show $shared/$file")
+	    contains "$out" "artefact elevation: frozen at 582 m over the whole trip (lines 2-4125" \
+	    "A04: frozen elevation flagged with its lines" ;;
+	TripB13) contains "$out" "artefact soc: 13 empty cells (lines 3534-3546)" \
+	    "B13: the 13 empty SoC cells flagged with their lines" ;;
+	TripA17) contains "$out" "artefact aux: 24 pulses up to" "A17: heater pulses flagged" ;;
+	TripB37) contains "$out" "ambient_mean_degC    -3.27" "B37: mean ambient -3.27 degC" ;;
+	esac
+done < tum.txt
+same "$ntrips" 8 "eight TUM trips checked"
+done_testing
