@@ -9,6 +9,7 @@
 
 #include "cmd.h"
 #include "fileio.h"
+#include "progress.h"
 #include "results-fmt.h"
 
 #define SWEEP_MAX 10000
@@ -426,7 +427,7 @@ free_data(struct sweep_data *sd)
 
 /* Runs the command at every point; on failure says at which values. */
 static int
-run_points(struct session *s, char **argv, const struct sweep_spec *sp,
+run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
     struct sweep_data *sd)
 {
 	struct ev_err err;
@@ -457,8 +458,22 @@ run_points(struct session *s, char **argv, const struct sweep_spec *sp,
 		keep_point(sd, p, res);
 		if (sess_interrupted(s))
 			return sess_error(s, "interrupted");
+		ev_progress_add(1);
 	}
 	return 0;
+}
+
+/* The same, counted for the progress line (the runs inside are not: one phase). */
+static int
+run_points(struct session *s, char **argv, const struct sweep_spec *sp,
+    struct sweep_data *sd)
+{
+	int rc;
+
+	ev_progress_begin("points", (uint64_t)sd->npt);
+	rc = run_each_point(s, argv, sp, sd);
+	ev_progress_end();
+	return rc;
 }
 
 static int
