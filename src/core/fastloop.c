@@ -67,6 +67,20 @@ ev_fast_trace_push(struct ev_fast_trace *tr, double v, double a, double dt, doub
 }
 
 void
+ev_fast_trace_push_trig(struct ev_fast_trace *tr, double v, double a, double dt,
+    double sin_b, double cos_b)
+{
+	if (tr->n == tr->cap)
+		ev_fast_trace_reserve(tr, tr->n < 256 ? 512 : 2 * tr->n);
+	tr->v[tr->n] = v;
+	tr->a[tr->n] = a;
+	tr->sin_b[tr->n] = sin_b;
+	tr->cos_b[tr->n] = cos_b;
+	tr->dt[tr->n] = dt;
+	tr->n++;
+}
+
+void
 ev_fast_trace_push_interval(struct ev_fast_trace *tr, double v0, double v1, double dt,
     double grade)
 {

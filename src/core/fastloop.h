@@ -30,6 +30,9 @@ void ev_fast_trace_reserve(struct ev_fast_trace *tr, size_t n);
 /* Appends a step at speed v (m/s), acceleration a, for dt seconds on grade (rise/run). */
 void ev_fast_trace_push(struct ev_fast_trace *tr, double v, double a, double dt,
     double grade);
+/* The same with the grade angle's sine and cosine given (sin(atan(grade)), ...). */
+void ev_fast_trace_push_trig(struct ev_fast_trace *tr, double v, double a, double dt,
+    double sin_b, double cos_b);
 /*
  * Appends the step from speed v0 to v1 over dt seconds, as ev_backward_interval
  * evaluates it: mean speed (v0 + v1) / 2, acceleration (v1 - v0) / dt.

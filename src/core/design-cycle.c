@@ -1,0 +1,216 @@
+/*
+ * run cycle: a speed trace evaluated backward, interval by interval (thesis Sec.
+ * 2.2), on the fast kernel (fastloop.h) in chunks, so memory does not grow with the
+ * trace: the prepared steps of one chunk, and the series the run keeps.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "cancel.h"
+#include "design-internal.h"
+#include "fastloop.h"
+#include "vehicle.h"
+#include "xalloc.h"
+
+/* Steps per kernel call: a multiple of EV_FAST_BLOCK, so blocks fall as in one call. */
+#define CYCLE_CHUNK (64 * EV_FAST_BLOCK)
+/*
+ * Series rows a cycle run keeps: every row of a trace up to this (5.5 h at 1 Hz),
+ * every k-th row (and the last) of a longer one, so that plots and exports stay
+ * the trace's shape while memory is bounded by the output, not the input.
+ */
+#define CYCLE_SERIES_ROWS 20000
+
+/* The run's series, as bs_init in design.c names them. */
+struct cycle_series {
+	struct ev_series *t, *x, *v, *elev, *fw, *pw, *pb, *eb, *soc;
+};
+
+static void
+cs_init(struct cycle_series *s, struct ev_run *r, size_t rows)
+{
+	struct ev_series **all[] = { &s->t, &s->x, &s->v, &s->elev, &s->fw, &s->pw, &s->pb,
+	    &s->eb, &s->soc };
+	static const char *const names[][2] = { { "t", "s" }, { "x", "km" }, { "v", "km/h" },
+	    { "elev", "m" }, { "f_w", "N" }, { "p_wheel", "kW" }, { "p_b", "kW" },
+	    { "e_b", "kWh" }, { "soc", "%" } };
+	size_t i;
+
+	ev_reserve_series(r, 9);
+	for (i = 0; i < 9; i++) {
+		*all[i] = run_series(r, names[i][0], names[i][1]);
+		series_reserve(*all[i], rows);
+	}
+}
+
+/* One row of the series: the state after a step (SI in, display units out). */
+struct cycle_row {
+	double t, x, v, elev, f_w, p_wheel, p_bn, e_bn, soc;
+};
+
+static void
+cs_push(struct cycle_series *s, const struct cycle_row *w)
+{
+	series_push(s->t, w->t);
+	series_push(s->x, w->x / 1e3);
+	series_push(s->v, w->v * KMH);
+	series_push(s->elev, w->elev);
+	series_push(s->fw, w->f_w);
+	series_push(s->pw, w->p_wheel / 1e3);
+	series_push(s->pb, w->p_bn / 1e3);
+	series_push(s->eb, w->e_bn / 3.6e6);
+	series_push(s->soc, w->soc * 100);
+}
+
+/* Refuses speeds, grades and times run cycle cannot use, naming the line. */
+static int
+check_trace(const struct col_data *cyc, const char *name, struct ev_err *err)
+{
+	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
+	size_t i;
+
+	if (ct == NULL || cv == NULL)
+		return ev_err_set(err, "%s: expected a time and a speed column (time_s,speed_mps; "
+		    "optionally grade)", name);
+	if (cyc->n < 2)
+		return ev_err_set(err, "%s: a speed trace needs at least 2 rows", name);
+	for (i = 0; i < cyc->n; i++) {
+		double v = cv[i], g = cg ? cg[i] : 0;
+
+		if (!(v >= 0) || v > 300)
+			return ev_err_set(err, "%s:%zu: speed %g m/s is not in [0, 300] m/s", name,
+			    col_data_line(cyc, i), v);
+		if (fabs(g) > 1)
+			return ev_err_set(err, "%s:%zu: grade %g is steeper than 100 %%", name,
+			    col_data_line(cyc, i), g);
+		if (i > 0 && !(ct[i] > ct[i - 1]))
+			return ev_err_set(err, "%s:%zu: time must increase", name,
+			    col_data_line(cyc, i));
+	}
+	return 0;
+}
+
+/*
+ * Steps [i0, i0 + m) of the trace into tr, as ev_backward_interval evaluates them.
+ * The grade's sine and cosine are computed when the grade changes, not per step
+ * (the same libm calls on the same value: the same bits).
+ */
+static void
+prepare_chunk(const struct col_data *cyc, double grade, size_t i0, size_t m,
+    struct ev_fast_trace *tr, double *last_g, double *sb, double *cb)
+{
+	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
+	size_t j;
+
+	tr->n = 0;
+	for (j = 0; j < m; j++) {
+		size_t k = i0 + j;
+		double g = cg ? cg[k] : grade, dt = ct[k + 1] - ct[k];
+
+		if (!(g == *last_g && signbit(g) == signbit(*last_g))) {
+			double beta = atan(g);
+
+			*sb = sin(beta);
+			*cb = cos(beta);
+			*last_g = g;
+		}
+		ev_fast_trace_push_trig(tr, 0.5 * (cv[k] + cv[k + 1]), (cv[k + 1] - cv[k]) / dt,
+		    dt, *sb, *cb);
+	}
+}
+
+int
+ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *name,
+    const char *title, struct ev_run **out, struct ev_err *err)
+{
+	struct ev_fast_trace tr;
+	struct cycle_series cs;
+	struct cycle_row w = { 0 };
+	struct ev_vehicle veh;
+	struct ev_energy e;
+	struct ev_run *r;
+	double *pbn, *soc, empty_x = -1, last_g = NAN, sb = 0, cb = 1;
+	double grade = par(p, P_GRADE);
+	size_t steps, stride, rows, i0;
+	char *t;
+
+	*out = NULL;
+	if (check_trace(cyc, name, err) != 0 || ev_vehicle_init(&veh, p, err) != 0)
+		return -1;
+	t = xasprintf("%s, %s", title ? title : "evbench", name);
+	r = run_new("cycle", t);
+	free(t);
+	steps = cyc->n - 1;
+	stride = steps + 1 <= CYCLE_SERIES_ROWS ? 1 :
+	    (steps + CYCLE_SERIES_ROWS - 1) / (CYCLE_SERIES_ROWS - 1);
+	rows = 1 + steps / stride + (steps % stride != 0);
+	cs_init(&cs, r, rows);
+	ev_energy_start(&e, par(p, P_SOC_INIT));
+	w.v = cyc->v[COL_SPEED][0];
+	w.soc = e.soc;
+	cs_push(&cs, &w);
+	ev_fast_trace_init(&tr);
+	ev_fast_trace_reserve(&tr, CYCLE_CHUNK);
+	pbn = xmalloc(CYCLE_CHUNK * sizeof *pbn);
+	soc = xmalloc(CYCLE_CHUNK * sizeof *soc);
+	for (i0 = 0; i0 < steps && !ev_cancelled(); i0 += CYCLE_CHUNK) {
+		size_t m = steps - i0 < CYCLE_CHUNK ? steps - i0 : CYCLE_CHUNK, j;
+
+		prepare_chunk(cyc, grade, i0, m, &tr, &last_g, &sb, &cb);
+		ev_fast_run_steps(&veh, &tr, 0, m, veh.aux_w, INFINITY, EV_FAST_BREAKDOWN, &e,
+		    NULL, pbn, soc);
+		/* The rows between: the kernel's per-step P_bn and soc, summed in order. */
+		for (j = 0; j < m; j++) {
+			size_t k = i0 + j + 1;	/* the row this step ends on */
+			double dx = tr.v[j] * tr.dt[j];
+
+			w.t += tr.dt[j];
+			w.x += dx;
+			w.e_bn += pbn[j] * tr.dt[j];
+			w.elev += tr.sin_b[j] * dx;
+			if (empty_x < 0 && soc[j] < veh.soc_min)
+				empty_x = w.x;
+			if (k % stride != 0 && k != cyc->n - 1)
+				continue;
+			if (j + 1 == m) {
+				/* A chunk's end: the kernel's sums themselves. */
+				w.t = e.t;
+				w.x = e.x;
+				w.e_bn = e.e_bn;
+			}
+			{
+				struct ev_bstep st;
+
+				/* Force and wheel power do not depend on the state of charge. */
+				ev_backward_eval_trig(&veh, tr.v[j], tr.a[j], tr.sin_b[j], tr.cos_b[j],
+				    soc[j], veh.aux_w, &st);
+				w.f_w = st.f_w;
+				w.p_wheel = st.p_wheel;
+			}
+			w.v = cyc->v[COL_SPEED][k];
+			w.p_bn = pbn[j];
+			w.soc = soc[j];
+			cs_push(&cs, &w);
+		}
+		w.t = e.t;
+		w.x = e.x;
+		w.e_bn = e.e_bn;
+	}
+	free(pbn);
+	free(soc);
+	ev_fast_trace_free(&tr);
+	if (ev_cancelled()) {
+		run_free(r);
+		ev_vehicle_free(&veh);
+		return ev_err_set(err, "interrupted");
+	}
+	ev_set_energy_results(r, &e);
+	run_set(r, "battery_empty", empty_x >= 0, "");
+	if (empty_x >= 0)
+		run_set(r, "battery_empty_km", empty_x / 1e3, "km");
+	if (stride > 1)
+		run_set(r, "series_row_stride", (double)stride, "");
+	ev_vehicle_free(&veh);
+	*out = r;
+	return 0;
+}
