@@ -6,6 +6,7 @@
 
 #include "cancel.h"
 #include "design-internal.h"
+#include "fastloop.h"
 #include "vehicle.h"
 #include "xalloc.h"
 
@@ -161,14 +162,6 @@ et_at(const struct etrace *tr, double x)
 	    (tr->x.v[hi] - tr->x.v[lo]);
 }
 
-/* Records where the pack first reached soc_min. */
-static void
-check_empty(const struct ev_vehicle *veh, const struct ev_energy *e, double *empty_x)
-{
-	if (*empty_x < 0 && e->soc < veh->soc_min)
-		*empty_x = e->x;
-}
-
 static void
 set_empty_results(struct ev_run *r, double empty_x)
 {
@@ -209,20 +202,142 @@ prepare(const struct ev_params *p, const struct course *c)
 		    par(p, P_COURSE_GRADE_MAX));
 }
 
+/*
+ * The energy of a course run on the fast kernel (fastloop.h). The run's loop finds
+ * the steps (speeds, step lengths, grades: none depends on the battery) and hands
+ * them over one by one; every WALK_CHUNK steps (a multiple of the kernel's block,
+ * so blocks fall as in one call) the kernel evaluates them, and its per-step P_bn
+ * and soc give the series rows, the energy-versus-distance trace and where the
+ * pack first reached soc_min, as the step-by-step loop did. Time and distance are
+ * the loop's own sums (the integrator's dx, not speed x dt).
+ */
+#define WALK_CHUNK (16 * EV_FAST_BLOCK)
+
+struct walk {
+	const struct ev_vehicle *veh;
+	const struct course *c;
+	struct ev_energy e;		/* the kernel's sums */
+	double t, x, e_bn;		/* the rows' running sums */
+	struct bseries *bs;
+	struct etrace *tr;
+	double *empty_x;
+	struct ev_fast_trace ft;
+	double dx[WALK_CHUNK], vend[WALK_CHUNK], pbn[WALK_CHUNK], soc[WALK_CHUNK];
+	unsigned char mark[WALK_CHUNK];	/* WALK_FORCE: keep the row; WALK_TRACE: et_push */
+	double last_g, sb, cb;
+};
+
+#define WALK_FORCE 1
+#define WALK_TRACE 2
+
+static void
+walk_init(struct walk *w, const struct ev_vehicle *veh, const struct course *c, double soc,
+    struct bseries *bs, struct etrace *tr, double *empty_x)
+{
+	w->veh = veh;
+	w->c = c;
+	ev_energy_start(&w->e, soc);
+	w->t = w->x = w->e_bn = 0;
+	w->bs = bs;
+	w->tr = tr;
+	w->empty_x = empty_x;
+	ev_fast_trace_init(&w->ft);
+	ev_fast_trace_reserve(&w->ft, WALK_CHUNK);
+	w->last_g = NAN;
+	w->sb = 0;
+	w->cb = 1;
+}
+
+/* Evaluates the steps held and passes their rows on. */
+static void
+walk_flush(struct walk *w)
+{
+	const struct ev_fast_trace *f = &w->ft;
+	double soc0 = w->e.soc;
+	size_t j;
+
+	ev_fast_run_steps(w->veh, f, 0, f->n, w->veh->aux_w, INFINITY, EV_FAST_BREAKDOWN,
+	    &w->e, NULL, w->pbn, w->soc);
+	for (j = 0; j < f->n; j++) {
+		struct ev_energy at;	/* the state after step j, for the rows */
+		int row;
+
+		w->t += f->dt[j];
+		w->x += w->dx[j];
+		w->e_bn += w->pbn[j] * f->dt[j];
+		if (*w->empty_x < 0 && w->soc[j] < w->veh->soc_min)
+			*w->empty_x = w->x;
+		row = w->bs != NULL && (w->x >= w->bs->next_x || (w->mark[j] & WALK_FORCE));
+		if (!row && !(w->mark[j] & WALK_TRACE))
+			continue;
+		at = w->e;
+		at.t = w->t;
+		at.x = w->x;
+		at.e_bn = j + 1 == f->n ? w->e.e_bn : w->e_bn;
+		at.soc = w->soc[j];
+		if (row) {
+			struct ev_bstep st;
+
+			ev_backward_eval_trig(w->veh, f->v[j], f->a[j], f->sin_b[j], f->cos_b[j],
+			    j ? w->soc[j - 1] : soc0, w->veh->aux_w, &st);
+			st.p_bn = w->pbn[j];
+			bs_push(w->bs, &at, w->vend[j], course_elev(w->c, w->x), &st, 1);
+		}
+		if (w->mark[j] & WALK_TRACE)
+			et_push(w->tr, &at);
+	}
+	w->e_bn = w->e.e_bn;
+	w->ft.n = 0;
+}
+
+/* A step at mean speed v, acceleration a, for dt seconds over dx metres on grade g. */
+static void
+walk_step(struct walk *w, double v, double a, double dt, double dx, double g, double vend,
+    int mark)
+{
+	size_t j = w->ft.n;
+
+	if (!(g == w->last_g && signbit(g) == signbit(w->last_g))) {
+		double beta = atan(g);	/* as ev_backward_eval: the same bits */
+
+		w->sb = sin(beta);
+		w->cb = cos(beta);
+		w->last_g = g;
+	}
+	ev_fast_trace_push_trig(&w->ft, v, a, dt, w->sb, w->cb);
+	w->dx[j] = dx;
+	w->vend[j] = vend;
+	w->mark[j] = (unsigned char)mark;
+	if (w->ft.n == WALK_CHUNK)
+		walk_flush(w);
+}
+
+/* The run's sums: the kernel's energies with the loop's time and distance. */
+static void
+walk_end(struct walk *w, struct ev_energy *e)
+{
+	walk_flush(w);
+	*e = w->e;
+	e->t = w->t;
+	e->x = w->x;
+	ev_fast_trace_free(&w->ft);
+}
+
 /* Sec. 2.3: constant speed v over the course, stepping within the course segments. */
 static void
 sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
     const struct course *c, double v, struct ev_energy *e, struct bseries *bs,
     struct etrace *tr, double *empty_x)
 {
-	double dt = par(p, P_DT), aux = veh->aux_w;
-	struct ev_bstep st;
+	double dt = par(p, P_DT);
+	struct walk *w = xmalloc(sizeof *w);
 	size_t k;
 
 	ev_energy_start(e, par(p, P_SOC_INIT));
 	*empty_x = -1;
 	bs_push(bs, e, v, c->zs[0], NULL, 1);
 	et_push(tr, e);
+	walk_init(w, veh, c, e->soc, bs, tr, empty_x);
 	/* Ctrl-C stops the walk; the caller discards the partial run. */
 	for (k = 0; k + 1 < c->n && !ev_cancelled(); k++) {
 		double len = c->x[k + 1] - c->x[k], g = course_seg_grade(c, k);
@@ -233,16 +348,13 @@ sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
 			m = 1;
 		ds = len / (double)m;
 		dts = ds / v;
-		for (j = 0; j < m && !ev_cancelled(); j++) {
-			/* 2.3 with a = 0: the grade is constant within a segment. */
-			ev_backward_eval(veh, v, 0, g, e->soc, aux, &st);
-			ev_energy_add(e, veh, &st, dts, ds);
-			check_empty(veh, e, empty_x);
-			bs_push(bs, e, v, course_elev(c, e->x), &st,
-			    k + 2 == c->n && j + 1 == m);
-		}
-		et_push(tr, e);
+		/* 2.3 with a = 0: the grade is constant within a segment. */
+		for (j = 0; j < m && !ev_cancelled(); j++)
+			walk_step(w, v, 0, dts, ds, g, v, (j + 1 == m ? WALK_TRACE : 0) |
+			    (k + 2 == c->n && j + 1 == m ? WALK_FORCE : 0));
 	}
+	walk_end(w, e);
+	free(w);
 }
 
 /* Traction force of constant motor power (eq. 2.53), capped at low speed. */
@@ -268,25 +380,35 @@ sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
 	double dt = par(p, P_DT), len = course_length(c), v = par(p, P_START_SPEED);
 	double mass = veh->m + veh->m_w / 2;
 	int semi = (int)par(p, P_INTEGRATOR) == PC_INTEGRATOR_SEMI_IMPLICIT;
-	struct ev_bstep st;
+	/* empty_x NULL: only the speeds and times are wanted (size's search). */
+	struct walk *w = empty_x != NULL ? xmalloc(sizeof *w) : NULL;
 	size_t k = 0;
+	int rc = 0;
 
 	ev_energy_start(e, par(p, P_SOC_INIT));
-	*empty_x = -1;
+	if (w != NULL) {
+		*empty_x = -1;
+		walk_init(w, veh, c, e->soc, bs, tr, empty_x);
+	}
 	*vmax = v;
 	bs_push(bs, e, v, c->zs[0], NULL, 1);
 	et_push(tr, e);
+	/* The motion does not depend on the battery: the energy is evaluated after it. */
 	while (e->x < len) {
 		double g, a, v1, dx, h = dt;
 
-		if (e->steps > MAX_STEPS || ev_cancelled())
-			return -1;
+		if (e->steps > MAX_STEPS || ev_cancelled()) {
+			rc = -1;
+			break;
+		}
 		while (k + 2 < c->n && c->x[k + 1] <= e->x)
 			k++;
 		g = course_seg_grade(c, k);
 		a = (cp_force(veh, power, v) - ev_road_force(veh, v, g)) / mass;	/* 2.2, 2.53 */
-		if (v <= 0 && a <= 0)
-			return -1;
+		if (v <= 0 && a <= 0) {
+			rc = -1;
+			break;
+		}
 		v1 = fmax(v + a * h, 0);					/* 2.25 */
 		dx = (semi ? v1 : v) * h;					/* 2.26 */
 		if (e->x + dx >= len) {
@@ -297,15 +419,26 @@ sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
 		}
 		if (!(h > 0))
 			break;
-		ev_backward_interval(veh, v, v1, h, g, e->soc, veh->aux_w, &st);
-		ev_energy_add(e, veh, &st, h, dx);
-		check_empty(veh, e, empty_x);
+		e->t += h;
+		e->x += dx;
+		e->steps++;
+		/* Evaluated as ev_backward_interval: mean speed, (v1 - v) / h. */
+		if (w != NULL)
+			walk_step(w, 0.5 * (v + v1), (v1 - v) / h, h, dx, g, v1,
+			    WALK_TRACE | (e->x >= len ? WALK_FORCE : 0));
 		v = v1;
 		*vmax = fmax(*vmax, v);
-		bs_push(bs, e, v, course_elev(c, e->x), &st, e->x >= len);
-		et_push(tr, e);
 	}
-	return 0;
+	if (w != NULL) {
+		double x = e->x, t = e->t;
+
+		walk_end(w, e);
+		/* Stalled or stopped: the caller reports where (the loop's position). */
+		e->x = x;
+		e->t = t;
+		free(w);
+	}
+	return rc;
 }
 
 /* Braking results of Sec. 2.5 for a run of average speed avg (m/s). */
@@ -420,9 +553,10 @@ cp_avg(const struct ev_vehicle *veh, const struct ev_params *p, const struct cou
     double power)
 {
 	struct ev_energy e;
-	double empty_x, vmax;
+	double vmax;
 
-	if (sim_constpower(veh, p, c, power, &e, NULL, NULL, &empty_x, &vmax) != 0)
+	/* Only the average speed: no energy evaluation (empty_x NULL). */
+	if (sim_constpower(veh, p, c, power, &e, NULL, NULL, NULL, &vmax) != 0)
 		return 0;
 	return e.t > 0 ? e.x / e.t : 0;
 }

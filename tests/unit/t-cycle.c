@@ -1,7 +1,8 @@
 /*
- * run cycle on the fast kernel: the same numbers as the step-by-step model
- * (ev_backward_interval + ev_energy_add per row, what run cycle did before), and
- * series bounded by the output.
+ * run cycle and the course runs (constspeed, constpower, size) on the fast kernel:
+ * the same numbers as the step-by-step model (ev_backward_interval or
+ * ev_backward_eval + ev_energy_add per step, what the runs did before), and series
+ * bounded by the output.
  */
 #include <math.h>
 #include <stdio.h>
@@ -9,6 +10,7 @@
 #include <string.h>
 
 #include "columns.h"
+#include "course.h"
 #include "design.h"
 #include "params.h"
 #include "results.h"
@@ -172,6 +174,151 @@ compare(const char *what, struct ev_params *p, size_t n, double dt, int hilly)
 	free(soc);
 }
 
+
+/* A rolling course of n points, 25 m apart. */
+static void
+make_course(size_t n, struct course *c)
+{
+	struct ev_strbuf b = { 0 };
+	struct ev_err e;
+	size_t i;
+
+	sb_printf(&b, "distance_m,elevation_m\n");
+	for (i = 0; i < n; i++)
+		sb_printf(&b, "%zu,%.2f\n", i * 25, 40 * sin((double)i / 30) + 8 * sin((double)i / 4));
+	if (course_parse_csv(b.s, b.n, "c.csv", c, &e) != 0) {
+		printf("# %s\n", e.msg);
+		exit(1);
+	}
+	sb_free(&b);
+}
+
+/* What sim_constspeed did: each segment in whole steps of at most v dt. */
+static void
+ref_constspeed(const struct ev_params *p, const struct course *c, double v,
+    struct ev_energy *e, double *empty_x)
+{
+	struct ev_vehicle veh;
+	struct ev_err err;
+	size_t k;
+
+	ev_vehicle_init(&veh, p, &err);
+	ev_energy_start(e, par(p, P_SOC_INIT));
+	*empty_x = -1;
+	for (k = 0; k + 1 < c->n; k++) {
+		double len = c->x[k + 1] - c->x[k], g = course_seg_grade(c, k);
+		long m = (long)ceil(len / (v * par(p, P_DT))), j;
+		double ds, dts;
+
+		if (m < 1)
+			m = 1;
+		ds = len / (double)m;
+		dts = ds / v;
+		for (j = 0; j < m; j++) {
+			struct ev_bstep st;
+
+			ev_backward_eval(&veh, v, 0, g, e->soc, veh.aux_w, &st);
+			ev_energy_add(e, &veh, &st, dts, ds);
+			if (*empty_x < 0 && e->soc < veh.soc_min)
+				*empty_x = e->x;
+		}
+	}
+	ev_vehicle_free(&veh);
+}
+
+/* What sim_constpower did: eqs. 2.25-2.26 and the backward energy per step. */
+static void
+ref_constpower(const struct ev_params *p, const struct course *c, double power,
+    struct ev_energy *e, double *vmax)
+{
+	struct ev_vehicle veh;
+	struct ev_err err;
+	double dt = par(p, P_DT), len = course_length(c), v = par(p, P_START_SPEED), mass;
+	size_t k = 0;
+
+	ev_vehicle_init(&veh, p, &err);
+	mass = veh.m + veh.m_w / 2;
+	ev_energy_start(e, par(p, P_SOC_INIT));
+	*vmax = v;
+	while (e->x < len) {
+		double f_cap = veh.z * veh.eta_d * veh.k_tau * veh.i_limit / veh.r_w, g, a, v1, dx;
+		double h = dt, f;
+		struct ev_bstep st;
+
+		while (k + 2 < c->n && c->x[k + 1] <= e->x)
+			k++;
+		g = course_seg_grade(c, k);
+		f = v * f_cap > power * veh.eta_d ? power * veh.eta_d / v : f_cap;
+		a = (f - ev_road_force(&veh, v, g)) / mass;
+		v1 = fmax(v + a * h, 0);
+		dx = v1 * h;	/* semi-implicit, the default integrator */
+		if (e->x + dx >= len) {
+			h *= (len - e->x) / dx;
+			v1 = fmax(v + a * h, 0);
+			dx = len - e->x;
+		}
+		if (!(h > 0))
+			break;
+		ev_backward_interval(&veh, v, v1, h, g, e->soc, veh.aux_w, &st);
+		ev_energy_add(e, &veh, &st, h, dx);
+		v = v1;
+		*vmax = fmax(*vmax, v);
+	}
+	ev_vehicle_free(&veh);
+}
+
+static void
+test_courses(void)
+{
+	struct ev_params p;
+	struct course c;
+	struct ev_energy e;
+	struct ev_run *r = NULL;
+	struct ev_err err;
+	double empty_x, vmax, pm;
+
+	params_init(&p);
+	setp(&p, "soc_init", "30");
+	make_course(2000, &c);
+	ok(ev_run_constspeed(&p, &c, 25, NULL, &r, &err) == 0, "constspeed 90 km/h runs");
+	ref_constspeed(&p, &c, 25, &e, &empty_x);
+	ok(rel(res(r, "energy_kWh"), e.e_bn / 3.6e6) <= 1e-9 &&
+	    rel(res(r, "soc_end_pct"), e.soc * 100) <= 1e-9,
+	    "constspeed: energy_kWh %.12g, step by step %.12g (rel %.1e)", res(r, "energy_kWh"),
+	    e.e_bn / 3.6e6, rel(res(r, "energy_kWh"), e.e_bn / 3.6e6));
+	ok(res(r, "distance_km") == e.x / 1e3 && res(r, "time_s") == e.t,
+	    "constspeed: distance and time are the same bits");
+	ok(rel(res(r, "e_grade_kWh"), e.e_grade / 3.6e6) <= 1e-9 &&
+	    rel(res(r, "e_batt_loss_kWh"), e.e_batt / 3.6e6) <= 1e-9, "constspeed: breakdown");
+	ok(empty_x >= 0 && fabs(res(r, "battery_empty_km") - empty_x / 1e3) < 1e-9,
+	    "constspeed: empty at %.4f km, step by step %.4f", res(r, "battery_empty_km"),
+	    empty_x / 1e3);
+	ok(run_series_find(r, "e_b")->n <= 4100 &&
+	    run_series_find(r, "e_b")->v[run_series_find(r, "e_b")->n - 1] == res(r, "energy_kWh"),
+	    "constspeed: series thinned (%zu rows), the last row the run's end",
+	    run_series_find(r, "e_b")->n);
+	run_free(r);
+	ok(ev_run_constpower(&p, &c, 30e3, NULL, &r, &err) == 0, "constpower 30 kW runs");
+	ref_constpower(&p, &c, 30e3, &e, &vmax);
+	ok(rel(res(r, "energy_kWh"), e.e_bn / 3.6e6) <= 1e-9 &&
+	    res(r, "time_s") == e.t && res(r, "max_speed_kmh") == vmax * 3.6,
+	    "constpower: energy_kWh %.12g, step by step %.12g (rel %.1e); time, top speed",
+	    res(r, "energy_kWh"), e.e_bn / 3.6e6, rel(res(r, "energy_kWh"), e.e_bn / 3.6e6));
+	run_free(r);
+	ok(ev_run_size(&p, &c, 20, NULL, &r, &err) == 0, "size for 72 km/h runs");
+	pm = res(r, "motor_power_kW") * 1e3;
+	ref_constpower(&p, &c, pm, &e, &vmax);
+	ok(rel(res(r, "energy_high_kWh"), e.e_bn / 3.6e6) <= 1e-9 &&
+	    rel(res(r, "speed_high_avg_kmh"), e.x / e.t * 3.6) <= 1e-15,
+	    "size: the upper bound at %.4g kW as step by step (rel %.1e)", pm / 1e3,
+	    rel(res(r, "energy_high_kWh"), e.e_bn / 3.6e6));
+	ref_constspeed(&p, &c, res(r, "speed_low_kmh") / 3.6, &e, &empty_x);
+	ok(rel(res(r, "energy_low_kWh"), e.e_bn / 3.6e6) <= 1e-9, "size: the lower bound too");
+	run_free(r);
+	course_free(&c);
+	params_free(&p);
+}
+
 int
 main(void)
 {
@@ -190,5 +337,6 @@ main(void)
 	setp(&p, "ocv_curve", "50:3.75");
 	compare("constant OCV", &p, 8000, 1, 1);
 	params_free(&p);
+	test_courses();
 	return tap_done();
 }
