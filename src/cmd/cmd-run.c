@@ -264,7 +264,9 @@ static const struct cmd_entry run_sub[] = {
 	    "with units as help files describes (time_s,speed_mps; \"t (s)\",\"v (km/h)\";\n"
 	    "Time [s];Velocity [km/h]; grade, grade_pct, grade_rad), or a shipped cycle by\n"
 	    "name (udds, hwfet, us06, ...). speed=UNIT (time=, grade=) gives the unit of a\n"
-	    "column whose header names none: run cycle log.csv speed=km/h." },
+	    "column whose header names none: run cycle log.csv speed=km/h.\n"
+	    "The series keep every row of a trace up to 20000 rows; of a longer one every\n"
+	    "k-th row and the last (series_row_stride is k); the results use every row." },
 	CMD_SUB_END
 };
 
