@@ -1,8 +1,10 @@
 /* Argument helpers shared by commands. */
 #include <errno.h>
+#include <glob.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "args.h"
 
@@ -54,6 +56,7 @@ args_parse(struct session *s, int argc, char **argv, const char *allowed,
 	int i;
 
 	memset(a, 0, sizeof *a);
+	a->pos = a->pos_buf;
 	for (i = 1; i < argc; i++) {
 		char *eq = strchr(argv[i], '=');
 
@@ -236,6 +239,7 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 	int i, k;
 
 	memset(a, 0, sizeof *a);
+	a->pos = xcalloc((size_t)argc + 1, sizeof *a->pos);
 	a->parent = parent;
 	a->cmd = e;
 	for (i = 1; i < argc; i++) {
@@ -275,8 +279,6 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 			a->nkv++;
 			continue;
 		}
-		if (a->npos == ARGS_MAX)
-			return sess_error(s, "too many arguments");
 		a->pos[a->npos++] = argv[i];
 	}
 	if (a->npos < e->minargs)
@@ -284,6 +286,102 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 	if (e->maxargs >= 0 && a->npos > e->maxargs)
 		return args_usage_error(s, a, "too many arguments");
 	return 0;
+}
+
+void
+args_free(struct args *a)
+{
+	if (a->pos != a->pos_buf)
+		free(a->pos);
+	a->pos = a->pos_buf;
+}
+
+/* Whether row e completes some positional with file names. */
+static int
+takes_files(const struct cmd_entry *e)
+{
+	int k;
+
+	for (k = 0; k < CMD_MAX_COMPLETE; k++)
+		if (e->complete[k] != NULL && strstr(e->complete[k], "@file") != NULL)
+			return 1;
+	return 0;
+}
+
+/* * or ?, or a [set] closed by ']' (a lone '[' is an ordinary character). */
+static int
+is_pattern(const char *w)
+{
+	const char *b = strchr(w, '[');
+
+	if (strchr(w, '=') != NULL)
+		return 0;
+	return strpbrk(w, "*?") != NULL || (b != NULL && strchr(b + 1, ']') != NULL);
+}
+
+int
+args_expand_files(struct session *s, const struct cmd_entry *parent,
+    const struct cmd_entry *e, int argc, char **argv, int *nargc, char ***nargv)
+{
+	char **out = NULL;
+	size_t n = 0, cap = 0, k;
+	int i, any = 0;
+
+	*nargc = argc;
+	*nargv = argv;
+	if (!takes_files(e))
+		return 0;
+	for (i = 1; i < argc; i++)
+		any |= is_pattern(argv[i]);
+	if (!any)
+		return 0;
+	for (i = 0; i < argc; i++) {
+		glob_t g;
+
+		/* A name that exists as written ("run[1].csv") is a file, not a pattern. */
+		if (i == 0 || !is_pattern(argv[i]) || access(argv[i], F_OK) == 0) {
+			out = xgrow(out, &cap, n + 2, sizeof *out);
+			out[n++] = xstrdup(argv[i]);
+			continue;
+		}
+		if (glob(argv[i], 0, NULL, &g) != 0 || g.gl_pathc == 0) {
+			sess_error(s, "no file matches %s", argv[i]);
+			goto fail;
+		}
+		if (e->maxargs >= 0 && g.gl_pathc > 1) {
+			sess_error(s, "%s matches %zu files (%s%s%s takes %s)", argv[i],
+			    (size_t)g.gl_pathc, parent ? parent->name : "", parent ? " " : "",
+			    e->name, e->maxargs == 1 ? "one" : "a fixed number");
+			globfree(&g);
+			goto fail;
+		}
+		for (k = 0; k < g.gl_pathc; k++) {
+			out = xgrow(out, &cap, n + 2, sizeof *out);
+			out[n++] = xstrdup(g.gl_pathv[k]);
+		}
+		globfree(&g);
+	}
+	out[n] = NULL;
+	*nargc = (int)n;
+	*nargv = out;
+	return 0;
+fail:
+	for (k = 0; k < n; k++)
+		free(out[k]);
+	free(out);
+	return -1;
+}
+
+void
+args_free_words(int argc, char **argv, char **orig)
+{
+	int i;
+
+	if (argv == orig)
+		return;
+	for (i = 0; i < argc; i++)
+		free(argv[i]);
+	free(argv);
 }
 
 const struct cmd_optval *

@@ -13,7 +13,8 @@
 
 struct args {
 	int npos;
-	char *pos[ARGS_MAX];
+	char **pos;		/* pos_buf, or (templated rows) one per word of the command */
+	char *pos_buf[ARGS_MAX];
 	int nkv;
 	char *key[ARGS_MAX];
 	char *val[ARGS_MAX];
@@ -33,6 +34,20 @@ struct args {
  */
 int args_parse_row(struct session *s, const struct cmd_entry *parent,
     const struct cmd_entry *e, int argc, char **argv, struct args *a);
+/* Frees what args_parse_row allocated (run_row calls it after the handler). */
+void args_free(struct args *a);
+/*
+ * File patterns: when row e takes files (a "@file" completion), each word with
+ * * ? or [ and no '=' is replaced by the files it matches, in name order; one
+ * that matches nothing is an error, and so is one matching several where the
+ * row takes a bounded number of words. *nargv is a new word list (args_free_words
+ * frees it), or argv itself when nothing was expanded. Every file argument of
+ * every command goes through this (markov build logs/ *.csv, dte merge ...).
+ */
+int args_expand_files(struct session *s, const struct cmd_entry *parent,
+    const struct cmd_entry *e, int argc, char **argv, int *nargc, char ***nargv);
+void args_free_words(int argc, char **argv, char **orig);
+
 /* The parsed option key of a templated row, or NULL when it was not given. */
 const struct cmd_optval *args_opt(const struct args *a, const char *key);
 /* "usage: dte run [temp=T] [seed=N] [as NAME]" of the row being run. */

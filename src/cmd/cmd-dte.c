@@ -1,5 +1,4 @@
 /* dte: train, save/load, run, study and errcurve of the DTE algorithms (thesis Ch. 7-9). */
-#include <glob.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -551,7 +550,7 @@ dte_study_run(struct session *s, const struct args *a)
 	return sess_put_run(s, run, a->as);
 }
 
-/* dte merge FILE ... [as NAME]: shard files (glob patterns expanded) into one study. */
+/* dte merge FILE ... [as NAME]: shard files (patterns expanded by args) into one study. */
 static int
 dte_merge_run(struct session *s, const struct args *a)
 {
@@ -563,22 +562,8 @@ dte_merge_run(struct session *s, const struct args *a)
 	size_t nf = 0, cap = 0, cap_series = (size_t)par(&s->par, P_DTE_SERIES_CAP);
 	int i, rc = -1;
 
+	/* Patterns were expanded by the argument layer (args_expand_files). */
 	for (i = 0; i < a->npos; i++) {
-		if (strpbrk(a->pos[i], "*?[") != NULL) {
-			glob_t g;
-			size_t k;
-
-			if (glob(a->pos[i], 0, NULL, &g) != 0) {
-				sess_error(s, "dte merge: no shard file matches %s", a->pos[i]);
-				goto out;
-			}
-			for (k = 0; k < g.gl_pathc; k++) {
-				files = xgrow(files, &cap, nf + 1, sizeof *files);
-				files[nf++] = xstrdup(g.gl_pathv[k]);
-			}
-			globfree(&g);
-			continue;
-		}
 		files = xgrow(files, &cap, nf + 1, sizeof *files);
 		files[nf++] = xstrdup(a->pos[i]);
 	}
@@ -735,11 +720,18 @@ static const struct cmd_entry dte_sub[] = {
 	{ .name = "run", .minargs = 0, .maxargs = 0, .opts = run_opts, .flags = CMD_AS,
 	  .run = dte_run_run,
 	  .summary = "one actual discharge, every estimator against the true DTE",
-	  .help = "Every estimator (1 km, running, long-term, blended, regression with\n"
-	    "80/95 % prediction intervals) versus distance, errors (7.9),\n"
-	    "over/under-estimation by third (9.1-9.2), key-on errors. The regression's\n"
-	    "future temperature, idle share and mean speed are known exactly unless\n"
-	    "dte.noise_temp, dte.noise_idle or dte.noise_speed are set. Trains with the\n"
+	  .help = "Drives one discharge from a full pack to empty and runs every estimator\n"
+	    "along it (1 km, running, long-term, blended, regression with its 80 % and\n"
+	    "95 % prediction intervals, adaptive). The table gives per estimator the\n"
+	    "key-on error and, in each third of the discharge, the mean overestimate and\n"
+	    "the mean underestimate (eq. 9.1, 9.2). Errors are estimate minus truth, in km\n"
+	    "(eq. 7.9): positive: an overestimate, the car gets less far than shown (the\n"
+	    "stranding side); negative: an underestimate. Results keyon_err_EST_km,\n"
+	    "over_EST_THIRD_km, under_EST_THIRD_km; series x, dte_true, dte_EST, err_EST\n"
+	    "and the intervals. The regression's future temperature, idle share and mean\n"
+	    "speed are known exactly unless dte.noise_temp, dte.noise_idle or\n"
+	    "dte.noise_speed are set. seed=N repeats a discharge (the header prints the\n"
+	    "seed used; help seed). Trains with the "
 	    "defaults first if no model is trained." },
 	{ .name = "live", .minargs = 0, .maxargs = 0, .opts = live_opts, .flags = CMD_AS,
 	  .run = dte_live_run,

@@ -11,6 +11,21 @@
 #include "lex.h"
 #include "script.h"
 
+/* Says which vehicle is now in use, with the figures that tell vehicles apart. */
+static void
+confirm_vehicle(struct session *s, const char *path)
+{
+	const struct ev_params *p = &s->par;
+	struct ev_curve c;
+	struct ev_err err;
+	double k = par(p, P_CELLS_SERIES), q = par(p, P_CELL_CAPACITY) * par(p, P_CELLS_PARALLEL);
+
+	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &c, &err) != 0)
+		return;	/* vehicle show reports the broken curve */
+	sess_info(s, "vehicle %s (%s): mass %.4g kg, pack %.3g kWh, sprocket %.4g\n", s->vehicle,
+	    path, par(p, P_MASS), q * k * ev_curve_mean(&c, 0, 1) / 3.6e6, par(p, P_SPROCKET));
+}
+
 /* Resets every vehicle parameter, then runs the preset or file. */
 static int
 load_vehicle(struct session *s, const char *path, const char *name)
@@ -34,6 +49,7 @@ load_vehicle(struct session *s, const char *path, const char *name)
 	params_free(&saved);
 	free(s->vehicle);
 	s->vehicle = xstrdup(name);
+	confirm_vehicle(s, path);
 	return 0;
 }
 

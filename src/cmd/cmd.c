@@ -129,20 +129,26 @@ run_row(struct session *s, const struct cmd_entry *parent, const struct cmd_entr
     int argc, char **argv)
 {
 	struct args a;
-	char usage[512];
-	int nargs = argc - 1;
+	char usage[512], **words;
+	int nargs, nwords, rc;
 
+	/* File patterns expand here, once for every command (args_expand_files). */
+	if (args_expand_files(s, parent, e, argc, argv, &nwords, &words) != 0)
+		return -1;
+	nargs = nwords - 1;
 	if (e->run != NULL) {
-		if (args_parse_row(s, parent, e, argc, argv, &a) != 0)
-			return -1;
-		return e->run(s, &a);
-	}
-	if (nargs < e->minargs || (e->maxargs >= 0 && nargs > e->maxargs)) {
+		rc = args_parse_row(s, parent, e, nwords, words, &a);
+		if (rc == 0)
+			rc = e->run(s, &a);
+		args_free(&a);
+	} else if (nargs < e->minargs || (e->maxargs >= 0 && nargs > e->maxargs)) {
 		cmd_usage(parent, e, usage, sizeof usage);
-		return sess_error(s, "%s%s%s arguments; %s", parent ? e->name : "",
+		rc = sess_error(s, "%s%s%s arguments; %s", parent ? e->name : "",
 		    parent ? ": " : "", nargs < e->minargs ? "too few" : "too many", usage);
-	}
-	return e->exec(s, argc, argv);
+	} else
+		rc = e->exec(s, nwords, words);
+	args_free_words(nwords, words, argv);
+	return rc;
 }
 
 /* Whether word is an option, a flag or "as" of row e rather than a sub-command. */
@@ -190,6 +196,30 @@ run_sub(struct session *s, const struct cmd_entry *e, int argc, char **argv)
 	return run_row(s, e, sub, argc - 1, argv + 1);
 }
 
+/*
+ * Whether message already starts with e's name: "dte:" or "dte study:" (a
+ * sub-command's own prefix), so that no "dte: dte study:" is printed.
+ */
+static int
+names_command(const struct cmd_entry *e, const char *msg)
+{
+	size_t n = strlen(e->name), k;
+	char word[64];
+
+	if (strncmp(msg, e->name, n) != 0)
+		return 0;
+	if (msg[n] == ':')
+		return 1;
+	if (msg[n] != ' ' || e->sub == NULL)
+		return 0;
+	k = strcspn(msg + n + 1, ": ");
+	if (k == 0 || k >= sizeof word || msg[n + 1 + k] != ':')
+		return 0;
+	memcpy(word, msg + n + 1, k);
+	word[k] = '\0';
+	return cmd_find_sub(e, word) != NULL;
+}
+
 int
 cmd_exec(struct session *s, int argc, char **argv, const char *text)
 {
@@ -209,8 +239,7 @@ cmd_exec(struct session *s, int argc, char **argv, const char *text)
 		if (s->errbuf[0] == '\0')
 			snprintf(s->errbuf, sizeof s->errbuf, "failed");
 		/* Prefix the command name unless the message already starts with it. */
-		if (strncmp(s->errbuf, e->name, strlen(e->name)) != 0 ||
-		    s->errbuf[strlen(e->name)] != ':') {
+		if (!names_command(e, s->errbuf)) {
 			size_t k = strlen(e->name) + 2;
 
 			memcpy(tmp, s->errbuf, sizeof tmp);

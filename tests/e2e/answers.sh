@@ -152,4 +152,52 @@ else
 	skip "plot of a series of the other table" "no gnuplot"
 fi
 
+# File patterns expand in every file argument, in the argument layer.
+mkdir -p my-gps
+cp "$srcdir/data/cycles/udds.csv" my-gps/a.csv
+cp "$srcdir/data/cycles/hwfet.csv" my-gps/b.csv
+contains "$(loud -e 'markov build my-gps/*.csv' 2>&1)" "markov: built from 2 files" \
+    "markov build my-gps/*.csv reads both files"
+same "$(evb -e 'markov build my-gps/*.csv; result snippets' 2>&1)" \
+    "$(evb -e 'markov build my-gps/a.csv my-gps/b.csv; result snippets' 2>&1)" \
+    "the pattern gives what the names give"
+same "$(evb -e 'markov build nothing/*.csv' 2>&1)" "-e:1: markov: no file matches nothing/*.csv" \
+    "a pattern that matches nothing is an error"
+same "$(evb -e 'run cycle my-gps/*.csv' 2>&1)" "-e:1: run: my-gps/*.csv matches 2 files (run cycle takes one)" \
+    "a pattern for a one-file argument must match one file"
+near "$(evb -e 'run cycle my-gps/a*.csv; result distance_km')" 11.990 0.001 \
+    "a pattern matching one file is that file"
+printf 'echo from a script\n' > one.evb
+same "$(evb -e 'source o?e.evb')" "from a script" "source takes a pattern too"
+cp my-gps/a.csv 'lit[1].csv'
+near "$(evb -e 'run cycle lit[1].csv; result distance_km')" 11.990 0.001 \
+    "a file whose name looks like a pattern is taken as written"
+
+# help: examples that run, help live, help dte run, help generate, aligned columns.
+loud -e 'help syntax' | sed -n '/^  /p' | sed 's/^  //' > syntax.evb
+same "$(wc -l < syntax.evb | tr -d ' ')" "6" "help syntax shows six example lines"
+evb syntax.evb > /dev/null 2>syntax.err
+ok "every example of help syntax runs"
+contains "$(evb -e 'help live')" "q       back to the prompt (the run is kept)" "help live lists the keys"
+contains "$(evb -e 'help')" "help live" "help names the live topic"
+out=$(evb -e 'help dte run')
+contains "$out" "positive: an overestimate" "help dte run: the sign of an error"
+contains "$out" "(eq. 7.9)" "help dte run: the equation numbers live in help"
+case "$(evb -e 'help generate')" in *src/*|*.c\)*) false ;; *) true ;; esac
+ok "help generate points at no source file"
+same "$(evb -e 'help params' | awk '{ print index($0, " " $2 " ") }' | sort -u | wc -l | tr -d ' ')" "1" \
+    "help params: every group starts in one column"
+out=$(evb -e 'help generate' | sed -n '/options:/,$p' | sed 1d)
+same "$(echo "$out" | awk '{ print index($0, $2) }' | sort -u)" "25" \
+    "help generate: option descriptions start in one column"
+
+# Messages: one prefix, vehicle use confirms.
+same "$(evb -e 'dte merge nothing.dte' 2>&1 | grep -c 'dte: dte')" "0" "no doubled dte: prefix"
+out=$(evb -e 'vehicle use sedan-ev; dte study 2 shard=0/2' 2>&1)
+same "$out" "-e:1: dte study: shard=I/K and out=FILE go together (the shard's records are written to FILE for dte merge)" \
+    "a sub-command's own prefix is not doubled"
+contains "$(loud -e 'vehicle use sedan-ev' 2>&1)" "vehicle sedan-ev (" "vehicle use confirms"
+contains "$(loud -e 'vehicle use sedan-ev' 2>&1)" "mass 1613 kg, pack 24.5 kWh" "with its mass and pack"
+same "$(evb -e 'vehicle use sedan-ev' 2>&1)" "" "-q silences the confirmation"
+
 done_testing

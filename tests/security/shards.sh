@@ -23,14 +23,14 @@ merge() { evb -e "dte merge $*" 2>&1; }
 line() { grep -n "$1" "$2" | head -1 | cut -d: -f1; }
 # Settings that differ are refused by name, with both values.
 evb -e "$pre; set gravity 9.7; dte load m.dte; dte study 6 seed=1 shard=1/2 out=g1.dte" > /dev/null 2>&1
-same "$(merge s0.dte g1.dte)" "-e:1: dte: dte merge: g1.dte does not belong with s0.dte: it was made with different settings: gravity (9.7 m/s^2 vs 9.81 m/s^2)" "a shard made with another gravity is refused by name"
+same "$(merge s0.dte g1.dte)" "-e:1: dte merge: g1.dte does not belong with s0.dte: it was made with different settings: gravity (9.7 m/s^2 vs 9.81 m/s^2)" "a shard made with another gravity is refused by name"
 evb -e "$pre; set mass 1700; set dte.noise_idle 2; dte load m.dte; dte study 6 seed=1 shard=1/2 out=g2.dte" > /dev/null 2>&1
 contains "$(merge s0.dte g2.dte)" "different settings: mass (1700 kg vs 1613 kg), dte.noise_idle (2 % vs" "two settings that differ are both named"
 
 # Edited records: the old segfault (a key-on error of 1e308), a finite edit, NaN.
 status_of() { evb -e "dte merge $*" > /dev/null 2>&1; echo $?; }
 awk '/^r 2 /{$8="1e308"} {print}' s0.dte > e1.dte
-same "$(merge e1.dte s1.dte)" "-e:1: dte: dte merge: e1.dte:$(line "^r 2 " s0.dte): a value is not finite or outside +-1e7 (edited?)" "an edited key-on error of 1e308 is refused with file and line"
+same "$(merge e1.dte s1.dte)" "-e:1: dte merge: e1.dte:$(line "^r 2 " s0.dte): a value is not finite or outside +-1e7 (edited?)" "an edited key-on error of 1e308 is refused with file and line"
 same "$(status_of e1.dte s1.dte)" "1" "exit 1, not a crash"
 for v in nan inf -inf 0x1p+1000; do
 	awk -v v=$v '/^r 1 /{$9=v} {print}' s0.dte > e2.dte
