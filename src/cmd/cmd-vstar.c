@@ -44,10 +44,11 @@ cmd_vstar_run(struct session *s, const struct args *a)
 	if (sess_put_run(s, r, a->as) != 0)
 		return -1;
 	r = s->runs.last;
-	/* The Fig. 7.5 family's results (aux_0_W ...) stay in `results`. */
+	/* An echo of kept results, as every run prints it (-q hides it); the Fig. 7.5
+	 * family (aux_0_W ...) stays in `results`. */
 	for (i = 0; i < sizeof shown / sizeof shown[0]; i++)
 		if (run_get(r, shown[i]) != NULL)
-			sess_print_scalar(s, run_get(r, shown[i]), 0);
+			sess_print_scalar(s, run_get(r, shown[i]), 1);
 	return 0;
 }
 

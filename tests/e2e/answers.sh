@@ -200,4 +200,17 @@ contains "$(loud -e 'vehicle use sedan-ev' 2>&1)" "vehicle sedan-ev (" "vehicle 
 contains "$(loud -e 'vehicle use sedan-ev' 2>&1)" "mass 1613 kg, pack 24.5 kWh" "with its mass and pack"
 same "$(evb -e 'vehicle use sedan-ev' 2>&1)" "" "-q silences the confirmation"
 
+# -q, the same for every command: no notes, no echo of kept results; tables print.
+for c in 'run fullthrottle' 'size 137 km/h' 'run constspeed 100 km/h' 'lap' \
+    'vehicle use sedan-ev; vstar aux=2kW' 'curve terminal' 'generate 5 km seed=1'; do
+	same "$(evb -e "$c" 2>&1)" "" "-q: $c echoes none of its kept results"
+done
+contains "$(loud -e 'vehicle use sedan-ev; vstar aux=2kW')" "v_star_kmh 46.53473904 km/h" \
+    "without -q vstar echoes its results like every run"
+same "$(evb -e 'vehicle use sedan-ev; vstar aux=2kW; result v_star_kmh')" "46.53473904" \
+    "-q: result prints what was asked"
+contains "$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 run fullthrottle show vmax_kmh')" " sprocket  vmax_kmh" \
+    "-q: a table still prints"
+contains "$("$EVBENCH" --help)" "no echo of a run's" "--help says what -q hides"
+
 done_testing
