@@ -8,6 +8,7 @@
 #include "cmd.h"
 #include "frontend.h"
 #include "dte-session.h"
+#include "log-session.h"
 
 /* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
 static double
@@ -218,6 +219,7 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 	struct ev_run *run;
 	struct ev_err err;
 	uint64_t seed;
+	char *settings;
 
 	dte_session_seed(s, seedopt, &seed);
 	if (dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
@@ -235,6 +237,9 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		run_free(run);
 		return sess_error(s, "dte train: %s", err.msg);
 	}
+	settings = dte_session_settings(s);
+	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
+	free(settings);
 	if (dte_session_adapt_reset(s) != 0) {
 		run_free(run);
 		return -1;
@@ -361,6 +366,7 @@ dte_run_run(struct session *s, const struct args *a)
 			    rg->v[0], lo->v[0], hi->v[0]);
 	}
 	dte_trace_free(&tr);
+	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }
 
@@ -509,7 +515,7 @@ dte_study_run(struct session *s, const struct args *a)
 		h.temp_lo = o.temp_lo;
 		h.temp_hi = o.temp_hi;
 		h.h_params = dte_session_params_hash(s, &o);
-		h.h_model = dte_model_hash(DTE_HASH_INIT, &st->model);
+		h.h_model = dte_model_hash(EV_HASH_INIT, &st->model);
 		h.h_source = dte_source_hash(s, &sk);
 		h.settings = settings = dte_session_settings(s);
 		dte_shard_range(n, sk_n, si, &first, &count);
@@ -519,7 +525,7 @@ dte_study_run(struct session *s, const struct args *a)
 			return sess_error(s, "dte study shard %llu/%llu: %s", (unsigned long long)si,
 			    (unsigned long long)sk_n, err.msg);
 		run = run_new("dteshard", sess_title(s));
-		run_set(run, "discharges", (double)count, "");
+			run_set(run, "discharges", (double)count, "");
 		run_set(run, "first", (double)first, "");
 		run_set(run, "shard", (double)si, "");
 		run_set(run, "shards", (double)sk_n, "");
@@ -530,6 +536,7 @@ dte_study_run(struct session *s, const struct args *a)
 		    (unsigned long long)(first + count - 1), (unsigned long long)count, n,
 		    (unsigned long long)seed, sk.name, out);
 		sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+		dte_model_vehicle_note(s, NULL, run);
 		return sess_put_run(s, run, a->as);
 	}
 	run = run_new("dtestudy", sess_title(s));
@@ -547,6 +554,7 @@ dte_study_run(struct session *s, const struct args *a)
 		sess_info(s, "per-discharge series kept for the first %zu discharges "
 		    "(dte.series_cap)\n", o.series_cap);
 	sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }
 
@@ -623,8 +631,14 @@ dte_errcurve_run(struct session *s, const struct args *a)
 static int
 dte_live_run(struct session *s, const struct args *a)
 {
-	const struct cmd_optval *speed = args_opt(a, "speed");
+	const struct cmd_optval *speed = args_opt(a, "speed"), *log = args_opt(a, "log");
 
+	if (log != NULL) {
+		if (args_opt(a, "temp") != NULL || args_opt(a, "seed") != NULL)
+			return sess_error(s, "log=%s: a logged trip has its own temperature and no "
+			    "seed (temp= and seed= are for simulated discharges)", log->text);
+		return dte_live_log(s, log->text, a->as, speed ? speed->v : 10);
+	}
 	/* Refuse before the discharge is computed, not after. */
 	if (sess_live_ready(s) != 0)
 		return -1;
@@ -665,6 +679,7 @@ dte_load_run(struct session *s, const struct args *a)
 
 	if (dte_model_load(&st->model, a->pos[0], &err) != 0)
 		return sess_error(s, "%s", err.msg);
+	dte_model_vehicle_note(s, a->pos[0], NULL);
 	if (dte_session_adapt_reset(s) != 0)
 		return -1;
 	if (fabs(st->model.window - par(&s->par, P_DTE_LONG_WINDOW)) > 1e-6)
@@ -687,6 +702,9 @@ static const struct cmd_opt live_opts[] = {
 	DTE_OPT_TEMP, CMD_OPT_SEED,
 	{ .key = "speed", .meta = "X", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
 	  .what = "a time scale", .complete = "1|10|100" },
+	{ .key = "log", .meta = "FILE", .type = OPT_WORD,
+	  .what = "replay a logged trip (a file, or a log loaded by log load) instead of a "
+	  "simulated discharge, as dte replay" },
 	CMD_OPT_END
 };
 static const struct cmd_opt study_opts[] = {
@@ -742,6 +760,21 @@ static const struct cmd_entry dte_sub[] = {
 	    "space pause, n or right one step, N one km, + and - time scale, a estimators\n"
 	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
 	    "terminal of at least 80x24; elsewhere use dte run." },
+	{ .name = "replay", .usage = "[LOG]", .minargs = 0, .maxargs = 1, .flags = CMD_AS,
+	  .complete = { "@file" }, .run = dte_replay_run,
+	  .summary = "every estimator along a logged trip, on the logged energy",
+	  .help = "LOG is a log loaded by log load, or a file (default: the last loaded). The\n"
+	    "trip's logged battery energy (not a simulated one) is taken as all the pack\n"
+	    "holds, so at each point the true DTE is the rest of the trip and an\n"
+	    "estimator's error (7.9), in km, is its error in the rest of the trip's energy\n"
+	    "per km scaled by the distance left. Prints per estimator the key-on error, the\n"
+	    "key-on error of the future consumption p_f (%), the mean absolute error and\n"
+	    "the over/under-estimation by third (9.1-9.2): results keyon_err_EST_km,\n"
+	    "keyon_pf_err_EST_pct, mae_EST_km, over_/under_EST_THIRD_km; the series of dte\n"
+	    "run (plot dte). The long-term window starts in the model's history (simulated\n"
+	    "with the current vehicle); the regression's future temperature, idle share\n"
+	    "and mean speed are the trip's own. Trains with the defaults first if no model\n"
+	    "is trained." },
 	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
 	  .flags = CMD_AS, .run = dte_study_run,
 	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",
@@ -768,10 +801,20 @@ static const struct cmd_entry dte_sub[] = {
 	  .summary = "DTE error versus power error, eq. 7.15, as a series" },
 	{ .name = "save", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_save_run,
-	  .summary = "write the trained model as exact text" },
+	  .summary = "write the trained model as exact text",
+	  .help = "The file also records the vehicle the model was trained for: its name,\n"
+	    "every setting that changes a discharge's numbers (param lines, as in shards)\n"
+	    "and their fingerprint (vehicle_hash).\n" },
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_load_run,
-	  .summary = "read a model written by dte save" },
+	  .summary = "read a model written by dte save",
+	  .help = "Warns when the model was trained for other settings than the session's,\n"
+	    "naming each (trained vs now), and \"trained vehicle unknown\" for a file\n"
+	    "without the vehicle record; an edited record is refused. dte run, study,\n"
+	    "score and adapt repeat the warning and set the result model_vehicle_match:\n"
+	    "  1   trained for these settings\n"
+	    "  0   trained for other settings\n"
+	    "  -1  not known (an older model file)\n" },
 	/* issue 20 (cmd-dte-score.c) */
 	{ .name = "score", .usage = "[N]", .minargs = 0, .maxargs = 1, .opts = dte_score_opts,
 	  .flags = CMD_AS, .run = dte_score_run,

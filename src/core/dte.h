@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "err.h"
+#include "hash.h"
 #include "params.h"
 #include "results.h"
 #include "rng.h"
@@ -155,8 +156,24 @@ struct dte_model {
 	 * then updated by dte adapt as discharges are driven. Not in the model file.
 	 */
 	struct rls adapt;
+	/*
+	 * The vehicle it was trained for: its name and every setting that changes a
+	 * discharge's numbers ("NAME VALUE" lines, as in shards). Both NULL when not
+	 * known (a model file written before the record existed). Saved, but not part
+	 * of dte_model_hash (the numbers are).
+	 */
+	char *vehicle;
+	char *settings;
 };
 void dte_model_free(struct dte_model *m);
+struct ev_strbuf;
+/* Records the vehicle the model was trained for (copies both strings). */
+void dte_model_set_vehicle(struct dte_model *m, const char *name, const char *settings);
+/*
+ * Appends to b the settings that differ between a and b0 ("NAME VALUE" lines), as
+ * "NAME (A vs B0)", the first 8 and "and N more"; returns how many differ.
+ */
+int dte_settings_diff(const char *a, const char *b0, struct ev_strbuf *b);
 /*
  * (Re)starts the adaptive regression: from the offline fit (from_fit) or from
  * nothing, forgetting factor lambda, calibration tolerance tol (relative).
@@ -348,10 +365,6 @@ int dte_shard_run(const char *path, const struct dte_shard_hdr *h,
 int dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
     struct ev_run *run, struct ev_err *err);
 
-/* FNV-1a fingerprints (start from DTE_HASH_INIT). */
-#define DTE_HASH_INIT 0xcbf29ce484222325ULL
-uint64_t dte_hash(uint64_t h, const void *data, size_t n);
-uint64_t dte_hash_double(uint64_t h, double x);
 /* The settings of dte_opts that the evaluation of actual discharges reads. */
 uint64_t dte_opts_hash(uint64_t h, const struct dte_opts *o);
 /* The model as dte save writes it (so a loaded model hashes as the trained one). */
