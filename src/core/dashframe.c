@@ -280,6 +280,33 @@ dash_chart(const struct dash_model *m, int w, int h, char *cells, double *x_max_
 	}
 }
 
+void
+dash_chart_dots(const struct dash_model *m, int w, int h, double x_max_km,
+    double y_max_km, unsigned char *dots)
+{
+	/* Braille dot bits by (column, row) inside a cell: U+2800 + the sum. */
+	static const unsigned char bit[2][4] = { { 0x01, 0x02, 0x04, 0x40 },
+	    { 0x08, 0x10, 0x20, 0x80 } };
+	const struct ev_series *main_y = m->dte ? m->dte_true : m->v;
+	size_t r, last = (size_t)m->pos;
+
+	memset(dots, 0, (size_t)w * (size_t)h);
+	if (w < 1 || h < 1 || !(x_max_km > 0) || !(y_max_km > 0))
+		return;
+	for (r = 0; r <= last && r < m->n; r++) {
+		double y = main_y->v[r];
+		int sc, sr;
+
+		if (!isfinite(y) || y < 0 || y > y_max_km)
+			continue;
+		sc = (int)floor(m->x->v[r] * m->x_scale / x_max_km * (2 * w - 1) + 0.5);
+		sr = 4 * h - 1 - (int)floor(y / y_max_km * (4 * h - 1) + 0.5);
+		if (sc < 0 || sc >= 2 * w || sr < 0 || sr >= 4 * h)
+			continue;
+		dots[(sr / 4) * w + sc / 2] |= bit[sc % 2][sr % 4];
+	}
+}
+
 const char *
 dash_mode_name(int mode)
 {

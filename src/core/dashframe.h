@@ -80,6 +80,14 @@ void dash_frame_at(const struct dash_model *m, struct dash_frame *f);
 void dash_chart(const struct dash_model *m, int w, int h, char *cells,
     double *x_max_km, double *y_max_km);
 
+/*
+ * The main curve of the same chart (true DTE, or speed) at the resolution of braille
+ * cells, 2 x 4 dots each: dots[row * w + col] is the cell's dot pattern (bit values
+ * of U+2800 braille; 0 for none), for terminals that can show them.
+ */
+void dash_chart_dots(const struct dash_model *m, int w, int h, double x_max_km,
+    double y_max_km, unsigned char *dots);
+
 /* Names of the driving modes (1..10) and segment types (0..3). */
 const char *dash_mode_name(int mode);
 const char *dash_segment_name(int segment);

@@ -5,6 +5,7 @@
  * stdout or stderr while curses is active.
  */
 #include <curses.h>
+#include <langinfo.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -34,6 +35,7 @@ on_stop(int sig)
 enum { C_TITLE = 1, C_TRUE, C_EST, C_GOOD, C_BAD, C_REGEN, C_DIM };
 
 static int colour;
+static int utf8;	/* the locale's characters are UTF-8: braille cells for the chart */
 
 static void
 style_on(int pair, int fallback)
@@ -173,6 +175,7 @@ static void
 draw_chart(const struct dash_model *m, int y, int h, int w)
 {
 	char *cells;
+	unsigned char *dots = NULL;
 	double xmax, ymax;
 	int r, c, cw = w - 8;
 
@@ -182,6 +185,8 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 	if (cells == NULL)
 		return;
 	dash_chart(m, cw, h, cells, &xmax, &ymax);
+	if (utf8 && (dots = malloc((size_t)cw * (size_t)h)) != NULL)
+		dash_chart_dots(m, cw, h, xmax, ymax, dots);
 	for (r = 0; r < h; r++) {
 		if (r == 0)
 			mvprintw(y + r, 0, "%5.0f |", ymax);
@@ -192,7 +197,15 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 		for (c = 0; c < cw; c++) {
 			char ch = cells[r * cw + c];
 
-			if (ch == '*') {
+			if (dots != NULL && dots[r * cw + c] && (ch == '*' || ch == '.')) {
+				/* The true curve at 2 x 4 dots a cell: U+2800 + pattern in UTF-8. */
+				char u[4] = { (char)0xe2, (char)(0xa0 | (dots[r * cw + c] >> 6)),
+				    (char)(0x80 | (dots[r * cw + c] & 0x3f)), 0 };
+
+				style_on(C_TRUE, A_BOLD);
+				addstr(u);
+				style_off(C_TRUE, A_BOLD);
+			} else if (ch == '*') {
 				style_on(C_TRUE, A_BOLD);
 				addch('*');
 				style_off(C_TRUE, A_BOLD);
@@ -213,7 +226,9 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 		char end[32];
 		int n = snprintf(end, sizeof end, "%.3g km", xmax);
 
-		mvprintw(y + h, 0, "%-*s", w - 1, "      0");
+		free(dots);
+	free(cells);
+	mvprintw(y + h, 0, "%-*s", w - 1, "      0");
 		mvprintw(y + h, 6 + (cw - 13) / 2, "distance (km)");
 		mvprintw(y + h, w - 1 - n > 8 ? w - 1 - n : 8, "%s", end);
 	}
@@ -221,12 +236,13 @@ draw_chart(const struct dash_model *m, int y, int h, int w)
 	if (m->dte) {
 		char head[128];
 
-		snprintf(head, sizeof head, "DTE (km) versus distance: * true DTE, 1-%d estimators, "
-		    "^ above the scale", m->nest);
-		mvprintw(y - 1, 0, "%.*s", w - 1 > 0 ? w - 1 : 0, head);
+		snprintf(head, sizeof head, "DTE (km) versus distance: %s true DTE, 1-%d "
+		    "estimators, ^ above the scale", utf8 ? "\xe2\xa0\xb6" : "*", m->nest);
+		/* %.*s counts bytes: the braille sign is 3 bytes, 1 column. */
+		mvprintw(y - 1, 0, "%.*s", w - 1 > 0 ? w - 1 + (utf8 ? 2 : 0) : 0, head);
 	} else
-		mvprintw(y - 1, 0, "%.*s", w - 1 > 0 ? w - 1 : 0,
-		    "speed (km/h) versus distance (*)");
+		mvprintw(y - 1, 0, "%.*s", w - 1 > 0 ? w - 1 + (utf8 ? 2 : 0) : 0, utf8 ?
+		    "speed (km/h) versus distance (\xe2\xa0\xb6)" : "speed (km/h) versus distance (*)");
 }
 
 /*
@@ -410,6 +426,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 	curs_set(0);
 	timeout(33);
 	colour = has_colors() && getenv("NO_COLOR") == NULL;
+	utf8 = strcmp(nl_langinfo(CODESET), "UTF-8") == 0;
 	if (colour) {
 		start_color();
 		use_default_colors();

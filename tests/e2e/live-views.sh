@@ -66,6 +66,38 @@ T send-keys -t lv 'quit' Enter
 wait_gone
 T kill-server 2> /dev/null
 
+# The chart's cells: braille dots under a UTF-8 locale, plain characters otherwise.
+# braille: a line holding a character of U+2800..U+28FF (UTF-8 e2 a0..a3 xx)
+braille() { LC_ALL=C grep -q "$(printf '\342')[$(printf '\240\241\242\243')]"; }
+if locale -a 2> /dev/null | grep -qiE '^c\.utf-?8$'; then
+	T new-session -d -s lv -x 80 -y 24 "env -u DISPLAY -u WAYLAND_DISPLAY LANG= LC_ALL=C.UTF-8 TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q"
+	wait_for "evbench>"
+	T send-keys -t lv 'course use tt-mountain; run constspeed 100 km/h live' Enter
+	wait_for "evbench live run" 100
+	T send-keys -t lv ' ' N N N N N
+	wait_until 'screen | grep -q "distance  *[5-9]\."' 30
+	s=$(screen)
+	echo "$s" | grep -A12 'versus distance' | grep '|' | braille; ok "UTF-8 locale: the speed curve in braille cells"
+	contains "$s" "speed (km/h) versus distance (⠶)" "UTF-8 locale: the legend names the braille curve"
+	T send-keys -t lv q 'quit' Enter
+	wait_gone
+	T kill-server 2> /dev/null
+else
+	skip "braille cells under a UTF-8 locale" "no C.UTF-8 locale"
+fi
+T new-session -d -s lv -x 80 -y 24 "env -u DISPLAY -u WAYLAND_DISPLAY LANG=C LC_ALL=C TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q"
+wait_for "evbench>"
+T send-keys -t lv 'course use tt-mountain; run constspeed 100 km/h live' Enter
+wait_for "evbench live run" 100
+T send-keys -t lv ' ' N N N N N
+wait_until 'screen | grep -q "distance  *[5-9]\."' 30
+s=$(screen)
+echo "$s" | grep -A1 'versus distance' | tail -1 | grep -q '|\*\*\*'; ok "C locale: the curve in plain * characters"
+! echo "$s" | braille; ok "C locale: no braille"
+T send-keys -t lv q 'quit' Enter
+wait_gone
+T kill-server 2> /dev/null
+
 # Part I: run ... live.
 start 80 24
 T send-keys -t lv 'course use tt-mountain; run constspeed 100 km/h live' Enter

@@ -87,6 +87,23 @@ main(void)
 	}
 	ok(stars >= 15 && ones >= 15, "chart draws true DTE and blended (%d, %d cells)", stars, ones);
 	ok(cells[9 * 20 + 19] == '*', "true DTE reaches 0 at the right edge");
+	{
+		unsigned char dots[20 * 10];
+		int lit = 0;
+
+		dash_chart_dots(&m, 20, 10, xm, ym, dots);
+		/*
+		 * Dot row 39 - round(DTE / 115.5 * 39), dot column round(x / 100 * 39):
+		 * x 0 DTE 100 -> (0, 5): cell (1, 0) bit 0x02; x 1 DTE 99 -> (0, 6): 0x04;
+		 * x 2 DTE 98 -> (1, 6): 0x20. Together 0x26.
+		 */
+		ok(dots[1 * 20 + 0] == 0x26, "braille: the start at cell (1, 0), dots 0x26 (%#x)",
+		    dots[1 * 20 + 0]);
+		ok(dots[9 * 20 + 19] & 0x80, "braille: DTE 0 at 100 km in the bottom-right dot");
+		for (i = 0; i < 200; i++)
+			lit += dots[i] != 0;
+		ok(lit >= 20 && lit <= 40, "braille: one line across the 20 columns (%d cells)", lit);
+	}
 	is_str(dash_mode_name(10), "idle", "mode 10 is idle");
 	run_free(r);
 	r = run_new("dte", NULL);
