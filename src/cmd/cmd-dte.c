@@ -715,9 +715,11 @@ static const struct cmd_entry dte_sub[] = {
 	  .help = "The dte run of the same temp and seed, replayed full screen as a\n"
 	    "dashboard (speed, power, SOC, energy, every estimator beside the true DTE,\n"
 	    "a DTE strip chart) at speed=X times real time (default 10, 1 to 1000). Keys:\n"
-	    "space pause, n or right one step, N one km, + and - time scale, a estimators\n"
-	    "shown, p plot, ? help, q back to the prompt with the run kept. Needs a\n"
-	    "terminal of at least 80x24; elsewhere use dte run." },
+	    "space pause, n or right one step, N one km, + and - time scale, a cycles the\n"
+	    "estimators shown (and names them), p plots the run through plot.terminal and\n"
+	    "plot.dir (a file, a window, or the text plot in the view) and says where it\n"
+	    "went, ? help, q back to the prompt with the run kept. Needs a terminal of at\n"
+	    "least 80x24 (any resize redraws); elsewhere use dte run." },
 	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
 	  .flags = CMD_AS, .run = dte_study_run,
 	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",

@@ -84,7 +84,9 @@ ps_rec_dte(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	for (k = 2; k < (int)n - (col_lo ? 2 : 0); k++) {
 		const char *w = ps_words(c[k]->name);
 
-		sb_printf(b, ", \\\n $dte using 1:%d with lines lw 2", k + 1);
+		/* Line types 1.. by estimator: the default cycle reaches black (lt 8),
+		 * which is the true DTE's colour. */
+		sb_printf(b, ", \\\n $dte using 1:%d with lines lw 2 lt %d", k + 1, (k - 2) % 7 + 1);
 		ps_elem_title(b, w != NULL ? w : c[k]->name + 4);
 	}
 	sb_printf(b, "\n");

@@ -349,8 +349,8 @@ test_recipes(void)
 	add(r, "dte_blend", "km", a3, 3);
 	ok(rc->write(&b, r, "", &err) == 0, "dte without band: written");
 	hasnt(b.s, "filledcurves", "dte without band: no band");
-	has(b.s, "using 1:3 with lines lw 2 title 'regression'", "dte: regression estimator, in words");
-	has(b.s, "using 1:4 with lines lw 2 title 'blended'", "dte: blended estimator, in words");
+	has(b.s, "using 1:3 with lines lw 2 lt 1 title 'regression'", "dte: regression estimator, in words");
+	has(b.s, "using 1:4 with lines lw 2 lt 2 title 'blended'", "dte: blended estimator, in words");
 	hasnt(b.s, "err_regr", "dte: non-estimator series left out");
 	sb_free(&b);
 	add(r, "dte_regr_lo80", "km", b3, 3);
