@@ -79,7 +79,8 @@ ps_rec_energy(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	ps_elem_title(b, "upper bound (constant power)");
 	sb_printf(b, ", \\\n $energy using 1:4 with lines lw 2 dashtype 2");
 	ps_elem_title(b, "mean");
-	if (pack != NULL && isfinite(pack->v) && pack->v > 0 && ps_unit_eq(pack->unit, c[1]->unit)) {
+	if (pack != NULL && isfinite(pack->v) && pack->v > 0 &&
+	    ps_unit_eq(pack->unit, c[1]->unit)) {
 		/* Where the bounds cross the pack's capacity the battery is empty. */
 		char *t = xasprintf("pack capacity (%.3g %s)", pack->v, pack->unit);
 

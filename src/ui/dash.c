@@ -334,7 +334,8 @@ draw_text_plot(const char *text)
 }
 
 static void
-draw(struct session *s, const struct dash_model *m, const char *msg, const char *plot_text)
+draw(struct session *s, const struct dash_model *m, const char *msg,
+    const char *plot_text)
 {
 	struct dash_frame f;
 	int chart_y = 11, left;

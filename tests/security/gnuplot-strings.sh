@@ -81,4 +81,19 @@ same "$rc" 0 "plots to a hostile file, folder and font succeed"
 [ -s f.svg ]; ok "written with the hostile font"
 same "$(planted)" 0 "no command from an output path, plot.dir or plot.font ran"
 same "$(ls -a | grep -c "system('touch P1[24]")" 2 "no file other than the two asked for"
+
+# plot ... to FILE.gp: a hostile script name (its data files are named after it) and
+# a hostile run name in the title; the saved script, run by gnuplot itself, runs
+# nothing and reads its data by exactly those names.
+cat > g.evb <<'EVB'
+import in.csv as "g`touch P17`';system('touch P18');'"
+plot v to "s`touch P19`';system('touch P20');'.gp"
+EVB
+out=$(evb g.evb 2>&1); rc=$?
+same "$rc" 0 "saving a figure under a hostile name succeeds"
+[ -s "s\`touch P19\`';system('touch P20');'-evb.dat" ]; ok "its data file under exactly the name derived"
+out=$(gnuplot -e 'set terminal dumb size 80,25 nofeed noenhanced mono' "s\`touch P19\`';system('touch P20');'.gp" 2>&1)
+contains "$out" "(run g\`touch P17\`';system('touch P18');')" "the saved script shows the run name literally"
+contains "$out" "speed (km/h)" "the saved script reads its data file and plots"
+same "$(planted)" 0 "no command from the saved script's names ran"
 done_testing

@@ -2,6 +2,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <stdio.h>
+#include <unistd.h>
+
+#include "fileio.h"
 #include "plotscript.h"
 #include "tap.h"
 
@@ -429,10 +433,48 @@ test_histogram(void)
 	ok(ps_histogram(&a, &b, 0, &c, &ca, &cb) == -1, "histogram: no values");
 }
 
+/* plot ... to FILE.gp: the datablocks beside the script, $NAME read by file name. */
+static void
+test_save(void)
+{
+	const char *body = "$evb << EOD\n0 1\n\n2 3\nEOD\nset title 'cost $evb'\n"
+	    "set label \"say \\\" $evb\"\nplot $evb using 1:($2 + $1) title 'v', $evbx\n";
+	const char *dir = getenv("TMPDIR") && *getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp";
+	char *gp = xasprintf("%s/t-plot-save-%d.gp", dir, (int)getpid());
+	char *dat = xasprintf("%s/t-plot-save-%d-evb.dat", dir, (int)getpid());
+	struct ev_strbuf w = { 0 };
+	struct ev_err err;
+	char *s;
+	size_t n;
+
+	ok(ps_save(body, gp, "a test figure", &w, &err) == 0, "save: written");
+	s = ev_read_file(dat, &n, 1 << 20, &err);
+	is_str(s ? s : "", "0 1\n\n2 3\n", "save: the datablock, blank lines kept, in FILE-NAME.dat");
+	free(s);
+	s = ev_read_file(gp, &n, 1 << 20, &err);
+	has(s ? s : "", "plot 't-plot-save-", "save: the plot reads the data by its relative name");
+	has(s ? s : "", "-evb.dat' using 1:($2 + $1) title 'v', $evbx\n",
+	    "save: column references and other names untouched");
+	has(s ? s : "", "set title 'cost $evb'\n", "save: nothing replaced inside single quotes");
+	has(s ? s : "", "set label \"say \\\" $evb\"\n", "save: nor inside double quotes (escaped quote)");
+	hasnt(s ? s : "", "EOD", "save: no datablock left in the script");
+	has(s ? s : "", "# a test figure, written by evbench", "save: the header says what it is");
+	free(s);
+	has(w.s, ".gp (data: ", "save: says what it wrote");
+	sb_free(&w);
+	ok(ps_save(body, "a\nb.gp", "x", &w, &err) == -1, "save: a control byte in the name refused");
+	remove(gp);
+	remove(dat);
+	free(gp);
+	free(dat);
+	sb_free(&w);
+}
+
 int
 main(void)
 {
 	test_basics();
+	test_save();
 	test_titles();
 	test_series_plot();
 	test_overlay();
