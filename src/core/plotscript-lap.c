@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "lap.h"
+#include "plotscript-internal.h"
 #include "plotscript-lap.h"
 
 static const struct ev_series *
@@ -60,8 +61,7 @@ ps_rec_lap(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	    "set offsets 0, 0, graph 0.05, graph 0.05\n");
 	title_cmd(b, r, "Lap speed and elevation", context, "set title");
 	str_cmd(b, "set xlabel", "distance (km)");
-	str_cmd(b, "set ylabel", "speed (km/h)");
-	str_cmd(b, "set y2label", "elevation (m)");
+	ps_ylabels(b, "speed (km/h)", "elevation (m)");	/* above the axes on dumb */
 	/* Corner limits far above the top speed would only flatten the speed trace. */
 	sb_printf(b, "set ytics nomirror\nset y2tics\nset yrange [0:%g]\n", 1.4 * vtop + 1);
 	sb_printf(b, "plot $lap using 1:2 with lines lw 2 title \"speed\", \\\n"
@@ -87,11 +87,11 @@ ps_rec_course(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	sb_printf(b, "set grid\nset key below horizontal\nset autoscale fix\n"
 	    "set offsets 0, 0, graph 0.05, graph 0.05\n");
 	str_cmd(b, "set title", "elevation");
-	str_cmd(b, "set ylabel", "elevation (m)");
+	ps_ylabels(b, "elevation (m)", NULL);
 	sb_printf(b, "plot $course using 1:2 with lines lw 2 title \"elevation\"\n");
 	str_cmd(b, "set title", "corner speed limit (lean angle, grip, speed caps)");
 	str_cmd(b, "set xlabel", "distance (km)");
-	str_cmd(b, "set ylabel", "speed (km/h)");
+	ps_ylabels(b, "speed (km/h)", NULL);
 	sb_printf(b, "set yrange [0:*]\n");
 	sb_printf(b, "plot $course using 1:($3 < %g ? $3 : 1/0) with lines lw 1 title "
 	    "\"corner speed limit\"\nunset multiplot\n", LAP_NO_LIMIT_KMH - 1);
@@ -114,7 +114,7 @@ ps_rec_budget(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	    "set offsets graph 0.02, graph 0.02, graph 0.05, graph 0.05\n");
 	title_cmd(b, r, "Lap time vs energy budget", context, "set title");
 	str_cmd(b, "set xlabel", "energy budget (kWh)");
-	str_cmd(b, "set ylabel", "lap time (s)");
+	ps_ylabels(b, "lap time (s)", NULL);
 	sb_printf(b, "plot $budget using 1:2 with linespoints lw 2 title \"single power cap\", "
 	    "\\\n $budget using 1:3 with linespoints lw 2 title \"per-sector caps\"\n");
 	return 0;

@@ -42,6 +42,11 @@ contains "$out" "1 km average" "dte: the 1 km estimator in words"
 contains "$out" "regression" "dte: the regression estimator in words"
 contains "$out" "true DTE" "dte: the true DTE named"
 
+out=$(evb -e 'course use tt-mountain; lap; plot lap' 2>&1)
+contains "$out" "speed (km/h)" "lap on the text terminal: the speed axis named"
+echo "$out" | grep -q ' elevation (m) *$'; ok "lap on the text terminal: the elevation axis named whole, not over the tics"
+contains "$out" "speed *******corner limit" "lap on the text terminal: the key below"
+
 # FILE.gp: the script and its data, rendered by gnuplot alone from its folder.
 mkdir -p gp
 out=$("$EVBENCH" -n -e 'course use tt-mountain; lap; plot lap to gp/lap.gp' 2>&1); rc=$?
