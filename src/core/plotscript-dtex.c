@@ -10,6 +10,7 @@
 
 #include "dte.h"
 #include "plotscript.h"
+#include "plotscript-internal.h"
 
 /* The series name of run r, or an error naming what makes it. */
 static const struct ev_series *
@@ -79,7 +80,7 @@ ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	start(b);
 	put_str(b, "set title", "energy per km vs speed (Fig. 7.5)");
 	put_str(b, "set xlabel", "v (km/h)");
-	put_str(b, "set ylabel", "battery energy (Wh/km)");
+	ps_ylabels(b, "battery energy (Wh/km)", NULL);
 	sb_printf(b, "set yrange [0:*]\nplot");
 	for (k = 0; k < 4; k++) {
 		char name[48], t[64];
@@ -99,8 +100,7 @@ ps_rec_vstar(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	sb_printf(b, "set yrange [*:*]\nset y2tics\nset ytics nomirror\n");
 	put_str(b, "set title", "v* and range vs auxiliary load");
 	put_str(b, "set xlabel", "auxiliary load (kW)");
-	put_str(b, "set ylabel", "v* (km/h)");
-	put_str(b, "set y2label", "range at v* (km)");
+	ps_ylabels(b, "v* (km/h)", "range at v* (km)");
 	sb_printf(b, "plot $vstar using 1:2 with linespoints lw 2");
 	titled(b, "v*");
 	sb_printf(b, ", $vstar using 1:3 axes x1y2 with lines lw 2");
@@ -130,7 +130,7 @@ ps_rec_reach(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	put_str(b, "set title", t);
 	free(t);
 	put_str(b, "set xlabel", "distance (km)");
-	put_str(b, "set ylabel", "probability");
+	ps_ylabels(b, "probability", NULL);
 	sb_printf(b, "set yrange [0:1.05]\n");
 	if (d && p) {
 		sb_printf(b, "set arrow 1 from %.17g, graph 0 to %.17g, graph 1 nohead dt 2\n", d->v,
@@ -170,7 +170,7 @@ ps_rec_score(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	t = ps_title(r, "DTE scoreboard", context);
 	put_str(b, "set title", t);
 	free(t);
-	put_str(b, "set ylabel", "error (km)");
+	ps_ylabels(b, "error (km)", NULL);
 	sb_printf(b, "set style data histogram\nset style histogram clustered gap 1\n"
 	    "set style fill solid 0.8 noborder\nset boxwidth 0.9\nset yrange [0:*]\n"
 	    "set xtics (");
@@ -213,8 +213,7 @@ ps_rec_adapt(struct ev_strbuf *b, const struct ev_run *r, const char *context,
 	put_str(b, "set title", t);
 	free(t);
 	put_str(b, "set xlabel", "discharges driven");
-	put_str(b, "set ylabel", "error (km)");
-	put_str(b, "set y2label", "confidence (%)");
+	ps_ylabels(b, "error (km)", "confidence (%)");
 	sb_printf(b, "set yrange [0:*]\nset y2range [0:100]\nset y2tics\nset ytics nomirror\n"
 	    ""
 	    "plot $adapt using 1:2 with linespoints lw 2");

@@ -47,6 +47,10 @@ contains "$out" "speed (km/h)" "lap on the text terminal: the speed axis named"
 echo "$out" | grep -q ' elevation (m) *$'; ok "lap on the text terminal: the elevation axis named whole, not over the tics"
 contains "$out" "speed *******corner limit" "lap on the text terminal: the key below"
 
+out=$(evb -e 'vehicle use sedan-ev; vstar; plot vstar' 2>&1)
+contains "$out" "battery energy (Wh/km)" "vstar on the text terminal: the left panel's y axis named"
+contains "$out" "range at v* (km)" "vstar on the text terminal: the right-hand axis named whole"
+
 # FILE.gp: the script and its data, rendered by gnuplot alone from its folder.
 mkdir -p gp
 out=$("$EVBENCH" -n -e 'course use tt-mountain; lap; plot lap to gp/lap.gp' 2>&1); rc=$?
