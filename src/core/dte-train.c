@@ -10,6 +10,7 @@
 
 #include "dte-internal.h"
 #include "pool.h"
+#include "progress.h"
 #include "xalloc.h"
 
 /* ------------------------------------------------------- datasets, training */
@@ -162,7 +163,18 @@ void
 dte_model_free(struct dte_model *m)
 {
 	dte_hist_free(&m->hist);
+	free(m->vehicle);
+	free(m->settings);
 	memset(m, 0, sizeof *m);
+}
+
+void
+dte_model_set_vehicle(struct dte_model *m, const char *name, const char *settings)
+{
+	free(m->vehicle);
+	free(m->settings);
+	m->vehicle = name ? xstrdup(name) : NULL;
+	m->settings = settings ? xstrdup(settings) : NULL;
 }
 
 int
@@ -191,7 +203,9 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
 	tc.y = xmalloc(sizeof *tc.y * n);
 	tc.soc = xmalloc(sizeof *tc.soc * n);
+	ev_progress_begin("training discharges", (uint64_t)o->train_n);
 	rc = pool_for((size_t)o->train_n, nt, train_task, &tc, err);
+	ev_progress_end();
 	for (i = 0; i < nt; i++)
 		dte_trace_free(&tc.ws[i].tr);
 	free(tc.ws);

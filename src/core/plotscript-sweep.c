@@ -16,11 +16,16 @@ ps_rec_sweep(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err)
 {
 	const struct ev_series **c;
+	const struct ev_scalar *sc;
 	size_t i, rows, cols, np = 0, nvary = 0;
 	char *title, *what;
 
 	if (r->nse < 2)
 		return ev_err_set(err, "sweep run \"%s\" has no result columns", r->name);
+	if ((sc = run_get(r, "swept_params")) != NULL && sc->v == 2)
+		return ev_err_set(err, "run \"%s\" is a grid over %s and %s; plot RESULT vs "
+		    "%s from %s draws one result (export writes it for a surface plot)", r->name,
+		    r->se[0].name, r->se[1].name, r->se[0].name, r->name);
 	c = xcalloc(r->nse, sizeof *c);
 	c[0] = &r->se[0];
 	for (i = 1; i < r->nse; i++) {

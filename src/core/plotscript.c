@@ -116,6 +116,8 @@ static const struct {
 	{ "keyon_err_regr", "key-on error, regression" },
 	{ "sprocket", "sprocket ratio" }, { "range", "range" }, { "v_star", "v*" },
 	{ "wh_per_km", "energy per distance" }, { "aux", "auxiliary load" },
+	{ "p_b_log", "logged battery power" },
+	{ "e_b_log", "logged battery energy used" },
 };
 
 const char *
@@ -311,12 +313,14 @@ ps_layout(size_t n, size_t *rows, size_t *cols)
 int
 ps_varies(const struct ev_series *s)
 {
+	double lo = s->n ? s->v[0] : 0, hi = lo;
 	size_t i;
 
-	for (i = 1; i < s->n; i++)
-		if (s->v[i] != s->v[0])
-			return 1;
-	return 0;
+	for (i = 1; i < s->n; i++) {
+		lo = fmin(lo, s->v[i]);
+		hi = fmax(hi, s->v[i]);
+	}
+	return hi - lo > 1e-6 * fmax(fabs(lo), fabs(hi));
 }
 
 const struct ps_recipe ps_recipes[] = {
@@ -365,3 +369,4 @@ ps_recipe_find(const char *name)
 			return &ps_recipes[i];
 	return NULL;
 }
+/* More than round-off: a spread above one part in 10^6 of the values' size. */
