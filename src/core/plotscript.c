@@ -116,6 +116,8 @@ static const struct {
 	{ "keyon_err_regr", "key-on error, regression" },
 	{ "sprocket", "sprocket ratio" }, { "range", "range" }, { "v_star", "v*" },
 	{ "wh_per_km", "energy per distance" }, { "aux", "auxiliary load" },
+	{ "p_b_log", "logged battery power" },
+	{ "e_b_log", "logged battery energy used" },
 };
 
 const char *
