@@ -120,6 +120,21 @@ log_session_load(struct session *s, const char *path, const char *format, const 
 	return log;
 }
 
+/* A relative name that is shipped data ("logs/trip.csv"). */
+static int
+shipped(const char *word)
+{
+	char *d;
+	int ok;
+
+	if (word[0] == '/')
+		return 0;
+	d = sess_datapath(word);
+	ok = access(d, F_OK) == 0;
+	free(d);
+	return ok;
+}
+
 const struct ev_log *
 log_session_get(struct session *s, const char *word, struct ev_err *err)
 {
@@ -133,7 +148,7 @@ log_session_get(struct session *s, const char *word, struct ev_err *err)
 	}
 	if ((i = find(ls, word)) >= 0)
 		return ls->log[i];
-	if (access(word, F_OK) == 0)
+	if (access(word, F_OK) == 0 || shipped(word))
 		return log_session_load(s, word, NULL, NULL, err);
 	if (ls->n == 0)
 		ev_err_set(err, "no log or file \"%s\" (log load FILE first)", word);

@@ -58,6 +58,7 @@ dte_trace_from_log(const struct ev_log *log, double idle_v, double temp_default,
 		tr->pb_s[i] = isfinite(log->batt_W[i]) ? log->batt_W[i] : 0;
 		tr->paux_s[i] = isfinite(log->aux_W[i]) ? log->aux_W[i] : 0;
 		tr->socq_s[i] = isfinite(log->soc[i]) ? log->soc[i] : 0;
+		tr->seg_s[i] = -1;	/* a log knows no Markov segment: the dashboard shows "-" */
 		if (i == 0) {
 			tr->x[0] = tr->idle[0] = tr->tint[0] = 0;
 			continue;
