@@ -2,6 +2,7 @@
 #include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cmd.h"
 #include "frontend.h"
@@ -35,6 +36,32 @@ file_name(const char *a, const char *b)
 	return n;
 }
 
+/*
+ * A figure to its destination: FILE.gp saves the script and its data (no gnuplot
+ * needed), anything else goes to the front end's gnuplot.
+ */
+static int
+plot_out(struct session *s, const char *body, const char *to, const char *name)
+{
+	size_t n = to != NULL ? strlen(to) : 0;
+	struct ev_strbuf wrote = { 0 };
+	struct ev_err err;
+	char *what;
+	int rc;
+
+	if (n < 4 || strcasecmp(to + n - 3, ".gp") != 0)
+		return sess_plot(s, body, to, name);
+	what = xasprintf("evbench figure %s", name);
+	rc = ps_save(body, to, what, &wrote, &err);
+	free(what);
+	if (rc != 0)
+		rc = sess_error(s, "%s", err.msg);
+	else
+		sess_info(s, "wrote %s\n", wrote.s);
+	sb_free(&wrote);
+	return rc;
+}
+
 static int
 plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
     const char *to)
@@ -59,7 +86,7 @@ plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
 		return sess_error(s, "%s: %s", rc->name, err.msg);
 	}
 	name = file_name(rc->name, from);
-	ret = sess_plot(s, b.s, to, name);
+	ret = plot_out(s, b.s, to, name);
 	free(name);
 	sb_free(&b);
 	return ret;
@@ -100,7 +127,7 @@ plot_overlay(struct session *s, struct ev_run *deflt, const char *const *ys, int
 	{
 		char *name = file_name(nm.s, NULL);
 
-		ret = sess_plot(s, b.s, to, name);
+		ret = plot_out(s, b.s, to, name);
 		free(name);
 	}
 out:
@@ -109,6 +136,40 @@ out:
 	sb_free(&b);
 	sb_free(&nm);
 	return ret;
+}
+
+/*
+ * The X of "plot Y..." when none is named: t when it is in Y's table, else the
+ * first series of Y's table (the series as long as Y) that is not itself plotted;
+ * NULL leaves the choice (and any refusal) to the plot script. Says a choice
+ * other than the run's first table.
+ */
+static const char *
+default_x(struct session *s, const struct ev_run *r, const char *const *ys, int ny)
+{
+	const struct ev_series *y = run_series_find(r, ys[0]), *t = run_series_find(r, "t");
+	size_t k;
+	int i;
+
+	if (y == NULL || r->nse == 0)
+		return NULL;
+	if (t != NULL && t->n == y->n)
+		return "t";
+	if (t == NULL && r->se[0].n == y->n)
+		return NULL;
+	for (k = 0; k < r->nse; k++) {
+		if (r->se[k].n != y->n)
+			continue;
+		for (i = 0; i < ny && strcmp(ys[i], r->se[k].name) != 0; i++)
+			;
+		if (i < ny)
+			continue;
+		sess_info(s, "note: %s is not in the table of %s (%zu rows against %zu); plotted "
+		    "against %s, the first series of its own table\n", ys[0],
+		    t ? "t" : r->se[0].name, y->n, t ? t->n : r->se[0].n, r->se[k].name);
+		return r->se[k].name;
+	}
+	return NULL;
 }
 
 static int
@@ -152,6 +213,8 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 		;
 	if (i < ny)
 		return plot_overlay(s, r, ys, ny, x, to);
+	if (x == NULL)
+		x = default_x(s, r, ys, ny);
 	if (ps_series_plot(&b, r, ys, ny, x, sess_title(s), &err) != 0) {
 		sb_free(&b);
 		return sess_error(s, "%s", err.msg);
@@ -162,7 +225,7 @@ cmd_plot_exec(struct session *s, int argc, char **argv)
 	{
 		char *name = file_name(nm.s, from);
 
-		ret = sess_plot(s, b.s, to, name);
+		ret = plot_out(s, b.s, to, name);
 		free(name);
 	}
 	sb_free(&nm);
@@ -175,8 +238,10 @@ const struct cmd_entry cmd_plot_entry = {
 	.usage = "Y [Y2 ...] [vs X] [from RUN] [to FILE] | RECIPE [from RUN] [to FILE]",
 	.summary = "plot series of a run, or a thesis figure, with gnuplot",
 	.help = "Y and X name series of the last run, or of RUN (runs lists them); X defaults\n"
-	    "to t when the run has it, else to its first series. The series must have equal\n"
-	    "lengths; a second unit among the Y series gets the right-hand axis. Axis labels\n"
+	    "to t when the run has it, else to its first series; when Y belongs to another\n"
+	    "table of the run (fullthrottle's curve_p_motor), to the first series of that\n"
+	    "table (curve_v), with a note. The series must have equal lengths; a second\n"
+	    "unit among the Y series gets the right-hand axis. Axis labels\n"
 	    "carry the units; the title names the vehicle, course and run. RUN:Y names a\n"
 	    "series of another run, for overlays (each against its own run's X):\n"
 	    "  run constspeed 100 km/h as cs; run constpower 20 kW as cp\n"
@@ -198,7 +263,10 @@ const struct cmd_entry cmd_plot_entry = {
 	    "  course        elevation and corner speed limit vs distance (course show)\n"
 	    "  budget        lap time vs energy budget (strategy curve)\n"
 	    "to FILE writes FILE by its extension: .png (pngcairo), .svg or .pdf, sized by\n"
-	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. Without to FILE\n"
+	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. FILE.gp saves\n"
+	    "the gnuplot script instead, its data beside it as FILE-NAME.dat (read by\n"
+	    "relative names: run gnuplot FILE.gp from that folder), to restyle the figure\n"
+	    "outside evbench; gnuplot is not needed for it. Without to FILE\n"
 	    "the plot follows plot.terminal: a window when DISPLAY is set (qt, wxt or x11),\n"
 	    "else text in the terminal (dumb), or files named after the plot in plot.dir.\n"
 	    "gnuplot is found through $EVBENCH_GNUPLOT, then PATH; one gnuplot serves the\n"

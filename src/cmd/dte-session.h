@@ -4,12 +4,21 @@
 
 #include "cmd.h"
 #include "dte.h"
+#include "markov.h"
 #include "session.h"
+
+/* The Markov source's configuration: the session's model and generator options. */
+struct dte_markov_source {
+	const struct markov_model *m;
+	struct markov_gen_opts go;	/* markov.tol, markov.segment (markov_conf_init) */
+};
 
 struct dte_state {
 	struct dte_model model;
+	struct dte_markov_source markov;	/* dte_open_source's cfg for dte.source markov */
 	struct dte_cyclemix mix;
 	char *mix_dir;		/* folder the cycle mix was loaded from */
+	char seed_origin[64];	/* the text of dte_seed_origin, kept for the caller */
 };
 
 /* The state, created on first use. */
@@ -23,6 +32,12 @@ int dte_session_conf(struct session *s, struct dte_conf *c, struct dte_opts *o);
 /* A parsed seed= option, or (opt NULL) a fresh seed drawn from the session generator. */
 void dte_session_seed(struct session *s, const struct cmd_optval *opt, uint64_t *seed);
 /*
+ * How a header says where its seed came from: "" when seed=N was given, else
+ * " drawn from session seed 5" (the `seed` command seeds that generator; the
+ * seed printed is the command's own, and seed=N repeats the draw).
+ */
+const char *dte_seed_origin(struct session *s, const struct cmd_optval *opt);
+/*
  * Fingerprints for shard files: the vehicle parameters, the source choice and the
  * evaluation settings (threads and the series cap excluded: they change no record);
  * and the speed source's data (the Markov model's text, or the cycle mix).
@@ -34,6 +49,19 @@ uint64_t dte_session_params_hash(struct session *s, const struct dte_opts *o);
  * the motor map's contents), for shards and models. Caller frees.
  */
 char *dte_session_settings(struct session *s);
+/*
+ * The model's vehicle record against the session: 1 trained for these settings,
+ * 0 for other ones (*why: "NAME (TRAINED vs NOW), ...", caller frees), -1 unknown
+ * (a model file without the record).
+ */
+int dte_model_vehicle(struct session *s, char **why);
+/*
+ * Says in the output when the model was trained for another vehicle or an unknown
+ * one (file: the model file, or NULL after a command's own output) and sets the
+ * result model_vehicle_match (1, 0 or -1 as above) in run (may be NULL), for
+ * scripts to test. Every command that uses the model calls it last.
+ */
+int dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /*
  * Issue 20 (cmd-dte-score.c): restarts the model's adaptive regression from the

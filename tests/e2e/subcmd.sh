@@ -5,7 +5,7 @@ cd "$TESTTMP" || exit 1
 comp() { "$EVBENCH" -n --complete "$1" | tr '\n' ' '; }
 
 # dte
-same "$(comp 'dte ')" "train run live study merge errcurve save load score adapt show " "dte <Tab> lists the sub-commands"
+same "$(comp 'dte ')" "train run live replay study merge errcurve save load score adapt show " "dte <Tab> lists the sub-commands"
 same "$(comp 'dte run ')" "temp= seed= as " "dte run <Tab> offers its options"
 same "$(comp 'dte run temp=5 ')" "seed= as " "an option given is not offered again"
 same "$(comp 'dte live speed=1')" "speed=1 speed=10 speed=100 " "an option's values complete after key="
@@ -15,11 +15,11 @@ out=$(evb -e 'help dte study' 2>&1)
 contains "$out" "usage: dte study N [temps=LO:HI] [seed=N] [shard=I/K] [out=FILE] [as NAME]" "help dte study: the usage from the row"
 contains "$out" "seed=N         seed of the random draws" "help dte study: the options from the template"
 out=$(evb -e 'help dte' 2>&1)
-contains "$out" "usage: dte train|run|live|study|merge|errcurve|save|load|score|adapt|show ..." "help dte: the sub-commands in the usage"
+contains "$out" "usage: dte train|run|live|replay|study|merge|errcurve|save|load|score|adapt|show ..." "help dte: the sub-commands in the usage"
 contains "$out" "  sub-commands (help dte NAME for details):" "help dte lists the sub-commands"
-same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show" "help of an unknown sub-command"
-same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "unknown sub-command lists the valid ones"
-same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
+same "$(evb -e 'help dte nope' 2>&1)" "-e:1: help: dte has no sub-command \"nope\"; expected train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show" "help of an unknown sub-command"
+same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expected train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show (help dte)" "unknown sub-command lists the valid ones"
+same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
 same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
 same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"
@@ -54,7 +54,7 @@ same "$(evb -e 'course flat 5 mi x' 2>&1)" "-e:1: course: flat: too many argumen
 same "$(evb -e 'course frob x' 2>&1)" "-e:1: course: unknown sub-command \"frob\"; expected use, load, caps, flat or show (help course)" "course: unknown sub-command"
 
 # run: live is a flag word of the template; "as live" still names a run
-same "$(comp 'run ')" "fullthrottle constspeed constpower cycle " "run <Tab> lists the kinds"
+same "$(comp 'run ')" "fullthrottle constspeed constpower cycle log " "run <Tab> lists the kinds"
 same "$(comp 'run constspeed 100 km/h ')" "live as " "run constspeed SPEED UNIT <Tab>: the flag and as"
 same "$(comp 'run cycle ud')" "udds (files) " "run cycle <Tab> completes shipped cycles and files"
 same "$(evb -e 'run fullthrottle' -e 'result vmax_kmh')" "139.8347898" "run fullthrottle: the same numbers"
@@ -97,4 +97,18 @@ while read -r c; do evb -e "help $c" > /dev/null 2>&1 || { echo "# no help for $
 grep -q '^\.It Ic dte study Ar "N \[temps=LO:HI\]' man.txt; ok "the man page has a row per sub-command"
 grep -q '^\.It Cm seed Ns = Ns Ar N$' man.txt; ok "the man page lists a row's options"
 awk '/^\.Bd -literal/{f=1;next}/^\.Ed/{f=0}f' man.txt | grep -q '^keyon         key-on error histograms (dte study)$'; ok "an indented help block stays literal in the man page"
+# lap, size and import are templated rows too (no command parses its own options).
+same "$("$EVBENCH" --complete 'lap ')" "$(printf 'power=\nas')" "lap completes power= and as"
+same "$(evb -e 'lap power=30 kW; result lap_time_s' | tail -n 1)" \
+    "$(evb -e 'lap power=30000W; result lap_time_s' | tail -n 1)" "lap power=30 kW is power=30000W"
+contains "$(evb -e 'lap power=30 kg' 2>&1)" 'lap: power=30kg: unit "kg" is not a unit of power' "lap power= checks its unit"
+contains "$(evb -e 'size 137 km/h seed=1' 2>&1)" 'unknown option "seed" (size takes no KEY=value options)' "size takes no options"
+same "$(evb -e 'size 137 km/h as s1; result motor_power_kW from s1' | tail -n 1)" \
+    "$(evb -e 'size 137 km/h; result motor_power_kW' | tail -n 1)" "size ... as NAME keeps the run"
+printf 't,v\n0,0\n1,36\n' > nounit.csv
+contains "$(evb -e 'import nounit.csv bogus=1' 2>&1)" 'expected one of: time=, speed=, grade=' "import lists its KEY=UNIT options"
+contains "$(evb -e 'import nounit.csv speed=kW' 2>&1)" 'speed=kW: not a unit of speed' "import speed= checks the unit"
+contains "$("$EVBENCH" -n -e 'import nounit.csv' 2>&1)" "t (no unit), v (no unit)" "import without KEY=UNIT: no units"
+evb -e 'import nounit.csv time=s speed=km/h as q; export q.csv from q' > /dev/null 2>&1
+same "$(head -n 1 q.csv)" "t (s),v (km/h)" "import time=s speed=km/h as q: the units given, the run named"
 done_testing
