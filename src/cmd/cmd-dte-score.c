@@ -416,6 +416,7 @@ dte_score_run(struct session *s, const struct args *a)
 	sess_out(s, "dte score: %llu discharges at %g..%g degC (seed %llu, %s source); every "
 	    "estimator on the same discharges, km\n", n, o.temp_lo, o.temp_hi,
 	    (unsigned long long)seed, sk.name);
+	sess_out(s, "key-on error = estimate minus true range (positive: an overestimate)\n");
 	sess_out(s, "%-8s %17s %6s  %-17s %13s %7s %8s %4s\n", "", "key-on error", "",
 	    "MAE by third", "worst end", "jitter", "cover80", "");
 	sess_out(s, "%-8s %6s %6s %6s %6s %6s %6s %6s %6s %7s %8s %4s\n", "estimator", "mean",
