@@ -220,6 +220,12 @@ varies(const struct sweep_data *sd, const char *name)
 }
 
 static int
+imax(int a, int b)
+{
+	return a > b ? a : b;
+}
+
+static int
 col_width(const char *name)
 {
 	int w = (int)strlen(name);
@@ -273,6 +279,57 @@ pick_columns(struct session *s, const struct sweep_spec *sp, const struct sweep_
 	return 0;
 }
 
+/*
+ * One result over a grid, as a matrix: a row per value of the first parameter, a
+ * column per value of the second. Returns 0 when it does not fit in 80 columns
+ * (the long table is printed instead).
+ */
+static int
+print_matrix(struct session *s, const struct sweep_spec *sp, const struct sweep_data *sd,
+    const struct ev_scalar *c)
+{
+	struct ev_strbuf b = { 0 };
+	const struct param_def *d1 = sp->dim[0].d, *d2 = sp->dim[1].d;
+	long i, j, n2 = sp->dim[1].n;
+	char corner[64], num[48];
+	int w = 1;
+
+	/* Cells as wide as the widest value or column heading. */
+	for (j = 0; j < n2; j++)
+		w = imax(w, snprintf(num, sizeof num, "%.6g", dim_display(sp, 1, j)));
+	for (i = 0; i < sd->npt; i++) {
+		const struct ev_scalar *v = run_get(sd->pt[i], c->name);
+
+		w = imax(w, v ? snprintf(num, sizeof num, "%.5g", v->v == 0 ? 0.0 : v->v) : 1);
+	}
+	snprintf(corner, sizeof corner, "%s\\%s", d1->name, d2->name);
+	if ((long)strlen(corner) + n2 * (w + 1) > SWEEP_WIDTH)
+		return 0;
+	sb_printf(&b, "%s%s%s by %s%s%s (rows) and %s%s%s (columns)\n", c->name,
+	    c->unit[0] ? " in " : "", c->unit, d1->name, d1->unit[0] ? " in " : "", d1->unit,
+	    d2->name, d2->unit[0] ? " in " : "", d2->unit);
+	sb_printf(&b, "%s", corner);
+	for (j = 0; j < n2; j++)
+		sb_printf(&b, " %*.6g", w, dim_display(sp, 1, j));
+	sb_printf(&b, "\n");
+	for (i = 0; i < sp->dim[0].n; i++) {
+		sb_printf(&b, "%*.6g", (int)strlen(corner), dim_display(sp, 0, i * n2));
+		for (j = 0; j < n2; j++) {
+			const struct ev_scalar *v = run_get(sd->pt[i * n2 + j], c->name);
+
+			if (v == NULL)
+				snprintf(num, sizeof num, "%s", RFMT_MISSING);
+			else
+				snprintf(num, sizeof num, "%.5g", v->v == 0 ? 0.0 : v->v);
+			sb_printf(&b, " %*s", w, num);
+		}
+		sb_printf(&b, "\n");
+	}
+	sess_out(s, "%s", b.s);
+	sb_free(&b);
+	return 1;
+}
+
 static void
 print_table(struct session *s, const struct sweep_spec *sp, const struct sweep_data *sd,
     const struct ev_scalar *const *pick, size_t npick)
@@ -282,6 +339,8 @@ print_table(struct session *s, const struct sweep_spec *sp, const struct sweep_d
 	long p;
 	int i;
 
+	if (sp->ndim == 2 && npick == 1 && print_matrix(s, sp, sd, pick[0]))
+		return;
 	for (i = 0; i < sp->ndim; i++)
 		sb_printf(&b, "%s%*s", i ? " " : "", col_width(sp->dim[i].d->name),
 		    sp->dim[i].d->name);
@@ -524,6 +583,8 @@ const struct cmd_entry cmd_sweep_entry = {
 	    "marked - there:\n"
 	    "  sweep sprocket 3 5 0.25 run fullthrottle show vmax_kmh t_0_100kmh_s\n"
 	    "  sweep sprocket 3 5 0.5 mass 250 350 50 run fullthrottle show vmax_kmh\n"
+	    "One result shown over a grid prints as a matrix (a row per value of the first\n"
+	    "parameter, a column per value of the second) when it fits in 80 columns.\n"
 	    "to FILE.csv writes every result in tidy form: a row per point, a column per\n"
 	    "parameter and per result (with its unit), empty cells where a point lacks\n"
 	    "a result. The run \"sweep\" (kind sweep) keeps a series per parameter and per\n"

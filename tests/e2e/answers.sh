@@ -97,13 +97,22 @@ width=$(echo "$out" | grep -v '^note' | awk '{ if (length($0) > w) w = length($0
 [ "$width" -le 80 ]; ok "the automatic sweep table fits 80 columns ($width)"
 case "$(echo "$out" | sed -n 1p)" in *max_motor_power_kW*) false ;; *) true ;; esac
 ok "a constant result (max_motor_power_kW) is not a column"
-out=$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 mass 250 350 50 run fullthrottle show vmax_kmh to grid.csv; runs')
-same "$(echo "$out" | sed -n 1,3p)" " sprocket      mass  vmax_kmh
-        3       250    152.84
-        3       300    152.57" "sweep over two parameters: a row per grid point"
+out=$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 mass 250 350 50 run fullthrottle show vmax_kmh energy_kWh to grid.csv; runs')
+same "$(echo "$out" | sed -n 1,3p)" " sprocket      mass  vmax_kmh energy_kWh
+        3       250    152.84    0.16263
+        3       300    152.57    0.19493" "sweep over two parameters: a row per grid point"
 same "$(echo "$out" | grep -c '^ ')" "10" "3 x 3 grid: header and 9 rows"
-contains "$out" "sweep [last] (sweep): 2 results, series: sprocket[9] mass[9] vmax_kmh[9]" \
-    "the grid run: parameters, then the shown column"
+contains "$out" "sweep [last] (sweep): 2 results, series: sprocket[9] mass[9] vmax_kmh[9] energy_kWh[9]" \
+    "the grid run: parameters, then the shown columns"
+out=$(evb -e 'course flat 1; sweep sprocket 4 5 0.5 mass 200 400 25 run fullthrottle show t_0_60mph_s')
+same "$out" "t_0_60mph_s in s by sprocket (rows) and mass in kg (columns)
+sprocket\\mass    200    225    250    275    300    325    350    375    400
+            4 4.5506 5.1183 5.6916 6.2706 6.8556 7.4465 8.0435 8.6466  9.256
+          4.5  4.004 4.5007 5.0018 5.5073 6.0174 6.5319 7.0511  7.575 8.1036
+            5      -      -      -      -      -      -      -      -      -" \
+    "one result over a grid: a matrix, - where 60 mph is not reached"
+same "$(evb -e 'course flat 1; sweep sprocket 3 5 0.25 mass 200 400 10 run fullthrottle show vmax_kmh' | sed -n 1p)" \
+    " sprocket      mass  vmax_kmh" "a matrix wider than 80 columns falls back to rows"
 same "$(head -1 grid.csv | cut -d, -f1-4)" "sprocket,mass (kg),vmax_kmh (km/h),vmax_curve_kmh (km/h)" \
     "tidy CSV: a column per parameter and result, with units"
 same "$(wc -l < grid.csv | tr -d ' ')" "10" "tidy CSV: a row per grid point"
