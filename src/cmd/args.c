@@ -249,6 +249,12 @@ args_expand_files(struct session *s, const struct cmd_entry *parent,
 			continue;
 		}
 		if (glob(argv[i], 0, NULL, &g) != 0 || g.gl_pathc == 0) {
+			/* A name with only [brackets] may be a file to write (plot to f[1].png). */
+			if (strpbrk(argv[i], "*?") == NULL) {
+				out = xgrow(out, &cap, n + 2, sizeof *out);
+				out[n++] = xstrdup(argv[i]);
+				continue;
+			}
 			sess_error(s, "no file matches %s", argv[i]);
 			goto fail;
 		}

@@ -181,6 +181,8 @@ same "$(evb -e 'source o?e.evb')" "from a script" "source takes a pattern too"
 cp my-gps/a.csv 'lit[1].csv'
 near "$(evb -e 'run cycle lit[1].csv; result distance_km')" 11.990 0.001 \
     "a file whose name looks like a pattern is taken as written"
+evb -e 'course flat 1; run fullthrottle; export out[2].csv t v'
+[ -f 'out[2].csv' ]; ok "a new file named with [brackets] is written as named"
 
 # help: examples that run, help live, help dte run, help generate, aligned columns.
 loud -e 'help syntax' | sed -n '/^  /p' | sed 's/^  //' > syntax.evb
