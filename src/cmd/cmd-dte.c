@@ -292,6 +292,27 @@ dte_train_run(struct session *s, const struct args *a)
 	    k ? (int)k->v : 1, a->as, 0);
 }
 
+/* The results of dte run (and dte live), one discharge; * is an estimator or a third. */
+static const struct run_schema_row dte_run_rows[] = {
+	{ "seed", "", "the discharge's seed" },
+	{ "temp_degC", "degC", "ambient temperature" },
+	{ "distance_km", "km", "the true range: distance driven to soc_min" },
+	{ "yhat_keyon", "", "the regression's p_f/p_long at key-on (eq. 8.16)" },
+	{ "dT_keyon", "degC", "its regressor dT at key-on" },
+	{ "didle_keyon", "%", "its regressor dt_idle at key-on" },
+	{ "dv_keyon", "km/h", "its regressor dv at key-on" },
+	{ "keyon_in80", "", "1 when the true range is in the 80 % interval at key-on" },
+	{ "keyon_in95", "", "the same for the 95 % interval" },
+	{ "infeasible_steps", "", "steps the vehicle could not follow" },
+	{ "keyon_err_*_km", "km", "key-on error of estimator * (eq. 7.9)" },
+	{ "over_*_km", "km", "mean overestimation of an estimator in a third (eq. 9.1)" },
+	{ "under_*_km", "km", "mean underestimation in a third (eq. 9.2)" },
+	{ "model_vehicle_match", "", "1 model trained for these settings, 0 other, -1 unknown" },
+	RUN_SCHEMA_END
+};
+const struct run_schema dte_run_schema = { "dte", "one DTE discharge (dte run, dte live)",
+	dte_run_rows };
+
 static int
 dte_run_run(struct session *s, const struct args *a)
 {
@@ -317,6 +338,7 @@ dte_run_run(struct session *s, const struct args *a)
 	memset(&tr, 0, sizeof tr);
 	tr.record = 1;		/* t, v, soc ... beside the estimators, for the dashboard */
 	run = run_new("dte", sess_title(s));
+	run_use_schema(run, &dte_run_schema);
 	if (dte_actual(&c, &sk, &st->model, &o, seed, 0, have_temp ? &temp : NULL, &tr, &rec,
 	    run, &s->err) != 0) {
 		dte_trace_free(&tr);

@@ -76,6 +76,8 @@ int dte_open_source_aggressive(struct session *s, struct dte_source_kind *sk);
 int dte_adapt_run(struct session *s, const struct args *a);
 int dte_score_run(struct session *s, const struct args *a);
 extern const struct cmd_opt dte_adapt_opts[], dte_score_opts[];
+/* The results of dte run (results.h): `help results dte`. */
+extern const struct run_schema dte_run_schema;
 
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);

@@ -5,12 +5,14 @@
 #include <string.h>
 
 #include "design.h"
+#include "dte-session.h"
 #include "lap.h"
 #include "result-schemas.h"
 
 static const struct run_schema *const schemas[] = {
 	&ev_size_schema,
 	&ev_lap_schema,
+	&dte_run_schema,
 	NULL
 };
 

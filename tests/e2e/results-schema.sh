@@ -17,7 +17,10 @@ same "$missing" "" "every result of size 137 km/h is in its schema"
 hl=$(evb -e 'help results lap')
 contains "$hl" "sector*_s" "a lap's per-sector results are one row with *"
 same "$(evb -e 'lap; results' | grep -c '^sector[0-9]*_s ')" "6" "the course's six sectors set sectorN_s"
-contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: size, lap' \
+contains "$(evb -e 'help results dte')" "keyon_err_*_km" "dte run's per-estimator results are one row with *"
+same "$(evb -e 'vehicle use sedan-ev; set dte.train_n 4; dte run seed=3; result model_vehicle_match' | tail -n 1)" "1" \
+    "a dte run passes its schema check (every result declared)"
+contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: size, lap, dte' \
     "an unknown kind is refused, naming the kinds with a schema"
 # Without the check a user's run is never refused for a schema omission.
 EVBENCH_CHECK_RESULTS= evb -e 'size 137 km/h' > /dev/null; ok "size runs with the check off too"
