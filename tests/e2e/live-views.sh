@@ -39,10 +39,13 @@ T select-pane -t lv:0.0
 wait_until '[ "$(T display-message -p -t lv:0.0 "#{pane_height}")" -lt 40 ]' 20
 h=$(T display-message -p -t lv:0.0 '#{pane_height}')
 wait_until "T capture-pane -p -t lv:0.0 | sed -n '${h}p' | grep -q '^space pause'" 30; ok "a split pane ($h rows): the key line on the pane's last row"
-T capture-pane -p -t lv:0.0 | head -1 | grep -q '^ evbench live DTE'; ok "a split pane: the title on its first row"
+# tmux keeps the bottom rows when it shrinks a pane, so the key line can be there
+# before the view redraws: wait for the title too (it fails if no redraw comes).
+wait_until "T capture-pane -p -t lv:0.0 | head -1 | grep -q '^ evbench live DTE'" 30; ok "a split pane: the title on its first row"
 T resize-pane -t lv:0.0 -U 3
 h2=$(T display-message -p -t lv:0.0 '#{pane_height}')
 wait_until "T capture-pane -p -t lv:0.0 | sed -n '${h2}p' | grep -q '^space pause'" 30; ok "resize-pane to $h2 rows: redrawn for it"
+wait_until '[ "$(T capture-pane -p -t lv:0.0 | grep -c "evbench live")" = 1 ]' 30
 same "$(T capture-pane -p -t lv:0.0 | grep -c 'evbench live')" 1 "resize-pane: one title, nothing left over"
 T kill-pane -t lv:0.1
 T resize-window -t lv -x 80 -y 24
