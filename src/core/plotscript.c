@@ -349,6 +349,9 @@ const struct ps_recipe ps_recipes[] = {
 	    "dtescore", "dte score 200", ps_rec_score },
 	{ "adapt", "offline vs adaptive regression error against discharges driven",
 	    "dteadapt", "dte adapt 20 mass=2000kg", ps_rec_adapt },
+	/* logged trips (plotscript-log.c) */
+	{ "logpower", "logged and modelled battery power and cumulative energy vs time",
+	    "log", "log load FILE; run log", ps_rec_logpower },
 	/* lap simulation (plotscript-lap.c) */
 	{ "lap", "lap speed and corner limit vs distance, with the elevation (Fig. 4.2)",
 	    "lap", "lap", ps_rec_lap },

@@ -46,6 +46,15 @@ contains "$out" "note: grade: the grade parameter (0 %): the log has no elevatio
     "run log notes the grade it used"
 contains "$out" "nothing to compare with" "run log notes a log without battery power"
 
+# plot logpower: the recipe the help and README offer (a merge once dropped its row).
+if command -v gnuplot > /dev/null; then
+	out=$(evb -e 'vehicle use sedan-ev; log load logs/leafspy_2025-06-29_2109.csv; run log; set plot.terminal dumb; plot logpower' 2>&1)
+	contains "$out" "logged battery power (kW)" "plot logpower draws the logged battery power"
+	contains "$out" "time (s)" "plot logpower: against time"
+else
+	skip "plot logpower draws the logged battery power" "gnuplot missing"
+	skip "plot logpower: against time" "gnuplot missing"
+fi
 # energy_err_pct is (model - log) / log of the energies printed, and the series
 # along the trip end at those energies.
 out=$("$EVBENCH" -n -e 'vehicle use sedan-ev; log load logs/leafspy_2025-06-29_2109.csv as leaf; run log leaf aux=log as rl; export rl.csv' 2>&1)
