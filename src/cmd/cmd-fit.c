@@ -38,9 +38,16 @@ get_logs(struct session *s, char *const *words, int n, const struct ev_log **log
 	struct ev_err err;
 	int i;
 
-	for (i = 0; i < n; i++)
+	int j;
+
+	for (i = 0; i < n; i++) {
 		if ((logs[i] = log_session_get(s, words[i], &err)) == NULL)
 			return sess_error(s, "%s", err.msg);
+		for (j = 0; j < i; j++)
+			if (logs[j] == logs[i])
+				return sess_error(s, "%s and %s are the same log (%s): name each "
+				    "trip once", words[j], words[i], logs[i]->name);
+	}
 	return 0;
 }
 

@@ -54,6 +54,39 @@ opt_word(const struct cmd_opt *o, char *kv, size_t n)
 		snprintf(kv, n, "%s=%s", o->key, o->meta ? o->meta : "VALUE");
 }
 
+/*
+ * "    KEY=V          text" with the text wrapped at word breaks to 79 columns,
+ * continuation lines under its start (a long description is never cut off).
+ */
+static void
+print_wrapped(struct session *s, int w, const char *kv, const char *text)
+{
+	int indent = 4 + w + 1, room = 79 - indent;
+	const char *p = text;
+
+	if (room < 20)
+		room = 20;
+	sess_out(s, "    %-*s ", w, kv);
+	while (*p != '\0') {
+		int n = (int)strlen(p), cut = n;
+
+		if (n > room) {
+			for (cut = room; cut > 0 && p[cut] != ' '; cut--)
+				;
+			if (cut == 0)
+				cut = room;
+		}
+		sess_out(s, "%.*s\n", cut, p);
+		p += cut;
+		while (*p == ' ')
+			p++;
+		if (*p != '\0')
+			sess_out(s, "%*s", indent, "");
+	}
+	if (text[0] == '\0')
+		sess_out(s, "\n");
+}
+
 static void
 help_options(struct session *s, const struct cmd_entry *e)
 {
@@ -68,7 +101,7 @@ help_options(struct session *s, const struct cmd_entry *e)
 
 	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
 		const struct cmd_opt *o = &e->opts[k];
-		char kind[128];
+		char kind[512];
 
 		switch (o->type) {
 		case OPT_QUANTITY:
@@ -93,7 +126,7 @@ help_options(struct session *s, const struct cmd_entry *e)
 		if (k == 0)
 			sess_out(s, "  options:\n");
 		opt_word(o, kv, sizeof kv);
-		sess_out(s, "    %-*s %s\n", w, kv, kind);
+		print_wrapped(s, w, kv, kind);
 	}
 }
 

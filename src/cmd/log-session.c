@@ -1,4 +1,5 @@
 /* Logged trips held by the session, and the log formats they are read with. */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -30,7 +31,12 @@ log_state_free(struct session *s)
 		ev_log_free(ls->log[i]);
 		free(ls->log[i]);
 	}
+	for (i = 0; i < ls->nretired; i++) {
+		ev_log_free(ls->retired[i]);
+		free(ls->retired[i]);
+	}
 	free(ls->log);
+	free(ls->retired);
 	ev_logfmts_free(&ls->fmts);
 	free(ls);
 	s->logs = NULL;
@@ -109,8 +115,13 @@ log_session_load(struct session *s, const char *path, const char *format, const 
 	if (name != NULL)
 		snprintf(log->name, sizeof log->name, "%s", name);
 	if ((i = find(ls, log->name)) >= 0) {	/* a reload replaces the log of that name */
-		ev_log_free(ls->log[i]);
-		free(ls->log[i]);
+		if (ls->log[i]->path != NULL && log->path != NULL &&
+		    strcmp(ls->log[i]->path, log->path) != 0)
+			sess_info(s, "note: log %s now holds %s (was %s)\n", log->name, log->path,
+			    ls->log[i]->path);
+		ls->retired = xrealloc(ls->retired, (size_t)(ls->nretired + 1) *
+		    sizeof *ls->retired);
+		ls->retired[ls->nretired++] = ls->log[i];
 	} else {
 		ls->log = xrealloc(ls->log, (size_t)(ls->n + 1) * sizeof *ls->log);
 		i = ls->n++;
@@ -118,6 +129,32 @@ log_session_load(struct session *s, const char *path, const char *format, const 
 	ls->log[i] = log;
 	ls->last = i;
 	return log;
+}
+
+/*
+ * The loaded log read from the file WORD names (same real path), or -1. A command
+ * that names one trip twice (fit ... to A.csv A.csv) must get the same log, not a
+ * reload that frees the one it already holds.
+ */
+static int
+find_file(const struct log_state *ls, const char *word)
+{
+	char want[PATH_MAX], have[PATH_MAX];
+	int i;
+
+	if (realpath(word, want) == NULL) {
+		char *d = sess_datapath(word);
+		int ok = realpath(d, want) != NULL;
+
+		free(d);
+		if (!ok)
+			return -1;
+	}
+	for (i = 0; i < ls->n; i++)
+		if (ls->log[i]->path != NULL && realpath(ls->log[i]->path, have) != NULL &&
+		    strcmp(want, have) == 0)
+			return i;
+	return -1;
 }
 
 /* A relative name that is shipped data ("logs/trip.csv"). */
@@ -148,8 +185,11 @@ log_session_get(struct session *s, const char *word, struct ev_err *err)
 	}
 	if ((i = find(ls, word)) >= 0)
 		return ls->log[i];
-	if (access(word, F_OK) == 0 || shipped(word))
+	if (access(word, F_OK) == 0 || shipped(word)) {
+		if ((i = find_file(ls, word)) >= 0)
+			return ls->log[i];
 		return log_session_load(s, word, NULL, NULL, err);
+	}
 	if (ls->n == 0)
 		ev_err_set(err, "no log or file \"%s\" (log load FILE first)", word);
 	else {

@@ -12,6 +12,10 @@ struct log_state {
 	struct ev_log **log;
 	int n;
 	int last;			/* index of the last loaded, -1: none */
+	/* Logs a reload replaced: kept until the session ends, since a command may
+	 * still hold them (fit ... to dir1/A.csv dir2/A.csv loads two "A"). */
+	struct ev_log **retired;
+	int nretired;
 };
 
 /* The formats: the user's data folder's logformats/ first, then the shipped ones. */

@@ -198,7 +198,8 @@ case "$(evb -e 'help generate')" in *src/*|*.c\)*) false ;; *) true ;; esac
 ok "help generate points at no source file"
 same "$(evb -e 'help params' | awk '{ print index($0, " " $2 " ") }' | sort -u | wc -l | tr -d ' ')" "1" \
     "help params: every group starts in one column"
-out=$(evb -e 'help generate' | sed -n '/options:/,$p' | sed 1d)
+# (option lines only: a long description wraps under its own start)
+out=$(evb -e 'help generate' | sed -n '/options:/,$p' | sed 1d | grep '^    [a-z]')
 same "$(echo "$out" | awk '{ print index($0, $2) }' | sort -u)" "25" \
     "help generate: option descriptions start in one column"
 

@@ -55,6 +55,21 @@ else
 	skip "plot logpower draws the logged battery power" "gnuplot missing"
 	skip "plot logpower: against time" "gnuplot missing"
 fi
+# One trip named twice is refused; two files of one name each keep their own log
+# (a reload used to free the log the command still held: garbage, a use after free).
+L=$srcdir/data/logs/leafspy_2025-06-29_2109.csv
+out=$(evb -e "vehicle use sedan-ev; fit cda to $L $L apply=no" 2>&1)
+contains "$out" "are the same log (leafspy_2025-06-29_2109): name each trip once" \
+    "fit: one trip named twice is refused"
+mkdir -p twin1 twin2 && cp "$L" twin1/t.csv && cp "$L" twin2/t.csv
+out=$("$EVBENCH" -n -e 'log load twin1/t.csv as x; log load twin2/t.csv as x; log show x' 2>&1)
+contains "$out" "note: log x now holds twin2/t.csv (was twin1/t.csv)" "a reload under a taken name says so"
+out=$(evb -e 'vehicle use sedan-ev; fit cda to twin1/t.csv twin2/t.csv apply=no' 2>&1)
+contains "$out" "cda" "fit over two files of one name reads both"
+! echo "$out" | grep -q '\\x'; ok "fit over two files of one name: no garbage in its messages"
+# help wraps a long option description instead of cutting it
+out=$(evb -e 'help run log' 2>&1)
+contains "$out" "or const (aux_power)" "help run log shows aux=const (the description wraps, whole)"
 # energy_err_pct is (model - log) / log of the energies printed, and the series
 # along the trip end at those energies.
 out=$("$EVBENCH" -n -e 'vehicle use sedan-ev; log load logs/leafspy_2025-06-29_2109.csv as leaf; run log leaf aux=log as rl; export rl.csv' 2>&1)
