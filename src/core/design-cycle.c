@@ -9,6 +9,7 @@
 #include "cancel.h"
 #include "design-internal.h"
 #include "fastloop.h"
+#include "progress.h"
 #include "vehicle.h"
 #include "xalloc.h"
 
@@ -153,6 +154,8 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	ev_fast_trace_reserve(&tr, CYCLE_CHUNK);
 	pbn = xmalloc(CYCLE_CHUNK * sizeof *pbn);
 	soc = xmalloc(CYCLE_CHUNK * sizeof *soc);
+	/* Counted per chunk: a 1.2 M-step trace runs for a second or two. */
+	ev_progress_begin("steps", steps);
 	for (i0 = 0; i0 < steps && !ev_cancelled(); i0 += CYCLE_CHUNK) {
 		size_t m = steps - i0 < CYCLE_CHUNK ? steps - i0 : CYCLE_CHUNK, j;
 
@@ -195,7 +198,9 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 		w.t = e.t;
 		w.x = e.x;
 		w.e_bn = e.e_bn;
+		ev_progress_add(m);
 	}
+	ev_progress_end();
 	free(pbn);
 	free(soc);
 	ev_fast_trace_free(&tr);

@@ -12,11 +12,13 @@
 #include "cancel.h"
 #include "evlog-internal.h"
 #include "params.h"
+#include "progress.h"
 #include "results.h"
 #include "vehicle.h"
 
 #define KMH 3.6
 #define GRADE_MAX 0.3	/* steeper than any road: a smoothing artefact at a jump */
+#define PROGRESS_EVERY 4096	/* samples between counts of the progress line */
 
 void
 ev_log_run_opts_default(struct ev_log_run_opts *o)
@@ -227,6 +229,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	free(t);
 	series_start(r, &ls, log->n);
 	ev_energy_start(&e, soc0);
+	ev_progress_begin("samples", log->n - 1);
 	for (i = 0; i + 1 < log->n && !ev_cancelled(); i++) {
 		double dt = log->t_s[i + 1] - log->t_s[i], aux = aux_at(p, log, o, aux_log, i), pl, dx;
 		struct ev_bstep st;
@@ -246,7 +249,11 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 			t_known += dt;
 		}
 		series_row(&ls, log, i + 1, e.x, st.p_batt, e_term, e_log, aux, e.soc);
+		if ((i + 1) % PROGRESS_EVERY == 0 || i + 2 == log->n)
+			ev_progress_add((i + 1) % PROGRESS_EVERY == 0 ? PROGRESS_EVERY :
+			    (i + 1) % PROGRESS_EVERY);
 	}
+	ev_progress_end();
 	ev_vehicle_free(&veh);
 	free(grade);
 	free(aux_log);

@@ -13,6 +13,8 @@
 #include "course.h"
 #include "design.h"
 #include "params.h"
+#include "progress.h"
+#include "cancel.h"
 #include "results.h"
 #include "tap.h"
 #include "vehicle.h"
@@ -319,6 +321,91 @@ test_courses(void)
 	params_free(&p);
 }
 
+/* What the progress sink heard: the phase's unit and total, the last count, the calls. */
+static struct {
+	char unit[32];
+	uint64_t total, last;
+	int opens, closes, adds, backwards;
+} heard;
+
+static void
+listen(void *arg, const char *unit, uint64_t done, uint64_t total)
+{
+	(void)arg;
+	if (unit == NULL) {
+		heard.closes++;
+		return;
+	}
+	if (done == 0) {
+		heard.opens++;
+		snprintf(heard.unit, sizeof heard.unit, "%s", unit);
+		heard.total = total;
+	} else
+		heard.adds++;
+	if (done < heard.last)
+		heard.backwards++;
+	heard.last = done;
+}
+
+/* A cancel flag raised by the sink at the first count: the interrupted return path. */
+static void
+listen_cancel(void *arg, const char *unit, uint64_t done, uint64_t total)
+{
+	listen(arg, unit, done, total);
+	if (unit != NULL && done > 0)
+		ev_cancel();
+}
+
+/*
+ * The progress line of a long run cycle: one phase of "steps", counted per chunk up
+ * to the trace's steps, closed on every way out (done, interrupted, refused).
+ */
+static void
+test_progress(void)
+{
+	struct ev_params p;
+	struct col_data c;
+	struct ev_run *r = NULL;
+	struct ev_err err;
+	size_t n = 70000;
+
+	params_init(&p);
+	make_trace(n, 1, 0, &c);
+	memset(&heard, 0, sizeof heard);
+	ev_progress_sink(listen, NULL);
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) == 0, "progress: run");
+	ok(heard.opens == 1 && strcmp(heard.unit, "steps") == 0 && heard.total == n - 1,
+	    "progress: one phase of %llu steps (%d opened, unit %s)",
+	    (unsigned long long)heard.total, heard.opens, heard.unit);
+	ok(heard.last == n - 1 && heard.adds >= 2 && heard.adds < 100 && heard.backwards == 0,
+	    "progress: counted to %llu in %d chunks, never backwards",
+	    (unsigned long long)heard.last, heard.adds);
+	ok(heard.closes == 1, "progress: closed once");
+	run_free(r);
+	memset(&heard, 0, sizeof heard);
+	ev_progress_sink(listen_cancel, NULL);
+	r = NULL;
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && r == NULL &&
+	    strstr(err.msg, "interrupted") != NULL, "progress: an interrupted run fails");
+	ok(heard.opens == 1 && heard.closes == 1 && heard.last < n - 1,
+	    "progress: interrupted at %llu of %llu, the phase closed",
+	    (unsigned long long)heard.last, (unsigned long long)(n - 1));
+	ev_cancel_reset();
+	col_data_free(&c);
+	/* Refused before it starts: no phase at all (nothing left open). */
+	make_trace(1, 1, 0, &c);
+	memset(&heard, 0, sizeof heard);
+	ev_progress_sink(listen, NULL);
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && heard.opens == 0 &&
+	    heard.closes == 0, "progress: a refused trace opens no phase");
+	ev_progress_begin("probe", 1);
+	ok(heard.opens == 1, "progress: a later phase is the outermost again");
+	ev_progress_end();
+	ev_progress_sink(NULL, NULL);
+	col_data_free(&c);
+	params_free(&p);
+}
+
 int
 main(void)
 {
@@ -338,5 +425,6 @@ main(void)
 	compare("constant OCV", &p, 8000, 1, 1);
 	params_free(&p);
 	test_courses();
+	test_progress();
 	return tap_done();
 }
