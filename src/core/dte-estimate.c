@@ -237,8 +237,8 @@ dte_xvars_of(const struct dte_point *pt, double t_ref, const double *noise, stru
 
 	if (noise) {
 		tf += noise[0];
-		idlef = fmin(100, fmax(0, idlef + noise[1]));
-		vf = fmax(0, vf + noise[2]);
+		idlef = fmin(100, dte_fmax(0, idlef + noise[1]));
+		vf = dte_fmax(0, vf + noise[2]);
 	}
 	xv->dT = fabs(tf - t_ref) - fabs(pt->tp - t_ref);
 	xv->didle = idlef - pt->idlep;
@@ -309,6 +309,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	struct ev_series *s_rec[NREC];
 	struct ev_series *s_conf = NULL, *s_alo = NULL, *s_ahi = NULL;
 	struct dte_evalctx ec;
+	struct dte_fixed fx;
 	double xf = tr->x[tr->n - 1], next = 0, last_est[DTE_NEST], last_x = 0;
 	size_t k;
 	int j;
@@ -325,6 +326,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	rec->x_f = xf;
 	rec->infeasible = tr->infeasible;
 	dte_evalctx_init(&ec, &m->hist, tr, m->window, o->short_window);
+	dte_fixed_init(&fx, m);
 	if (run) {
 		char name[64];
 
@@ -394,10 +396,13 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		view.pshort = pt.pshort;
 		view.xv = xv;
 		view.m = m;
+		view.fx = &fx;
+		y = dte_fmax(YHAT_MIN, yhat_of(m, &xv, x4));		/* eq. 8.6 */
+		h0 = ols_leverage(&m->fit, x4);
+		view.h_ols = h0;
 		/* Every estimator of the table (dte-estimators.def) at this point. */
 		for (j = 0; j < DTE_NEST; j++)
 			p[j] = dte_estimators[j].p_future(&view, &plo[j], &phi[j], &conf[j]);
-		y = fmax(YHAT_MIN, yhat_of(m, &xv, x4));		/* eq. 8.6 */
 		truth = xf - x;						/* eq. 7.3 */
 		third = (int)(3 * x / xf);
 		if (third > 2)
@@ -407,13 +412,12 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		km_mark = k > 0 && floor(x / 1000) > floor(last_x / 1000);
 		/* Prediction interval of y from the residual spread at this SOC. */
 		sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
-		h0 = ols_leverage(&m->fit, x4);
 		d80 = m->t80 * sb * sqrt(1 + h0);
 		d95 = m->t95 * sb * sqrt(1 + h0);
 		lo80 = e / ((y + d80) * pt.plong);
-		hi80 = e / (fmax(YHAT_MIN, y - d80) * pt.plong);
+		hi80 = e / (dte_fmax(YHAT_MIN, y - d80) * pt.plong);
 		lo95 = e / ((y + d95) * pt.plong);
-		hi95 = e / (fmax(YHAT_MIN, y - d95) * pt.plong);
+		hi95 = e / (dte_fmax(YHAT_MIN, y - d95) * pt.plong);
 		w = fmin(o->eval_dx, xf - x);
 		if (k == 0) {
 			dte_xvars_of(&pt, m->t_ref, NULL, &xv_true);
@@ -430,9 +434,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		if (lo95 <= truth && truth <= hi95)
 			rec->in95_dist += w;
 		for (j = 0; j < DTE_NEST; j++) {
-			double est = e / fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
+			double est = e / dte_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
 
-			double blo = e / fmax(P_MIN, phi[j]), bhi = e / fmax(P_MIN, plo[j]);
+			double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
 			int band = isfinite(plo[j]) && isfinite(phi[j]);
 
 			if (k == 0) {

@@ -59,13 +59,13 @@ static double
 dte_est_regr(const struct dte_view *v, double *lo80, double *hi80, double *conf)
 {
 	const struct dte_model *m = v->m;
-	double x4[DTE_NX], y = fmax(DTE_YHAT_MIN, factor(m->fit.beta, &v->xv, x4)), sb, d80;
+	double x4[DTE_NX], y = dte_fmax(DTE_YHAT_MIN, factor(m->fit.beta, &v->xv, x4)), sb, d80;
 	int bin = dte_soc_bin(v->soc);
 
 	/* The 80 % prediction interval of y from the residual spread at this SOC. */
 	sb = m->n_bin[bin] > 0 ? m->s_bin[bin] : m->fit.rmse;
-	d80 = m->t80 * sb * sqrt(1 + ols_leverage(&m->fit, x4));
-	*lo80 = fmax(DTE_YHAT_MIN, y - d80) * v->plong;
+	d80 = m->t80 * sb * sqrt(1 + v->h_ols);	/* the leverage of x4, computed once */
+	*lo80 = dte_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
 	*hi80 = (y + d80) * v->plong;
 	*conf = NAN;
 	return y * v->plong;					/* eq. 8.1 */
@@ -75,28 +75,38 @@ dte_est_regr(const struct dte_view *v, double *lo80, double *hi80, double *conf)
 static double
 dte_est_adapt(const struct dte_view *v, double *lo80, double *hi80, double *conf)
 {
-	const struct rls *r = &v->m->adapt;
-	double beta[DTE_NX], x4[DTE_NX], y, s2, d80;
+	const struct dte_fixed *fx = v->fx;
+	double x4[DTE_NX], y, d80;
 
-	*conf = r->p == DTE_NX ? rls_confidence(r) : NAN;
-	if (r->p != DTE_NX || rls_beta(r, beta) != 0) {
+	*conf = fx->adapt_conf;
+	if (!fx->adapt_ok) {
 		*lo80 = *hi80 = NAN;
 		if (!isfinite(*conf))
 			*conf = 0;
 		return v->plong;
 	}
-	y = fmax(DTE_YHAT_MIN, factor(beta, &v->xv, x4));
-	s2 = rls_s2(r);
-	if (isfinite(s2)) {
+	y = dte_fmax(DTE_YHAT_MIN, factor(fx->adapt_beta, &v->xv, x4));
+	if (isfinite(fx->adapt_s2)) {
 		/* 80 %: the normal quantile 1.2816; the effective sample count is large. */
-		d80 = 1.2815515655446004 * sqrt(s2 * (1 + rls_leverage(r, x4)));
-		*lo80 = fmax(DTE_YHAT_MIN, y - d80) * v->plong;
+		d80 = 1.2815515655446004 * sqrt(fx->adapt_s2 *
+		    (1 + rls_leverage_regular(&v->m->adapt, x4)));
+		*lo80 = dte_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
 		*hi80 = (y + d80) * v->plong;
 	} else
 		*lo80 = *hi80 = NAN;
 	if (!isfinite(*conf))
 		*conf = 0;
 	return y * v->plong;
+}
+
+void
+dte_fixed_init(struct dte_fixed *fx, const struct dte_model *m)
+{
+	const struct rls *r = &m->adapt;
+
+	fx->adapt_conf = r->p == DTE_NX ? rls_confidence(r) : NAN;
+	fx->adapt_ok = r->p == DTE_NX && rls_beta(r, fx->adapt_beta) == 0;
+	fx->adapt_s2 = rls_s2(r);
 }
 
 #define DTE_EST(id, name, label, summary, fn) name,

@@ -220,7 +220,23 @@ struct dte_view {
 	double p1, plong, pshort;	/* past 1 km, long-term and short-term averages */
 	struct dte_xvars xv;	/* the forecast explanatory variables (eqs. 8.16-8.18) */
 	const struct dte_model *m;
+	/*
+	 * Computed once by the caller, not per estimator: the OLS leverage of the
+	 * point's x (ols_leverage of {1, dT, didle, dv}), and what the adaptive
+	 * regression gives at every point of an evaluation (dte_fixed_init).
+	 */
+	double h_ols;
+	const struct dte_fixed *fx;
 };
+
+/* What the estimators read of a model that stays the same over an evaluation. */
+struct dte_fixed {
+	int adapt_ok;		/* the adaptive fit has DTE_NX terms and is not singular */
+	double adapt_conf;	/* rls_confidence, NAN without DTE_NX terms */
+	double adapt_beta[DTE_NX];
+	double adapt_s2;	/* rls_s2 */
+};
+void dte_fixed_init(struct dte_fixed *fx, const struct dte_model *m);
 
 /*
  * An estimator: p_future returns its estimate of the future consumption p_f (J/m,

@@ -176,11 +176,15 @@ solve_rt(const struct rls *r, const double *x, double *u)
 double
 rls_leverage(const struct rls *r, const double *x)
 {
+	return singular(r) ? NAN : rls_leverage_regular(r, x);
+}
+
+double
+rls_leverage_regular(const struct rls *r, const double *x)
+{
 	double u[RLS_MAXP], h = 0;
 	int i;
 
-	if (singular(r))
-		return NAN;
 	solve_rt(r, x, u);
 	for (i = 0; i < r->p; i++)
 		h += u[i] * u[i];

@@ -60,6 +60,8 @@ double rls_s2(const struct rls *r);
 int rls_se(const struct rls *r, double *se);
 /* x' (R'R)^-1 x (the leverage of a new point); NAN while singular. */
 double rls_leverage(const struct rls *r, const double *x);
+/* rls_leverage of a fit known not to be singular (rls_beta succeeded on it, unchanged). */
+double rls_leverage_regular(const struct rls *r, const double *x);
 /* The calibration-confidence figure in [0, 1]; NAN before any weighted sample. */
 double rls_confidence(const struct rls *r);
 
