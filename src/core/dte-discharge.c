@@ -138,11 +138,15 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
  * later in the block hid it from the kernel's limit): then nothing is changed and
  * the caller does the chunk exactly.
  */
+/* The flat road at 1 Hz of every chunk (the kernel only reads them): sin 0, cos 1, dt 1 s. */
+static double flat_zero[DTE_CHUNK];
+static double flat_one[DTE_CHUNK] = { [0 ... DTE_CHUNK - 1] = 1 };
+
 static int
 dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
     const struct dte_chunk *ch, double aux, double *eb)
 {
-	double v[DTE_CHUNK], a[DTE_CHUNK], sb[DTE_CHUNK], cb[DTE_CHUNK], dt[DTE_CHUNK];
+	double v[DTE_CHUNK], a[DTE_CHUNK];
 	double pbn[DTE_CHUNK], soc[DTE_CHUNK], e = *eb, temp = tr->temp;
 	struct ev_fast_trace ft;
 	struct ev_energy keep = tr->en;
@@ -152,16 +156,13 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 		/* As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. */
 		v[j] = 0.5 * (ch->w[j] + ch->w[j + 1]);
 		a[j] = (ch->w[j + 1] - ch->w[j]) / 1;
-		sb[j] = 0;
-		cb[j] = 1;
-		dt[j] = 1;
 	}
 	ft.n = ft.cap = (size_t)ch->m;
 	ft.v = v;
 	ft.a = a;
-	ft.sin_b = sb;
-	ft.cos_b = cb;
-	ft.dt = dt;
+	ft.sin_b = flat_zero;
+	ft.cos_b = flat_one;
+	ft.dt = flat_one;
 	n = (int)ev_fast_run_steps(&c->veh, &ft, 0, ft.n, aux, tr->en.e_bn + e,
 	    EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
 	    tr->record ? soc : NULL);

@@ -374,12 +374,19 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		struct dte_xvars xv, xv_true;
 		struct dte_view view;
 		double p[DTE_NEST], plo[DTE_NEST], phi[DTE_NEST], conf[DTE_NEST];
-		double e = tr->eb[k], x = tr->x[k], soc, y, truth, x4[DTE_NX];
+		double e, x, soc, y, truth, x4[DTE_NX];
 		double h0, sb, d80, d95, lo80, hi80, lo95, hi95, w;
 		int third, km_mark;
 
-		if (x < next && k > 0)
-			continue;
+		/* The next point eval_dx on: skip the samples before it in one tight loop. */
+		if (k > 0) {
+			while (k < tr->n && tr->x[k] < next)
+				k++;
+			if (k == tr->n)
+				break;
+		}
+		e = tr->eb[k];
+		x = tr->x[k];
 		if (x >= xf)
 			break;
 		while (next <= x)
