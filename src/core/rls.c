@@ -185,6 +185,17 @@ rls_leverage_regular(const struct rls *r, const double *x)
 	double u[RLS_MAXP], h = 0;
 	int i;
 
+	if (r->p == 4) {
+		/* The DTE regression's size, unrolled: the same operations in the same order. */
+		const double (*q)[RLS_MAXP] = r->r;
+		double u0, u1, u2, u3;
+
+		u0 = x[0] / q[0][0];
+		u1 = (x[1] - q[0][1] * u0) / q[1][1];
+		u2 = (x[2] - q[0][2] * u0 - q[1][2] * u1) / q[2][2];
+		u3 = (x[3] - q[0][3] * u0 - q[1][3] * u1 - q[2][3] * u2) / q[3][3];
+		return 0 + u0 * u0 + u1 * u1 + u2 * u2 + u3 * u3;
+	}
 	solve_rt(r, x, u);
 	for (i = 0; i < r->p; i++)
 		h += u[i] * u[i];

@@ -146,6 +146,17 @@ ols_leverage(const struct ols_fit *f, const double *x0)
 	double z[OLS_MAXP], h = 0;
 	int i, j;
 
+	if (f->p == 4) {
+		/* The DTE regression's size, unrolled: the same operations in the same order. */
+		const double (*r)[OLS_MAXP] = f->r;
+		double z0, z1, z2, z3;
+
+		z0 = x0[0] / r[0][0];
+		z1 = (x0[1] - r[0][1] * z0) / r[1][1];
+		z2 = (x0[2] - r[0][2] * z0 - r[1][2] * z1) / r[2][2];
+		z3 = (x0[3] - r[0][3] * z0 - r[1][3] * z1 - r[2][3] * z2) / r[3][3];
+		return 0 + z0 * z0 + z1 * z1 + z2 * z2 + z3 * z3;
+	}
 	/* Solve R' z = x0 (forward substitution); h = z'z. */
 	for (i = 0; i < f->p; i++) {
 		double s = x0[i];
