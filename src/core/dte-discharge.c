@@ -164,7 +164,7 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 	ft.cos_b = flat_one;
 	ft.dt = flat_one;
 	n = (int)ev_fast_run_steps(&c->veh, &ft, 0, ft.n, aux, tr->en.e_bn + e,
-	    EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
+	    tr->no_breakdown ? 0 : EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
 	    tr->record ? soc : NULL);
 	for (j = 0; j < n; j++) {
 		double de = pbn[j];

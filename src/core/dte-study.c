@@ -53,6 +53,7 @@ study_task(void *ctx, int worker, size_t i, struct ev_err *err)
 {
 	struct study_ctx *sc = ctx;
 
+	sc->ws[worker].tr.no_breakdown = 1;	/* a study reads no energy breakdown */
 	return dte_actual(sc->c, sc->sk, sc->m, sc->o, sc->seed, sc->base + i, NULL,
 	    &sc->ws[worker].tr, &sc->rec[i], NULL, err);
 }

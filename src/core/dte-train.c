@@ -130,6 +130,7 @@ train_task(void *ctx, int worker, size_t i, struct ev_err *err)
 	double temp;
 	size_t r = i * TRAIN_MARKS;
 
+	tr->no_breakdown = 1;	/* training reads no energy breakdown */
 	dte_stream(&rng, tc->seed, DTE_TAG_TRAIN, i);
 	temp = tc->o->train_lo + (tc->o->train_hi - tc->o->train_lo) * ev_rng_uniform(&rng);
 	if (dte_dataset_discharge(tc->c, tc->sk, &rng, temp, tr, err) != 0)

@@ -101,6 +101,12 @@ struct dte_trace {
 	double *v_s, *pb_s, *paux_s, *socq_s;	/* speed, P_bn, P_aux, charge SOC */
 	double *mode_s, *seg_s;	/* the source's driving mode (1-10) and segment (0-3) */
 	int record;
+	/*
+	 * Set by callers that read only e_bn, soc and the arrays (study, training): the
+	 * fast chunks then skip the breakdown sums e_aero ... e_aux of en, which are
+	 * left incomplete. e_bn, soc and every array are the same bits either way.
+	 */
+	int no_breakdown;
 	double e0;		/* usable energy at the start, J */
 	double temp;		/* ambient, degC */
 	double city_frac;	/* of the source, when it says (else -1) */
