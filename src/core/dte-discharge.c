@@ -176,16 +176,30 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 		e -= de;
 	}
 	e = *eb;
-	for (j = 0; j < n; j++) {
-		size_t q = k + 1 + (size_t)j;
+	{
+		/* The running sums carried in registers: the same additions as row q - 1 + step. */
+		double *restrict pt = tr->t + k + 1, *restrict px = tr->x + k + 1;
+		double *restrict pe = tr->eb + k + 1, *restrict pi = tr->idle + k + 1;
+		double *restrict pti = tr->tint + k + 1, idle_v = c->idle_v;
+		double st = tr->t[k], sx = tr->x[k], si = tr->idle[k], sti = tr->tint[k];
 
-		tr->t[q] = tr->t[q - 1] + 1;
-		tr->x[q] = tr->x[q - 1] + v[j];
-		e -= pbn[j];
-		tr->eb[q] = e;
-		tr->idle[q] = tr->idle[q - 1] + (v[j] < c->idle_v ? 1 : 0);
-		tr->tint[q] = tr->tint[q - 1] + temp;
-		if (tr->record) {
+		for (j = 0; j < n; j++) {
+			st = st + 1;
+			sx = sx + v[j];
+			e -= pbn[j];
+			si = si + (v[j] < idle_v ? 1 : 0);
+			sti = sti + temp;
+			pt[j] = st;
+			px[j] = sx;
+			pe[j] = e;
+			pi[j] = si;
+			pti[j] = sti;
+		}
+	}
+	if (tr->record)
+		for (j = 0; j < n; j++) {
+			size_t q = k + 1 + (size_t)j;
+
 			tr->v_s[q] = ch->w[j + 1];
 			tr->pb_s[q] = pbn[j];
 			tr->paux_s[q] = aux;
@@ -193,7 +207,6 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 			tr->mode_s[q] = ch->mode[j + 1];
 			tr->seg_s[q] = ch->seg[j + 1];
 		}
-	}
 	*eb = e;
 	return n;
 }
