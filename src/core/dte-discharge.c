@@ -138,11 +138,15 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
  * later in the block hid it from the kernel's limit): then nothing is changed and
  * the caller does the chunk exactly.
  */
+/* The flat road at 1 Hz of every chunk (the kernel only reads them): sin 0, cos 1, dt 1 s. */
+static double flat_zero[DTE_CHUNK];
+static double flat_one[DTE_CHUNK] = { [0 ... DTE_CHUNK - 1] = 1 };
+
 static int
 dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
     const struct dte_chunk *ch, double aux, double *eb)
 {
-	double v[DTE_CHUNK], a[DTE_CHUNK], sb[DTE_CHUNK], cb[DTE_CHUNK], dt[DTE_CHUNK];
+	double v[DTE_CHUNK], a[DTE_CHUNK];
 	double pbn[DTE_CHUNK], soc[DTE_CHUNK], e = *eb, temp = tr->temp;
 	struct ev_fast_trace ft;
 	struct ev_energy keep = tr->en;
@@ -152,18 +156,15 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 		/* As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. */
 		v[j] = 0.5 * (ch->w[j] + ch->w[j + 1]);
 		a[j] = (ch->w[j + 1] - ch->w[j]) / 1;
-		sb[j] = 0;
-		cb[j] = 1;
-		dt[j] = 1;
 	}
 	ft.n = ft.cap = (size_t)ch->m;
 	ft.v = v;
 	ft.a = a;
-	ft.sin_b = sb;
-	ft.cos_b = cb;
-	ft.dt = dt;
+	ft.sin_b = flat_zero;
+	ft.cos_b = flat_one;
+	ft.dt = flat_one;
 	n = (int)ev_fast_run_steps(&c->veh, &ft, 0, ft.n, aux, tr->en.e_bn + e,
-	    EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
+	    tr->no_breakdown ? 0 : EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
 	    tr->record ? soc : NULL);
 	for (j = 0; j < n; j++) {
 		double de = pbn[j];
@@ -175,16 +176,30 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 		e -= de;
 	}
 	e = *eb;
-	for (j = 0; j < n; j++) {
-		size_t q = k + 1 + (size_t)j;
+	{
+		/* The running sums carried in registers: the same additions as row q - 1 + step. */
+		double *restrict pt = tr->t + k + 1, *restrict px = tr->x + k + 1;
+		double *restrict pe = tr->eb + k + 1, *restrict pi = tr->idle + k + 1;
+		double *restrict pti = tr->tint + k + 1, idle_v = c->idle_v;
+		double st = tr->t[k], sx = tr->x[k], si = tr->idle[k], sti = tr->tint[k];
 
-		tr->t[q] = tr->t[q - 1] + 1;
-		tr->x[q] = tr->x[q - 1] + v[j];
-		e -= pbn[j];
-		tr->eb[q] = e;
-		tr->idle[q] = tr->idle[q - 1] + (v[j] < c->idle_v ? 1 : 0);
-		tr->tint[q] = tr->tint[q - 1] + temp;
-		if (tr->record) {
+		for (j = 0; j < n; j++) {
+			st = st + 1;
+			sx = sx + v[j];
+			e -= pbn[j];
+			si = si + (v[j] < idle_v ? 1 : 0);
+			sti = sti + temp;
+			pt[j] = st;
+			px[j] = sx;
+			pe[j] = e;
+			pi[j] = si;
+			pti[j] = sti;
+		}
+	}
+	if (tr->record)
+		for (j = 0; j < n; j++) {
+			size_t q = k + 1 + (size_t)j;
+
 			tr->v_s[q] = ch->w[j + 1];
 			tr->pb_s[q] = pbn[j];
 			tr->paux_s[q] = aux;
@@ -192,7 +207,6 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 			tr->mode_s[q] = ch->mode[j + 1];
 			tr->seg_s[q] = ch->seg[j + 1];
 		}
-	}
 	*eb = e;
 	return n;
 }

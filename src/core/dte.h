@@ -101,6 +101,12 @@ struct dte_trace {
 	double *v_s, *pb_s, *paux_s, *socq_s;	/* speed, P_bn, P_aux, charge SOC */
 	double *mode_s, *seg_s;	/* the source's driving mode (1-10) and segment (0-3) */
 	int record;
+	/*
+	 * Set by callers that read only e_bn, soc and the arrays (study, training): the
+	 * fast chunks then skip the breakdown sums e_aero ... e_aux of en, which are
+	 * left incomplete. e_bn, soc and every array are the same bits either way.
+	 */
+	int no_breakdown;
 	double e0;		/* usable energy at the start, J */
 	double temp;		/* ambient, degC */
 	double city_frac;	/* of the source, when it says (else -1) */
@@ -220,7 +226,23 @@ struct dte_view {
 	double p1, plong, pshort;	/* past 1 km, long-term and short-term averages */
 	struct dte_xvars xv;	/* the forecast explanatory variables (eqs. 8.16-8.18) */
 	const struct dte_model *m;
+	/*
+	 * Computed once by the caller, not per estimator: the OLS leverage of the
+	 * point's x (ols_leverage of {1, dT, didle, dv}), and what the adaptive
+	 * regression gives at every point of an evaluation (dte_fixed_init).
+	 */
+	double h_ols;
+	const struct dte_fixed *fx;
 };
+
+/* What the estimators read of a model that stays the same over an evaluation. */
+struct dte_fixed {
+	int adapt_ok;		/* the adaptive fit has DTE_NX terms and is not singular */
+	double adapt_conf;	/* rls_confidence, NAN without DTE_NX terms */
+	double adapt_beta[DTE_NX];
+	double adapt_s2;	/* rls_s2 */
+};
+void dte_fixed_init(struct dte_fixed *fx, const struct dte_model *m);
 
 /*
  * An estimator: p_future returns its estimate of the future consumption p_f (J/m,
