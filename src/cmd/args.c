@@ -90,6 +90,26 @@ opt_list(const struct cmd_entry *e, char *buf, size_t n)
 			    e->opts[k].key);
 }
 
+/*
+ * KEY=value out of range or not a number: the range first, the row's description
+ * after it in brackets, so the message stays short ("window=banana: expected a
+ * number from 1 to 600 (seconds of each compared window)").
+ */
+static int
+number_error(struct session *s, const struct cmd_opt *o, const char *text)
+{
+	if (o->what != NULL) {
+		/* "seconds of each window (default 10)": the default is not the point here. */
+		const char *d = strstr(o->what, " (default");
+		int n = d != NULL ? (int)(d - o->what) : (int)strlen(o->what);
+
+		return sess_error(s, "%s=%s: expected a number from %g to %g (%.*s)", o->key,
+		    text, o->lo, o->hi, n, o->what);
+	}
+	return sess_error(s, "%s=%s: expected a number from %g to %g", o->key, text, o->lo,
+	    o->hi);
+}
+
 /* Parses one KEY=value by its template row; errors say KEY=value: why. */
 static int
 opt_value(struct session *s, const struct cmd_opt *o, const char *text,
@@ -113,8 +133,7 @@ opt_value(struct session *s, const struct cmd_opt *o, const char *text,
 	case OPT_NUMBER:
 		if (units_parse_number(text, &v->v, &err) != 0 || !(v->v >= o->lo) ||
 		    !(v->v <= o->hi))
-			return sess_error(s, "%s=%s: expected %s from %g to %g", o->key, text,
-			    o->what ? o->what : "a number", o->lo, o->hi);
+			return number_error(s, o, text);
 		break;
 	case OPT_CUSTOM:
 		if (o->parse(s, o, text, v) != 0)
@@ -180,7 +199,8 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 				return -1;
 			/* Parsed in order, so the last of a repeated key wins. */
 			if (opt_value(s, &e->opts[k], a->val[a->nkv], &a->opt[k]) != 0)
-				return -1;
+				return parent != NULL ? sess_fail_prefix(s, "%s %s", parent->name,
+				    e->name) : -1;
 			a->nkv++;
 			continue;
 		}

@@ -24,9 +24,9 @@ same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expect
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
 same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"
 same "$(evb -e 'dte save' 2>&1)" "-e:1: dte: save: too few arguments; usage: dte save FILE" "too few arguments: the generated usage"
-same "$(evb -e 'dte run temp=100' 2>&1)" "-e:1: dte: temp=100: expected an ambient temperature in [-40, 60] degC" "a template option's own parser"
-same "$(evb -e 'dte live speed=0' 2>&1)" "-e:1: dte: speed=0: expected a time scale from 1 to 1000" "a number option out of range"
-same "$(evb -e 'dte train 5 seed=-1' 2>&1)" "-e:1: dte: seed: expected a whole number >= 0, got \"-1\"" "a whole-number option"
+same "$(evb -e 'dte run temp=100' 2>&1)" "-e:1: dte run: temp=100: expected an ambient temperature in [-40, 60] degC" "a template option's own parser"
+same "$(evb -e 'dte live speed=0' 2>&1)" "-e:1: dte live: speed=0: expected a number from 1 to 1000 (a time scale)" "a number option out of range: the range first, the sub-command named"
+same "$(evb -e 'dte train 5 seed=-1' 2>&1)" "-e:1: dte train: seed: expected a whole number >= 0, got \"-1\"" "a whole-number option"
 same "$(evb -e 'dte save m.dte as x' 2>&1)" "-e:1: dte: save: too many arguments; usage: dte save FILE" "as NAME only where a run is kept"
 # A typed option is parsed once, centrally: the same seed gives the same numbers.
 a=$(evb -e 'discharge seed=7 temp=10' 2>&1)
@@ -67,7 +67,7 @@ same "$(evb -e 'run fullthrottle bogus=1' 2>&1)" "-e:1: run: unknown option \"bo
 # curve: quantities parsed by the template; a bad aux load is named in the error
 same "$(comp 'curve consumption ')" "aux= from= to= step= as " "curve consumption <Tab>: its options"
 same "$(evb -e 'curve consumption aux=0,abc' 2>&1)" "-e:1: curve: aux: \"abc\": expected a power >= 0 (W)" "a bad aux load is named (it printed freed memory before)"
-same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-30)" "-e:1: curve: from=abc: \"abc\" i" "a bad quantity option"
+same "$(evb -e 'curve consumption from=abc' 2>&1 | cut -c1-42)" "-e:1: curve consumption: from=abc: \"abc\" i" "a bad quantity option"
 evb -e 'curve consumption from=50 to=60 step=5' -e 'results' | grep -q '^v_opt_kmh_aux_0W 50.00000002 km/h$'; ok "curve consumption from= to= step= in km/h"
 
 # generate: a command without sub-commands, its options in a template too
