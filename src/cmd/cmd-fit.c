@@ -98,19 +98,61 @@ split_to(struct session *s, const struct args *a, int *ids, int *np, int *first_
 	return 0;
 }
 
+/* apply=yes|no; without it (-1) the fit is applied only when well determined. */
 static int
 apply_wanted(struct session *s, const struct args *a, int *apply)
 {
 	const struct cmd_optval *o = args_opt(a, "apply");
 
-	*apply = 1;
-	if (o == NULL || strcmp(o->text, "yes") == 0)
+	*apply = -1;
+	if (o == NULL)
 		return 0;
+	if (strcmp(o->text, "yes") == 0) {
+		*apply = 1;
+		return 0;
+	}
 	if (strcmp(o->text, "no") == 0) {
 		*apply = 0;
 		return 0;
 	}
 	return sess_error(s, "apply=%s: expected yes or no", o->text);
+}
+
+#define FIT_MIN_WINDOWS_PER_PARAM 5
+#define FIT_MAX_REL_SE 0.5
+
+/*
+ * Why the fit must not be set on the vehicle unasked (buf empty when it may be):
+ * an estimate not identifiable, at its bound or with an SE over half its value,
+ * or fewer than 5 windows per parameter.  A confident wrong number is worse than
+ * the vehicle's own.
+ */
+static void
+undetermined_why(const int *ids, const struct fit_result *r, char *buf, size_t len)
+{
+	size_t n = 0;
+	int j;
+
+	buf[0] = '\0';
+	if (r->n < (size_t)(FIT_MIN_WINDOWS_PER_PARAM * r->np))
+		n += (size_t)snprintf(buf + n, len - n, "%s%zu windows for %d parameter%s "
+		    "(fewer than %d per parameter)", n ? "; " : "", r->n, r->np,
+		    r->np == 1 ? "" : "s", FIT_MIN_WINDOWS_PER_PARAM);
+	for (j = 0; j < r->np && n < len; j++) {
+		const char *name = param_table[ids[j]].name;
+
+		if (r->at_bound[j])
+			n += (size_t)snprintf(buf + n, len - n, "%s%s at its bound", n ? "; " : "",
+			    name);
+		else if (!isfinite(r->se[j]))
+			n += (size_t)snprintf(buf + n, len - n, "%s%s not determined",
+			    n ? "; " : "", name);
+		else if (!(fabs(r->se[j]) <= FIT_MAX_REL_SE * fabs(r->x[j])))
+			n += (size_t)snprintf(buf + n, len - n, "%s%s SE over %.0f %% of its "
+			    "value", n ? "; " : "", name, 100 * FIT_MAX_REL_SE);
+	}
+	if (n == 0 && r->verdict != FIT_OK)
+		snprintf(buf, len, "%s", r->warning);
 }
 
 static void
@@ -190,6 +232,7 @@ fit_run_cmd(struct session *s, const struct args *a)
 	struct ev_run *run;
 	struct ev_err err;
 	int ids[FIT_MAXP], np = 0, first = 0, nlog, apply, i, rc;
+	char why[512];
 
 	if (split_to(s, a, ids, &np, &first) != 0 || apply_wanted(s, a, &apply) != 0)
 		return -1;
@@ -222,15 +265,23 @@ fit_run_cmd(struct session *s, const struct args *a)
 			}
 	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
 	    "correlated, so treat them as lower bounds)\n");
-	if (apply) {
+	undetermined_why(ids, &r, why, sizeof why);
+	run_set(run, "applied", apply == 1 || (apply < 0 && why[0] == '\0'), "");
+	if (apply == 1 || (apply < 0 && why[0] == '\0')) {
 		for (i = 0; i < np; i++)
 			if (params_set_si(&s->par, ids[i], r.x[i], &err) != 0) {
 				fit_result_free(&r);
 				run_free(run);
 				return sess_error(s, "%s", err.msg);
 			}
+		if (why[0] != '\0')
+			sess_out(s, "warning: apply=yes: set although not well determined (%s)\n",
+			    why);
 		sess_info(s, "the vehicle's parameters are now set to the fit (apply=no only "
 		    "reports)\n");
+	} else if (apply < 0) {
+		sess_out(s, "warning: not applied: the fit is not well determined (%s); the "
+		    "vehicle's parameters are unchanged (apply=yes forces it)\n", why);
 	} else {
 		sess_info(s, "apply=no: the vehicle's parameters are unchanged\n");
 	}
@@ -330,7 +381,7 @@ aux_fit_cmd(struct session *s, const struct args *a)
 
 static const struct cmd_opt fit_opts[] = {
 	{ .key = "apply", .meta = "yes|no", .type = OPT_WORD, .complete = "yes|no",
-	  .what = "set the vehicle's parameters to the fit (default yes)" },
+	  .what = "set the vehicle's parameters to the fit (default: only when well determined)" },
 	{ .key = "window", .meta = "S", .type = OPT_NUMBER, .lo = 1, .hi = 600,
 	  .what = "seconds of each compared window (default 10)" },
 	CMD_OPT_END
@@ -360,8 +411,11 @@ const struct cmd_entry cmd_fit_entry = {
 	    "(|correlation| > 0.95, a near-singular problem, SE over 50 %, no effect, or an\n"
 	    "estimate stopped on its bound). LOG is a loaded log or a file.\n"
 	    "Fittable: cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc\n"
-	    "aux.t_comfort mass. The vehicle is left set to the fit; apply=no only reports.\n"
-	    "Results: each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
+	    "aux.t_comfort mass. The vehicle is set to the fit only when it is well\n"
+	    "determined (every estimate identifiable, off its bounds, SE at most 50 %, and\n"
+	    "5 windows or more per parameter); otherwise it says why and leaves the\n"
+	    "vehicle alone. apply=yes sets it anyway; apply=no only reports.\n"
+	    "Results: applied (1 or 0), each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
 	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0). Check a trip not\n"
 	    "used in the fit with run log TRIP aux=log (the same model and grade; without\n"
 	    "aux=log, run log takes the aux model instead of the logged heater power).\n"
