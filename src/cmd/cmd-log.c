@@ -177,6 +177,26 @@ print_notes(struct session *s, const char *text)
 	}
 }
 
+/* The steps this vehicle cannot drive, and a pack emptied before the trip's end. */
+static void
+warn_run_log(struct session *s, const struct ev_run *r)
+{
+	const struct ev_scalar *inf = run_get(r, "infeasible_steps");
+	const struct ev_scalar *ft = run_get(r, "beyond_full_throttle_steps");
+	const struct ev_scalar *ex = run_get(r, "pack_empty_km");
+	const struct ev_scalar *d = run_get(r, "distance_km");
+
+	if (inf != NULL && inf->v > 0)
+		sess_info(s, "warning: %.0f steps asked more than the motor or pack can give "
+		    "(infeasible_steps; %.0f of them beyond the motor's full-throttle torque or "
+		    "top speed): this vehicle cannot drive the log as recorded\n", inf->v,
+		    ft ? ft->v : 0);
+	if (ex != NULL && d != NULL)
+		sess_info(s, "warning: the pack is empty at km %.1f of %.1f (the modelled SoC "
+		    "goes below 0; soc_end_pct is what the model asked of it, pack_empty_km)\n",
+		    ex->v, d->v);
+}
+
 int
 run_log_run(struct session *s, const struct args *a)
 {
@@ -187,7 +207,6 @@ run_log_run(struct session *s, const struct args *a)
 	struct ev_log_run_opts o;
 	const struct ev_log *log;
 	struct ev_strbuf notes = { 0 };
-	const struct ev_scalar *inf;
 	struct ev_run *r;
 	struct ev_err err;
 
@@ -208,10 +227,7 @@ run_log_run(struct session *s, const struct args *a)
 	if (sess_put_run(s, r, a->as) != 0)
 		return -1;
 	design_print_results(s, s->runs.last, names);
-	inf = run_get(s->runs.last, "infeasible_steps");
-	if (inf != NULL && inf->v > 0)
-		sess_info(s, "note: %.0f steps asked more than the motor or pack can give: this "
-		    "vehicle cannot drive the log as recorded\n", inf->v);
+	warn_run_log(s, s->runs.last);
 	return 0;
 }
 

@@ -273,7 +273,12 @@ static const struct cmd_entry run_sub[] = {
 	    "parameter when the elevation is absent or frozen) and the start SoC from its\n"
 	    "first SoC. Results energy_kWh (modelled battery terminal energy, what V*I\n"
 	    "measures), log_energy_kWh, energy_err_pct (model minus log, % of log),\n"
-	    "wh_per_km, log_wh_per_km, power_rms_err_kW, cell_energy_kWh; series t x v\n"
+	    "wh_per_km, log_wh_per_km, power_rms_err_kW, cell_energy_kWh, soc_end_pct;\n"
+	    "infeasible_steps counts steps beyond the motor's power, the pack's current or\n"
+	    "the motor's full-throttle torque at that speed (its current limit and top\n"
+	    "speed; beyond_full_throttle_steps), warned of; pack_empty 1 and pack_empty_km\n"
+	    "when the modelled SoC goes below 0 before the end. aux=log needs a log with\n"
+	    "heater/A/C power (refused otherwise). Series t x v\n"
 	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them)." },
 	CMD_SUB_END
 };

@@ -173,15 +173,31 @@ note_choices(const struct ev_params *p, const struct ev_log *log,
 	else
 		sb_printf(notes, "grade: from the logged elevation, smoothed over %.0f m\n",
 		    o->window_m);
-	if (o->aux == LOG_AUX_LOG && !(log->has & LOG_HAS(LOG_AUX)))
-		sb_printf(notes, "aux: the log has no heater/A/C power: aux_power alone\n");
-	else if (o->aux == LOG_AUX_MODEL && !(log->has & LOG_HAS(LOG_AMBIENT)))
+	if (o->aux == LOG_AUX_MODEL && !(log->has & LOG_HAS(LOG_AMBIENT)))
 		sb_printf(notes, "aux: the log has no ambient temperature: aux_power alone\n");
 	sb_printf(notes, "start SoC %.4g %% (%s)\n", soc0 * 100, isfinite(log->soc[0]) ?
 	    "the log's first" : "soc_init: the log has none on its first row");
 	if (!(log->has & LOG_HAS(LOG_POWER)))
 		sb_printf(notes, "the log has no battery power (nor voltage and current): nothing "
 		    "to compare with\n");
+}
+
+/*
+ * A driving step beyond the DC motor's full-throttle torque at that speed (the
+ * current limit, or the back-EMF reaching the pack voltage above the top speed):
+ * the forward model of Sec. 2.2 could not follow the log there, although the
+ * backward step alone (motor power, pack current) allows it.
+ */
+static int
+beyond_full_throttle(const struct ev_vehicle *veh, const struct ev_bstep *st, double v,
+    double soc)
+{
+	struct ev_fstep f;
+
+	if (st->infeasible || !(st->p_wheel > 0) || !(v > 0))
+		return 0;
+	ev_forward_motor(veh, v, 1, soc, &f);
+	return st->tau_m > f.tau_m * (1 + 1e-9) + 1e-9;
 }
 
 int
@@ -194,7 +210,8 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	struct log_series ls;
 	struct ev_run *r;
 	double *grade, *aux_log, soc0, e_term = 0, e_log = 0, e_known = 0, sq = 0;
-	double t_known = 0;
+	double t_known = 0, empty_x = -1;
+	long beyond = 0;
 	const char *why = NULL;
 	size_t i;
 	char *t;
@@ -202,6 +219,9 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	*out = NULL;
 	if (log->n < 2)
 		return ev_err_set(err, "log %s: needs at least 2 samples", log->name);
+	if (o->aux == LOG_AUX_LOG && !(log->has & LOG_HAS(LOG_AUX)))
+		return ev_err_set(err, "%s has no aux channel (heater/A/C power); aux=model or "
+		    "aux=const", log->name);
 	grade = xcalloc(log->n, sizeof *grade);
 	if (!o->grade || ev_log_grade(log, o->window_m, grade, &why) != 0)
 		for (i = 0; i < log->n; i++)
@@ -233,7 +253,11 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 
 		dx = ev_backward_interval(&veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
 		    grade[i], e.soc, aux, &st);
+		beyond += beyond_full_throttle(&veh, &st, 0.5 * (log->speed_mps[i] +
+		    log->speed_mps[i + 1]), e.soc);
 		ev_energy_add(&e, &veh, &st, dt, dx);
+		if (empty_x < 0 && e.soc < 0)
+			empty_x = e.x;
 		if (i == 0) {
 			series_row(&ls, log, 0, 0, st.p_batt, 0, 0, aux, soc0);
 		}
@@ -254,7 +278,12 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 		run_free(r);
 		return ev_err_set(err, "interrupted");
 	}
+	e.infeasible += beyond;
 	set_results(r, log, &e, e_term, e_log, e_known, sq, t_known);
+	run_set(r, "beyond_full_throttle_steps", (double)beyond, "");
+	run_set(r, "pack_empty", empty_x >= 0, "");
+	if (empty_x >= 0)
+		run_set(r, "pack_empty_km", empty_x / 1e3, "km");
 	*out = r;
 	return 0;
 }
