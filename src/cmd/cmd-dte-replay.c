@@ -27,6 +27,7 @@ static void
 replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
     const struct ev_log *log, double e_trip)
 {
+	int has_t = (log->has & LOG_HAS(LOG_AMBIENT)) != 0;
 	int j, k, n = rec->n_third[0] + rec->n_third[1] + rec->n_third[2];
 	char name[80];
 
@@ -36,9 +37,10 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 	run_set(run, "temp_degC", rec->temp, "degC");
 	run_set(run, "yhat_keyon", rec->yhat0, "");
 	run_set(run, "points", n, "");
-	sess_out(s, "dte replay of log %s (%s): %.2f km, %.3f kWh logged (%.1f Wh/km), mean "
+	run_set(run, "temp_assumed", !has_t, "");
+	sess_out(s, "dte replay of log %s (%s): %.2f km, %.3f kWh logged (%.1f Wh/km), %s "
 	    "ambient %.1f degC\n", log->name, log->format, rec->x_f / 1e3, e_trip / 3.6e6,
-	    e_trip / 3.6 / rec->x_f, rec->temp);
+	    e_trip / 3.6 / rec->x_f, has_t ? "mean" : "assumed (dte.hist_temp)", rec->temp);
 	sess_out(s, "the pack taken to hold the trip's energy: errors (km) are those of the "
 	    "rest of the trip's energy per km\n");
 	sess_out(s, "%-9s %9s %10s %9s %17s %17s %17s\n", "estimator", "key-on", "p_f err",
@@ -70,6 +72,44 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 		}
 		sess_out(s, "\n");
 	}
+}
+
+#define SPEED_FAR_ABOVE 1.5	/* trip mean speed over the history's: outside training */
+
+/*
+ * The regression is trained on discharges at dte.temp_lo..hi-like temperatures
+ * and on the Markov profiles (their pace is the history's): a trip outside either
+ * is an extrapolation, so its numbers get a caveat naming the range.
+ */
+static void
+warn_out_of_range(struct session *s, struct ev_run *run, const struct dte_model *m,
+    const struct ev_log *log, const struct dte_trace *tr)
+{
+	const struct dte_hist *h = &m->hist;
+	double t_trip = tr->t[tr->n - 1] - tr->t[0], v_trip, v_hist;
+	int out = 0;
+
+	if (!(log->has & LOG_HAS(LOG_AMBIENT)))
+		sess_info(s, "note: %s has no ambient channel: its temperature is assumed, "
+		    "dte.hist_temp %.1f degC\n", log->name, tr->temp);
+	if (m->train_hi >= m->train_lo && (tr->temp < m->train_lo - 0.5 ||
+	    tr->temp > m->train_hi + 0.5)) {
+		sess_info(s, "warning: the trip's ambient %.1f degC is outside the regression's "
+		    "training temperatures %.1f..%.1f degC: its estimates extrapolate\n",
+		    tr->temp, m->train_lo, m->train_hi);
+		out = 1;
+	}
+	if (h->n > 1 && t_trip > 0 && h->t[h->n - 1] - h->t[0] > 0) {
+		v_trip = tr->x[tr->n - 1] / t_trip;
+		v_hist = (h->n - 1) * h->dx / (h->t[h->n - 1] - h->t[0]);
+		if (v_trip > SPEED_FAR_ABOVE * v_hist) {
+			sess_info(s, "warning: the trip's mean speed %.1f km/h is far above the "
+			    "training profiles' %.1f km/h (the model's history): its estimates "
+			    "extrapolate\n", v_trip * 3.6, v_hist * 3.6);
+			out = 1;
+		}
+	}
+	run_set(run, "out_of_range", out, "");
 }
 
 /* One log's replay into a stored run (kind "dte": plot dte and the live view work). */
@@ -108,6 +148,7 @@ replay(struct session *s, const char *word, const char *as)
 		return sess_error(s, "%s", err.msg);
 	}
 	replay_results(s, run, &rec, log, tr.e0);
+	warn_out_of_range(s, run, &st->model, log, &tr);
 	if (tr.x[tr.n - 1] < o.eval_dx * 3)
 		sess_info(s, "note: a %.2f km trip holds only %d evaluation points (dte.eval_dx "
 		    "%.0f m)\n", tr.x[tr.n - 1] / 1e3, rec.n_third[0] + rec.n_third[1] +

@@ -791,8 +791,10 @@ static const struct cmd_entry dte_sub[] = {
 	    "keyon_pf_err_EST_pct, mae_EST_km, over_/under_EST_THIRD_km; the series of dte\n"
 	    "run (plot dte). The long-term window starts in the model's history (simulated\n"
 	    "with the current vehicle); the regression's future temperature, idle share\n"
-	    "and mean speed are the trip's own. Trains with the defaults first if no model\n"
-	    "is trained." },
+	    "and mean speed are the trip's own (a log without ambient takes dte.hist_temp,\n"
+	    "said as assumed: temp_assumed 1). A trip outside the training (ambient outside\n"
+	    "its temperatures, mean speed over 1.5 x its profiles') is warned of:\n"
+	    "out_of_range 1. Trains with the defaults first if no model is trained." },
 	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
 	  .flags = CMD_AS, .run = dte_study_run,
 	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",
