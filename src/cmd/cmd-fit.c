@@ -344,7 +344,7 @@ static const struct cmd_opt aux_fit_opts[] = {
 
 const struct cmd_entry cmd_fit_entry = {
 	.name = "fit", .usage = "PARAM... to LOG...", .minargs = 3, .maxargs = ARGS_MAX,
-	.opts = fit_opts, .flags = CMD_AS, .run = fit_run_cmd,
+	.opts = fit_opts, .flags = CMD_AS, .complete = { "@fit" }, .run = fit_run_cmd,
 	.summary = "fit vehicle parameters to logged trips (least squares, with SEs)",
 	.help = "Moves the named vehicle parameters, within their bounds (show PARAM),\n"
 	    "until the modelled battery power matches the logs: each trip's logged speed\n"
@@ -370,7 +370,7 @@ const struct cmd_entry cmd_fit_entry = {
 
 static const struct cmd_entry aux_sub[] = {
 	{ .name = "fit", .usage = "LOG...", .minargs = 1, .maxargs = ARGS_MAX,
-	  .opts = aux_fit_opts, .flags = CMD_AS, .run = aux_fit_cmd,
+	  .opts = aux_fit_opts, .flags = CMD_AS, .complete = { "@log" }, .run = aux_fit_cmd,
 	  .summary = "fit the auxiliary (heater + A/C) load against ambient temperature",
 	  .help = "Fits the logged heater + A/C power (medians of 60 s windows) against\n"
 	    "the logged ambient temperature with two shapes: v, the vehicle's model\n"

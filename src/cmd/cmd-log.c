@@ -268,7 +268,7 @@ static const struct cmd_opt load_opts[] = {
 
 static const struct cmd_entry log_sub[] = {
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1, .opts = load_opts,
-	  .flags = CMD_AS, .complete = { "@file" }, .run = log_load_run,
+	  .flags = CMD_AS, .complete = { "@logfile" }, .run = log_load_run,
 	  .summary = "read a logged trip (TUM, LeafSpy, TeslaMate, OVMS ...)",
 	  .help = "Reads time, speed and whatever the file has of elevation, battery\n"
 	    "voltage, current and power, SoC, auxiliary (heater + A/C) power and ambient\n"

@@ -23,6 +23,8 @@
 #include "cmd.h"
 #include "fileio.h"
 #include "lex.h"
+#include "log-session.h"
+#include "logfit.h"
 #include "repl.h"
 #include "script.h"
 
@@ -140,6 +142,36 @@ add_data(struct cands *c, const char *sub, const char *ext, const char *prefix, 
 	}
 }
 
+/* The shipped logs as "logs/NAME.csv", the name log load reads them by. */
+static void
+add_shipped_logs(struct cands *c, const char *prefix)
+{
+	char *dir = sess_datapath("logs");
+	DIR *d = opendir(dir);
+	struct dirent *e;
+
+	free(dir);
+	if (d == NULL)
+		return;
+	while ((e = readdir(d)) != NULL) {
+		size_t n = strlen(e->d_name);
+
+		if (n > 4 && strcmp(e->d_name + n - 4, ".csv") == 0) {
+			char *w = xasprintf("logs/%s", e->d_name);
+
+			add(c, w, prefix);
+			free(w);
+		}
+	}
+	closedir(d);
+}
+
+static void add_spec(struct cands *c, const char *spec, const char *prefix,
+    const char *prev, int *use_files);
+
+/* Whether a word "to" comes before the word being completed (fit PARAM... to LOG...). */
+static int seen_to;
+
 static void
 add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev,
     int *use_files)
@@ -210,6 +242,23 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 
 		for (i = 0; e != NULL && e->sub != NULL && e->sub[i].name != NULL; i++)
 			add(c, e->sub[i].name, prefix);
+	} else if (strcmp(kind, "@logfile") == 0) {
+		/* A log file: here, or shipped. */
+		*use_files = 1;
+		add_shipped_logs(c, prefix);
+	} else if (strcmp(kind, "@log") == 0) {
+		/* A loaded log by its name, or a file read on the fly. */
+		for (k = 0; cur->logs != NULL && k < cur->logs->n; k++)
+			add(c, cur->logs->log[k]->name, prefix);
+		add_kind(c, "@logfile", prefix, prev, use_files);
+	} else if (strcmp(kind, "@fit") == 0) {
+		/* fit PARAM... to LOG...: the fittable parameters and "to", then logs. */
+		if (seen_to)
+			add_kind(c, "@log", prefix, prev, use_files);
+		else {
+			add_spec(c, logfit_fittable, prefix, prev, use_files);
+			add(c, "to", prefix);
+		}
 	} else if (strcmp(kind, "@result") == 0) {
 		if (cur->runs.last)
 			for (i = 0; i < cur->runs.last->nsc; i++)
@@ -280,6 +329,8 @@ add_row(struct cands *c, const struct cmd_entry *e, char **words, int n, int *us
 	}
 	while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
 		last++;
+	for (seen_to = 0, i = 0; i < n - 1; i++)
+		seen_to |= strcmp(words[i], "to") == 0;
 	if (e->complete[0] != NULL && (e->maxargs < 0 || pos < e->maxargs))
 		add_spec(c, e->complete[pos > last ? last : pos], cur_word,
 		    n >= 2 ? words[n - 2] : NULL, use_files);
