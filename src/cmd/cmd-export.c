@@ -108,6 +108,11 @@ export_series(struct session *s, const struct ev_run *r, const char *file,
 	sb_append(&b, "\n", 1);
 	for (i = 0; i < n; i++) {
 		for (k = 0; k < nc; k++) {
+			if (k)
+				sb_append(&b, ",", 1);
+			/* A point that did not produce the value: an empty cell, as sweep to FILE.csv. */
+			if (c[k]->missing > 0 && isnan(c[k]->v[i]))
+				continue;
 			if (!isfinite(c[k]->v[i])) {
 				sess_error(s, "series %s holds a non-finite value at row %zu; nothing "
 				    "written", c[k]->name, i + 1);
@@ -115,8 +120,6 @@ export_series(struct session *s, const struct ev_run *r, const char *file,
 				free(c);
 				return -1;
 			}
-			if (k)
-				sb_append(&b, ",", 1);
 			csv_num(&b, c[k]->v[i]);
 		}
 		sb_append(&b, "\n", 1);

@@ -418,9 +418,28 @@ write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_dat
 	return 0;
 }
 
+/* Adds result c as a series of run r, NaN at the points that lack it (listed in part). */
+static void
+add_column(struct ev_run *r, const struct sweep_data *sd, const struct ev_scalar *c,
+    struct ev_strbuf *part)
+{
+	struct ev_series *se = run_series(r, c->name, c->unit);
+	long p, have = points_with(sd, c->name);
+
+	for (p = 0; p < sd->npt; p++) {
+		const struct ev_scalar *v = run_get(sd->pt[p], c->name);
+
+		series_push(se, v != NULL ? v->v : NAN);
+	}
+	se->missing = (size_t)(sd->npt - have);
+	if (have < sd->npt)
+		sb_printf(part, "%s%s (%ld of %ld)", part->n ? ", " : "", c->name, have, sd->npt);
+}
+
 /*
- * The run "sweep": a series per parameter and per result every point produced
- * (a series holds no gaps); results some points lack are named in a note.
+ * The run "sweep": a series per parameter and per result. A result some points
+ * lack is a series too, NaN where missing and counted in its missing field, so
+ * that plots skip those points and export writes empty cells; a note names them.
  */
 static struct ev_run *
 make_run(struct session *s, const struct sweep_spec *sp, const struct sweep_data *sd,
@@ -442,32 +461,15 @@ make_run(struct session *s, const struct sweep_spec *sp, const struct sweep_data
 	}
 	/* The columns chosen with show come first: plot sweep draws the first ones. */
 	for (k = 0; k < npick; k++)
-		if (points_with(sd, pick[k]->name) == sd->npt) {
-			struct ev_series *se = run_series(r, pick[k]->name, pick[k]->unit);
-
-			for (p = 0; p < sd->npt; p++)
-				series_push(se, run_get(sd->pt[p], pick[k]->name)->v);
-		}
-	for (k = 0; k < sd->ncol; k++) {
-		struct ev_series *se;
-		long have = points_with(sd, sd->col[k]->name);
-
-		if (run_series_find(r, sd->col[k]->name) != NULL)
-			continue;
-		if (have < sd->npt) {
-			sb_printf(&part, "%s%s (%ld of %ld)", part.n ? ", " : "", sd->col[k]->name,
-			    have, sd->npt);
-			continue;
-		}
-		se = run_series(r, sd->col[k]->name, sd->col[k]->unit);
-		for (p = 0; p < sd->npt; p++)
-			series_push(se, run_get(sd->pt[p], sd->col[k]->name)->v);
-	}
+		add_column(r, sd, pick[k], &part);
+	for (k = 0; k < sd->ncol; k++)
+		if (run_series_find(r, sd->col[k]->name) == NULL)
+			add_column(r, sd, sd->col[k], &part);
 	run_set(r, "rows", (double)sd->npt, "");
 	run_set(r, "swept_params", sp->ndim, "");
 	if (part.n > 0)
-		sess_info(s, "note: produced at some points only, marked %s in the table and "
-		    "kept with empty cells by to FILE.csv (not series of the run): %s\n",
+		sess_info(s, "note: produced at some points only, marked %s in the table, "
+		    "skipped by plots and kept as empty cells by export and to FILE.csv: %s\n",
 		    RFMT_MISSING, part.s);
 	sb_free(&part);
 	return r;
@@ -603,8 +605,10 @@ const struct cmd_entry cmd_sweep_entry = {
 	    "to FILE.csv writes every result in tidy form: a row per point, a column per\n"
 	    "parameter and per result (with its unit), empty cells where a point lacks\n"
 	    "a result. The run \"sweep\" (kind sweep) keeps a series per parameter and per\n"
-	    "result every point produced, and the results rows and swept_params; the\n"
-	    "parameters get their old values back afterwards. plot sweep draws it.",
+	    "result (NaN where a point lacks it: plots skip those points and say how\n"
+	    "many, export writes empty cells), and the results rows and swept_params;\n"
+	    "the parameters get their old values back afterwards. plot sweep draws it;\n"
+	    "over a grid, plot RESULT vs P1 from sweep draws a line per value of P2.",
 	.minargs = 5, .maxargs = -1,
 	.complete = { "@param", "", "", "" },
 	.exec = cmd_sweep_exec,

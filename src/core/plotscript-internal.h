@@ -43,6 +43,10 @@ int ps_rec_fullthrottle(struct ev_strbuf *b, const struct ev_run *r, const char 
     struct ev_err *err);
 int ps_rec_energy(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
+/* A 2-D sweep (swept_params 2): its first two series are the parameters. */
+int ps_is_grid(const struct ev_run *r);
+int ps_grid_plot(struct ev_strbuf *b, const struct ev_run *r, const char *y, const char *x,
+    const char *context, struct ev_err *err);
 int ps_rec_sweep(struct ev_strbuf *b, const struct ev_run *r, const char *context,
     struct ev_err *err);
 int ps_rec_profile(struct ev_strbuf *b, const struct ev_run *r, const char *context,

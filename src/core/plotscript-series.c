@@ -14,6 +14,23 @@ words(const char *name)
 	return w != NULL ? w : name;
 }
 
+/* "Y vs X", and how many points lack each series that some points lack. */
+static char *
+missing_note(const char *names, const char *x, const struct ev_series *const *ys, int ny)
+{
+	struct ev_strbuf t = { 0 };
+	int i, n = 0;
+
+	sb_printf(&t, "%s vs %s", names, x);
+	for (i = 0; i < ny; i++)
+		if (ys[i]->missing > 0)
+			sb_printf(&t, "%s%zu of %zu points lack %s", n++ ? ", " : " (",
+			    ys[i]->missing, ys[i]->n, ny == 1 ? "it" : ys[i]->name);
+	if (n > 0)
+		sb_printf(&t, ")");
+	return t.s;
+}
+
 int
 ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *ys,
     int ny, const char *x, const char *context, struct ev_err *err)
@@ -30,6 +47,14 @@ ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *y
 		return ev_err_set(err, "run \"%s\" has no series", r->name);
 	if (x == NULL)
 		x = run_series_find(r, "t") ? "t" : r->se[0].name;
+	if (ps_is_grid(r)) {
+		/* One line through a grid would mix the values of the other parameter. */
+		if (ny > 1)
+			return ev_err_set(err, "run \"%s\" is a grid over %s and %s: plot one "
+			    "result at a time (a line per value of the other parameter)", r->name,
+			    r->se[0].name, r->se[1].name);
+		return ps_grid_plot(b, r, ys[0], x, context, err);
+	}
 	if ((xs = ps_need(r, x, err)) == NULL)
 		return -1;
 	cols = xcalloc((size_t)ny + 1, sizeof *cols);
@@ -58,7 +83,7 @@ ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *y
 	ps_preamble(b);
 	for (i = 0; i < ny; i++)
 		sb_printf(&names1, "%s%s", i ? ", " : "", ys[i]);
-	what = xasprintf("%s vs %s", names1.s, x);
+	what = missing_note(names1.s, x, cols + 1, ny);
 	names1.n = 0;
 	names1.s[0] = '\0';
 	ps_set_title(b, r, what, context);
@@ -86,8 +111,10 @@ ps_series_plot(struct ev_strbuf *b, const struct ev_run *r, const char *const *y
 	for (i = 0; i < ny; i++) {
 		char *l = ps_label(cols[i + 1]);
 
-		sb_printf(b, "%s $evb using 1:%d with lines lw 2 axes x1y%d", i ? ", \\\n " : "",
-		    i + 2, ps_unit_eq(cols[i + 1]->unit, u1) ? 1 : 2);
+		/* Points alone between gaps would vanish from a line: mark every point. */
+		sb_printf(b, "%s $evb using 1:%d with %s lw 2 axes x1y%d", i ? ", \\\n " : "",
+		    i + 2, cols[i + 1]->missing ? "linespoints pt 7" : "lines",
+		    ps_unit_eq(cols[i + 1]->unit, u1) ? 1 : 2);
 		ps_elem_title(b, l);
 		free(l);
 	}

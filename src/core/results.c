@@ -173,7 +173,9 @@ run_series_nonfinite(const struct ev_run *r, const struct ev_series **series, si
 
 	for (k = 0; k < r->nse; k++)
 		for (i = 0; i < r->se[k].n; i++)
-			if (!isfinite(r->se[k].v[i]) && bad++ == 0) {
+			/* NaN stands for "not produced" in a series that declares missing values. */
+			if (!isfinite(r->se[k].v[i]) && !(r->se[k].missing > 0 && isnan(r->se[k].v[i])) &&
+			    bad++ == 0) {
 				if (series)
 					*series = &r->se[k];
 				if (index)
@@ -199,6 +201,7 @@ run_dup(const struct ev_run *r)
 		series_reserve(s, r->se[i].n);
 		memcpy(s->v, r->se[i].v, r->se[i].n * sizeof *s->v);
 		s->n = r->se[i].n;
+		s->missing = r->se[i].missing;
 	}
 	return d;
 }

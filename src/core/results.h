@@ -21,6 +21,9 @@ struct ev_series {
 	char *unit;
 	double *v;
 	size_t n, cap;
+	/* Values that are NaN because that point did not produce the value (a sweep
+	 * result some points lack): export writes them as empty cells, plots skip them. */
+	size_t missing;
 };
 
 /*

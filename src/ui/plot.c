@@ -128,7 +128,7 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	if (dest == PLOT_FILE) {
 		if ((ft = file_term(file)) == NULL)
 			return sess_error(s, "\"%s\": unknown file type; expected a name ending in "
-			    ".png, .svg or .pdf", file);
+			    ".png, .svg or .pdf (a figure) or .gp (its gnuplot script and data)", file);
 		/* gnuplot strings cannot hold them: the file written would be another. */
 		if (ps_has_ctrl(file))
 			return sess_error(s, "the file name holds control characters; refused");

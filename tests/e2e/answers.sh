@@ -132,12 +132,11 @@ same "$(evb -e 'sweep sprocket 3 4 0.5 sprocket 3 4 0.5 run fullthrottle' 2>&1)"
     "-e:1: sweep: sprocket swept twice" "a parameter swept twice"
 same "$(evb -e 'sweep sprocket 3 4 0.5 mass 300 200 50 run fullthrottle' 2>&1)" \
     "-e:1: sweep: mass: STEP must be non-zero and lead from FROM to TO" "the second range checked"
-same "$(evb -e 'set plot.terminal dumb; course flat 1; sweep sprocket 3 4 0.5 mass 250 300 50 run fullthrottle show vmax_kmh; plot sweep' 2>&1 | tail -1)" \
-    "-e:1: plot: sweep: run \"sweep\" is a grid over sprocket and mass; plot RESULT vs sprocket from sweep draws one result (export writes it for a surface plot)" \
-    "plot sweep of a grid says how to draw it"
+evb -e 'course flat 1; sweep sprocket 3 4 0.5 mass 250 300 50 run fullthrottle show vmax_kmh; plot sweep to gs.gp' > /dev/null
+contains "$(cat gs.gp)" "vmax_kmh vs sprocket by mass" "plot sweep of a grid: the first shown result, a line per mass"
 if command -v gnuplot >/dev/null 2>&1; then
 	out=$(evb -e 'set plot.terminal dumb; course flat 1; sweep sprocket 3 5 0.5 run fullthrottle; plot sweep')
-	contains "$out" "Sweep of sprocket (6 of 21 varying results)" "plot sweep counts only what varies"
+	contains "$out" "Sweep of sprocket (6 of 23 varying results)" "plot sweep counts only what varies (results some points lack too)"
 	out=$(evb -e 'set plot.terminal dumb; course flat 1; sweep sprocket 3 5 0.5 run fullthrottle show energy_kWh vmax_kmh; plot sweep')
 	contains "$out" "energy_kWh (kWh)" "plot sweep: the shown columns come first, with units"
 else

@@ -29,7 +29,7 @@ png_ok a.png 640 400; ok "a.png is a 640x400 PNG"
 grep -q '<svg' a.svg; ok "a.svg is SVG"
 same "$(head -c 5 a.pdf)" "%PDF-" "a.pdf is PDF"
 same "$(ls | grep -c '\.tmp\.')" "0" "no temporary files left"
-same "$(evb -e 'import in.csv; plot v to a.jpg' 2>&1)" "-e:1: plot: \"a.jpg\": unknown file type; expected a name ending in .png, .svg or .pdf" "unknown extension refused"
+same "$(evb -e 'import in.csv; plot v to a.jpg' 2>&1)" "-e:1: plot: \"a.jpg\": unknown file type; expected a name ending in .png, .svg or .pdf (a figure) or .gp (its gnuplot script and data)" "unknown extension refused"
 same "$(evb -e 'import in.csv; set plot.size big; plot v to b.png' 2>&1)" "-e:1: set: plot.size: expected WIDTHxHEIGHT in pixels, each 100 to 10000 (e.g. 900x600), got \"big\"" "bad plot.size refused at set"
 [ ! -e b.png ]; ok "nothing written with a bad plot.size"
 
