@@ -107,6 +107,7 @@ replay(struct session *s, const char *word, const char *as)
 		run_free(run);
 		return sess_error(s, "%s", err.msg);
 	}
+	log_vehicle_check(s, &log, 1, run);
 	replay_results(s, run, &rec, log, tr.e0);
 	if (tr.x[tr.n - 1] < o.eval_dx * 3)
 		sess_info(s, "note: a %.2f km trip holds only %d evaluation points (dte.eval_dx "

@@ -792,7 +792,8 @@ static const struct cmd_entry dte_sub[] = {
 	    "run (plot dte). The long-term window starts in the model's history (simulated\n"
 	    "with the current vehicle); the regression's future temperature, idle share\n"
 	    "and mean speed are the trip's own. Trains with the defaults first if no model\n"
-	    "is trained." },
+	    "is trained. Warns, as run log does, when the log's format names another\n"
+	    "vehicle than the current one (result vehicle_matches_log)." },
 	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
 	  .flags = CMD_AS, .run = dte_study_run,
 	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",

@@ -173,6 +173,8 @@ print_trips(struct session *s, struct ev_run *run, const struct ev_log **logs, i
 		run_set(run, name, t[i].rms_W / 1e3, "kW");
 	}
 	for (i = 0; i < n; i++)
+		log_energy_warn(s, logs[i], 100 * (t[i].e_model_J / t[i].e_log_J - 1));
+	for (i = 0; i < n; i++)
 		if (t[i].infeasible > 0)
 			sess_out(s, "note: %s: %ld steps beyond the motor or pack at the fit "
 			    "(clamped)\n", logs[i]->name, t[i].infeasible);
@@ -205,6 +207,7 @@ fit_run_cmd(struct session *s, const struct args *a)
 	run = run_new("fit", s->vehicle);
 	sess_out(s, "fit to %d trip%s, %zu windows of %.0f s: battery power residual %.2f kW "
 	    "rms\n", nlog, nlog == 1 ? "" : "s", r.n, window_s, sqrt(r.s2) / 1e3);
+	log_vehicle_check(s, logs, nlog, run);
 	print_estimates(s, run, ids, &r);
 	print_trips(s, run, logs, nlog, trips);
 	run_set(run, "trips", nlog, "");
@@ -362,7 +365,9 @@ const struct cmd_entry cmd_fit_entry = {
 	    "Fittable: cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc\n"
 	    "aux.t_comfort mass. The vehicle is left set to the fit; apply=no only reports.\n"
 	    "Results: each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
-	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0). Check a trip not\n"
+	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0), and\n"
+	    "vehicle_matches_log (0 with a warning when a log's format names another\n"
+	    "vehicle; a trip whose energy stays 30 % off is warned). Check a trip not\n"
 	    "used in the fit with run log TRIP aux=log (the same model and grade; without\n"
 	    "aux=log, run log takes the aux model instead of the logged heater power).\n"
 	    "  fit cda crr aux_power to TripA32 TripB37\n",

@@ -158,6 +158,8 @@ log_help_formats(struct session *s)
 	    "  speed= elevation= voltage= current= power= soc= aux= ambient=\n"
 	    "  CHANNEL.unit=km/h   CHANNEL.scale=0.0001   current.sign=discharge-negative\n"
 	    "  delimiter=;   encoding=latin1   detect=HEADER CELL (all must be present)\n"
+	    "  vehicle=i3-tum (the preset of the logged car: run log, dte replay and fit\n"
+	    "  warn when the current vehicle is another)\n"
 	    "A column may be spelled \"A|B\" (either), and aux may be a sum \"A + B\".\n"
 	    "Units not given are read from the header (\"Velocity [km/h]\").\n");
 	return 0;
@@ -178,6 +180,57 @@ print_notes(struct session *s, const char *text)
 }
 
 int
+log_vehicle_check(struct session *s, const struct ev_log *const *logs, int n,
+    struct ev_run *run)
+{
+	const char *cur = s->vehicle ? s->vehicle : "(unnamed)";
+	int i, declared = 0, nbad = 0, first = -1;
+
+	for (i = 0; i < n; i++) {
+		if (logs[i]->vehicle[0] == '\0')
+			continue;
+		declared++;
+		if (strcmp(cur, logs[i]->vehicle) != 0 && nbad++ == 0)
+			first = i;
+	}
+	if (declared == 0)
+		return -1;
+	if (run != NULL)
+		run_set(run, "vehicle_matches_log", nbad == 0, "");
+	if (nbad == 0)
+		return 1;
+	if (nbad > 1)
+		sess_out(s, "warning: log %s (format %s) and %d more come from vehicle %s, the "
+		    "current vehicle is %s: these figures are for another car (vehicle use %s)\n",
+		    logs[first]->name, logs[first]->format, nbad - 1, logs[first]->vehicle, cur,
+		    logs[first]->vehicle);
+	else
+		sess_out(s, "warning: log %s (format %s) comes from vehicle %s, the current "
+		    "vehicle is %s: these figures are for another car (vehicle use %s)\n",
+		    logs[first]->name, logs[first]->format, logs[first]->vehicle, cur,
+		    logs[first]->vehicle);
+	return 0;
+}
+
+void
+log_energy_warn(struct session *s, const struct ev_log *log, double err_pct)
+{
+	const char *cur = s->vehicle ? s->vehicle : "";
+
+	if (!(fabs(err_pct) > LOG_ENERGY_WARN_PCT))
+		return;
+	sess_out(s, "warning: %s: modelled energy %+.0f %% off the logged one (more than "
+	    "%.0f %%): ", log->name, err_pct, LOG_ENERGY_WARN_PCT);
+	if (log->vehicle[0] == '\0')
+		sess_out(s, "is %s the logged car? (vehicle use NAME; vehicle list)\n", cur);
+	else if (strcmp(log->vehicle, cur) != 0)
+		sess_out(s, "the log comes from %s (vehicle use %s)\n", log->vehicle,
+		    log->vehicle);
+	else
+		sess_out(s, "check the vehicle's parameters (fit PARAM... to LOG)\n");
+}
+
+int
 run_log_run(struct session *s, const struct args *a)
 {
 	static const char *const names[] = { "energy_kWh", "log_energy_kWh", "energy_err_pct",
@@ -187,7 +240,7 @@ run_log_run(struct session *s, const struct args *a)
 	struct ev_log_run_opts o;
 	const struct ev_log *log;
 	struct ev_strbuf notes = { 0 };
-	const struct ev_scalar *inf;
+	const struct ev_scalar *inf, *err_pct;
 	struct ev_run *r;
 	struct ev_err err;
 
@@ -205,9 +258,12 @@ run_log_run(struct session *s, const struct args *a)
 	}
 	print_notes(s, notes.s);
 	sb_free(&notes);
+	log_vehicle_check(s, &log, 1, r);
 	if (sess_put_run(s, r, a->as) != 0)
 		return -1;
 	design_print_results(s, s->runs.last, names);
+	if ((err_pct = run_get(s->runs.last, "energy_err_pct")) != NULL)
+		log_energy_warn(s, log, err_pct->v);
 	inf = run_get(s->runs.last, "infeasible_steps");
 	if (inf != NULL && inf->v > 0)
 		sess_info(s, "note: %.0f steps asked more than the motor or pack can give: this "

@@ -274,7 +274,11 @@ static const struct cmd_entry run_sub[] = {
 	    "first SoC. Results energy_kWh (modelled battery terminal energy, what V*I\n"
 	    "measures), log_energy_kWh, energy_err_pct (model minus log, % of log),\n"
 	    "wh_per_km, log_wh_per_km, power_rms_err_kW, cell_energy_kWh; series t x v\n"
-	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them)." },
+	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them).\n"
+	    "A log whose format names its vehicle (vehicle=i3-tum) is compared with the\n"
+	    "current vehicle: a warning names both when they differ, and the result\n"
+	    "vehicle_matches_log says 1 or 0; a modelled energy more than 30 % off the\n"
+	    "logged one is warned too." },
 	CMD_SUB_END
 };
 

@@ -34,6 +34,19 @@ void log_state_free(struct session *s);
  */
 int log_session_trace(struct session *s, const char *word, const struct ev_log **log,
     struct ev_err *err);
+/*
+ * A comparison of the wrong car is a confident wrong number: when the log's format
+ * declares its vehicle (vehicle=i3-tum) and the current vehicle is another, a warning
+ * naming both (once for n logs). Sets vehicle_matches_log (1 or 0: every declared one
+ * matches; absent when none declares) in run (may be NULL). Returns 1 match, 0
+ * mismatch, -1 undeclared.
+ */
+int log_vehicle_check(struct session *s, const struct ev_log *const *logs, int n,
+    struct ev_run *run);
+/* Modelled energy more than this far off the logged one is flagged. */
+#define LOG_ENERGY_WARN_PCT 30.0
+/* The warning for a trip whose modelled energy is err_pct off (nothing when close). */
+void log_energy_warn(struct session *s, const struct ev_log *log, double err_pct);
 /* run log [NAME]: the row's handler and options (the row is in cmd-run.c). */
 struct args;
 int run_log_run(struct session *s, const struct args *a);

@@ -7,6 +7,8 @@
  *   time=HEADER  time.kind=seconds|unix|iso8601|us-datetime  time.unit=s
  *   speed= elevation= voltage= current= power= soc= aux= ambient=
  *   CHANNEL.unit=km/h  CHANNEL.scale=0.0001  current.sign=discharge-negative
+ *   vehicle=i3-tum (the preset of the car the logs come from: run log, fit and
+ *   dte replay warn when the current vehicle is another)
  *
  * A column is "A|B" (any one of the spellings) and aux may be a sum "A + B".
  */
@@ -74,6 +76,7 @@ fmt_free(struct ev_logfmt *f)
 		free(f->detect[i]);
 	free(f->name);
 	free(f->desc);
+	free(f->vehicle);
 	free(f->file);
 	free(f);
 }
@@ -189,6 +192,12 @@ parse_line(struct ev_logfmt *f, char *key, char *v, const char *where, struct ev
 	if (strcmp(key, "description") == 0) {
 		free(f->desc);
 		f->desc = xstrdup(v);
+	} else if (strcmp(key, "vehicle") == 0) {
+		if (v[0] == '\0' || strlen(v) >= LOG_NAME_MAX || strpbrk(v, " \t/") != NULL)
+			return ev_err_set(err, "%s: vehicle \"%s\": expected a preset name (no "
+			    "spaces or slashes, under %d characters)", where, v, LOG_NAME_MAX);
+		free(f->vehicle);
+		f->vehicle = xstrdup(v);
 	} else if (strcmp(key, "delimiter") == 0) {
 		if (strcmp(v, "tab") == 0)
 			f->delim = '\t';
@@ -208,9 +217,9 @@ parse_line(struct ev_logfmt *f, char *key, char *v, const char *where, struct ev
 			return ev_err_set(err, "%s: at most %d detect lines", where, LF_MAXDETECT);
 		f->detect[f->ndetect++] = xstrdup(v);
 	} else
-		return ev_err_set(err, "%s: unknown key \"%s\" (expected description, delimiter, "
-		    "encoding, detect, time, time.kind, speed, elevation, voltage, current, power, "
-		    "soc, aux, ambient, and CHANNEL.unit, .scale, .sign)", where, key);
+		return ev_err_set(err, "%s: unknown key \"%s\" (expected description, vehicle, "
+		    "delimiter, encoding, detect, time, time.kind, speed, elevation, voltage, "
+		    "current, power, soc, aux, ambient, and CHANNEL.unit, .scale, .sign)", where, key);
 	return 0;
 }
 
@@ -353,6 +362,12 @@ const char *
 ev_logfmt_name(const struct ev_logfmts *fs, int i)
 {
 	return fs->f[i]->name;
+}
+
+const char *
+ev_logfmt_vehicle(const struct ev_logfmts *fs, int i)
+{
+	return fs->f[i]->vehicle ? fs->f[i]->vehicle : "";
 }
 
 const char *

@@ -27,6 +27,7 @@ struct lf_slot {
 
 struct ev_logfmt {
 	char *name, *desc, *file;
+	char *vehicle;				/* vehicle=PRESET, or NULL */
 	char delim;
 	int latin1;				/* header bytes are ISO-8859-1 */
 	enum lf_timekind timekind;

@@ -564,6 +564,7 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 	if (rc == 0) {
 		derive_power(log, &m);
 		snprintf(log->format, sizeof log->format, "%s", f->name);
+		snprintf(log->vehicle, sizeof log->vehicle, "%s", f->vehicle ? f->vehicle : "");
 		stem(name, log->name, sizeof log->name);
 		log->path = xstrdup(name);
 	}

@@ -33,6 +33,8 @@ enum log_chan {
 struct ev_log {
 	char name[LOG_NAME_MAX];	/* "TripB13": file stem, or the `as` name */
 	char format[LOG_NAME_MAX];	/* the format it was read with: "tum-i3" */
+	char vehicle[LOG_NAME_MAX];	/* the preset the format declares it comes from
+					 * ("i3-tum"), "" when the format names none */
 	char *path;			/* the file read */
 	size_t n;			/* samples */
 	double *t_s;			/* from the first sample, increasing */
@@ -67,6 +69,8 @@ int ev_logfmts_add_text(struct ev_logfmts *fs, const char *name, const char *tex
 void ev_logfmts_free(struct ev_logfmts *fs);
 const char *ev_logfmt_name(const struct ev_logfmts *fs, int i);
 const char *ev_logfmt_desc(const struct ev_logfmts *fs, int i);
+/* The vehicle preset the format's logs come from ("i3-tum"), "" if none declared. */
+const char *ev_logfmt_vehicle(const struct ev_logfmts *fs, int i);
 /* "leafspy, ovms, teslamate, tum-i3": for refusals and `help logs`. */
 void ev_logfmts_list(const struct ev_logfmts *fs, char *buf, size_t n);
 

@@ -88,6 +88,34 @@ out=$("$EVBENCH" -n -e "set markov.max_gap 10; markov build $srcdir/data/logs/le
 contains "$out" "the speed of log leafspy_2025-06-29_2109 (format leafspy)" \
     "markov build reads a LeafSpy file through its log format (mph)"
 
+# A format may declare the vehicle its logs come from; run log, dte replay and fit
+# then warn, naming both, when the current vehicle is another (the default racing
+# motorcycle against a sedan's log), and say vehicle_matches_log. A modelled energy
+# more than 30 % off the logged one is flagged too.
+printf 'time=sec\nspeed=kmh\nspeed.unit=km/h\npower=pw\npower.unit=W\nvehicle=sedan-ev\n' \
+    > xdg/evbench/logformats/sedanlog.evb
+awk 'BEGIN { print "sec,kmh,pw"; for (i = 0; i <= 600; i++) print i ",36,40000" }' > sed.csv
+X() { XDG_DATA_HOME="$PWD/xdg" evb "$@" 2>&1; }
+out=$(X -e 'run log sed.csv; result vehicle_matches_log')
+contains "$out" "warning: log sed (format sedanlog) comes from vehicle sedan-ev, the current vehicle is ttzero2011: these figures are for another car (vehicle use sedan-ev)" \
+    "run log: a log of another vehicle is warned, naming both"
+same "$(echo "$out" | tail -1)" 0 "run log: vehicle_matches_log 0"
+out=$(X -e 'vehicle use sedan-ev; run log sed.csv; result vehicle_matches_log')
+case "$out" in *"comes from vehicle"*) false ;; *) true ;; esac
+ok "run log: no vehicle warning on the logged vehicle"
+same "$(echo "$out" | tail -1)" 1 "run log: vehicle_matches_log 1"
+contains "$out" "off the logged one (more than 30 %): check the vehicle's parameters" \
+    "run log: 40 kW at 36 km/h is far beyond the sedan's model: flagged"
+out=$(X -e 'dte replay sed.csv; result vehicle_matches_log')
+contains "$out" "comes from vehicle sedan-ev, the current vehicle is ttzero2011" "dte replay warns too"
+same "$(echo "$out" | tail -1)" 0 "dte replay: vehicle_matches_log 0"
+out=$(X -e 'log load sed.csv as a; log load sed.csv as b; fit aux_power to a b apply=no; result vehicle_matches_log')
+contains "$out" "warning: log a (format sedanlog) and 1 more come from vehicle sedan-ev" \
+    "fit: one warning for the logs of another vehicle"
+out=$(X -e 'log load mine.csv; run log mine; results')
+case "$out" in *vehicle_matches_log*) false ;; *) true ;; esac
+ok "run log: no vehicle_matches_log when the format declares none"
+
 shared=""
 for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
 	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
@@ -111,13 +139,17 @@ while IFS=, read -r file dist energy whkm; do
 	    "$t: V*I energy $energy kWh within 0.5 %"
 	near "$(val wh_per_km)" "$whkm" "$(awk -v w="$whkm" 'BEGIN { print 0.005 * w }')" \
 	    "$t: $whkm Wh/km within 0.5 %"
-	rl=$(evb -e "vehicle use sedan-ev; log load $shared/$file; run log aux=log; result log_energy_kWh; result energy_err_pct" 2>&1)
+	rl=$(evb -e "vehicle use i3-tum; log load $shared/$file; run log aux=log; result log_energy_kWh; result energy_err_pct" 2>&1)
+	case "$rl" in *"comes from vehicle"*) false ;; *) true ;; esac
+	ok "$t: no vehicle warning on i3-tum, the vehicle its format declares"
+	rl=$(echo "$rl" | grep -v '^warning:')
 	near "$(echo "$rl" | sed -n 1p)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
 	    "$t: run log compares with the logged $energy kWh"
 	err=$(echo "$rl" | sed -n 2p)
-	near "$err" 0 60 "$t: run log on sedan-ev reports its error ($err %)"
-	echo "# $t sedan-ev aux=log energy_err_pct $err"
-	rp=$(evb -e "vehicle use sedan-ev; dte replay $shared/$file; result log_energy_kWh; result mae_regr_km" 2>&1)
+	# (the fitted i3-tum: 0.2 to 8 %, except B13, a 2.8 km cold start at -3 degC: +32 %)
+	near "$err" 0 35 "$t: run log on i3-tum within 35 % with aux=log ($err %)"
+	echo "# $t i3-tum aux=log energy_err_pct $err"
+	rp=$(evb -e "vehicle use i3-tum; dte replay $shared/$file; result log_energy_kWh; result mae_regr_km" 2>&1)
 	near "$(echo "$rp" | tail -2 | head -1)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
 	    "$t: dte replay on the logged $energy kWh"
 	echo "# $t dte replay mae_regr_km $(echo "$rp" | tail -1)"

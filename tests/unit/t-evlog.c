@@ -37,6 +37,7 @@ test_tum(void)
 
 	ok(read_log(text, NULL, &log, &e) == 0, "TUM rows read (%s)", e.msg);
 	is_str(log.format, "tum-i3", "TUM format detected from the header");
+	is_str(log.vehicle, "i3-tum", "the TUM format declares its vehicle, the i3-tum preset");
 	ok(log.n == 3, "3 samples");
 	near(log.speed_mps[2], 20, 1e-12, "72 km/h is 20 m/s");
 	near(log.batt_A[0], 100, 1e-12, "discharge current positive inside");
@@ -144,6 +145,8 @@ test_format_files(void)
 		{ "time=t\nspeed=v\ncurrent=i\ncurrent.sign=up\n", "discharge-negative" },
 		{ "time=t\nspeed=a + b\n", "only aux may be a sum" },
 		{ "time=t\nspeed\n", "f.evb:2: expected KEY=VALUE" },
+		{ "time=t\nspeed=v\nvehicle=my car\n", "f.evb:3: vehicle \"my car\": expected a preset" },
+		{ "time=t\nspeed=v\nvehicle=../x\n", "expected a preset name" },
 	};
 	size_t i;
 
@@ -152,6 +155,11 @@ test_format_files(void)
 		    strstr(e.msg, bad[i][1]), "bad format file %zu refused (%s)", i, e.msg);
 	ok(ev_logfmts_add_text(&f2, "mine", "time=t\nspeed=v\nspeed.unit=mph\n", 30, &e) == 0,
 	    "a user format without C (%s)", e.msg);
+	ok(ev_logfmts_add_text(&f2, "car", "time=t\nspeed=v\nvehicle=sedan-ev\n", 31, &e) == 0,
+	    "a format declaring its vehicle (%s)", e.msg);
+	for (i = 0; i < (size_t)f2.n; i++)
+		is_str(ev_logfmt_vehicle(&f2, (int)i), strcmp(ev_logfmt_name(&f2, (int)i), "car") ?
+		    "" : "sedan-ev", "vehicle= read, \"\" without");
 	ev_logfmts_free(&f2);
 }
 
