@@ -207,7 +207,8 @@ takes_files(const struct cmd_entry *e)
 	int k;
 
 	for (k = 0; k < CMD_MAX_COMPLETE; k++)
-		if (e->complete[k] != NULL && strstr(e->complete[k], "@file") != NULL)
+		if (e->complete[k] != NULL && (strstr(e->complete[k], "@file") != NULL ||
+		    strcmp(e->complete[k], "@fitparam") == 0))	/* fit P... to LOG... */
 			return 1;
 	return 0;
 }
@@ -258,7 +259,8 @@ args_expand_files(struct session *s, const struct cmd_entry *parent,
 			sess_error(s, "no file matches %s", argv[i]);
 			goto fail;
 		}
-		if (e->maxargs >= 0 && g.gl_pathc > 1) {
+		/* maxargs ARGS_MAX is "as many as given" (fit ... to LOG...). */
+		if (e->maxargs >= 0 && e->maxargs < ARGS_MAX && g.gl_pathc > 1) {
 			sess_error(s, "%s matches %zu files (%s%s%s takes %s)", argv[i],
 			    (size_t)g.gl_pathc, parent ? parent->name : "", parent ? " " : "",
 			    e->name, e->maxargs == 1 ? "one" : "a fixed number");

@@ -779,7 +779,7 @@ static const struct cmd_entry dte_sub[] = {
 	    "went, ? help, q back to the prompt with the run kept. Needs a terminal of at\n"
 	    "least 80x24 (any resize redraws); elsewhere use dte run." },
 	{ .name = "replay", .usage = "[LOG]", .minargs = 0, .maxargs = 1, .flags = CMD_AS,
-	  .complete = { "@file" }, .run = dte_replay_run,
+	  .complete = { "@log @file" }, .run = dte_replay_run,
 	  .summary = "every estimator along a logged trip, on the logged energy",
 	  .help = "LOG is a log loaded by log load, or a file (default: the last loaded). The\n"
 	    "trip's logged battery energy (not a simulated one) is taken as all the pack\n"

@@ -347,7 +347,7 @@ static const struct cmd_opt aux_fit_opts[] = {
 
 const struct cmd_entry cmd_fit_entry = {
 	.name = "fit", .usage = "PARAM... to LOG...", .minargs = 3, .maxargs = ARGS_MAX,
-	.opts = fit_opts, .flags = CMD_AS, .run = fit_run_cmd,
+	.opts = fit_opts, .flags = CMD_AS, .complete = { "@fitparam" }, .run = fit_run_cmd,
 	.summary = "fit vehicle parameters to logged trips (least squares, with SEs)",
 	.help = "Moves the named vehicle parameters, within their bounds (show PARAM),\n"
 	    "until the modelled battery power matches the logs: each trip's logged speed\n"
@@ -361,7 +361,8 @@ const struct cmd_entry cmd_fit_entry = {
 	    "+- its standard error, the correlations, the energy error and rms residual\n"
 	    "per trip, and a warning naming parameters the trips cannot separate\n"
 	    "(|correlation| > 0.95, a near-singular problem, SE over 50 %, no effect, or an\n"
-	    "estimate stopped on its bound). LOG is a loaded log or a file.\n"
+	    "estimate stopped on its bound). LOG is a loaded log or a file; a pattern\n"
+	    "expands to every file it matches (fit cda crr to tum/Trip*.csv).\n"
 	    "Fittable: cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc\n"
 	    "aux.t_comfort mass. The vehicle is left set to the fit; apply=no only reports.\n"
 	    "Results: each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
@@ -375,7 +376,8 @@ const struct cmd_entry cmd_fit_entry = {
 
 static const struct cmd_entry aux_sub[] = {
 	{ .name = "fit", .usage = "LOG...", .minargs = 1, .maxargs = ARGS_MAX,
-	  .opts = aux_fit_opts, .flags = CMD_AS, .run = aux_fit_cmd,
+	  .opts = aux_fit_opts, .flags = CMD_AS, .complete = { "@log @file" },
+	  .run = aux_fit_cmd,
 	  .summary = "fit the auxiliary (heater + A/C) load against ambient temperature",
 	  .help = "Fits the logged heater + A/C power (medians of 60 s windows) against\n"
 	    "the logged ambient temperature with two shapes: v, the vehicle's model\n"

@@ -334,7 +334,8 @@ static const struct cmd_entry log_sub[] = {
 	    "time gaps, empty cells) are reported as warnings with their lines. A file\n"
 	    "without a time or speed column, or with a non-number in a column used, is\n"
 	    "refused naming the line and column." },
-	{ .name = "show", .usage = "[NAME]", .minargs = 0, .maxargs = 1, .run = log_show_run,
+	{ .name = "show", .usage = "[NAME]", .minargs = 0, .maxargs = 1,
+	  .complete = { "@log @file" }, .run = log_show_run,
 	  .summary = "summarise a loaded log and list its artefacts",
 	  .help = "Duration, distance (trapezoid of speed), battery energy (trapezoid of the\n"
 	    "power column or of V*I, standstill included), Wh/km, SoC at start and end\n"

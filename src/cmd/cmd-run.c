@@ -265,7 +265,7 @@ static const struct cmd_entry run_sub[] = {
 	    "The series keep every row of a trace up to 20000 rows; of a longer one every\n"
 	    "k-th row and the last (series_row_stride is k); the results use every row." },
 	{ .name = "log", .usage = "[NAME]", .minargs = 0, .maxargs = 1, .opts = run_log_opts,
-	  .flags = CMD_AS, .complete = { "@file" }, .run = run_log_run,
+	  .flags = CMD_AS, .complete = { "@log @file" }, .run = run_log_run,
 	  .summary = "re-simulate a logged trip with the current vehicle and compare energies",
 	  .help = "Drives the log's speed (log load; NAME a loaded log or a file, default the\n"
 	    "last loaded) backward through the vehicle model, step by step on the log's own\n"

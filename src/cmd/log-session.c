@@ -135,6 +135,14 @@ shipped(const char *word)
 	return ok;
 }
 
+const char *
+log_session_name(struct session *s, int i)
+{
+	struct log_state *ls = s->logs;
+
+	return ls != NULL && i >= 0 && i < ls->n ? ls->log[i]->name : NULL;
+}
+
 const struct ev_log *
 log_session_get(struct session *s, const char *word, struct ev_err *err)
 {

@@ -23,6 +23,8 @@ const struct ev_logfmts *log_session_formats(struct session *s, struct ev_err *e
  */
 const struct ev_log *log_session_get(struct session *s, const char *word,
     struct ev_err *err);
+/* The name of loaded log i (for completion), NULL past the last. */
+const char *log_session_name(struct session *s, int i);
 /* Loads path (format NULL: detected) as name (NULL: the file's stem). */
 const struct ev_log *log_session_load(struct session *s, const char *path,
     const char *format, const char *name, struct ev_err *err);

@@ -23,6 +23,8 @@
 #include "cmd.h"
 #include "fileio.h"
 #include "lex.h"
+#include "log-session.h"
+#include "logfit.h"
 #include "repl.h"
 #include "script.h"
 
@@ -197,7 +199,19 @@ add_kind(struct cands *c, const char *kind, const char *prefix, const char *prev
 		add_data(c, "courses", ".gpx", prefix, 0);
 	} else if (strcmp(kind, "@cycle") == 0)
 		add_data(c, "cycles", ".csv", prefix, 1);
-	else if (strcmp(kind, "@run") == 0) {
+	else if (strcmp(kind, "@fitparam") == 0) {
+		char buf[256], *save = NULL, *tok;
+
+		snprintf(buf, sizeof buf, "%s", logfit_fittable);
+		for (tok = strtok_r(buf, " ", &save); tok; tok = strtok_r(NULL, " ", &save))
+			add(c, tok, prefix);
+		add(c, "to", prefix);
+	} else if (strcmp(kind, "@log") == 0) {
+		const char *name;
+
+		for (k = 0; (name = log_session_name(cur, k)) != NULL; k++)
+			add(c, name, prefix);
+	} else if (strcmp(kind, "@run") == 0) {
 		for (i = 0; i < cur->runs.n; i++)
 			add(c, cur->runs.v[i]->name, prefix);
 	} else if (strcmp(kind, "@series") == 0) {
@@ -280,9 +294,15 @@ add_row(struct cands *c, const struct cmd_entry *e, char **words, int n, int *us
 	}
 	while (last + 1 < CMD_MAX_COMPLETE && e->complete[last + 1] != NULL)
 		last++;
-	if (e->complete[0] != NULL && (e->maxargs < 0 || pos < e->maxargs))
-		add_spec(c, e->complete[pos > last ? last : pos], cur_word,
-		    n >= 2 ? words[n - 2] : NULL, use_files);
+	if (e->complete[0] != NULL && (e->maxargs < 0 || pos < e->maxargs)) {
+		const char *spec = e->complete[pos > last ? last : pos];
+
+		/* fit PARAM... to LOG...: after the word "to", logs. */
+		for (i = 0; strcmp(spec, "@fitparam") == 0 && i < n - 1; i++)
+			if (strcmp(words[i], "to") == 0)
+				spec = "@log @file";
+		add_spec(c, spec, cur_word, n >= 2 ? words[n - 2] : NULL, use_files);
+	}
 	for (k = 0; e->opts != NULL && e->opts[k].key != NULL; k++) {
 		char *w = xasprintf("%s%s", e->opts[k].key, e->opts[k].type == OPT_FLAG ? "" : "=");
 

@@ -27,6 +27,13 @@ T send-keys -t cpl 'te' Tab
 wait_for "evbench> dte run temp=" 30; ok "dte run te<Tab>: temp= (no space, the value follows)"
 T send-keys -t cpl C-u 'run constspeed 100 k' Tab Tab
 wait_until 'screen | grep -v "^$" | tail -2 | grep -q "^km/h  *kmh  *kph *$"' 30; ok "run constspeed 100 k<Tab><Tab>: the speed units only"
+# Loaded logs complete by name (run log, fit ... to, log show).
+T send-keys -t cpl C-u 'log load logs/leafspy_2025-06-29_2109.csv as mylog' Enter
+wait_for "evbench> $" 30
+T send-keys -t cpl 'run log myl' Tab
+wait_for "evbench> run log mylog" 30; ok "run log myl<Tab>: a loaded log's name"
+T send-keys -t cpl C-u 'fit cda to myl' Tab
+wait_for "evbench> fit cda to mylog" 30; ok "fit cda to myl<Tab>: a loaded log after to"
 T send-keys -t cpl C-u 'quit' Enter
 wait_gone
 T kill-server 2> /dev/null

@@ -112,6 +112,20 @@ same "$(echo "$out" | tail -1)" 0 "dte replay: vehicle_matches_log 0"
 out=$(X -e 'log load sed.csv as a; log load sed.csv as b; fit aux_power to a b apply=no; result vehicle_matches_log')
 contains "$out" "warning: log a (format sedanlog) and 1 more come from vehicle sedan-ev" \
     "fit: one warning for the logs of another vehicle"
+# fit completes the fittable parameters and "to", then files and logs; its LOG
+# arguments go through the central pattern expansion (a glob of any length).
+out=$("$EVBENCH" --complete='fit c')
+same "$(echo $out)" "cda crr" "fit c<Tab>: the fittable parameters"
+out=$("$EVBENCH" --complete='fit ')
+contains "$(echo $out)" "aux.t_comfort mass to apply=" "fit <Tab>: every fittable parameter, and to"
+case "$out" in *"(files)"*|*rho*) false ;; *) true ;; esac
+ok "fit <Tab>: no files and no unfittable parameter before to"
+contains "$("$EVBENCH" --complete='fit cda to ')" "(files)" "fit cda to <Tab>: files after to"
+cp sed.csv sedb.csv; cp sed.csv sedc.csv
+out=$(X -e 'vehicle use sedan-ev; fit aux_power to sed*.csv apply=no; result trips')
+same "$(echo "$out" | tail -1)" 3 "fit ... to sed*.csv: the pattern gives the 3 logs"
+out=$(X -e 'fit aux_power to nosuch*.csv')
+contains "$out" "no file matches nosuch*.csv" "fit: a pattern matching nothing is refused"
 out=$(X -e 'log load mine.csv; run log mine; results')
 case "$out" in *vehicle_matches_log*) false ;; *) true ;; esac
 ok "run log: no vehicle_matches_log when the format declares none"
