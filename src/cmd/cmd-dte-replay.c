@@ -113,11 +113,54 @@ replay(struct session *s, const char *word, const char *as)
 		sess_info(s, "note: a %.2f km trip holds only %d evaluation points (dte.eval_dx "
 		    "%.0f m)\n", tr.x[tr.n - 1] / 1e3, rec.n_third[0] + rec.n_third[1] +
 		    rec.n_third[2], o.eval_dx);
-	sess_info(s, "note: the long-term and regression estimators start from the model's "
-	    "history (%.0f km simulated with the current vehicle at %.0f degC)\n",
-	    st->model.window / 1e3, o.hist_temp);
+	if (st->model.hist_logs > 0)
+		sess_info(s, "note: the long-term and regression estimators start from the model's "
+		    "history (%.0f km of %d logged trips)\n", st->model.window / 1e3,
+		    st->model.hist_logs);
+	else
+		sess_info(s, "note: the long-term and regression estimators start from the model's "
+		    "history (%.0f km simulated with the current vehicle at %.0f degC; dte train "
+		    "logs= takes logged trips)\n", st->model.window / 1e3, o.hist_temp);
 	dte_trace_free(&tr);
 	return sess_put_run(s, run, as);
+}
+
+void
+dte_log_traces_free(struct dte_trace *tr, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		dte_trace_free(&tr[i]);
+	free(tr);
+}
+
+int
+dte_log_traces(struct session *s, const char *list, double idle_v, double temp,
+    struct dte_trace **out, int *nout)
+{
+	char *buf = xstrdup(list), *save = NULL, *w;
+	struct dte_trace *tr = NULL;
+	const struct ev_log *log;
+	struct ev_err err;
+	int n = 0, rc = 0;
+
+	for (w = strtok_r(buf, ",", &save); w != NULL && rc == 0; w = strtok_r(NULL, ",", &save)) {
+		tr = xrealloc(tr, sizeof *tr * (size_t)(n + 1));
+		memset(&tr[n], 0, sizeof tr[n]);
+		if ((log = log_session_get(s, w, &err)) == NULL ||
+		    dte_trace_from_log(log, idle_v, temp, &tr[n], &err) != 0)
+			rc = sess_error(s, "%s", err.msg);
+		n++;
+	}
+	free(buf);
+	if (rc != 0) {
+		dte_log_traces_free(tr, n);
+		return -1;
+	}
+	*out = tr;
+	*nout = n;
+	return 0;
 }
 
 int

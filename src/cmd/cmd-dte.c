@@ -272,9 +272,74 @@ dte_ensure_model(struct session *s)
 	return do_train(s, 0, NULL, NULL, NULL, 1, NULL, 1);
 }
 
+/* dte train logs=A,B,... [history=C,...]: the regression from logged trips. */
+static int
+train_on_logs(struct session *s, const char *train, const char *hist, const char *as)
+{
+	struct dte_state *st = dte_state_get(s);
+	struct dte_trace *tt = NULL, *ht = NULL;
+	const struct dte_trace **tp, **hp;
+	int nt = 0, nh = 0, i, rc;
+	struct dte_conf c;
+	struct dte_opts o;
+	struct ev_run *run;
+	char *settings;
+
+	if (dte_session_conf(s, &c, &o) != 0)
+		return -1;
+	ev_vehicle_free(&c.veh);
+	if (dte_log_traces(s, train, c.idle_v, o.hist_temp, &tt, &nt) != 0)
+		return -1;
+	if (dte_log_traces(s, hist ? hist : train, c.idle_v, o.hist_temp, &ht, &nh) != 0) {
+		dte_log_traces_free(tt, nt);
+		return -1;
+	}
+	tp = xmalloc(sizeof *tp * (size_t)nt);
+	hp = xmalloc(sizeof *hp * (size_t)nh);
+	for (i = 0; i < nt; i++)
+		tp[i] = &tt[i];
+	for (i = 0; i < nh; i++)
+		hp[i] = &ht[i];
+	run = run_new("dtetrain", sess_title(s));
+	rc = dte_train_traces(hp, nh, tp, nt, &o, &st->model, run, &s->err);
+	free(tp);
+	free(hp);
+	dte_log_traces_free(tt, nt);
+	dte_log_traces_free(ht, nh);
+	if (rc != 0) {
+		run_free(run);
+		return sess_fail_prefix(s, "dte train");
+	}
+	settings = dte_session_settings(s);
+	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
+	free(settings);
+	if (dte_session_adapt_reset(s) != 0) {
+		run_free(run);
+		return -1;
+	}
+	model_results(run, &st->model);
+	sess_out(s, "trained on %d logged trips at %.1f..%.1f degC, history %.1f km from %d "
+	    "logged trip%s\n", nt, st->model.train_lo, st->model.train_hi, o.window / 1e3, nh,
+	    nh == 1 ? "" : "s");
+	print_model(s, &st->model);
+	return sess_put_run(s, run, as);
+}
+
 static int
 dte_train_run(struct session *s, const struct args *a)
 {
+	const struct cmd_optval *lg = args_opt(a, "logs"), *hi = args_opt(a, "history");
+
+	if (hi != NULL && lg == NULL)
+		return sess_error(s, "history= goes with logs= (the simulated history is "
+		    "dte.long_window km at dte.hist_temp)");
+	if (lg != NULL) {
+		if (a->npos > 0 || args_opt(a, "temps") || args_opt(a, "seed") ||
+		    args_opt(a, "seeds"))
+			return sess_error(s, "logs=: N, temps=, seed= and seeds= are for "
+			    "simulated training");
+		return train_on_logs(s, lg->text, hi ? hi->text : NULL, a->as);
+	}
 	const struct cmd_optval *t = args_opt(a, "temps");
 	unsigned long long n = 0;
 
@@ -711,6 +776,10 @@ static const struct cmd_opt train_opts[] = {
 	DTE_OPT_TEMPS, CMD_OPT_SEED,
 	{ .key = "seeds", .meta = "K", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
 	  .what = "train on seeds S..S+K-1: mean and sd of beta, R^2, RMSE", .complete = "5|10" },
+	{ .key = "logs", .meta = "A,B,...", .type = OPT_WORD,
+	  .what = "train on logged trips (loaded names or files) instead of simulated ones" },
+	{ .key = "history", .meta = "A,B,...", .type = OPT_WORD,
+	  .what = "with logs=: the logged trips of the long-term history (default: the logs=)" },
 	CMD_OPT_END
 };
 static const struct cmd_opt run_opts[] = { DTE_OPT_TEMP, CMD_OPT_SEED, CMD_OPT_END };
@@ -750,7 +819,13 @@ static const struct cmd_entry dte_sub[] = {
 	    "hundred metres) are left out of the fit; the fit on all samples is reported\n"
 	    "too (results *_all). seeds=K trains again with seeds S+1..S+K-1 and reports\n"
 	    "the mean and sample sd of beta, R^2 and RMSE (results *_mean, *_sd); the\n"
-	    "model kept is seed S's." },
+	    "model kept is seed S's.\n"
+	    "logs=A,B,... trains on logged trips instead (Sec. 8.4 with real drives;\n"
+	    "loaded names or files, at least 3): each trip, up to its last movement, is a\n"
+	    "discharge of exactly the energy it logged, sampled at every 1 % of it at its\n"
+	    "own mean ambient; the history (the long-term window) comes from the logs of\n"
+	    "history=C,D,... (default: the same logs), which must cover dte.long_window.\n"
+	    "  dte train logs=TripA01,TripA04,TripA17 history=TripA32,TripB29\n" },
 	{ .name = "run", .minargs = 0, .maxargs = 0, .opts = run_opts, .flags = CMD_AS,
 	  .run = dte_run_run,
 	  .summary = "one actual discharge, every estimator against the true DTE",

@@ -56,6 +56,14 @@ extern const struct cmd_opt run_log_opts[];
 /* dte replay [LOG], and dte live log=FILE (cmd-dte-replay.c). */
 int dte_replay_run(struct session *s, const struct args *a);
 int dte_live_log(struct session *s, const char *file, const char *as, double speed);
+/*
+ * The logs of a comma-separated list (loaded names or files) as DTE traces
+ * (dte_trace_from_log); an error is reported and nothing kept.
+ */
+struct dte_trace;
+int dte_log_traces(struct session *s, const char *list, double idle_v, double temp,
+    struct dte_trace **out, int *nout);
+void dte_log_traces_free(struct dte_trace *tr, int n);
 /* help logs: the formats and how to write one. */
 int log_help_formats(struct session *s);
 

@@ -82,3 +82,75 @@ dte_trace_from_log(const struct ev_log *log, double idle_v, double temp_default,
 		return ev_err_set(err, "log %s: the vehicle did not move", log->name);
 	return 0;
 }
+
+int
+dte_train_traces(const struct dte_trace *const *hist, int nh,
+    const struct dte_trace *const *train, int nt, const struct dte_opts *o,
+    struct dte_model *m, struct ev_run *run, struct ev_err *err)
+{
+	size_t n = (size_t)nt * DTE_SAMPLES, r;
+	double *x, *y, *soc, lo = HUGE_VAL, hi = -HUGE_VAL, cover = 0;
+	int i, rc = 0;
+
+	if (nt < DTE_LOG_MIN_TRIPS)
+		return ev_err_set(err, "training on logs needs at least %d trips (%d samples, "
+		    "one per 1 %% of each trip's energy), got %d", DTE_LOG_MIN_TRIPS,
+		    DTE_LOG_MIN_TRIPS * DTE_SAMPLES, nt);
+	for (i = 0; i < nh; i++)
+		cover += hist[i]->x[hist[i]->n - 1];
+	if (cover < o->window)
+		return ev_err_set(err, "the history logs cover %.1f km, the long-term window "
+		    "(dte.long_window) is %.1f km: set dte.long_window %.1f km or less, or give "
+		    "more history", cover / 1e3, o->window / 1e3, floor(cover / 100) / 10);
+	dte_model_free(m);
+	if (dte_hist_build(&m->hist, hist, nh, o->window, 250, err) != 0)
+		return -1;
+	x = xmalloc(sizeof *x * n * DTE_NX);
+	y = xmalloc(sizeof *y * n);
+	soc = xmalloc(sizeof *soc * n);
+	for (i = 0; i < nt && rc == 0; i++) {
+		struct dte_trace tr = *train[i];
+		size_t k, last = 0;
+
+		/*
+		 * The trip as driven: up to its last movement (what a parked car's heater
+		 * uses afterwards has no distance left to divide, eq. 8.19's p_f).
+		 */
+		for (k = 1; k < tr.n; k++)
+			if (tr.x[k] > tr.x[k - 1])
+				last = k;
+		tr.n = last + 1;
+		tr.eb = xmalloc(sizeof *tr.eb * tr.n);
+		for (k = 0; k < tr.n; k++)
+			tr.eb[k] = train[i]->eb[k] - train[i]->eb[last];
+		tr.e0 = tr.eb[0];
+		if (tr.n < 3 || !(tr.e0 > 0))
+			rc = ev_err_set(err, "training trip %d: no energy used while moving", i + 1);
+		else
+			dte_samples(&m->hist, o, o->window, o->t_ref, &tr, x + (size_t)i *
+			    DTE_SAMPLES * DTE_NX, y + (size_t)i * DTE_SAMPLES, soc + (size_t)i *
+			    DTE_SAMPLES);
+		free(tr.eb);
+		lo = fmin(lo, train[i]->temp);
+		hi = fmax(hi, train[i]->temp);
+	}
+	for (r = 0; r < n && rc == 0; r++)
+		if (!isfinite(y[r]) || !isfinite(x[r * DTE_NX + 1]))
+			rc = ev_err_set(err, "training trip %zu: sample at %.0f %% of its energy "
+			    "is not a number (p_f or a regressor undefined)", r / DTE_SAMPLES + 1,
+			    soc[r]);
+	if (rc == 0)
+		rc = dte_fit_samples(m, o, x, y, soc, n, nt, run, err);
+	if (rc == 0) {
+		m->train_lo = lo;
+		m->train_hi = hi;
+		m->seed = 0;
+		m->hist_logs = nh;
+	}
+	free(x);
+	free(y);
+	free(soc);
+	if (rc != 0)
+		dte_model_free(m);
+	return rc;
+}

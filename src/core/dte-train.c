@@ -144,16 +144,16 @@ train_task(void *ctx, int worker, size_t i, struct ev_err *err)
  * level 100 - r % TRAIN_MARKS), in order; returns how many are left.
  */
 static size_t
-drop_soc_tail(struct train_ctx *tc, size_t n, double soc_min)
+drop_soc_tail(double *x, double *y, double *soc, size_t n, double soc_min)
 {
 	size_t r, k = 0;
 
 	for (r = 0; r < n; r++) {
 		if (100 - (double)(r % TRAIN_MARKS) <= soc_min)
 			continue;
-		memmove(tc->x + k * DTE_NX, tc->x + r * DTE_NX, sizeof *tc->x * DTE_NX);
-		tc->y[k] = tc->y[r];
-		tc->soc[k] = tc->soc[r];
+		memmove(x + k * DTE_NX, x + r * DTE_NX, sizeof *x * DTE_NX);
+		y[k] = y[r];
+		soc[k] = soc[r];
 		k++;
 	}
 	return k;
@@ -177,65 +177,43 @@ dte_model_set_vehicle(struct dte_model *m, const char *name, const char *setting
 	m->settings = settings ? xstrdup(settings) : NULL;
 }
 
+/*
+ * The regression of training samples x, y, soc (n rows, TRAIN_MARKS per discharge
+ * of ndis) into m (its history already built): both fits with train_soc_min, the
+ * SOC-bin spreads, Cook's distances, and run's residual series (run may be NULL).
+ */
 int
-dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
-    const struct dte_opts *o, uint64_t seed, struct dte_model *m, struct ev_run *run,
-    struct ev_err *err)
+dte_fit_samples(struct dte_model *m, const struct dte_opts *o, double *x, double *y,
+    double *soc, size_t n, int ndis, struct ev_run *run, struct ev_err *err)
 {
-	struct train_ctx tc;
-	int nt = dte_threads(o->threads), i, rc;
-	size_t n, r;
 	double *resid, *lev, *cook, sq[DTE_NBINS] = { 0 };
+	size_t r;
+	int i, rc = 0;
 
-	if (o->train_n < 1)
-		return ev_err_set(err, "training needs at least one discharge");
-	dte_model_free(m);
-	if (dte_make_history(c, sk, o, seed, &m->hist, err) != 0)
-		return -1;
-	memset(&tc, 0, sizeof tc);
-	tc.c = c;
-	tc.sk = sk;
-	tc.o = o;
-	tc.h = &m->hist;
-	tc.seed = seed;
-	n = (size_t)o->train_n * TRAIN_MARKS;
-	tc.ws = xcalloc((size_t)nt, sizeof *tc.ws);
-	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
-	tc.y = xmalloc(sizeof *tc.y * n);
-	tc.soc = xmalloc(sizeof *tc.soc * n);
-	ev_progress_begin("training discharges", (uint64_t)o->train_n);
-	rc = pool_for((size_t)o->train_n, nt, train_task, &tc, err);
-	ev_progress_end();
-	for (i = 0; i < nt; i++)
-		dte_trace_free(&tc.ws[i].tr);
-	free(tc.ws);
 	resid = xmalloc(sizeof *resid * n);
 	lev = xmalloc(sizeof *lev * n);
 	cook = xmalloc(sizeof *cook * n);
-	if (rc == 0 && o->train_soc_min > 0) {
+	if (o->train_soc_min > 0) {
 		/* Both fits: every sample, then without the last train_soc_min %. */
-		rc = ols_fit(tc.x, tc.y, (int)n, DTE_NX, &m->fit_all, resid, lev, err);
+		rc = ols_fit(x, y, (int)n, DTE_NX, &m->fit_all, resid, lev, err);
 		m->has_fit_all = rc == 0;
 		if (rc == 0)
-			n = drop_soc_tail(&tc, n, o->train_soc_min);
+			n = drop_soc_tail(x, y, soc, n, o->train_soc_min);
 		if (rc == 0 && n <= DTE_NX)
 			rc = ev_err_set(err, "dte.train_soc_min %g %% leaves too few samples",
 			    o->train_soc_min);
 	}
 	if (rc == 0)
-		rc = ols_fit(tc.x, tc.y, (int)n, DTE_NX, &m->fit, resid, lev, err);
+		rc = ols_fit(x, y, (int)n, DTE_NX, &m->fit, resid, lev, err);
 	if (rc == 0) {
 		m->window = o->window;
 		m->t_ref = o->t_ref;
-		m->n_discharges = o->train_n;
-		m->train_lo = o->train_lo;
-		m->train_hi = o->train_hi;
+		m->n_discharges = ndis;
 		m->train_soc_min = o->train_soc_min;
-		m->seed = seed;
 		m->t80 = st_t_quantile(0.90, m->fit.df);
 		m->t95 = st_t_quantile(0.975, m->fit.df);
 		for (r = 0; r < n; r++) {
-			int b = dte_soc_bin(tc.soc[r]);
+			int b = dte_soc_bin(soc[r]);
 
 			sq[b] += resid[r] * resid[r];
 			m->n_bin[b] += 1;
@@ -271,6 +249,47 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 	free(resid);
 	free(lev);
 	free(cook);
+	return rc;
+}
+
+int
+dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
+    const struct dte_opts *o, uint64_t seed, struct dte_model *m, struct ev_run *run,
+    struct ev_err *err)
+{
+	struct train_ctx tc;
+	int nt = dte_threads(o->threads), i, rc;
+	size_t n;
+
+	if (o->train_n < 1)
+		return ev_err_set(err, "training needs at least one discharge");
+	dte_model_free(m);
+	if (dte_make_history(c, sk, o, seed, &m->hist, err) != 0)
+		return -1;
+	memset(&tc, 0, sizeof tc);
+	tc.c = c;
+	tc.sk = sk;
+	tc.o = o;
+	tc.h = &m->hist;
+	tc.seed = seed;
+	n = (size_t)o->train_n * TRAIN_MARKS;
+	tc.ws = xcalloc((size_t)nt, sizeof *tc.ws);
+	tc.x = xmalloc(sizeof *tc.x * n * DTE_NX);
+	tc.y = xmalloc(sizeof *tc.y * n);
+	tc.soc = xmalloc(sizeof *tc.soc * n);
+	ev_progress_begin("training discharges", (uint64_t)o->train_n);
+	rc = pool_for((size_t)o->train_n, nt, train_task, &tc, err);
+	ev_progress_end();
+	for (i = 0; i < nt; i++)
+		dte_trace_free(&tc.ws[i].tr);
+	free(tc.ws);
+	if (rc == 0)
+		rc = dte_fit_samples(m, o, tc.x, tc.y, tc.soc, n, o->train_n, run, err);
+	if (rc == 0) {
+		m->train_lo = o->train_lo;
+		m->train_hi = o->train_hi;
+		m->seed = seed;
+	}
 	free(tc.x);
 	free(tc.y);
 	free(tc.soc);

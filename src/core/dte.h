@@ -153,6 +153,7 @@ struct dte_model {
 	double train_lo, train_hi;	/* degC */
 	uint64_t seed;
 	struct dte_hist hist;
+	int hist_logs;		/* logged trips the history came from; 0: simulated (not saved) */
 	/*
 	 * The adaptive estimator's recursive regression (rls.h): set from the fit when
 	 * trained or loaded (counted as one memory, 1/(1 - lambda) samples) or empty,
@@ -285,6 +286,19 @@ int dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
     const struct dte_opts *o, uint64_t seed, struct dte_model *m, struct ev_run *run,
     struct ev_err *err);
 
+/* The regression fit of n training samples (DTE_SAMPLES per discharge of ndis). */
+int dte_fit_samples(struct dte_model *m, const struct dte_opts *o, double *x, double *y,
+    double *soc, size_t n, int ndis, struct ev_run *run, struct ev_err *err);
+/*
+ * Trains m on logged trips (Sec. 8.4 with real drives): the history from hist (nh
+ * traces, dte_trace_from_log, in order; they must cover the long-term window), the
+ * samples of every training trace at its own mean ambient. Refuses fewer than
+ * DTE_LOG_MIN_TRIPS training trips.
+ */
+#define DTE_LOG_MIN_TRIPS 3
+int dte_train_traces(const struct dte_trace *const *hist, int nh,
+    const struct dte_trace *const *train, int nt, const struct dte_opts *o,
+    struct dte_model *m, struct ev_run *run, struct ev_err *err);
 /*
  * The regression's samples of one finished discharge, one per 1 % SOC from 100 %
  * (eq. 8.22): rows of x (DTE_SAMPLES x DTE_NX: 1, dT, didle, dv), y = p_f / p_long

@@ -126,6 +126,21 @@ out=$(X -e 'vehicle use sedan-ev; fit aux_power to sed*.csv apply=no; result tri
 same "$(echo "$out" | tail -1)" 3 "fit ... to sed*.csv: the pattern gives the 3 logs"
 out=$(X -e 'fit aux_power to nosuch*.csv')
 contains "$out" "no file matches nosuch*.csv" "fit: a pattern matching nothing is refused"
+# dte train logs=: the regression trained on logged trips (Sec. 8.4 with real
+# drives), refused when there are too few of them or they cannot fill the history.
+out=$(X -e 'dte train logs=sed.csv,sedb.csv')
+contains "$out" "dte train: training on logs needs at least 3 trips (300 samples, one per 1 % of each trip's energy), got 2" \
+    "dte train logs=: two trips refused, saying how many are needed"
+out=$(X -e 'dte train logs=sed.csv,sedb.csv,sedc.csv')
+contains "$out" "the history logs cover 18.0 km, the long-term window (dte.long_window) is 300.0 km: set dte.long_window 18.0 km or less" \
+    "dte train logs=: a history shorter than the long-term window refused"
+out=$(X -e 'dte train history=sed.csv')
+contains "$out" "history= goes with logs=" "dte train: history= alone refused"
+out=$(X -e 'dte train 5 logs=sed.csv,sedb.csv,sedc.csv')
+contains "$out" "logs=: N, temps=, seed= and seeds= are for simulated training" \
+    "dte train: logs= with N refused"
+out=$(X -e 'dte train logs=sed.csv,nosuch.csv,sedc.csv')
+contains "$out" "nosuch" "dte train logs=: a missing log named"
 out=$(X -e 'log load mine.csv; run log mine; results')
 case "$out" in *vehicle_matches_log*) false ;; *) true ;; esac
 ok "run log: no vehicle_matches_log when the format declares none"
@@ -181,4 +196,21 @@ while IFS=, read -r file dist energy whkm; do
 	esac
 done < tum.txt
 same "$ntrips" 8 "eight TUM trips checked"
+
+# The regression trained on six logged trips (history from them too, the long-term
+# window set to 50 km, what they cover), then replayed on the two held out: the
+# log-trained regression's key-on error of B13 (+0.035 km) and B37 (-1.37 km), MAE
+# 0.22 and 1.22 km (the simulated training on i3-tum: 0.29 and 1.44 km).
+ld=""; for t in A01 A04 A17 A32 B13 B29 B32 B37; do ld="$ld log load $shared/bmw_i3_tum/Trip$t.csv;"; done
+out=$("$EVBENCH" -n -e "vehicle use i3-tum; $ld set dte.long_window 50 km" \
+    -e 'dte train logs=TripA01,TripA04,TripA17,TripA32,TripB29,TripB32; result observations' \
+    -e 'dte replay TripB13; result mae_regr_km; dte replay TripB37; result mae_regr_km' 2>&1)
+contains "$out" "trained on 6 logged trips at 2.2..30.8 degC, history 50.0 km from 6 logged trips" \
+    "dte train logs=: six TUM trips, 2.2 to 30.8 degC"
+contains "$out" "observations 600," "dte train logs=: 100 samples per trip"
+r=$(echo "$out" | grep -v '^warning' | grep '^[0-9.-]*$')
+same "$(echo "$r" | sed -n 1p)" 600 "dte train logs=: result observations 600"
+near "$(echo "$r" | sed -n 2p)" 0.2185 0.001 "held-out B13: regression MAE 0.219 km"
+near "$(echo "$r" | sed -n 3p)" 1.2170 0.001 "held-out B37: regression MAE 1.217 km"
+contains "$out" "history (50 km of 6 logged trips)" "dte replay says its history is logged"
 done_testing

@@ -22,7 +22,7 @@ same "$(evb -e 'dte frob' 2>&1)" "-e:1: dte: unknown sub-command \"frob\"; expec
 same "$(evb -e 'dte' 2>&1)" "-e:1: dte: expected a sub-command: train, run, live, replay, study, merge, errcurve, save, load, score, adapt or show (help dte)" "a missing sub-command lists the valid ones"
 same "$(evb -e 'dte run foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\"; expected one of: temp=, seed=" "unknown option lists the valid ones"
 same "$(evb -e 'dte errcurve foo=1' 2>&1)" "-e:1: dte: unknown option \"foo\" (dte errcurve takes no KEY=value options)" "unknown option of a row without options"
-same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [as NAME]" "too many arguments: the generated usage"
+same "$(evb -e 'dte train 5 6' 2>&1)" "-e:1: dte: train: too many arguments; usage: dte train [N] [temps=LO:HI] [seed=N] [seeds=K] [logs=A,B,...] [history=A,B,...] [as NAME]" "too many arguments: the generated usage"
 same "$(evb -e 'dte save' 2>&1)" "-e:1: dte: save: too few arguments; usage: dte save FILE" "too few arguments: the generated usage"
 same "$(evb -e 'dte run temp=100' 2>&1)" "-e:1: dte: temp=100: expected an ambient temperature in [-40, 60] degC" "a template option's own parser"
 same "$(evb -e 'dte live speed=0' 2>&1)" "-e:1: dte: speed=0: expected a time scale from 1 to 1000" "a number option out of range"
