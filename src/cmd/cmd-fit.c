@@ -222,6 +222,8 @@ print_trips(struct session *s, struct ev_run *run, const struct ev_log **logs, i
 		run_set(run, name, t[i].rms_W / 1e3, "kW");
 	}
 	for (i = 0; i < n; i++)
+		log_energy_warn(s, logs[i], 100 * (t[i].e_model_J / t[i].e_log_J - 1));
+	for (i = 0; i < n; i++)
 		if (t[i].infeasible > 0)
 			sess_out(s, "note: %s: %ld steps beyond the motor or pack at the fit "
 			    "(clamped)\n", logs[i]->name, t[i].infeasible);
@@ -255,6 +257,7 @@ fit_run_cmd(struct session *s, const struct args *a)
 	run = run_new("fit", s->vehicle);
 	sess_out(s, "fit to %d trip%s, %zu windows of %.0f s: battery power residual %.2f kW "
 	    "rms\n", nlog, nlog == 1 ? "" : "s", r.n, window_s, sqrt(r.s2) / 1e3);
+	log_vehicle_check(s, logs, nlog, run);
 	print_estimates(s, run, ids, &r);
 	print_trips(s, run, logs, nlog, trips);
 	run_set(run, "trips", nlog, "");
@@ -416,14 +419,17 @@ const struct cmd_entry cmd_fit_entry = {
 	    "+- its standard error, the correlations, the energy error and rms residual\n"
 	    "per trip, and a warning naming parameters the trips cannot separate\n"
 	    "(|correlation| > 0.95, a near-singular problem, SE over 50 %, no effect, or an\n"
-	    "estimate stopped on its bound). LOG is a loaded log or a file.\n"
+	    "estimate stopped on its bound). LOG is a loaded log or a file; a pattern\n"
+	    "expands to every file it matches (fit cda crr to tum/Trip*.csv).\n"
 	    "Fittable: cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc\n"
 	    "aux.t_comfort mass. The vehicle is set to the fit only when it is well\n"
 	    "determined (every estimate identifiable, off its bounds, SE at most 50 %, and\n"
 	    "5 windows or more per parameter); otherwise it says why and leaves the\n"
 	    "vehicle alone. apply=yes sets it anyway; apply=no only reports.\n"
 	    "Results: applied (1 or 0), each PARAM and PARAM_se (display units), TRIP.energy_err_pct,\n"
-	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0). Check a trip not\n"
+	    "TRIP.rms_kW, rms_kW, windows, trips, identifiable (1 or 0), and\n"
+	    "vehicle_matches_log (0 with a warning when a log's format names another\n"
+	    "vehicle; a trip whose energy stays 30 % off is warned). Check a trip not\n"
 	    "used in the fit with run log TRIP aux=log (the same model and grade; without\n"
 	    "aux=log, run log takes the aux model instead of the logged heater power).\n"
 	    "  fit cda crr aux_power to TripA32 TripB37\n",

@@ -265,7 +265,7 @@ static const struct cmd_entry run_sub[] = {
 	    "The series keep every row of a trace up to 20000 rows; of a longer one every\n"
 	    "k-th row and the last (series_row_stride is k); the results use every row." },
 	{ .name = "log", .usage = "[NAME]", .minargs = 0, .maxargs = 1, .opts = run_log_opts,
-	  .flags = CMD_AS, .complete = { "@file" }, .run = run_log_run,
+	  .flags = CMD_AS, .complete = { "@log @file" }, .run = run_log_run,
 	  .summary = "re-simulate a logged trip with the current vehicle and compare energies",
 	  .help = "Drives the log's speed (log load; NAME a loaded log or a file, default the\n"
 	    "last loaded) backward through the vehicle model, step by step on the log's own\n"
@@ -279,7 +279,11 @@ static const struct cmd_entry run_sub[] = {
 	    "speed; beyond_full_throttle_steps), warned of; pack_empty 1 and pack_empty_km\n"
 	    "when the modelled SoC goes below 0 before the end. aux=log needs a log with\n"
 	    "heater/A/C power (refused otherwise). Series t x v\n"
-	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them)." },
+	    "p_b p_b_log e_b e_b_log p_aux soc soc_log (plot logpower overlays them).\n"
+	    "A log whose format names its vehicle (vehicle=i3-tum) is compared with the\n"
+	    "current vehicle: a warning names both when they differ, and the result\n"
+	    "vehicle_matches_log says 1 or 0; a modelled energy more than 30 % off the\n"
+	    "logged one is warned too." },
 	CMD_SUB_END
 };
 

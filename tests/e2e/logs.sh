@@ -112,6 +112,63 @@ out=$("$EVBENCH" -n -e "set markov.max_gap 10; markov build $srcdir/data/logs/le
 contains "$out" "the speed of log leafspy_2025-06-29_2109 (format leafspy)" \
     "markov build reads a LeafSpy file through its log format (mph)"
 
+# A format may declare the vehicle its logs come from; run log, dte replay and fit
+# then warn, naming both, when the current vehicle is another (the default racing
+# motorcycle against a sedan's log), and say vehicle_matches_log. A modelled energy
+# more than 30 % off the logged one is flagged too.
+printf 'time=sec\nspeed=kmh\nspeed.unit=km/h\npower=pw\npower.unit=W\nvehicle=sedan-ev\n' \
+    > xdg/evbench/logformats/sedanlog.evb
+awk 'BEGIN { print "sec,kmh,pw"; for (i = 0; i <= 600; i++) print i ",36,40000" }' > sed.csv
+X() { XDG_DATA_HOME="$PWD/xdg" evb "$@" 2>&1; }
+out=$(X -e 'run log sed.csv; result vehicle_matches_log')
+contains "$out" "warning: log sed (format sedanlog) comes from vehicle sedan-ev, the current vehicle is ttzero2011: these figures are for another car (vehicle use sedan-ev)" \
+    "run log: a log of another vehicle is warned, naming both"
+same "$(echo "$out" | tail -1)" 0 "run log: vehicle_matches_log 0"
+out=$(X -e 'vehicle use sedan-ev; run log sed.csv; result vehicle_matches_log')
+case "$out" in *"comes from vehicle"*) false ;; *) true ;; esac
+ok "run log: no vehicle warning on the logged vehicle"
+same "$(echo "$out" | tail -1)" 1 "run log: vehicle_matches_log 1"
+contains "$out" "off the logged one (more than 30 %): check the vehicle's parameters" \
+    "run log: 40 kW at 36 km/h is far beyond the sedan's model: flagged"
+out=$(X -e 'dte replay sed.csv; result vehicle_matches_log')
+contains "$out" "comes from vehicle sedan-ev, the current vehicle is ttzero2011" "dte replay warns too"
+same "$(echo "$out" | tail -1)" 0 "dte replay: vehicle_matches_log 0"
+out=$(X -e 'log load sed.csv as a; log load sed.csv as b; fit aux_power to a b apply=no; result vehicle_matches_log')
+contains "$out" "warning: log a (format sedanlog) and 1 more come from vehicle sedan-ev" \
+    "fit: one warning for the logs of another vehicle"
+# fit completes the fittable parameters and "to", then files and logs; its LOG
+# arguments go through the central pattern expansion (a glob of any length).
+out=$("$EVBENCH" --complete='fit c')
+same "$(echo $out)" "cda crr" "fit c<Tab>: the fittable parameters"
+out=$("$EVBENCH" --complete='fit ')
+contains "$(echo $out)" "aux.t_comfort mass to apply=" "fit <Tab>: every fittable parameter, and to"
+case "$out" in *"(files)"*|*rho*) false ;; *) true ;; esac
+ok "fit <Tab>: no files and no unfittable parameter before to"
+contains "$("$EVBENCH" --complete='fit cda to ')" "(files)" "fit cda to <Tab>: files after to"
+cp sed.csv sedb.csv; cp sed.csv sedc.csv
+out=$(X -e 'vehicle use sedan-ev; fit aux_power to sed*.csv apply=no; result trips')
+same "$(echo "$out" | tail -1)" 3 "fit ... to sed*.csv: the pattern gives the 3 logs"
+out=$(X -e 'fit aux_power to nosuch*.csv')
+contains "$out" "no file matches nosuch*.csv" "fit: a pattern matching nothing is refused"
+# dte train logs=: the regression trained on logged trips (Sec. 8.4 with real
+# drives), refused when there are too few of them or they cannot fill the history.
+out=$(X -e 'dte train logs=sed.csv,sedb.csv')
+contains "$out" "dte train: training on logs needs at least 3 trips (300 samples, one per 1 % of each trip's energy), got 2" \
+    "dte train logs=: two trips refused, saying how many are needed"
+out=$(X -e 'dte train logs=sed.csv,sedb.csv,sedc.csv')
+contains "$out" "the history logs cover 18.0 km, the long-term window (dte.long_window) is 300.0 km: set dte.long_window 18.0 km or less" \
+    "dte train logs=: a history shorter than the long-term window refused"
+out=$(X -e 'dte train history=sed.csv')
+contains "$out" "history= goes with logs=" "dte train: history= alone refused"
+out=$(X -e 'dte train 5 logs=sed.csv,sedb.csv,sedc.csv')
+contains "$out" "logs=: N, temps=, seed= and seeds= are for simulated training" \
+    "dte train: logs= with N refused"
+out=$(X -e 'dte train logs=sed.csv,nosuch.csv,sedc.csv')
+contains "$out" "nosuch" "dte train logs=: a missing log named"
+out=$(X -e 'log load mine.csv; run log mine; results')
+case "$out" in *vehicle_matches_log*) false ;; *) true ;; esac
+ok "run log: no vehicle_matches_log when the format declares none"
+
 shared=""
 for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
 	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
@@ -135,13 +192,17 @@ while IFS=, read -r file dist energy whkm; do
 	    "$t: V*I energy $energy kWh within 0.5 %"
 	near "$(val wh_per_km)" "$whkm" "$(awk -v w="$whkm" 'BEGIN { print 0.005 * w }')" \
 	    "$t: $whkm Wh/km within 0.5 %"
-	rl=$(evb -e "vehicle use sedan-ev; log load $shared/$file; run log aux=log; result log_energy_kWh; result energy_err_pct" 2>&1)
+	rl=$(evb -e "vehicle use i3-tum; log load $shared/$file; run log aux=log; result log_energy_kWh; result energy_err_pct" 2>&1)
+	case "$rl" in *"comes from vehicle"*) false ;; *) true ;; esac
+	ok "$t: no vehicle warning on i3-tum, the vehicle its format declares"
+	rl=$(echo "$rl" | grep -v '^warning:')
 	near "$(echo "$rl" | sed -n 1p)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
 	    "$t: run log compares with the logged $energy kWh"
 	err=$(echo "$rl" | sed -n 2p)
-	near "$err" 0 60 "$t: run log on sedan-ev reports its error ($err %)"
-	echo "# $t sedan-ev aux=log energy_err_pct $err"
-	rp=$(evb -e "vehicle use sedan-ev; dte replay $shared/$file; result log_energy_kWh; result mae_regr_km" 2>&1)
+	# (the fitted i3-tum: 0.2 to 8 %, except B13, a 2.8 km cold start at -3 degC: +32 %)
+	near "$err" 0 35 "$t: run log on i3-tum within 35 % with aux=log ($err %)"
+	echo "# $t i3-tum aux=log energy_err_pct $err"
+	rp=$(evb -e "vehicle use i3-tum; dte replay $shared/$file; result log_energy_kWh; result mae_regr_km" 2>&1)
 	near "$(echo "$rp" | tail -2 | head -1)" "$energy" "$(awk -v w="$energy" 'BEGIN { print 0.005 * w }')" \
 	    "$t: dte replay on the logged $energy kWh"
 	echo "# $t dte replay mae_regr_km $(echo "$rp" | tail -1)"
@@ -159,4 +220,21 @@ while IFS=, read -r file dist energy whkm; do
 	esac
 done < tum.txt
 same "$ntrips" 8 "eight TUM trips checked"
+
+# The regression trained on six logged trips (history from them too, the long-term
+# window set to 50 km, what they cover), then replayed on the two held out: the
+# log-trained regression's key-on error of B13 (+0.035 km) and B37 (-1.37 km), MAE
+# 0.22 and 1.22 km (the simulated training on i3-tum: 0.29 and 1.44 km).
+ld=""; for t in A01 A04 A17 A32 B13 B29 B32 B37; do ld="$ld log load $shared/bmw_i3_tum/Trip$t.csv;"; done
+out=$("$EVBENCH" -n -e "vehicle use i3-tum; $ld set dte.long_window 50 km" \
+    -e 'dte train logs=TripA01,TripA04,TripA17,TripA32,TripB29,TripB32; result observations' \
+    -e 'dte replay TripB13; result mae_regr_km; dte replay TripB37; result mae_regr_km' 2>&1)
+contains "$out" "trained on 6 logged trips at 2.2..30.8 degC, history 50.0 km from 6 logged trips" \
+    "dte train logs=: six TUM trips, 2.2 to 30.8 degC"
+contains "$out" "observations 600," "dte train logs=: 100 samples per trip"
+r=$(echo "$out" | grep -v '^warning' | grep '^[0-9.-]*$')
+same "$(echo "$r" | sed -n 1p)" 600 "dte train logs=: result observations 600"
+near "$(echo "$r" | sed -n 2p)" 0.2185 0.001 "held-out B13: regression MAE 0.219 km"
+near "$(echo "$r" | sed -n 3p)" 1.2170 0.001 "held-out B37: regression MAE 1.217 km"
+contains "$out" "history (50 km of 6 logged trips)" "dte replay says its history is logged"
 done_testing
