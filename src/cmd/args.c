@@ -35,15 +35,14 @@ int
 args_quantity(struct session *s, const struct args *a, int *i, enum ev_quantity q,
     const char *defunit, const char *what, double *si)
 {
-	struct ev_err err;
 	const char *unit = NULL;
 
 	if (*i >= a->npos)
 		return sess_error(s, "expected %s", what);
 	if (*i + 1 < a->npos && units_find_for(a->pos[*i + 1], q) != NULL)
 		unit = a->pos[*i + 1];
-	if (units_parse(a->pos[*i], unit, q, defunit, si, &err) != 0)
-		return sess_error(s, "%s: %s", what, err.msg);
+	if (units_parse(a->pos[*i], unit, q, defunit, si, &s->err) != 0)
+		return sess_fail_prefix(s, "%s", what);
 	*i += unit ? 2 : 1;
 	return 0;
 }
@@ -103,8 +102,8 @@ opt_value(struct session *s, const struct cmd_opt *o, const char *text,
 	case OPT_FLAG:
 		break;
 	case OPT_QUANTITY:
-		if (units_parse(text, NULL, o->q, o->unit, &v->v, &err) != 0)
-			return sess_error(s, "%s=%s: %s", o->key, text, err.msg);
+		if (units_parse(text, NULL, o->q, o->unit, &v->v, &s->err) != 0)
+			return sess_fail_prefix(s, "%s=%s", o->key, text);
 		break;
 	case OPT_UINT:
 		if (args_u64(s, text, o->key, &v->u) != 0)

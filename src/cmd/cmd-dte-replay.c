@@ -83,29 +83,28 @@ replay(struct session *s, const char *word, const char *as)
 	struct dte_trace tr;
 	struct dte_rec rec;
 	struct ev_run *run;
-	struct ev_err err;
 	char *title;
 	int rc;
 
-	if ((log = log_session_get(s, word, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((log = log_session_get(s, word, &s->err)) == NULL)
+		return sess_fail(s);
 	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0)
 		return -1;
 	st = dte_state_get(s);
 	memset(&tr, 0, sizeof tr);
-	rc = dte_trace_from_log(log, c.idle_v, o.hist_temp, &tr, &err);
+	rc = dte_trace_from_log(log, c.idle_v, o.hist_temp, &tr, &s->err);
 	ev_vehicle_free(&c.veh);
 	if (rc != 0) {
 		dte_trace_free(&tr);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	title = xasprintf("%s, log %s", sess_title(s), log->name);
 	run = run_new("dte", title);
 	free(title);
-	if (dte_evaluate(&st->model, &o, &tr, NULL, &rec, run, &err) != 0) {
+	if (dte_evaluate(&st->model, &o, &tr, NULL, &rec, run, &s->err) != 0) {
 		dte_trace_free(&tr);
 		run_free(run);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	replay_results(s, run, &rec, log, tr.e0);
 	if (tr.x[tr.n - 1] < o.eval_dx * 3)

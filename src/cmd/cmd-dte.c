@@ -144,7 +144,6 @@ seed_study(struct session *s, const struct dte_conf *c, const struct dte_source_
 	static const char *const extra[2] = { "r2", "rmse" };
 	double mean[SEED_NSTAT] = { 0 }, m2[SEED_NSTAT] = { 0 }, v[SEED_NSTAT];
 	struct dte_model tmp;
-	struct ev_err err;
 	char name[64];
 	int i, j;
 
@@ -154,10 +153,11 @@ seed_study(struct session *s, const struct dte_conf *c, const struct dte_source_
 
 		if (i > 0) {
 			if (sess_interrupted(s) || dte_train(c, sk, o, seed + (uint64_t)i, &tmp,
-			    NULL, &err) != 0) {
+			    NULL, &s->err) != 0) {
 				dte_model_free(&tmp);
-				return sess_error(s, "dte train seeds: %s", sess_interrupted(s) ?
-				    "interrupted" : err.msg);
+				if (sess_interrupted(s))
+					return sess_error(s, "dte train seeds: interrupted");
+				return sess_fail_prefix(s, "dte train seeds");
 			}
 			f = &tmp.fit;
 		}

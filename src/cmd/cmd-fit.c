@@ -35,12 +35,11 @@ se_display(int id, double x, double se)
 static int
 get_logs(struct session *s, char *const *words, int n, const struct ev_log **logs)
 {
-	struct ev_err err;
 	int i;
 
 	for (i = 0; i < n; i++)
-		if ((logs[i] = log_session_get(s, words[i], &err)) == NULL)
-			return sess_error(s, "%s", err.msg);
+		if ((logs[i] = log_session_get(s, words[i], &s->err)) == NULL)
+			return sess_fail(s);
 	return 0;
 }
 
@@ -48,14 +47,13 @@ static int
 window_logs(struct session *s, const struct ev_log **logs, int n, double window_s,
     struct ev_logmodel *m)
 {
-	struct ev_err err;
 	int i;
 
 	for (i = 0; i < n; i++)
-		if (ev_logmodel_init(&m[i], logs[i], window_s, &err) != 0) {
+		if (ev_logmodel_init(&m[i], logs[i], window_s, &s->err) != 0) {
 			while (i-- > 0)
 				ev_logmodel_free(&m[i]);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 	return 0;
 }
@@ -188,7 +186,6 @@ fit_run_cmd(struct session *s, const struct args *a)
 	struct ev_logfit_trip trips[ARGS_MAX];
 	struct fit_result r;
 	struct ev_run *run;
-	struct ev_err err;
 	int ids[FIT_MAXP], np = 0, first = 0, nlog, apply, i, rc;
 
 	if (split_to(s, a, ids, &np, &first) != 0 || apply_wanted(s, a, &apply) != 0)
@@ -197,11 +194,11 @@ fit_run_cmd(struct session *s, const struct args *a)
 	if (get_logs(s, a->pos + first, nlog, logs) != 0 ||
 	    window_logs(s, logs, nlog, window_s, m) != 0)
 		return -1;
-	rc = ev_logfit_run(&s->par, m, nlog, ids, np, &r, trips, &err);
+	rc = ev_logfit_run(&s->par, m, nlog, ids, np, &r, trips, &s->err);
 	for (i = 0; i < nlog; i++)
 		ev_logmodel_free(&m[i]);
 	if (rc != 0)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	run = run_new("fit", s->vehicle);
 	sess_out(s, "fit to %d trip%s, %zu windows of %.0f s: battery power residual %.2f kW "
 	    "rms\n", nlog, nlog == 1 ? "" : "s", r.n, window_s, sqrt(r.s2) / 1e3);
@@ -224,10 +221,10 @@ fit_run_cmd(struct session *s, const struct args *a)
 	    "correlated, so treat them as lower bounds)\n");
 	if (apply) {
 		for (i = 0; i < np; i++)
-			if (params_set_si(&s->par, ids[i], r.x[i], &err) != 0) {
+			if (params_set_si(&s->par, ids[i], r.x[i], &s->err) != 0) {
 				fit_result_free(&r);
 				run_free(run);
-				return sess_error(s, "%s", err.msg);
+				return sess_fail(s);
 			}
 		sess_info(s, "the vehicle's parameters are now set to the fit (apply=no only "
 		    "reports)\n");
@@ -276,19 +273,18 @@ aux_fit_cmd(struct session *s, const struct args *a)
 	struct ev_logaux pts = { 0 };
 	struct aux_fit af;
 	struct ev_run *run;
-	struct ev_err err;
 	int i, apply;
 
 	if (apply_wanted(s, a, &apply) != 0 || get_logs(s, a->pos, a->npos, logs) != 0)
 		return -1;
 	for (i = 0; i < a->npos; i++)
-		if (ev_logaux_add(&pts, logs[i], i, AUX_WINDOW_S, &err) != 0) {
+		if (ev_logaux_add(&pts, logs[i], i, AUX_WINDOW_S, &s->err) != 0) {
 			ev_logaux_free(&pts);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
-	if (aux_fit_run(pts.t, pts.p, pts.group, a->npos, pts.n, &af, &err) != 0) {
+	if (aux_fit_run(pts.t, pts.p, pts.group, a->npos, pts.n, &af, &s->err) != 0) {
 		ev_logaux_free(&pts);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	ev_logaux_free(&pts);
 	run = run_new("aux fit", s->vehicle);
@@ -310,12 +306,12 @@ aux_fit_cmd(struct session *s, const struct args *a)
 	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
 	    "correlated, so treat them as lower bounds)\n");
 	if (apply) {
-		if (params_set_si(&s->par, P_AUX_PER_DEGC, af.v.x[1], &err) != 0 ||
+		if (params_set_si(&s->par, P_AUX_PER_DEGC, af.v.x[1], &s->err) != 0 ||
 		    params_set_si(&s->par, P_AUX_T_COMFORT,
-		    units_to_si(units_find_for("degC", Q_TEMP), af.v.x[2]), &err) != 0) {
+		    units_to_si(units_find_for("degC", Q_TEMP), af.v.x[2]), &s->err) != 0) {
 			aux_fit_free(&af);
 			run_free(run);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 		sess_info(s, "set aux.per_degc %.4g W/degC and aux.t_comfort %.3g degC from the "
 		    "v model (aux_power keeps the non-climate load; apply=no only reports)\n",

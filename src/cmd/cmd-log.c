@@ -69,11 +69,10 @@ log_load_run(struct session *s, const struct args *a)
 	const struct cmd_optval *f = args_opt(a, "format");
 	const struct ev_log *log;
 	struct ev_log_summary sm;
-	struct ev_err err;
 	char ch[160];
 
-	if ((log = log_session_load(s, a->pos[0], f ? f->text : NULL, a->as, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((log = log_session_load(s, a->pos[0], f ? f->text : NULL, a->as, &s->err)) == NULL)
+		return sess_fail(s);
 	ev_log_summarise(log, &sm);
 	channel_list(log, ch, sizeof ch);
 	sess_info(s, "log %s: %zu samples, %.2f min, %.3f km, format %s; channels: %s\n",
@@ -87,11 +86,10 @@ log_show_run(struct session *s, const struct args *a)
 {
 	const struct ev_log *log;
 	struct ev_log_summary sm;
-	struct ev_err err;
 	char ch[160], *path;
 
-	if ((log = log_session_get(s, a->npos ? a->pos[0] : NULL, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((log = log_session_get(s, a->npos ? a->pos[0] : NULL, &s->err)) == NULL)
+		return sess_fail(s);
 	ev_log_summarise(log, &sm);
 	channel_list(log, ch, sizeof ch);
 	path = ev_escape_ctrl(log->path, 0);
@@ -143,11 +141,10 @@ int
 log_help_formats(struct session *s)
 {
 	const struct ev_logfmts *fs;
-	struct ev_err err;
 	int i;
 
-	if ((fs = log_session_formats(s, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((fs = log_session_formats(s, &s->err)) == NULL)
+		return sess_fail(s);
 	sess_out(s, "log formats (log load FILE [format=NAME]; detected from the header when "
 	    "not given):\n");
 	for (i = 0; i < fs->n; i++)
@@ -189,19 +186,18 @@ run_log_run(struct session *s, const struct args *a)
 	struct ev_strbuf notes = { 0 };
 	const struct ev_scalar *inf;
 	struct ev_run *r;
-	struct ev_err err;
 
-	if ((log = log_session_get(s, a->npos ? a->pos[0] : NULL, &err)) == NULL)
-		return sess_error(s, "%s", err.msg);
+	if ((log = log_session_get(s, a->npos ? a->pos[0] : NULL, &s->err)) == NULL)
+		return sess_fail(s);
 	ev_log_run_opts_default(&o);
 	if (aux != NULL)
 		o.aux = strcmp(aux->text, "log") == 0 ? LOG_AUX_LOG :
 		    strcmp(aux->text, "const") == 0 ? LOG_AUX_CONST : LOG_AUX_MODEL;
 	if (gr != NULL)
 		o.grade = strcmp(gr->text, "param") != 0;
-	if (ev_run_log(&s->par, log, &o, sess_title(s), &r, &notes, &err) != 0) {
+	if (ev_run_log(&s->par, log, &o, sess_title(s), &r, &notes, &s->err) != 0) {
 		sb_free(&notes);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	print_notes(s, notes.s);
 	sb_free(&notes);

@@ -45,17 +45,16 @@ plot_out(struct session *s, const char *body, const char *to, const char *name)
 {
 	size_t n = to != NULL ? strlen(to) : 0;
 	struct ev_strbuf wrote = { 0 };
-	struct ev_err err;
 	char *what;
 	int rc;
 
 	if (n < 4 || strcasecmp(to + n - 3, ".gp") != 0)
 		return sess_plot(s, body, to, name);
 	what = xasprintf("evbench figure %s", name);
-	rc = ps_save(body, to, what, &wrote, &err);
+	rc = ps_save(body, to, what, &wrote, &s->err);
 	free(what);
 	if (rc != 0)
-		rc = sess_error(s, "%s", err.msg);
+		rc = sess_fail(s);
 	else
 		sess_info(s, "wrote %s\n", wrote.s);
 	sb_free(&wrote);
@@ -67,7 +66,6 @@ plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
     const char *to)
 {
 	struct ev_strbuf b = { 0 };
-	struct ev_err err;
 	struct ev_run *r;
 	char *name;
 	int ret;
@@ -81,9 +79,9 @@ plot_recipe(struct session *s, const struct ps_recipe *rc, const char *from,
 			    "(try: %s)", rc->name, r->name, r->kind, rc->kind, rc->hint);
 	} else if ((r = latest_of_kind(s, rc->kind)) == NULL)
 		return sess_error(s, "%s: no %s run (try: %s)", rc->name, rc->kind, rc->hint);
-	if (rc->write(&b, r, sess_title(s), &err) != 0) {
+	if (rc->write(&b, r, sess_title(s), &s->err) != 0) {
 		sb_free(&b);
-		return sess_error(s, "%s: %s", rc->name, err.msg);
+		return sess_fail_prefix(s, "%s", rc->name);
 	}
 	name = file_name(rc->name, from);
 	ret = plot_out(s, b.s, to, name);

@@ -75,7 +75,6 @@ run_quiet(struct session *s, int argc, char **argv)
 static int
 parse_dim(struct session *s, char **w, struct sweep_dim *dm, int second)
 {
-	struct ev_err err;
 	double to;
 
 	if ((dm->id = param_find(w[0])) < 0)
@@ -84,11 +83,11 @@ parse_dim(struct session *s, char **w, struct sweep_dim *dm, int second)
 	if (dm->d->type != PT_REAL && dm->d->type != PT_INT)
 		return sess_error(s, "%s is not a number; sweep needs a numeric parameter",
 		    dm->d->name);
-	if (units_parse(w[1], NULL, dm->d->q, dm->d->unit, &dm->from, &err) != 0 ||
-	    units_parse(w[2], NULL, dm->d->q, dm->d->unit, &to, &err) != 0 ||
-	    units_parse(w[3], NULL, dm->d->q, dm->d->unit, &dm->step, &err) != 0)
-		return sess_error(s, "%s%sFROM TO STEP: %s", second ? dm->d->name : "",
-		    second ? " " : "", err.msg);
+	if (units_parse(w[1], NULL, dm->d->q, dm->d->unit, &dm->from, &s->err) != 0 ||
+	    units_parse(w[2], NULL, dm->d->q, dm->d->unit, &to, &s->err) != 0 ||
+	    units_parse(w[3], NULL, dm->d->q, dm->d->unit, &dm->step, &s->err) != 0)
+		return sess_fail_prefix(s, "%s%sFROM TO STEP", second ? dm->d->name : "",
+		    second ? " " : "");
 	if (dm->step == 0 || (to - dm->from) * dm->step < 0)
 		return sess_error(s, "%s%sSTEP must be non-zero and lead from FROM to TO",
 		    second ? dm->d->name : "", second ? ": " : "");
@@ -383,7 +382,6 @@ static int
 write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_data *sd)
 {
 	struct ev_strbuf b = { 0 };
-	struct ev_err err;
 	size_t k;
 	long p;
 	int i, rc;
@@ -409,10 +407,10 @@ write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_dat
 		}
 		sb_printf(&b, "\n");
 	}
-	rc = ev_write_atomic(sp->to, b.s, b.n, &err);
+	rc = ev_write_atomic(sp->to, b.s, b.n, &s->err);
 	sb_free(&b);
 	if (rc != 0)
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	sess_info(s, "wrote %s (%ld rows, empty cells where a point lacks a result)\n", sp->to,
 	    sd->npt);
 	return 0;
@@ -489,7 +487,6 @@ static int
 run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
     struct sweep_data *sd)
 {
-	struct ev_err err;
 	long p;
 	int k;
 
@@ -497,20 +494,19 @@ run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
 		struct ev_run *res;
 
 		for (k = 0; k < sp->ndim; k++)
-			if (params_set_si(&s->par, sp->dim[k].id, dim_value(sp, k, p), &err) != 0)
-				return sess_error(s, "%s", err.msg);
+			if (params_set_si(&s->par, sp->dim[k].id, dim_value(sp, k, p), &s->err) != 0)
+				return sess_fail(s);
 		s->runs.last = NULL;
 		if (run_quiet(s, sp->ncmd, argv + sp->cmd) != 0) {
-			char msg[sizeof s->errbuf], at[128];
+			char at[128];
 
-			snprintf(msg, sizeof msg, "%s", s->errbuf);
 			snprintf(at, sizeof at, "%s = %g %s", sp->dim[0].d->name,
 			    params_display(&s->par, sp->dim[0].id), sp->dim[0].d->unit);
 			if (sp->ndim == 2)
 				snprintf(at + strlen(at), sizeof at - strlen(at), ", %s = %g %s",
 				    sp->dim[1].d->name, params_display(&s->par, sp->dim[1].id),
 				    sp->dim[1].d->unit);
-			return sess_error(s, "at %s: %s", at, msg);
+			return sess_fail_prefix(s, "at %s", at);
 		}
 		if ((res = s->runs.last) == NULL)
 			return sess_error(s, "\"%s\" stored no run to tabulate", argv[sp->cmd]);

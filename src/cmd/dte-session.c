@@ -120,7 +120,6 @@ load_mix(struct session *s, struct dte_state *st)
 {
 	const char *dir = s->par.s[P_DTE_CYCLE_DIR];
 	char *d = dir && dir[0] ? xstrdup(dir) : sess_datapath("cycles");
-	struct ev_err err;
 	size_t i;
 
 	if (st->mix_dir && strcmp(st->mix_dir, d) == 0 && st->mix.n > 0) {
@@ -136,17 +135,18 @@ load_mix(struct session *s, struct dte_state *st)
 
 		if (access(path, R_OK) == 0 &&
 		    dte_cyclemix_add(&st->mix, path, mix_cycles[i].name, mix_cycles[i].cls,
-		    &err) != 0) {
+		    &s->err) != 0) {
 			free(path);
 			free(d);
 			dte_cyclemix_free(&st->mix);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 		free(path);
 	}
-	if (dte_cyclemix_check(&st->mix, &err) != 0) {
-		sess_error(s, "%s in %s (expected udds/la92/nycc.csv and hwfet.csv; "
-		    "set dte.cycle_dir to another folder)", err.msg, d);
+	if (dte_cyclemix_check(&st->mix, &s->err) != 0) {
+		ev_err_append(&s->err, " in %s (expected udds/la92/nycc.csv and hwfet.csv; "
+		    "set dte.cycle_dir to another folder)", d);
+		sess_fail(s);
 		free(d);
 		dte_cyclemix_free(&st->mix);
 		return -1;
@@ -163,11 +163,10 @@ dte_open_source(struct session *s, struct dte_source_kind *sk)
 
 	/* MARKOV: the generator has landed; dte.source picks it (default) or the cycle mix. */
 	if (par(&s->par, P_DTE_SOURCE) == PC_DTE_SOURCE_MARKOV) {
-		struct ev_err err;
-		const struct markov_model *mm = markov_session_model(s, &err);
+		const struct markov_model *mm = markov_session_model(s, &s->err);
 
 		if (mm == NULL)
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		st->markov.m = mm;
 		markov_conf_init(NULL, &st->markov.go, &s->par);
 		sk->open = markov_open;
@@ -222,16 +221,15 @@ int
 dte_parse_temps(struct session *s, const char *text, double *lo, double *hi)
 {
 	const char *colon = text[0] ? strchr(text + 1, ':') : NULL;
-	struct ev_err err;
 	char *a;
 
 	if (colon == NULL)
 		return sess_error(s, "temps=%s: expected LO:HI in degC, e.g. temps=0:22", text);
 	a = xasprintf("%.*s", (int)(colon - text), text);
-	if (units_parse(a, NULL, Q_TEMP, "degC", lo, &err) != 0 ||
-	    units_parse(colon + 1, NULL, Q_TEMP, "degC", hi, &err) != 0) {
+	if (units_parse(a, NULL, Q_TEMP, "degC", lo, &s->err) != 0 ||
+	    units_parse(colon + 1, NULL, Q_TEMP, "degC", hi, &s->err) != 0) {
 		free(a);
-		return sess_error(s, "temps=%s: %s", text, err.msg);
+		return sess_fail_prefix(s, "temps=%s", text);
 	}
 	free(a);
 	if (*lo > *hi)
@@ -391,11 +389,10 @@ int
 dte_opt_temp(struct session *s, const struct cmd_opt *o, const char *text,
     struct cmd_optval *v)
 {
-	struct ev_err err;
 
 	(void)o;
-	if (units_parse(text, NULL, Q_TEMP, "degC", &v->v, &err) != 0)
-		return sess_error(s, "temp=%s: %s", text, err.msg);
+	if (units_parse(text, NULL, Q_TEMP, "degC", &v->v, &s->err) != 0)
+		return sess_fail_prefix(s, "temp=%s", text);
 	if (v->v < -40 || v->v > 60)
 		return sess_error(s, "temp=%s: expected an ambient temperature in [-40, 60] degC",
 		    text);

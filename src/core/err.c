@@ -48,6 +48,20 @@ ev_err_prefix(struct ev_err *e, const char *fmt, ...)
 	e->msg[n + len] = '\0';
 }
 
+void
+ev_err_append(struct ev_err *e, const char *fmt, ...)
+{
+	size_t len;
+	va_list ap;
+
+	if (e == NULL)
+		return;
+	len = strnlen(e->msg, sizeof e->msg - 1);
+	va_start(ap, fmt);
+	vsnprintf(e->msg + len, sizeof e->msg - len, fmt, ap);
+	va_end(ap);
+}
+
 char *
 ev_escape_ctrl(const char *s, int keep_newlines)
 {

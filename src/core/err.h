@@ -23,6 +23,10 @@ int ev_err_set(struct ev_err *e, const char *fmt, ...)
 void ev_err_prefix(struct ev_err *e, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 
+/* Appends to the message (its end cut to fit), for context that follows it. */
+void ev_err_append(struct ev_err *e, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
 /*
  * s with the bytes a terminal would obey escaped: C0 controls and DEL as \xHH
  * (tab and, with keep_newlines, newline kept), a raw C1 byte 0x80-0x9f that is not

@@ -399,7 +399,6 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 {
 	struct sigaction sa, old_int, old_term, old_winch;
 	struct dash_model m;
-	struct ev_err err;
 	SCREEN *scr;
 	const char *term = getenv("TERM");
 	char msg[200] = "";
@@ -408,8 +407,8 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 
 	if (dash_check_terminal(s) != 0)
 		return -1;
-	if (dash_model_init(&m, run, &err) != 0)
-		return sess_error(s, "%s", err.msg);
+	if (dash_model_init(&m, run, &s->err) != 0)
+		return sess_fail(s);
 	if (scale > 0)
 		m.scale = scale;
 	fflush(stdout);

@@ -121,7 +121,6 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	struct ev_strbuf b = { 0 }, out = { 0 };
 	const char *const *ft = NULL;
 	struct ev_atomic tmp = { .fd = -1, .slot = -1 };
-	struct ev_err err;
 	enum gp_outcome outcome;
 	int w = 0, h = 0, rc;
 
@@ -173,9 +172,9 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 		 * unwritable folder is reported as plainly as export does); the file is
 		 * renamed into place once checked complete.
 		 */
-		if (ev_atomic_open(&tmp, file, 1, &err) != 0) {
+		if (ev_atomic_open(&tmp, file, 1, &s->err) != 0) {
 			sb_free(&b);
-			return sess_error(s, "%s", err.msg);
+			return sess_fail(s);
 		}
 		if (strcmp(t, "pdfcairo") == 0)
 			sb_printf(&b, "set terminal pdfcairo size %.6gin,%.6gin noenhanced",
@@ -220,10 +219,10 @@ render(struct session *s, const char *body, enum plot_dest dest, const char *fil
 	}
 	if (tmp.tmp != NULL) {
 		/* A full disk or a killed gnuplot leaves a short file: never announced. */
-		if (rc == 0 && ps_file_complete(tmp.tmp, ft[0], &err) != 0)
-			rc = sess_error(s, "%s: %s", file, err.msg);
-		if (rc == 0 && ev_atomic_commit(&tmp, &err) != 0)
-			rc = sess_error(s, "%s", err.msg);
+		if (rc == 0 && ps_file_complete(tmp.tmp, ft[0], &s->err) != 0)
+			rc = sess_fail_prefix(s, "%s", file);
+		if (rc == 0 && ev_atomic_commit(&tmp, &s->err) != 0)
+			rc = sess_fail(s);
 		if (rc != 0)
 			ev_atomic_abort(&tmp);
 		else
@@ -326,14 +325,13 @@ plot_dash(struct session *s, const struct ev_run *run, int cols, int rows,
     struct ev_strbuf *text, char *where, size_t wn)
 {
 	struct ev_strbuf b = { 0 };
-	struct ev_err err;
 	struct plot_state *ps = gp_state(s);
 	int ret, quiet = s->quiet, term = (int)par(&s->par, P_PLOT_TERMINAL);
 
 	where[0] = '\0';
-	if (dash_body(s, run, &b, &err) != 0) {
+	if (dash_body(s, run, &b, &s->err) != 0) {
 		sb_free(&b);
-		return sess_error(s, "%s", err.msg);
+		return sess_fail(s);
 	}
 	s->quiet = 1;
 	if (term == PC_PLOT_TERMINAL_PNG || term == PC_PLOT_TERMINAL_SVG ||
