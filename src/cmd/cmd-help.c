@@ -252,7 +252,8 @@ const struct cmd_entry cmd_help_entry = {
 	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|files|live|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
 	.help = "help results KIND lists the results a KIND run sets, with units, from the\n"
-	    "schema its producer declares (size, lap and dte so far).\n",
+	    "schema its producer declares (the man page's RESULTS section lists them all;\n"
+	    "an unknown KIND names the kinds that have one).\n",
 	.minargs = 0, .maxargs = 2,
 	.complete = { "@topic", "@sub" },
 	.flags = CMD_NORECORD,

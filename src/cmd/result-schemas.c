@@ -2,6 +2,7 @@
  * The result schemas of the producers that declare one (each beside its code), for
  * `help results KIND`. A producer that gains a schema adds a line here.
  */
+#include <stdio.h>
 #include <string.h>
 
 #include "design.h"
@@ -10,6 +11,10 @@
 #include "result-schemas.h"
 
 static const struct run_schema *const schemas[] = {
+	&ev_fullthrottle_schema,
+	&ev_constspeed_schema,
+	&ev_constpower_schema,
+	&ev_cycle_schema,
 	&ev_size_schema,
 	&ev_lap_schema,
 	&dte_run_schema,
@@ -55,4 +60,39 @@ result_schema_help(struct session *s, const char *kind)
 		sess_out(s, "  %-26s %-6s %s\n", row->name, row->unit[0] ? row->unit : "-",
 		    row->help);
 	return 0;
+}
+
+/* Text for an mdoc line: a backslash printed as itself. */
+static void
+man_put(FILE *f, const char *s)
+{
+	for (; *s; s++)
+		if (*s == '\\')
+			fputs("\\e", f);
+		else
+			fputc(*s, f);
+}
+
+void
+result_schema_man(FILE *f)
+{
+	const struct run_schema_row *row;
+	size_t i;
+
+	fputs(".Bl -tag -width Ds\n", f);
+	for (i = 0; schemas[i] != NULL; i++) {
+		fprintf(f, ".It Cm %s\n", schemas[i]->kind);
+		man_put(f, schemas[i]->summary);
+		fputs(":\n.Bl -tag -width Ds -compact\n", f);
+		for (row = schemas[i]->rows; row->name != NULL; row++) {
+			fprintf(f, ".It Cm %s", row->name);
+			if (row->unit[0])
+				fprintf(f, " Pq %s", row->unit);
+			fputc('\n', f);
+			man_put(f, row->help);
+			fputc('\n', f);
+		}
+		fputs(".El\n", f);
+	}
+	fputs(".El\n", f);
 }

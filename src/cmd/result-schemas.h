@@ -2,6 +2,8 @@
 #ifndef EV_RESULT_SCHEMAS_H
 #define EV_RESULT_SCHEMAS_H
 
+#include <stdio.h>
+
 #include "results.h"
 #include "session.h"
 
@@ -11,5 +13,7 @@ const struct run_schema *result_schema_find(const char *kind);
 void result_schema_kinds(char *buf, size_t n);
 /* `help results KIND`: the schema's rows, name, unit and help. */
 int result_schema_help(struct session *s, const char *kind);
+/* The man page's RESULTS list: every schema, its rows with unit and help. */
+void result_schema_man(FILE *f);
 
 #endif

@@ -119,6 +119,15 @@ prepare_chunk(const struct col_data *cyc, double grade, size_t i0, size_t m,
 	}
 }
 
+static const struct run_schema_row cycle_rows[] = {
+	ENERGY_ROWS,
+	EMPTY_ROWS,
+	{ "series_row_stride", "", "the series keep every Nth row of a long cycle" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_cycle_schema = { "cycle", "a drive cycle followed "
+	"(run cycle)", cycle_rows };
+
 int
 ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *name,
     const char *title, struct ev_run **out, struct ev_err *err)
@@ -139,6 +148,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 		return -1;
 	t = xasprintf("%s, %s", title ? title : "evbench", name);
 	r = run_new("cycle", t);
+	run_use_schema(r, &ev_cycle_schema);
 	free(t);
 	steps = cyc->n - 1;
 	stride = steps + 1 <= CYCLE_SERIES_ROWS ? 1 :

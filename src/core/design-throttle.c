@@ -55,6 +55,22 @@ ev_noload_speed(const struct ev_vehicle *veh, double soc)
 	return ev_allon_voltage(veh, ev_pack_ocv(veh, soc)) * veh->k_theta * veh->r_w / veh->z;
 }
 
+static const struct run_schema_row fullthrottle_rows[] = {
+	{ "vmax_kmh", "km/h", "highest speed reached" },
+	{ "vmax_curve_kmh", "km/h", "top speed where drive and road force meet" },
+	{ "v_noload_kmh", "km/h", "the motor's no-load speed at the wheels" },
+	{ "t_0_*_s", "s", "time from standstill to 60/90/100 mph, 100/144 km/h" },
+	{ "peak_motor_power_kW", "kW", "highest motor power of the run" },
+	{ "max_motor_power_kW", "kW", "highest motor power available on the way" },
+	{ "peak_motor_current_A", "A", "highest motor current" },
+	{ "peak_battery_current_A", "A", "highest battery current" },
+	{ "current_limited_s", "s", "time spent at the current limit" },
+	ENERGY_ROWS,
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_fullthrottle_schema = { "fullthrottle", "acceleration at full "
+	"throttle from standstill (run fullthrottle)", fullthrottle_rows };
+
 int
 ev_run_fullthrottle(const struct ev_params *p, double duration, const char *title,
     struct ev_run **out, struct ev_err *err)
@@ -82,6 +98,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
 	r = run_new("fullthrottle", title);
+	run_use_schema(r, &ev_fullthrottle_schema);
 	ev_reserve_series(r, 15);
 	s_t = run_series(r, "t", "s");
 	s_x = run_series(r, "x", "m");

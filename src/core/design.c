@@ -463,6 +463,32 @@ course_title(const char *title, const struct course *c)
 	return xasprintf("%s, %s", title ? title : "evbench", c->name);
 }
 
+static const struct run_schema_row constspeed_rows[] = {
+	{ "speed_kmh", "km/h", "the cruise speed asked for" },
+	ENERGY_ROWS,
+	BRAKING_ROWS,
+	EMPTY_ROWS,
+	{ "terminal_kWh", "kWh", "energy at the pack terminals (E_b less the battery loss)" },
+	{ "pack_energy_kWh", "kWh", "usable pack energy from soc_init to soc_min" },
+	{ "pack_short_kWh", "kWh", "how much more the run needs than the pack holds" },
+	{ "top_speed_kmh", "km/h", "top speed on the grade parameter's slope" },
+	{ "cruise_ok", "", "1 if the cruise speed is within the top speed" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_constspeed_schema = { "constspeed", "a run at constant "
+	"speed (run constspeed)", constspeed_rows };
+
+static const struct run_schema_row constpower_rows[] = {
+	{ "motor_power_kW", "kW", "the motor power asked for" },
+	ENERGY_ROWS,
+	{ "max_speed_kmh", "km/h", "highest speed reached" },
+	BRAKING_ROWS,
+	EMPTY_ROWS,
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_constpower_schema = { "constpower", "a run at constant "
+	"motor power (run constpower)", constpower_rows };
+
 int
 ev_run_constspeed(const struct ev_params *p, const struct course *c, double speed,
     const char *title, struct ev_run **out, struct ev_err *err)
@@ -482,6 +508,7 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	prepare(p, c);
 	t = course_title(title, c);
 	r = run_new("constspeed", t);
+	run_use_schema(r, &ev_constspeed_schema);
 	free(t);
 	bs_init(&bs, r, course_length(c));
 	sim_constspeed(&veh, p, c, speed, &e, &bs, NULL, &empty_x);
@@ -523,6 +550,7 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 	prepare(p, c);
 	t = course_title(title, c);
 	r = run_new("constpower", t);
+	run_use_schema(r, &ev_constpower_schema);
 	free(t);
 	bs_init(&bs, r, course_length(c));
 	if (sim_constpower(&veh, p, c, power, &e, &bs, NULL, &empty_x, &vmax) != 0) {

@@ -49,6 +49,8 @@ int ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
     const char *title, struct ev_run **out, struct ev_err *err);
 /* The results ev_run_size sets (results.h): `help results size`. */
 extern const struct run_schema ev_size_schema;
+extern const struct run_schema ev_constspeed_schema, ev_constpower_schema;
+extern const struct run_schema ev_fullthrottle_schema, ev_cycle_schema;
 
 /*
  * Battery energy per distance at constant speed on a flat road (the `grade`

@@ -18,6 +18,7 @@
 #include "frontend.h"
 #include "plot.h"
 #include "repl.h"
+#include "result-schemas.h"
 #include "script.h"
 #include "statusline.h"
 
@@ -90,7 +91,7 @@ usage(FILE *f)
 	    "                           tables still print\n"
 	    "  -n, --no-init            do not run the startup file (~/.config/evbench/init.evb)\n"
 	    "  -h, --help               this help;  --version  version and licence\n"
-	    "  --list-commands, --list-params, --dump-man=commands|params|columns\n"
+	    "  --list-commands, --list-params, --dump-man=commands|params|columns|results\n"
 	    "  --complete=TEXT          what Tab offers after TEXT (used by bash completion)\n"
 	    "Short options combine (-qe 'show mass'). Without FILE or -e: an interactive\n"
 	    "prompt on a terminal, else commands are read from standard input.\n"
@@ -137,8 +138,10 @@ dump_man(const char *what)
 		doc_man_params(stdout);
 	else if (strcmp(what, "columns") == 0)
 		doc_man_columns(stdout);
+	else if (strcmp(what, "results") == 0)
+		result_schema_man(stdout);
 	else {
-		complain("--dump-man takes commands, params or columns");
+		complain("--dump-man takes commands, params, columns or results");
 		return 2;
 	}
 	return 0;

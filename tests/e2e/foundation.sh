@@ -70,6 +70,9 @@ cmp -s man-pars.txt gen-pars.txt; ok "man page PARAMETERS match the registry (ru
 awk '/BEGIN GENERATED COLUMNS/{f=1;next}/END GENERATED COLUMNS/{f=0}f' "$page" > man-cols.txt
 "$EVBENCH" --dump-man columns > gen-cols.txt
 [ -s gen-cols.txt ] && cmp -s man-cols.txt gen-cols.txt; ok "man page INPUT FILES columns match the vocabulary (run scripts/update-man)"
+awk '/BEGIN GENERATED RESULTS/{f=1;next}/END GENERATED RESULTS/{f=0}f' "$page" > man-res.txt
+"$EVBENCH" --dump-man results > gen-res.txt
+grep -q '^\.It Cm constspeed$' gen-res.txt && cmp -s man-res.txt gen-res.txt; ok "man page RESULTS match the producers' schemas (run scripts/update-man)"
 if command -v mandoc > /dev/null; then
 	mandoc -Tlint -Wwarning "$page" > lint.txt 2>&1
 	same "$(grep -v 'STYLE' lint.txt | grep -v 'mdoc date' | head -5)" "" "man page lints clean"

@@ -30,7 +30,7 @@ contains "$(cat err.txt)" "unrecognized option '--bogus'" "an unknown long optio
 "$EVBENCH" -x > /dev/null 2> err.txt; same $? 2 "an unknown short option: exit 2"
 "$EVBENCH" -n -e > /dev/null 2> err.txt; same $? 2 "-e without commands: exit 2"
 contains "$(cat err.txt)" "requires an argument" "-e without commands says so"
-same "$("$EVBENCH" --dump-man=bogus 2>&1)" "evbench: --dump-man takes commands, params or columns" "--dump-man=WHAT checked"
+same "$("$EVBENCH" --dump-man=bogus 2>&1)" "evbench: --dump-man takes commands, params, columns or results" "--dump-man=WHAT checked"
 
 # The user's presets and cycles ($XDG_DATA_HOME/evbench), listed with their folder.
 u="$XDG_DATA_HOME/evbench"
