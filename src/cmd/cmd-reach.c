@@ -7,6 +7,7 @@
 #include "cmd.h"
 #include "dte-session.h"
 #include "reach.h"
+#include "result-schemas.h"
 
 #define CURVE_POINTS 201
 
@@ -39,6 +40,23 @@ put_curve(struct ev_run *r, const struct reach_sum *sum, double dist)
 		series_push(sh, hi);
 	}
 }
+
+static const struct run_schema_row reach_rows[] = {
+	{ "reach_prob", "", "the share of futures that reach the distance" },
+	{ "reach_prob_lo", "", "its 95 % interval, lower end" },
+	{ "reach_prob_hi", "", "its 95 % interval, upper end" },
+	{ "dist_km", "km", "the distance asked about" },
+	{ "temp_degC", "degC", "the outside temperature of the futures" },
+	{ "soc_pct", "%", "the state of charge at the start" },
+	{ "arrive_pct", "%", "the state of charge to arrive with" },
+	{ "futures", "", "how many futures were drawn" },
+	{ "seed", "", "the seed of the draws" },
+	{ "reach_p*_km", "km", "10th, 50th and 90th percentile of the distance reached" },
+	{ "infeasible_steps", "", "steps the motor or battery could not deliver" },
+	RUN_SCHEMA_END
+};
+const struct run_schema reach_schema = { "reach", "the chance of reaching a "
+	"distance over drawn futures (reach)", reach_rows };
 
 static int
 cmd_reach_run(struct session *s, const struct args *a)
@@ -79,6 +97,7 @@ cmd_reach_run(struct session *s, const struct args *a)
 		return sess_fail(s);
 	p = reach_prob(&sum, dist, &lo, &hi);
 	r = run_new("reach", sess_title(s));
+	run_use_schema(r, &reach_schema);
 	run_set(r, "reach_prob", p, "");
 	run_set(r, "reach_prob_lo", lo, "");
 	run_set(r, "reach_prob_hi", hi, "");

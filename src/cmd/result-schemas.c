@@ -7,17 +7,24 @@
 
 #include "design.h"
 #include "dte-session.h"
+#include "evlog.h"
 #include "lap.h"
 #include "result-schemas.h"
+#include "vstar.h"
 
 static const struct run_schema *const schemas[] = {
 	&ev_fullthrottle_schema,
 	&ev_constspeed_schema,
 	&ev_constpower_schema,
 	&ev_cycle_schema,
+	&ev_log_schema,
+	&ev_consumption_schema,
+	&ev_terminal_schema,
+	&ev_vstar_schema,
 	&ev_size_schema,
 	&ev_lap_schema,
 	&dte_run_schema,
+	&reach_schema,
 	NULL
 };
 
@@ -48,7 +55,7 @@ result_schema_help(struct session *s, const char *kind)
 {
 	const struct run_schema *sc = result_schema_find(kind);
 	const struct run_schema_row *row;
-	char kinds[256];
+	char kinds[1024];
 
 	if (sc == NULL) {
 		result_schema_kinds(kinds, sizeof kinds);

@@ -19,6 +19,15 @@ cons_at(const struct ev_vehicle *veh, double v, double grade, double soc, double
 	return st.p_bn / v;
 }
 
+static const struct run_schema_row consumption_rows[] = {
+	{ "v_opt_kmh_aux_*W", "km/h", "speed of least energy per km at auxiliary load *" },
+	{ "wh_per_km_min_aux_*W", "Wh/km", "the energy per km at that speed" },
+	{ "infeasible_steps", "", "curve points the motor or battery could not deliver" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_consumption_schema = { "consumption", "energy per km over "
+	"cruise speed for a family of auxiliary loads (curve consumption)", consumption_rows };
+
 int
 ev_curve_consumption(const struct ev_params *p, const double *aux, int naux,
     double v_from, double v_to, double v_step, const char *title, struct ev_run **out,
@@ -40,6 +49,7 @@ ev_curve_consumption(const struct ev_params *p, const double *aux, int naux,
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
 	r = run_new("consumption", title);
+	run_use_schema(r, &ev_consumption_schema);
 	ev_reserve_series(r, (size_t)naux + 1);
 	sv = run_series(r, "v", "km/h");
 	for (i = 0; i < n; i++)
@@ -108,6 +118,15 @@ ev_terminal_speed(const struct ev_params *p, double beta)
 	return fmax(sqrt(f / k) - par(p, P_WIND), 0);
 }
 
+static const struct run_schema_row terminal_rows[] = {
+	{ "onset_grade_deg", "deg", "the slope where coasting starts (atan crr)" },
+	{ "v_terminal_5deg_kmh", "km/h", "coasting terminal speed down a 5 degree slope" },
+	{ "v_terminal_10deg_kmh", "km/h", "coasting terminal speed down a 10 degree slope" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_terminal_schema = { "terminal", "coasting terminal speed "
+	"over slope (curve terminal)", terminal_rows };
+
 int
 ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
     double deg_step, const char *title, struct ev_run **out, struct ev_err *err)
@@ -125,6 +144,7 @@ ev_curve_terminal(const struct ev_params *p, double deg_from, double deg_to,
 	if (n > 100000)
 		return ev_err_set(err, "grades: more than 100000 points");
 	r = run_new("terminal", title);
+	run_use_schema(r, &ev_terminal_schema);
 	ev_reserve_series(r, 2);
 	sg = run_series(r, "grade_deg", "deg");
 	sv = run_series(r, "v_terminal", "km/h");

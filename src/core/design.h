@@ -51,6 +51,7 @@ int ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 extern const struct run_schema ev_size_schema;
 extern const struct run_schema ev_constspeed_schema, ev_constpower_schema;
 extern const struct run_schema ev_fullthrottle_schema, ev_cycle_schema;
+extern const struct run_schema ev_consumption_schema, ev_terminal_schema;
 
 /*
  * Battery energy per distance at constant speed on a flat road (the `grade`

@@ -137,6 +137,24 @@ series_row(const struct log_series *s, const struct ev_log *log, size_t i, doubl
 	series_push(s->socl, isfinite(log->soc[i]) ? log->soc[i] * 100 : 0);
 }
 
+static const struct run_schema_row log_rows[] = {
+	{ "energy_kWh", "kWh", "modelled energy at the pack terminals over the log" },
+	{ "cell_energy_kWh", "kWh", "modelled energy of the cells (with the battery loss)" },
+	{ "distance_km", "km", "distance driven" },
+	{ "time_s", "s", "time taken" },
+	{ "wh_per_km", "Wh/km", "energy_kWh over the distance" },
+	{ "e_aux_kWh", "kWh", "auxiliary loads" },
+	{ "soc_end_pct", "%", "modelled state of charge at the end" },
+	{ "infeasible_steps", "", "steps the motor or battery could not deliver" },
+	{ "log_energy_kWh", "kWh", "the energy the log's power channel measured" },
+	{ "log_wh_per_km", "Wh/km", "log_energy_kWh over the distance" },
+	{ "energy_err_pct", "%", "model over logged energy, less 1, where power was logged" },
+	{ "power_rms_err_kW", "kW", "RMS of model less logged battery power" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_log_schema = { "log", "the model driven along a log's "
+	"speed and grade, against its power (run log)", log_rows };
+
 static void
 set_results(struct ev_run *r, const struct ev_log *log, const struct ev_energy *e,
     double e_term, double e_log, double e_model_known, double sq_err, double t_known)
@@ -224,6 +242,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	note_choices(p, log, o, why, soc0, notes);
 	t = xasprintf("%s, log %s", title ? title : "evbench", log->name);
 	r = run_new("log", t);
+	run_use_schema(r, &ev_log_schema);
 	free(t);
 	series_start(r, &ls, log->n);
 	ev_energy_start(&e, soc0);

@@ -165,4 +165,7 @@ struct dte_trace;
 int dte_trace_from_log(const struct ev_log *log, double idle_v, double temp_default,
     struct dte_trace *tr, struct ev_err *err);
 
+/* The results of a log run (`help results log`). */
+extern const struct run_schema ev_log_schema;
+
 #endif

@@ -137,6 +137,18 @@ put_point(struct ev_run *r, const char *sfx, double aux, const struct ev_vstar *
 	run_set(r, name, vs->e_per_m / 3.6, "Wh/km");
 }
 
+static const struct run_schema_row vstar_rows[] = {
+	{ "aux*_W", "W", "the auxiliary load of the point" },
+	{ "v_star*_kmh", "km/h", "the cruise speed of longest range at that load" },
+	{ "range*_km", "km", "the range at that speed" },
+	{ "wh_per_km*", "Wh/km", "the energy per km at that speed" },
+	{ "v_star_kmh_*", "km/h", "the same for load N of the plotted family (aux_N_W)" },
+	{ "infeasible_points", "", "curve points the motor or battery could not deliver" },
+	RUN_SCHEMA_END
+};
+const struct run_schema ev_vstar_schema = { "vstar", "the speed of longest range "
+	"for an auxiliary load (vstar)", vstar_rows };
+
 int
 ev_vstar_run(const struct ev_params *p, double aux, double aux_to, double aux_step,
     const char *title, struct ev_run **out, struct ev_err *err)
@@ -158,6 +170,7 @@ ev_vstar_run(const struct ev_params *p, double aux, double aux_to, double aux_st
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
 	r = run_new("vstar", title);
+	run_use_schema(r, &ev_vstar_schema);
 	if (ev_vstar(&veh, aux, soc, &vs, err) != 0)
 		goto fail;
 	put_point(r, "", aux, &vs);

@@ -55,4 +55,7 @@ int ev_vstar(const struct ev_vehicle *veh, double aux, double soc, struct ev_vst
 int ev_vstar_run(const struct ev_params *p, double aux, double aux_to, double aux_step,
     const char *title, struct ev_run **out, struct ev_err *err);
 
+/* The results of a vstar run (`help results vstar`). */
+extern const struct run_schema ev_vstar_schema;
+
 #endif
