@@ -5,6 +5,28 @@
 #include "args.h"
 #include "cmd.h"
 #include "dte-session.h"
+#include "result-schemas.h"
+
+static const struct run_schema_row discharge_rows[] = {
+	{ "seed", "", "the seed of the drive" },
+	{ "temp_degC", "degC", "the outside temperature" },
+	{ "distance_km", "km", "distance driven until the pack was empty (the true DTE)" },
+	{ "duration_h", "h", "time taken" },
+	{ "usable_energy_kWh", "kWh", "usable pack energy at the start" },
+	{ "energy_kWh", "kWh", "battery energy used" },
+	{ "energy_balance_kWh", "kWh", "sum of the energy terms less energy used (0 when balanced)" },
+	{ "aux_energy_kWh", "kWh", "auxiliary energy" },
+	{ "wh_per_km", "Wh/km", "energy_kWh over the distance" },
+	{ "aux_kW", "kW", "auxiliary power at that temperature" },
+	{ "v_mean_kmh", "km/h", "average speed" },
+	{ "idle_pct", "%", "share of time idle" },
+	{ "city_frac", "", "share of the drive in city cycles or segments" },
+	{ "soc_end_pct", "%", "state of charge at the end" },
+	{ "infeasible_steps", "", "steps the motor or battery could not deliver" },
+	RUN_SCHEMA_END
+};
+const struct run_schema discharge_schema = { "discharge", "one sedan discharge to "
+	"empty (dte discharge)", discharge_rows };
 
 static int
 cmd_discharge_run(struct session *s, const struct args *a)
@@ -36,6 +58,7 @@ cmd_discharge_run(struct session *s, const struct args *a)
 		return sess_fail(s);
 	}
 	run = run_new("discharge", sess_title(s));
+	run_use_schema(run, &discharge_schema);
 	for (i = 0; i < 12; i++)
 		run_series(run, names[i], units[i]);
 	for (i = 0; i < 12; i++) {	/* after creating: the array may have moved */

@@ -7,6 +7,7 @@
 #include "cmd.h"
 #include "markov-session.h"
 #include "progress.h"
+#include "result-schemas.h"
 
 /* LENGTH: a distance ("50 km", "50km") or a duration ("30 min", "1:00:00"). */
 static int
@@ -53,6 +54,22 @@ opt_frac(struct session *s, const struct cmd_opt *o, const char *text,
 		    "like 30%%)", o->key, text);
 	return 0;
 }
+
+static const struct run_schema_row profile_rows[] = {
+	{ "distance_km", "km", "distance of the generated profile" },
+	{ "duration_s", "s", "its duration (one sample a second)" },
+	{ "avg_speed_kmh", "km/h", "its average speed" },
+	{ "idle_frac", "", "share of seconds below markov.idle_speed" },
+	{ "city_frac", "", "share of seconds in city segments" },
+	{ "aggressive_frac", "", "share of seconds in segment classes 0 and 2" },
+	{ "max_speed_kmh", "km/h", "highest speed" },
+	{ "joins", "", "segment joins" },
+	{ "scaled_joins", "", "joins whose next segment was scaled to meet" },
+	{ "redrawn_joins", "", "joins whose next segment was drawn again" },
+	RUN_SCHEMA_END
+};
+const struct run_schema profile_schema = { "profile", "a speed profile from the "
+	"Markov generator (generate)", profile_rows };
 
 static int
 cmd_generate_run(struct session *s, const struct args *a)
@@ -131,6 +148,7 @@ cmd_generate_run(struct session *s, const struct args *a)
 	markov_gen_get_stats(g, &ms->gst);
 	markov_gen_free(g);
 	r = run_new("profile", "generated speed profile");
+	run_use_schema(r, &profile_schema);
 	st = run_series(r, "t", "s");
 	sv = run_series(r, "v", "km/h");
 	sa = run_series(r, "a", "m/s^2");

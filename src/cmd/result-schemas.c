@@ -24,7 +24,9 @@ static const struct run_schema *const schemas[] = {
 	&ev_size_schema,
 	&ev_lap_schema,
 	&dte_run_schema,
+	&discharge_schema,
 	&reach_schema,
+	&profile_schema,
 	NULL
 };
 

@@ -144,6 +144,7 @@ static const struct run_schema_row vstar_rows[] = {
 	{ "wh_per_km*", "Wh/km", "the energy per km at that speed" },
 	{ "v_star_kmh_*", "km/h", "the same for load N of the plotted family (aux_N_W)" },
 	{ "infeasible_points", "", "curve points the motor or battery could not deliver" },
+	{ "temp_degC", "degC", "the outside temperature asked for (vstar temp=)" },
 	RUN_SCHEMA_END
 };
 const struct run_schema ev_vstar_schema = { "vstar", "the speed of longest range "

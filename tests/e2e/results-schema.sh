@@ -20,13 +20,14 @@ same "$(evb -e 'lap; results' | grep -c '^sector[0-9]*_s ')" "6" "the course's s
 contains "$(evb -e 'help results dte')" "keyon_err_*_km" "dte run's per-estimator results are one row with *"
 same "$(evb -e 'vehicle use sedan-ev; set dte.train_n 4; dte run seed=3; result model_vehicle_match' | tail -n 1)" "1" \
     "a dte run passes its schema check (every result declared)"
-contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: fullthrottle, constspeed, constpower, cycle, log, consumption, terminal, vstar, size, lap, dte, reach' \
+contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: fullthrottle, constspeed, constpower, cycle, log, consumption, terminal, vstar, size, lap, dte, discharge, reach, profile' \
     "an unknown kind is refused, naming the kinds with a schema"
-# The Part I runs, curves and vstar pass the check (it refuses an undeclared
+# The Part I runs, curves, vstar, generate and discharge pass the check (it refuses an undeclared
 # result), and help results names each of their results.
 for c in 'fullthrottle:run fullthrottle' 'constspeed:run constspeed 100 km/h' \
     'constpower:run constpower 20 kW' 'cycle:run cycle udds' \
-    'consumption:curve consumption' 'terminal:curve terminal' 'vstar:vstar aux=500W'; do
+    'consumption:curve consumption' 'terminal:curve terminal' 'vstar:vehicle use sedan-ev; vstar temp=-5' \
+    'profile:generate 600 s' 'discharge:vehicle use sedan-ev; discharge seed=2'; do
 	k=${c%%:*} cmd=${c#*:}
 	out=$(evb -e "$cmd; results" 2>&1); rc=$?
 	same "$rc" "0" "$cmd passes the schema check"
