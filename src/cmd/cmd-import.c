@@ -7,6 +7,7 @@
 #include "cmd.h"
 #include "columns.h"
 #include "csv.h"
+#include "result-schemas.h"
 
 /*
  * Splits header cell col into series name and unit through the column vocabulary
@@ -110,6 +111,14 @@ const struct cmd_opt import_opts[] = {
 	CMD_OPT_END
 };
 
+static const struct run_schema_row import_rows[] = {
+	{ "rows", "", "data rows read" },
+	{ "columns", "", "columns read (each a series)" },
+	RUN_SCHEMA_END
+};
+const struct run_schema import_schema = { "import", "a CSV file's columns as "
+	"series (import)", import_rows };
+
 static int
 cmd_import_run(struct session *s, const struct args *a)
 {
@@ -144,6 +153,7 @@ cmd_import_run(struct session *s, const struct args *a)
 	name = base_name(a->pos[0]);
 	title = xasprintf("imported %s", name);
 	r = run_new("import", title);
+	run_use_schema(r, &import_schema);
 	free(title);
 	for (col = 0; col < c.ncols; col++) {
 		char *sn = NULL, *su = NULL;

@@ -6,6 +6,7 @@
 #include "args.h"
 #include "cmd.h"
 #include "markov-session.h"
+#include "result-schemas.h"
 #include "trace.h"
 
 static const char *const seg_name[MARKOV_SEGMENTS] = {
@@ -36,6 +37,24 @@ print_matrix(struct session *s, const double (*p)[MARKOV_MODES], const int *obse
 	}
 }
 
+static const struct run_schema_row tpm_rows[] = {
+	{ "matrices", "", "how many transition matrices the run holds (series from, to, p)" },
+	RUN_SCHEMA_END
+};
+const struct run_schema tpm_schema = { "tpm", "the Markov model's transition "
+	"matrices (markov tpm)", tpm_rows };
+
+static const struct run_schema_row compare_rows[] = {
+	{ "idle_frac_*", "", "share of samples idle, in the source traces or generated" },
+	{ "microtrip_km_*", "km", "mean micro-trip length, source or generated" },
+	{ "microtrip_s_*", "s", "mean micro-trip duration, source or generated" },
+	{ "tpm_rows_compared", "", "transition-matrix rows with transitions to compare" },
+	{ "tpm_maxdiff", "", "largest |generated frequency - p| over those rows" },
+	RUN_SCHEMA_END
+};
+const struct run_schema compare_schema = { "compare", "a generated profile against "
+	"the model's source traces (markov compare)", compare_rows };
+
 /* A run of kind "tpm": long format (from, to, p, matrix), 100 rows per matrix. */
 static int
 store_tpm(struct session *s, const double (*p)[MARKOV_MODES][MARKOV_MODES], int nmat,
@@ -46,6 +65,7 @@ store_tpm(struct session *s, const double (*p)[MARKOV_MODES][MARKOV_MODES], int 
 	struct ev_series *sp = run_series(r, "p", ""), *sm = run_series(r, "matrix", "");
 	int k, i, j;
 
+	run_use_schema(r, &tpm_schema);
 	for (k = 0; k < nmat; k++)
 		for (i = 0; i < MARKOV_MODES; i++)
 			for (j = 0; j < MARKOV_MODES; j++) {
@@ -144,6 +164,7 @@ cmd_compare(struct session *s, const char *as)
 		return sess_error(s, "no generated profile to compare (try generate 50 km)");
 	markov_stats_add(&g, ms->v, ms->n, m->o.idle_speed);
 	r = run_new("compare", "generated profile vs source traces");
+	run_use_schema(r, &compare_schema);
 	vb = run_series(r, "v_bin", "km/h");
 	vs = run_series(r, "frac_source", "");
 	vg = run_series(r, "frac_generated", "");

@@ -27,6 +27,9 @@ static const struct run_schema *const schemas[] = {
 	&discharge_schema,
 	&reach_schema,
 	&profile_schema,
+	&tpm_schema,
+	&compare_schema,
+	&import_schema,
 	NULL
 };
 

@@ -9,6 +9,7 @@
 
 /* Schemas of producers in the command layer (each beside its command). */
 extern const struct run_schema reach_schema, profile_schema, discharge_schema;
+extern const struct run_schema tpm_schema, compare_schema, import_schema;
 
 /* The schema of runs of kind, or NULL when its producer declares none. */
 const struct run_schema *result_schema_find(const char *kind);

@@ -17,7 +17,8 @@ same "$(comp -e "'show mas")" "show mass" "an opening quote is not part of the t
 same "$(comp --eval 'vehicle use ttzero2011-r')" "vehicle use ttzero2011-race" "-e 'vehicle use ...<Tab>: a preset"
 same "$(comp "--eval=set plot.terminal p" | sort | tr "\n" " ")" "--eval=set plot.terminal pdf --eval=set plot.terminal png " \
     "--eval=TEXT completes too"
-same "$(comp --dump-man c)" "commands" "--dump-man c<Tab>: commands"
+same "$(comp --dump-man c | sort | tr "\n" " ")" "columns commands " "--dump-man c<Tab>: commands, columns"
+same "$(comp --dump-man=r)" "--dump-man=results" "--dump-man=r<Tab>: results"
 : > my-script.evb
 same "$(comp my-s)" "my-script.evb" "a FILE argument completes file names"
 mkdir -p "$XDG_DATA_HOME/evbench/vehicles"

@@ -20,7 +20,7 @@ same "$(evb -e 'lap; results' | grep -c '^sector[0-9]*_s ')" "6" "the course's s
 contains "$(evb -e 'help results dte')" "keyon_err_*_km" "dte run's per-estimator results are one row with *"
 same "$(evb -e 'vehicle use sedan-ev; set dte.train_n 4; dte run seed=3; result model_vehicle_match' | tail -n 1)" "1" \
     "a dte run passes its schema check (every result declared)"
-contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: fullthrottle, constspeed, constpower, cycle, log, consumption, terminal, vstar, size, lap, dte, discharge, reach, profile' \
+contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: fullthrottle, constspeed, constpower, cycle, log, consumption, terminal, vstar, size, lap, dte, discharge, reach, profile, tpm, compare, import' \
     "an unknown kind is refused, naming the kinds with a schema"
 # The Part I runs, curves, vstar, generate and discharge pass the check (it refuses an undeclared
 # result), and help results names each of their results.
@@ -31,6 +31,9 @@ for c in 'fullthrottle:run fullthrottle' 'constspeed:run constspeed 100 km/h' \
 	k=${c%%:*} cmd=${c#*:}
 	out=$(evb -e "$cmd; results" 2>&1); rc=$?
 	same "$rc" "0" "$cmd passes the schema check"
+	contains "$(evb -e "help results $k")" "results of $k runs:" "help results $k has a title"
+done
+for k in tpm compare import; do
 	contains "$(evb -e "help results $k")" "results of $k runs:" "help results $k has a title"
 done
 contains "$(evb -e 'help results fullthrottle')" "t_0_*_s" "the 0-to-speed times are one row with *"
