@@ -2,17 +2,34 @@
  * The result schemas of the producers that declare one (each beside its code), for
  * `help results KIND`. A producer that gains a schema adds a line here.
  */
+#include <stdio.h>
 #include <string.h>
 
 #include "design.h"
 #include "dte-session.h"
+#include "evlog.h"
 #include "lap.h"
 #include "result-schemas.h"
+#include "vstar.h"
 
 static const struct run_schema *const schemas[] = {
+	&ev_fullthrottle_schema,
+	&ev_constspeed_schema,
+	&ev_constpower_schema,
+	&ev_cycle_schema,
+	&ev_log_schema,
+	&ev_consumption_schema,
+	&ev_terminal_schema,
+	&ev_vstar_schema,
 	&ev_size_schema,
 	&ev_lap_schema,
 	&dte_run_schema,
+	&discharge_schema,
+	&reach_schema,
+	&profile_schema,
+	&tpm_schema,
+	&compare_schema,
+	&import_schema,
 	NULL
 };
 
@@ -43,7 +60,7 @@ result_schema_help(struct session *s, const char *kind)
 {
 	const struct run_schema *sc = result_schema_find(kind);
 	const struct run_schema_row *row;
-	char kinds[256];
+	char kinds[1024];
 
 	if (sc == NULL) {
 		result_schema_kinds(kinds, sizeof kinds);
@@ -55,4 +72,39 @@ result_schema_help(struct session *s, const char *kind)
 		sess_out(s, "  %-26s %-6s %s\n", row->name, row->unit[0] ? row->unit : "-",
 		    row->help);
 	return 0;
+}
+
+/* Text for an mdoc line: a backslash printed as itself. */
+static void
+man_put(FILE *f, const char *s)
+{
+	for (; *s; s++)
+		if (*s == '\\')
+			fputs("\\e", f);
+		else
+			fputc(*s, f);
+}
+
+void
+result_schema_man(FILE *f)
+{
+	const struct run_schema_row *row;
+	size_t i;
+
+	fputs(".Bl -tag -width Ds\n", f);
+	for (i = 0; schemas[i] != NULL; i++) {
+		fprintf(f, ".It Cm %s\n", schemas[i]->kind);
+		man_put(f, schemas[i]->summary);
+		fputs(":\n.Bl -tag -width Ds -compact\n", f);
+		for (row = schemas[i]->rows; row->name != NULL; row++) {
+			fprintf(f, ".It Cm %s", row->name);
+			if (row->unit[0])
+				fprintf(f, " Pq %s", row->unit);
+			fputc('\n', f);
+			man_put(f, row->help);
+			fputc('\n', f);
+		}
+		fputs(".El\n", f);
+	}
+	fputs(".El\n", f);
 }
