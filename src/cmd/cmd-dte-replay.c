@@ -182,15 +182,14 @@ dte_log_traces(struct session *s, const char *list, double idle_v, double temp,
 	char *buf = xstrdup(list), *save = NULL, *w;
 	struct dte_trace *tr = NULL;
 	const struct ev_log *log;
-	struct ev_err err;
 	int n = 0, rc = 0;
 
 	for (w = strtok_r(buf, ",", &save); w != NULL && rc == 0; w = strtok_r(NULL, ",", &save)) {
 		tr = xrealloc(tr, sizeof *tr * (size_t)(n + 1));
 		memset(&tr[n], 0, sizeof tr[n]);
-		if ((log = log_session_get(s, w, &err)) == NULL ||
-		    dte_trace_from_log(log, idle_v, temp, &tr[n], &err) != 0)
-			rc = sess_error(s, "%s", err.msg);
+		if ((log = log_session_get(s, w, &s->err)) == NULL ||
+		    dte_trace_from_log(log, idle_v, temp, &tr[n], &s->err) != 0)
+			rc = sess_fail(s);
 		n++;
 	}
 	free(buf);

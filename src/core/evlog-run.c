@@ -152,6 +152,12 @@ static const struct run_schema_row log_rows[] = {
 	{ "log_wh_per_km", "Wh/km", "log_energy_kWh over the distance" },
 	{ "energy_err_pct", "%", "model over logged energy, less 1, where power was logged" },
 	{ "power_rms_err_kW", "kW", "RMS of model less logged battery power" },
+	{ "beyond_full_throttle_steps", "", "of infeasible_steps, those beyond the motor's "
+	    "full-throttle torque or top speed" },
+	{ "pack_empty", "", "1 when the modelled SoC goes below 0 before the log ends" },
+	{ "pack_empty_km", "km", "where the modelled pack is empty" },
+	{ "vehicle_matches_log", "", "1 when the current vehicle is the one the log's "
+	    "format names, 0 when not (absent when it names none)" },
 	RUN_SCHEMA_END
 };
 const struct run_schema ev_log_schema = { "log", "the model driven along a log's "
