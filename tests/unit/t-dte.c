@@ -349,7 +349,7 @@ main(void)
 
 		for (off = 0; off < 64; off++) {
 			struct pulse q = { 0, off };
-			struct dte_source ps = { -1, pulse_next, NULL, &q };
+			struct dte_source ps = { -1, pulse_next, NULL, &q, NULL };
 			struct dte_trace pt;
 			double t, x;
 			size_t n = exact_discharge(&c, off, 20, &t, &x);

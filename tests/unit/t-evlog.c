@@ -43,7 +43,7 @@ test_tum(void)
 	near(log.batt_A[0], 100, 1e-12, "discharge current positive inside");
 	near(log.batt_W[2], 70e3, 1e-9, "battery power V*I = 350 V * 200 A");
 	near(log.aux_W[0], 2000, 1e-9, "aux = heater + A/C, kW to W");
-	near(log.soc[0], 0.57, 1e-12, "SoC % to a fraction");
+	near(log.soc[0], 0.57, 1e-12, "SoC %% to a fraction");
 	ok(isnan(log.soc[2]) && log.nempty[LOG_SOC] == 1, "empty SoC cell is NaN and counted");
 	near(log.ambient_C[2], 5, 1e-12, "ambient in degC");
 	ok(log.lineno[2] == 4, "line numbers kept");
