@@ -29,11 +29,13 @@ same "$rc" 130 "size: interrupted script exits 130"
 contains "$(cat err.txt)" "-e:2: size: interrupted" "size: says it was interrupted"
 [ "$took" -le 2 ]; ok "size: stops within 2 s of the signal (took $took s)"
 # A script: what it did before stays done; the rest does not run.
+# 10 km/h: the fast kernel drives 100000 km at 100 km/h in about a second, which
+# raced the signal sent after one; at 10 km/h the run takes about 12 s.
 cat > long.evb << 'EOS'
 set mass 321
 vehicle save kept.evb
 course flat 100000
-run constspeed 100 km/h
+run constspeed 10 km/h
 echo not-reached
 EOS
 intr 1 long.evb
@@ -44,7 +46,7 @@ contains "$(cat err.txt)" "long.evb:4: run: interrupted" "script: names the line
 grep -q '^set mass 321 kg$' kept.evb; ok "script: the file saved before the interrupt is intact"
 ls kept.evb.tmp.* > /dev/null 2>&1; [ $? -ne 0 ]; ok "script: no temporary file left behind"
 # sweep: each value is a long run; stopped inside the first.
-intr 1 -e 'course flat 100000' -e 'sweep mass 300 400 50 run constspeed 100 km/h'
+intr 1 -e 'course flat 100000' -e 'sweep mass 300 400 50 run constspeed 10 km/h'
 same "$rc" 130 "sweep: interrupted script exits 130"
 contains "$(cat err.txt)" "interrupted" "sweep: says it was interrupted"
 [ "$took" -le 2 ]; ok "sweep: stops within 2 s of the signal (took $took s)"
@@ -55,7 +57,7 @@ if command -v tmux > /dev/null; then
 	T new-session -d -s evb -x 120 -y 30 "env TERM=xterm HOME=$HOME XDG_STATE_HOME=$XDG_STATE_HOME EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n"
 	wait_for "evbench>"; ok "prompt appears"
 	T send-keys -t evb 'course flat 5' Enter 'run constspeed 50 km/h as first' Enter
-	T send-keys -t evb 'course flat 100000' Enter 'run constspeed 100 km/h as second' Enter
+	T send-keys -t evb 'course flat 100000' Enter 'run constspeed 10 km/h as second' Enter
 	wait_for "as second" && wait_busy
 	T send-keys -t evb C-c
 	wait_for "run: interrupted"; ok "prompt: Ctrl-C stops a long run"
