@@ -7,23 +7,6 @@
 #include "fileio.h"
 #include "results-fmt.h"
 
-/* A number as CSV text: %.17g (reads back exactly), "-0" as "0". */
-static void
-csv_num(struct ev_strbuf *b, double v)
-{
-	sb_printf(b, "%.17g", v == 0 ? 0.0 : v);
-}
-
-/* "v (km/h)" or "v": the header form that import reads back. */
-static void
-csv_head(struct ev_strbuf *b, const char *name, const char *unit)
-{
-	if (unit != NULL && unit[0])
-		sb_printf(b, "%s (%s)", name, unit);
-	else
-		sb_printf(b, "%s", name);
-}
-
 static int
 write_out(struct session *s, const char *file, struct ev_strbuf *b)
 {
@@ -103,7 +86,7 @@ export_series(struct session *s, const struct ev_run *r, const char *file,
 	for (k = 0; k < nc; k++) {
 		if (k)
 			sb_append(&b, ",", 1);
-		csv_head(&b, c[k]->name, c[k]->unit);
+		rfmt_csv_head(&b, c[k]->name, c[k]->unit);
 	}
 	sb_append(&b, "\n", 1);
 	for (i = 0; i < n; i++) {
@@ -120,7 +103,7 @@ export_series(struct session *s, const struct ev_run *r, const char *file,
 				free(c);
 				return -1;
 			}
-			csv_num(&b, c[k]->v[i]);
+			rfmt_exact_num(&b, c[k]->v[i]);
 		}
 		sb_append(&b, "\n", 1);
 	}

@@ -367,16 +367,6 @@ print_table(struct session *s, const struct sweep_spec *sp, const struct sweep_d
 	sb_free(&b);
 }
 
-/* "NAME (UNIT)" or "NAME": the header form import reads back. */
-static void
-csv_head(struct ev_strbuf *b, const char *name, const char *unit)
-{
-	if (unit != NULL && unit[0])
-		sb_printf(b, "%s (%s)", name, unit);
-	else
-		sb_printf(b, "%s", name);
-}
-
 /* The tidy CSV: a row per point, a column per parameter and per result, empty where missing. */
 static int
 write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_data *sd)
@@ -388,11 +378,11 @@ write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_dat
 
 	for (i = 0; i < sp->ndim; i++) {
 		sb_printf(&b, "%s", i ? "," : "");
-		csv_head(&b, sp->dim[i].d->name, sp->dim[i].d->unit);
+		rfmt_csv_head(&b, sp->dim[i].d->name, sp->dim[i].d->unit);
 	}
 	for (k = 0; k < sd->ncol; k++) {
 		sb_printf(&b, ",");
-		csv_head(&b, sd->col[k]->name, sd->col[k]->unit);
+		rfmt_csv_head(&b, sd->col[k]->name, sd->col[k]->unit);
 	}
 	sb_printf(&b, "\n");
 	for (p = 0; p < sd->npt; p++) {
@@ -403,7 +393,7 @@ write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_dat
 
 			sb_printf(&b, ",");
 			if (sc != NULL)
-				sb_printf(&b, "%.17g", sc->v == 0 ? 0.0 : sc->v);
+				rfmt_exact_num(&b, sc->v);
 		}
 		sb_printf(&b, "\n");
 	}

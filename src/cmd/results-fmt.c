@@ -46,11 +46,19 @@ rfmt_json_str(struct ev_strbuf *b, const char *s)
 	sb_append(b, "\"", 1);
 }
 
-/* 17 significant digits (reads back exactly); "-0" as "0". */
-static void
-exact_num(struct ev_strbuf *b, double v)
+void
+rfmt_exact_num(struct ev_strbuf *b, double v)
 {
 	sb_printf(b, "%.17g", v == 0 ? 0.0 : v);
+}
+
+void
+rfmt_csv_head(struct ev_strbuf *b, const char *name, const char *unit)
+{
+	if (unit != NULL && unit[0])
+		sb_printf(b, "%s (%s)", name, unit);
+	else
+		sb_printf(b, "%s", name);
 }
 
 /*
@@ -91,7 +99,7 @@ json_run(struct ev_strbuf *b, const struct ev_run *r, const char *indent)
 		sb_printf(b, "%s\n%s  ", i ? "," : "", indent);
 		rfmt_json_str(b, r->sc[i].name);
 		sb_printf(b, ": {\"value\": ");
-		exact_num(b, r->sc[i].v);
+		rfmt_exact_num(b, r->sc[i].v);
 		sb_printf(b, ", \"unit\": ");
 		rfmt_json_str(b, r->sc[i].unit);
 		sb_printf(b, "}");
@@ -128,7 +136,7 @@ csv_runs(struct ev_strbuf *b, struct ev_run *const *runs, size_t n)
 		sb_printf(b, "name,value,unit\n");
 		for (i = 0; i < runs[0]->nsc; i++) {
 			sb_printf(b, "%s,", runs[0]->sc[i].name);
-			exact_num(b, runs[0]->sc[i].v);
+			rfmt_exact_num(b, runs[0]->sc[i].v);
 			sb_printf(b, ",%s\n", runs[0]->sc[i].unit);
 		}
 		return;
@@ -145,7 +153,7 @@ csv_runs(struct ev_strbuf *b, struct ev_run *const *runs, size_t n)
 
 			sb_append(b, ",", 1);
 			if (sc != NULL)
-				exact_num(b, sc->v);
+				rfmt_exact_num(b, sc->v);
 		}
 		sb_printf(b, "\n");
 	}

@@ -22,6 +22,10 @@ int rfmt_parse(const char *word, enum rfmt *f);
 enum rfmt rfmt_for_file(const char *path);
 /* Appends the results of runs[0..n) to b in format f. */
 void rfmt_runs(struct ev_strbuf *b, struct ev_run *const *runs, size_t n, enum rfmt f);
+/* A number with 17 significant digits (reads back exactly); "-0" as "0". */
+void rfmt_exact_num(struct ev_strbuf *b, double v);
+/* A CSV column header "NAME (UNIT)", or "NAME" without a unit: the form import reads. */
+void rfmt_csv_head(struct ev_strbuf *b, const char *name, const char *unit);
 /* A JSON string literal (quotes, backslashes and control characters escaped). */
 void rfmt_json_str(struct ev_strbuf *b, const char *s);
 
