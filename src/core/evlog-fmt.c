@@ -48,8 +48,8 @@ ev_log_chan_name(int c)
 	return lf_slot_key(LF_CHAN(c));
 }
 
-static char *
-trim(char *s)
+char *
+lf_trim(char *s)
 {
 	char *e;
 
@@ -98,7 +98,7 @@ parse_columns(struct lf_slot *sl, char *val, int sum_ok, const char *where,
 		sl->nterms++;
 		for (alt = strtok_r(term, "|", &save2); alt != NULL;
 		    alt = strtok_r(NULL, "|", &save2)) {
-			alt = trim(alt);
+			alt = lf_trim(alt);
 			if (*alt == '\0')
 				continue;
 			if (sl->nalt[t] == LF_MAXALT)
@@ -239,7 +239,7 @@ fmt_parse(struct ev_logfmt *f, const char *text, size_t len, struct ev_err *err)
 		if (next != NULL)
 			*next++ = '\0';
 		lineno++;
-		line = trim(line);
+		line = lf_trim(line);
 		if (*line == '\0' || *line == '#')
 			continue;
 		where = xasprintf("%s:%zu", f->file, lineno);
@@ -247,8 +247,8 @@ fmt_parse(struct ev_logfmt *f, const char *text, size_t len, struct ev_err *err)
 			rc = ev_err_set(err, "%s: expected KEY=VALUE", where);
 		else {
 			*eq = '\0';
-			key = trim(line);
-			rc = parse_line(f, key, trim(eq + 1), where, err);
+			key = lf_trim(line);
+			rc = parse_line(f, key, lf_trim(eq + 1), where, err);
 		}
 		free(where);
 	}

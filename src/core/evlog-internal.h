@@ -38,5 +38,7 @@ struct ev_logfmt {
 
 const char *lf_slot_key(int slot);		/* "time", "speed", "elevation", ... */
 enum ev_quantity lf_slot_quantity(int slot);
+/* s without leading and trailing white space (cut in place). */
+char *lf_trim(char *s);
 
 #endif

@@ -118,19 +118,6 @@ split_fields(char *line, char delim, char **f, int max)
 	return n;
 }
 
-static char *
-trimmed(char *s)
-{
-	char *e;
-
-	while (isspace((unsigned char)*s))
-		s++;
-	e = s + strlen(s);
-	while (e > s && isspace((unsigned char)e[-1]))
-		*--e = '\0';
-	return s;
-}
-
 /* ISO-8859-1 bytes as UTF-8 (the TUM headers' degree sign is byte 0xB0). */
 static char *
 latin1_to_utf8(const char *s)
@@ -160,7 +147,7 @@ header_cells(const struct ev_logfmt *f, const char *line, int *ncols)
 
 	cells = xmalloc((size_t)n * sizeof *cells);
 	for (i = 0; i < n; i++)
-		cells[i] = f->latin1 ? latin1_to_utf8(trimmed(raw[i])) : xstrdup(trimmed(raw[i]));
+		cells[i] = f->latin1 ? latin1_to_utf8(lf_trim(raw[i])) : xstrdup(lf_trim(raw[i]));
 	free(copy);
 	free(raw);
 	*ncols = n;
@@ -198,7 +185,7 @@ find_spec(char **cells, int n, const char *spec)
 
 	for (tok = strtok_r(copy, "|", &save); tok != NULL && na < LF_MAXALT;
 	    tok = strtok_r(NULL, "|", &save))
-		alt[na++] = trimmed(tok);
+		alt[na++] = lf_trim(tok);
 	c = find_alt(cells, n, alt, na);
 	free(copy);
 	return c;
