@@ -208,6 +208,27 @@ print_seed_stats(struct session *s, const struct ev_run *run, uint64_t seed, int
 	sess_out(s, "\n");
 }
 
+/*
+ * What every way of training does with a freshly trained model: record the vehicle
+ * it was trained for, restart the adaptive estimator on it, and put the model's
+ * figures in the run. Frees run on failure.
+ */
+static int
+adopt_model(struct session *s, struct ev_run *run)
+{
+	struct dte_state *st = dte_state_get(s);
+	char *settings = dte_session_settings(s);
+
+	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
+	free(settings);
+	if (dte_session_adapt_reset(s) != 0) {
+		run_free(run);
+		return -1;
+	}
+	model_results(run, &st->model);
+	return 0;
+}
+
 static int
 do_train(struct session *s, int n, const double *lo, const double *hi,
     const struct cmd_optval *seedopt, int seeds, const char *as, int quiet)
@@ -218,7 +239,6 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 	struct dte_source_kind sk;
 	struct ev_run *run;
 	uint64_t seed;
-	char *settings;
 
 	dte_session_seed(s, seedopt, &seed);
 	if (dte_session_conf(s, &c, &o) != 0 || dte_open_source(s, &sk) != 0)
@@ -236,14 +256,8 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		run_free(run);
 		return sess_fail_prefix(s, "dte train");
 	}
-	settings = dte_session_settings(s);
-	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
-	free(settings);
-	if (dte_session_adapt_reset(s) != 0) {
-		run_free(run);
+	if (adopt_model(s, run) != 0)
 		return -1;
-	}
-	model_results(run, &st->model);
 	if (seeds > 1 && seed_study(s, &c, &sk, &o, seed, seeds, run) != 0) {
 		run_free(run);
 		return -1;
@@ -283,7 +297,6 @@ train_on_logs(struct session *s, const char *train, const char *hist, const char
 	struct dte_conf c;
 	struct dte_opts o;
 	struct ev_run *run;
-	char *settings;
 
 	if (dte_session_conf(s, &c, &o) != 0)
 		return -1;
@@ -310,14 +323,8 @@ train_on_logs(struct session *s, const char *train, const char *hist, const char
 		run_free(run);
 		return sess_fail_prefix(s, "dte train");
 	}
-	settings = dte_session_settings(s);
-	dte_model_set_vehicle(&st->model, s->vehicle ? s->vehicle : "(unnamed)", settings);
-	free(settings);
-	if (dte_session_adapt_reset(s) != 0) {
-		run_free(run);
+	if (adopt_model(s, run) != 0)
 		return -1;
-	}
-	model_results(run, &st->model);
 	sess_out(s, "trained on %d logged trips at %.1f..%.1f degC, history %.1f km from %d "
 	    "logged trip%s\n", nt, st->model.train_lo, st->model.train_hi, o.window / 1e3, nh,
 	    nh == 1 ? "" : "s");
