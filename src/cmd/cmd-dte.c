@@ -9,6 +9,7 @@
 #include "frontend.h"
 #include "dte-session.h"
 #include "log-session.h"
+#include "clock.h"
 
 /* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
 static double
@@ -462,15 +463,6 @@ dte_run_run(struct session *s, const struct args *a)
 	return sess_put_run(s, run, a->as);
 }
 
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 /* The table of a study's results (dte study and dte merge). */
 static void
 print_study(struct session *s, struct ev_run *run)
@@ -583,7 +575,7 @@ dte_study_run(struct session *s, const struct args *a)
 	if (shard && (parse_shard(s, shard, n, &si, &sk_n) != 0 || out[0] == '\0'))
 		return out[0] ? -1 : sess_error(s, "out=: expected a file name");
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
-	t0 = now_s();
+	t0 = ev_clock_s();
 	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
 	    dte_open_source(s, &sk) != 0)
 		return -1;
@@ -626,7 +618,7 @@ dte_study_run(struct session *s, const struct args *a)
 		    (unsigned long long)sk_n, (unsigned long long)first,
 		    (unsigned long long)(first + count - 1), (unsigned long long)count, n,
 		    (unsigned long long)seed, sk.name, out);
-		sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+		sess_info(s, "%.2f s on %d threads\n", ev_clock_s() - t0, dte_threads(o.threads));
 		dte_model_vehicle_note(s, NULL, run);
 		return sess_put_run(s, run, a->as);
 	}
@@ -644,7 +636,7 @@ dte_study_run(struct session *s, const struct args *a)
 	if (n > o.series_cap)
 		sess_info(s, "per-discharge series kept for the first %zu discharges "
 		    "(dte.series_cap)\n", o.series_cap);
-	sess_info(s, "%.2f s on %d threads\n", now_s() - t0, dte_threads(o.threads));
+	sess_info(s, "%.2f s on %d threads\n", ev_clock_s() - t0, dte_threads(o.threads));
 	dte_model_vehicle_note(s, NULL, run);
 	return sess_put_run(s, run, a->as);
 }

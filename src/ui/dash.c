@@ -12,7 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cancel.h"
@@ -20,6 +19,7 @@
 #include "dashframe.h"
 #include "err.h"
 #include "plot.h"
+#include "clock.h"
 
 #define MIN_W 80
 #define MIN_H 24
@@ -54,15 +54,6 @@ style_off(int pair, int fallback)
 		attroff(COLOR_PAIR(pair));
 	else if (fallback)
 		attroff(fallback);
-}
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 /* A horizontal bar of width w for value in [lo, hi]; negative part shown with '<'. */
@@ -450,7 +441,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 	ev_cancel_reset();
 	sigaction(SIGINT, &sa, &old_int);
 	sigaction(SIGTERM, &sa, &old_term);
-	last = now_s();
+	last = ev_clock_s();
 	for (;;) {
 		double t;
 		int ch;
@@ -458,7 +449,7 @@ dash_run(struct session *s, const struct ev_run *run, double scale)
 		follow_resize();
 		draw(s, &m, msg, plot_text.n ? plot_text.s : NULL);
 		ch = getch();
-		t = now_s();
+		t = ev_clock_s();
 		dash_model_advance(&m, t - last);
 		last = t;
 		if (ev_cancelled())

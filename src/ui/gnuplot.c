@@ -17,17 +17,9 @@
 #include <unistd.h>
 
 #include "gnuplot.h"
+#include "clock.h"
 
 #define NOT_FOUND_HELP "install the Debian package gnuplot-nox, or set EVBENCH_GNUPLOT"
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 /* The first executable name in PATH, or NULL. Caller frees. */
 static char *
@@ -67,7 +59,7 @@ gp_reap(struct plot_state *ps, int kill_it, int *status)
 		if (kill_it)
 			kill(ps->pid, SIGTERM);
 		/* Closing its input ends gnuplot; give it two seconds before forcing it. */
-		for (until = now_s() + 2; !got && now_s() < until;) {
+		for (until = ev_clock_s() + 2; !got && ev_clock_s() < until;) {
 			pid_t r = waitpid(ps->pid, &st, WNOHANG);
 
 			if (r == ps->pid || (r < 0 && errno == ECHILD))
@@ -212,7 +204,7 @@ static int
 exchange(struct session *s, struct plot_state *ps, const char *data, size_t len,
     const char *marker, double timeout, struct ev_strbuf *out, struct ev_strbuf *errs)
 {
-	double deadline = now_s() + timeout;
+	double deadline = ev_clock_s() + timeout;
 	size_t done = 0, mlen = strlen(marker), scan = 0;
 	char buf[8192];
 
@@ -233,7 +225,7 @@ exchange(struct session *s, struct plot_state *ps, const char *data, size_t len,
 		}
 		if (sess_interrupted(s))
 			return X_INTR;
-		if (now_s() > deadline)
+		if (ev_clock_s() > deadline)
 			return X_TIMEOUT;
 		if (done < len) {
 			fds[nf].fd = ps->in_fd;
@@ -295,9 +287,9 @@ static void
 drain_stderr(struct plot_state *ps, struct ev_strbuf *errs)
 {
 	char buf[4096];
-	double until = now_s() + 0.5;
+	double until = ev_clock_s() + 0.5;
 
-	while (ps->err_fd >= 0 && now_s() < until) {
+	while (ps->err_fd >= 0 && ev_clock_s() < until) {
 		struct pollfd p = { .fd = ps->err_fd, .events = POLLIN };
 		ssize_t n;
 

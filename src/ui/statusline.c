@@ -9,10 +9,10 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/ioctl.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "statusline.h"
+#include "clock.h"
 
 #define DELAY_S 0.5	/* no line for work shorter than this */
 #define PERIOD_S 0.25	/* at most four redraws a second */
@@ -23,15 +23,6 @@ static struct {
 	int cols;
 	double t0, last;	/* phase start, last redraw (monotonic seconds) */
 } sl;
-
-static double
-now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 /* "about 4 s left", "about 2 min 05 s left", "about 1 h 20 min left". */
 static void
@@ -68,7 +59,7 @@ phase_start(void)
 	sl.tty = isatty(STDERR_FILENO);
 	sl.cols = sl.tty && ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ?
 	    ws.ws_col : 80;
-	sl.t0 = now_s();
+	sl.t0 = ev_clock_s();
 	sl.last = 0;
 }
 
@@ -89,7 +80,7 @@ statusline_progress(struct session *s, const char *label, const char *unit,
 		phase_start();
 		return;
 	}
-	if (!sl.tty || (t = now_s()) - sl.t0 < DELAY_S || t - sl.last < PERIOD_S)
+	if (!sl.tty || (t = ev_clock_s()) - sl.t0 < DELAY_S || t - sl.last < PERIOD_S)
 		return;
 	sl.last = t;
 	el = t - sl.t0;
