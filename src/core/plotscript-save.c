@@ -95,6 +95,15 @@ copy_line(struct ev_strbuf *out, const char *line, size_t len, const struct bloc
 	}
 }
 
+/* The end of the line at p: its newline, or the end of the text. */
+static const char *
+line_end(const char *p)
+{
+	const char *eol = strchr(p, '\n');
+
+	return eol != NULL ? eol : p + strlen(p);
+}
+
 int
 ps_save(const char *body, const char *path, const char *what, struct ev_strbuf *wrote,
     struct ev_err *err)
@@ -115,9 +124,7 @@ ps_save(const char *body, const char *path, const char *what, struct ev_strbuf *
 	for (p = body; *p; p = *eol ? eol + 1 : eol) {
 		size_t len;
 
-		eol = strchr(p, '\n');
-		if (eol == NULL)
-			eol = p + strlen(p);
+		eol = line_end(p);
 		len = (size_t)(eol - p);
 		if (len > 8 && p[0] == '$' && strncmp(eol - 7, " << EOD", 7) == 0) {
 			bl = xrealloc(bl, (nb + 1) * sizeof *bl);
@@ -125,9 +132,7 @@ ps_save(const char *body, const char *path, const char *what, struct ev_strbuf *
 			memset(&bl[nb].data, 0, sizeof bl[nb].data);
 			sb_append(&bl[nb].data, "", 0);
 			for (p = *eol ? eol + 1 : eol; *p; p = *eol ? eol + 1 : eol) {
-				eol = strchr(p, '\n');
-				if (eol == NULL)
-					eol = p + strlen(p);
+				eol = line_end(p);
 				if (eol - p == 3 && strncmp(p, "EOD", 3) == 0)
 					break;
 				sb_append(&bl[nb].data, p, (size_t)(eol - p));
@@ -148,16 +153,12 @@ ps_save(const char *body, const char *path, const char *what, struct ev_strbuf *
 	for (p = body; *p; p = *eol ? eol + 1 : eol) {
 		size_t len;
 
-		eol = strchr(p, '\n');
-		if (eol == NULL)
-			eol = p + strlen(p);
+		eol = line_end(p);
 		len = (size_t)(eol - p);
 		if (len > 8 && p[0] == '$' && strncmp(eol - 7, " << EOD", 7) == 0) {
 			while (*eol && !(eol - p == 3 && strncmp(p, "EOD", 3) == 0)) {
 				p = eol + 1;
-				eol = strchr(p, '\n');
-				if (eol == NULL)
-					eol = p + strlen(p);
+				eol = line_end(p);
 			}
 			continue;
 		}
