@@ -320,6 +320,58 @@ print_aux_model(struct session *s, struct ev_run *run, const char *tag,
 		sess_out(s, "    warning: %s\n", r->warning);
 }
 
+enum aux_set { AUX_SET_BEST, AUX_SET_V, AUX_SET_TWO };
+
+/* model=best|v|two-slope: which fitted model apply sets on the vehicle. */
+static int
+aux_model_wanted(struct session *s, const struct args *a, enum aux_set *m)
+{
+	const struct cmd_optval *o = args_opt(a, "model");
+
+	*m = AUX_SET_BEST;
+	if (o == NULL || strcmp(o->text, "best") == 0)
+		return 0;
+	if (strcmp(o->text, "v") == 0) {
+		*m = AUX_SET_V;
+		return 0;
+	}
+	if (strcmp(o->text, "two-slope") == 0) {
+		*m = AUX_SET_TWO;
+		return 0;
+	}
+	return sess_error(s, "model=%s: expected best, v or two-slope", o->text);
+}
+
+/*
+ * Sets the vehicle's aux model to the v fit (aux.shape v, aux.per_degc,
+ * aux.t_comfort) or the two-slope fit (aux.shape two-slope, aux.per_degc the
+ * heating slope, aux.per_degc_cool the cooling slope, aux.t_comfort the balance).
+ * aux_power keeps the non-climate load (the fit's base is the climate's own).
+ */
+static int
+aux_apply(struct session *s, const struct aux_fit *af, int two)
+{
+	const struct ev_unit *degc = units_find_for("degC", Q_TEMP);
+	const double *x = two ? af->two.x : af->v.x;
+	double tc = two ? x[3] : x[2];
+
+	if (params_set(&s->par, P_AUX_SHAPE, two ? "two-slope" : "v", NULL, &s->err) != 0 ||
+	    params_set_si(&s->par, P_AUX_PER_DEGC, x[1], &s->err) != 0 ||
+	    (two && params_set_si(&s->par, P_AUX_PER_DEGC_COOL, x[2], &s->err) != 0) ||
+	    params_set_si(&s->par, P_AUX_T_COMFORT, units_to_si(degc, tc), &s->err) != 0)
+		return -1;
+	if (two)
+		sess_info(s, "set aux.shape two-slope, aux.per_degc %.4g (heating), "
+		    "aux.per_degc_cool %.4g W/degC and aux.t_comfort %.3g degC from the "
+		    "two-slope model (aux_power keeps the non-climate load; apply=no only "
+		    "reports)\n", x[1], x[2], tc);
+	else
+		sess_info(s, "set aux.shape v, aux.per_degc %.4g W/degC and aux.t_comfort "
+		    "%.3g degC from the v model (aux_power keeps the non-climate load; "
+		    "apply=no only reports)\n", x[1], tc);
+	return 0;
+}
+
 static int
 aux_fit_cmd(struct session *s, const struct args *a)
 {
@@ -332,9 +384,11 @@ aux_fit_cmd(struct session *s, const struct args *a)
 	struct ev_logaux pts = { 0 };
 	struct aux_fit af;
 	struct ev_run *run;
+	enum aux_set model;
 	int i, apply;
 
-	if (apply_wanted(s, a, &apply) != 0 || get_logs(s, a->pos, a->npos, logs) != 0)
+	if (apply_wanted(s, a, &apply) != 0 || aux_model_wanted(s, a, &model) != 0 ||
+	    get_logs(s, a->pos, a->npos, logs) != 0)
 		return -1;
 	for (i = 0; i < a->npos; i++)
 		if (ev_logaux_add(&pts, logs[i], i, AUX_WINDOW_S, &s->err) != 0) {
@@ -352,32 +406,44 @@ aux_fit_cmd(struct session *s, const struct args *a)
 	    AUX_WINDOW_S, af.t_min, af.t_max);
 	print_aux_model(s, run, "v", &af.v, vn, vu);
 	print_aux_model(s, run, "two", &af.two, tn, tu);
+	if (isfinite(af.dslope_se)) {
+		sess_out(s, "  heating - cooling slope: %.4g +- %.3g W/degC (%.1f SE from the v's "
+		    "equal slopes)\n", af.dslope, af.dslope_se,
+		    af.dslope_se > 0 ? fabs(af.dslope) / af.dslope_se : INFINITY);
+		run_set(run, "two.heat_minus_cool", af.dslope, "W/degC");
+		run_set(run, "two.heat_minus_cool_se", af.dslope_se, "W/degC");
+	} else {
+		sess_out(s, "  heating - cooling slope: %.4g W/degC, uncertainty undetermined\n",
+		    af.dslope);
+		run_set(run, "two.heat_minus_cool", af.dslope, "W/degC");
+	}
 	if (af.best == AUX_MODEL_TWO_SLOPE)
 		sess_out(s, "  best: two slopes, heating below t_balance and cooling above "
 		    "(AICc lower by %.1f)\n", af.daic);
 	else
-		sess_out(s, "  best: v, the vehicle's shape aux_power + aux.per_degc "
-		    "|T - aux.t_comfort| (two slopes change AICc by %+.1f; they need -%.0f)\n",
-		    -af.daic, AUX_DAIC_MIN);
+		sess_out(s, "  best: v, one slope aux.per_degc both sides of aux.t_comfort "
+		    "(two slopes change AICc by %+.1f; they need -%.0f)\n", -af.daic, AUX_DAIC_MIN);
 	run_set(run, "best_two_slope", af.best == AUX_MODEL_TWO_SLOPE, "");
 	run_set(run, "daic", af.daic, "");
 	run_set(run, "windows", (double)af.n, "");
 	sess_out(s, "  (standard errors assume independent windows; neighbouring windows are "
 	    "correlated, so treat them as lower bounds)\n");
 	if (apply) {
-		if (params_set_si(&s->par, P_AUX_PER_DEGC, af.v.x[1], &s->err) != 0 ||
-		    params_set_si(&s->par, P_AUX_T_COMFORT,
-		    units_to_si(units_find_for("degC", Q_TEMP), af.v.x[2]), &s->err) != 0) {
+		int two = model == AUX_SET_TWO || (model == AUX_SET_BEST &&
+		    af.best == AUX_MODEL_TWO_SLOPE);
+
+		run_set(run, "set_two_slope", two, "");
+		if (aux_apply(s, &af, two) != 0) {
 			aux_fit_free(&af);
 			run_free(run);
 			return sess_fail(s);
 		}
-		sess_info(s, "set aux.per_degc %.4g W/degC and aux.t_comfort %.3g degC from the "
-		    "v model (aux_power keeps the non-climate load; apply=no only reports)\n",
-		    af.v.x[1], af.v.x[2]);
-		if (af.best == AUX_MODEL_TWO_SLOPE)
-			sess_info(s, "note: the two-slope model fits these logs better, but the "
-			    "vehicle's aux model is the v: the values set are the v's\n");
+		if (!two && af.best == AUX_MODEL_TWO_SLOPE)
+			sess_info(s, "note: model=v: the two-slope model fits these logs better "
+			    "(model=best sets it)\n");
+		if (two && af.best != AUX_MODEL_TWO_SLOPE)
+			sess_info(s, "note: model=two-slope: the data do not support a second "
+			    "slope by AICc (model=best keeps the v)\n");
 	}
 	aux_fit_free(&af);
 	return sess_put_run(s, run, a->as);
@@ -393,7 +459,10 @@ static const struct cmd_opt fit_opts[] = {
 
 static const struct cmd_opt aux_fit_opts[] = {
 	{ .key = "apply", .meta = "yes|no", .type = OPT_WORD, .complete = "yes|no",
-	  .what = "set aux.per_degc and aux.t_comfort to the v model (default yes)" },
+	  .what = "set the vehicle's aux model to the fit (default yes)" },
+	{ .key = "model", .meta = "best|v|two-slope", .type = OPT_WORD,
+	  .complete = "best|v|two-slope",
+	  .what = "which fitted model apply sets (default best: the one AICc picks)" },
 	CMD_OPT_END
 };
 
@@ -437,16 +506,22 @@ static const struct cmd_entry aux_sub[] = {
 	    "the logged ambient temperature with two shapes: v, the vehicle's model\n"
 	    "base + per_degc |T - t_comfort| (heating and cooling alike), and two slopes,\n"
 	    "base + heat (T_b - T)+ + cool (T - T_b)+; prints both with standard errors\n"
-	    "and picks the one of lower AICc. Needs logs with aux and ambient channels\n"
-	    "covering at least 10 degC. Sets aux.per_degc and aux.t_comfort to the v model\n"
-	    "(the shape the vehicle uses) unless apply=no. Results: v.*, two.*, with _se,\n"
-	    "best_two_slope (1 or 0), daic (AICc of v minus two), windows.\n" },
+	    "and the heating minus cooling slope +- its SE (how far the data are from\n"
+	    "equal slopes). Picks two slopes only when they lower AICc by more than 2.\n"
+	    "Needs logs with aux and ambient channels covering at least 10 degC. Sets the\n"
+	    "vehicle's aux model to the one picked unless apply=no; model=v or\n"
+	    "model=two-slope sets that one instead: v sets aux.shape v, aux.per_degc and\n"
+	    "aux.t_comfort; two-slope sets aux.shape two-slope, aux.per_degc (heating),\n"
+	    "aux.per_degc_cool and aux.t_comfort (the balance). Results: v.*, two.*, with\n"
+	    "_se, two.heat_minus_cool(_se), best_two_slope (1 or 0), daic (AICc of v minus\n"
+	    "two), windows, set_two_slope (1 or 0, when applied).\n" },
 	CMD_SUB_END
 };
 
 const struct cmd_entry cmd_aux_entry = {
 	.name = "aux", .summary = "the auxiliary-load model: aux fit LOG...",
 	.help = "The auxiliary (heater + A/C) load model of the vehicle (aux_power,\n"
-	    "aux.per_degc, aux.t_comfort), fitted from logged trips with aux fit.",
+	    "aux.per_degc, aux.t_comfort, and with aux.shape two-slope aux.per_degc_cool),\n"
+	    "fitted from logged trips with aux fit.",
 	.sub = aux_sub, .defsub = NULL,
 };

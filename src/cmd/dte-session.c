@@ -251,6 +251,12 @@ dte_relevant(const struct session *s, int id)
 	const struct param_def *d = &param_table[id];
 	int k;
 
+	/*
+	 * The cooling slope changes nothing while aux.shape is v, the model of every
+	 * record written before the two existed: only a two-slope vehicle lists them.
+	 */
+	if (id == P_AUX_SHAPE || id == P_AUX_PER_DEGC_COOL)
+		return par(&s->par, P_AUX_SHAPE) == PC_AUX_SHAPE_TWO_SLOPE;
 	if (strcmp(d->name, "dt") == 0 || strcmp(d->name, "integrator") == 0 ||
 	    (d->flags & PF_VEHICLE))
 		return 1;

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "fit.h"
+#include "vehicle.h"
 
 struct aux_ctx {
 	enum aux_model m;
@@ -22,9 +23,10 @@ struct aux_ctx {
 double
 aux_model_eval(enum aux_model m, const double *x, double t)
 {
+	/* The vehicle's own model function (vehicle.c), so a fit means what it sets. */
 	if (m == AUX_MODEL_V)
-		return x[0] + x[1] * fabs(t - x[2]);
-	return x[0] + x[1] * fmax(x[3] - t, 0) + x[2] * fmax(t - x[3], 0);
+		return x[0] + ev_aux_climate(x[1], x[1], x[2], t);
+	return x[0] + ev_aux_climate(x[1], x[2], x[3], t);
 }
 
 static int
@@ -128,6 +130,14 @@ aux_fit_run(const double *temp_C, const double *power_W, const int *group,
 		}
 	}
 	af->daic = af->v.aic - af->two.aic;
+	{
+		const struct fit_result *r = &af->two;
+		double sh = r->se[1], sc = r->se[2], rho = r->corr[1 * r->np + 2];
+		double var = sh * sh + sc * sc - 2 * rho * sh * sc;
+
+		af->dslope = r->x[1] - r->x[2];
+		af->dslope_se = isfinite(var) && var >= 0 ? sqrt(var) : NAN;
+	}
 	af->best = af->daic > AUX_DAIC_MIN ? AUX_MODEL_TWO_SLOPE : AUX_MODEL_V;
 	return 0;
 }

@@ -20,9 +20,7 @@ dte_conf_init(struct dte_conf *c, const struct ev_params *p, struct ev_err *err)
 	memset(c, 0, sizeof *c);
 	if (ev_vehicle_init(&c->veh, p, err) != 0)
 		return -1;
-	c->aux_base = par(p, P_AUX_POWER);
-	c->aux_per_degc = par(p, P_AUX_PER_DEGC);
-	c->aux_t_comfort = par(p, P_AUX_T_COMFORT);
+	ev_auxmodel_init(&c->aux, p);
 	c->idle_v = 0.05;
 	c->max_time = 7 * 86400.0;
 	if (ev_pack_energy(&c->veh, c->veh.soc_min, 1) <= 0)
@@ -33,8 +31,8 @@ dte_conf_init(struct dte_conf *c, const struct ev_params *p, struct ev_err *err)
 double
 dte_aux_power(const struct dte_conf *c, double temp)
 {
-	/* Fig. 6.13: minimum at the comfort temperature, heating and cooling alike. */
-	return c->aux_base + c->aux_per_degc * fabs(temp - c->aux_t_comfort);
+	/* Fig. 6.13: minimum at the comfort temperature (aux.shape: one slope or two). */
+	return ev_aux_power(&c->aux, temp);
 }
 
 void

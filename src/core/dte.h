@@ -74,9 +74,7 @@ int dte_const_open(const void *cfg, struct ev_rng *rng, struct dte_source *src,
 /* What a discharge needs besides its source and temperature. */
 struct dte_conf {
 	struct ev_vehicle veh;
-	double aux_base;	/* W: the vehicle's aux_power */
-	double aux_per_degc;	/* W/degC away from aux_t_comfort (Fig. 6.13) */
-	double aux_t_comfort;	/* degC */
+	struct ev_auxmodel aux;	/* aux_power and the climate load (Fig. 6.13, aux.shape) */
 	double idle_v;		/* m/s: below this a sample counts as idle */
 	double max_time;	/* s: a discharge longer than this is refused */
 };

@@ -84,10 +84,12 @@ aux_at(const struct ev_params *p, const struct ev_log *log, const struct ev_log_
 	}
 	if (o->aux == LOG_AUX_MODEL) {
 		double t = 0.5 * (log->ambient_C[i] + log->ambient_C[i + 1]);
+		struct ev_auxmodel am;
 
 		if (!isfinite(t))
 			return base;
-		return base + par(p, P_AUX_PER_DEGC) * fabs(t - par(p, P_AUX_T_COMFORT));
+		ev_auxmodel_init(&am, p);
+		return ev_aux_power(&am, t);
 	}
 	return base;
 }

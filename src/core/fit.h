@@ -99,6 +99,12 @@ struct aux_fit {
 	struct fit_result v, two;	/* both fits */
 	enum aux_model best;		/* two-slope if daic > AUX_DAIC_MIN, else V */
 	double daic;			/* AICc(V) - AICc(two-slope) */
+	/*
+	 * Heating minus cooling slope of the two-slope fit and its standard error
+	 * (from both SEs and their correlation; NaN when either is undetermined):
+	 * how far the data are from the V's equal slopes, in W/degC.
+	 */
+	double dslope, dslope_se;
 	size_t n;			/* windows used */
 	double t_min, t_max;		/* ambient range covered, degC */
 };

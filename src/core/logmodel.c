@@ -127,9 +127,12 @@ ev_logmodel_aux(const struct ev_logmodel *m, size_t w, const struct ev_params *p
 
 	if (isfinite(win->hvac_w))
 		return base + win->hvac_w;
-	if (isfinite(win->ambient_C))
-		return base + par(p, P_AUX_PER_DEGC) *
-		    fabs(win->ambient_C - par(p, P_AUX_T_COMFORT));
+	if (isfinite(win->ambient_C)) {
+		struct ev_auxmodel am;
+
+		ev_auxmodel_init(&am, p);
+		return ev_aux_power(&am, win->ambient_C);
+	}
 	return base;
 }
 

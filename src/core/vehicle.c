@@ -305,3 +305,31 @@ ev_energy_sum(const struct ev_energy *e)
 	return e->e_aero + e->e_roll + e->e_grade + e->e_inertia + e->e_drive +
 	    e->e_motor + e->e_ctrl + e->e_brake + e->e_batt + e->e_aux;
 }
+
+void
+ev_auxmodel_init(struct ev_auxmodel *m, const struct ev_params *p)
+{
+	m->base = par(p, P_AUX_POWER);
+	m->heat = par(p, P_AUX_PER_DEGC);
+	/* v: the cooling slope is the heating slope (aux.per_degc_cool is not read). */
+	m->cool = par(p, P_AUX_SHAPE) == PC_AUX_SHAPE_TWO_SLOPE ? par(p, P_AUX_PER_DEGC_COOL) :
+	    m->heat;
+	m->t_comfort = par(p, P_AUX_T_COMFORT);
+}
+
+double
+ev_aux_climate(double heat, double cool, double t_comfort, double temp)
+{
+	/*
+	 * One product either side: with heat == cool this is exactly the V's
+	 * k |T - t_c| (the negation inside fabs is exact), so a v vehicle's numbers
+	 * do not depend on this function having two slopes.
+	 */
+	return (temp < t_comfort ? heat : cool) * fabs(temp - t_comfort);
+}
+
+double
+ev_aux_power(const struct ev_auxmodel *m, double temp)
+{
+	return m->base + ev_aux_climate(m->heat, m->cool, m->t_comfort, temp);
+}

@@ -34,6 +34,24 @@ struct ev_vehicle {
 	double aux_w;		/* constant auxiliary load, W */
 };
 
+/*
+ * The auxiliary-load model (thesis Fig. 6.13; aux.shape in params-dte.def):
+ * P_a(T) = base + heat (t_comfort - T) below t_comfort, base + cool (T - t_comfort)
+ * above. With aux.shape v both slopes are aux.per_degc: the V of the thesis. Every
+ * place that needs P_a(T) (discharges, reach, vstar, run log, fit, aux fit) goes
+ * through ev_aux_climate.
+ */
+struct ev_auxmodel {
+	double base;		/* W: aux_power */
+	double heat, cool;	/* W/degC below / above t_comfort */
+	double t_comfort;	/* degC */
+};
+void ev_auxmodel_init(struct ev_auxmodel *m, const struct ev_params *p);
+/* The climate part alone: heat or cool times |temp - t_comfort|, W. */
+double ev_aux_climate(double heat, double cool, double t_comfort, double temp);
+/* base + the climate part at ambient temp (degC), W. */
+double ev_aux_power(const struct ev_auxmodel *m, double temp);
+
 /* Compiles the vehicle from parameters (loads the motor map if one is named). */
 int ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *err);
 void ev_vehicle_free(struct ev_vehicle *v);

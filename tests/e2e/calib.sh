@@ -68,6 +68,21 @@ ok "$(awk -v h="$(r 4)" -v hs="$(r 5)" -v c="$(r 6)" -v cs="$(r 7)" \
 same "$(r 8)" 0 "aux fit keeps the v: two slopes do not lower AICc by 2"
 contains "$(r 9)" "aux.per_degc 115.8" "aux fit sets aux.per_degc"
 
+# Both models offered: the slopes' difference with its SE, and model=two-slope sets it.
+nres=7
+out=$(evb -e "$public; aux fit $all model=two-slope; result two.heat_minus_cool; result two.heat_minus_cool_se; result set_two_slope; show aux.shape; show aux.per_degc; show aux.per_degc_cool; show aux.t_comfort" 2>&1)
+near "$(r 1)" "$(awk -v h=142.3 -v c=75.65 'BEGIN { print h - c }')" 0.1 "heating - cooling slope 66.7 W/degC"
+ok "$(awk -v d="$(r 1)" -v s="$(r 2)" 'BEGIN { exit !(s > 20 && s < 50 && d / s < 2.5) }')" \
+    "its SE $(r 2) W/degC: not even 2.5 SE from equal slopes"
+same "$(r 3)" 1 "model=two-slope: set_two_slope 1"
+same "$(r 4)" "aux.shape two-slope" "model=two-slope sets aux.shape"
+contains "$(r 5)" "aux.per_degc 142.3" "aux.per_degc is the heating slope"
+contains "$(r 6)" "aux.per_degc_cool 75.6" "aux.per_degc_cool the cooling slope"
+contains "$(r 7)" "aux.t_comfort 17.5" "aux.t_comfort the balance temperature"
+nres=1
+out=$(evb -e "vehicle use i3-tum; aux fit $all apply=no model=v2" 2>&1)
+contains "$out" "model=v2: expected best, v or two-slope" "bad model= refused with the choices"
+
 nres=10
 out=$(evb -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset; result cda; result cda_se; result crr; result crr_se; result eta_m; result regen_eff; result aux_power; result aux_power_se; result identifiable; show cda" 2>&1)
 near "$(r 1)" 0.470 0.0025 "fit: cda 0.470 m^2 (the preset's)"

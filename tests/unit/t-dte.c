@@ -311,6 +311,35 @@ main(void)
 	ok(dte_conf_init(&c, &p, &err) == 0, "sedan conf");
 	near(dte_aux_power(&c, 0), 300 + 108 * 20, 1e-9, "aux at 0 degC = 2.46 kW");
 	near(dte_aux_power(&c, 40), dte_aux_power(&c, 0), 1e-9, "heating = cooling per degree");
+	{
+		/* aux.shape two-slope: 108 W/degC below 20 degC, 60 above (hand-computed). */
+		struct dte_conf c2;
+		struct ev_params p2;
+		double v0 = dte_aux_power(&c, 0), v35 = dte_aux_power(&c, 35);
+
+		params_init(&p2);
+		params_copy(&p2, &p);
+		ok(params_set(&p2, P_AUX_PER_DEGC_COOL, "60", NULL, &err) == 0,
+		    "cooling slope set");
+		ok(dte_conf_init(&c2, &p2, &err) == 0, "conf, still v");
+		ok(dte_aux_power(&c2, 35) == v35 && dte_aux_power(&c2, 0) == v0,
+		    "aux.shape v does not read aux.per_degc_cool (bit-identical)");
+		ev_vehicle_free(&c2.veh);
+		ok(params_set(&p2, P_AUX_SHAPE, "two-slope", NULL, &err) == 0, "two-slope set");
+		ok(dte_conf_init(&c2, &p2, &err) == 0, "two-slope conf");
+		near(dte_aux_power(&c2, 0), 300 + 108 * 20, 1e-9,
+		    "two-slope at 0 degC: heating 300 + 108 x 20 = 2460 W");
+		near(dte_aux_power(&c2, -10), 300 + 108 * 30, 1e-9, "at -10 degC: 3540 W");
+		near(dte_aux_power(&c2, 35), 300 + 60 * 15, 1e-9,
+		    "at 35 degC: cooling 300 + 60 x 15 = 1200 W");
+		near(dte_aux_power(&c2, 20), 300, 1e-12, "at t_comfort: the base alone");
+		near(dte_aux_power(&c2, 20.5), 330, 1e-9, "just above: the cooling slope");
+		near(dte_aux_power(&c2, 19.5), 354, 1e-9, "just below: the heating slope");
+		near(ev_aux_climate(2, 3, -5, -7), 4, 0, "climate part below t_comfort: 2 x 2");
+		near(ev_aux_climate(2, 3, -5, -1), 12, 0, "above: 3 x 4");
+		ev_vehicle_free(&c2.veh);
+		params_free(&p2);
+	}
 	dte_opts_init(&o, &p);
 	memset(&mix, 0, sizeof mix);
 	mix.aggr_max = 0.2;
