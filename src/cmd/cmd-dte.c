@@ -108,6 +108,12 @@ model_results(struct ev_run *run, const struct dte_model *m)
 	run_set(run, "history_wh_per_km", m->hist.e[m->hist.n - 1] /
 	    (m->hist.dx * (m->hist.n - 1)) / 3.6, "Wh/km");
 	run_set(run, "seed", (double)m->seed, "");
+	if (m->origin != DTE_ORIGIN_UNKNOWN)
+		run_set(run, "trained_on_logs", m->origin == DTE_ORIGIN_LOGS, "");
+	if (m->origin == DTE_ORIGIN_LOGS) {
+		run_set(run, "train_logs", dte_origin_count(m->train_logs), "");
+		run_set(run, "history_logs", dte_origin_count(m->history_logs), "");
+	}
 	if (m->has_fit_all) {
 		for (j = 0; j < DTE_NX; j++) {
 			snprintf(name, sizeof name, "%s_all", coef_name[j]);
@@ -324,6 +330,7 @@ train_on_logs(struct session *s, const char *train, const char *hist, const char
 		run_free(run);
 		return sess_fail_prefix(s, "dte train");
 	}
+	dte_model_set_logs(&st->model, train, hist ? hist : train);
 	if (adopt_model(s, run) != 0)
 		return -1;
 	sess_out(s, "trained on %d logged trips at %.1f..%.1f degC, history %.1f km from %d "
@@ -729,16 +736,30 @@ dte_live_run(struct session *s, const struct args *a)
 	return sess_live(s, s->runs.last, speed ? speed->v : 10);
 }
 
+/* "trained on: ..." (dte show, dte load): simulated, which logs, or not recorded. */
+static void
+print_origin(struct session *s, const struct dte_model *m)
+{
+	struct ev_strbuf b = { 0 };
+
+	dte_origin_text(m, &b);
+	sess_out(s, "trained on: %s\n", b.s);
+	sb_free(&b);
+}
+
 static int
 dte_show_run(struct session *s, const struct args *a)
 {
 	struct dte_state *st = dte_state_get(s);
+	struct ev_run *run;
 
-	(void)a;
 	if (!st->model.trained)
 		return sess_error(s, "no trained model (dte train or dte load FILE)");
+	print_origin(s, &st->model);
 	print_model(s, &st->model);
-	return 0;
+	run = run_new("dtemodel", sess_title(s));
+	model_results(run, &st->model);
+	return sess_put_run(s, run, a->as);
 }
 
 static int
@@ -767,6 +788,7 @@ dte_load_run(struct session *s, const struct args *a)
 		    "is used only when training)\n", st->model.window / 1e3,
 		    par(&s->par, P_DTE_LONG_WINDOW) / 1e3);
 	sess_info(s, "loaded %s\n", a->pos[0]);
+	print_origin(s, &st->model);
 	return 0;
 }
 
@@ -900,7 +922,9 @@ static const struct cmd_entry dte_sub[] = {
 	  .summary = "write the trained model as exact text",
 	  .help = "The file also records the vehicle the model was trained for: its name,\n"
 	    "every setting that changes a discharge's numbers (param lines, as in shards)\n"
-	    "and their fingerprint (vehicle_hash).\n" },
+	    "and their fingerprint (vehicle_hash); and what it was trained on (origin\n"
+	    "simulated, or origin logs with a train_log and history_log line per trip).\n"
+	    "dte load and dte show print it; older files load with it not recorded.\n" },
 	{ .name = "load", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = dte_load_run,
 	  .summary = "read a model written by dte save",
@@ -940,8 +964,13 @@ static const struct cmd_entry dte_sub[] = {
 	    "its forecasts of the future consumption within dte.rls_tol. Afterwards the\n"
 	    "session's adaptive estimator is replication 1's. The long-term average stays\n"
 	    "the model's history: the study isolates what the coefficients learn." },
-	{ .name = "show", .minargs = 0, .maxargs = 0, .run = dte_show_run,
-	  .summary = "print the trained model's coefficient table" },
+	{ .name = "show", .minargs = 0, .maxargs = 0, .flags = CMD_AS, .run = dte_show_run,
+	  .summary = "print the trained model's source and coefficient table",
+	  .help = "Prints what the model was trained on (simulated discharges, the logged\n"
+	    "trips of dte train logs= and of its history, or not recorded for a model\n"
+	    "file written before the record) and its coefficient table. Results: the\n"
+	    "coefficients as dte train's, trained_on_logs (1 or 0), and with logs\n"
+	    "train_logs and history_logs (how many trips).\n" },
 	CMD_SUB_END
 };
 

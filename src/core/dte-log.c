@@ -146,6 +146,8 @@ dte_train_traces(const struct dte_trace *const *hist, int nh,
 		m->train_hi = hi;
 		m->seed = 0;
 		m->hist_logs = nh;
+		/* The trips' names come from the caller (dte_model_set_logs). */
+		m->origin = DTE_ORIGIN_LOGS;
 	}
 	free(x);
 	free(y);

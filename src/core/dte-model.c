@@ -56,6 +56,38 @@ vehicle_text(const struct dte_model *m, struct ev_strbuf *b)
 }
 
 /*
+ * The training source: "origin simulated", or "origin logs" and one
+ * "train_log NAME" / "history_log NAME" per trip (a name escaped to one line).
+ * Files written before it have no origin line and load with the source unknown.
+ */
+static void
+name_lines_out(struct ev_strbuf *b, const char *key, const char *list)
+{
+	const char *p;
+
+	for (p = list; p && *p; p += strcspn(p, "\n") + 1) {
+		char *one = xasprintf("%.*s", (int)strcspn(p, "\n"), p);
+		char *e = ev_escape_ctrl(one, 0);
+
+		sb_printf(b, "%s %s\n", key, e ? e : one);
+		free(e);
+		free(one);
+	}
+}
+
+static void
+origin_text(const struct dte_model *m, struct ev_strbuf *b)
+{
+	if (m->origin == DTE_ORIGIN_SIMULATED)
+		sb_printf(b, "origin simulated\n");
+	if (m->origin != DTE_ORIGIN_LOGS)
+		return;
+	sb_printf(b, "origin logs\n");
+	name_lines_out(b, "train_log", m->train_logs);
+	name_lines_out(b, "history_log", m->history_logs);
+}
+
+/*
  * The model file's text; without the vehicle record it is what dte_model_hash
  * fingerprints (the numbers, not the name they were trained for).
  */
@@ -91,8 +123,10 @@ model_text(const struct dte_model *m, struct ev_strbuf *b, int with_vehicle)
 	for (i = 0; i < m->hist.n; i++)
 		sb_printf(b, "%.17g %.17g %.17g %.17g\n", m->hist.e[i], m->hist.t[i],
 		    m->hist.idle[i], m->hist.tint[i]);
-	if (with_vehicle)
+	if (with_vehicle) {
+		origin_text(m, b);
 		vehicle_text(m, b);
+	}
 	sb_printf(b, "end\n");
 }
 
@@ -155,7 +189,7 @@ int
 dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 {
 	struct dte_model nm;
-	struct ev_strbuf set = { 0 };
+	struct ev_strbuf set = { 0 }, tlogs = { 0 }, hlogs = { 0 };
 	char *text, *line, *next, *p;
 	size_t len;
 	int lineno = 0, hrow = -1, seen = 0, i, j, rc = -1, have_vhash = 0;
@@ -259,6 +293,19 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 			ok = p[0] == ' ' && p[1] != ' ' && strchr(p + 1, ' ') != NULL;
 			if (ok)
 				sb_printf(&set, "%s\n", p + 1);
+		} else if (strcmp(key, "origin") == 0 && nm.origin == DTE_ORIGIN_UNKNOWN) {
+			ok = 1;
+			if (strcmp(p, " simulated") == 0)
+				nm.origin = DTE_ORIGIN_SIMULATED;
+			else if (strcmp(p, " logs") == 0)
+				nm.origin = DTE_ORIGIN_LOGS;
+			else
+				ok = 0;
+		} else if ((strcmp(key, "train_log") == 0 || strcmp(key, "history_log") == 0) &&
+		    nm.origin == DTE_ORIGIN_LOGS) {
+			ok = p[0] == ' ' && p[1] != '\0';
+			if (ok)
+				sb_printf(key[0] == 't' ? &tlogs : &hlogs, "%s\n", p + 1);
 		} else if (strcmp(key, "vehicle_hash") == 0 && !have_vhash) {
 			char *end;
 
@@ -291,6 +338,11 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 		    "vehicle_hash lines, or none of them)", path);
 		goto out;
 	}
+	if (nm.origin == DTE_ORIGIN_LOGS && (tlogs.s == NULL || hlogs.s == NULL)) {
+		ev_err_set(err, "%s: \"origin logs\" without its train_log and history_log "
+		    "lines", path);
+		goto out;
+	}
 	if (have_vhash && vehicle_hash(nm.vehicle, set.s, set.n) != vhash) {
 		ev_err_set(err, "%s: the vehicle record does not match its vehicle_hash (edited "
 		    "by hand?); delete the vehicle, param and vehicle_hash lines to load the "
@@ -299,6 +351,9 @@ dte_model_load(struct dte_model *m, const char *path, struct ev_err *err)
 	}
 	nm.settings = set.s;
 	set.s = NULL;
+	nm.train_logs = tlogs.s;
+	nm.history_logs = hlogs.s;
+	tlogs.s = hlogs.s = NULL;
 	nm.fit.n = (int)nn;
 	nm.fit.p = DTE_NX;
 	nm.fit.df = nm.fit.n - nm.fit.p;
@@ -312,6 +367,8 @@ out:
 	free(nm.vehicle);
 	free(nm.settings);
 	sb_free(&set);
+	sb_free(&tlogs);
+	sb_free(&hlogs);
 	free(text);
 	return rc;
 }

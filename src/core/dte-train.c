@@ -166,7 +166,74 @@ dte_model_free(struct dte_model *m)
 	dte_hist_free(&m->hist);
 	free(m->vehicle);
 	free(m->settings);
+	free(m->train_logs);
+	free(m->history_logs);
 	memset(m, 0, sizeof *m);
+}
+
+/* "A,B" as "A\nB\n" (empty words dropped, as the log lists drop them). */
+static char *
+name_lines(const char *list)
+{
+	struct ev_strbuf b = { 0 };
+	const char *p = list;
+
+	while (*p) {
+		size_t k = strcspn(p, ",");
+
+		if (k > 0)
+			sb_printf(&b, "%.*s\n", (int)k, p);
+		p += k + (p[k] == ',');
+	}
+	return b.s ? b.s : xstrdup("");
+}
+
+void
+dte_model_set_logs(struct dte_model *m, const char *train, const char *history)
+{
+	free(m->train_logs);
+	free(m->history_logs);
+	m->origin = DTE_ORIGIN_LOGS;
+	m->train_logs = name_lines(train);
+	m->history_logs = name_lines(history);
+}
+
+int
+dte_origin_count(const char *list)
+{
+	int n = 0;
+
+	for (; list && *list; list++)
+		n += *list == '\n';
+	return n;
+}
+
+static void
+name_list(struct ev_strbuf *b, const char *list)
+{
+	const char *p;
+
+	for (p = list; *p; p += strcspn(p, "\n") + 1)
+		sb_printf(b, "%s%.*s", p == list ? "" : ", ", (int)strcspn(p, "\n"), p);
+}
+
+void
+dte_origin_text(const struct dte_model *m, struct ev_strbuf *b)
+{
+	if (m->origin == DTE_ORIGIN_SIMULATED) {
+		sb_printf(b, "simulated discharges");
+		return;
+	}
+	if (m->origin != DTE_ORIGIN_LOGS || !m->train_logs || !m->history_logs) {
+		sb_printf(b, "not recorded (a model file from before the record)");
+		return;
+	}
+	sb_printf(b, "%d logged trip%s (", dte_origin_count(m->train_logs),
+	    dte_origin_count(m->train_logs) == 1 ? "" : "s");
+	name_list(b, m->train_logs);
+	sb_printf(b, "), history from %d (", dte_origin_count(m->history_logs));
+	name_list(b, m->history_logs);
+	sb_printf(b, ")");
 }
 
 void
@@ -290,6 +357,7 @@ dte_train(const struct dte_conf *c, const struct dte_source_kind *sk,
 		m->train_lo = o->train_lo;
 		m->train_hi = o->train_hi;
 		m->seed = seed;
+		m->origin = DTE_ORIGIN_SIMULATED;
 	}
 	free(tc.x);
 	free(tc.y);

@@ -172,8 +172,26 @@ struct dte_model {
 	 */
 	char *vehicle;
 	char *settings;
+	/*
+	 * What it was trained on: simulated discharges (dte train) or logged trips
+	 * (dte train logs=), with the trips as named, one per line ("A\nB\n"); both
+	 * lists NULL unless from logs. DTE_ORIGIN_UNKNOWN: a model file written before
+	 * the record existed. Saved, but not part of dte_model_hash.
+	 */
+	enum dte_origin { DTE_ORIGIN_UNKNOWN, DTE_ORIGIN_SIMULATED, DTE_ORIGIN_LOGS } origin;
+	char *train_logs, *history_logs;
 };
 void dte_model_free(struct dte_model *m);
+struct ev_strbuf;
+/* Records that m was trained on the logged trips of two comma lists, as named. */
+void dte_model_set_logs(struct dte_model *m, const char *train, const char *history);
+/* How many names a list of dte_model's (one per line) holds. */
+int dte_origin_count(const char *list);
+/*
+ * Appends the training source in words: "simulated discharges", "3 logged trips
+ * (A, B, C), history from 2 (D, E)", or that the file does not record it.
+ */
+void dte_origin_text(const struct dte_model *m, struct ev_strbuf *b);
 struct ev_strbuf;
 /* Records the vehicle the model was trained for (copies both strings). */
 void dte_model_set_vehicle(struct dte_model *m, const char *name, const char *settings);

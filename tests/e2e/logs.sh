@@ -237,4 +237,19 @@ same "$(echo "$r" | sed -n 1p)" 600 "dte train logs=: result observations 600"
 near "$(echo "$r" | sed -n 2p)" 0.2185 0.001 "held-out B13: regression MAE 0.219 km"
 near "$(echo "$r" | sed -n 3p)" 1.2170 0.001 "held-out B37: regression MAE 1.217 km"
 contains "$out" "history (50 km of 6 logged trips)" "dte replay says its history is logged"
+
+# A log-trained model says so: saved with its trips, loaded back in a new session.
+out=$("$EVBENCH" -n -e "vehicle use i3-tum; $ld set dte.long_window 50 km" \
+    -e 'dte train logs=TripA01,TripA04,TripA17 history=TripA32,TripB29; dte save logmodel.dte' 2>&1)
+contains "$(cat logmodel.dte)" "origin logs
+train_log TripA01
+train_log TripA04
+train_log TripA17
+history_log TripA32
+history_log TripB29" "dte save records the training and history trips"
+out=$("$EVBENCH" -n -e 'vehicle use i3-tum; dte load logmodel.dte; dte show; result trained_on_logs; result train_logs; result history_logs' 2>&1)
+contains "$out" "trained on: 3 logged trips (TripA01, TripA04, TripA17), history from 2 (TripA32, TripB29)" \
+    "dte load and dte show say which logs trained the model"
+same "$(echo "$out" | grep -c '^trained on: 3 logged trips')" 2 "both of them"
+same "$(echo "$out" | tail -3 | tr '\n' ' ')" "1 3 2 " "dte show results: trained_on_logs 1, 3 trips, 2 of history"
 done_testing

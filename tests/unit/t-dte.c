@@ -200,6 +200,71 @@ test_vehicle_record(struct dte_model *m, const char *path)
 	dte_model_set_vehicle(m, NULL, NULL);
 }
 
+/* Rewrites path without its lines starting with key (a file from before they existed). */
+static void
+drop_lines(const char *path, const char *key)
+{
+	struct ev_err err;
+	size_t len, k = strlen(key);
+	char *text = ev_read_file(path, &len, 1u << 26, &err), *p, *e;
+	FILE *f = fopen(path, "w");
+
+	for (p = text; p && *p; p = e) {
+		e = p + strcspn(p, "\n");
+		e += *e == '\n';
+		if (strncmp(p, key, k) != 0)
+			fwrite(p, 1, (size_t)(e - p), f);
+	}
+	fclose(f);
+	free(text);
+}
+
+/* The training source: saved, loaded back, not in the hash; old files still load. */
+static void
+test_origin(struct dte_model *m, const char *path)
+{
+	struct dte_model m2;
+	struct ev_strbuf b = { 0 };
+	struct ev_err err;
+	uint64_t h0 = dte_model_hash(EV_HASH_INIT, m);
+	char *text;
+	size_t len;
+
+	ok(m->origin == DTE_ORIGIN_SIMULATED, "dte_train marks its model simulated");
+	memset(&m2, 0, sizeof m2);
+	ok(dte_model_save(m, path, &err) == 0 && dte_model_load(&m2, path, &err) == 0 &&
+	    m2.origin == DTE_ORIGIN_SIMULATED, "origin simulated round-trips");
+	dte_model_set_logs(m, "TripA01,tum/Trip A04.csv,TripA17", "TripA32");
+	ok(dte_model_hash(EV_HASH_INIT, m) == h0, "the source is not in the model hash");
+	ok(dte_model_save(m, path, &err) == 0, "save a log-trained model");
+	text = ev_read_file(path, &len, 1u << 26, &err);
+	ok(text && strstr(text, "\norigin logs\ntrain_log TripA01\ntrain_log tum/Trip A04.csv\n"
+	    "train_log TripA17\nhistory_log TripA32\n"), "the file names every trip, one a line");
+	free(text);
+	ok(dte_model_load(&m2, path, &err) == 0, "load it: %s", err.msg);
+	ok(m2.origin == DTE_ORIGIN_LOGS && m2.train_logs && m2.history_logs &&
+	    strcmp(m2.train_logs, "TripA01\ntum/Trip A04.csv\nTripA17\n") == 0 &&
+	    strcmp(m2.history_logs, "TripA32\n") == 0, "the trips come back exactly");
+	ok(dte_origin_count(m2.train_logs) == 3 && dte_origin_count(m2.history_logs) == 1,
+	    "3 training trips, 1 of history");
+	dte_origin_text(&m2, &b);
+	is_str(b.s, "3 logged trips (TripA01, tum/Trip A04.csv, TripA17), history from 1 "
+	    "(TripA32)", "the source in words");
+	sb_free(&b);
+	ok(dte_model_hash(EV_HASH_INIT, &m2) == h0, "the loaded model hashes the same");
+	drop_lines(path, "history_log");
+	ok(dte_model_load(&m2, path, &err) != 0 && strstr(err.msg, "\"origin logs\" without "
+	    "its train_log and history_log lines"), "a cut list refused: %s", err.msg);
+	drop_lines(path, "origin");
+	drop_lines(path, "train_log");
+	ok(dte_model_load(&m2, path, &err) == 0 && m2.origin == DTE_ORIGIN_UNKNOWN &&
+	    m2.train_logs == NULL, "a file from before the record loads, source unknown");
+	dte_origin_text(&m2, &b);
+	is_str(b.s, "not recorded (a model file from before the record)", "and says so");
+	sb_free(&b);
+	dte_model_free(&m2);
+}
+
 int
 main(void)
 {
@@ -434,6 +499,7 @@ main(void)
 	ok(m2.vehicle == NULL && m2.settings == NULL, "a model saved without a vehicle "
 	    "record loads with the vehicle unknown");
 	test_vehicle_record(&m, path);
+	test_origin(&m, path);
 	remove(path);
 	free(path);
 	run_free(r1);
