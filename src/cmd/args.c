@@ -120,6 +120,7 @@ opt_value(struct session *s, const struct cmd_opt *o, const char *text,
 	switch (o->type) {
 	case OPT_WORD:
 	case OPT_FLAG:
+	case OPT_LOGS:
 		break;
 	case OPT_QUANTITY:
 		if (units_parse(text, NULL, o->q, o->unit, &v->v, &s->err) != 0)
@@ -244,27 +245,103 @@ is_pattern(const char *w)
 	return strpbrk(w, "*?") != NULL || (b != NULL && strchr(b + 1, ']') != NULL);
 }
 
+/* The OPT_LOGS option of row e that word ("key=A,B") sets, or NULL. */
+static const struct cmd_opt *
+logs_opt(const struct cmd_entry *e, const char *word)
+{
+	const char *eq = strchr(word, '=');
+	int k;
+
+	for (k = 0; eq && e->opts != NULL && e->opts[k].key != NULL; k++)
+		if (e->opts[k].type == OPT_LOGS && strlen(e->opts[k].key) == (size_t)(eq - word)
+		    && strncmp(e->opts[k].key, word, (size_t)(eq - word)) == 0)
+			return &e->opts[k];
+	return NULL;
+}
+
+/*
+ * "key=A,P*,B" with the patterns among its items replaced by the files they match
+ * (name order), by the same rules as positional words; *out is NULL when no item
+ * is a pattern. A match whose name holds a comma is refused (it would split).
+ */
+static int
+expand_logs_opt(struct session *s, const char *word, char **out)
+{
+	const char *eq = strchr(word, '='), *p;
+	struct ev_strbuf b = { 0 };
+	int any = 0;
+
+	*out = NULL;
+	sb_printf(&b, "%.*s", (int)(eq + 1 - word), word);
+	for (p = eq + 1; *p; p += strcspn(p, ",") + (p[strcspn(p, ",")] == ',')) {
+		char *item = xasprintf("%.*s", (int)strcspn(p, ","), p);
+		const char *sep = b.s[b.n - 1] == '=' ? "" : ",";
+		glob_t g;
+		size_t k;
+
+		if (!is_pattern(item) || access(item, F_OK) == 0) {
+			sb_printf(&b, "%s%s", sep, item);
+			free(item);
+			continue;
+		}
+		any = 1;
+		if (glob(item, 0, NULL, &g) != 0 || g.gl_pathc == 0) {
+			sess_error(s, "no file matches %s (in %.*s)", item, (int)(eq - word), word);
+			free(item);
+			sb_free(&b);
+			return -1;
+		}
+		for (k = 0; k < g.gl_pathc; k++) {
+			if (strchr(g.gl_pathv[k], ',') != NULL) {
+				sess_error(s, "%s matches %s, whose name holds a comma (the list "
+				    "separator of %.*s): load it with log load FILE as NAME", item,
+				    g.gl_pathv[k], (int)(eq - word), word);
+				globfree(&g);
+				free(item);
+				sb_free(&b);
+				return -1;
+			}
+			sb_printf(&b, "%s%s", k ? "," : sep, g.gl_pathv[k]);
+		}
+		globfree(&g);
+		free(item);
+	}
+	if (any)
+		*out = b.s;
+	else
+		sb_free(&b);
+	return 0;
+}
+
 int
 args_expand_files(struct session *s, const struct cmd_entry *parent,
     const struct cmd_entry *e, int argc, char **argv, int *nargc, char ***nargv)
 {
 	char **out = NULL;
 	size_t n = 0, cap = 0, k;
-	int i, any = 0;
+	int i, any = 0, files = takes_files(e);
 
 	*nargc = argc;
 	*nargv = argv;
-	if (!takes_files(e))
-		return 0;
 	for (i = 1; i < argc; i++)
-		any |= is_pattern(argv[i]);
+		any |= (files && is_pattern(argv[i])) || (logs_opt(e, argv[i]) != NULL &&
+		    strpbrk(strchr(argv[i], '=') + 1, "*?[") != NULL);
 	if (!any)
 		return 0;
 	for (i = 0; i < argc; i++) {
 		glob_t g;
 
+		if (i > 0 && logs_opt(e, argv[i]) != NULL) {
+			char *x;
+
+			if (expand_logs_opt(s, argv[i], &x) != 0)
+				goto fail;
+			out = xgrow(out, &cap, n + 2, sizeof *out);
+			out[n++] = x ? x : xstrdup(argv[i]);
+			continue;
+		}
 		/* A name that exists as written ("run[1].csv") is a file, not a pattern. */
-		if (i == 0 || !is_pattern(argv[i]) || access(argv[i], F_OK) == 0) {
+		if (i == 0 || !files || !is_pattern(argv[i]) || access(argv[i], F_OK) == 0) {
 			out = xgrow(out, &cap, n + 2, sizeof *out);
 			out[n++] = xstrdup(argv[i]);
 			continue;

@@ -40,7 +40,9 @@ void args_free(struct args *a);
  * that matches nothing is an error, and so is one matching several where the
  * row takes a bounded number of words. *nargv is a new word list (args_free_words
  * frees it), or argv itself when nothing was expanded. Every file argument of
- * every command goes through this (markov build logs/ *.csv, dte merge ...).
+ * every command goes through this (markov build logs/ *.csv, dte merge ...), and
+ * so does each item of an OPT_LOGS option's comma list (dte train logs=A*.csv,B:
+ * the matches joined by commas; no match is an error naming the pattern).
  */
 int args_expand_files(struct session *s, const struct cmd_entry *parent,
     const struct cmd_entry *e, int argc, char **argv, int *nargc, char ***nargv);

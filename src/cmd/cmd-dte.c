@@ -797,9 +797,10 @@ static const struct cmd_opt train_opts[] = {
 	DTE_OPT_TEMPS, CMD_OPT_SEED,
 	{ .key = "seeds", .meta = "K", .type = OPT_NUMBER, .lo = 1, .hi = 1000,
 	  .what = "train on seeds S..S+K-1: mean and sd of beta, R^2, RMSE", .complete = "5|10" },
-	{ .key = "logs", .meta = "A,B,...", .type = OPT_WORD,
-	  .what = "train on logged trips (loaded names or files) instead of simulated ones" },
-	{ .key = "history", .meta = "A,B,...", .type = OPT_WORD,
+	{ .key = "logs", .meta = "A,B,...", .type = OPT_LOGS,
+	  .what = "train on logged trips (loaded names or files; patterns expand) instead of "
+	  "simulated ones" },
+	{ .key = "history", .meta = "A,B,...", .type = OPT_LOGS,
 	  .what = "with logs=: the logged trips of the long-term history (default: the logs=)" },
 	CMD_OPT_END
 };
@@ -846,6 +847,7 @@ static const struct cmd_entry dte_sub[] = {
 	    "discharge of exactly the energy it logged, sampled at every 1 % of it at its\n"
 	    "own mean ambient; the history (the long-term window) comes from the logs of\n"
 	    "history=C,D,... (default: the same logs), which must cover dte.long_window.\n"
+	    "A * ? [ pattern in either list expands to the files it matches (logs=tum/A*.csv).\n"
 	    "  dte train logs=TripA01,TripA04,TripA17 history=TripA32,TripB29\n" },
 	{ .name = "run", .minargs = 0, .maxargs = 0, .opts = run_opts, .flags = CMD_AS,
 	  .run = dte_run_run,

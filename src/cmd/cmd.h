@@ -54,6 +54,7 @@ enum cmd_opt_type {
 	OPT_NUMBER,		/* a plain number in [lo, hi] ("what" names it in errors) */
 	OPT_CUSTOM,		/* read by .parse (temps=LO:HI) */
 	OPT_FLAG,		/* a bare word, no value: run ... live */
+	OPT_LOGS,		/* a comma list of logs or files, patterns expanded: logs=A,B */
 };
 
 /* A parsed option: text is NULL when the option was not given. */

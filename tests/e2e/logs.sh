@@ -165,6 +165,15 @@ contains "$out" "logs=: N, temps=, seed= and seeds= are for simulated training" 
     "dte train: logs= with N refused"
 out=$(X -e 'dte train logs=sed.csv,nosuch.csv,sedc.csv')
 contains "$out" "nosuch" "dte train logs=: a missing log named"
+# logs= and history= expand patterns like every file argument (args_expand_files).
+out=$(X -e 'dte train logs=sed*.csv')
+contains "$out" "the history logs cover 18.0 km" "dte train logs=sed*.csv: the pattern gives the 3 logs (3 x 6 km)"
+out=$(X -e 'dte train logs=sed.csv,sedb.csv history=sed?.csv')
+contains "$out" "at least 3 trips" "logs= without a pattern is left as written (2 trips)"
+out=$(X -e 'dte train logs=sed.csv,nosuch*.csv,sedc.csv')
+contains "$out" "no file matches nosuch*.csv (in logs)" "logs=: a pattern matching nothing is refused, named"
+out=$(X -e 'dte train logs=sed.csv,sedb.csv,sedc.csv history=zz*.csv')
+contains "$out" "no file matches zz*.csv (in history)" "history=: likewise"
 out=$(X -e 'log load mine.csv; run log mine; results')
 case "$out" in *vehicle_matches_log*) false ;; *) true ;; esac
 ok "run log: no vehicle_matches_log when the format declares none"
@@ -252,4 +261,10 @@ contains "$out" "trained on: 3 logged trips (TripA01, TripA04, TripA17), history
     "dte load and dte show say which logs trained the model"
 same "$(echo "$out" | grep -c '^trained on: 3 logged trips')" 2 "both of them"
 same "$(echo "$out" | tail -3 | tr '\n' ' ')" "1 3 2 " "dte show results: trained_on_logs 1, 3 trips, 2 of history"
+# The same training from patterns: logs= and history= expand them to the files.
+tum=$shared/bmw_i3_tum
+out=$("$EVBENCH" -n -e "vehicle use i3-tum; set dte.long_window 50 km" \
+    -e "dte train logs=$tum/TripA0*.csv,$tum/TripA17.csv history=$tum/TripA32.csv,$tum/TripB2?.csv; result beta_temp; dte show" 2>&1)
+contains "$out" "trained on: 3 logged trips ($tum/TripA01.csv, $tum/TripA04.csv, $tum/TripA17.csv), history from 2 ($tum/TripA32.csv, $tum/TripB29.csv)" \
+    "logs=TripA0*.csv: the pattern's files, in name order, are what the model records"
 done_testing
