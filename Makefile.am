@@ -30,7 +30,7 @@ CORE_LDADD = src/core/libevcore.a -lm
 CMD_LDADD = src/cmd/libevcmd.a src/core/libevcore.a -lm
 EXTRA_PROGRAMS =
 EXTRA_DIST = README.md HACKING.md COPYING scripts tests/scripts tests/e2e tests/bin \
-	tests/bad-input tests/security man/evbench.1 docs
+	tests/bad-input tests/security tests/data man/evbench.1 docs
 CLEANFILES =
 
 include mk/base.am

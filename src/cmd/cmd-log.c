@@ -154,6 +154,7 @@ log_help_formats(struct session *s)
 	    "  time=Time [s]   time.kind=seconds|unix|iso8601|us-datetime\n"
 	    "  speed= elevation= voltage= current= power= soc= aux= ambient=\n"
 	    "  CHANNEL.unit=km/h   CHANNEL.scale=0.0001   current.sign=discharge-negative\n"
+	    "  speed.empty=zero (an empty speed cell is 0, listed by log show; default: refused)\n"
 	    "  delimiter=;   encoding=latin1   detect=HEADER CELL (all must be present)\n"
 	    "  vehicle=i3-tum (the preset of the logged car: run log, dte replay and fit\n"
 	    "  warn when the current vehicle is another)\n"

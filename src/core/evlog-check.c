@@ -140,6 +140,25 @@ check_empty(const struct ev_log *log, int c, unsigned char *flag, struct ev_strb
 	return 1;
 }
 
+/* Speed cells left empty and read as 0 (a format with speed.empty=zero). */
+static int
+check_speed_empty(const struct ev_log *log, struct ev_strbuf *out)
+{
+	size_t i, n = 0;
+
+	if (log->speed_was_empty == NULL)
+		return 0;
+	for (i = 0; i < log->n; i++)
+		n += log->speed_was_empty[i];
+	if (n == 0)
+		return 0;
+	sb_printf(out, "speed: %zu empty cell%s read as 0 (", n, n == 1 ? "" : "s");
+	line_runs(log, log->speed_was_empty, out);
+	sb_printf(out, "; the format says speed.empty=zero: its logger leaves speed empty "
+	    "while parked)\n");
+	return 1;
+}
+
 /* Distance covered between samples a and b, m. */
 static double
 moved(const struct ev_log *log, size_t a, size_t b)
@@ -364,6 +383,7 @@ ev_log_check(const struct ev_log *log, struct ev_strbuf *out)
 	flag = xcalloc(log->n, 1);
 	n += check_gaps(log, flag, out);
 	n += check_speed_spikes(log, flag, out);
+	n += check_speed_empty(log, out);
 	for (c = 0; c < LOG__NCHAN; c++) {
 		n += check_empty(log, c, flag, out);
 		n += check_frozen(log, c, s.distance_m, out);

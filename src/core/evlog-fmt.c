@@ -7,6 +7,7 @@
  *   time=HEADER  time.kind=seconds|unix|iso8601|us-datetime  time.unit=s
  *   speed= elevation= voltage= current= power= soc= aux= ambient=
  *   CHANNEL.unit=km/h  CHANNEL.scale=0.0001  current.sign=discharge-negative
+ *   speed.empty=zero (an empty speed cell is 0, listed by log show; default refuse)
  *   vehicle=i3-tum (the preset of the car the logs come from: run log, fit and
  *   dte replay warn when the current vehicle is another)
  *
@@ -165,9 +166,18 @@ parse_attr(struct ev_logfmt *f, int slot, const char *attr, const char *v,
 	}
 	if (strcmp(attr, "kind") == 0 && slot == LF_TIME)
 		return parse_timekind(f, v, where, err);
+	/* A logger that leaves speed empty while parked (TeslaMate's NULL in P). */
+	if (strcmp(attr, "empty") == 0 && slot == LF_SPEED) {
+		if (strcmp(v, "zero") != 0 && strcmp(v, "refuse") != 0)
+			return ev_err_set(err, "%s: speed.empty \"%s\": expected zero or refuse",
+			    where, v);
+		sl->empty_zero = strcmp(v, "zero") == 0;
+		return 0;
+	}
 	return ev_err_set(err, "%s: unknown key \"%s.%s\" (expected %s.unit, %s.scale%s)", where,
 	    slot_keys[slot], attr, slot_keys[slot], slot_keys[slot],
-	    slot == LF_TIME ? ", time.kind" : slot == LF_CHAN(LOG_CURR) ||
+	    slot == LF_TIME ? ", time.kind" : slot == LF_SPEED ? ", speed.empty" :
+	    slot == LF_CHAN(LOG_CURR) ||
 	    slot == LF_CHAN(LOG_POWER) ? ", .sign" : "");
 }
 

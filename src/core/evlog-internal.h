@@ -23,6 +23,7 @@ struct lf_slot {
 	const struct ev_unit *u;		/* NULL: from the header (columns.h) */
 	double scale;				/* applied before the unit */
 	double sign;				/* -1: negative while discharging */
+	int empty_zero;				/* speed.empty=zero: an empty cell is 0 */
 };
 
 struct ev_logfmt {

@@ -437,6 +437,13 @@ read_row(const struct ev_logfmt *f, const struct lf_map *m, char *line, size_t l
 				    f->timekind == LT_USDATE ? "is not a date MM/DD/YYYY HH:MM:SS" :
 				    s == LF_TIME && f->timekind == LT_ISO8601 ?
 				    "is not an ISO 8601 time" : "is not a number", err);
+			if (rc == 1 && s == LF_SPEED && sl->empty_zero) {
+				if (log->speed_was_empty == NULL)
+					log->speed_was_empty = xcalloc(log->n ? log->n : 1, 1);
+				log->speed_was_empty[i] = 1;
+				rc = 0;
+				v = 0;
+			}
 			if (rc == 1 && s <= LF_SPEED)
 				return bad_cell(name, lineno, c, hdr[c], "", "is empty (time and speed "
 				    "are needed on every row)", err);
@@ -615,6 +622,7 @@ ev_log_free(struct ev_log *log)
 	free(log->ambient_C);
 	free(log->lineno);
 	free(log->nempty);
+	free(log->speed_was_empty);
 	free(log->path);
 	memset(log, 0, sizeof *log);
 }

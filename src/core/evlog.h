@@ -50,6 +50,11 @@ struct ev_log {
 	unsigned power_from_vi;		/* 1: batt_W was computed as V*I */
 	size_t *lineno;			/* source line of each sample */
 	size_t *nempty;			/* per channel: empty cells (NaN left in) */
+	/*
+	 * With speed.empty=zero: 1 for each sample whose speed cell was empty and
+	 * read as 0 (log show lists their lines); NULL otherwise.
+	 */
+	unsigned char *speed_was_empty;
 };
 
 /* A log format, as read from its .evb file. */

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "evlog.h"
+#include "fileio.h"
 #include "tap.h"
 #include "xalloc.h"
 
@@ -104,6 +105,79 @@ test_teslamate_ovms(void)
 	ev_log_free(&log);
 }
 
+/* A sample file of tests/data/logs, read by the format detected from its header. */
+static int
+read_sample(const char *src, const char *file, struct ev_log *log, struct ev_err *e)
+{
+	char *path = xasprintf("%s/tests/data/logs/%s", src, file), *text;
+	size_t len;
+	int rc = -1;
+
+	if ((text = ev_read_file(path, &len, 1u << 20, e)) != NULL)
+		rc = ev_log_read(text, len, path, &fs, NULL, log, e);
+	free(text);
+	free(path);
+	return rc;
+}
+
+/*
+ * The hand-made samples in the layouts of TeslaMate's positions export and OVMS's
+ * standard metrics (the sources are in each file's comment and format file), with
+ * every converted value, distance and energy computed by hand.
+ */
+static void
+test_samples(const char *src)
+{
+	struct ev_log log;
+	struct ev_log_summary s;
+	struct ev_strbuf b = { 0 };
+	struct ev_err e;
+
+	ok(read_sample(src, "teslamate-drive.csv", &log, &e) == 0, "TeslaMate sample read (%s)",
+	    e.msg);
+	is_str(log.format, "teslamate", "TeslaMate detected from the export's header");
+	ok(log.n == 9, "9 positions");
+	near(log.t_s[1], 5.5, 1e-9, "date 10:00:05.5 is 5.5 s after 10:00:00");
+	near(log.t_s[8], 40.25, 1e-9, "and 10:00:40.25 is 40.25 s");
+	near(log.speed_mps[2], 10, 1e-12, "speed 36 km/h is 10 m/s");
+	ok(log.speed_mps[0] == 0 && log.speed_mps[8] == 0 && log.speed_was_empty &&
+	    log.speed_was_empty[0] && log.speed_was_empty[8] && !log.speed_was_empty[1],
+	    "the parked rows' empty speed is read as 0 and marked");
+	near(log.batt_W[2], 40e3, 1e-9, "power 40 kW");
+	near(log.batt_W[5], -15e3, 1e-9, "power -15 kW: regenerating, negative as in TeslaMate");
+	near(log.elev_m[3], 525, 1e-12, "elevation m");
+	near(log.soc[0], 0.79, 1e-12, "usable_battery_level 79 %% preferred to battery_level");
+	near(log.ambient_C[0], -2.5, 1e-12, "outside_temp degC");
+	ev_log_summarise(&log, &s);
+	near(s.distance_m, 297.5, 1e-9, "distance 297.5 m (trapezoid; the odometer column says "
+	    "0.2975 km too)");
+	near(s.energy_J, 415125, 1e-6, "energy 415.125 kJ from power, regeneration subtracted");
+	ev_log_check(&log, &b);
+	ok(b.s && strstr(b.s, "speed: 2 empty cells read as 0") && strstr(b.s, "(lines 8, 16; the format says speed.empty=zero"),
+	    "log check lists the speeds read as 0 with their lines (%s)", b.s ? b.s : "");
+	sb_free(&b);
+	ev_log_free(&log);
+
+	ok(read_sample(src, "ovms-metrics.csv", &log, &e) == 0, "OVMS sample read (%s)", e.msg);
+	is_str(log.format, "ovms", "OVMS detected from the metric names");
+	ok(log.n == 6, "6 samples");
+	near(log.t_s[5], 50, 1e-9, "m.time.utc: Unix seconds, 50 s");
+	near(log.speed_mps[2], 20, 1e-12, "v.p.speed 72 km/h is 20 m/s");
+	near(log.elev_m[2], 103, 1e-12, "v.p.altitude m");
+	near(log.batt_V[2], 395, 1e-12, "v.b.voltage V");
+	near(log.batt_A[4], -30, 1e-12, "v.b.current -30 A: output positive, so charging");
+	near(log.batt_W[2], 47.4e3, 1e-9, "v.b.power 47.4 kW (the power column, not V*I)");
+	ok(log.power_from_vi == 0, "power taken from v.b.power");
+	near(log.batt_W[4], -12.06e3, 1e-9, "v.b.power -12.06 kW while regenerating");
+	near(log.soc[1], 0.899, 1e-12, "v.b.soc 89.9 %%");
+	near(log.ambient_C[2], 10.6, 1e-12, "v.e.temp is the ambient (not v.e.cabintemp)");
+	ev_log_summarise(&log, &s);
+	near(s.distance_m, 600, 1e-9, "distance 600 m");
+	near(s.energy_J, 800200, 1e-6, "energy 800.2 kJ");
+	ok(log.speed_was_empty == NULL, "no speed read as 0");
+	ev_log_free(&log);
+}
+
 static void
 test_refusals(void)
 {
@@ -143,6 +217,8 @@ test_format_files(void)
 		{ "time=t\nspeed=v\ncolour=red\n", "f.evb:3: unknown key \"colour\"" },
 		{ "time=t\nspeed=v\nspeed.unit=kg\n", "not a unit of speed" },
 		{ "time=t\nspeed=v\ncurrent=i\ncurrent.sign=up\n", "discharge-negative" },
+		{ "time=t\nspeed=v\nspeed.empty=yes\n", "speed.empty \"yes\": expected zero or refuse" },
+		{ "time=t\nspeed=v\nsoc=s\nsoc.empty=zero\n", "unknown key \"soc.empty\"" },
 		{ "time=t\nspeed=a + b\n", "only aux may be a sum" },
 		{ "time=t\nspeed\n", "f.evb:2: expected KEY=VALUE" },
 		{ "time=t\nspeed=v\nvehicle=my car\n", "f.evb:3: vehicle \"my car\": expected a preset" },
@@ -208,6 +284,7 @@ main(void)
 	test_tum();
 	test_leafspy();
 	test_teslamate_ovms();
+	test_samples(src);
 	test_refusals();
 	test_format_files();
 	test_pulses();
