@@ -736,14 +736,20 @@ dte_live_run(struct session *s, const struct args *a)
 	return sess_live(s, s->runs.last, speed ? speed->v : 10);
 }
 
-/* "trained on: ..." (dte show, dte load): simulated, which logs, or not recorded. */
+/*
+ * "trained on: ..." (dte show's output, dte load's information beside "loaded
+ * FILE"): simulated, which logs, or not recorded.
+ */
 static void
-print_origin(struct session *s, const struct dte_model *m)
+print_origin(struct session *s, const struct dte_model *m, int info)
 {
 	struct ev_strbuf b = { 0 };
 
 	dte_origin_text(m, &b);
-	sess_out(s, "trained on: %s\n", b.s);
+	if (info)
+		sess_info(s, "trained on: %s\n", b.s);
+	else
+		sess_out(s, "trained on: %s\n", b.s);
 	sb_free(&b);
 }
 
@@ -755,7 +761,7 @@ dte_show_run(struct session *s, const struct args *a)
 
 	if (!st->model.trained)
 		return sess_error(s, "no trained model (dte train or dte load FILE)");
-	print_origin(s, &st->model);
+	print_origin(s, &st->model, 0);
 	print_model(s, &st->model);
 	run = run_new("dtemodel", sess_title(s));
 	model_results(run, &st->model);
@@ -788,7 +794,7 @@ dte_load_run(struct session *s, const struct args *a)
 		    "is used only when training)\n", st->model.window / 1e3,
 		    par(&s->par, P_DTE_LONG_WINDOW) / 1e3);
 	sess_info(s, "loaded %s\n", a->pos[0]);
-	print_origin(s, &st->model);
+	print_origin(s, &st->model, 1);
 	return 0;
 }
 
