@@ -542,8 +542,8 @@ ev_fast_run_steps(const struct ev_vehicle *veh, const struct ev_fast_trace *tr,
 	struct ev_fast_stats dummy;
 	struct fk k;
 	int bd = (flags & EV_FAST_BREAKDOWN) != 0;
-	int exact = (flags & EV_FAST_EXACT) || veh->map != NULL || !(veh->r_b >= 0) ||
-	    !(veh->q_pack > 0);
+	int exact = (flags & EV_FAST_EXACT) || veh->map != NULL || veh->loss_model ||
+	    !(veh->r_b >= 0) || !(veh->q_pack > 0);
 	size_t i = from;
 
 	fn = kernels[kernel_index()].fn[bd + (ob != NULL ? 2 : 0)];

@@ -64,7 +64,8 @@ struct ev_fast_stats {
  * they were. Steps are evaluated exactly, one by one, where the blocked kernel
  * does not apply: a block whose state of charge crosses an OCV table point or
  * reaches 1 (regeneration stops there), a block with a step near or beyond the
- * pack's maximum power, a vehicle with a motor map, and the block that reaches
+ * pack's maximum power, a vehicle with a motor map or the loss model
+ * (motor_losses coefficients), and the block that reaches
  * e_limit. The result depends only on the inputs and the block boundaries (from
  * plus multiples of EV_FAST_BLOCK): bit-identical across runs, threads and CPUs
  * (with the same binary).

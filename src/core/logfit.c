@@ -8,10 +8,11 @@
 
 static const int fittable_ids[] = {
 	P_CDA, P_CRR, P_ETA_M, P_ETA_D, P_ETA_MC, P_REGEN_EFF, P_AUX_POWER,
-	P_AUX_PER_DEGC, P_AUX_T_COMFORT, P_MASS,
+	P_AUX_PER_DEGC, P_AUX_T_COMFORT, P_MASS, P_LOSS_KC, P_LOSS_KI, P_LOSS_KW, P_LOSS_C,
 };
 const char logfit_fittable[] =
-    "cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc aux.t_comfort mass";
+    "cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc aux.t_comfort mass "
+    "loss_kc loss_ki loss_kw loss_c";
 
 int
 ev_logfit_is_fittable(int id)
@@ -108,6 +109,18 @@ check_ids(const struct ev_params *p, const int *ids, int np, struct ev_err *err)
 			if (ids[k] == ids[j])
 				return ev_err_set(err, "%s is named twice",
 				    param_table[ids[j]].name);
+		if (par(p, P_MOTOR_LOSSES) == PC_MOTOR_LOSSES_COEFFICIENTS &&
+		    (ids[j] == P_ETA_M || ids[j] == P_ETA_MC))
+			return ev_err_set(err, "%s is not used while motor_losses is "
+			    "coefficients (loss_kc, loss_ki, loss_kw and loss_c give the "
+			    "losses): fit those, or set motor_losses constant",
+			    param_table[ids[j]].name);
+		if (par(p, P_MOTOR_LOSSES) != PC_MOTOR_LOSSES_COEFFICIENTS &&
+		    (ids[j] == P_LOSS_KC || ids[j] == P_LOSS_KI || ids[j] == P_LOSS_KW ||
+		    ids[j] == P_LOSS_C))
+			return ev_err_set(err, "%s is not used while motor_losses is constant: "
+			    "set motor_losses coefficients to fit the loss model",
+			    param_table[ids[j]].name);
 		if (ids[j] == P_ETA_M && p->s[P_MOTOR_MAP] && p->s[P_MOTOR_MAP][0])
 			return ev_err_set(err, "eta_m is not used while motor_map is set "
 			    "(the map gives the efficiency): unset motor_map to fit eta_m");

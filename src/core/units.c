@@ -98,6 +98,9 @@ static const struct ev_unit unit_table[] = {
 	{ "W/K", Q_POWER_PER_TEMP, 1, 0, "watt per kelvin" },
 	{ "rad", Q_ANGLE, 1, 0, "radian" },
 	{ "deg", Q_ANGLE, M_PI / 180, 0, "degree" },
+	{ "W/Nm^2", Q_LOSS_COPPER, 1, 0, "watt per newton metre squared" },
+	{ "Ws/rad", Q_LOSS_IRON, 1, 0, "watt per radian per second" },
+	{ "Ws^3/rad^3", Q_LOSS_WINDAGE, 1, 0, "watt per (radian per second) cubed" },
 };
 #define NUNITS (sizeof unit_table / sizeof unit_table[0])
 
@@ -107,6 +110,7 @@ static const char *quantity_names[Q_QUANTITY_COUNT] = {
 	"resistance", "force", "torque", "torque constant", "speed constant",
 	"temperature", "density", "moment of inertia", "angular speed",
 	"energy per distance", "power per degree", "angle",
+	"copper-loss coefficient", "iron-loss coefficient", "windage-loss coefficient",
 };
 
 const struct ev_unit *

@@ -36,6 +36,9 @@ enum ev_quantity {
 	Q_ENERGY_PER_DIST,
 	Q_POWER_PER_TEMP,
 	Q_ANGLE,	/* rad; the angle of a slope or a latitude */
+	Q_LOSS_COPPER,	/* copper-loss coefficient, W / (N m)^2 */
+	Q_LOSS_IRON,	/* iron-loss coefficient, W / (rad/s) */
+	Q_LOSS_WINDAGE,	/* windage-loss coefficient, W / (rad/s)^3 */
 	Q_QUANTITY_COUNT
 };
 

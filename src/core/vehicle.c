@@ -42,6 +42,16 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 		ev_err_prefix(err, "ocv_curve");
 		return -1;
 	}
+	v->loss_model = (int)par(p, P_MOTOR_LOSSES) == PC_MOTOR_LOSSES_COEFFICIENTS;
+	v->loss_kc = par(p, P_LOSS_KC);
+	v->loss_ki = par(p, P_LOSS_KI);
+	v->loss_kw = par(p, P_LOSS_KW);
+	v->loss_c = par(p, P_LOSS_C);
+	if (v->loss_model && p->s[P_MOTOR_MAP] != NULL && p->s[P_MOTOR_MAP][0] != '\0') {
+		return ev_err_set(err, "motor_losses coefficients and motor_map %s are two "
+		    "models of the same losses: unset motor_map or set motor_losses constant",
+		    p->s[P_MOTOR_MAP]);
+	}
 	if (p->s[P_MOTOR_MAP] != NULL && p->s[P_MOTOR_MAP][0] != '\0') {
 		struct ev_motor_map *m = xcalloc(1, sizeof *m);
 
@@ -143,6 +153,48 @@ ev_backward_eval(const struct ev_vehicle *veh, double v, double a, double grade,
 	ev_backward_eval_trig(veh, v, a, sin(beta), cos(beta), soc, aux_w, o);
 }
 
+double
+ev_motor_loss(const struct ev_vehicle *v, double tau, double omega)
+{
+	double w = fabs(omega);
+
+	return v->loss_kc * tau * tau + v->loss_ki * w + v->loss_kw * w * w * w + v->loss_c;
+}
+
+/*
+ * The drive with the loss model, from the wheel power on: the gear (eta_d) both
+ * ways, the motor + inverter loss at the torque the motor gives or takes, and in
+ * braking the share regen_eff taken by the motor, the rest by the friction brakes.
+ * The loss is drawn whatever the sign of the shaft power, so a gentle braking at
+ * speed can draw from the battery, and standstill draws c. At standstill the car
+ * is held by its brakes: no torque.
+ */
+static void
+drive_losses(const struct ev_vehicle *veh, double soc, struct ev_bstep *o)
+{
+	double tau;
+
+	if (o->p_wheel >= 0) {
+		o->p_motor_out = o->p_wheel / veh->eta_d;
+		if (o->p_motor_out > veh->p_motor_max)
+			o->infeasible |= EV_INFEASIBLE_MOTOR;
+	} else {
+		double r = soc < 1 ? veh->regen_eff : 0;
+
+		o->p_motor_out = r * o->p_wheel * veh->eta_d;
+		o->p_brake = -(1 - r) * o->p_wheel;
+	}
+	/* 2.12-2.13: the torque of the shaft power at the motor's speed. */
+	tau = o->omega_m != 0 ? o->p_motor_out / o->omega_m : 0;
+	o->tau_m = tau;
+	o->loss_drive = o->p_wheel >= 0 ? o->p_motor_out - o->p_wheel :
+	    o->p_motor_out - (o->p_wheel + o->p_brake);
+	o->loss_motor = ev_motor_loss(veh, tau, o->omega_m);
+	o->loss_ctrl = 0;
+	o->p_elec = o->p_motor_out + o->loss_motor;
+	o->p_regen = o->p_elec < 0 ? -o->p_elec : 0;
+}
+
 void
 ev_backward_eval_trig(const struct ev_vehicle *veh, double v, double a, double sin_b,
     double cos_b, double soc, double aux_w, struct ev_bstep *o)
@@ -159,7 +211,9 @@ ev_backward_eval_trig(const struct ev_vehicle *veh, double v, double a, double s
 	o->omega_m = veh->z * v / veh->r_w;					/* 2.13 */
 	o->tau_m = (veh->m_w / 2 * a + o->f_w) * veh->r_w / (veh->z * veh->eta_d);	/* 2.12 */
 	o->p_wheel = o->p_aero + o->p_roll + o->p_grade + o->p_inertia;
-	if (o->p_wheel >= 0) {
+	if (veh->loss_model) {
+		drive_losses(veh, soc, o);
+	} else if (o->p_wheel >= 0) {
 		o->p_motor_out = o->p_wheel / veh->eta_d;
 		eta_m = ev_motor_efficiency(veh, o->tau_m, o->omega_m, &o->outside_map);
 		o->p_elec = o->p_motor_out / (eta_m * veh->eta_mc);		/* 2.15 */

@@ -24,6 +24,13 @@ struct ev_vehicle {
 	int mc_drop;		/* 100% duty: 0 V_m = eta_mc V_b (2.30), 1 V_m = V_b - mc_vdrop */
 	double mc_vdrop;	/* V */
 	const struct ev_motor_map *map;	/* NULL: constant eta_m */
+	/*
+	 * motor_losses coefficients: the motor + inverter loss is
+	 * kc T^2 + ki |w| + kw |w|^3 + c (W) at motor torque T and speed w, in place
+	 * of eta_m and eta_mc, and regen_eff is the share of braking the motor takes.
+	 */
+	int loss_model;
+	double loss_kc, loss_ki, loss_kw, loss_c;
 	/* battery (2.16-2.21) */
 	double k_series, l_parallel, r_cell;
 	double r_b;		/* pack resistance k/l R_c, ohm */
@@ -58,13 +65,21 @@ int ev_battery_current(double vbn, double rb, double p, double *i_b);
 double ev_motor_efficiency(const struct ev_vehicle *v, double tau, double omega,
     int *outside_map);
 
+/*
+ * The motor + inverter loss of the loss model at motor torque tau (N m) and speed
+ * omega (rad/s), W: kc tau^2 + ki |omega| + kw |omega|^3 + c.
+ */
+double ev_motor_loss(const struct ev_vehicle *v, double tau, double omega);
+
 /* One backward-looking evaluation, with its power breakdown (all W). */
 struct ev_bstep {
 	double f_w;		/* wheel force, eq. 2.3 */
 	double tau_m, omega_m;	/* motor torque and speed, eq. 2.12-2.13 */
 	double p_wheel;		/* (m_w/2 a + F_w) v: power at the wheel */
 	double p_aero, p_roll, p_grade, p_inertia;	/* sum to p_wheel */
-	double loss_drive, loss_motor, loss_ctrl;	/* conversion losses (traction) */
+	double loss_drive, loss_motor, loss_ctrl;	/* conversion losses (traction; with
+					 * the loss model also braking: loss_motor is
+					 * motor + inverter, loss_ctrl 0) */
 	double p_brake;		/* braking power lost (friction), >= 0 */
 	double p_regen;		/* braking power returned to the battery, >= 0 */
 	double p_motor_out;	/* motor shaft power */
