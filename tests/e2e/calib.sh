@@ -21,6 +21,14 @@ out=$(evb -e 'fit cda to nosuch.csv' 2>&1)
 contains "$out" "nosuch.csv" "a missing log file refused by name"
 out=$(evb -e "fit cda crr to $srcdir/data/logs/leafspy_2025-06-29_2109.csv apply=maybe" 2>&1)
 contains "$out" "apply=maybe: expected yes or no" "apply=maybe refused"
+# The loss model's coefficients are fitted under it, eta_m and eta_mc are not.
+leaf=$srcdir/data/logs/leafspy_2025-06-29_2109.csv
+out=$(evb -e "set motor_losses coefficients; fit eta_m to $leaf" 2>&1)
+contains "$out" "eta_m is not used while motor_losses is coefficients" \
+    "fit eta_m under the loss model refused"
+out=$(evb -e "fit loss_ki to $leaf" 2>&1)
+contains "$out" "loss_ki is not used while motor_losses is constant" \
+    "fit loss_ki under the constant model refused"
 # A log of time and speed only (a user format over the UDDS trace).
 mkdir -p xdg/evbench/logformats
 printf 'time=time_s\nspeed=speed_mps\nspeed.unit=m/s\n' > xdg/evbench/logformats/plain.evb
@@ -105,7 +113,8 @@ done
 # Held out: run log on every trip after the fit reports its error.
 trips="A01 A04 A17 A32 B13 B29 B32 B37"
 runs=""; for t in $trips; do runs="$runs; run log $shared/Trip$t.csv aux=log; result energy_err_pct"; done
-errs=$(evb -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset$runs" 2>&1 | tail -8)
+errs=$(evb -e "$public; fit cda crr eta_m regen_eff aux_power to $fitset$runs" 2>&1 | grep -E '^[-+]?[0-9.]+(e[-+]?[0-9]+)?$' | tail -8)
+same "$(echo "$errs" | wc -l | tr -d ' ')" 8 "run log gives a number for each of the 8 trips"
 i=0
 for t in $trips; do
 	i=$((i + 1))
@@ -122,6 +131,53 @@ done
 err=$(evb -e "vehicle use i3-tum; run log $shared/TripB29.csv; result energy_err_pct" 2>&1 | tail -1)
 near "$err" 0 10 "i3-tum on held-out B29 with its aux model: $err %"
 echo "# i3-tum B29 aux=model energy_err_pct $err"
+
+# --- the loss model (motor_losses coefficients) on the same trips ---
+# It does not bring the road load to the public values: its speed terms are
+# road-load terms in disguise (k_i w and crr m g v are both proportional to v
+# with one gear, k_w w^3 and drag to v^3; only braking windows tell them apart),
+# the data drive k_i and k_w to 0, and the residual is larger than the constant
+# model's 4.42 kW (no term proportional to the shaft power). The preset keeps the
+# constant model; these pin what the loss model says, so a change is seen.
+loss='set motor_losses coefficients; set loss_kc 0.05; set loss_ki 0.5; set loss_kw 5e-7; set loss_c 0'
+nres=6
+out=$(evb -e "$public; $loss; fit cda crr regen_eff aux_power loss_kc loss_ki loss_kw to $fitset; result cda; result cda_se; result crr; result loss_kc; result rms_kW; result applied" 2>&1)
+near "$(r 1)" 0.5554 0.0005 "loss model: cda 0.555 +- $(r 2) m^2, still below the public 0.69"
+near "$(r 3)" 0.01881 0.00005 "loss model: crr 0.0188, further from the public 0.008"
+near "$(r 4)" 0.4457 0.0005 "loss model: loss_kc 0.446 W/Nm^2 (copper, the one loss the trips determine)"
+near "$(r 5)" 4.632 0.002 "loss model: residual 4.63 kW rms (constant model 4.42)"
+same "$(r 6)" 0 "loss model: not applied (not well determined)"
+contains "$out" "crr and loss_ki cannot be told apart from these trips (correlation -1.00" \
+    "loss model: iron loss and rolling resistance not separable, said"
+contains "$out" "cda and loss_kw cannot be told apart from these trips (correlation -1.00" \
+    "loss model: windage and drag not separable, said"
+contains "$out" "loss_ki stopped at its bound 0" "loss model: the data drive k_i to 0, said"
+# The summer trips alone give the public drag area within one SE; the winter ones
+# a rolling resistance three times the public one: the seasons disagree about
+# the road load, which one set of parameters cannot follow.
+nres=3
+out=$(evb -e "$public; $loss; fit cda crr regen_eff aux_power loss_kc to $shared/TripA01.csv $shared/TripA32.csv apply=no; result cda; result cda_se; result crr" 2>&1)
+near "$(r 1)" 0.6725 0.0005 "loss model, summer trips: cda 0.673 +- $(r 2) m^2"
+ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { d = x - 0.69; exit !((d < 0 ? -d : d) < s) }')" \
+    "loss model, summer trips: the public 0.69 m^2 within one SE"
+out=$(evb -e "$public; $loss; fit cda crr regen_eff aux_power loss_kc to $shared/TripB32.csv $shared/TripB37.csv apply=no; result crr" 2>&1)
+near "$(echo "$out" | tail -1)" 0.02737 0.0001 "loss model, winter trips: crr 0.027"
+# Public cda and crr, regen_eff 1 (where the data put it), the copper and iron
+# losses and aux_power fitted: held-out errors no better than the constant model's.
+errs=$(evb -e "$public; $loss; set regen_eff 1; set loss_kw 0; fit aux_power loss_kc loss_ki to $fitset$runs" 2>&1 | grep -E '^[-+]?[0-9.]+(e[-+]?[0-9]+)?$' | tail -8)
+same "$(echo "$errs" | wc -l | tr -d ' ')" 8 "run log gives a number for each of the 8 trips"
+i=0
+for t in $trips; do
+	i=$((i + 1))
+	err=$(echo "$errs" | sed -n "${i}p")
+	case $t in
+	A01|A32|B32|B37) lim=12; what=fitted ;;
+	B13) lim=40; what="held out (2.8 km)" ;;
+	*) lim=8; what="held out" ;;
+	esac
+	near "$err" 0 $lim "loss model, public road load: run log Trip$t ($what): $err % within $lim %"
+	echo "# loss model Trip$t energy_err_pct $err"
+done
 
 # City-only: one short trip cannot pin both drag and rolling resistance.
 out=$(evb -e "$public; fit cda crr to $shared/TripB13.csv apply=no; result identifiable" 2>&1)
