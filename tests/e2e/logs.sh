@@ -141,7 +141,7 @@ contains "$out" "warning: log a (format sedanlog) and 1 more come from vehicle s
 out=$("$EVBENCH" --complete='fit c')
 same "$(echo $out)" "cda crr" "fit c<Tab>: the fittable parameters"
 out=$("$EVBENCH" --complete='fit ')
-contains "$(echo $out)" "aux.t_comfort mass to apply=" "fit <Tab>: every fittable parameter, and to"
+contains "$(echo $out)" "aux.t_comfort mass loss_kc loss_ki loss_kw loss_c to apply=" "fit <Tab>: every fittable parameter, and to"
 case "$out" in *"(files)"*|*rho*) false ;; *) true ;; esac
 ok "fit <Tab>: no files and no unfittable parameter before to"
 contains "$("$EVBENCH" --complete='fit cda to ')" "(files)" "fit cda to <Tab>: files after to"
