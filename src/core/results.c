@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "params.h"
 #include "results.h"
 #include "xalloc.h"
 
@@ -53,13 +54,9 @@ run_set(struct ev_run *r, const char *name, double v, const char *unit)
 			r->nonfinite_name = xstrdup(name);
 		return -1;
 	}
-	if (r->schema != NULL) {
-		const struct run_schema_row *row = run_schema_find(r->schema, name);
-
-		if ((row == NULL || strcmp(row->unit, unit ? unit : "") != 0) &&
-		    r->unlisted++ == 0)
-			r->unlisted_name = xasprintf("%s (%s)", name, unit && *unit ? unit : "no unit");
-	}
+	if (r->schema != NULL && !run_schema_declares(r->schema, name, unit) &&
+	    r->unlisted++ == 0)
+		r->unlisted_name = xasprintf("%s (%s)", name, unit && *unit ? unit : "no unit");
 	for (i = 0; i < r->nsc; i++)
 		if (strcmp(r->sc[i].name, name) == 0) {
 			r->sc[i].v = v;
@@ -81,30 +78,64 @@ run_use_schema(struct ev_run *r, const struct run_schema *s)
 	r->schema = s;
 }
 
-/* Whether name matches pattern, where '*' stands for any text (none included). */
+/*
+ * Whether name matches pattern, where '*' stands for any text (none included) and
+ * PARAM for a parameter's name (its id in *param, else -1).
+ */
 static int
-name_matches(const char *pat, const char *name)
+name_matches(const char *pat, const char *name, int *param)
 {
-	const char *star = strchr(pat, '*');
+	const char *star = strchr(pat, '*'), *ph = strstr(pat, RUN_SCHEMA_PARAM);
+	const char *hole = star ? star : ph;
 	size_t pre, post, n = strlen(name);
+	char word[128];
 
-	if (star == NULL)
+	*param = -1;
+	if (hole == NULL)
 		return strcmp(pat, name) == 0;
-	pre = (size_t)(star - pat);
-	post = strlen(star + 1);
-	return n >= pre + post && strncmp(pat, name, pre) == 0 &&
-	    strcmp(name + n - post, star + 1) == 0;
+	pre = (size_t)(hole - pat);
+	post = strlen(hole + (star ? 1 : strlen(RUN_SCHEMA_PARAM)));
+	if (n < pre + post || strncmp(pat, name, pre) != 0 ||
+	    strcmp(name + n - post, pat + strlen(pat) - post) != 0)
+		return 0;
+	if (star)
+		return 1;
+	if (n - pre - post == 0 || n - pre - post >= sizeof word)
+		return 0;
+	memcpy(word, name + pre, n - pre - post);
+	word[n - pre - post] = '\0';
+	return (*param = param_find(word)) >= 0;
 }
 
 const struct run_schema_row *
 run_schema_find(const struct run_schema *s, const char *name)
 {
 	const struct run_schema_row *row;
+	int param;
 
 	for (row = s->rows; row->name != NULL; row++)
-		if (name_matches(row->name, name))
+		if (name_matches(row->name, name, &param))
 			return row;
 	return NULL;
+}
+
+int
+run_schema_declares(const struct run_schema *s, const char *name, const char *unit)
+{
+	const struct run_schema_row *row;
+	int param;
+
+	for (row = s->rows; row->name != NULL; row++) {
+		const char *want = row->unit;
+
+		if (!name_matches(row->name, name, &param))
+			continue;
+		if (param >= 0 && strcmp(want, RUN_SCHEMA_PARAM_UNIT) == 0)
+			want = param_table[param].unit;
+		if (strcmp(want, unit ? unit : "") == 0)
+			return 1;
+	}
+	return 0;
 }
 
 const struct ev_scalar *

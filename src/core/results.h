@@ -29,11 +29,15 @@ struct ev_series {
 /*
  * A producer's result schema, declared beside its code: one row per scalar result
  * it may set, with its unit and one line of help. A '*' in a row's name stands for
- * any text (results named per sector or estimator: "sector*_s"). `help results
- * KIND` prints it. A run given a schema counts every run_set outside it (a name
- * not listed, or another unit) in unlisted; with EVBENCH_CHECK_RESULTS set (the
- * test suite sets it) sess_put_run refuses such a run, so a test fails as soon as a
- * producer sets a result its schema does not declare.
+ * any text (results named per sector or estimator: "sector*_s"). PARAM in a row's
+ * name stands for the name of a parameter of the parameter table (fit: "PARAM",
+ * "PARAM_se"), and the unit RUN_SCHEMA_PARAM_UNIT ("of PARAM") for that parameter's
+ * display unit, so a row covers results named after whatever parameters a command
+ * was given and still checks each one's unit. `help results KIND` prints it. A run
+ * given a schema counts every run_set outside it (a name not listed, or another
+ * unit) in unlisted; with EVBENCH_CHECK_RESULTS set (the test suite sets it)
+ * sess_put_run refuses such a run, and a run with no schema at all, so a test fails
+ * as soon as a producer sets a result its schema does not declare or has none.
  */
 struct run_schema_row {
 	const char *name, *unit, *help;
@@ -44,6 +48,8 @@ struct run_schema {
 	const struct run_schema_row *rows;	/* ends with RUN_SCHEMA_END */
 };
 #define RUN_SCHEMA_END { NULL, NULL, NULL }
+#define RUN_SCHEMA_PARAM "PARAM"
+#define RUN_SCHEMA_PARAM_UNIT "of PARAM"
 
 struct ev_run {
 	char *name;	/* how it is referred to ("fullthrottle", or the `as` name) */
@@ -70,8 +76,13 @@ int run_set(struct ev_run *r, const char *name, double v, const char *unit);
 const struct ev_scalar *run_get(const struct ev_run *r, const char *name);
 /* Declares r's schema (before its first run_set). */
 void run_use_schema(struct ev_run *r, const struct run_schema *s);
-/* The row of s that declares name (its '*' matching any text), or NULL. */
+/*
+ * The row of s that declares name (its '*' matching any text, its PARAM a parameter's
+ * name), or NULL.
+ */
 const struct run_schema_row *run_schema_find(const struct run_schema *s, const char *name);
+/* Whether s declares name with unit (NULL: none); a PARAM row wants its parameter's. */
+int run_schema_declares(const struct run_schema *s, const char *name, const char *unit);
 /* Creates the series name (or returns the existing one). */
 struct ev_series *run_series(struct ev_run *r, const char *name, const char *unit);
 struct ev_series *run_series_find(const struct ev_run *r, const char *name);

@@ -326,6 +326,43 @@ test_err(void)
 	    "a context is cut at 200 bytes");
 }
 
+/* PARAM rows (fit): a parameter's name, in that parameter's own unit; nothing else. */
+static void
+test_schema_param(void)
+{
+	static const struct run_schema_row rows[] = {
+		{ RUN_SCHEMA_PARAM, RUN_SCHEMA_PARAM_UNIT, "p" },
+		{ RUN_SCHEMA_PARAM "_se", RUN_SCHEMA_PARAM_UNIT, "se" },
+		{ "trips", "", "n" },
+		RUN_SCHEMA_END
+	};
+	static const struct run_schema sc = { "demo", "a demo", rows };
+	struct ev_run *r = run_new("demo", "t");
+
+	ok(strcmp(param_table[P_MASS].unit, "kg") == 0, "mass is in kg (the case below)");
+	ok(run_schema_declares(&sc, "mass", "kg") && run_schema_declares(&sc, "mass_se", "kg") &&
+	    run_schema_declares(&sc, "cda", param_table[P_CDA].unit) &&
+	    run_schema_declares(&sc, "aux.per_degc", "W/degC"),
+	    "PARAM: any parameter, in its unit (a dotted name too)");
+	ok(!run_schema_declares(&sc, "mass", "g") && !run_schema_declares(&sc, "mass_se", ""),
+	    "PARAM: another unit is refused");
+	ok(!run_schema_declares(&sc, "nosuch", "") && !run_schema_declares(&sc, "_se", "") &&
+	    !run_schema_declares(&sc, "mass_sd", "kg") && !run_schema_declares(&sc, "xmass", "kg"),
+	    "PARAM: a name that is no parameter is refused");
+	ok(run_schema_find(&sc, "mass_se") == &rows[1] && run_schema_find(&sc, "trips") == &rows[2],
+	    "run_schema_find names the PARAM row");
+	run_use_schema(r, &sc);
+	run_set(r, "mass", 300, "kg");
+	run_set(r, "mass_se", 2, "kg");
+	run_set(r, "trips", 2, "");
+	ok(r->unlisted == 0, "a fit's results pass");
+	run_set(r, "mass", 0.3, "t");
+	ok(r->unlisted == 1 && strcmp(r->unlisted_name, "mass (t)") == 0,
+	    "a fitted parameter in another unit is counted (%s)",
+	    r->unlisted_name ? r->unlisted_name : "NULL");
+	run_free(r);
+}
+
 /* A result schema: exact and '*' rows, a name or unit outside it counted, never stored. */
 static void
 test_schema(void)
@@ -352,6 +389,7 @@ test_schema(void)
 	    "another unit and an undeclared name are counted, the first named (%s)",
 	    r->unlisted_name ? r->unlisted_name : "NULL");
 	run_free(r);
+	test_schema_param();
 }
 
 int
