@@ -140,6 +140,7 @@ replay(struct session *s, const char *word, const char *as)
 	}
 	title = xasprintf("%s, log %s", sess_title(s), log->name);
 	run = run_new("dte", title);
+	run_use_schema(run, &dte_run_schema);
 	free(title);
 	if (dte_evaluate(&st->model, &o, &tr, NULL, &rec, run, &s->err) != 0) {
 		dte_trace_free(&tr);

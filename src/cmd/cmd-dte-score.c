@@ -40,6 +40,25 @@ const struct cmd_opt dte_adapt_opts[] = {
 	CMD_OPT_END
 };
 
+/* The results of dte adapt (the sequence itself is the series, plot adapt). */
+static const struct run_schema_row dte_adapt_rows[] = {
+	{ "keyon_abs_offline_late_km", "km", "mean |key-on error| of the offline regression "
+	  "over the last half of the discharges" },
+	{ "keyon_abs_adapt_late_km", "km", "the same for the adaptive regression" },
+	{ "keyon_abs_offline_first_km", "km", "|key-on error| of the offline regression, first "
+	  "discharge" },
+	{ "keyon_abs_adapt_first_km", "km", "the same for the adaptive regression" },
+	{ "confidence_last_pct", "%", "the adaptive regression's confidence after the last" },
+	{ "discharges", "", "discharges in each sequence" },
+	{ "reps", "", "replications of the sequence" },
+	{ "seed", "", "the seed" },
+	{ "lambda", "", "the RLS forgetting factor" },
+	{ "model_vehicle_match", "", "1 model trained for these settings, 0 other, -1 unknown" },
+	RUN_SCHEMA_END
+};
+const struct run_schema dte_adapt_schema = { "dteadapt", "offline against adaptive "
+	"regression over a sequence of discharges (dte adapt)", dte_adapt_rows };
+
 int
 dte_adapt_run(struct session *s, const struct args *a)
 {
@@ -104,6 +123,7 @@ dte_adapt_run(struct session *s, const struct args *a)
 		return sess_fail_prefix(s, "dte adapt");
 	}
 	run = run_new("dteadapt", sess_title(s));
+	run_use_schema(run, &dte_adapt_schema);
 	for (j = 0; j < 6; j++)
 		run_series(run, sname[j], sunit[j]);
 	for (j = 0; j < 6; j++)
@@ -253,6 +273,29 @@ static const char *const col_name[] = { "keyon_mean", "keyon_abs_mean", "keyon_s
 static const char *const col_unit[NCOL] = { "km", "km", "km", "km", "km", "km", "km", "km",
     "m/km", "%", "%", "", "" };
 
+/* The results of dte score: a cell per column (col_name) and estimator (*). */
+static const struct run_schema_row dte_score_rows[] = {
+	{ "keyon_mean_*", "km", "mean key-on error of estimator * (estimate minus truth)" },
+	{ "keyon_abs_mean_*", "km", "mean |key-on error|" },
+	{ "keyon_sd_*", "km", "standard deviation of the key-on error" },
+	{ "mae_start_*", "km", "mean absolute error in the first third of the discharge" },
+	{ "mae_middle_*", "km", "... in the middle third" },
+	{ "mae_end_*", "km", "... in the last third" },
+	{ "worst_end_mean_*", "km", "mean worst overestimate in the last 20 km" },
+	{ "worst_end_max_*", "km", "largest overestimate in the last 20 km, all discharges" },
+	{ "jitter_*", "m/km", "how much the estimate moves per km beyond the distance driven" },
+	{ "cover80_keyon_*", "%", "key-on true ranges in the 80 % interval (estimators with one)" },
+	{ "cover80_dist_*", "%", "distance inside the 80 % interval" },
+	{ "mean_rank_*", "", "mean rank over the columns" },
+	{ "rank_*", "", "place on the scoreboard (1 best)" },
+	{ "discharges", "", "discharges scored" },
+	{ "seed", "", "the seed (the discharges of dte study N seed=S)" },
+	{ "model_vehicle_match", "", "1 model trained for these settings, 0 other, -1 unknown" },
+	RUN_SCHEMA_END
+};
+const struct run_schema dte_score_schema = { "dtescore", "every DTE estimator on the "
+	"same discharges (dte score)", dte_score_rows };
+
 static int
 is_cov(size_t col)
 {
@@ -386,6 +429,7 @@ dte_score_run(struct session *s, const struct args *a)
 	}
 	ranks(sa, mr, rk);
 	run = run_new("dtescore", sess_title(s));
+	run_use_schema(run, &dte_score_schema);
 	run_series(run, "estimator", "");
 	for (col = 0; col < NCOL; col++)
 		if (!is_cov(col))

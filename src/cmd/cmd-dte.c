@@ -1,4 +1,7 @@
-/* dte: train, save/load, run, study and errcurve of the DTE algorithms (thesis Ch. 7-9). */
+/*
+ * dte: train, save/load, run, errcurve and live of the DTE algorithms (thesis Ch.
+ * 7-9); study and merge are in cmd-dte-study.c.
+ */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,39 +14,9 @@
 #include "log-session.h"
 #include "clock.h"
 
-/* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
-static double
-result_or_nan(const struct ev_run *run, const char *name)
-{
-	const struct ev_scalar *x = run_get(run, name);
-
-	return x != NULL ? x->v : NAN;
-}
-
-
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
     "beta_speed" };
 static const char *const coef_unit[DTE_NX] = { "", "1/degC", "1/%", "1/(km/h)" };
-
-/* A p-value as every table prints it: 3 significant digits, below the double range a bound. */
-static const char *
-pval_str(char *buf, size_t n, double p)
-{
-	if (p < 1e-300)
-		snprintf(buf, n, "<1e-300");
-	else
-		snprintf(buf, n, "%.3g", p);
-	return buf;
-}
-
-/* A per-cent change of |error| said both ways: "-24.6 % (smaller)". */
-static const char *
-change_str(char *buf, size_t n, double pct)
-{
-	snprintf(buf, n, "%+.1f %% (%s)", pct, pct < 0 ? "smaller: better" :
-	    pct > 0 ? "larger: worse" : "the same");
-	return buf;
-}
 
 static void
 print_model(struct session *s, const struct dte_model *m)
@@ -59,7 +32,7 @@ print_model(struct session *s, const struct dte_model *m)
 		char pv[32];
 
 		sess_out(s, "%-14s %12.6g %12.4g %10.4g %10s\n", label[j], f->beta[j],
-		    f->se[j], f->t[j], pval_str(pv, sizeof pv, f->pval[j]));
+		    f->se[j], f->t[j], dte_pval_str(pv, sizeof pv, f->pval[j]));
 	}
 	sess_out(s, "observations %d, error df %d, RMSE %.5g, R^2 %.4f (adjusted %.4f)\n",
 	    f->n, f->df, f->rmse, f->r2, f->r2_adj);
@@ -67,7 +40,7 @@ print_model(struct session *s, const struct dte_model *m)
 		char pv[32];
 
 		sess_out(s, "F statistic vs constant model %.5g, p-value %s\n", f->f_stat,
-		    pval_str(pv, sizeof pv, f->f_p));
+		    dte_pval_str(pv, sizeof pv, f->f_p));
 	}
 	sess_out(s, "Cook's distance > 3 x mean: %d of %d (%.2f %%)\n", m->cook_outliers, f->n,
 	    100.0 * m->cook_outliers / f->n);
@@ -80,6 +53,49 @@ print_model(struct session *s, const struct dte_model *m)
 		    a->beta[1], a->beta[2], a->beta[3]);
 	}
 }
+
+/*
+ * The results of dte train: the regression p_f/p_long = beta0 + beta_temp dT +
+ * beta_idle dt_idle + beta_speed dv (eq. 8.16), one group of rows per coefficient
+ * (coef_name, coef_unit), the fit's statistics, and with seeds=K each statistic's
+ * mean and sd over the seeds.
+ */
+#define COEF_ROWS(c, u, what) \
+	{ c, u, what " (eq. 8.16)" }, \
+	{ "se_" c, u, "its standard error" }, \
+	{ "t_" c, "", "its t statistic" }, \
+	{ "p_" c, "", "its p-value" }, \
+	{ c "_all", u, "the same fitted on all samples (when SOC-low ones are left out)" }, \
+	{ c "_mean", u, "seeds=K: its mean over the K seeds" }, \
+	{ c "_sd", u, "seeds=K: its sample sd over the seeds" }
+static const struct run_schema_row dte_train_rows[] = {
+	COEF_ROWS("beta0", "", "the regression's constant"),
+	COEF_ROWS("beta_temp", "1/degC", "the coefficient of dT"),
+	COEF_ROWS("beta_idle", "1/%", "the coefficient of dt_idle"),
+	COEF_ROWS("beta_speed", "1/(km/h)", "the coefficient of dv"),
+	{ "r2", "", "R^2 of the fit" },
+	{ "r2_adj", "", "adjusted R^2" },
+	{ "rmse", "", "root mean square residual (of p_f/p_long)" },
+	{ "f_stat", "", "F statistic against the constant model" },
+	{ "f_p", "", "its p-value" },
+	{ "cook_outliers", "", "samples with Cook's distance over 3 x the mean" },
+	{ "observations", "", "samples in the fit" },
+	{ "cond", "", "condition number of the design matrix" },
+	{ "history_wh_per_km", "Wh/km", "consumption of the model's long-term history" },
+	{ "seed", "", "the training seed (0 when trained on logs)" },
+	{ "r2_all", "", "R^2 on all samples" },
+	{ "rmse_all", "", "RMSE on all samples" },
+	{ "observations_all", "", "all samples" },
+	{ "r2_mean", "", "seeds=K: mean R^2 over the seeds" },
+	{ "r2_sd", "", "seeds=K: its sd" },
+	{ "rmse_mean", "", "seeds=K: mean RMSE over the seeds" },
+	{ "rmse_sd", "", "seeds=K: its sd" },
+	{ "seeds", "", "seeds=K: K, the seeds trained" },
+	RUN_SCHEMA_END
+};
+#undef COEF_ROWS
+const struct run_schema dte_train_schema = { "dtetrain", "the DTE regression model "
+	"trained on simulated discharges or logged trips (dte train)", dte_train_rows };
 
 static void
 model_results(struct ev_run *run, const struct dte_model *m)
@@ -253,6 +269,7 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 	if (o.train_lo > o.train_hi)
 		return sess_error(s, "dte.train_lo is above dte.train_hi");
 	run = run_new("dtetrain", sess_title(s));
+	run_use_schema(run, &dte_train_schema);
 	if (dte_train(&c, &sk, &o, seed, &st->model, run, &s->err) != 0) {
 		run_free(run);
 		return sess_fail_prefix(s, "dte train");
@@ -267,7 +284,7 @@ do_train(struct session *s, int n, const double *lo, const double *hi,
 		sess_out(s, "trained on %d discharges at %g..%g degC (seed %llu, %s source), "
 		    "history %.0f km at %g degC, %.1f Wh/km\n", o.train_n, o.train_lo, o.train_hi,
 		    (unsigned long long)seed, sk.name, o.window / 1e3, o.hist_temp,
-		    result_or_nan(run, "history_wh_per_km"));
+		    dte_result_or_nan(run, "history_wh_per_km"));
 		print_model(s, &st->model);
 		if (seeds > 1)
 			print_seed_stats(s, run, seed, seeds);
@@ -315,6 +332,7 @@ train_on_logs(struct session *s, const char *train, const char *hist, const char
 	for (i = 0; i < nh; i++)
 		hp[i] = &ht[i];
 	run = run_new("dtetrain", sess_title(s));
+	run_use_schema(run, &dte_train_schema);
 	rc = dte_train_traces(hp, nh, tp, nt, &o, &st->model, run, &s->err);
 	free(tp);
 	free(hp);
@@ -380,10 +398,19 @@ static const struct run_schema_row dte_run_rows[] = {
 	{ "over_*_km", "km", "mean overestimation of an estimator in a third (eq. 9.1)" },
 	{ "under_*_km", "km", "mean underestimation in a third (eq. 9.2)" },
 	{ "model_vehicle_match", "", "1 model trained for these settings, 0 other, -1 unknown" },
+	/* dte replay (cmd-dte-replay.c): a logged trip as the discharge */
+	{ "log_energy_kWh", "kWh", "dte replay: the trip's logged energy" },
+	{ "log_wh_per_km", "Wh/km", "dte replay: its energy per km" },
+	{ "points", "", "dte replay: evaluation points along the trip" },
+	{ "temp_assumed", "", "dte replay: 1 when the log has no ambient (dte.hist_temp)" },
+	{ "keyon_pf_err_*_pct", "%", "dte replay: key-on error of estimator * in p_f" },
+	{ "mae_*_km", "km", "dte replay: mean absolute error of estimator * over the trip" },
+	{ "out_of_range", "", "dte replay: 1 when the trip lies outside the training" },
+	{ "vehicle_matches_log", "", "dte replay: 1 when the log's vehicle is the current one" },
 	RUN_SCHEMA_END
 };
-const struct run_schema dte_run_schema = { "dte", "one DTE discharge (dte run, dte live)",
-	dte_run_rows };
+const struct run_schema dte_run_schema = { "dte", "one DTE discharge (dte run, dte live) "
+	"or a logged trip replayed as one (dte replay)", dte_run_rows };
 
 static int
 dte_run_run(struct session *s, const struct args *a)
@@ -463,227 +490,14 @@ dte_run_run(struct session *s, const struct args *a)
 	return sess_put_run(s, run, a->as);
 }
 
-/* The table of a study's results (dte study and dte merge). */
-static void
-print_study(struct session *s, struct ev_run *run)
-{
-	static const char *const var[3] = { "temp", "idle", "speed" };
-	static const char *const lab[3] = { "dT [km/degC]", "didle [km/%]",
-	    "dv [km/(km/h)]" };
-	int j, v;
-
-	sess_out(s, "key-on error = estimate minus true range, km (positive: an overestimate)\n");
-	sess_out(s, "%-9s %12s %12s %12s %12s %12s\n", "estimator", "key-on mean", "sd",
-	    "|key-on|", "sd", "strand_share");
-	for (j = 0; j < DTE_NEST; j++) {
-		char n1[64], n2[64], n3[64], n4[64], n5[64];
-
-		snprintf(n1, sizeof n1, "keyon_err_%s_km", dte_est_name[j]);
-		snprintf(n2, sizeof n2, "keyon_err_sd_%s_km", dte_est_name[j]);
-		snprintf(n3, sizeof n3, "keyon_abs_err_%s_km", dte_est_name[j]);
-		snprintf(n4, sizeof n4, "keyon_abs_err_sd_%s_km", dte_est_name[j]);
-		snprintf(n5, sizeof n5, "strand_share_%s", dte_est_name[j]);
-		/* The share as the result strand_share_EST holds it (a fraction). */
-		sess_out(s, "%-9s %12.2f %12.2f %12.2f %12.2f %12.3f\n", dte_est_name[j],
-		    result_or_nan(run, n1), result_or_nan(run, n2), result_or_nan(run, n3),
-		    result_or_nan(run, n4), result_or_nan(run, n5));
-	}
-	{
-		char pv[32], c1[64], c2[64], c3[64];
-
-		sess_out(s, "regression better in %.1f %% of discharges; paired t-test on |key-on "
-		    "error| p = %s\n", 100 * result_or_nan(run, "regr_better_frac"),
-		    pval_str(pv, sizeof pv, result_or_nan(run, "paired_t_p")));
-		sess_out(s, "|key-on error| of the regression vs the blend: mean change %s\n",
-		    change_str(c1, sizeof c1, result_or_nan(run, "reduction_mean_pct")));
-		if (run_get(run, "reduction_median_pct"))
-			sess_out(s, "  median change %s; change of the mean %s\n",
-			    change_str(c2, sizeof c2, result_or_nan(run, "reduction_median_pct")),
-			    change_str(c3, sizeof c3, result_or_nan(run, "reduction_of_means_pct")));
-	}
-	sess_out(s, "slope of key-on error   %10s %10s %12s\n", "blend", "regr", "p(differ)");
-	for (v = 0; v < 3; v++) {
-		char nb[64], nr[64], np[64];
-		const struct ev_scalar *b, *r, *pp;
-
-		snprintf(nb, sizeof nb, "slope_%s_blend", var[v]);
-		snprintf(nr, sizeof nr, "slope_%s_regr", var[v]);
-		snprintf(np, sizeof np, "slope_diff_p_%s", var[v]);
-		b = run_get(run, nb);
-		r = run_get(run, nr);
-		pp = run_get(run, np);
-		if (b && r && pp) {
-			char pv[32];
-
-			sess_out(s, "  %-21s %10.4g %10.4g %12s\n", lab[v], b->v, r->v,
-			    pval_str(pv, sizeof pv, pp->v));
-		}
-	}
-	sess_out(s, "key-on coverage of the regression's 80 %% / 95 %% intervals: %.1f %% / %.1f %%\n",
-	    100 * result_or_nan(run, "coverage80"), 100 * result_or_nan(run, "coverage95"));
-}
-
-/* Parses shard=I/K: 0 <= I < K <= n. */
-static int
-parse_shard(struct session *s, const char *text, unsigned long long n, uint64_t *i,
-    uint64_t *k)
-{
-	const char *slash = strchr(text, '/');
-	unsigned long long a, b;
-	char *end;
-
-	if (slash == NULL || slash == text || !(text[0] >= '0' && text[0] <= '9') ||
-	    !(slash[1] >= '0' && slash[1] <= '9'))
-		return sess_error(s, "shard=%s: expected I/K, e.g. shard=0/8 (I from 0 to K-1)",
-		    text);
-	a = strtoull(text, &end, 10);
-	if (end != slash)
-		return sess_error(s, "shard=%s: expected I/K, e.g. shard=0/8", text);
-	b = strtoull(slash + 1, &end, 10);
-	if (*end != '\0' || b < 1 || a >= b)
-		return sess_error(s, "shard=%s: expected I/K with 0 <= I < K", text);
-	if (b > n)
-		return sess_error(s, "shard=%s: more shards (%llu) than discharges (%llu)", text,
-		    b, n);
-	*i = a;
-	*k = b;
-	return 0;
-}
-
-static int
-dte_study_run(struct session *s, const struct args *a)
-{
-	const struct cmd_optval *t = args_opt(a, "temps"), *so = args_opt(a, "shard");
-	const struct cmd_optval *oo = args_opt(a, "out");
-	struct dte_state *st;
-	struct dte_conf c;
-	struct dte_opts o;
-	struct dte_source_kind sk;
-	struct ev_run *run;
-	unsigned long long n;
-	const char *shard = so ? so->text : NULL, *out = oo ? oo->text : NULL;
-	uint64_t seed, si = 0, sk_n = 0;
-	double t0;
-
-	if (args_u64(s, a->pos[0], "N (discharges)", &n) != 0)
-		return -1;
-	if (n < 2 || n > 100000000ULL)
-		return sess_error(s, "N: expected 2 to 100000000 discharges, got %llu", n);
-	if ((shard != NULL) != (out != NULL))
-		return sess_error(s, "dte study: shard=I/K and out=FILE go together (the shard's "
-		    "records are written to FILE for dte merge)");
-	if (shard && (parse_shard(s, shard, n, &si, &sk_n) != 0 || out[0] == '\0'))
-		return out[0] ? -1 : sess_error(s, "out=: expected a file name");
-	dte_session_seed(s, args_opt(a, "seed"), &seed);
-	t0 = ev_clock_s();
-	if (dte_ensure_model(s) != 0 || dte_session_conf(s, &c, &o) != 0 ||
-	    dte_open_source(s, &sk) != 0)
-		return -1;
-	if (t != NULL) {
-		o.temp_lo = t->v;
-		o.temp_hi = t->v2;
-	}
-	st = dte_state_get(s);
-	if (shard) {
-		struct dte_shard_hdr h;
-		uint64_t first, count;
-		char *settings;
-		int rc;
-
-		memset(&h, 0, sizeof h);
-		h.n = n;
-		h.seed = seed;
-		h.k = sk_n;
-		h.i = si;
-		h.temp_lo = o.temp_lo;
-		h.temp_hi = o.temp_hi;
-		h.h_params = dte_session_params_hash(s, &o);
-		h.h_model = dte_model_hash(EV_HASH_INIT, &st->model);
-		h.h_source = dte_source_hash(s, &sk);
-		h.settings = settings = dte_session_settings(s);
-		dte_shard_range(n, sk_n, si, &first, &count);
-		rc = dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &s->err);
-		free(settings);
-		if (rc != 0)
-			return sess_fail_prefix(s, "dte study shard %llu/%llu",
-			    (unsigned long long)si, (unsigned long long)sk_n);
-		run = run_new("dteshard", sess_title(s));
-			run_set(run, "discharges", (double)count, "");
-		run_set(run, "first", (double)first, "");
-		run_set(run, "shard", (double)si, "");
-		run_set(run, "shards", (double)sk_n, "");
-		run_set(run, "seed", (double)seed, "");
-		sess_out(s, "dte study shard %llu/%llu: discharges %llu..%llu (%llu of %llu, "
-		    "seed %llu, %s source) written to %s\n", (unsigned long long)si,
-		    (unsigned long long)sk_n, (unsigned long long)first,
-		    (unsigned long long)(first + count - 1), (unsigned long long)count, n,
-		    (unsigned long long)seed, sk.name, out);
-		sess_info(s, "%.2f s on %d threads\n", ev_clock_s() - t0, dte_threads(o.threads));
-		dte_model_vehicle_note(s, NULL, run);
-		return sess_put_run(s, run, a->as);
-	}
-	run = run_new("dtestudy", sess_title(s));
-	if (dte_study(&c, &sk, &st->model, &o, seed, (size_t)n, run, &s->err) != 0) {
-		run_free(run);
-		return sess_fail_prefix(s, "dte study");
-	}
-	run_set(run, "seed", (double)seed, "");
-	run_set(run, "temp_lo_degC", o.temp_lo, "degC");
-	run_set(run, "temp_hi_degC", o.temp_hi, "degC");
-	sess_out(s, "dte study: %llu discharges at %g..%g degC (seed %llu, %s source)\n", n,
-	    o.temp_lo, o.temp_hi, (unsigned long long)seed, sk.name);
-	print_study(s, run);
-	if (n > o.series_cap)
-		sess_info(s, "per-discharge series kept for the first %zu discharges "
-		    "(dte.series_cap)\n", o.series_cap);
-	sess_info(s, "%.2f s on %d threads\n", ev_clock_s() - t0, dte_threads(o.threads));
-	dte_model_vehicle_note(s, NULL, run);
-	return sess_put_run(s, run, a->as);
-}
-
-/* dte merge FILE ... [as NAME]: shard files (patterns expanded by args) into one study. */
-static int
-dte_merge_run(struct session *s, const struct args *a)
-{
-	struct dte_shard_hdr h;
-	struct ev_run *run;
-	const char *as = a->as;
-	char **files = NULL;
-	size_t nf = 0, cap = 0, cap_series = (size_t)par(&s->par, P_DTE_SERIES_CAP);
-	int i, rc = -1;
-
-	/* Patterns were expanded by the argument layer (args_expand_files). */
-	for (i = 0; i < a->npos; i++) {
-		files = xgrow(files, &cap, nf + 1, sizeof *files);
-		files[nf++] = xstrdup(a->pos[i]);
-	}
-	if (nf > 1000000) {
-		sess_error(s, "dte merge: too many files (%zu)", nf);
-		goto out;
-	}
-	run = run_new("dtestudy", sess_title(s));
-	if (dte_merge(files, (int)nf, cap_series, &h, run, &s->err) != 0) {
-		run_free(run);
-		sess_fail_prefix(s, "dte merge");
-		goto out;
-	}
-	run_set(run, "seed", (double)h.seed, "");
-	run_set(run, "temp_lo_degC", h.temp_lo, "degC");
-	run_set(run, "temp_hi_degC", h.temp_hi, "degC");
-	sess_out(s, "dte merge: %llu discharges at %g..%g degC (seed %llu) from %llu shards\n",
-	    (unsigned long long)h.n, h.temp_lo, h.temp_hi, (unsigned long long)h.seed,
-	    (unsigned long long)h.k);
-	print_study(s, run);
-	if (h.n > cap_series)
-		sess_info(s, "per-discharge series kept for the first %zu discharges "
-		    "(dte.series_cap)\n", cap_series);
-	rc = sess_put_run(s, run, as);
-out:
-	while (nf > 0)
-		free(files[--nf]);
-	free(files);
-	return rc;
-}
+/* The results of dte errcurve (eq. 7.15; the curve is the series e_pf, e_dte). */
+static const struct run_schema_row errcurve_rows[] = {
+	{ "e_dte_at_minus30_pct", "%", "DTE error when p_f is underestimated by 30 %" },
+	{ "e_dte_at_plus30_pct", "%", "DTE error when p_f is overestimated by 30 %" },
+	RUN_SCHEMA_END
+};
+const struct run_schema errcurve_schema = { "errcurve", "DTE error against the error "
+	"in the future average power (dte errcurve, eq. 7.15)", errcurve_rows };
 
 static int
 dte_errcurve_run(struct session *s, const struct args *a)
@@ -693,6 +507,7 @@ dte_errcurve_run(struct session *s, const struct args *a)
 	int i;
 
 	run = run_new("errcurve", "eq. 7.15");
+	run_use_schema(run, &errcurve_schema);
 	run_series(run, "e_pf", "%");
 	run_series(run, "e_dte", "%");
 	x = run_series_find(run, "e_pf");	/* after both exist: the array may move */

@@ -12,6 +12,7 @@
 #include "cmd.h"
 #include "log-session.h"
 #include "logfit.h"
+#include "result-schemas.h"
 
 #define AUX_WINDOW_S 60.0
 
@@ -225,6 +226,50 @@ print_trips(struct session *s, struct ev_run *run, const struct ev_log **logs, i
 			    "(clamped)\n", logs[i]->name, t[i].infeasible);
 }
 
+/*
+ * The results of fit: one estimate and standard error per fitted parameter, named
+ * and in the unit of the parameter table (PARAM), and per trip (* is a log's name).
+ */
+static const struct run_schema_row fit_rows[] = {
+	{ RUN_SCHEMA_PARAM, RUN_SCHEMA_PARAM_UNIT, "the fitted value of parameter PARAM" },
+	{ RUN_SCHEMA_PARAM "_se", RUN_SCHEMA_PARAM_UNIT, "its standard error (when determined)" },
+	{ "*.energy_err_pct", "%", "per log: modelled minus logged energy at the fit" },
+	{ "*.rms_kW", "kW", "per log: rms battery power residual" },
+	{ "trips", "", "logs fitted" },
+	{ "windows", "", "windows compared" },
+	{ "rms_kW", "kW", "rms battery power residual, all windows" },
+	{ "identifiable", "", "1 when every parameter is well determined" },
+	{ "applied", "", "1 when the vehicle's parameters were set to the fit" },
+	{ "vehicle_matches_log", "", "1 when the logs' vehicle is the current one" },
+	RUN_SCHEMA_END
+};
+const struct run_schema fit_schema = { "fit", "vehicle parameters fitted to logged "
+	"battery power (fit PARAM ... to LOG ...)", fit_rows };
+
+/* The results of aux fit: the v model and the two-slope model (tags v., two.). */
+static const struct run_schema_row aux_fit_rows[] = {
+	{ "v.base_W", "W", "v model: the load at the comfort temperature" },
+	{ "v.base_W_se", "W", "its standard error" },
+	{ "v.per_degc", "W/degC", "v model: the load per degC away from it" },
+	{ "v.per_degc_se", "W/degC", "its standard error" },
+	{ "v.t_comfort_C", "degC", "v model: the comfort temperature" },
+	{ "v.t_comfort_C_se", "degC", "its standard error" },
+	{ "two.base_W", "W", "two-slope model: the load at the balance temperature" },
+	{ "two.base_W_se", "W", "its standard error" },
+	{ "two.heat_per_degc", "W/degC", "two-slope model: heating per degC below it" },
+	{ "two.heat_per_degc_se", "W/degC", "its standard error" },
+	{ "two.cool_per_degc", "W/degC", "two-slope model: cooling per degC above it" },
+	{ "two.cool_per_degc_se", "W/degC", "its standard error" },
+	{ "two.t_balance_C", "degC", "two-slope model: the balance temperature" },
+	{ "two.t_balance_C_se", "degC", "its standard error" },
+	{ "best_two_slope", "", "1 when the two-slope model fits better (AICc)" },
+	{ "daic", "", "AICc of the v model minus the two-slope one (above 0: two fit better)" },
+	{ "windows", "", "windows of heater/A-C power" },
+	RUN_SCHEMA_END
+};
+const struct run_schema aux_fit_schema = { "auxfit", "heater and A/C power against "
+	"ambient temperature from logs (aux fit)", aux_fit_rows };
+
 static int
 fit_run_cmd(struct session *s, const struct args *a)
 {
@@ -250,6 +295,7 @@ fit_run_cmd(struct session *s, const struct args *a)
 	if (rc != 0)
 		return sess_fail(s);
 	run = run_new("fit", s->vehicle);
+	run_use_schema(run, &fit_schema);
 	sess_out(s, "fit to %d trip%s, %zu windows of %.0f s: battery power residual %.2f kW "
 	    "rms\n", nlog, nlog == 1 ? "" : "s", r.n, window_s, sqrt(r.s2) / 1e3);
 	log_vehicle_check(s, logs, nlog, run);
@@ -346,7 +392,8 @@ aux_fit_cmd(struct session *s, const struct args *a)
 		return sess_fail(s);
 	}
 	ev_logaux_free(&pts);
-	run = run_new("aux fit", s->vehicle);
+	run = run_new("auxfit", s->vehicle);
+	run_use_schema(run, &aux_fit_schema);
 	sess_out(s, "aux fit: heater + A/C power of %d log%s, %zu windows of %.0f s "
 	    "(medians), ambient %.1f to %.1f degC\n", a->npos, a->npos == 1 ? "" : "s", af.n,
 	    AUX_WINDOW_S, af.t_min, af.t_max);

@@ -230,6 +230,9 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 	}
 	if (e != NULL) {
 		help_command(s, NULL, e);
+		/* help results: the command, then every kind of run with its schema. */
+		if (strcmp(e->name, "results") == 0)
+			result_schema_list(s);
 		return 0;
 	}
 	id = param_find(argv[1]);
@@ -285,8 +288,8 @@ const struct cmd_entry cmd_help_entry = {
 	.usage = "[COMMAND [SUB-COMMAND]|PARAMETER|GROUP|syntax|units|files|live|params|WORD]",
 	.summary = "list commands, or explain one command, parameter or group",
 	.help = "help results KIND lists the results a KIND run sets, with units, from the\n"
-	    "schema its producer declares (the man page's RESULTS section lists them all;\n"
-	    "an unknown KIND names the kinds that have one).\n",
+	    "schema its producer declares (the man page's RESULTS section lists them all);\n"
+	    "help results lists every kind of run after the results command's help.\n",
 	.minargs = 0, .maxargs = 2,
 	.complete = { "@topic", "@sub" },
 	.flags = CMD_NORECORD,

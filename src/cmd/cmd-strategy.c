@@ -8,6 +8,7 @@
 #include "cmd.h"
 #include "geom.h"
 #include "part1.h"
+#include "result-schemas.h"
 #include "strategy.h"
 
 #define SECTOR_ITER 40		/* per-sector iterations of one strategy */
@@ -62,6 +63,41 @@ print_result(struct session *s, const struct strat_result *o, struct lap_ctx *x)
 		sess_out(s, "  %-36.36s cap %8.2f kW  %7.1f s  %.3f kWh\n", lap_sector_name(x, k),
 		    o->sec_cap[k] / 1e3, o->sectors.t_sec[k], o->sectors.e_sec[k] / 3.6e6);
 }
+
+/* The results of strategy (set_results). */
+static const struct run_schema_row strategy_rows[] = {
+	{ "budget_kWh", "kWh", "the energy budget" },
+	{ "feasible", "", "1 when some lap fits the budget" },
+	{ "missing_kWh", "kWh", "infeasible: the energy the lowest-energy lap lacks" },
+	{ "energy_min_kWh", "kWh", "the lowest-energy lap's energy" },
+	{ "cap_kW", "kW", "the single motor-power cap that meets the budget (0: no cap)" },
+	{ "time_single_s", "s", "lap time under the single cap" },
+	{ "energy_single_kWh", "kWh", "lap energy under the single cap" },
+	{ "lap_time_s", "s", "lap time under the per-sector caps" },
+	{ "energy_kWh", "kWh", "lap energy under the per-sector caps" },
+	{ "sector*_cap_kW", "kW", "the cap of sector *" },
+	{ "laps_simulated", "", "laps simulated in the search" },
+	RUN_SCHEMA_END
+};
+const struct run_schema strategy_schema = { "strategy", "the fastest lap on an energy "
+	"budget: single and per-sector motor-power caps (strategy)", strategy_rows };
+
+/* The results of strategy sprocket (its series: sprocket, lap_time_s, cap_kW, energy_kWh). */
+static const struct run_schema_row sprocket_rows[] = {
+	{ "best_sprocket", "", "the ratio with the fastest single-cap lap on the budget" },
+	{ "best_lap_time_s", "s", "that lap's time" },
+	RUN_SCHEMA_END
+};
+const struct run_schema sprocket_schema = { "sprocket", "the single-cap strategy of each "
+	"sprocket ratio (strategy sprocket; plot sprocket)", sprocket_rows };
+
+/* The results of strategy curve (its series: budget, time_single, time_sectors, cap). */
+static const struct run_schema_row budget_rows[] = {
+	{ "s_per_kWh", "s/kWh", "seconds one more kWh buys over the range (per-sector caps)" },
+	RUN_SCHEMA_END
+};
+const struct run_schema budget_schema = { "budget", "lap time against the energy "
+	"budget (strategy curve; plot budget)", budget_rows };
 
 static void
 set_results(struct ev_run *r, const struct strat_result *o)
@@ -119,6 +155,7 @@ solve(struct session *s, const struct args *a)
 			return -1;
 	}
 	r = run_new("strategy", sess_title(s));
+	run_use_schema(r, &strategy_schema);
 	set_results(r, &o);
 	return sess_put_run(s, r, a->as);
 }
@@ -157,7 +194,8 @@ sprockets(struct session *s, const struct args *a)
 		return -1;
 	if ((c = prepared_course(s)) == NULL)
 		return -1;
-	r = run_new("sweep", sess_title(s));
+	r = run_new("sprocket", sess_title(s));
+	run_use_schema(r, &sprocket_schema);
 	r->se = xgrow(r->se, &r->capse, 4, sizeof *r->se);
 	sz = run_series(r, "sprocket", "");
 	st = run_series(r, "lap_time_s", "s");
@@ -227,6 +265,7 @@ curve(struct session *s, const struct args *a)
 	if ((x = lap_ctx_new(&s->par, c, 1, &s->err)) == NULL)
 		return sess_fail(s);
 	r = run_new("budget", sess_title(s));
+	run_use_schema(r, &budget_schema);
 	r->se = xgrow(r->se, &r->capse, 4, sizeof *r->se);
 	sb = run_series(r, "budget", "kWh");
 	s1 = run_series(r, "time_single", "s");

@@ -10,6 +10,7 @@
 #include "cmd.h"
 #include "fileio.h"
 #include "progress.h"
+#include "result-schemas.h"
 #include "results-fmt.h"
 
 #define SWEEP_MAX 10000
@@ -425,6 +426,19 @@ add_column(struct ev_run *r, const struct sweep_data *sd, const struct ev_scalar
 }
 
 /*
+ * The results of sweep. Its series are what a schema of scalars cannot list: one per
+ * swept parameter (named and in the unit of the parameter table) and one per result
+ * of the swept command (named and in the unit its own schema gives).
+ */
+static const struct run_schema_row sweep_rows[] = {
+	{ "rows", "", "points swept (every combination of the swept values)" },
+	{ "swept_params", "", "parameters swept: 1, or 2 for a grid" },
+	RUN_SCHEMA_END
+};
+const struct run_schema sweep_schema = { "sweep", "a command's results over one or two "
+	"parameters (sweep; a series per parameter and result)", sweep_rows };
+
+/*
  * The run "sweep": a series per parameter and per result. A result some points
  * lack is a series too, NaN where missing and counted in its missing field, so
  * that plots skip those points and export writes empty cells; a note names them.
@@ -439,6 +453,7 @@ make_run(struct session *s, const struct sweep_spec *sp, const struct sweep_data
 	long p;
 	int i;
 
+	run_use_schema(r, &sweep_schema);
 	/* Room for every column first: run_series grows one array, moving the series. */
 	r->se = xgrow(r->se, &r->capse, sd->ncol + 2, sizeof *r->se);
 	for (i = 0; i < sp->ndim; i++) {

@@ -8,6 +8,7 @@
 #include "geom.h"
 #include "lap.h"
 #include "part1.h"
+#include "result-schemas.h"
 
 #define SHOW_SHARP 8	/* under-resolved corners listed by course show */
 
@@ -45,6 +46,13 @@ corner_speed(const struct ev_params *p, double k)
 }
 
 /* course show's geometry lines, and the run "course" for plot course. */
+/* course show's run holds series only: x, elev, kappa, radius, v_corner (plot course). */
+static const struct run_schema_row course_rows[] = {
+	RUN_SCHEMA_END
+};
+const struct run_schema course_schema = { "course", "elevation, curvature and corner "
+	"speed limit against distance (course show; series only)", course_rows };
+
 int
 course_geom_show(struct session *s, struct course *c)
 {
@@ -100,6 +108,7 @@ course_geom_show(struct session *s, struct course *c)
 		    g->sector[i].name);
 	t = xasprintf("%s, %s", sess_title(s), c->name);
 	r = run_new("course", t);
+	run_use_schema(r, &course_schema);
 	free(t);
 	r->se = xgrow(r->se, &r->capse, 5, sizeof *r->se);
 	sx = run_series(r, "x", "km");

@@ -1,4 +1,6 @@
 /* The dte feature's session state and its speed-source choice. */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -397,4 +399,33 @@ dte_opt_temp(struct session *s, const struct cmd_opt *o, const char *text,
 		return sess_error(s, "temp=%s: expected an ambient temperature in [-40, 60] degC",
 		    text);
 	return 0;
+}
+
+/* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
+double
+dte_result_or_nan(const struct ev_run *run, const char *name)
+{
+	const struct ev_scalar *x = run_get(run, name);
+
+	return x != NULL ? x->v : NAN;
+}
+
+/* A p-value as every table prints it: 3 significant digits, below the double range a bound. */
+const char *
+dte_pval_str(char *buf, size_t n, double p)
+{
+	if (p < 1e-300)
+		snprintf(buf, n, "<1e-300");
+	else
+		snprintf(buf, n, "%.3g", p);
+	return buf;
+}
+
+/* A per-cent change of |error| said both ways: "-24.6 % (smaller)". */
+const char *
+dte_change_str(char *buf, size_t n, double pct)
+{
+	snprintf(buf, n, "%+.1f %% (%s)", pct, pct < 0 ? "smaller: better" :
+	    pct > 0 ? "larger: worse" : "the same");
+	return buf;
 }

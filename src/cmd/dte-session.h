@@ -76,8 +76,17 @@ int dte_open_source_aggressive(struct session *s, struct dte_source_kind *sk);
 int dte_adapt_run(struct session *s, const struct args *a);
 int dte_score_run(struct session *s, const struct args *a);
 extern const struct cmd_opt dte_adapt_opts[], dte_score_opts[];
-/* The results of dte run (results.h): `help results dte`. */
-extern const struct run_schema dte_run_schema;
+/* The results of dte run and replay, train, shard, errcurve, score and adapt (results.h). */
+extern const struct run_schema dte_run_schema, dte_train_schema, dte_shard_schema;
+extern const struct run_schema errcurve_schema, dte_score_schema, dte_adapt_schema;
+
+/* dte study and dte merge (cmd-dte-study.c), rows of dte's sub-command table. */
+int dte_study_run(struct session *s, const struct args *a);
+int dte_merge_run(struct session *s, const struct args *a);
+/* The tables' helpers: a result or NaN, a p-value, a change of |error| in words. */
+double dte_result_or_nan(const struct ev_run *run, const char *name);
+const char *dte_pval_str(char *buf, size_t n, double p);
+const char *dte_change_str(char *buf, size_t n, double pct);
 
 /* Parses "LO:HI" temperatures (degC, or with units on each). */
 int dte_parse_temps(struct session *s, const char *text, double *lo, double *hi);

@@ -1,6 +1,7 @@
 /*
- * The result schemas of the producers that declare one (each beside its code), for
- * `help results KIND`. A producer that gains a schema adds a line here.
+ * The result schemas of every producer (each beside its code), for `help results
+ * KIND`, the man page's RESULTS list and sess_put_run's check. A new producer adds a
+ * line here (EVBENCH_CHECK_RESULTS refuses a run whose kind has none).
  */
 #include <stdio.h>
 #include <string.h>
@@ -30,6 +31,19 @@ static const struct run_schema *const schemas[] = {
 	&tpm_schema,
 	&compare_schema,
 	&import_schema,
+	&dte_train_schema,
+	&dte_study_schema,
+	&dte_shard_schema,
+	&errcurve_schema,
+	&dte_score_schema,
+	&dte_adapt_schema,
+	&fit_schema,
+	&aux_fit_schema,
+	&sweep_schema,
+	&strategy_schema,
+	&sprocket_schema,
+	&budget_schema,
+	&course_schema,
 	NULL
 };
 
@@ -53,6 +67,16 @@ result_schema_kinds(char *buf, size_t n)
 	for (i = 0; schemas[i] != NULL && used < n; i++)
 		used += (size_t)snprintf(buf + used, n - used, "%s%s", i ? ", " : "",
 		    schemas[i]->kind);
+}
+
+void
+result_schema_list(struct session *s)
+{
+	size_t i;
+
+	sess_out(s, "Kinds of run (help results KIND lists the results of one):\n");
+	for (i = 0; schemas[i] != NULL; i++)
+		sess_out(s, "  %-13s %s\n", schemas[i]->kind, schemas[i]->summary);
 }
 
 int

@@ -9,6 +9,7 @@
 
 #include "cancel.h"
 #include "course.h"
+#include "result-schemas.h"
 #include "session.h"
 
 static int stdout_errno;
@@ -185,13 +186,27 @@ sess_put_run(struct session *s, struct ev_run *r, const char *as_name)
 		run_free(r);
 		return -1;
 	}
-	/* A result its producer's schema does not declare: refused where it is checked. */
-	if (r->unlisted > 0 && getenv("EVBENCH_CHECK_RESULTS") != NULL) {
-		sess_error(s, "internal: result %s is not in the result schema of %s runs (%d "
-		    "such); declare it beside the producer", r->unlisted_name, r->kind,
-		    r->unlisted);
-		run_free(r);
-		return -1;
+	/*
+	 * Where results are checked (the test suite): a run without a schema, or with one
+	 * missing from the list help and the man page show, or a result its schema does
+	 * not declare, is refused, so no producer can skip declaring its results.
+	 */
+	if (getenv("EVBENCH_CHECK_RESULTS") != NULL) {
+		if (r->schema == NULL || result_schema_find(r->kind) != r->schema) {
+			sess_error(s, "internal: %s runs have %s; declare it beside the producer "
+			    "(run_use_schema) and list it in result-schemas.c", r->kind,
+			    r->schema == NULL ? "no result schema" :
+			    "a result schema that result-schemas.c does not list");
+			run_free(r);
+			return -1;
+		}
+		if (r->unlisted > 0) {
+			sess_error(s, "internal: result %s is not in the result schema of %s runs "
+			    "(%d such); declare it beside the producer", r->unlisted_name, r->kind,
+			    r->unlisted);
+			run_free(r);
+			return -1;
+		}
 	}
 	/* Series too: plots and exports must never meet a NaN (numeric guard). */
 	if ((bad = run_series_nonfinite(r, &se, &at)) > 0) {

@@ -132,6 +132,51 @@ cmp_double(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
+/*
+ * The results of a study (dte study, and dte merge of its shards): dte_acc_results
+ * sets all but the last four, which the command adds. * is an estimator
+ * (dte_est_name).
+ */
+static const struct run_schema_row dte_study_rows[] = {
+	{ "discharges", "", "discharges in the study" },
+	{ "keyon_err_*_km", "km", "mean key-on error of estimator * (estimate minus truth)" },
+	{ "keyon_err_sd_*_km", "km", "its standard deviation" },
+	{ "keyon_abs_err_*_km", "km", "mean |key-on error|" },
+	{ "keyon_abs_err_sd_*_km", "km", "its standard deviation" },
+	{ "strand_share_*", "", "fraction of discharges where * overestimates by more than "
+	  "dte.strand at some point" },
+	{ "strand_dist_share_*", "", "fraction of the distance driven so overestimated" },
+	{ "slope_temp_*", "km/degC", "slope of *'s key-on error against dT" },
+	{ "slope_idle_*", "km/%", "slope against dt_idle" },
+	{ "slope_speed_*", "km/(km/h)", "slope against dv" },
+	{ "slope_se_temp_*", "km/degC", "standard error of the slope against dT" },
+	{ "slope_se_idle_*", "km/%", "... against dt_idle" },
+	{ "slope_se_speed_*", "km/(km/h)", "... against dv" },
+	{ "slope_diff_p_*", "", "p-value that blend's and regr's slopes differ (temp, idle, speed)" },
+	{ "paired_t_p", "", "paired t-test of |key-on error|, regression vs blend: p-value" },
+	{ "paired_t", "", "its t statistic" },
+	{ "paired_t_p_signed", "", "the same test on the signed errors: p-value" },
+	{ "regr_better_frac", "", "fraction of discharges where the regression is closer" },
+	{ "reduction_mean_pct", "%", "mean change of |key-on error|, regression vs blend" },
+	{ "reduction_sd_pct", "%", "its standard deviation" },
+	{ "reduction_of_means_pct", "%", "change of the mean |key-on error|" },
+	{ "reduction_median_pct", "%", "median change (when the discharges are kept)" },
+	{ "coverage80", "", "fraction of key-on true ranges in the 80 % interval" },
+	{ "coverage95", "", "the same for the 95 % interval" },
+	{ "coverage80_dist", "", "fraction of the distance inside the 80 % interval" },
+	{ "coverage95_dist", "", "the same for the 95 % interval" },
+	{ "distance_mean_km", "km", "mean true range" },
+	{ "infeasible_steps", "", "steps the vehicle could not follow, all discharges" },
+	{ "seed", "", "the study's seed" },
+	{ "temp_lo_degC", "degC", "lowest ambient temperature drawn" },
+	{ "temp_hi_degC", "degC", "highest ambient temperature drawn" },
+	{ "model_vehicle_match", "", "dte study: 1 model trained for these settings, 0 "
+	  "other, -1 unknown; dte merge: the same for the shards' model" },
+	RUN_SCHEMA_END
+};
+const struct run_schema dte_study_schema = { "dtestudy", "a Monte Carlo study of DTE "
+	"discharges (dte study N, dte merge of its shards; Sec. 9.2)", dte_study_rows };
+
 void
 dte_acc_results(const struct dte_acc *s, struct ev_run *run)
 {

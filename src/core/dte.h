@@ -338,6 +338,9 @@ int dte_actual(const struct dte_conf *c, const struct dte_source_kind *sk,
     uint64_t index, const double *temp, struct dte_trace *tr, struct dte_rec *rec,
     struct ev_run *run, struct ev_err *err);
 
+/* The results of a study (dte study, dte merge): `help results dtestudy`. */
+extern const struct run_schema dte_study_schema;
+
 /*
  * Monte Carlo study of n actual discharges (Sec. 9.2); results into run. Before
  * every discharge it checks ev_cancelled() (cancel.h): once set, the study ends

@@ -20,7 +20,7 @@ same "$(evb -e 'lap; results' | grep -c '^sector[0-9]*_s ')" "6" "the course's s
 contains "$(evb -e 'help results dte')" "keyon_err_*_km" "dte run's per-estimator results are one row with *"
 same "$(evb -e 'vehicle use sedan-ev; set dte.train_n 4; dte run seed=3; result model_vehicle_match' | tail -n 1)" "1" \
     "a dte run passes its schema check (every result declared)"
-contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: fullthrottle, constspeed, constpower, cycle, log, consumption, terminal, vstar, size, lap, dte, discharge, reach, profile, tpm, compare, import' \
+contains "$(evb -e 'help results nosuch' 2>&1)" 'no result schema for "nosuch" runs; declared for: fullthrottle, constspeed, constpower, cycle, log, consumption, terminal, vstar, size, lap, dte, discharge, reach, profile, tpm, compare, import, dtetrain, dtestudy, dteshard, errcurve, dtescore, dteadapt, fit, auxfit, sweep, strategy, sprocket, budget, course' \
     "an unknown kind is refused, naming the kinds with a schema"
 # The Part I runs, curves, vstar, generate and discharge pass the check (it refuses an undeclared
 # result), and help results names each of their results.

@@ -184,6 +184,19 @@ test_schema_refusal(void)
 	ok(sess_put_run(&s, r, NULL) != 0 && strstr(s.errbuf, "internal: result bogus_kW (kW) "
 	    "is not in the result schema of size runs") != NULL,
 	    "one with an undeclared result is refused: %s", s.errbuf);
+	r = run_new("nosuch", "t");
+	run_set(r, "x", 1, "");
+	ok(sess_put_run(&s, r, NULL) != 0 && strstr(s.errbuf, "internal: nosuch runs have no "
+	    "result schema") != NULL, "a run with no schema is refused: %s", s.errbuf);
+	r = run_new("lap", "t");
+	run_use_schema(r, &ev_size_schema);
+	ok(sess_put_run(&s, r, NULL) != 0 && strstr(s.errbuf, "internal: lap runs have a "
+	    "result schema that result-schemas.c does not list") != NULL,
+	    "one whose schema is not its kind's listed one is refused: %s", s.errbuf);
+	unsetenv("EVBENCH_CHECK_RESULTS");
+	r = run_new("nosuch", "t");
+	ok(sess_put_run(&s, r, NULL) == 0, "without the check a run with no schema is stored");
+	setenv("EVBENCH_CHECK_RESULTS", "1", 1);
 	sess_free(&s);
 }
 
