@@ -261,6 +261,8 @@ const struct cmd_entry cmd_plot_entry = {
 	    "  lap           lap speed and corner limit vs distance with elevation (lap)\n"
 	    "  course        elevation and corner speed limit vs distance (course show)\n"
 	    "  budget        lap time vs energy budget (strategy curve)\n"
+	    "  sprocket      lap time, power cap and energy vs sprocket ratio (strategy\n"
+	    "                sprocket)\n"
 	    "to FILE writes FILE by its extension: .png (pngcairo), .svg or .pdf, sized by\n"
 	    "plot.size, and says \"wrote FILE\" once gnuplot has finished it. FILE.gp saves\n"
 	    "the gnuplot script instead, its data beside it as FILE-NAME.dat (read by\n"
@@ -271,7 +273,7 @@ const struct cmd_entry cmd_plot_entry = {
 	    "gnuplot is found through $EVBENCH_GNUPLOT, then PATH; one gnuplot serves the\n"
 	    "session, and a new one is started if it dies. Its error messages are reported.",
 	.minargs = 1, .maxargs = -1,
-	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve score adapt reach vstar lap course budget",
+	.complete = { "@series fullthrottle energy sweep profile tpm dte keyon errcurve score adapt reach vstar lap course budget sprocket",
 	    "@series vs from to @run @file" },
 	.exec = cmd_plot_exec,
 };

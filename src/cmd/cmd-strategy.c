@@ -311,7 +311,7 @@ static const struct cmd_entry strategy_sub[] = {
 	{ .name = "sprocket", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 3,
 	  .opts = energy_opts, .flags = CMD_AS, .run = sprockets,
 	  .summary = "the single-cap strategy of each sprocket ratio, and the best one",
-	  .help = "Sprocket ratios FROM to TO by STEP (plot sweep)." },
+	  .help = "Sprocket ratios FROM to TO by STEP (plot sprocket)." },
 	{ .name = "curve", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 6,
 	  .flags = CMD_AS, .complete = { "", "@unit:energy" }, .run = curve,
 	  .summary = "lap time against the energy budget, single and per-sector caps",

@@ -359,6 +359,9 @@ const struct ps_recipe ps_recipes[] = {
 	    "course", "course show", ps_rec_course },
 	{ "budget", "lap time vs energy budget, single and per-sector power caps",
 	    "budget", "strategy curve 6 12 1", ps_rec_budget },
+	/* strategy sprocket's run has the form of a sweep's: the ratio first, then results */
+	{ "sprocket", "lap time, power cap and energy vs the sprocket ratio on the budget",
+	    "sprocket", "strategy sprocket 3 4.5 0.25", ps_rec_sweep },
 };
 const size_t ps_nrecipes = sizeof ps_recipes / sizeof ps_recipes[0];
 

@@ -36,4 +36,16 @@ contains "$(evb -e 'course flat 5; strategy energy=0.01kWh' 2>&1)" "infeasible: 
 contains "$(evb -e 'course flat 5; strategy energy=0.01kWh' 2>&1)" "kWh missing" \
     "... and how much energy is missing"
 contains "$(evb -e 'course flat 5; strategy' 2>&1)" "full power fits" "the pack covers a 5 km lap"
+# strategy sprocket: a run of its own kind, sprocket (sweep's kind is sweep's), drawn by
+# plot sprocket; its best lap is the strategy at that ratio.
+sp=$(evb -e 'course flat 5; strategy sprocket 3 4 0.5; runs; result best_sprocket; result best_lap_time_s; plot sprocket to sp.gp' 2>&1)
+contains "$sp" "sprocket [last] (sprocket): 2 results, series: sprocket[3] lap_time_s[3] cap_kW[3] energy_kWh[3]" \
+    "strategy sprocket makes a sprocket run"
+same "$(echo "$sp" | sed -n 's/^best sprocket \([0-9.]*\):.*/\1/p')" "3" "on the flat the lowest ratio is fastest"
+near "$(echo "$sp" | tail -n 2 | tail -n 1)" \
+    "$(evb -e 'course flat 5; set sprocket 3; strategy; result time_single_s' | tail -n 1)" 1e-9 \
+    "best_lap_time_s is the strategy's lap at that ratio"
+contains "$(cat sp.gp)" "Sweep of sprocket: ttzero2011 (run sprocket)" "plot sprocket draws it"
+contains "$(evb -e 'course flat 5; strategy sprocket 3 4 0.5; plot sweep' 2>&1)" "plot: sweep: no sweep run" \
+    "plot sweep is for sweep's runs"
 done_testing

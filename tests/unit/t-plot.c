@@ -211,7 +211,7 @@ test_recipes(void)
 		/* Every recipe the docs name; other branches add rows, so no exact count. */
 		static const char *const names[] = { "fullthrottle", "energy", "sweep", "profile",
 		    "tpm", "dte", "keyon", "errcurve", "vstar", "reach", "score", "adapt", "lap",
-		    "course", "budget" };
+		    "course", "budget", "sprocket" };
 		size_t k, found = 0;
 
 		for (k = 0; k < sizeof names / sizeof names[0]; k++)
