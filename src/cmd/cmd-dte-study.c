@@ -159,6 +159,8 @@ dte_study_run(struct session *s, const struct args *a)
 		h.h_model = dte_model_hash(EV_HASH_INIT, &st->model);
 		h.h_source = dte_source_hash(s, &sk);
 		h.settings = settings = dte_session_settings(s);
+		h.model_vehicle = st->model.vehicle;
+		h.model_settings = st->model.settings;
 		dte_shard_range(n, sk_n, si, &first, &count);
 		rc = dte_shard_run(out, &h, &c, &sk, &st->model, &o, NULL, &s->err);
 		free(settings);
@@ -238,6 +240,13 @@ dte_merge_run(struct session *s, const struct args *a)
 	if (h.n > cap_series)
 		sess_info(s, "per-discharge series kept for the first %zu discharges "
 		    "(dte.series_cap)\n", cap_series);
+	dte_record_vehicle_note(s, "the shards' DTE model", h.model_record == 0 ?
+	    "the shards' DTE model: trained vehicle unknown (the shard files carry no "
+	    "vehicle record of their model: a model without one, or files of an older "
+	    "evbench)" : "the shards' DTE model: trained vehicle unknown (the shard files "
+	    "carry different vehicle records of their model)", h.model_vehicle,
+	    h.model_settings, run);
+	dte_shard_hdr_free(&h);
 	rc = sess_put_run(s, run, as);
 out:
 	while (nf > 0)

@@ -706,7 +706,10 @@ static const struct cmd_entry dte_sub[] = {
 	  .summary = "merge the shard files of dte study N shard=I/K out=FILE",
 	  .help = "The K shard files (any order; * ? [ patterns expanded) into exactly the\n"
 	    "results dte study N gives; refuses missing, duplicate, truncated or\n"
-	    "mismatched shards." },
+	    "mismatched shards. Each shard carries its model's vehicle record, so the\n"
+	    "merged study warns, as dte study does, when that model was trained for other\n"
+	    "settings than the session's, and sets model_vehicle_match (-1 for shards of\n"
+	    "a model without a record, or written by an evbench before shards had one)." },
 	{ .name = "errcurve", .minargs = 0, .maxargs = 0, .flags = CMD_AS,
 	  .run = dte_errcurve_run,
 	  .summary = "DTE error versus power error, eq. 7.15, as a series" },
@@ -722,7 +725,8 @@ static const struct cmd_entry dte_sub[] = {
 	  .help = "Warns when the model was trained for other settings than the session's,\n"
 	    "naming each (trained vs now), and \"trained vehicle unknown\" for a file\n"
 	    "without the vehicle record; an edited record is refused. dte run, study,\n"
-	    "score and adapt repeat the warning and set the result model_vehicle_match:\n"
+	    "merge, score and adapt repeat the warning and set the result\n"
+	    "model_vehicle_match:\n"
 	    "  1   trained for these settings\n"
 	    "  0   trained for other settings\n"
 	    "  -1  not known (an older model file)\n" },

@@ -296,19 +296,19 @@ dte_session_settings(struct session *s)
 	return b.s ? b.s : xstrdup("");
 }
 
-int
-dte_model_vehicle(struct session *s, char **why)
+/* Whether the trained-for settings (NULL: no record) are the current ones. */
+static int
+record_matches(struct session *s, const char *settings, char **why)
 {
-	const struct dte_model *m = &dte_state_get(s)->model;
 	struct ev_strbuf d = { 0 };
 	char *now;
 	int nd;
 
 	*why = NULL;
-	if (m->settings == NULL)
+	if (settings == NULL)
 		return -1;
 	now = dte_session_settings(s);
-	nd = dte_settings_diff(m->settings, now, &d);
+	nd = dte_settings_diff(settings, now, &d);
 	free(now);
 	if (nd == 0) {
 		sb_free(&d);
@@ -319,21 +319,39 @@ dte_model_vehicle(struct session *s, char **why)
 }
 
 int
-dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run)
+dte_model_vehicle(struct session *s, char **why)
 {
-	const struct dte_model *m = &dte_state_get(s)->model;
+	return record_matches(s, dte_state_get(s)->model.settings, why);
+}
+
+int
+dte_record_vehicle_note(struct session *s, const char *who, const char *unknown,
+    const char *vehicle, const char *settings, struct ev_run *run)
+{
 	char *why;
-	int match = dte_model_vehicle(s, &why);
+	int match = record_matches(s, vehicle != NULL ? settings : NULL, &why);
 
 	if (match < 0)
-		sess_out(s, "warning: %s%strained vehicle unknown (the model file has no vehicle "
-		    "record)\n", file ? file : "", file ? ": " : "");
+		sess_out(s, "warning: %s\n", unknown);
 	else if (match == 0)
 		sess_out(s, "warning: %s was trained for vehicle %s with other settings "
-		    "(trained vs now): %s\n", file ? file : "the DTE model", m->vehicle, why);
+		    "(trained vs now): %s\n", who, vehicle, why);
 	free(why);
 	if (run != NULL)
 		run_set(run, "model_vehicle_match", match, "");
+	return match;
+}
+
+int
+dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run)
+{
+	const struct dte_model *m = &dte_state_get(s)->model;
+	char *unknown = xasprintf("%s%strained vehicle unknown (the model file has no "
+	    "vehicle record)", file ? file : "", file ? ": " : "");
+	int match = dte_record_vehicle_note(s, file ? file : "the DTE model", unknown,
+	    m->vehicle, m->settings, run);
+
+	free(unknown);
 	return match;
 }
 

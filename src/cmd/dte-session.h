@@ -62,6 +62,13 @@ int dte_model_vehicle(struct session *s, char **why);
  * scripts to test. Every command that uses the model calls it last.
  */
 int dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run);
+/*
+ * The same for any vehicle record (vehicle and settings, NULL: none): a merged
+ * study's model (dte merge). who names the model in the warning; unknown is the
+ * warning when there is no record.
+ */
+int dte_record_vehicle_note(struct session *s, const char *who, const char *unknown,
+    const char *vehicle, const char *settings, struct ev_run *run);
 uint64_t dte_source_hash(struct session *s, const struct dte_source_kind *sk);
 /*
  * Issue 20 (cmd-dte-score.c): restarts the model's adaptive regression from the

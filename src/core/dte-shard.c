@@ -27,7 +27,7 @@ dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *c
 
 /*
  * Shard file, text, one item per line ('#' lines are comments):
- *   # evbench dte shard 1 ...      first line, the format and its version
+ *   # evbench dte shard 3 ...      first line, the format and its version
  *   n N                            discharges of the whole study
  *   seed S                         the study's seed (streams seed/ACTUAL/index)
  *   shard I/K                      this file is block I (0-based) of K
@@ -35,6 +35,10 @@ dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *c
  *   temps LO HI                    degC, C99 hex floats
  *   hash_params|hash_model|hash_source HEX   FNV-1a fingerprints (see dte.h)
  *   param NAME VALUE               each setting that changes the numbers
+ *   model_vehicle NAME             the vehicle the model was trained for (escaped),
+ *   model_param NAME VALUE         and each of its settings then; none when the
+ *                                  model has no vehicle record (format 3; format 2
+ *                                  files, without them, are read as such)
  *   r INDEX f1 .. fN               one per discharge, in index order (rec_line)
  *   end COUNT                      a file without it is truncated
  *   digest HEX                     FNV-1a of every line above but comments: an
@@ -42,7 +46,9 @@ dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first, uint64_t *c
  * Reals are C99 hex floats (%a), so every record reads back to the same bits and
  * the merged sums are those of one study.
  */
-#define SHARD_MAGIC "# evbench dte shard 2"
+#define SHARD_MAGIC "# evbench dte shard 3"
+/* The format before the model's vehicle record: read, the record unknown. */
+#define SHARD_MAGIC_2 "# evbench dte shard 2"
 /* Numbers of a record after its index: 5, then keyon, strand_dist, strand per estimator, then 6. */
 #define T (5 + 3 * DTE_NEST)
 #define SHARD_NUMS (T + 6)
@@ -142,6 +148,18 @@ dte_shard_run(const char *path, const struct dte_shard_hdr *h, const struct dte_
 			sb_printf(&so.line, "param %.*s\n", (int)(e - p), p);
 		}
 	}
+	if (h->model_vehicle != NULL && h->model_settings != NULL) {
+		char *name = ev_escape_ctrl(h->model_vehicle, 0);
+		const char *p, *e;
+
+		/* A name from a file name may hold a newline: escaped, it stays one line. */
+		sb_printf(&so.line, "model_vehicle %s\n", name ? name : h->model_vehicle);
+		free(name);
+		for (p = h->model_settings; *p; p = *e ? e + 1 : e) {
+			e = p + strcspn(p, "\n");
+			sb_printf(&so.line, "model_param %.*s\n", (int)(e - p), p);
+		}
+	}
 	shard_put(so.f, &so.digest, so.line.s, so.line.n);
 	so.next = first;
 	if (run && count >= 2)
@@ -174,6 +192,8 @@ struct shard_in {
 	uint64_t first, count;
 	uint64_t digest, prev_digest;	/* of the lines read so far (and before the last) */
 	struct ev_strbuf settings;	/* the param lines, "NAME VALUE\n" each */
+	char *mvehicle;			/* model_vehicle, or NULL */
+	struct ev_strbuf msettings;	/* the model_param lines, as settings */
 };
 
 static int
@@ -251,7 +271,8 @@ shard_open(struct shard_in *s, const char *path, struct ev_err *err)
 		return -1;
 	if ((s->f = fopen(path, "r")) == NULL)
 		return ev_err_set(err, "%s: %s", path, strerror(errno));
-	if (shard_getline(s) != 0 || strncmp(s->line, SHARD_MAGIC, strlen(SHARD_MAGIC)) != 0)
+	if (shard_getline(s) != 0 || (strncmp(s->line, SHARD_MAGIC, strlen(SHARD_MAGIC)) != 0 &&
+	    strncmp(s->line, SHARD_MAGIC_2, strlen(SHARD_MAGIC_2)) != 0))
 		return ev_err_set(err, "%s: not a dte shard file (expected a first line "
 		    "\"%s\", written by dte study N shard=I/K out=FILE%s)", path, SHARD_MAGIC,
 		    strncmp(s->line ? s->line : "", "# evbench dte shard 1", 21) == 0 ?
@@ -276,6 +297,15 @@ shard_open(struct shard_in *s, const char *path, struct ev_err *err)
 		}
 		if (strncmp(p, "param ", 6) == 0 && strchr(p + 6, ' ') != NULL) {
 			sb_printf(&s->settings, "%s\n", p + 6);
+			continue;
+		}
+		if (strncmp(p, "model_vehicle ", 14) == 0 && p[14] != '\0' && s->mvehicle == NULL) {
+			s->mvehicle = xstrdup(p + 14);
+			continue;
+		}
+		if (strncmp(p, "model_param ", 12) == 0 && p[12] != ' ' &&
+		    strchr(p + 12, ' ') != NULL) {
+			sb_printf(&s->msettings, "%s\n", p + 12);
 			continue;
 		}
 		if (strncmp(p, "n ", 2) == 0) {
@@ -323,6 +353,9 @@ shard_open(struct shard_in *s, const char *path, struct ev_err *err)
 	if (seen != 255)
 		return shard_fail(s, err, "incomplete header (expected n, seed, shard I/K, "
 		    "range, temps, hash_params, hash_model and hash_source)");
+	if ((s->mvehicle != NULL) != (s->msettings.n > 0))
+		return shard_fail(s, err, "incomplete model vehicle record (expected "
+		    "model_vehicle and model_param lines, or neither)");
 	if (s->h.k < 1 || s->h.i >= s->h.k || s->h.k > s->h.n || s->h.n < 2) {
 		return ev_err_set(err, "%s: shard %llu/%llu of %llu discharges is impossible",
 		    path, (unsigned long long)s->h.i, (unsigned long long)s->h.k,
@@ -347,6 +380,9 @@ shard_close(struct shard_in *s)
 	if (s->f)
 		fclose(s->f);
 	sb_free(&s->settings);
+	sb_free(&s->msettings);
+	free(s->mvehicle);
+	s->mvehicle = NULL;
 	free(s->line);
 	s->f = NULL;
 	s->line = NULL;
@@ -559,6 +595,14 @@ dte_settings_diff(const char *a, const char *b0, struct ev_strbuf *b)
 	return nd;
 }
 
+void
+dte_shard_hdr_free(struct dte_shard_hdr *h)
+{
+	free(h->model_vehicle);
+	free(h->model_settings);
+	h->model_vehicle = h->model_settings = NULL;
+}
+
 int
 dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hdr *hdr,
     struct ev_run *run, struct ev_err *err)
@@ -569,7 +613,8 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 	int *ord, i, rc = -1;
 	uint64_t j;
 
-	char *set0 = NULL;
+	char *set0 = NULL, *mveh = NULL, *mset = NULL;
+	int mrec = 0;
 
 	if (npaths < 1)
 		return ev_err_set(err, "expected shard files");
@@ -581,8 +626,20 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 		struct ev_strbuf d = { 0 };
 
 		rc = shard_open(&s, paths[i], err);
-		if (rc == 0 && i == 0)
+		if (rc == 0 && i == 0) {
 			set0 = xstrdup(s.settings.s ? s.settings.s : "");
+			if (s.mvehicle != NULL) {
+				mveh = xstrdup(s.mvehicle);
+				mset = xstrdup(s.msettings.s);
+				mrec = 1;
+			}
+		}
+		/* The model's vehicle record: said only when every shard carries the same. */
+		if (rc == 0 && i > 0 && mrec != -1 && (mrec == 1) != (s.mvehicle != NULL))
+			mrec = -1;
+		else if (rc == 0 && i > 0 && mrec == 1 && (strcmp(mveh, s.mvehicle) != 0 ||
+		    strcmp(mset, s.msettings.s) != 0))
+			mrec = -1;
 		if (rc == 0 && i > 0 &&
 		    dte_settings_diff(s.settings.s ? s.settings.s : "", set0, &d) > 0) {
 			ev_err_set(err, "%s does not belong with %s: it was made with different "
@@ -659,9 +716,18 @@ dte_merge(char *const *paths, int npaths, size_t series_cap, struct dte_shard_hd
 	}
 	dte_acc_results(acc, run);
 	*hdr = h[0];
+	hdr->model_record = mrec;
+	if (mrec == 1) {
+		/* The name as written (escaped), as dte load keeps a model file's. */
+		hdr->model_vehicle = mveh;
+		hdr->model_settings = mset;
+		mveh = mset = NULL;
+	}
 	rc = 0;
 out:
 	dte_acc_free(acc);
+	free(mveh);
+	free(mset);
 	free(set0);
 	free(h);
 	free(ord);

@@ -389,7 +389,20 @@ struct dte_shard_hdr {
 	 * dte_shard_run; dte_merge's *hdr gets none (NULL).
 	 */
 	const char *settings;
+	/*
+	 * The vehicle record of the model the shard ran with (struct dte_model's vehicle
+	 * and settings; NULL for a model without one), written as model_vehicle and
+	 * model_param lines so that dte merge can say whether the merged study's model
+	 * was trained for the current vehicle. dte_merge's *hdr gets the shards' common
+	 * record, allocated (dte_shard_hdr_free), and model_record 1; model_record 0 and
+	 * NULLs when the shards carry none (a model without a record, or files of an
+	 * older evbench), -1 when their records differ.
+	 */
+	char *model_vehicle, *model_settings;
+	int model_record;
 };
+/* Frees what dte_merge allocated in h (the model's vehicle record). */
+void dte_shard_hdr_free(struct dte_shard_hdr *h);
 void dte_shard_range(uint64_t n, uint64_t k, uint64_t i, uint64_t *first,
     uint64_t *count);
 /*

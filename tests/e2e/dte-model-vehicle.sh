@@ -62,6 +62,71 @@ contains "$(evb -e "dte load nohash.dte" 2>&1)" "nohash.dte: incomplete vehicle 
 sed 's/^param mass .*/param/' m.dte > badparam.dte
 contains "$(evb -e "dte load badparam.dte" 2>&1)" "badparam.dte:" "a malformed param line names the file"
 # (A refused load keeps the session's model: tests/unit/t-dte.c.)
+
+# dte merge: the shards carry their model's vehicle record, so the merged study says
+# whether that model was trained for the current vehicle, as dte study does.
+for i in 0 1; do
+	evb -e "$pre; dte load m.dte; dte study 6 seed=1 shard=$i/2 out=v$i.shard" > /dev/null 2>&1
+done
+contains "$(cat v0.shard)" "model_vehicle sedan-ev" "a shard names its model's vehicle"
+same "$(grep -c '^model_param ' v0.shard)" "$(grep -c '^param ' m.dte)" "and every setting of its record"
+out=$(evb -e "$pre; dte merge v0.shard v1.shard; result model_vehicle_match" 2>&1)
+same "$(echo "$out" | grep -c warning)" "0" "dte merge with the shards' model's vehicle: no warning"
+same "$(echo "$out" | tail -n 1)" "1" "and model_vehicle_match 1"
+out=$(evb -e "$pre; set mass 2100 kg; dte merge v0.shard v1.shard; result model_vehicle_match" 2>&1)
+contains "$out" "warning: the shards' DTE model was trained for vehicle sedan-ev with other settings (trained vs now): mass ($mass vs 2100 kg)" \
+    "another vehicle: dte merge warns naming what differs"
+same "$(echo "$out" | tail -n 1)" "0" "and model_vehicle_match 0"
+same "$(evb -e "$pre; dte merge v0.shard v1.shard; result keyon_abs_err_regr_km" | tail -n 1)" \
+    "$(evb -e "$pre; dte load m.dte; dte study 6 seed=1; result keyon_abs_err_regr_km" | tail -n 1)" \
+    "the merged study's numbers are the single study's"
+# A model without a record (an old model file) writes none: unknown, -1.
+for i in 0 1; do
+	evb -e "$pre; dte load old.dte; dte study 6 seed=1 shard=$i/2 out=o$i.shard" > /dev/null 2>&1
+done
+grep -q '^model_' o0.shard; [ $? -ne 0 ]; ok "a model without a record: the shard has no model_ lines"
+out=$(evb -e "$pre; dte merge o0.shard o1.shard; result model_vehicle_match" 2>&1)
+contains "$out" "warning: the shards' DTE model: trained vehicle unknown (the shard files carry no vehicle record of their model" \
+    "merged: trained vehicle unknown, with why"
+same "$(echo "$out" | tail -n 1)" "-1" "and model_vehicle_match -1"
+# Shards whose records differ: the flag cannot say, -1.
+out=$(evb -e "$pre; dte merge v0.shard o1.shard; result model_vehicle_match" 2>&1)
+contains "$out" "carry different vehicle records of their model" "shards with different records: unknown, with why"
+same "$(echo "$out" | tail -n 1)" "-1" "and model_vehicle_match -1"
+# The record is under the digest: an edited one is refused.
+sed 's/^model_param mass .*/model_param mass 2100 kg/' v0.shard > ve.shard
+contains "$(evb -e "dte merge ve.shard v1.shard" 2>&1)" "the digest does not match the records and header" \
+    "an edited model_param line is refused by the digest"
+# Shards of the format before the record (2): read, the model's vehicle unknown.
+if command -v python3 > /dev/null 2>&1; then
+	for i in 0 1; do
+		python3 - v$i.shard f2-$i.shard << 'PY'
+import sys
+lines = open(sys.argv[1]).read().split("\n")[:-1]
+out, h = [], 0xcbf29ce484222325
+for l in lines:
+    if l.startswith("model_"):
+        continue
+    if l.startswith("# evbench dte shard 3"):
+        l = "# evbench dte shard 2" + l[len("# evbench dte shard 3"):]
+    if l.startswith("digest "):
+        l = "digest %016x" % h
+    elif not l.startswith("#"):
+        for c in (l + "\n").encode():
+            h = ((h ^ c) * 0x100000001b3) & 0xffffffffffffffff
+    out.append(l)
+open(sys.argv[2], "w").write("\n".join(out) + "\n")
+PY
+	done
+	out=$(evb -e "$pre; dte merge f2-0.shard f2-1.shard; result model_vehicle_match; result keyon_abs_err_regr_km" 2>&1); rc=$?
+	same "$rc" "0" "shards of format 2 (no model record) still merge"
+	contains "$out" "files of an older evbench" "saying the model's vehicle is unknown"
+	same "$(echo "$out" | tail -n 2 | tr '\n' ' ')" \
+	    "-1 $(evb -e "$pre; dte merge v0.shard v1.shard; result keyon_abs_err_regr_km" | tail -n 1) " \
+	    "model_vehicle_match -1, the same numbers"
+else
+	skip "shards of format 2 still merge" "no python3 to write them"
+fi
 # A name with control bytes stays one escaped line in the file.
 printf 'vehicle use sedan-ev\n' > "$(printf 'v\033x.evb')"
 evb -e "vehicle load $(printf 'v\033x.evb'); dte train 4 seed=2; dte save esc.dte" > /dev/null 2>&1

@@ -16,8 +16,10 @@ same "$(grep -c '^r ' s0.dte) $(grep -c '^r ' s1.dte) $(grep -c '^r ' s2.dte)" "
     "one record line per discharge in each shard"
 evb -e "set threads 2; dte load m.dte; $pre; dte study 40 seed=7 as one; export results one.csv from one; export one-s.csv from one" > /dev/null
 evb -e "dte merge s2.dte s0.dte s1.dte as m; export results merged.csv from m; export merged-s.csv from m" > /dev/null
-# model_vehicle_match is the study's own check of the session's model: merge has no model.
+# model_vehicle_match compares a model with the session's vehicle, and this merge runs
+# in a session without $pre (dte-model-vehicle.sh tests it): every other result.
 grep -v '^model_vehicle_match,' one.csv > one.tmp && mv one.tmp one.csv
+grep -v '^model_vehicle_match,' merged.csv > merged.tmp && mv merged.tmp merged.csv
 ok "dte merge of the three shards (in any order)"
 same "$(wc -l < merged.csv)" "$(wc -l < one.csv)" "merge gives as many results as the single run"
 awk -F, 'NR == FNR { w[$1] = $2; next } FNR > 1 && !($1 in w && w[$1] == $2) { bad = bad " " $1 }
@@ -33,9 +35,9 @@ for i in 0 1; do
 	evb -e "$pre; set dte.train_n 4; dte study 6 seed=3 shard=$i/2 out=t$i.dte" > /dev/null 2>&1
 done
 evb -e "$pre; set dte.train_n 4; dte study 6 seed=3 as one; export results t-one.csv from one" > /dev/null 2>&1
-evb -e "dte merge t0.dte t1.dte as m; export results t-merged.csv from m" > /dev/null
-grep -v '^model_vehicle_match,' t-one.csv > one.tmp && mv one.tmp t-one.csv
-cmp -s t-one.csv t-merged.csv; ok "shards that each trained their own model merge into the single run"
+evb -e "$pre; set dte.train_n 4; dte merge t0.dte t1.dte as m; export results t-merged.csv from m" > /dev/null
+grep -q '^model_vehicle_match,1,$' t-merged.csv; ok "merged with the shards' vehicle: model_vehicle_match 1"
+cmp -s t-one.csv t-merged.csv; ok "shards that each trained their own model merge into the single run (model_vehicle_match too)"
 
 # Refusals, each naming what is wrong.
 out=$(evb -e "dte merge s0.dte s1.dte" 2>&1)

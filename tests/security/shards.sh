@@ -53,7 +53,7 @@ sed 's/^param gravity .*/param gravity 9.7 m\/s^2/' s0.dte > h2.dte
 contains "$(merge h2.dte s1.dte)" "different settings: gravity (9.81 m/s^2 vs 9.7 m/s^2)" "an edited setting line is named"
 grep -v '^digest' s0.dte > h3.dte
 contains "$(merge h3.dte s1.dte)" "h3.dte:$(line "^end" s0.dte): expected \"digest HEX\" after the end line" "a removed digest is refused"
-sed '1s/shard 2/shard 1/' s0.dte > h4.dte
+sed '1s/shard 3/shard 1/' s0.dte > h4.dte
 contains "$(merge h4.dte s1.dte)" "older evbench, without a digest of its records" "a shard of the old format (no digest) is refused, with why"
 sed 's/^n 6$/n 99999999999999999999999/' s0.dte > h5.dte
 contains "$(merge h5.dte s1.dte)" "h5.dte:4: malformed or unexpected header line" "a count over 2^64 is refused before any arithmetic"
