@@ -49,7 +49,7 @@ auxfit	vehicle use i3-tum; aux fit $tum/TripA01.csv $tum/TripA04.csv $tum/TripA1
 EOF
 )
 declared=$(evb -e 'help results nosuch' 2>&1 | sed -n 's/.*declared for: //p' | tr -d ',')
-kinds=$(grep -rhoE 'run_new\("[a-z ]+"' "$srcdir/src" | sed 's/run_new("//; s/"$//' | sort -u)
+kinds=$(grep -rhoE --include='*.c' 'run_new\("[a-z ]+"' "$srcdir/src" | sed 's/run_new("//; s/"$//' | sort -u)
 [ "$(echo "$kinds" | wc -l)" -ge 29 ]; ok "the sources' run kinds are found ($(echo $kinds | wc -w))"
 for k in $kinds; do
 	case " $declared " in *" $k "*) ok "kind $k has a result schema (help results)" ;;
