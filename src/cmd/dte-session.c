@@ -1,4 +1,6 @@
 /* The dte feature's session state and its speed-source choice. */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -300,19 +302,19 @@ dte_session_settings(struct session *s)
 	return b.s ? b.s : xstrdup("");
 }
 
-int
-dte_model_vehicle(struct session *s, char **why)
+/* Whether the trained-for settings (NULL: no record) are the current ones. */
+static int
+record_matches(struct session *s, const char *settings, char **why)
 {
-	const struct dte_model *m = &dte_state_get(s)->model;
 	struct ev_strbuf d = { 0 };
 	char *now;
 	int nd;
 
 	*why = NULL;
-	if (m->settings == NULL)
+	if (settings == NULL)
 		return -1;
 	now = dte_session_settings(s);
-	nd = dte_settings_diff(m->settings, now, &d);
+	nd = dte_settings_diff(settings, now, &d);
 	free(now);
 	if (nd == 0) {
 		sb_free(&d);
@@ -323,21 +325,39 @@ dte_model_vehicle(struct session *s, char **why)
 }
 
 int
-dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run)
+dte_model_vehicle(struct session *s, char **why)
 {
-	const struct dte_model *m = &dte_state_get(s)->model;
+	return record_matches(s, dte_state_get(s)->model.settings, why);
+}
+
+int
+dte_record_vehicle_note(struct session *s, const char *who, const char *unknown,
+    const char *vehicle, const char *settings, struct ev_run *run)
+{
 	char *why;
-	int match = dte_model_vehicle(s, &why);
+	int match = record_matches(s, vehicle != NULL ? settings : NULL, &why);
 
 	if (match < 0)
-		sess_out(s, "warning: %s%strained vehicle unknown (the model file has no vehicle "
-		    "record)\n", file ? file : "", file ? ": " : "");
+		sess_out(s, "warning: %s\n", unknown);
 	else if (match == 0)
 		sess_out(s, "warning: %s was trained for vehicle %s with other settings "
-		    "(trained vs now): %s\n", file ? file : "the DTE model", m->vehicle, why);
+		    "(trained vs now): %s\n", who, vehicle, why);
 	free(why);
 	if (run != NULL)
 		run_set(run, "model_vehicle_match", match, "");
+	return match;
+}
+
+int
+dte_model_vehicle_note(struct session *s, const char *file, struct ev_run *run)
+{
+	const struct dte_model *m = &dte_state_get(s)->model;
+	char *unknown = xasprintf("%s%strained vehicle unknown (the model file has no "
+	    "vehicle record)", file ? file : "", file ? ": " : "");
+	int match = dte_record_vehicle_note(s, file ? file : "the DTE model", unknown,
+	    m->vehicle, m->settings, run);
+
+	free(unknown);
 	return match;
 }
 
@@ -403,4 +423,33 @@ dte_opt_temp(struct session *s, const struct cmd_opt *o, const char *text,
 		return sess_error(s, "temp=%s: expected an ambient temperature in [-40, 60] degC",
 		    text);
 	return 0;
+}
+
+/* A result, or NaN (printed as "nan") when the guard refused a non-finite one. */
+double
+dte_result_or_nan(const struct ev_run *run, const char *name)
+{
+	const struct ev_scalar *x = run_get(run, name);
+
+	return x != NULL ? x->v : NAN;
+}
+
+/* A p-value as every table prints it: 3 significant digits, below the double range a bound. */
+const char *
+dte_pval_str(char *buf, size_t n, double p)
+{
+	if (p < 1e-300)
+		snprintf(buf, n, "<1e-300");
+	else
+		snprintf(buf, n, "%.3g", p);
+	return buf;
+}
+
+/* A per-cent change of |error| said both ways: "-24.6 % (smaller)". */
+const char *
+dte_change_str(char *buf, size_t n, double pct)
+{
+	snprintf(buf, n, "%+.1f %% (%s)", pct, pct < 0 ? "smaller: better" :
+	    pct > 0 ? "larger: worse" : "the same");
+	return buf;
 }
