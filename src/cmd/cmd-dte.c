@@ -83,6 +83,9 @@ static const struct run_schema_row dte_train_rows[] = {
 	{ "cond", "", "condition number of the design matrix" },
 	{ "history_wh_per_km", "Wh/km", "consumption of the model's long-term history" },
 	{ "seed", "", "the training seed (0 when trained on logs)" },
+	{ "trained_on_logs", "", "1 when trained on logged trips, 0 on simulated drives" },
+	{ "train_logs", "", "trained on logs: how many training trips" },
+	{ "history_logs", "", "trained on logs: how many history trips" },
 	{ "r2_all", "", "R^2 on all samples" },
 	{ "rmse_all", "", "RMSE on all samples" },
 	{ "observations_all", "", "all samples" },
@@ -578,7 +581,9 @@ dte_show_run(struct session *s, const struct args *a)
 		return sess_error(s, "no trained model (dte train or dte load FILE)");
 	print_origin(s, &st->model, 0);
 	print_model(s, &st->model);
-	run = run_new("dtemodel", sess_title(s));
+	/* The same results as dte train's run: one schema for the model however it came. */
+	run = run_new("dtetrain", sess_title(s));
+	run_use_schema(run, &dte_train_schema);
 	model_results(run, &st->model);
 	return sess_put_run(s, run, a->as);
 }

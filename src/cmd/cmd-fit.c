@@ -262,9 +262,12 @@ static const struct run_schema_row aux_fit_rows[] = {
 	{ "two.cool_per_degc_se", "W/degC", "its standard error" },
 	{ "two.t_balance_C", "degC", "two-slope model: the balance temperature" },
 	{ "two.t_balance_C_se", "degC", "its standard error" },
+	{ "two.heat_minus_cool", "W/degC", "heating slope minus cooling slope (0 in the v model)" },
+	{ "two.heat_minus_cool_se", "W/degC", "its standard error" },
 	{ "best_two_slope", "", "1 when the two-slope model fits better (AICc)" },
 	{ "daic", "", "AICc of the v model minus the two-slope one (above 0: two fit better)" },
 	{ "windows", "", "windows of heater/A-C power" },
+	{ "set_two_slope", "", "1 when the two-slope model was set on the vehicle, 0 the v" },
 	RUN_SCHEMA_END
 };
 const struct run_schema aux_fit_schema = { "auxfit", "heater and A/C power against "
