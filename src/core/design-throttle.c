@@ -65,6 +65,7 @@ static const struct run_schema_row fullthrottle_rows[] = {
 	{ "peak_motor_current_A", "A", "highest motor current" },
 	{ "peak_battery_current_A", "A", "highest battery current" },
 	{ "current_limited_s", "s", "time spent at the current limit" },
+	{ "power_limited_s", "s", "time spent at the motor-power limit (p_motor_max)" },
 	ENERGY_ROWS,
 	RUN_SCHEMA_END
 };
@@ -88,6 +89,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
 	double im_peak = 0, ib_peak = 0, v_noload, lo, avail_max = 0;
 	int semi = (int)par(p, P_INTEGRATOR) == PC_INTEGRATOR_SEMI_IMPLICIT, cl_steps = 0;
+	int pl_steps = 0;
 	struct ev_vehicle veh;
 	struct ev_energy e;
 	struct ev_fstep f;
@@ -135,6 +137,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 		series_push(s_pd, pd / 1e3);
 		series_push(s_mode, f.mode);
 		cl_steps += f.mode == 1;
+		pl_steps += f.mode == 3;
 		pm_peak = fmax(pm_peak, f.p_motor_out);
 		im_peak = fmax(im_peak, f.i_m);
 		ib_peak = fmax(ib_peak, f.i_b);
@@ -192,6 +195,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	run_set(r, "peak_motor_current_A", im_peak, "A");
 	run_set(r, "peak_battery_current_A", ib_peak, "A");
 	run_set(r, "current_limited_s", cl_steps * dt, "s");
+	run_set(r, "power_limited_s", pl_steps * dt, "s");
 	ev_set_energy_results(r, &e);
 	ev_vehicle_free(&veh);
 	*out = r;

@@ -32,7 +32,7 @@ enum lap_limit {
 	LIM_STOPPIE,		/* braking at the rear-wheel-lift limit */
 	LIM_CURRENT,		/* motor at the controller's current limit (eq. 2.34) */
 	LIM_VOLTAGE,		/* motor at the pack voltage (eq. 2.35) */
-	LIM_POWER,		/* at the motor-power cap of the strategy */
+	LIM_POWER,		/* at a motor-power cap: the strategy's or p_motor_max */
 	LIM_GRIP,		/* traction on the driven wheels' grip */
 	LIM_WHEELIE,		/* front-wheel-lift limit */
 	LIM__COUNT

@@ -191,7 +191,7 @@ void
 ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o)
 {
-	double i_cl, i_vl, p_in;
+	double i_cl, i_vl, i_pl, p_in;
 
 	memset(o, 0, sizeof *o);
 	o->v_bn = ev_pack_ocv(veh, soc);
@@ -210,8 +210,23 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	if (i_vl < 0)
 		i_vl = 0;
 	i_cl = fmin(fmax(s, 0), 1) * veh->i_limit;			/* 2.34 */
-	if (i_cl < i_vl) {
+	/*
+	 * The controller also holds the motor's shaft power to p_motor_max, the same
+	 * quantity the backward model flags (p_motor_out): it lowers its current
+	 * command to I = P_max / (K_tau omega) once K_tau I omega would pass P_max,
+	 * a third bound in the minimum of eq. 2.29 (the constant-power region of a
+	 * traction drive; the thesis' race bike never reaches it, its cap is 1000 kW).
+	 * Not scaled by the throttle: a limit of the drive, not of the driver's command.
+	 */
+	i_pl = veh->k_tau * o->omega_m > 0 ? veh->p_motor_max / (veh->k_tau * o->omega_m) :
+	    INFINITY;
+	if (i_pl < i_cl && i_pl < i_vl) {
+		o->mode = 3;
+		i_cl = i_pl;
+	} else if (i_cl < i_vl) {
 		o->mode = 1;
+	}
+	if (o->mode != 0) {
 		o->i_m = i_cl;
 		o->v_m = o->emf + i_cl * veh->r_m;			/* 2.32 */
 		p_in = o->v_m * o->i_m / veh->eta_mc;			/* 2.30 */
@@ -221,7 +236,7 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 			o->mode = 2;
 		}
 	}
-	if (o->mode != 1) {
+	if (o->mode != 1 && o->mode != 3) {
 		o->mode = 2;
 		o->i_m = i_vl;
 		o->i_b = i_vl;

@@ -108,14 +108,16 @@ struct ev_fstep {
 	double omega_m, tau_m;	/* eq. 2.13, 2.22 */
 	double p_motor_out;	/* tau omega, W */
 	double f_trac;		/* z eta_d K_tau I_m / r_w: the first term of eq. 2.23, N */
-	int mode;		/* 1 current-limited (2.34), 2 voltage-limited (2.35) */
+	int mode;		/* 1 current-limited (2.34), 2 voltage-limited (2.35),
+				   3 power-limited (p_motor_max) */
 	int infeasible;		/* the pack could not supply the current-limited power */
 };
 
 /*
  * Solves eqs. 2.30, 2.32, 2.33 with 2.34 and again with 2.35 at speed v (m/s),
  * throttle s in [0, 1] and state of charge soc; takes the smaller motor current
- * (eq. 2.29). The controller does not regenerate: I_m >= 0.
+ * (eq. 2.29), and no more than the current of shaft power p_motor_max. The
+ * controller does not regenerate: I_m >= 0.
  */
 void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o);

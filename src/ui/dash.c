@@ -128,11 +128,11 @@ draw_operating_point(const struct dash_frame *f, int y, int x)
 	num_or_dash(y + 1, x, "batt. current", f->i_b_a, "A");
 	num_or_dash(y + 2, x, "batt. voltage", f->v_b_v, "V");
 	num_or_dash(y + 3, x, "elevation", f->elev_m, "m");
-	if (f->limit == 1 || f->limit == 2) {
-		style_on(f->limit == 1 ? C_GOOD : C_BAD, A_BOLD);
+	if (f->limit >= 1 && f->limit <= 3) {
+		style_on(f->limit == 2 ? C_BAD : C_GOOD, A_BOLD);
 		mvprintw(y + 5, x, "%s", f->limit == 1 ? "current-limited (2.34)" :
-		    "voltage-limited (2.35)");
-		style_off(f->limit == 1 ? C_GOOD : C_BAD, A_BOLD);
+		    f->limit == 3 ? "power-limited (p_motor_max)" : "voltage-limited (2.35)");
+		style_off(f->limit == 2 ? C_BAD : C_GOOD, A_BOLD);
 	}
 }
 

@@ -145,6 +145,32 @@ test_forward_motor(void)
 	near(f.i_m, 270, 1e-9, "throttle 0.5 halves the current limit");
 	ev_vehicle_free(&v);
 	/*
+	 * p_motor_max 20 kW: at 20 m/s, omega = 53/16 20 / 0.315 = 210.3 rad/s, and the
+	 * current limit would give 0.207 540 omega = 23.5 kW; the controller holds
+	 * 20 kW with I = 20e3 / (0.207 omega). At 5 m/s (5.9 kW) it is not reached.
+	 */
+	setp(&p, P_P_MOTOR_MAX, "20");
+	ev_vehicle_init(&v, &p, &e);
+	ev_forward_motor(&v, 20, 1, 0.9, &f);
+	ok(f.mode == 3, "p_motor_max 20 kW: at 20 m/s power-limited (mode 3)");
+	near_rel(f.i_m, 20e3 / (0.207 * 53.0 / 16 * 20 / 0.315), 1e-12,
+	    "power-limited current P_max / (K_tau omega)");
+	near_rel(f.p_motor_out, 20e3, 1e-12, "power-limited: shaft power is p_motor_max");
+	near_rel(0.95 * f.v_b * f.i_b, f.v_m * f.i_m, 1e-9, "power-limited: 2.30 holds");
+	near(99 - f.i_b * 0.01, f.v_b, 1e-9, "power-limited: 2.33 holds");
+	ev_forward_motor(&v, 20, 0.5, 0.9, &f);
+	ok(f.mode == 1 && fabs(f.i_m - 270) < 1e-9,
+	    "throttle 0.5 (11.8 kW) stays below the power limit: current-limited at 270 A");
+	ev_forward_motor(&v, 5, 1, 0.9, &f);
+	ok(f.mode == 1 && fabs(f.i_m - 540) < 1e-9, "at 5 m/s (5.9 kW) current-limited at 540 A");
+	ev_forward_motor(&v, 39, 1, 0.9, &f);
+	/* Back-EMF 93.3 V of 94.05: (94.05 - 93.3) / 0.017 = 47 A, 4 kW. */
+	ok(f.mode == 2 && f.p_motor_out < 5e3,
+	    "at 39 m/s the pack voltage binds before the power limit (%.3g kW)",
+	    f.p_motor_out / 1e3);
+	ev_vehicle_free(&v);
+	setp(&p, P_P_MOTOR_MAX, "1000");
+	/*
 	 * mc_allon drop (Sec. 2.1.2 footnote 1): all on, V_m = V_b - V_d and I_m = I_b,
 	 * so with 2.32-2.33 I = (V_bn - V_d - E) / (R_b + R_m); the drop's loss V_d I
 	 * is the controller's.
@@ -216,8 +242,25 @@ test_fullthrottle(void)
 	near_rel(res(r2, "t_0_60mph_s"), res(r, "t_0_60mph_s"), 0.005,
 	    "dt/2 changes t_0_60mph_s < 0.5 %% (%.3f s)", res(r, "t_0_60mph_s"));
 	ok(run_get(r, "t_0_90mph_s") == NULL, "90 mph is above vmax: not reported");
+	/* The 1000 kW default is never reached: the numbers of the thesis' bike stand. */
+	near_rel(res(r, "t_0_60mph_s"), 8.806845326, 1e-9,
+	    "p_motor_max not reached: t_0_60mph_s 8.806845326 s as before the power limit");
+	near(res(r, "power_limited_s"), 0, 0, "p_motor_max not reached: power_limited_s 0");
 	run_free(r);
 	run_free(r2);
+	/* A 20 kW cap: the peak is 20 kW and the run is slower to 60 mph. */
+	setp(&p, P_P_MOTOR_MAX, "20");
+	ev_run_fullthrottle(&p, 0, "t", &r, &e);
+	near_rel(res(r, "peak_motor_power_kW"), 20, 1e-12,
+	    "p_motor_max 20 kW: peak_motor_power_kW 20 (was 43)");
+	ok(res(r, "max_motor_power_kW") <= 20 * (1 + 1e-12),
+	    "p_motor_max 20 kW: the power curve stays at or below 20 kW");
+	ok(res(r, "power_limited_s") > 5, "p_motor_max 20 kW: power-limited for %.2f s",
+	    res(r, "power_limited_s"));
+	ok(res(r, "t_0_60mph_s") > 8.806845326 + 1, "p_motor_max 20 kW: 0-60 mph slower "
+	    "(%.3f s)", res(r, "t_0_60mph_s"));
+	near_rel(res(r, "energy_kWh"), breakdown(r), 1e-9, "power-limited breakdown sums to energy");
+	run_free(r);
 	params_free(&p);
 }
 
