@@ -99,6 +99,10 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	*out = NULL;
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
+	if (ev_forward_check(&veh, err) != 0) {
+		ev_vehicle_free(&veh);
+		return -1;
+	}
 	r = run_new("fullthrottle", title);
 	run_use_schema(r, &ev_fullthrottle_schema);
 	ev_reserve_series(r, 15);

@@ -248,6 +248,26 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	o->f_trac = veh->z * veh->eta_d * o->tau_m / veh->r_w;
 }
 
+int
+ev_forward_check(const struct ev_vehicle *veh, struct ev_err *err)
+{
+	double k = veh->k_tau * veh->k_theta, rpm_v = veh->k_theta * 60 / (2 * M_PI);
+
+	/*
+	 * The DC machine of Sec. 2.1.2 turns the power E I its back-EMF takes in
+	 * (E = omega / K_theta, 2.31) into shaft power K_tau I omega (2.22); in SI
+	 * units their ratio is K_tau K_theta, 1 for an ideal machine. Above 1 it would
+	 * make energy: negative motor losses, less battery than shaft power.
+	 */
+	if (k > 1 + 1e-9)
+		return ev_err_set(err, "k_tau %.4g Nm/A with k_theta %.4g rpm/V make a DC motor "
+		    "more than 100 %% efficient (K_tau K_theta = %.4g in SI units, at most 1): "
+		    "set k_tau to at most 1/k_theta = %.4g Nm/A (and i_limit for the torque), or "
+		    "k_theta to at most %.4g rpm/V", veh->k_tau, rpm_v, k, 1 / veh->k_theta,
+		    rpm_v / k);
+	return 0;
+}
+
 double
 ev_allon_voltage(const struct ev_vehicle *veh, double v_b)
 {

@@ -123,6 +123,13 @@ void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double s
     struct ev_fstep *o);
 
 /*
+ * Refuses DC-motor constants that cannot describe a motor: K_tau K_theta above 1
+ * (SI), a machine giving more shaft power than it takes in. For the runs whose
+ * energy the forward model computes (run fullthrottle).
+ */
+int ev_forward_check(const struct ev_vehicle *veh, struct ev_err *err);
+
+/*
  * Motor voltage with the controller "all on" (100 % duty) at battery terminal
  * voltage v_b: eta_mc v_b (eq. 2.30 with I_m = I_b), or v_b - mc_vdrop.
  */
