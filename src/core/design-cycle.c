@@ -123,6 +123,8 @@ prepare_chunk(const struct col_data *cyc, double grade, size_t i0, size_t m,
 static const struct run_schema_row cycle_rows[] = {
 	ENERGY_ROWS,
 	EMPTY_ROWS,
+	{ "beyond_full_throttle_steps", "", "of infeasible_steps, those beyond the motor's "
+	    "full-throttle torque or top speed" },
 	{ "series_row_stride", "", "the series keep every Nth row of a long cycle" },
 	RUN_SCHEMA_END
 };
@@ -141,6 +143,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	struct ev_run *r;
 	double *pbn, *soc, empty_x = -1, last_g = NAN, sb = 0, cb = 1;
 	double grade = par(p, P_GRADE);
+	long beyond = 0;
 	size_t steps, stride, rows, i0;
 	char *t;
 
@@ -169,6 +172,8 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	for (i0 = 0; i0 < steps && !ev_cancelled(); i0 += CYCLE_CHUNK) {
 		size_t m = steps - i0 < CYCLE_CHUNK ? steps - i0 : CYCLE_CHUNK, j;
 
+		double soc0 = e.soc;
+
 		prepare_chunk(cyc, grade, i0, m, &tr, &last_g, &sb, &cb);
 		ev_fast_run_steps(&veh, &tr, 0, m, veh.aux_w, INFINITY, EV_FAST_BREAKDOWN, &e,
 		    NULL, pbn, soc);
@@ -176,6 +181,17 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 		for (j = 0; j < m; j++) {
 			size_t k = i0 + j + 1;	/* the row this step ends on */
 			double dx = tr.v[j] * tr.dt[j];
+			struct ev_bstep st;
+
+			/* The torque check, at the soc the step starts from, where it can fail. */
+			if (ev_may_pass_full_throttle(&veh, tr.v[j], ev_backward_torque(&veh, tr.v[j],
+			    tr.a[j], tr.sin_b[j], tr.cos_b[j]))) {
+				double s_at = j > 0 ? soc[j - 1] : soc0;
+
+				ev_backward_eval_trig(&veh, tr.v[j], tr.a[j], tr.sin_b[j], tr.cos_b[j],
+				    s_at, veh.aux_w, &st);
+				beyond += ev_beyond_full_throttle(&veh, &st, tr.v[j], s_at);
+			}
 
 			w.t += tr.dt[j];
 			w.x += dx;
@@ -191,15 +207,11 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 				w.x = e.x;
 				w.e_bn = e.e_bn;
 			}
-			{
-				struct ev_bstep st;
-
-				/* Force and wheel power do not depend on the state of charge. */
-				ev_backward_eval_trig(&veh, tr.v[j], tr.a[j], tr.sin_b[j], tr.cos_b[j],
-				    soc[j], veh.aux_w, &st);
-				w.f_w = st.f_w;
-				w.p_wheel = st.p_wheel;
-			}
+			/* Force and wheel power do not depend on the state of charge. */
+			ev_backward_eval_trig(&veh, tr.v[j], tr.a[j], tr.sin_b[j], tr.cos_b[j], soc[j],
+			    veh.aux_w, &st);
+			w.f_w = st.f_w;
+			w.p_wheel = st.p_wheel;
 			w.v = cyc->v[COL_SPEED][k];
 			w.p_bn = pbn[j];
 			w.soc = soc[j];
@@ -219,7 +231,10 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 		ev_vehicle_free(&veh);
 		return ev_err_set(err, "interrupted");
 	}
+	/* Counted as run log counts them: into infeasible_steps, and on their own. */
+	e.infeasible += beyond;
 	ev_set_energy_results(r, &e);
+	run_set(r, "beyond_full_throttle_steps", (double)beyond, "");
 	run_set(r, "battery_empty", empty_x >= 0, "");
 	if (empty_x >= 0)
 		run_set(r, "battery_empty_km", empty_x / 1e3, "km");

@@ -208,24 +208,6 @@ note_choices(const struct ev_params *p, const struct ev_log *log,
 		    "to compare with\n");
 }
 
-/*
- * A driving step beyond the DC motor's full-throttle torque at that speed (the
- * current limit, or the back-EMF reaching the pack voltage above the top speed):
- * the forward model of Sec. 2.2 could not follow the log there, although the
- * backward step alone (motor power, pack current) allows it.
- */
-static int
-beyond_full_throttle(const struct ev_vehicle *veh, const struct ev_bstep *st, double v,
-    double soc)
-{
-	struct ev_fstep f;
-
-	if (st->infeasible || !(st->p_wheel > 0) || !(v > 0))
-		return 0;
-	ev_forward_motor(veh, v, 1, soc, &f);
-	return st->tau_m > f.tau_m * (1 + 1e-9) + 1e-9;
-}
-
 int
 ev_run_log(const struct ev_params *p, const struct ev_log *log,
     const struct ev_log_run_opts *o, const char *title, struct ev_run **out,
@@ -281,7 +263,7 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 
 		dx = ev_backward_interval(&veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
 		    grade[i], e.soc, aux, &st);
-		beyond += beyond_full_throttle(&veh, &st, 0.5 * (log->speed_mps[i] +
+		beyond += ev_beyond_full_throttle(&veh, &st, 0.5 * (log->speed_mps[i] +
 		    log->speed_mps[i + 1]), e.soc);
 		ev_energy_add(&e, &veh, &st, dt, dx);
 		if (empty_x < 0 && e.soc < 0)

@@ -10,6 +10,8 @@
 int
 ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *err)
 {
+	int i;
+
 	memset(v, 0, sizeof *v);
 	v->m = par(p, P_MASS);
 	v->m_w = par(p, P_WHEEL_MASS);
@@ -42,6 +44,10 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 		ev_err_prefix(err, "ocv_curve");
 		return -1;
 	}
+	/* The curve is clamped at its ends, so its lowest point bounds every soc. */
+	v->v_bn_min = INFINITY;
+	for (i = 0; i < v->ocv.n; i++)
+		v->v_bn_min = fmin(v->v_bn_min, v->k_series * v->ocv.y[i]);
 	if (p->s[P_MOTOR_MAP] != NULL && p->s[P_MOTOR_MAP][0] != '\0') {
 		struct ev_motor_map *m = xcalloc(1, sizeof *m);
 
@@ -187,6 +193,31 @@ ev_backward_eval_trig(const struct ev_vehicle *veh, double v, double a, double s
 	o->v_b = o->v_bn - o->i_b * veh->r_b;					/* 2.33 */
 }
 
+/*
+ * Voltage-limited (2.35, I_m = I_b): 2.30 gives V_m = eta_mc V_b, so with 2.32
+ * and 2.33, I = (eta_mc V_bn - E) / (eta_mc R_b + R_m). With the transistors'
+ * drop instead (footnote 1 of Sec. 2.1.2), V_m = V_b - V_d:
+ * I = (V_bn - V_d - E) / (R_b + R_m).
+ */
+static double
+allon_current(const struct ev_vehicle *veh, double v_bn, double emf)
+{
+	double i_vl;
+
+	if (veh->mc_drop)
+		i_vl = (v_bn - veh->mc_vdrop - emf) / (veh->r_b + veh->r_m);
+	else
+		i_vl = (veh->eta_mc * v_bn - emf) / (veh->eta_mc * veh->r_b + veh->r_m);
+	return i_vl < 0 ? 0 : i_vl;
+}
+
+/* The controller's power limit as a current at motor speed omega (see below). */
+static double
+power_current(const struct ev_vehicle *veh, double omega)
+{
+	return veh->k_tau * omega > 0 ? veh->p_motor_max / (veh->k_tau * omega) : INFINITY;
+}
+
 void
 ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o)
@@ -197,18 +228,7 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	o->v_bn = ev_pack_ocv(veh, soc);
 	o->omega_m = veh->z * v / veh->r_w;				/* 2.13 */
 	o->emf = o->omega_m / veh->k_theta;				/* 2.31 */
-	/*
-	 * Voltage-limited (2.35, I_m = I_b): 2.30 gives V_m = eta_mc V_b, so with 2.32
-	 * and 2.33, I = (eta_mc V_bn - E) / (eta_mc R_b + R_m). With the transistors'
-	 * drop instead (footnote 1 of Sec. 2.1.2), V_m = V_b - V_d:
-	 * I = (V_bn - V_d - E) / (R_b + R_m).
-	 */
-	if (veh->mc_drop)
-		i_vl = (o->v_bn - veh->mc_vdrop - o->emf) / (veh->r_b + veh->r_m);
-	else
-		i_vl = (veh->eta_mc * o->v_bn - o->emf) / (veh->eta_mc * veh->r_b + veh->r_m);
-	if (i_vl < 0)
-		i_vl = 0;
+	i_vl = allon_current(veh, o->v_bn, o->emf);
 	i_cl = fmin(fmax(s, 0), 1) * veh->i_limit;			/* 2.34 */
 	/*
 	 * The controller also holds the motor's shaft power to p_motor_max, the same
@@ -218,8 +238,7 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	 * traction drive; the thesis' race bike never reaches it, its cap is 1000 kW).
 	 * Not scaled by the throttle: a limit of the drive, not of the driver's command.
 	 */
-	i_pl = veh->k_tau * o->omega_m > 0 ? veh->p_motor_max / (veh->k_tau * o->omega_m) :
-	    INFINITY;
+	i_pl = power_current(veh, o->omega_m);
 	if (i_pl < i_cl && i_pl < i_vl) {
 		o->mode = 3;
 		i_cl = i_pl;
@@ -246,6 +265,52 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	o->tau_m = veh->k_tau * o->i_m;					/* 2.22 */
 	o->p_motor_out = o->tau_m * o->omega_m;
 	o->f_trac = veh->z * veh->eta_d * o->tau_m / veh->r_w;
+}
+
+int
+ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau)
+{
+	double omega, emf, r;
+
+	if (!(tau > 0) || !(v > 0))
+		return 0;
+	if (tau > veh->k_tau * veh->i_limit)
+		return 1;
+	omega = veh->z * v / veh->r_w;
+	if (tau * omega > veh->p_motor_max)
+		return 1;
+	/* tau <= K_tau I_vl at the lowest OCV, multiplied out (allon_current). */
+	emf = omega / veh->k_theta;
+	if (veh->mc_drop) {
+		r = veh->r_b + veh->r_m;
+		return tau * r > veh->k_tau * (veh->v_bn_min - veh->mc_vdrop - emf);
+	}
+	r = veh->eta_mc * veh->r_b + veh->r_m;
+	return tau * r > veh->k_tau * (veh->eta_mc * veh->v_bn_min - emf);
+}
+
+double
+ev_backward_torque(const struct ev_vehicle *veh, double v, double a, double sin_b,
+    double cos_b)
+{
+	double va = v + veh->wind, f_aero, f_w;
+
+	/* The operations of ev_backward_eval_trig, in its order (2.3, 2.12). */
+	f_aero = 0.5 * veh->rho * veh->cda * va * fabs(va);
+	f_w = veh->m * a + f_aero + veh->m * veh->g * veh->crr * cos_b + veh->m * veh->g * sin_b;
+	return (veh->m_w / 2 * a + f_w) * veh->r_w / (veh->z * veh->eta_d);
+}
+
+int
+ev_beyond_full_throttle(const struct ev_vehicle *veh, const struct ev_bstep *st, double v,
+    double soc)
+{
+	struct ev_fstep f;
+
+	if (st->infeasible || !(st->p_wheel > 0) || !(v > 0))
+		return 0;
+	ev_forward_motor(veh, v, 1, soc, &f);
+	return st->tau_m > f.tau_m * (1 + 1e-9) + 1e-9;
 }
 
 int

@@ -30,6 +30,7 @@ struct ev_vehicle {
 	double q_pack;		/* pack charge, C */
 	double soc_min;		/* fraction */
 	struct ev_curve ocv;	/* cell OCV (V) over SOC fraction */
+	double v_bn_min;	/* lowest pack OCV of the curve, V */
 	double regen_eff;	/* wheel-to-battery fraction of braking power */
 	double aux_w;		/* constant auxiliary load, W */
 };
@@ -121,6 +122,26 @@ struct ev_fstep {
  */
 void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o);
+
+/*
+ * Whether the backward step st at speed v (m/s) and state of charge soc asks more
+ * torque than the forward model's full throttle gives there (the current limit,
+ * the p_motor_max limit, or the back-EMF reaching the pack voltage above the top
+ * speed): the forward model of Sec. 2.2 could not follow the trace there, although
+ * the backward step alone allows it. 0 for steps already infeasible, braking or at
+ * rest, so the two counts add up to the run's infeasible steps.
+ */
+int ev_beyond_full_throttle(const struct ev_vehicle *veh, const struct ev_bstep *st,
+    double v, double soc);
+/*
+ * For skipping that check cheaply: 0 when torque tau (N m) at speed v is within
+ * full throttle at every state of charge (at the lowest pack OCV of the curve),
+ * or is no drive torque; 1 when it may not be. And the motor torque tau_m of
+ * ev_backward_eval_trig alone (N m).
+ */
+int ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau);
+double ev_backward_torque(const struct ev_vehicle *veh, double v, double a, double sin_b,
+    double cos_b);
 
 /*
  * Refuses DC-motor constants that cannot describe a motor: K_tau K_theta above 1

@@ -89,6 +89,9 @@ step_by_step(const struct ev_params *p, const struct col_data *c, struct ev_ener
 		double dx = ev_backward_interval(&veh, cv[i], cv[i + 1], dt, g, e->soc, veh.aux_w,
 		    &st);
 
+		/* The full-throttle torque check at the soc the step starts from. */
+		e->infeasible += ev_beyond_full_throttle(&veh, &st, 0.5 * (cv[i] + cv[i + 1]),
+		    e->soc);
 		ev_energy_add(e, &veh, &st, dt, dx);
 		if (*empty_x < 0 && e->soc < veh.soc_min)
 			*empty_x = e->x;
@@ -406,6 +409,47 @@ test_progress(void)
 	params_free(&p);
 }
 
+/*
+ * Beyond full throttle: the default bike (ttzero2011) at full throttle gives at most
+ * 0.207 Nm/A x 540 A = 111.8 Nm, F = 53/16 0.95 111.8 / 0.315 = 1117 N, so about
+ * 3.2 m/s^2 from rest. A trace that speeds up 0 -> 20 m/s at 5 m/s^2 (4 steps), then
+ * cruises (5 steps), then 20 -> 22 m/s at 1 m/s^2 (2 steps) has exactly 4 steps
+ * beyond it; run cycle counts them in infeasible_steps, as run log does.
+ */
+static void
+test_beyond_full_throttle(void)
+{
+	static const double v[] = { 0, 5, 10, 15, 20, 20, 20, 20, 20, 20, 21, 22 };
+	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED), .use = 0 };
+	struct ev_strbuf b = { 0 };
+	struct ev_params p;
+	struct col_data c;
+	struct ev_run *r = NULL;
+	struct ev_err e;
+	size_t i;
+
+	params_init(&p);
+	sb_printf(&b, "time_s,speed_mps\n");
+	for (i = 0; i < sizeof v / sizeof v[0]; i++)
+		sb_printf(&b, "%zu,%g\n", i, v[i]);
+	if (columns_read(b.s, b.n, "ft.csv", &rq, &c, &e) != 0) {
+		printf("# %s\n", e.msg);
+		exit(1);
+	}
+	sb_free(&b);
+	ok(ev_run_cycle(&p, &c, "ft.csv", NULL, &r, &e) == 0, "beyond full throttle: run");
+	if (r != NULL) {
+		ok(res(r, "beyond_full_throttle_steps") == 4,
+		    "run cycle: the 4 steps at 5 m/s^2 are beyond full throttle (%g)",
+		    res(r, "beyond_full_throttle_steps"));
+		ok(res(r, "infeasible_steps") == 4, "run cycle: and counted in infeasible_steps (%g)",
+		    res(r, "infeasible_steps"));
+		run_free(r);
+	}
+	col_data_free(&c);
+	params_free(&p);
+}
+
 int
 main(void)
 {
@@ -426,5 +470,6 @@ main(void)
 	params_free(&p);
 	test_courses();
 	test_progress();
+	test_beyond_full_throttle();
 	return tap_done();
 }
