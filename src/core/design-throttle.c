@@ -48,11 +48,15 @@ ev_top_speed(const struct ev_vehicle *veh, double v_noload, double s, double soc
 	return lo;
 }
 
-/* Speed with no load at all on the motor: the all-on voltage times K_theta, m/s. */
+/*
+ * Speed with no load at all on the motor: the all-on voltage times K_theta, or the
+ * speed limit (motor_rpm_max) if lower, m/s.
+ */
 double
 ev_noload_speed(const struct ev_vehicle *veh, double soc)
 {
-	return ev_allon_voltage(veh, ev_pack_ocv(veh, soc)) * veh->k_theta * veh->r_w / veh->z;
+	return fmin(ev_allon_voltage(veh, ev_pack_ocv(veh, soc)) * veh->k_theta,
+	    veh->omega_max) * veh->r_w / veh->z;
 }
 
 static const struct run_schema_row fullthrottle_rows[] = {
@@ -66,6 +70,7 @@ static const struct run_schema_row fullthrottle_rows[] = {
 	{ "peak_battery_current_A", "A", "highest battery current" },
 	{ "current_limited_s", "s", "time spent at the current limit" },
 	{ "power_limited_s", "s", "time spent at the motor-power limit (p_motor_max)" },
+	{ "speed_limited_s", "s", "time spent at the motor's speed limiter (motor_rpm_max)" },
 	ENERGY_ROWS,
 	RUN_SCHEMA_END
 };
@@ -89,7 +94,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
 	double im_peak = 0, ib_peak = 0, v_noload, lo, avail_max = 0;
 	int semi = (int)par(p, P_INTEGRATOR) == PC_INTEGRATOR_SEMI_IMPLICIT, cl_steps = 0;
-	int pl_steps = 0;
+	int pl_steps = 0, sl_steps = 0;
 	struct ev_vehicle veh;
 	struct ev_energy e;
 	struct ev_fstep f;
@@ -142,6 +147,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 		series_push(s_mode, f.mode);
 		cl_steps += f.mode == 1;
 		pl_steps += f.mode == 3;
+		sl_steps += f.mode == 4;
 		pm_peak = fmax(pm_peak, f.p_motor_out);
 		im_peak = fmax(im_peak, f.i_m);
 		ib_peak = fmax(ib_peak, f.i_b);
@@ -200,6 +206,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	run_set(r, "peak_battery_current_A", ib_peak, "A");
 	run_set(r, "current_limited_s", cl_steps * dt, "s");
 	run_set(r, "power_limited_s", pl_steps * dt, "s");
+	run_set(r, "speed_limited_s", sl_steps * dt, "s");
 	ev_set_energy_results(r, &e);
 	ev_vehicle_free(&veh);
 	*out = r;

@@ -224,7 +224,9 @@ accel_max(const struct lap_ctx *x, double v, size_t pt, size_t cell, double cap,
 
 	ev_forward_motor(veh, v, 1, soc, &fs);
 	f = fs.f_trac;
-	*lim = fs.mode == 2 ? LIM_VOLTAGE : fs.mode == 3 ? LIM_POWER : LIM_CURRENT;
+	/* The speed limiter (mode 4) counts as the motor's top speed, as the voltage does. */
+	*lim = fs.mode == 2 || fs.mode == 4 ? LIM_VOLTAGE : fs.mode == 3 ? LIM_POWER :
+	    LIM_CURRENT;
 	if (cap < INFINITY && v > 0 && cap * veh->eta_d / v < f) {
 		f = cap * veh->eta_d / v;					/* 2.53 */
 		*lim = LIM_POWER;

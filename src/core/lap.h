@@ -31,7 +31,7 @@ enum lap_limit {
 	LIM_BRAKE_GRIP,		/* braking on the tyres' grip */
 	LIM_STOPPIE,		/* braking at the rear-wheel-lift limit */
 	LIM_CURRENT,		/* motor at the controller's current limit (eq. 2.34) */
-	LIM_VOLTAGE,		/* motor at the pack voltage (eq. 2.35) */
+	LIM_VOLTAGE,		/* motor at the pack voltage (eq. 2.35) or motor_rpm_max */
 	LIM_POWER,		/* at a motor-power cap: the strategy's or p_motor_max */
 	LIM_GRIP,		/* traction on the driven wheels' grip */
 	LIM_WHEELIE,		/* front-wheel-lift limit */

@@ -30,6 +30,7 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 	v->r_m = par(p, P_R_M);
 	v->i_limit = par(p, P_I_LIMIT);
 	v->p_motor_max = par(p, P_P_MOTOR_MAX);
+	v->omega_max = par(p, P_MOTOR_RPM_MAX);
 	v->mc_drop = (int)par(p, P_MC_ALLON) == PC_MC_ALLON_DROP;
 	v->mc_vdrop = par(p, P_MC_VDROP);
 	v->k_series = par(p, P_CELLS_SERIES);
@@ -218,11 +219,26 @@ power_current(const struct ev_vehicle *veh, double omega)
 	return veh->k_tau * omega > 0 ? veh->p_motor_max / (veh->k_tau * omega) : INFINITY;
 }
 
+/*
+ * The speed limiter: the current command falls linearly from I_limit to 0 over the
+ * last 2 % below the motor's speed limit, so a run at full throttle settles just
+ * under it (a hard cut would make the speed chatter about the limit).
+ */
+#define SPEED_BAND 0.02
+
+static double
+speed_current(const struct ev_vehicle *veh, double omega)
+{
+	double f = (veh->omega_max - omega) / (SPEED_BAND * veh->omega_max);
+
+	return f >= 1 ? INFINITY : f > 0 ? f * veh->i_limit : 0;
+}
+
 void
 ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o)
 {
-	double i_cl, i_vl, i_pl, p_in;
+	double i_cl, i_vl, i_pl, i_sl, p_in;
 
 	memset(o, 0, sizeof *o);
 	o->v_bn = ev_pack_ocv(veh, soc);
@@ -239,7 +255,11 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	 * Not scaled by the throttle: a limit of the drive, not of the driver's command.
 	 */
 	i_pl = power_current(veh, o->omega_m);
-	if (i_pl < i_cl && i_pl < i_vl) {
+	i_sl = speed_current(veh, o->omega_m);
+	if (i_sl < i_cl && i_sl <= i_pl && i_sl < i_vl) {
+		o->mode = 4;
+		i_cl = i_sl;
+	} else if (i_pl < i_cl && i_pl < i_vl) {
 		o->mode = 3;
 		i_cl = i_pl;
 	} else if (i_cl < i_vl) {
@@ -255,7 +275,7 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 			o->mode = 2;
 		}
 	}
-	if (o->mode != 1 && o->mode != 3) {
+	if (o->mode != 1 && o->mode != 3 && o->mode != 4) {
 		o->mode = 2;
 		o->i_m = i_vl;
 		o->i_b = i_vl;
@@ -277,7 +297,7 @@ ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau)
 	if (tau > veh->k_tau * veh->i_limit)
 		return 1;
 	omega = veh->z * v / veh->r_w;
-	if (tau * omega > veh->p_motor_max)
+	if (tau * omega > veh->p_motor_max || omega > (1 - SPEED_BAND) * veh->omega_max)
 		return 1;
 	/* tau <= K_tau I_vl at the lowest OCV, multiplied out (allon_current). */
 	emf = omega / veh->k_theta;

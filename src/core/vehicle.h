@@ -21,6 +21,7 @@ struct ev_vehicle {
 	double k_theta;		/* (rad/s)/V */
 	double k_tau;		/* N m/A */
 	double r_m, i_limit, p_motor_max;
+	double omega_max;	/* motor speed limit, rad/s */
 	int mc_drop;		/* 100% duty: 0 V_m = eta_mc V_b (2.30), 1 V_m = V_b - mc_vdrop */
 	double mc_vdrop;	/* V */
 	const struct ev_motor_map *map;	/* NULL: constant eta_m */
@@ -110,15 +111,15 @@ struct ev_fstep {
 	double p_motor_out;	/* tau omega, W */
 	double f_trac;		/* z eta_d K_tau I_m / r_w: the first term of eq. 2.23, N */
 	int mode;		/* 1 current-limited (2.34), 2 voltage-limited (2.35),
-				   3 power-limited (p_motor_max) */
+				   3 power-limited (p_motor_max), 4 speed-limited */
 	int infeasible;		/* the pack could not supply the current-limited power */
 };
 
 /*
  * Solves eqs. 2.30, 2.32, 2.33 with 2.34 and again with 2.35 at speed v (m/s),
  * throttle s in [0, 1] and state of charge soc; takes the smaller motor current
- * (eq. 2.29), and no more than the current of shaft power p_motor_max. The
- * controller does not regenerate: I_m >= 0.
+ * (eq. 2.29), and no more than the current of shaft power p_motor_max, nor than
+ * the speed limiter's. The controller does not regenerate: I_m >= 0.
  */
 void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o);

@@ -128,10 +128,11 @@ draw_operating_point(const struct dash_frame *f, int y, int x)
 	num_or_dash(y + 1, x, "batt. current", f->i_b_a, "A");
 	num_or_dash(y + 2, x, "batt. voltage", f->v_b_v, "V");
 	num_or_dash(y + 3, x, "elevation", f->elev_m, "m");
-	if (f->limit >= 1 && f->limit <= 3) {
+	if (f->limit >= 1 && f->limit <= 4) {
 		style_on(f->limit == 2 ? C_BAD : C_GOOD, A_BOLD);
 		mvprintw(y + 5, x, "%s", f->limit == 1 ? "current-limited (2.34)" :
-		    f->limit == 3 ? "power-limited (p_motor_max)" : "voltage-limited (2.35)");
+		    f->limit == 3 ? "power-limited (p_motor_max)" : f->limit == 4 ?
+		    "speed-limited (motor_rpm_max)" : "voltage-limited (2.35)");
 		style_off(f->limit == 2 ? C_BAD : C_GOOD, A_BOLD);
 	}
 }

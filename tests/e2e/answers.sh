@@ -92,7 +92,7 @@ same "$(echo "$out" | tail -1)" "        5     95.19            -" \
     "a result a point lacks keeps its column, marked -"
 out=$(loud -e 'course flat 1; sweep sprocket 3 5 0.5 run fullthrottle' 2>&1)
 contains "$out" "t_0_60mph_s (4 of 5)" "the note names the results some points lack"
-contains "$out" "(9 constant over the sweep" "constants are left out of the automatic table"
+contains "$out" "(10 constant over the sweep" "constants are left out of the automatic table"
 width=$(echo "$out" | grep -v '^note' | awk '{ if (length($0) > w) w = length($0) } END { print w }')
 [ "$width" -le 80 ]; ok "the automatic sweep table fits 80 columns ($width)"
 case "$(echo "$out" | sed -n 1p)" in *max_motor_power_kW*) false ;; *) true ;; esac

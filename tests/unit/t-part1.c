@@ -171,6 +171,22 @@ test_forward_motor(void)
 	ev_vehicle_free(&v);
 	setp(&p, P_P_MOTOR_MAX, "1000");
 	/*
+	 * motor_rpm_max 3000 rpm (314.16 rad/s): the limiter's current falls from 540 A
+	 * at 98 % (307.88 rad/s) to 0 at the limit. omega = 53/16 v / 0.315, so 99 % is
+	 * v = 0.99 314.16 0.315 / 3.3125 = 29.576 m/s: half the current, 270 A.
+	 */
+	setp(&p, P_MOTOR_RPM_MAX, "3000");
+	ev_vehicle_init(&v, &p, &e);
+	ev_forward_motor(&v, 0.99 * 3000 * 2 * M_PI / 60 * 0.315 / (53.0 / 16), 1, 0.9, &f);
+	ok(f.mode == 4, "motor_rpm_max 3000: at 99 %% of it speed-limited (mode 4)");
+	near(f.i_m, 270, 1e-6, "at 99 %% of the limit half of I_limit (%.6g A)", f.i_m);
+	ev_forward_motor(&v, 3000 * 2 * M_PI / 60 * 0.315 / (53.0 / 16), 1, 0.9, &f);
+	ok(f.i_m == 0 && f.tau_m == 0, "at the limit no current, no torque");
+	ev_forward_motor(&v, 0.97 * 3000 * 2 * M_PI / 60 * 0.315 / (53.0 / 16), 1, 0.9, &f);
+	ok(f.mode == 1 && fabs(f.i_m - 540) < 1e-9, "at 97 %% of the limit current-limited, 540 A");
+	ev_vehicle_free(&v);
+	setp(&p, P_MOTOR_RPM_MAX, "100000");
+	/*
 	 * mc_allon drop (Sec. 2.1.2 footnote 1): all on, V_m = V_b - V_d and I_m = I_b,
 	 * so with 2.32-2.33 I = (V_bn - V_d - E) / (R_b + R_m); the drop's loss V_d I
 	 * is the controller's.
@@ -246,8 +262,21 @@ test_fullthrottle(void)
 	near_rel(res(r, "t_0_60mph_s"), 8.806845326, 1e-9,
 	    "p_motor_max not reached: t_0_60mph_s 8.806845326 s as before the power limit");
 	near(res(r, "power_limited_s"), 0, 0, "p_motor_max not reached: power_limited_s 0");
+	near(res(r, "speed_limited_s"), 0, 0, "motor_rpm_max not reached: speed_limited_s 0");
 	run_free(r);
 	run_free(r2);
+	/* A 3000 rpm limit: 3000 rpm is 29.875 m/s = 107.55 km/h at the wheel. */
+	setp(&p, P_MOTOR_RPM_MAX, "3000");
+	ev_run_fullthrottle(&p, 0, "t", &r2, &e);
+	ok(res(r2, "vmax_kmh") < 107.55 && res(r2, "vmax_kmh") > 0.98 * 107.55,
+	    "motor_rpm_max 3000: vmax %.3f km/h within the limiter's 2 %% band below 107.55",
+	    res(r2, "vmax_kmh"));
+	near_rel(res(r2, "vmax_curve_kmh"), res(r2, "vmax_kmh"), 1e-3,
+	    "the curve's top speed agrees (%.3f km/h)", res(r2, "vmax_curve_kmh"));
+	ok(res(r2, "speed_limited_s") > 0, "and the run reaches the limiter");
+	near_rel(res(r2, "energy_kWh"), breakdown(r2), 1e-9, "speed-limited breakdown sums to energy");
+	run_free(r2);
+	setp(&p, P_MOTOR_RPM_MAX, "100000");
 	/* A 20 kW cap: the peak is 20 kW and the run is slower to 60 mph. */
 	setp(&p, P_P_MOTOR_MAX, "20");
 	ev_run_fullthrottle(&p, 0, "t", &r, &e);
