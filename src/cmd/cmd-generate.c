@@ -61,7 +61,8 @@ static const struct run_schema_row profile_rows[] = {
 	{ "avg_speed_kmh", "km/h", "its average speed" },
 	{ "idle_frac", "", "share of seconds below markov.idle_speed" },
 	{ "city_frac", "", "share of seconds in city segments" },
-	{ "aggressive_frac", "", "share of seconds in segment classes 0 and 2" },
+	{ "aggressive_frac", "", "share of seconds on the normal, not less aggressive, "
+	    "matrices (segments 0 city and 2 highway)" },
 	{ "max_speed_kmh", "km/h", "highest speed" },
 	{ "joins", "", "segment joins" },
 	{ "scaled_joins", "", "joins whose next segment was scaled to meet" },
@@ -176,6 +177,7 @@ cmd_generate_run(struct session *s, const struct args *a)
 			vmax = ms->v[i];
 		idle += ms->v[i] < m->o.idle_speed;	/* as markov compare counts it */
 		city += ms->seg[i] <= 1;
+		/* Segments 0 city, 1 city less aggressive, 2 highway, 3 highway less (markov.h). */
 		normal += ms->seg[i] == 0 || ms->seg[i] == 2;
 	}
 	run_set(r, "distance_km", x / 1000, "km");

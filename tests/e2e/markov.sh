@@ -23,6 +23,16 @@ same "$(evb -e "$B; generate 1:00:00 seed=1; result duration_s")" "3600" "genera
 same "$(evb -e "$B; generate 1 h city=1 aggressive=1 seed=2; result city_frac")" "1" "city=1: all city"
 same "$(evb -e "$B; generate 1 h city=0 aggressive=0 seed=2; result aggressive_frac")" "0" "aggressive=0: all less aggressive"
 same "$(evb -e "$B; generate 2 h aggressive=1 seed=2; result aggressive_frac")" "1" "aggressive=1: all normal"
+# aggressive_frac counts segments 0 and 2: the normal matrices, the only ones that
+# keep modes 4 and 8 (the less aggressive 1 and 3 zero those columns, Sec. 6.2.4).
+# Counted again from the profile's own series.
+af=$(evb -e "$B; generate 3 h seed=11 aggressive=0.5 city=0.5; result aggressive_frac; export profile.csv")
+counts=$(awk -F, 'NR > 1 { n++; if ($5 == 0 || $5 == 2) a++
+	if ($4 == 4 || $4 == 8) { if ($5 == 0 || $5 == 2) g++; else b++ } }
+	END { printf "%.10f %d %d\n", a / n, g, b }' profile.csv)
+near "$af" "${counts%% *}" 1e-9 "aggressive_frac ($af) is the share of seconds in segments 0 and 2"
+awk -v c="$counts" 'BEGIN { split(c, f, " "); exit !(f[2] > 0 && f[3] == 0 && c ~ /^0\.[1-9]/) }'
+ok "modes 4 and 8 only in segments 0 and 2, the ones counted aggressive ($counts)"
 v1=$(evb -e "$B; seed 9; generate 10 km; result max_speed_kmh")
 v2=$(evb -e "$B; seed 9; generate 10 km; result max_speed_kmh")
 same "$v1" "$v2" "without seed= the session seed makes it reproducible"
