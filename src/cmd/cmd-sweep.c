@@ -386,8 +386,10 @@ write_csv(struct session *s, const struct sweep_spec *sp, const struct sweep_dat
 	}
 	sb_printf(&b, "\n");
 	for (p = 0; p < sd->npt; p++) {
-		for (i = 0; i < sp->ndim; i++)
-			sb_printf(&b, "%s%.17g", i ? "," : "", dim_display(sp, i, p));
+		for (i = 0; i < sp->ndim; i++) {
+			sb_printf(&b, "%s", i ? "," : "");
+			rfmt_exact_num(&b, dim_display(sp, i, p));
+		}
 		for (k = 0; k < sd->ncol; k++) {
 			const struct ev_scalar *sc = run_get(sd->pt[p], sd->col[k]->name);
 

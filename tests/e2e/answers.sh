@@ -119,6 +119,12 @@ same "$(wc -l < grid.csv | tr -d ' ')" "10" "tidy CSV: a row per grid point"
 col=$(head -1 grid.csv | tr , '\n' | grep -n '^t_0_90mph_s' | cut -d: -f1)
 same "$(awk -F, -v c="$col" 'NR > 1 && $c == "" { n++ } END { print n + 0 }' grid.csv)" "6" \
     "tidy CSV: empty cells where 90 mph is not reached (sprocket 3.5 and 4)"
+# Parameter cells are written as results and export write numbers (rfmt_exact_num):
+# 17 digits that read back exactly, and a zero as 0.
+evb -e 'course flat 1; sweep cda 0.4 0.6 0.1 grade -1 1 1 run constspeed 50 km/h show energy_kWh to exact.csv' > /dev/null
+same "$(cut -d, -f1,2 exact.csv | tr '\n' ' ')" \
+    "cda (m^2),grade (%) 0.40000000000000002,-1 0.40000000000000002,0 0.40000000000000002,1 0.5,-1 0.5,0 0.5,1 0.60000000000000009,-1 0.60000000000000009,0 0.60000000000000009,1 " \
+    "tidy CSV: parameter values exact to 17 digits, zero as 0"
 v=$(evb -e 'course flat 1; set sprocket 3.5; set mass 300 kg; run fullthrottle; result vmax_kmh')
 near "$(awk -F, '$1 == 3.5 && $2 == 300 { print $3 }' grid.csv)" "$v" 1e-6 \
     "the grid point equals the single run"
