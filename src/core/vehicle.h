@@ -21,6 +21,7 @@ struct ev_vehicle {
 	double k_theta;		/* (rad/s)/V */
 	double k_tau;		/* N m/A */
 	double r_m, i_limit, p_motor_max;
+	double omega_max;	/* motor speed limit, rad/s */
 	int mc_drop;		/* 100% duty: 0 V_m = eta_mc V_b (2.30), 1 V_m = V_b - mc_vdrop */
 	double mc_vdrop;	/* V */
 	const struct ev_motor_map *map;	/* NULL: constant eta_m */
@@ -37,6 +38,7 @@ struct ev_vehicle {
 	double q_pack;		/* pack charge, C */
 	double soc_min;		/* fraction */
 	struct ev_curve ocv;	/* cell OCV (V) over SOC fraction */
+	double v_bn_min;	/* lowest pack OCV of the curve, V */
 	double regen_eff;	/* wheel-to-battery fraction of braking power */
 	double aux_w;		/* constant auxiliary load, W */
 };
@@ -141,17 +143,46 @@ struct ev_fstep {
 	double omega_m, tau_m;	/* eq. 2.13, 2.22 */
 	double p_motor_out;	/* tau omega, W */
 	double f_trac;		/* z eta_d K_tau I_m / r_w: the first term of eq. 2.23, N */
-	int mode;		/* 1 current-limited (2.34), 2 voltage-limited (2.35) */
+	int mode;		/* 1 current-limited (2.34), 2 voltage-limited (2.35),
+				   3 power-limited (p_motor_max), 4 speed-limited */
 	int infeasible;		/* the pack could not supply the current-limited power */
 };
 
 /*
  * Solves eqs. 2.30, 2.32, 2.33 with 2.34 and again with 2.35 at speed v (m/s),
  * throttle s in [0, 1] and state of charge soc; takes the smaller motor current
- * (eq. 2.29). The controller does not regenerate: I_m >= 0.
+ * (eq. 2.29), and no more than the current of shaft power p_motor_max, nor than
+ * the speed limiter's. The controller does not regenerate: I_m >= 0.
  */
 void ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
     struct ev_fstep *o);
+
+/*
+ * Whether the backward step st at speed v (m/s) and state of charge soc asks more
+ * torque than the forward model's full throttle gives there (the current limit,
+ * the p_motor_max limit, or the back-EMF reaching the pack voltage above the top
+ * speed): the forward model of Sec. 2.2 could not follow the trace there, although
+ * the backward step alone allows it. 0 for steps already infeasible, braking or at
+ * rest, so the two counts add up to the run's infeasible steps.
+ */
+int ev_beyond_full_throttle(const struct ev_vehicle *veh, const struct ev_bstep *st,
+    double v, double soc);
+/*
+ * For skipping that check cheaply: 0 when torque tau (N m) at speed v is within
+ * full throttle at every state of charge (at the lowest pack OCV of the curve),
+ * or is no drive torque; 1 when it may not be. And the motor torque tau_m of
+ * ev_backward_eval_trig alone (N m).
+ */
+int ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau);
+double ev_backward_torque(const struct ev_vehicle *veh, double v, double a, double sin_b,
+    double cos_b);
+
+/*
+ * Refuses DC-motor constants that cannot describe a motor: K_tau K_theta above 1
+ * (SI), a machine giving more shaft power than it takes in. For the runs whose
+ * energy the forward model computes (run fullthrottle).
+ */
+int ev_forward_check(const struct ev_vehicle *veh, struct ev_err *err);
 
 /*
  * Motor voltage with the controller "all on" (100 % duty) at battery terminal

@@ -92,7 +92,7 @@ same "$(echo "$out" | tail -1)" "        5     95.19            -" \
     "a result a point lacks keeps its column, marked -"
 out=$(loud -e 'course flat 1; sweep sprocket 3 5 0.5 run fullthrottle' 2>&1)
 contains "$out" "t_0_60mph_s (4 of 5)" "the note names the results some points lack"
-contains "$out" "(8 constant over the sweep" "constants are left out of the automatic table"
+contains "$out" "(10 constant over the sweep" "constants are left out of the automatic table"
 width=$(echo "$out" | grep -v '^note' | awk '{ if (length($0) > w) w = length($0) } END { print w }')
 [ "$width" -le 80 ]; ok "the automatic sweep table fits 80 columns ($width)"
 case "$(echo "$out" | sed -n 1p)" in *max_motor_power_kW*) false ;; *) true ;; esac
@@ -119,6 +119,12 @@ same "$(wc -l < grid.csv | tr -d ' ')" "10" "tidy CSV: a row per grid point"
 col=$(head -1 grid.csv | tr , '\n' | grep -n '^t_0_90mph_s' | cut -d: -f1)
 same "$(awk -F, -v c="$col" 'NR > 1 && $c == "" { n++ } END { print n + 0 }' grid.csv)" "6" \
     "tidy CSV: empty cells where 90 mph is not reached (sprocket 3.5 and 4)"
+# Parameter cells are written as results and export write numbers (rfmt_exact_num):
+# 17 digits that read back exactly, and a zero as 0.
+evb -e 'course flat 1; sweep cda 0.4 0.6 0.1 grade -1 1 1 run constspeed 50 km/h show energy_kWh to exact.csv' > /dev/null
+same "$(cut -d, -f1,2 exact.csv | tr '\n' ' ')" \
+    "cda (m^2),grade (%) 0.40000000000000002,-1 0.40000000000000002,0 0.40000000000000002,1 0.5,-1 0.5,0 0.5,1 0.60000000000000009,-1 0.60000000000000009,0 0.60000000000000009,1 " \
+    "tidy CSV: parameter values exact to 17 digits, zero as 0"
 v=$(evb -e 'course flat 1; set sprocket 3.5; set mass 300 kg; run fullthrottle; result vmax_kmh')
 near "$(awk -F, '$1 == 3.5 && $2 == 300 { print $3 }' grid.csv)" "$v" 1e-6 \
     "the grid point equals the single run"
