@@ -490,43 +490,56 @@ keep_columns(void *ctx, const struct ev_csv *c, unsigned char *mask)
 	}
 }
 
+/* The table c (read for rq) as d's columns; c is freed. */
+static int
+columns_take(struct ev_csv *c, const char *name, const struct col_request *rq,
+    struct col_data *d, struct ev_err *err)
+{
+	int rc = read_table(c, name, rq, d, err);
+
+	if (rc == 0 && c->title_lines > 0)
+		sb_printf(&d->notes, "%s: %zu title line%s before the header skipped\n", name,
+		    c->title_lines, c->title_lines == 1 ? "" : "s");
+	ev_csv_free(c);
+	if (rc != 0)
+		col_data_free(d);
+	return rc;
+}
+
+static void
+data_init(struct col_data *d)
+{
+	int k;
+
+	memset(d, 0, sizeof *d);
+	for (k = 0; k < COL__COUNT; k++)
+		d->col[k] = -1;
+}
+
 int
 columns_read(const char *text, size_t len, const char *name, const struct col_request *rq,
     struct col_data *d, struct ev_err *err)
 {
 	struct ev_csv c;
-	int k, rc;
 
-	memset(d, 0, sizeof *d);
-	for (k = 0; k < COL__COUNT; k++)
-		d->col[k] = -1;
+	data_init(d);
 	if (ev_csv_parse_cols(text, len, name, CSV_EMPTY_OK | CSV_STAMPS_OK, keep_columns,
 	    (void *)rq, &c, err) != 0)
 		return -1;
-	rc = read_table(&c, name, rq, d, err);
-	if (rc == 0 && c.title_lines > 0)
-		sb_printf(&d->notes, "%s: %zu title line%s before the header skipped\n", name,
-		    c.title_lines, c.title_lines == 1 ? "" : "s");
-	ev_csv_free(&c);
-	if (rc != 0)
-		col_data_free(d);
-	return rc;
+	return columns_take(&c, name, rq, d, err);
 }
 
 int
 columns_load(const char *path, const struct col_request *rq, struct col_data *d,
     struct ev_err *err)
 {
-	size_t len;
-	char *text = ev_read_file(path, &len, CSV_MAX_BYTES, err);
-	int rc;
+	struct ev_csv c;
 
-	memset(d, 0, sizeof *d);
-	if (text == NULL)
+	data_init(d);
+	if (ev_csv_load_cols(path, CSV_EMPTY_OK | CSV_STAMPS_OK, keep_columns, (void *)rq,
+	    &c, err) != 0)
 		return -1;
-	rc = columns_read(text, len, path, rq, d, err);
-	free(text);
-	return rc;
+	return columns_take(&c, path, rq, d, err);
 }
 
 void

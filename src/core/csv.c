@@ -1,12 +1,16 @@
 /*
  * Numeric CSV reader. A short look at the first lines finds the header and its
- * delimiter; one pass counts the lines (so the column arrays are sized once); then
- * one pass over the text reads every record. A record of plain decimals is read in
- * place and converted exactly without strtod (fast_row); any other record (quotes,
- * blanks, comments, timestamps, empty cells, anything wrong) goes through a reused
- * field buffer and the general checks (general_row), which word every refusal.
+ * delimiter; then one pass over the text reads every record into arrays sized from
+ * the first MiB's rows (grown if the rest is denser). A file is read in a bounded
+ * window (CSV_WINDOW, more only while one record is longer), so its text is never
+ * in memory whole. A record of plain decimals is read in place and converted
+ * exactly without strtod (fast_row); any other record (quotes, blanks, comments,
+ * timestamps, empty cells, anything wrong) goes through a reused field buffer and
+ * the general checks (general_row), which word every refusal.
  */
 #include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -14,6 +18,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "csv.h"
 #include "fileio.h"
@@ -122,161 +128,6 @@ ev_csv_delim_name(char delim)
 	return delim == ';' ? "semicolon" : delim == '\t' ? "tab" : "comma";
 }
 
-/* Days from 1970-01-01 to y-m-d (proleptic Gregorian; H. Hinnant's algorithm). */
-static long
-days_from_civil(long y, long m, long d)
-{
-	long era, yoe, doy, doe;
-
-	y -= m <= 2;
-	era = (y >= 0 ? y : y - 399) / 400;
-	yoe = y - era * 400;
-	doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-	doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-	return era * 146097 + doe - 719468;
-}
-
-/* n digits at s as a number, or -1. */
-static long
-digits(const char *s, int n)
-{
-	long v = 0;
-	int i;
-
-	for (i = 0; i < n; i++) {
-		if (!isdigit((unsigned char)s[i]))
-			return -1;
-		v = v * 10 + (s[i] - '0');
-	}
-	return v;
-}
-
-int
-ev_csv_timestamp(const char *s, double *t)
-{
-	long y, mo, d, h, mi, sec = 0, zh = 0, zm = 0;
-	double frac = 0;
-	const char *p;
-
-	if ((y = digits(s, 4)) < 0 || s[4] != '-' || (mo = digits(s + 5, 2)) < 1 || mo > 12 ||
-	    s[7] != '-' || (d = digits(s + 8, 2)) < 1 || d > 31 ||
-	    (s[10] != 'T' && s[10] != ' ') || (h = digits(s + 11, 2)) < 0 || h > 23 ||
-	    s[13] != ':' || (mi = digits(s + 14, 2)) < 0 || mi > 59)
-		return -1;
-	p = s + 16;
-	if (*p == ':') {
-		if ((sec = digits(p + 1, 2)) < 0 || sec > 60)
-			return -1;
-		p += 3;
-		if (*p == '.' || *p == ',') {
-			double scale = 0.1;
-
-			if (!isdigit((unsigned char)p[1]))
-				return -1;
-			for (p++; isdigit((unsigned char)*p); p++, scale /= 10)
-				frac += (*p - '0') * scale;
-		}
-	}
-	if (*p == 'Z')
-		p++;
-	else if (*p == '+' || *p == '-') {
-		int sign = *p == '-' ? -1 : 1;
-
-		if ((zh = digits(p + 1, 2)) < 0 || zh > 14)
-			return -1;
-		p += 3;
-		if (*p == ':')
-			p++;
-		if (isdigit((unsigned char)*p)) {
-			if ((zm = digits(p, 2)) < 0 || zm > 59)
-				return -1;
-			p += 2;
-		}
-		zh *= sign;
-		zm *= sign;
-	}
-	if (*p != '\0')
-		return -1;
-	*t = (double)days_from_civil(y, mo, d) * 86400.0 + (double)(h * 3600 + mi * 60 + sec) +
-	    frac - (double)(zh * 3600 + zm * 60);
-	return 0;
-}
-
-/* Exact powers of ten: every one up to 1e22 is a double. */
-static const double pow10_exact[23] = {
-	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14,
-	1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
-};
-
-/*
- * A plain decimal at s (before end): [+-]digits[.digits], mark2 also a decimal mark
- * (',' in decimal-comma files). Returns 1 with the value in *out and the first byte
- * after it in *stop when it is exact here: at most 19 digits in all, an integer
- * mantissa w <= 2^53 and at most 22 decimals, so w and 10^f are doubles and the one
- * IEEE division w / 10^f is correctly rounded -- the bits strtod gives. Returns 0
- * (nothing set) for anything else: the caller takes the general path.
- */
-static inline int
-plain_decimal(const char *s, const char *end, char mark2, const char **stop, double *out)
-{
-	const char *p = s;
-	unsigned long long w = 0;
-	int neg = 0, nd = 0, nf = 0;
-	double v;
-
-	if (p < end && (*p == '-' || *p == '+')) {
-		neg = *p == '-';
-		p++;
-	}
-	for (; p < end && (unsigned)(*p - '0') < 10 && nd < 20; p++, nd++)
-		w = w * 10 + (unsigned)(*p - '0');
-	if (p < end && (*p == '.' || *p == mark2))
-		for (p++; p < end && (unsigned)(*p - '0') < 10 && nd + nf < 20; p++, nf++)
-			w = w * 10 + (unsigned)(*p - '0');
-	if (nd + nf == 0 || nd + nf > 19 || nf > 22 || w > (1ull << 53))
-		return 0;
-	v = (double)w;
-	if (nf > 0)
-		v /= pow10_exact[nf];
-	*out = neg ? -v : v;
-	*stop = p;
-	return 1;
-}
-
-/*
- * A decimal number over the whole of s (n bytes): no hex, NaN or infinities. With
- * decimal_comma "0,5" is 0.5 (but "1,234.5" is refused: which mark is the decimal one?).
- */
-int
-ev_csv_number(const char *s, size_t n, int decimal_comma, double *out)
-{
-	char buf[64], *end;
-	const char *stop;
-	size_t i;
-
-	if (n == 0 || n >= sizeof buf)
-		return -1;
-	if (plain_decimal(s, s + n, decimal_comma ? ',' : '.', &stop, out) && stop == s + n)
-		return 0;
-	for (i = 0; i < n; i++)
-		if (!isdigit((unsigned char)s[i]) && s[i] != '.' && s[i] != '-' && s[i] != '+' &&
-		    s[i] != 'e' && s[i] != 'E' && !(decimal_comma && s[i] == ','))
-			return -1;
-	memcpy(buf, s, n);
-	buf[n] = '\0';
-	if (decimal_comma) {
-		char *comma = strchr(buf, ',');
-
-		if (comma != NULL) {
-			if (strchr(buf, '.') != NULL || strchr(comma + 1, ',') != NULL)
-				return -1;
-			*comma = '.';
-		}
-	}
-	*out = strtod(buf, &end);
-	return end != buf && *end == '\0' && isfinite(*out) ? 0 : -1;
-}
-
 static int
 cell_number(const char *s, int decimal_comma, double *out)
 {
@@ -354,10 +205,12 @@ delim_count(const struct peek *pk, char d)
 /*
  * Finds the header among the first lines: the first line, unless lines with fewer
  * fields than the line just before the first row of numbers come first: those are a
- * title ("EPA Urban Dynamometer Driving Schedule"). Returns the header's index.
+ * title ("EPA Urban Dynamometer Driving Schedule"). Returns the header's index;
+ * *stop is where the look ended (past len: the last line looked at has no end in t).
  */
 static int
-find_header(const char *t, size_t len, size_t pos, size_t line0, struct peek *pk, int *npk)
+find_header(const char *t, size_t len, size_t pos, size_t line0, struct peek *pk, int *npk,
+    size_t *stop)
 {
 	size_t lineno = line0;
 	int n = 0, r, k, i;
@@ -379,6 +232,7 @@ find_header(const char *t, size_t len, size_t pos, size_t line0, struct peek *pk
 		pos = e + 1;
 	}
 	*npk = n;
+	*stop = pos;
 	for (r = 0; r < n && !pk[r].numeric; r++)
 		;
 	if (r <= 1 || r == n)
@@ -485,40 +339,144 @@ read_cell(struct ev_csv *c, const char *cell, int col, int flags, unsigned char 
 	return 0;
 }
 
-/*
- * The text's newlines (an upper bound on its rows, so arrays are sized once) and
- * whether it holds a NUL byte, eight bytes at a time.
- */
-static size_t
-scan_text(const char *t, size_t len, int *nul)
+/* ---- The text: the caller's, whole, or a file read through a bounded window ---- */
+
+/* Bytes of a file held at once (more while a single record is longer). */
+#define CSV_WINDOW (256u << 10)
+static size_t window_bytes = CSV_WINDOW;
+
+void
+ev_csv_test_window(size_t bytes)
 {
-	const uint64_t ones = 0x0101010101010101ull, high = 0x8080808080808080ull;
-	const uint64_t low7 = 0x7f7f7f7f7f7f7f7full, nl = 0x0a * ones;
-	uint64_t anyzero = 0;
-	size_t i = 0, n = 0;
+	window_bytes = bytes > 0 ? bytes : CSV_WINDOW;
+}
 
-	while (i + 8 <= len) {
-		uint64_t acc = 0;
-		size_t stop = i + 8 * 255 <= len ? i + 8 * 255 : len - (len - i) % 8;
+struct src {
+	char *t;		/* the text in hand, t[0..len) */
+	size_t len, cap;
+	size_t nl_end;		/* just past the last newline of t[0..len); 0: none */
+	int fd;			/* -1: t is the caller's whole text */
+	int eof;		/* t runs to the end of the text */
+	int nul;		/* a NUL byte was read */
+	size_t total;		/* bytes read from the file so far */
+	size_t size;		/* a regular file's size, else 0 */
+	size_t maxlen;
+	const char *path;
+};
 
-		/* Byte counters of at most 255 words, then folded into n. */
-		for (; i < stop; i += 8) {
-			uint64_t x, y;
+static void
+src_mark(struct src *s)
+{
+	size_t i = s->len;
 
-			memcpy(&x, t + i, 8);
-			anyzero |= (x - ones) & ~x & high;
-			y = x ^ nl;
-			acc += (~(((y & low7) + low7) | y) & high) >> 7;
+	while (i > 0 && s->t[i - 1] != '\n')
+		i--;
+	s->nl_end = i;
+}
+
+/*
+ * Drops t[0..from) and reads on, to the window's size (twice the size when what
+ * is kept fills half of it: a long record). The positions of the caller's text
+ * move down by from. 0, or -1 with err set (read error, too large, a NUL byte).
+ */
+static int
+src_more(struct src *s, size_t from, struct ev_err *err)
+{
+	size_t keep = s->len - from;
+
+	if (s->fd < 0 || s->eof)
+		return 0;
+	memmove(s->t, s->t + from, keep);
+	s->len = keep;
+	if (keep >= s->cap / 2) {
+		s->cap *= 2;
+		s->t = xrealloc(s->t, s->cap + 1);
+	}
+	while (s->len < s->cap) {
+		ssize_t got = read(s->fd, s->t + s->len, s->cap - s->len);
+
+		if (got < 0 && errno == EINTR)
+			continue;
+		if (got < 0)
+			return ev_err_set(err, "%s: read error", s->path);
+		if (got == 0) {
+			s->eof = 1;
+			break;
 		}
-		acc = (acc & 0x00ff00ff00ff00ffull) + ((acc >> 8) & 0x00ff00ff00ff00ffull);
-		n += (size_t)((acc * 0x0001000100010001ull) >> 48);
+		if (memchr(s->t + s->len, '\0', (size_t)got) != NULL)
+			s->nul = 1;
+		s->len += (size_t)got;
+		s->total += (size_t)got;
+		if (s->total > s->maxlen)
+			return ev_err_set(err, "%s: file too large (over %zu bytes)", s->path,
+			    s->maxlen);
+		if (s->nul)
+			return ev_err_set(err, "%s: binary data (NUL byte), not a CSV file",
+			    s->path);
 	}
-	for (; i < len; i++) {
-		n += t[i] == '\n';
-		anyzero |= t[i] == '\0';
+	s->t[s->len] = '\0';
+	src_mark(s);
+	return 0;
+}
+
+/* Opens path for reading in a window, refusing what ev_read_file refuses. */
+static int
+src_open(struct src *s, const char *path, size_t maxlen, struct ev_err *err)
+{
+	struct stat st;
+
+	memset(s, 0, sizeof *s);
+	s->path = path;
+	s->maxlen = maxlen;
+	if ((s->fd = open(path, O_RDONLY | O_CLOEXEC)) < 0)
+		return ev_err_set(err, "%s: %s", path, strerror(errno));
+	if (fstat(s->fd, &st) != 0)
+		st.st_mode = 0;
+	if (S_ISDIR(st.st_mode) ||
+	    (S_ISREG(st.st_mode) && (unsigned long long)st.st_size > maxlen)) {
+		close(s->fd);
+		s->fd = -1;
+		/* A regular file over the cap is refused before reading a byte of it. */
+		return S_ISDIR(st.st_mode) ? ev_err_set(err, "%s: is a directory", path) :
+		    ev_err_set(err, "%s: file too large (over %zu bytes)", path, maxlen);
 	}
-	*nul = anyzero != 0;
-	return n;
+	s->size = S_ISREG(st.st_mode) ? (size_t)st.st_size : 0;
+	s->cap = S_ISREG(st.st_mode) && s->size < window_bytes ? s->size + 1 : window_bytes;
+	if (s->cap < 64)
+		s->cap = 64;
+	s->t = xmalloc(s->cap + 1);
+	return src_more(s, 0, err);
+}
+
+/*
+ * After a refusal: the rest of the file is read, so that a file too large or
+ * holding a NUL byte is refused as such, whatever line came first (as when the
+ * whole file was read before it was parsed).
+ */
+static void
+src_refuse(struct src *s, struct ev_err *err)
+{
+	while (s->fd >= 0 && !s->eof && s->total <= s->maxlen && !s->nul)
+		if (src_more(s, s->len, err) != 0)
+			return;
+}
+
+static void
+src_close(struct src *s)
+{
+	if (s->fd >= 0) {
+		close(s->fd);
+		free(s->t);
+	}
+	s->fd = -1;
+	s->t = NULL;
+}
+
+/* Whether the record read from start to p is whole (not cut by the window's end). */
+static int
+src_whole(const struct src *s, size_t start, size_t p, int rc)
+{
+	return s->eof || (rc == 0 && p > start && s->t[p - 1] == '\n');
 }
 
 /* The parse in progress: where rows go. */
@@ -526,66 +484,132 @@ struct rows {
 	double **col;		/* c->col: kept columns' arrays, NULL for the others */
 	size_t cap;		/* rows each array holds */
 	unsigned char *seen_num;	/* per column: a number was read (vs timestamps) */
+	int stamps;		/* some column holds timestamps: no fast rows */
 };
 
 /*
- * Reads the record at *pos if it is the common case, every field a plain decimal
- * (plain_decimal) with the right number of fields, storing row row. Returns 1, or 0
- * with nothing consumed: the general path (read_record) reads it and explains.
- * Reads the text in place: no copy of the line.
+ * Rows to size the arrays for: the newlines after pos when the whole text is in
+ * hand and short (an upper bound), else those of its first MiB scaled to the whole
+ * text, a little over. read_rows grows the arrays if the rest has shorter rows.
  */
-static int
-fast_row(const char *t, size_t len, size_t *pos, const struct ev_csv *c, struct rows *rs,
-    size_t row)
+static size_t
+rows_estimate(const struct src *s, size_t pos)
 {
-	const char *s = t + *pos, *end = t + len, *q;
-	char d = c->delim, mark2 = c->decimal_comma ? ',' : '.';
-	int tab_blank = d != '\t', k;
-	double v;
+	size_t n = s->len - pos, look = n < (1u << 20) ? n : (1u << 20), nl = 0, i, rest;
 
-	for (k = 0; k < c->ncols; k++) {
-		while (s < end && (*s == ' ' || (*s == '\t' && tab_blank)))
+	for (i = 0; i < look; i++)
+		nl += s->t[pos + i] == '\n';
+	if (s->eof && look == n)
+		return nl + 2;
+	if (look == 0)
+		return 1024;
+	if (s->fd < 0)
+		rest = n;
+	else if (s->size > s->total - s->len + pos)
+		rest = s->size - (s->total - s->len + pos);
+	else
+		rest = 2 * n;	/* a pipe: as much again, then grown */
+	return (size_t)((double)rest / (double)look * (double)nl * 1.0625) + 1024;
+}
+
+static void
+grow_rows(struct ev_csv *c, struct rows *rs)
+{
+	size_t cap = rs->cap + rs->cap / 2 + 1024;
+	int i;
+
+	for (i = 0; i < c->ncols; i++)
+		if (c->col[i] != NULL)
+			c->col[i] = xrealloc(c->col[i], cap * sizeof **c->col);
+	if (c->lines.line != NULL)
+		c->lines.line = xrealloc(c->lines.line, cap * sizeof *c->lines.line);
+	rs->cap = cap;
+}
+
+/*
+ * Reads the record at *s if it is a row of plain decimals ending with a newline
+ * (no blanks but spaces, tabs and '\r' around a number, the right number of
+ * fields), storing it as row r; 1, or 0 with nothing consumed. In place, no copy,
+ * and exact: at most 19 digits in all, an integer mantissa w <= 2^53, so w and
+ * 10^f are doubles and the one IEEE division w / 10^f is correctly rounded -- the
+ * bits strtod gives.
+ */
+static inline int
+fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t r)
+{
+	static const double p10[20] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
+	    1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19 };
+	const char *s = *sp, *p;
+	const int tab_blank = d != '\t';
+	int k;
+
+	for (k = 0; k < nc; k++) {
+		unsigned long long w = 0;
+		size_t nd, nf = 0;
+		int neg;
+		double v;
+
+		while (*s == ' ' || (*s == '\t' && tab_blank))
 			s++;
-		if (!plain_decimal(s, end, mark2, &q, &v) || c->stamp[k])
-			return 0;
-		s = q;
-		while (s < end && (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank)))
-			s++;
-		if (k + 1 < c->ncols) {
-			if (s >= end || *s != d)
-				return 0;
-			s++;
-		} else if (s < end) {
-			if (*s != '\n')
-				return 0;
-			s++;
+		neg = *s == '-';
+		s += *s == '-' || *s == '+';
+		for (p = s; (unsigned)(*s - '0') < 10; s++)
+			w = w * 10 + (unsigned)(*s - '0');
+		nd = (size_t)(s - p);
+		if (*s == '.' || *s == mark2) {
+			for (p = ++s; (unsigned)(*s - '0') < 10; s++)
+				w = w * 10 + (unsigned)(*s - '0');
+			nf = (size_t)(s - p);
 		}
-		if (rs->col[k] != NULL)
-			rs->col[k][row] = v;
-		rs->seen_num[k] = 1;
+		if (nd + nf - 1 > 18 || w > (1ull << 53))
+			return 0;	/* no digits, or too many to be exact here */
+		v = (double)w;
+		if (nf > 0)
+			v /= p10[nf];
+		while (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank))
+			s++;
+		if (*s != (k + 1 < nc ? d : '\n'))
+			return 0;
+		s++;
+		if (col[k] != NULL)
+			col[k][r] = neg ? -v : v;
 	}
-	*pos = (size_t)(s - t);
+	*sp = s;
 	return 1;
 }
 
 /*
- * Reads the record at *pos through the record buffer (quotes, blanks, comments,
- * timestamps, empty cells, every refusal). Returns 1 for a row stored as row, 0 for
- * a blank or comment line, -1 with err set (the caller frees).
+ * Reads rows from t[*pos..limit), where every record ends with a newline, while
+ * they are rows of plain decimals (fast_row) and the arrays have room; stores
+ * them from row on. Returns the rows read.
+ */
+static size_t
+fast_rows(const char *t, size_t *pos, size_t limit, const struct ev_csv *c, struct rows *rs,
+    size_t row)
+{
+	const char *s = t + *pos, *end = t + limit;
+	const char d = c->delim, mark2 = c->decimal_comma ? ',' : '.';
+	size_t r = row, max = rs->cap - 1;
+
+	while (s < end && r < max && fast_row(&s, d, mark2, c->ncols, rs->col, r))
+		r++;
+	*pos = (size_t)(s - t);
+	return r - row;
+}
+
+/*
+ * The record r read (through the record buffer: quotes, blanks, comments,
+ * timestamps, empty cells, every refusal) from line line. Returns 1 for a row
+ * stored as row, 0 for a blank or comment line, -1 with err set (the caller frees).
  */
 static int
-general_row(const char *t, size_t len, size_t *pos, size_t *lineno, const char *name,
-    int flags, struct ev_csv *c, struct rec *r, struct rows *rs, size_t row,
-    struct ev_err *err)
+general_row(const struct rec *r, size_t line, const char *name, int flags, struct ev_csv *c,
+    struct rows *rs, size_t row, struct ev_err *err)
 {
-	size_t line = *lineno + 1;
-	const char *f0;
+	const char *f0 = field(r, 0);
 	double v;
 	int col;
 
-	if (read_record(t, len, pos, c->delim, r, lineno) != 0)
-		return ev_err_set(err, "%s:%zu: a quoted field is not closed", name, line);
-	f0 = field(r, 0);
 	if (r->n == 1 && !r->quoted_any && (f0[0] == '\0' || f0[0] == '#'))
 		return 0;	/* blank or comment line */
 	if (f0[0] == '#' && !r->quoted_any)
@@ -602,6 +626,7 @@ general_row(const char *t, size_t len, size_t *pos, size_t *lineno, const char *
 			return -1;
 		if (rs->col[col] != NULL)
 			rs->col[col][row] = v;
+		rs->stamps |= c->stamp[col];
 	}
 	return 1;
 }
@@ -623,27 +648,54 @@ set_line(struct ev_rowlines *l, size_t row, size_t line, size_t cap)
 		l->line[row] = line;
 }
 
-/* Reads the data rows after the header; 0, or -1 with err set (the caller frees). */
+/*
+ * Reads the data rows after the header, from pos of the text in hand on, taking
+ * more of a file as they are read; 0, or -1 with err set (the caller frees).
+ */
 static int
-read_rows(const char *text, size_t len, size_t pos, size_t lineno, const char *name,
-    int flags, struct ev_csv *c, struct rec *r, struct rows *rs, struct ev_err *err)
+read_rows(struct src *s, size_t pos, size_t lineno, const char *name, int flags,
+    struct ev_csv *c, struct rec *r, struct rows *rs, struct ev_err *err)
 {
-	size_t row = 0;
+	size_t row = 0, i;
 	int rc;
 
-	while (pos < len) {
-		size_t line = lineno + 1;
+	for (;;) {
+		size_t limit = s->nl_end > pos ? s->nl_end : pos, p = pos, ln = lineno, m;
 
-		if (fast_row(text, len, &pos, c, rs, row)) {
-			lineno++;
-			rc = 1;
-		} else if ((rc = general_row(text, len, &pos, &lineno, name, flags, c, r, rs,
-		    row, err)) < 0)
+		if (row + 1 >= rs->cap)
+			grow_rows(c, rs);
+		if (pos < limit && !rs->stamps &&
+		    (m = fast_rows(s->t, &pos, limit, c, rs, row)) > 0) {
+			/* Consecutive lines: the first decides whether lines are kept. */
+			set_line(&c->lines, row, lineno + 1, rs->cap);
+			for (i = 1; c->lines.line != NULL && i < m; i++)
+				c->lines.line[row + i] = lineno + 1 + i;
+			for (i = 0; i < (size_t)c->ncols; i++)
+				rs->seen_num[i] = 1;
+			row += m;
+			lineno += m;
+			continue;
+		}
+		if (pos >= s->len && s->eof)
+			break;
+		rc = pos < s->len ? read_record(s->t, s->len, &p, c->delim, r, &ln) : -1;
+		if (!src_whole(s, pos, p, rc)) {
+			if (src_more(s, pos, err) != 0)
+				return -1;
+			pos = 0;
+			continue;
+		}
+		if (rc != 0)
+			return ev_err_set(err, "%s:%zu: a quoted field is not closed", name,
+			    lineno + 1);
+		if ((rc = general_row(r, lineno + 1, name, flags, c, rs, row, err)) < 0)
 			return -1;
 		if (rc == 1) {
-			set_line(&c->lines, row, line, rs->cap);
+			set_line(&c->lines, row, lineno + 1, rs->cap);
 			row++;
 		}
+		pos = p;
+		lineno = ln;
 	}
 	c->nrows = row;
 	return 0;
@@ -664,25 +716,32 @@ trim_arrays(struct ev_csv *c, size_t cap)
 		c->lines.line = xrealloc(c->lines.line, (c->nrows + 1) * sizeof *c->lines.line);
 }
 
-int
-ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
+/* Reads the table in s: the header from its first lines, then every row. */
+static int
+parse(struct src *s, const char *name, int flags,
     void (*keep)(void *ctx, const struct ev_csv *c, unsigned char *mask), void *ctx,
     struct ev_csv *c, struct ev_err *err)
 {
 	struct peek pk[CSV_MAX_TITLE_LINES + 2];
 	struct rec r = { 0 };
 	struct rows rs = { 0 };
-	size_t pos = 0, lineno, nl;
+	size_t pos = 0, lineno, stop, p, ln;
 	unsigned char *mask;
-	int h, npk, col, nul, rc;
+	int h, npk, col, rc;
 
 	memset(c, 0, sizeof *c);
-	nl = scan_text(text, len, &nul);
-	if (nul)
+	if (s->nul)
 		return ev_err_set(err, "%s: binary data (NUL byte), not a CSV file", name);
-	if (len >= 3 && memcmp(text, "\xef\xbb\xbf", 3) == 0)
+	if (s->len >= 3 && memcmp(s->t, "\xef\xbb\xbf", 3) == 0)
 		pos = 3;	/* UTF-8 byte-order mark */
-	h = find_header(text, len, pos, 0, pk, &npk);
+	/* The first lines, whole: a file is read on until they are in hand. */
+	for (;;) {
+		h = find_header(s->t, s->len, pos, 0, pk, &npk, &stop);
+		if (s->eof || (npk == CSV_MAX_TITLE_LINES + 2 && stop <= s->len))
+			break;
+		if (src_more(s, 0, err) != 0)
+			return -1;
+	}
 	if (npk == 0)
 		return ev_err_set(err, "%s: empty file (expected a header row and data)", name);
 	c->delim = best_delim(&pk[h]);
@@ -691,9 +750,23 @@ ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
 	c->title_lines = (size_t)h;
 	pos = pk[h].start;
 	lineno = pk[h].lineno - 1;
-	if (read_record(text, len, &pos, c->delim, &r, &lineno) != 0)
+	for (;;) {
+		p = pos;
+		ln = lineno;
+		rc = read_record(s->t, s->len, &p, c->delim, &r, &ln);
+		if (src_whole(s, pos, p, rc))
+			break;
+		if (src_more(s, 0, err) != 0) {
+			free(r.buf);
+			free(r.off);
+			return -1;
+		}
+	}
+	if (rc != 0)
 		return fail(c, &r, err, "%s:%zu: a quoted field is not closed", name,
 		    pk[h].lineno);
+	pos = p;
+	lineno = ln;
 	if (read_header(c, &r, name, pk[h].lineno, err) != 0)
 		return -1;
 	c->col = xcalloc((size_t)c->ncols, sizeof *c->col);
@@ -706,15 +779,14 @@ ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
 	memset(mask, 1, (size_t)c->ncols);
 	if (keep != NULL)
 		keep(ctx, c, mask);
-	/* Every row ends at a newline but perhaps the last: nl + 1 rows at most. */
-	rs.cap = nl + 2;
+	rs.cap = rows_estimate(s, pos);
 	rs.col = c->col;
 	for (col = 0; col < c->ncols; col++)
 		if (mask[col])
 			c->col[col] = xmalloc_large(rs.cap * sizeof **c->col);
 	free(mask);
 	rs.seen_num = xcalloc((size_t)c->ncols, 1);
-	rc = read_rows(text, len, pos, lineno, name, flags, c, &r, &rs, err);
+	rc = read_rows(s, pos, lineno, name, flags, c, &r, &rs, err);
 	free(rs.seen_num);
 	free(r.buf);
 	free(r.off);
@@ -728,6 +800,22 @@ ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
 	}
 	trim_arrays(c, rs.cap);
 	return 0;
+}
+
+int
+ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
+    void (*keep)(void *ctx, const struct ev_csv *c, unsigned char *mask), void *ctx,
+    struct ev_csv *c, struct ev_err *err)
+{
+	struct src s = { 0 };
+
+	s.t = (char *)text;	/* only read: src_more leaves the caller's text alone */
+	s.len = s.cap = len;
+	s.fd = -1;
+	s.eof = 1;
+	s.nul = memchr(text, '\0', len) != NULL;
+	src_mark(&s);
+	return parse(&s, name, flags, keep, ctx, c, err);
 }
 
 int
@@ -745,18 +833,30 @@ ev_csv_parse(const char *text, size_t len, const char *name, struct ev_csv *c,
 }
 
 int
-ev_csv_load_opts(const char *path, int flags, struct ev_csv *c, struct ev_err *err)
+ev_csv_load_cols(const char *path, int flags,
+    void (*keep)(void *ctx, const struct ev_csv *c, unsigned char *mask), void *ctx,
+    struct ev_csv *c, struct ev_err *err)
 {
-	size_t len;
-	char *text = ev_read_file(path, &len, CSV_MAX_BYTES, err);
+	struct src s;
 	int rc;
 
 	memset(c, 0, sizeof *c);
-	if (text == NULL)
+	if (src_open(&s, path, CSV_MAX_BYTES, err) != 0) {
+		src_refuse(&s, err);
+		src_close(&s);
 		return -1;
-	rc = ev_csv_parse_opts(text, len, path, flags, c, err);
-	free(text);
+	}
+	if ((rc = parse(&s, path, flags, keep, ctx, c, err)) != 0 &&
+	    !(flags & CSV_HEADER_ONLY))
+		src_refuse(&s, err);
+	src_close(&s);
 	return rc;
+}
+
+int
+ev_csv_load_opts(const char *path, int flags, struct ev_csv *c, struct ev_err *err)
+{
+	return ev_csv_load_cols(path, flags, NULL, NULL, c, err);
 }
 
 int

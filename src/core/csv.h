@@ -74,9 +74,19 @@ int ev_csv_parse_cols(const char *text, size_t len, const char *name, int flags,
  * fast path (the same bits as strtod); others go through strtod. 0 or -1.
  */
 int ev_csv_number(const char *s, size_t n, int decimal_comma, double *out);
+/*
+ * ev_csv_parse_cols of the file path, read in a bounded window: memory is the
+ * window plus the kept cells. Refused as ev_read_file refuses (too large, a
+ * directory) and as a text with a NUL byte is, whatever line is wrong first.
+ */
+int ev_csv_load_cols(const char *path, int flags,
+    void (*keep)(void *ctx, const struct ev_csv *c, unsigned char *mask), void *ctx,
+    struct ev_csv *c, struct ev_err *err);
 int ev_csv_load(const char *path, struct ev_csv *c, struct ev_err *err);
 int ev_csv_load_opts(const char *path, int flags, struct ev_csv *c, struct ev_err *err);
 void ev_csv_free(struct ev_csv *c);
+/* Tests only: the window of a file read (0: the default), to cut records across it. */
+void ev_csv_test_window(size_t bytes);
 /* Index of the first column whose name equals one of the NULL-terminated names. */
 int ev_csv_col(const struct ev_csv *c, const char *const *names);
 /* Parses an ISO 8601 date and time ("2024-05-01T12:30:05.5Z") as seconds since 1970. */

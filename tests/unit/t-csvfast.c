@@ -1,12 +1,15 @@
 /*
  * The CSV reader's fast path: plain decimals are converted without strtod, and
  * must give strtod's bits exactly; rows read in place must give what the general
- * (quoted, copied) path gives; loading a trace needs at most 3x the file's size.
+ * (quoted, copied) path gives; a file read in a small window, records cut across
+ * it, gives what the whole text gives; loading a trace needs at most 3x the file's
+ * size.
  */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include "columns.h"
 #include "csv.h"
@@ -160,6 +163,105 @@ test_paths(void)
 	free(quoted);
 }
 
+/* Writes n bytes of text to a new temporary file; its name in path. */
+static int
+write_temp(char *path, const char *text, size_t n)
+{
+	int fd = mkstemp(path);
+
+	if (fd < 0)
+		return -1;
+	if (write(fd, text, n) != (ssize_t)n) {
+		close(fd);
+		return -1;
+	}
+	return close(fd);
+}
+
+/* Whether a (from a file) and b (from the text) are the same table, bit for bit. */
+static int
+same_table(const struct ev_csv *a, const struct ev_csv *b)
+{
+	size_t i;
+	int col, same = a->nrows == b->nrows && a->ncols == b->ncols &&
+	    a->title_lines == b->title_lines && a->delim == b->delim;
+
+	for (col = 0; same && col < a->ncols; col++) {
+		same &= strcmp(a->header[col], b->header[col]) == 0 &&
+		    a->nempty[col] == b->nempty[col] && a->stamp[col] == b->stamp[col];
+		for (i = 0; same && i < a->nrows; i++)
+			same &= same_bits(ev_csv_at(a, i, col), ev_csv_at(b, i, col)) &&
+			    ev_csv_line(a, i) == ev_csv_line(b, i);
+	}
+	return same;
+}
+
+/*
+ * A file read in a window of a few bytes (records cut at every place: a quoted
+ * field over two lines, CRLF, comments, blanks, empty cells, a header longer than
+ * the window) gives what its whole text gives, and is refused alike.
+ */
+static void
+test_window(void)
+{
+	static const size_t windows[] = { 1, 64, 97, 1000, 4096, 0 };
+	size_t cap = 1 << 20, n = 0, w, rows = 0;
+	char *t = malloc(cap), num[80], path[] = "/tmp/t-csvfast-XXXXXX";
+	struct ev_csv a, b;
+	struct ev_err e, e2;
+	int col, same = 1, flags = CSV_EMPTY_OK | CSV_STAMPS_OK;
+
+	n += (size_t)sprintf(t, "time_s %0200d,speed_mps,\"grade\n(rise/run)\"\r\n", 7);
+	while (n + 300 < cap && rows < 6000) {
+		if (rows % 89 == 3)
+			n += (size_t)sprintf(t + n, "# note, with, commas\n\n  \r\n");
+		for (col = 0; col < 3; col++) {
+			gen_number(num, '.');
+			if (strchr(num, 'e') != NULL && rows % 2)
+				strcpy(num, "1.5e-3");
+			if (rows % 53 == 7 && col == 2)
+				num[0] = '\0';
+			n += (size_t)sprintf(t + n, rows % 7 == 1 ? "\"%s\"%s" : "%s%s", num,
+			    col < 2 ? (col == 1 && rows % 11 == 0 ? " \t," : ",") : rows % 3 ?
+			    "\n" : "\r\n");
+		}
+		rows++;
+	}
+	same = ev_csv_parse_opts(t, n, "w.csv", flags, &b, &e) == 0;
+	ok(same && b.nrows == rows && b.ncols == 3 && strlen(b.header[0]) == 207 &&
+	    ev_csv_line(&b, rows - 1) == 6206, "the text: %zu rows", rows);
+	ok(write_temp(path, t, n) == 0, "written to %s", path);
+	for (w = 0; w < sizeof windows / sizeof windows[0]; w++) {
+		ev_csv_test_window(windows[w]);
+		same = ev_csv_load_opts(path, flags, &a, &e) == 0;
+		same = same && same_table(&a, &b);
+		ok(same, "read in a window of %zu bytes: the same rows, values and lines",
+		    windows[w]);
+		if (!same)
+			printf("# %s\n", e.msg);
+		ev_csv_free(&a);
+	}
+	unlink(path);
+	ev_csv_free(&b);
+	/* A bad row far into the file: the same message. */
+	memcpy(t + n - 40, "1,x2,3\n", 7);
+	ok(write_temp(strcpy(path, "/tmp/t-csvfast-XXXXXX"), t, n) == 0, "a bad row written");
+	ev_csv_test_window(64);
+	ok(ev_csv_parse_opts(t, n, path, flags, &b, &e2) != 0 &&
+	    ev_csv_load_opts(path, flags, &a, &e) != 0 && strcmp(e.msg, e2.msg) == 0 &&
+	    strstr(e.msg, "not a number") != NULL, "refused alike: %s", e.msg);
+	unlink(path);
+	/* A NUL byte after it: refused as binary, as the whole text is. */
+	t[n - 2] = '\0';
+	ok(write_temp(strcpy(path, "/tmp/t-csvfast-XXXXXX"), t, n) == 0, "a NUL written");
+	ok(ev_csv_parse_opts(t, n, path, flags, &b, &e2) != 0 &&
+	    ev_csv_load_opts(path, flags, &a, &e) != 0 && strcmp(e.msg, e2.msg) == 0 &&
+	    strstr(e.msg, "binary data") != NULL, "after a bad row: %s", e.msg);
+	unlink(path);
+	ev_csv_test_window(0);
+	free(t);
+}
+
 static long
 peak_kb(void)
 {
@@ -203,6 +305,7 @@ main(void)
 {
 	test_bits();
 	test_paths();
+	test_window();
 	test_memory();
 	return tap_done();
 }
