@@ -348,6 +348,18 @@ take_column(const char *name, struct ev_csv *c, int col, int k, const struct ev_
 	if (c->stamp[col] && k != COL_TIME)
 		return ev_err_set(err, "%s: column %d (%s) holds timestamps; expected a %s", name,
 		    col + 1, c->header[col], units_quantity_name(vocab[k].q));
+	/* No empty cell, no angle: the conversion and its check, and nothing else. */
+	if (c->nempty[col] == 0 && !(k == COL_GRADE && u->q == Q_ANGLE)) {
+		for (r = 0; r < c->nrows; r++) {
+			double x = v[r], y = x * f + o;
+
+			if (!(y - y == 0))	/* not finite */
+				return ev_err_set(err, "%s:%zu: column %d (%s): %g is out of range",
+				    name, ev_csv_line(c, r), col + 1, c->header[col], x);
+			v[r] = y;
+		}
+		goto taken;
+	}
 	for (r = 0; r < c->nrows; r++) {
 		double x = v[r];
 
@@ -369,6 +381,7 @@ take_column(const char *name, struct ev_csv *c, int col, int k, const struct ev_
 			return ev_err_set(err, "%s:%zu: column %d (%s): %g is out of range", name,
 			    ev_csv_line(c, r), col + 1, c->header[col], x);
 	}
+taken:
 	d->v[k] = v;
 	c->col[col] = NULL;	/* d owns it now */
 	d->col[k] = col;

@@ -534,7 +534,7 @@ grow_rows(struct ev_csv *c, struct rows *rs)
  * 10^f are doubles and the one IEEE division w / 10^f is correctly rounded -- the
  * bits strtod gives.
  */
-static inline int
+static inline __attribute__((always_inline)) int
 fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t r)
 {
 	static const double p10[20] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
@@ -566,10 +566,12 @@ fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t
 		v = (double)w;
 		if (nf > 0)
 			v /= p10[nf];
-		while (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank))
-			s++;
-		if (*s != (k + 1 < nc ? d : '\n'))
-			return 0;
+		if (*s != (k + 1 < nc ? d : '\n')) {
+			while (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank))
+				s++;
+			if (*s != (k + 1 < nc ? d : '\n'))
+				return 0;
+		}
 		s++;
 		if (col[k] != NULL)
 			col[k][r] = neg ? -v : v;
@@ -591,8 +593,16 @@ fast_rows(const char *t, size_t *pos, size_t limit, const struct ev_csv *c, stru
 	const char d = c->delim, mark2 = c->decimal_comma ? ',' : '.';
 	size_t r = row, max = rs->cap - 1;
 
-	while (s < end && r < max && fast_row(&s, d, mark2, c->ncols, rs->col, r))
-		r++;
+	/* Two and three columns (time, speed, grade) with the count known to the loop. */
+	if (c->ncols == 2)
+		while (s < end && r < max && fast_row(&s, d, mark2, 2, rs->col, r))
+			r++;
+	else if (c->ncols == 3)
+		while (s < end && r < max && fast_row(&s, d, mark2, 3, rs->col, r))
+			r++;
+	else
+		while (s < end && r < max && fast_row(&s, d, mark2, c->ncols, rs->col, r))
+			r++;
 	*pos = (size_t)(s - t);
 	return r - row;
 }

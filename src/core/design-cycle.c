@@ -91,33 +91,50 @@ check_trace(const struct col_data *cyc, const char *name, struct ev_err *err)
 	return 0;
 }
 
+/* The grade angle's sine and cosine, computed when the grade changes. */
+static inline void
+grade_trig(double g, double *last_g, double *sb, double *cb)
+{
+	if (!(g == *last_g && signbit(g) == signbit(*last_g))) {
+		double beta = atan(g);
+
+		*sb = sin(beta);
+		*cb = cos(beta);
+		*last_g = g;
+	}
+}
+
 /*
- * Steps [i0, i0 + m) of the trace into tr, as ev_backward_interval evaluates them.
- * The grade's sine and cosine are computed when the grade changes, not per step
- * (the same libm calls on the same value: the same bits).
+ * Steps [i0, i0 + m) of the trace into tr (room for m reserved), as
+ * ev_backward_interval evaluates them: mean speed, acceleration, length. The
+ * grade's sine and cosine are computed when the grade changes, not per step (the
+ * same libm calls on the same value: the same bits).
  */
 static void
 prepare_chunk(const struct col_data *cyc, double grade, size_t i0, size_t m,
     struct ev_fast_trace *tr, double *last_g, double *sb, double *cb)
 {
-	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
+	const double *ct = cyc->v[COL_TIME] + i0, *cv = cyc->v[COL_SPEED] + i0;
+	const double *cg = cyc->v[COL_GRADE];
+	double *tv = tr->v, *ta = tr->a, *tdt = tr->dt, *ts = tr->sin_b, *tc = tr->cos_b;
 	size_t j;
 
-	tr->n = 0;
 	for (j = 0; j < m; j++) {
-		size_t k = i0 + j;
-		double g = cg ? cg[k] : grade, dt = ct[k + 1] - ct[k];
+		double dt = ct[j + 1] - ct[j];
 
-		if (!(g == *last_g && signbit(g) == signbit(*last_g))) {
-			double beta = atan(g);
-
-			*sb = sin(beta);
-			*cb = cos(beta);
-			*last_g = g;
-		}
-		ev_fast_trace_push_trig(tr, 0.5 * (cv[k] + cv[k + 1]), (cv[k + 1] - cv[k]) / dt,
-		    dt, *sb, *cb);
+		tv[j] = 0.5 * (cv[j] + cv[j + 1]);
+		ta[j] = (cv[j + 1] - cv[j]) / dt;
+		tdt[j] = dt;
 	}
+	if (cg == NULL)
+		grade_trig(grade, last_g, sb, cb);
+	for (j = 0; j < m; j++) {
+		if (cg != NULL)
+			grade_trig(cg[i0 + j], last_g, sb, cb);
+		ts[j] = *sb;
+		tc[j] = *cb;
+	}
+	tr->n = m;
 }
 
 static const struct run_schema_row cycle_rows[] = {
@@ -141,7 +158,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	struct ev_run *r;
 	double *pbn, *soc, empty_x = -1, last_g = NAN, sb = 0, cb = 1;
 	double grade = par(p, P_GRADE);
-	size_t steps, stride, rows, i0;
+	size_t steps, stride, rows, i0, keep;
 	char *t;
 
 	*out = NULL;
@@ -160,6 +177,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	w.v = cyc->v[COL_SPEED][0];
 	w.soc = e.soc;
 	cs_push(&cs, &w);
+	keep = stride;	/* the next row the series keep (and the last) */
 	ev_fast_trace_init(&tr);
 	ev_fast_trace_reserve(&tr, CYCLE_CHUNK);
 	pbn = xmalloc(CYCLE_CHUNK * sizeof *pbn);
@@ -183,8 +201,10 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 			w.elev += tr.sin_b[j] * dx;
 			if (empty_x < 0 && soc[j] < veh.soc_min)
 				empty_x = w.x;
-			if (k % stride != 0 && k != cyc->n - 1)
+			if (k != keep && k != cyc->n - 1)
 				continue;
+			if (k == keep)
+				keep += stride;
 			if (j + 1 == m) {
 				/* A chunk's end: the kernel's sums themselves. */
 				w.t = e.t;
