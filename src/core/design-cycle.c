@@ -158,7 +158,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	struct ev_run *r;
 	double *pbn, *soc, empty_x = -1, last_g = NAN, sb = 0, cb = 1;
 	double grade = par(p, P_GRADE);
-	size_t steps, stride, rows, i0, keep;
+	size_t steps, stride, rows, i0, keep, last = cyc->n - 1;
 	char *t;
 
 	*out = NULL;
@@ -190,27 +190,36 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 		prepare_chunk(cyc, grade, i0, m, &tr, &last_g, &sb, &cb);
 		ev_fast_run_steps(&veh, &tr, 0, m, veh.aux_w, INFINITY, EV_FAST_BREAKDOWN, &e,
 		    NULL, pbn, soc);
-		/* The rows between: the kernel's per-step P_bn and soc, summed in order. */
+		/*
+		 * The rows between: the kernel's per-step P_bn and soc, summed in order
+		 * (in locals: w's address is taken, its fields would go through memory).
+		 */
+		double st_t = w.t, st_x = w.x, st_e = w.e_bn, st_elev = w.elev;
+
 		for (j = 0; j < m; j++) {
 			size_t k = i0 + j + 1;	/* the row this step ends on */
 			double dx = tr.v[j] * tr.dt[j];
 
-			w.t += tr.dt[j];
-			w.x += dx;
-			w.e_bn += pbn[j] * tr.dt[j];
-			w.elev += tr.sin_b[j] * dx;
+			st_t += tr.dt[j];
+			st_x += dx;
+			st_e += pbn[j] * tr.dt[j];
+			st_elev += tr.sin_b[j] * dx;
 			if (empty_x < 0 && soc[j] < veh.soc_min)
-				empty_x = w.x;
-			if (k != keep && k != cyc->n - 1)
+				empty_x = st_x;
+			if (k != keep && k != last)
 				continue;
 			if (k == keep)
 				keep += stride;
 			if (j + 1 == m) {
 				/* A chunk's end: the kernel's sums themselves. */
-				w.t = e.t;
-				w.x = e.x;
-				w.e_bn = e.e_bn;
+				st_t = e.t;
+				st_x = e.x;
+				st_e = e.e_bn;
 			}
+			w.t = st_t;
+			w.x = st_x;
+			w.e_bn = st_e;
+			w.elev = st_elev;
 			{
 				struct ev_bstep st;
 
@@ -225,6 +234,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 			w.soc = soc[j];
 			cs_push(&cs, &w);
 		}
+		w.elev = st_elev;
 		w.t = e.t;
 		w.x = e.x;
 		w.e_bn = e.e_bn;
