@@ -350,6 +350,12 @@ take_column(const char *name, struct ev_csv *c, int col, int k, const struct ev_
 		    col + 1, c->header[col], units_quantity_name(vocab[k].q));
 	/* No empty cell, no angle: the conversion and its check, and nothing else. */
 	if (c->nempty[col] == 0 && !(k == COL_GRADE && u->q == Q_ANGLE)) {
+		if (f == 1 && o == 0) {
+			/* Already SI: x * 1 + 0 is x + 0 (-0 becomes +0), finite as x is. */
+			for (r = 0; r < c->nrows; r++)
+				v[r] += 0.0;
+			goto taken;
+		}
 		for (r = 0; r < c->nrows; r++) {
 			double x = v[r], y = x * f + o;
 

@@ -546,6 +546,7 @@ fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t
 	for (k = 0; k < nc; k++) {
 		unsigned long long w = 0;
 		size_t nd, nf = 0;
+		unsigned dig;
 		int neg;
 		double v;
 
@@ -553,12 +554,12 @@ fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t
 			s++;
 		neg = *s == '-';
 		s += *s == '-' || *s == '+';
-		for (p = s; (unsigned)(*s - '0') < 10; s++)
-			w = w * 10 + (unsigned)(*s - '0');
+		for (p = s; (dig = (unsigned char)*s - 48u) < 10; s++)
+			w = w * 10 + dig;
 		nd = (size_t)(s - p);
 		if (*s == '.' || *s == mark2) {
-			for (p = ++s; (unsigned)(*s - '0') < 10; s++)
-				w = w * 10 + (unsigned)(*s - '0');
+			for (p = ++s; (dig = (unsigned char)*s - 48u) < 10; s++)
+				w = w * 10 + dig;
 			nf = (size_t)(s - p);
 		}
 		if (nd + nf - 1 > 18 || w > (1ull << 53))
@@ -585,7 +586,7 @@ fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t
  * they are rows of plain decimals (fast_row) and the arrays have room; stores
  * them from row on. Returns the rows read.
  */
-static size_t
+static __attribute__((noinline)) size_t
 fast_rows(const char *t, size_t *pos, size_t limit, const struct ev_csv *c, struct rows *rs,
     size_t row)
 {

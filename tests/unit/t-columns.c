@@ -5,6 +5,7 @@
  * semicolons and decimal commas, tabs, a BOM and CRLF, quotes, title lines,
  * ISO 8601 and Unix timestamps: 11.99 km and one energy to 1e-9.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -459,6 +460,34 @@ test_classify(void)
 	}
 }
 
+/*
+ * Converting to SI: a column already in SI and one in km/h turn "-0" into +0 (as
+ * x * factor + offset does), a value that overflows in SI is refused on its line.
+ */
+static void
+test_conversion(void)
+{
+	static const char si[] = "time_s,speed_mps\n0,-0\n1,-0.00\n2,1.5\n";
+	static const char kmh[] = "time_s,speed_kmh\n0,-0\n1,36\n";
+	static const char big[] = "time_s,distance_km\n0,1\n1,1e306\n";
+	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED) };
+	struct col_request rqd = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_DISTANCE) };
+	struct col_data d;
+	struct ev_err e;
+
+	ok(columns_read(si, strlen(si), "si.csv", &rq, &d, &e) == 0 && d.n == 3 &&
+	    !signbit(d.v[COL_SPEED][0]) && !signbit(d.v[COL_SPEED][1]) &&
+	    d.v[COL_SPEED][2] == 1.5 && d.v[COL_TIME][2] == 2, "SI column: -0 reads as +0");
+	col_data_free(&d);
+	ok(columns_read(kmh, strlen(kmh), "kmh.csv", &rq, &d, &e) == 0 &&
+	    !signbit(d.v[COL_SPEED][0]) && d.v[COL_SPEED][1] == 36 / 3.6,
+	    "km/h column: -0 reads as +0, 36 km/h as 10 m/s");
+	col_data_free(&d);
+	ok(columns_read(big, strlen(big), "big.csv", &rqd, &d, &e) != 0 &&
+	    strstr(e.msg, "big.csv:3: column 2 (distance_km): 1e+306 is out of range") != NULL,
+	    "overflow in SI refused on its line: %s", e.msg);
+}
+
 int
 main(void)
 {
@@ -473,6 +502,7 @@ main(void)
 	test_course_matrix();
 	test_refusals_and_notes();
 	test_csv_dialects();
+	test_conversion();
 	free(udds_t);
 	free(udds_v);
 	return tap_done();
