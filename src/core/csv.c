@@ -527,55 +527,73 @@ grow_rows(struct ev_csv *c, struct rows *rs)
 }
 
 /*
- * Reads the record at *s if it is a row of plain decimals ending with a newline
- * (no blanks but spaces, tabs and '\r' around a number, the right number of
- * fields), storing it as row r; 1, or 0 with nothing consumed. In place, no copy,
- * and exact: at most 19 digits in all, an integer mantissa w <= 2^53, so w and
- * 10^f are doubles and the one IEEE division w / 10^f is correctly rounded -- the
- * bits strtod gives.
+ * Reads the field at *sp if it is a plain decimal followed by term (no blanks but
+ * spaces, tabs and '\r' around it): 1 with its value in *out, else 0. In place and
+ * exact: at most 19 digits in all, an integer mantissa w <= 2^53, so w and 10^f are
+ * doubles and the one IEEE division w / 10^f is correctly rounded -- the bits
+ * strtod gives.
  */
 static inline __attribute__((always_inline)) int
-fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t r)
+fast_field(const char **sp, char term, char mark2, int tab_blank, double *out)
 {
 	static const double p10[20] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
 	    1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19 };
 	const char *s = *sp, *p;
-	const int tab_blank = d != '\t';
-	int k;
+	unsigned long long w;
+	size_t nd, nf = 0;
+	unsigned dig;
+	int neg = 0;
+	double v;
 
-	for (k = 0; k < nc; k++) {
-		unsigned long long w = 0;
-		size_t nd, nf = 0;
-		unsigned dig;
-		int neg;
-		double v;
-
+	if ((dig = (unsigned char)*s - 48u) >= 10) {	/* not a digit first: blanks, sign */
 		while (*s == ' ' || (*s == '\t' && tab_blank))
 			s++;
 		neg = *s == '-';
 		s += *s == '-' || *s == '+';
-		for (p = s; (dig = (unsigned char)*s - 48u) < 10; s++)
+		dig = (unsigned char)*s - 48u;
+	}
+	for (p = s, w = 0; dig < 10; dig = (unsigned char)*++s - 48u)
+		w = w * 10 + dig;
+	nd = (size_t)(s - p);
+	if (*s == '.' || *s == mark2) {
+		for (p = ++s; (dig = (unsigned char)*s - 48u) < 10; s++)
 			w = w * 10 + dig;
-		nd = (size_t)(s - p);
-		if (*s == '.' || *s == mark2) {
-			for (p = ++s; (dig = (unsigned char)*s - 48u) < 10; s++)
-				w = w * 10 + dig;
-			nf = (size_t)(s - p);
-		}
-		if (nd + nf - 1 > 18 || w > (1ull << 53))
-			return 0;	/* no digits, or too many to be exact here */
-		v = (double)w;
-		if (nf > 0)
-			v /= p10[nf];
-		if (*s != (k + 1 < nc ? d : '\n')) {
-			while (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank))
-				s++;
-			if (*s != (k + 1 < nc ? d : '\n'))
-				return 0;
-		}
-		s++;
+		nf = (size_t)(s - p);
+	}
+	/* Up to 15 digits w < 10^15 < 2^53; up to 19 it has to be looked at. */
+	if (nd + nf - 1 > 14 && (nd + nf - 1 > 18 || w > (1ull << 53)))
+		return 0;	/* no digits, or too many to be exact here */
+	v = (double)w;
+	if (nf > 0)
+		v /= p10[nf];
+	if (*s != term) {
+		while (*s == ' ' || *s == '\r' || (*s == '\t' && tab_blank))
+			s++;
+		if (*s != term)
+			return 0;
+	}
+	*sp = s + 1;
+	*out = neg ? -v : v;
+	return 1;
+}
+
+/*
+ * Reads the record at *sp if it is a row of plain decimals (fast_field) ending
+ * with a newline, storing it as row r; 1, or 0 with nothing consumed.
+ */
+static inline __attribute__((always_inline)) int
+fast_row(const char **sp, char d, char mark2, int nc, double *const *col, size_t r)
+{
+	const char *s = *sp;
+	const int tab_blank = d != '\t';
+	int k;
+	double v;
+
+	for (k = 0; k < nc; k++) {
+		if (!fast_field(&s, k + 1 < nc ? d : '\n', mark2, tab_blank, &v))
+			return 0;
 		if (col[k] != NULL)
-			col[k][r] = neg ? -v : v;
+			col[k][r] = v;
 	}
 	*sp = s;
 	return 1;
@@ -595,9 +613,21 @@ fast_rows(const char *t, size_t *pos, size_t limit, const struct ev_csv *c, stru
 	size_t r = row, max = rs->cap - 1;
 
 	/* Two and three columns (time, speed, grade) with the count known to the loop. */
-	if (c->ncols == 2)
-		while (s < end && r < max && fast_row(&s, d, mark2, 2, rs->col, r))
+	if (c->ncols == 2) {
+		double *c0 = rs->col[0], *c1 = rs->col[1], v0, v1;
+		const char *q;
+		int tb = d != '\t';
+
+		while (s < end && r < max && (q = s, fast_field(&q, d, mark2, tb, &v0)) &&
+		    fast_field(&q, '\n', mark2, tb, &v1)) {
+			if (c0 != NULL)
+				c0[r] = v0;
+			if (c1 != NULL)
+				c1[r] = v1;
+			s = q;
 			r++;
+		}
+	}
 	else if (c->ncols == 3)
 		while (s < end && r < max && fast_row(&s, d, mark2, 3, rs->col, r))
 			r++;

@@ -120,36 +120,39 @@ test_bits(void)
  * general path, which copies fields): the same values and lines.
  */
 static void
-test_paths(void)
+test_paths(int nc)
 {
+	static const char *const heads[] = { "", "", "time_s,speed_mps\n",
+	    "time_s,speed_mps,grade\n", "time_s,speed_mps,grade,soc\n" };
 	size_t cap = 1 << 20, n = 0, m = 0, i;
 	char *plain = malloc(cap), *quoted = malloc(2 * cap), num[80];
 	struct ev_csv a, b;
 	struct ev_err e;
 	int rows = 0, col, same = 1;
 
-	n += (size_t)sprintf(plain, "time_s,speed_mps,grade\n");
-	m += (size_t)sprintf(quoted, "time_s,speed_mps,grade\n");
+	n += (size_t)sprintf(plain, "%s", heads[nc]);
+	m += (size_t)sprintf(quoted, "%s", heads[nc]);
 	while (n + 200 < cap && rows < 5000) {
 		if (rows % 97 == 5) {
 			/* Comments and blank lines: row numbers stop being line - 2. */
 			n += (size_t)sprintf(plain + n, "# note\n\n");
 			m += (size_t)sprintf(quoted + m, "# note\n\n");
 		}
-		for (col = 0; col < 3; col++) {
+		for (col = 0; col < nc; col++) {
 			gen_number(num, '.');
 			if (strchr(num, 'e') != NULL && rows % 2)
 				strcpy(num, "1.5e-3");
-			n += (size_t)sprintf(plain + n, "%s%s", num, col < 2 ? "," : "\n");
-			m += (size_t)sprintf(quoted + m, "\"%s\"%s", num, col < 2 ? "," : "\r\n");
+			n += (size_t)sprintf(plain + n, "%s%s", num, col < nc - 1 ? "," : "\n");
+			m += (size_t)sprintf(quoted + m, "\"%s\"%s", num, col < nc - 1 ? "," :
+			    "\r\n");
 		}
 		rows++;
 	}
-	ok(ev_csv_parse(plain, n, "p.csv", &a, &e) == 0, "plain table read");
+	ok(ev_csv_parse(plain, n, "p.csv", &a, &e) == 0, "plain table of %d columns read", nc);
 	ok(ev_csv_parse(quoted, m, "q.csv", &b, &e) == 0, "quoted table read");
 	ok(a.nrows == (size_t)rows && b.nrows == (size_t)rows, "%d rows each", rows);
 	for (i = 0; i < a.nrows && i < b.nrows; i++) {
-		for (col = 0; col < 3; col++)
+		for (col = 0; col < nc; col++)
 			same &= same_bits(ev_csv_at(&a, i, col), ev_csv_at(&b, i, col));
 		same &= ev_csv_line(&a, i) == ev_csv_line(&b, i);
 	}
@@ -211,6 +214,7 @@ test_window(void)
 	struct ev_err e, e2;
 	int col, same = 1, flags = CSV_EMPTY_OK | CSV_STAMPS_OK;
 
+	rs = 12345;	/* the same table whatever ran before */
 	n += (size_t)sprintf(t, "time_s %0200d,speed_mps,\"grade\n(rise/run)\"\r\n", 7);
 	while (n + 300 < cap && rows < 6000) {
 		if (rows % 89 == 3)
@@ -243,8 +247,10 @@ test_window(void)
 	}
 	unlink(path);
 	ev_csv_free(&b);
-	/* A bad row far into the file: the same message. */
-	memcpy(t + n - 40, "1,x2,3\n", 7);
+	/* A bad row far into the file, at the start of a line: the same message. */
+	for (w = n - 40; t[w - 1] != '\n'; w--)
+		;
+	memcpy(t + w, "1,x2,3\n", 7);
 	ok(write_temp(strcpy(path, "/tmp/t-csvfast-XXXXXX"), t, n) == 0, "a bad row written");
 	ev_csv_test_window(64);
 	ok(ev_csv_parse_opts(t, n, path, flags, &b, &e2) != 0 &&
@@ -304,7 +310,9 @@ int
 main(void)
 {
 	test_bits();
-	test_paths();
+	test_paths(2);
+	test_paths(3);
+	test_paths(4);
 	test_window();
 	test_memory();
 	return tap_done();
