@@ -887,8 +887,7 @@ ev_csv_load_cols(const char *path, int flags,
 		src_close(&s);
 		return -1;
 	}
-	if ((rc = parse(&s, path, flags, keep, ctx, c, err)) != 0 &&
-	    !(flags & CSV_HEADER_ONLY))
+	if ((rc = parse(&s, path, flags, keep, ctx, c, err)) != 0)
 		src_refuse(&s, err);
 	src_close(&s);
 	return rc;
