@@ -63,19 +63,31 @@ cs_push(struct cycle_series *s, const struct cycle_row *w)
 	series_push(s->soc, w->soc * 100);
 }
 
-/* Refuses speeds, grades and times run cycle cannot use, naming the line. */
+/* Refuses a trace without the columns or rows run cycle needs. */
 static int
-check_trace(const struct col_data *cyc, const char *name, struct ev_err *err)
+check_shape(const struct col_data *cyc, const char *name, struct ev_err *err)
 {
-	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
-	size_t i;
-
-	if (ct == NULL || cv == NULL)
+	if (cyc->v[COL_TIME] == NULL || cyc->v[COL_SPEED] == NULL)
 		return ev_err_set(err, "%s: expected a time and a speed column (time_s,speed_mps; "
 		    "optionally grade)", name);
 	if (cyc->n < 2)
 		return ev_err_set(err, "%s: a speed trace needs at least 2 rows", name);
-	for (i = 0; i < cyc->n; i++) {
+	return 0;
+}
+
+/*
+ * Refuses speeds, grades and times of rows [a, b) run cycle cannot use, naming the
+ * line. The run checks each chunk's rows as it prepares them (while they are in
+ * the cache), so the first bad row is the one named, as if checked before.
+ */
+static int
+check_rows(const struct col_data *cyc, const char *name, size_t a, size_t b,
+    struct ev_err *err)
+{
+	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
+	size_t i;
+
+	for (i = a; i < b; i++) {
 		double v = cv[i], g = cg ? cg[i] : 0;
 
 		if (!(v >= 0) || v > 300)
@@ -155,15 +167,27 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	struct cycle_row w = { 0 };
 	struct ev_vehicle veh;
 	struct ev_energy e;
+	struct ev_err verr;
 	struct ev_run *r;
 	double *pbn, *soc, empty_x = -1, last_g = NAN, sb = 0, cb = 1;
 	double grade = par(p, P_GRADE);
 	size_t steps, stride, rows, i0, keep, last = cyc->n - 1;
 	char *t;
+	int bad = 0;
 
 	*out = NULL;
-	if (check_trace(cyc, name, err) != 0 || ev_vehicle_init(&veh, p, err) != 0)
+	if (check_shape(cyc, name, err) != 0)
 		return -1;
+	if (ev_vehicle_init(&veh, p, &verr) != 0) {
+		/* A bad row is named first, as when the trace was checked before the car. */
+		if (check_rows(cyc, name, 0, cyc->n, err) == 0 && err != NULL)
+			*err = verr;
+		return -1;
+	}
+	if (check_rows(cyc, name, 0, 1, err) != 0) {
+		ev_vehicle_free(&veh);
+		return -1;
+	}
 	t = xasprintf("%s, %s", title ? title : "evbench", name);
 	r = run_new("cycle", t);
 	run_use_schema(r, &ev_cycle_schema);
@@ -187,6 +211,8 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	for (i0 = 0; i0 < steps && !ev_cancelled(); i0 += CYCLE_CHUNK) {
 		size_t m = steps - i0 < CYCLE_CHUNK ? steps - i0 : CYCLE_CHUNK, j;
 
+		if ((bad = check_rows(cyc, name, i0 + 1, i0 + m + 1, err)) != 0)
+			break;
 		prepare_chunk(cyc, grade, i0, m, &tr, &last_g, &sb, &cb);
 		ev_fast_run_steps(&veh, &tr, 0, m, veh.aux_w, INFINITY, EV_FAST_BREAKDOWN, &e,
 		    NULL, pbn, soc);
@@ -244,10 +270,10 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	free(pbn);
 	free(soc);
 	ev_fast_trace_free(&tr);
-	if (ev_cancelled()) {
+	if (bad || ev_cancelled()) {
 		run_free(r);
 		ev_vehicle_free(&veh);
-		return ev_err_set(err, "interrupted");
+		return bad ? -1 : ev_err_set(err, "interrupted");
 	}
 	ev_set_energy_results(r, &e);
 	run_set(r, "battery_empty", empty_x >= 0, "");

@@ -406,6 +406,54 @@ test_progress(void)
 	params_free(&p);
 }
 
+/*
+ * Rows are checked chunk by chunk as the run goes: a bad row far into a long trace
+ * is named by its line (the first of two), the run is not kept and the progress
+ * phase is closed; with a vehicle that cannot be built as well, the row is still
+ * what is named (as when the trace was checked first).
+ */
+static void
+test_bad_rows(void)
+{
+	struct ev_params p;
+	struct col_data c;
+	struct ev_run *r = NULL;
+	struct ev_err err;
+	size_t n = 70000;
+
+	params_init(&p);
+	make_trace(n, 1, 1, &c);
+	c.v[COL_TIME][9000] = c.v[COL_TIME][8999];
+	c.v[COL_SPEED][50000] = 400;
+	memset(&heard, 0, sizeof heard);
+	ev_progress_sink(listen, NULL);
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && r == NULL &&
+	    strcmp(err.msg, "t.csv:9002: time must increase") == 0,
+	    "a repeated time in the third chunk: %s", err.msg);
+	ok(heard.opens == heard.closes, "the progress phase is closed (%d opened, %d closed)",
+	    heard.opens, heard.closes);
+	c.v[COL_TIME][9000] = c.v[COL_TIME][8999] + 1;
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && r == NULL &&
+	    strcmp(err.msg, "t.csv:50002: speed 400 m/s is not in [0, 300] m/s") == 0,
+	    "a speed of 400 m/s in row 50000: %s", err.msg);
+	c.v[COL_GRADE][69999] = 1.5;
+	c.v[COL_SPEED][50000] = 10;
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && r == NULL &&
+	    strcmp(err.msg, "t.csv:70001: grade 1.5 is steeper than 100 %") == 0,
+	    "a grade of 150 %% in the last row: %s", err.msg);
+	free(p.s[P_MOTOR_MAP]);
+	p.s[P_MOTOR_MAP] = xstrdup("/nonexistent/evbench-motor-map.csv");
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 &&
+	    strstr(err.msg, "t.csv:70001: grade") != NULL,
+	    "a bad row is named before a vehicle that cannot be built: %s", err.msg);
+	c.v[COL_GRADE][69999] = 0;
+	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 &&
+	    strstr(err.msg, "motor_map") != NULL, "then the vehicle: %s", err.msg);
+	ev_progress_sink(NULL, NULL);
+	col_data_free(&c);
+	params_free(&p);
+}
+
 int
 main(void)
 {
@@ -426,5 +474,6 @@ main(void)
 	params_free(&p);
 	test_courses();
 	test_progress();
+	test_bad_rows();
 	return tap_done();
 }
