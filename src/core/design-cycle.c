@@ -86,7 +86,15 @@ check_rows(const struct col_data *cyc, const char *name, size_t a, size_t b,
 {
 	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
 	size_t i;
+	int bad = 0;
 
+	/* A look for any bad row first, without a branch per test. */
+	for (i = a > 0 ? a : 1; i < b; i++)
+		bad |= !(cv[i] >= 0) | (cv[i] > 300) | !(ct[i] > ct[i - 1]);
+	for (i = a; cg != NULL && i < b; i++)
+		bad |= fabs(cg[i]) > 1;
+	if (!bad && a > 0)
+		return 0;
 	for (i = a; i < b; i++) {
 		double v = cv[i], g = cg ? cg[i] : 0;
 
