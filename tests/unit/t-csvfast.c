@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "columns.h"
@@ -281,6 +282,59 @@ peak_kb(void)
  * Peak memory of reading a 1.2 M-row trace through the column vocabulary (what run
  * cycle does): text plus the two kept columns, at most 3x the text.
  */
+/*
+ * The same trace from a file (columns_load, as run cycle reads it): read in a
+ * window, so the peak is the two kept columns and little more -- not the text too.
+ * Measured in a child process, whose peak starts at what it inherits.
+ */
+static void
+test_memory_file(void)
+{
+	size_t rows = 1200000, i;
+	struct col_request rq = { .need = COL_BIT(COL_TIME) | COL_BIT(COL_SPEED) };
+	char path[] = "/tmp/t-csvfast-XXXXXX";
+	int fd = mkstemp(path), p[2], st = 0;
+	FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+	long got[2] = { -1, 0 };
+	double n;
+	pid_t pid;
+
+	if (f == NULL || pipe(p) != 0) {
+		ok(0, "a temporary file and a pipe");
+		return;
+	}
+	fprintf(f, "time_s,speed_mps,unused_column\n");
+	for (i = 0; i < rows; i++)
+		fprintf(f, "%zu,%.2f,1\n", i, (double)(i % 3000) / 100);
+	n = (double)ftell(f);
+	fclose(f);
+	fflush(stdout);
+	if ((pid = fork()) == 0) {
+		long base = peak_kb(), out[2];
+		struct col_data d;
+		struct ev_err e;
+
+		out[1] = columns_load(path, &rq, &d, &e) == 0 && d.n == rows &&
+		    d.v[COL_SPEED][1234] == 12.34 && d.v[COL_TIME][rows - 1] == (double)(rows - 1) &&
+		    col_data_line(&d, rows - 1) == rows + 1;
+		out[0] = peak_kb() - base;
+		if (write(p[1], out, sizeof out) != (ssize_t)sizeof out)
+			_exit(1);
+		_exit(0);
+	}
+	close(p[1]);
+	if (pid < 0 || read(p[0], got, sizeof got) != (ssize_t)sizeof got)
+		got[0] = -1;
+	close(p[0]);
+	waitpid(pid, &st, 0);
+	unlink(path);
+	ok(got[1] == 1, "a %.1f MB trace loaded from its file: values and lines are right",
+	    n / 1e6);
+	ok(got[0] >= 0 && (double)got[0] * 1024 <= 1.5 * n,
+	    "peak memory %.1f MB for a %.1f MB file: %.2fx (columns alone 1.08x; bound 1.5x)",
+	    got[0] / 1024.0, n / 1e6, (double)got[0] * 1024 / n);
+}
+
 static void
 test_memory(void)
 {
@@ -315,5 +369,6 @@ main(void)
 	test_paths(4);
 	test_window();
 	test_memory();
+	test_memory_file();
 	return tap_done();
 }
