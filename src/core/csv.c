@@ -442,8 +442,8 @@ src_open(struct src *s, const char *path, size_t maxlen, struct ev_err *err)
 	}
 	s->size = S_ISREG(st.st_mode) ? (size_t)st.st_size : 0;
 	s->cap = S_ISREG(st.st_mode) && s->size < window_bytes ? s->size + 1 : window_bytes;
-	if (s->cap < 64)
-		s->cap = 64;
+	if (s->cap < 2)
+		s->cap = 2;
 	s->t = xmalloc(s->cap + 1);
 	return src_more(s, 0, err);
 }
@@ -773,6 +773,9 @@ parse(struct src *s, const char *name, int flags,
 	memset(c, 0, sizeof *c);
 	if (s->nul)
 		return ev_err_set(err, "%s: binary data (NUL byte), not a CSV file", name);
+	while (s->len < 3 && !s->eof)	/* a window of a byte or two (tests) */
+		if (src_more(s, 0, err) != 0)
+			return -1;
 	if (s->len >= 3 && memcmp(s->t, "\xef\xbb\xbf", 3) == 0)
 		pos = 3;	/* UTF-8 byte-order mark */
 	/* The first lines, whole: a file is read on until they are in hand. */

@@ -1,9 +1,14 @@
 /*
  * Fuzz target: the numeric CSV reader (traces, courses, cycles) in every dialect, and
- * the column vocabulary over what it reads. The size picks the reader's flags.
+ * the column vocabulary over what it reads. The size picks the reader's flags. The
+ * input is also read from a file through a window of a few bytes (the size picks
+ * it), which must give what the whole text gives: the same table bit for bit, or
+ * the same refusal.
  */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
 
 #include "columns.h"
 #include "csv.h"
@@ -26,6 +31,62 @@ check_columns(const char *text, size_t size)
 			if (!isfinite(d.v[k][i]))
 				abort();
 	col_data_free(&d);
+}
+
+/* Whether two tables read from the same text are the same, bit for bit. */
+static int
+same_table(const struct ev_csv *a, const struct ev_csv *b)
+{
+	size_t i;
+	int col;
+
+	if (a->nrows != b->nrows || a->ncols != b->ncols || a->delim != b->delim ||
+	    a->title_lines != b->title_lines || a->header_line != b->header_line)
+		return 0;
+	for (col = 0; col < a->ncols; col++) {
+		if (strcmp(a->header[col], b->header[col]) != 0 || a->nempty[col] != b->nempty[col] ||
+		    a->stamp[col] != b->stamp[col])
+			return 0;
+		for (i = 0; i < a->nrows; i++) {
+			double x = ev_csv_at(a, i, col), y = ev_csv_at(b, i, col);
+
+			if (memcmp(&x, &y, sizeof x) != 0 || ev_csv_line(a, i) != ev_csv_line(b, i))
+				return 0;
+		}
+	}
+	return 1;
+}
+
+/* The text from a file, in a window of 2 to 31 bytes: as from memory. */
+static void
+check_window(const char *text, size_t size, int flags)
+{
+	char path[] = "/tmp/fuzz-csv-XXXXXX";
+	int fd = mkstemp(path), ra, rb;
+	struct ev_csv a, b;
+	struct ev_err ea, eb;
+
+	if (fd < 0)
+		return;
+	if (write(fd, text, size) != (ssize_t)size) {
+		close(fd);
+		unlink(path);
+		return;
+	}
+	close(fd);
+	ev_csv_test_window(1 + size % 31);
+	ra = ev_csv_parse_opts(text, size, path, flags, &a, &ea);
+	rb = ev_csv_load_opts(path, flags, &b, &eb);
+	ev_csv_test_window(0);
+	unlink(path);
+	if (ra != rb || (ra != 0 && strcmp(ea.msg, eb.msg) != 0))
+		abort();
+	if (ra == 0) {
+		if (!same_table(&a, &b))
+			abort();
+		ev_csv_free(&a);
+		ev_csv_free(&b);
+	}
 }
 
 int
@@ -51,5 +112,6 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		ev_csv_free(&c);
 	}
 	check_columns((const char *)data, size);
+	check_window((const char *)data, size, flags);
 	return 0;
 }
