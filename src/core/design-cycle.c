@@ -63,19 +63,39 @@ cs_push(struct cycle_series *s, const struct cycle_row *w)
 	series_push(s->soc, w->soc * 100);
 }
 
-/* Refuses speeds, grades and times run cycle cannot use, naming the line. */
+/* Refuses a trace without the columns or rows run cycle needs. */
 static int
-check_trace(const struct col_data *cyc, const char *name, struct ev_err *err)
+check_shape(const struct col_data *cyc, const char *name, struct ev_err *err)
 {
-	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
-	size_t i;
-
-	if (ct == NULL || cv == NULL)
+	if (cyc->v[COL_TIME] == NULL || cyc->v[COL_SPEED] == NULL)
 		return ev_err_set(err, "%s: expected a time and a speed column (time_s,speed_mps; "
 		    "optionally grade)", name);
 	if (cyc->n < 2)
 		return ev_err_set(err, "%s: a speed trace needs at least 2 rows", name);
-	for (i = 0; i < cyc->n; i++) {
+	return 0;
+}
+
+/*
+ * Refuses speeds, grades and times of rows [a, b) run cycle cannot use, naming the
+ * line. The run checks each chunk's rows as it prepares them (while they are in
+ * the cache), so the first bad row is the one named, as if checked before.
+ */
+static int
+check_rows(const struct col_data *cyc, const char *name, size_t a, size_t b,
+    struct ev_err *err)
+{
+	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
+	size_t i;
+	int bad = 0;
+
+	/* A look for any bad row first, without a branch per test. */
+	for (i = a > 0 ? a : 1; i < b; i++)
+		bad |= !(cv[i] >= 0) | (cv[i] > 300) | !(ct[i] > ct[i - 1]);
+	for (i = a; cg != NULL && i < b; i++)
+		bad |= fabs(cg[i]) > 1;
+	if (!bad && a > 0)
+		return 0;
+	for (i = a; i < b; i++) {
 		double v = cv[i], g = cg ? cg[i] : 0;
 
 		if (!(v >= 0) || v > 300)
@@ -91,33 +111,50 @@ check_trace(const struct col_data *cyc, const char *name, struct ev_err *err)
 	return 0;
 }
 
+/* The grade angle's sine and cosine, computed when the grade changes. */
+static inline void
+grade_trig(double g, double *last_g, double *sb, double *cb)
+{
+	if (!(g == *last_g && signbit(g) == signbit(*last_g))) {
+		double beta = atan(g);
+
+		*sb = sin(beta);
+		*cb = cos(beta);
+		*last_g = g;
+	}
+}
+
 /*
- * Steps [i0, i0 + m) of the trace into tr, as ev_backward_interval evaluates them.
- * The grade's sine and cosine are computed when the grade changes, not per step
- * (the same libm calls on the same value: the same bits).
+ * Steps [i0, i0 + m) of the trace into tr (room for m reserved), as
+ * ev_backward_interval evaluates them: mean speed, acceleration, length. The
+ * grade's sine and cosine are computed when the grade changes, not per step (the
+ * same libm calls on the same value: the same bits).
  */
 static void
 prepare_chunk(const struct col_data *cyc, double grade, size_t i0, size_t m,
     struct ev_fast_trace *tr, double *last_g, double *sb, double *cb)
 {
-	const double *ct = cyc->v[COL_TIME], *cv = cyc->v[COL_SPEED], *cg = cyc->v[COL_GRADE];
+	const double *ct = cyc->v[COL_TIME] + i0, *cv = cyc->v[COL_SPEED] + i0;
+	const double *cg = cyc->v[COL_GRADE];
+	double *tv = tr->v, *ta = tr->a, *tdt = tr->dt, *ts = tr->sin_b, *tc = tr->cos_b;
 	size_t j;
 
-	tr->n = 0;
 	for (j = 0; j < m; j++) {
-		size_t k = i0 + j;
-		double g = cg ? cg[k] : grade, dt = ct[k + 1] - ct[k];
+		double dt = ct[j + 1] - ct[j];
 
-		if (!(g == *last_g && signbit(g) == signbit(*last_g))) {
-			double beta = atan(g);
-
-			*sb = sin(beta);
-			*cb = cos(beta);
-			*last_g = g;
-		}
-		ev_fast_trace_push_trig(tr, 0.5 * (cv[k] + cv[k + 1]), (cv[k + 1] - cv[k]) / dt,
-		    dt, *sb, *cb);
+		tv[j] = 0.5 * (cv[j] + cv[j + 1]);
+		ta[j] = (cv[j + 1] - cv[j]) / dt;
+		tdt[j] = dt;
 	}
+	if (cg == NULL)
+		grade_trig(grade, last_g, sb, cb);
+	for (j = 0; j < m; j++) {
+		if (cg != NULL)
+			grade_trig(cg[i0 + j], last_g, sb, cb);
+		ts[j] = *sb;
+		tc[j] = *cb;
+	}
+	tr->n = m;
 }
 
 static const struct run_schema_row cycle_rows[] = {
@@ -140,16 +177,28 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	struct cycle_row w = { 0 };
 	struct ev_vehicle veh;
 	struct ev_energy e;
+	struct ev_err verr;
 	struct ev_run *r;
 	double *pbn, *soc, empty_x = -1, last_g = NAN, sb = 0, cb = 1;
 	double grade = par(p, P_GRADE);
 	long beyond = 0;
-	size_t steps, stride, rows, i0;
+	size_t steps, stride, rows, i0, keep, last = cyc->n - 1;
 	char *t;
+	int bad = 0;
 
 	*out = NULL;
-	if (check_trace(cyc, name, err) != 0 || ev_vehicle_init(&veh, p, err) != 0)
+	if (check_shape(cyc, name, err) != 0)
 		return -1;
+	if (ev_vehicle_init(&veh, p, &verr) != 0) {
+		/* A bad row is named first, as when the trace was checked before the car. */
+		if (check_rows(cyc, name, 0, cyc->n, err) == 0 && err != NULL)
+			*err = verr;
+		return -1;
+	}
+	if (check_rows(cyc, name, 0, 1, err) != 0) {
+		ev_vehicle_free(&veh);
+		return -1;
+	}
 	t = xasprintf("%s, %s", title ? title : "evbench", name);
 	r = run_new("cycle", t);
 	run_use_schema(r, &ev_cycle_schema);
@@ -163,6 +212,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	w.v = cyc->v[COL_SPEED][0];
 	w.soc = e.soc;
 	cs_push(&cs, &w);
+	keep = stride;	/* the next row the series keep (and the last) */
 	ev_fast_trace_init(&tr);
 	ev_fast_trace_reserve(&tr, CYCLE_CHUNK);
 	pbn = xmalloc(CYCLE_CHUNK * sizeof *pbn);
@@ -174,10 +224,17 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 
 		double soc0 = e.soc;
 
+		if ((bad = check_rows(cyc, name, i0 + 1, i0 + m + 1, err)) != 0)
+			break;
 		prepare_chunk(cyc, grade, i0, m, &tr, &last_g, &sb, &cb);
 		ev_fast_run_steps(&veh, &tr, 0, m, veh.aux_w, INFINITY, EV_FAST_BREAKDOWN, &e,
 		    NULL, pbn, soc);
-		/* The rows between: the kernel's per-step P_bn and soc, summed in order. */
+		/*
+		 * The rows between: the kernel's per-step P_bn and soc, summed in order
+		 * (in locals: w's address is taken, its fields would go through memory).
+		 */
+		double st_t = w.t, st_x = w.x, st_e = w.e_bn, st_elev = w.elev;
+
 		for (j = 0; j < m; j++) {
 			size_t k = i0 + j + 1;	/* the row this step ends on */
 			double dx = tr.v[j] * tr.dt[j];
@@ -193,20 +250,26 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 				beyond += ev_beyond_full_throttle(&veh, &st, tr.v[j], s_at);
 			}
 
-			w.t += tr.dt[j];
-			w.x += dx;
-			w.e_bn += pbn[j] * tr.dt[j];
-			w.elev += tr.sin_b[j] * dx;
+			st_t += tr.dt[j];
+			st_x += dx;
+			st_e += pbn[j] * tr.dt[j];
+			st_elev += tr.sin_b[j] * dx;
 			if (empty_x < 0 && soc[j] < veh.soc_min)
-				empty_x = w.x;
-			if (k % stride != 0 && k != cyc->n - 1)
+				empty_x = st_x;
+			if (k != keep && k != last)
 				continue;
+			if (k == keep)
+				keep += stride;
 			if (j + 1 == m) {
 				/* A chunk's end: the kernel's sums themselves. */
-				w.t = e.t;
-				w.x = e.x;
-				w.e_bn = e.e_bn;
+				st_t = e.t;
+				st_x = e.x;
+				st_e = e.e_bn;
 			}
+			w.t = st_t;
+			w.x = st_x;
+			w.e_bn = st_e;
+			w.elev = st_elev;
 			/* Force and wheel power do not depend on the state of charge. */
 			ev_backward_eval_trig(&veh, tr.v[j], tr.a[j], tr.sin_b[j], tr.cos_b[j], soc[j],
 			    veh.aux_w, &st);
@@ -217,6 +280,7 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 			w.soc = soc[j];
 			cs_push(&cs, &w);
 		}
+		w.elev = st_elev;
 		w.t = e.t;
 		w.x = e.x;
 		w.e_bn = e.e_bn;
@@ -226,10 +290,10 @@ ev_run_cycle(const struct ev_params *p, const struct col_data *cyc, const char *
 	free(pbn);
 	free(soc);
 	ev_fast_trace_free(&tr);
-	if (ev_cancelled()) {
+	if (bad || ev_cancelled()) {
 		run_free(r);
 		ev_vehicle_free(&veh);
-		return ev_err_set(err, "interrupted");
+		return bad ? -1 : ev_err_set(err, "interrupted");
 	}
 	/* Counted as run log counts them: into infeasible_steps, and on their own. */
 	e.infeasible += beyond;
