@@ -94,6 +94,15 @@ aux_at(const struct ev_params *p, const struct ev_log *log, const struct ev_log_
 	return base;
 }
 
+/* The mean of channel ch over interval i, NaN when the log does not have it. */
+static double
+sample_mid(const struct ev_log *log, const double *y, int ch, size_t i)
+{
+	if (!(log->has & LOG_HAS(ch)))
+		return NAN;
+	return 0.5 * (y[i] + y[i + 1]);
+}
+
 struct log_series {
 	struct ev_series *t, *x, *v, *pb, *pbl, *eb, *ebl, *paux, *soc, *socl;
 };
@@ -203,6 +212,13 @@ note_choices(const struct ev_params *p, const struct ev_log *log,
 		    o->window_m);
 	if (o->aux == LOG_AUX_MODEL && !(log->has & LOG_HAS(LOG_AMBIENT)))
 		sb_printf(notes, "aux: the log has no ambient temperature: aux_power alone\n");
+	if ((par(p, P_CRR_PER_DEGC) != 0 || (int)par(p, P_RHO_SOURCE) == PC_RHO_SOURCE_AMBIENT)
+	    && !(log->has & LOG_HAS(LOG_AMBIENT)))
+		sb_printf(notes, "road load: the log has no ambient temperature: crr and rho "
+		    "as set\n");
+	else if ((int)par(p, P_RHO_SOURCE) == PC_RHO_SOURCE_AMBIENT &&
+	    !(log->has & LOG_HAS(LOG_ELEV)))
+		sb_printf(notes, "rho: the log has no elevation: rho as set\n");
 	sb_printf(notes, "start SoC %.4g %% (%s)\n", soc0 * 100, isfinite(log->soc[0]) ?
 	    "the log's first" : "soc_init: the log has none on its first row");
 	if (!(log->has & LOG_HAS(LOG_POWER)))
@@ -280,12 +296,17 @@ ev_run_log(const struct ev_params *p, const struct ev_log *log,
 	for (i = 0; i + 1 < log->n && !ev_cancelled(); i++) {
 		double dt = log->t_s[i + 1] - log->t_s[i], aux = aux_at(p, log, o, aux_log, i), pl, dx;
 		struct ev_bstep st;
+		struct ev_vehicle at;
+		const struct ev_vehicle *vi = &veh;
 
-		dx = ev_backward_interval(&veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
+		if (ev_vehicle_at_ambient(&veh, sample_mid(log, log->ambient_C, LOG_AMBIENT, i),
+		    sample_mid(log, log->elev_m, LOG_ELEV, i), &at))
+			vi = &at;
+		dx = ev_backward_interval(vi, log->speed_mps[i], log->speed_mps[i + 1], dt,
 		    grade[i], e.soc, aux, &st);
-		beyond += beyond_full_throttle(&veh, &st, 0.5 * (log->speed_mps[i] +
+		beyond += beyond_full_throttle(vi, &st, 0.5 * (log->speed_mps[i] +
 		    log->speed_mps[i + 1]), e.soc);
-		ev_energy_add(&e, &veh, &st, dt, dx);
+		ev_energy_add(&e, vi, &st, dt, dx);
 		if (empty_x < 0 && e.soc < 0)
 			empty_x = e.x;
 		if (i == 0) {

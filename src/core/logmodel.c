@@ -36,9 +36,10 @@ static int
 close_window(const struct ev_log *log, size_t i0, size_t i1, double *tmp,
     struct ev_logwin *w)
 {
-	double e = 0, dt = 0, ta = 0;
+	double e = 0, dt = 0, ta = 0, el = 0;
 	size_t i;
 	int has_t = (log->has & LOG_HAS(LOG_AMBIENT)) != 0;
+	int has_h = (log->has & LOG_HAS(LOG_ELEV)) != 0;
 
 	for (i = i0; i < i1; i++) {
 		double h = log->t_s[i + 1] - log->t_s[i];
@@ -49,6 +50,8 @@ close_window(const struct ev_log *log, size_t i0, size_t i1, double *tmp,
 		e += 0.5 * (log->batt_W[i] + log->batt_W[i + 1]) * h;
 		if (has_t)
 			ta += 0.5 * (log->ambient_C[i] + log->ambient_C[i + 1]) * h;
+		if (has_h)
+			el += 0.5 * (log->elev_m[i] + log->elev_m[i + 1]) * h;
 		dt += h;
 	}
 	w->i0 = i0;
@@ -56,6 +59,7 @@ close_window(const struct ev_log *log, size_t i0, size_t i1, double *tmp,
 	w->dt = dt;
 	w->p_log = e / dt;
 	w->ambient_C = has_t && isfinite(ta) ? ta / dt : NAN;
+	w->elev_m = has_h && isfinite(el) ? el / dt : NAN;
 	w->hvac_w = (log->has & LOG_HAS(LOG_AUX)) ?
 	    window_median(log->aux_W, i0, i1, tmp) : NAN;
 	return 0;
@@ -146,15 +150,19 @@ ev_logmodel_eval(const struct ev_logmodel *m, const struct ev_vehicle *veh,
 
 	for (w = 0; w < m->nw; w++) {
 		const struct ev_logwin *win = &m->w[w];
+		const struct ev_vehicle *vw = veh;
+		struct ev_vehicle at;
 		double e = 0;
 
+		if (ev_vehicle_at_ambient(veh, win->ambient_C, win->elev_m, &at))
+			vw = &at;
 		for (i = win->i0; i < win->i1; i++) {
 			struct ev_bstep st;
 			double dt = log->t_s[i + 1] - log->t_s[i];
 			double soc = (log->has & LOG_HAS(LOG_SOC)) && isfinite(log->soc[i]) ?
 			    log->soc[i] : 0.5;
 
-			ev_backward_interval(veh, log->speed_mps[i], log->speed_mps[i + 1], dt,
+			ev_backward_interval(vw, log->speed_mps[i], log->speed_mps[i + 1], dt,
 			    m->grade[i], soc, 0, &st);
 			e += st.p_batt * dt;
 			bad += st.infeasible != 0;

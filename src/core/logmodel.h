@@ -9,7 +9,10 @@
  * (its median over the window, so the 1-3 s pulses of a bad heater channel do not
  * count) when the log has that channel, else the vehicle's aux model at the
  * logged ambient temperature, else aux_power alone. The grade is run log's
- * (ev_log_grade: elevation over 100 m), 0 where the elevation is unusable.
+ * (ev_log_grade: elevation over 100 m), 0 where the elevation is unusable. The
+ * road load of a window is the vehicle's at the window's mean ambient temperature
+ * and elevation (ev_vehicle_at_ambient: crr.per_degc, rho.source), as run log's
+ * is at each sample's.
  */
 #ifndef EV_LOGMODEL_H
 #define EV_LOGMODEL_H
@@ -27,6 +30,7 @@ struct ev_logwin {
 	double p_log;		/* mean logged battery power, W */
 	double hvac_w;		/* median logged heater + A/C, W (NaN: not logged) */
 	double ambient_C;	/* mean ambient (NaN: not logged) */
+	double elev_m;		/* mean elevation (NaN: not logged) */
 };
 
 struct ev_logmodel {

@@ -38,6 +38,9 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 	v->soc_min = par(p, P_SOC_MIN);
 	v->regen_eff = par(p, P_REGEN_EFF);
 	v->aux_w = par(p, P_AUX_POWER);
+	v->crr_per_degc = par(p, P_CRR_PER_DEGC);
+	v->crr_t_ref = par(p, P_CRR_T_REF);
+	v->rho_ambient = (int)par(p, P_RHO_SOURCE) == PC_RHO_SOURCE_AMBIENT;
 	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &v->ocv, err) != 0) {
 		ev_err_prefix(err, "ocv_curve");
 		return -1;
@@ -386,4 +389,29 @@ double
 ev_aux_power(const struct ev_auxmodel *m, double temp)
 {
 	return m->base + ev_aux_climate(m->heat, m->cool, m->t_comfort, temp);
+}
+
+double
+ev_air_density(double t, double h)
+{
+	/* ISA troposphere: p0 101325 Pa, lapse 6.5 K/km from 288.15 K; R 287.05 J/(kg K). */
+	double p = 101325 * pow(1 - 2.25577e-5 * h, 5.25588);
+
+	return p / (287.05 * (t + 273.15));
+}
+
+int
+ev_vehicle_at_ambient(const struct ev_vehicle *veh, double t, double h,
+    struct ev_vehicle *out)
+{
+	int crr = veh->crr_per_degc != 0, rho = veh->rho_ambient && isfinite(h);
+
+	if (!isfinite(t) || (!crr && !rho))
+		return 0;
+	*out = *veh;
+	if (crr)
+		out->crr = veh->crr * fmax(0, 1 + veh->crr_per_degc * (veh->crr_t_ref - t));
+	if (rho)
+		out->rho = ev_air_density(t, h);
+	return 1;
 }

@@ -39,7 +39,25 @@ struct ev_vehicle {
 	struct ev_curve ocv;	/* cell OCV (V) over SOC fraction */
 	double regen_eff;	/* wheel-to-battery fraction of braking power */
 	double aux_w;		/* constant auxiliary load, W */
+	/* road load at a logged ambient temperature (ev_vehicle_at_ambient) */
+	double crr_per_degc;	/* fraction of crr per degC below crr_t_ref */
+	double crr_t_ref;	/* degC */
+	int rho_ambient;	/* rho.source ambient */
 };
+
+/*
+ * veh at ambient temperature t (degC) and elevation h (m), into out: crr times
+ * 1 + crr.per_degc (crr.t_ref - t) (not below 0), and with rho.source ambient the
+ * density of dry air at t and the standard-atmosphere pressure at h. out is a
+ * shallow copy sharing veh's curves (never freed). A non-finite t leaves crr and
+ * rho as they are, a non-finite h leaves rho. Returns 1 when out differs from veh,
+ * 0 (out untouched) when not: with crr.per_degc 0 and rho.source fixed nothing
+ * changes, so every number stays bit-identical.
+ */
+int ev_vehicle_at_ambient(const struct ev_vehicle *veh, double t, double h,
+    struct ev_vehicle *out);
+/* Dry air at t (degC) and the ISA pressure at elevation h (m), kg/m^3. */
+double ev_air_density(double t, double h);
 
 /*
  * The auxiliary-load model (thesis Fig. 6.13; aux.shape in params-dte.def):
