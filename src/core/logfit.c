@@ -7,13 +7,12 @@
 #include "xalloc.h"
 
 static const int fittable_ids[] = {
-	P_CDA, P_CRR, P_ETA_M, P_ETA_D, P_ETA_MC, P_REGEN_EFF, P_AUX_POWER,
+	P_CDA, P_CRR, P_CRR_PER_DEGC, P_ETA_M, P_ETA_D, P_ETA_MC, P_REGEN_EFF, P_AUX_POWER,
 	P_AUX_PER_DEGC, P_AUX_T_COMFORT, P_MASS, P_LOSS_KC, P_LOSS_KI, P_LOSS_KW, P_LOSS_C,
-	P_CRR_PER_DEGC,
 };
 const char logfit_fittable[] =
-    "cda crr eta_m eta_d eta_mc regen_eff aux_power aux.per_degc aux.t_comfort mass "
-    "loss_kc loss_ki loss_kw loss_c crr.per_degc";
+    "cda crr crr.per_degc eta_m eta_d eta_mc regen_eff aux_power aux.per_degc aux.t_comfort mass "
+    "loss_kc loss_ki loss_kw loss_c";
 
 int
 ev_logfit_is_fittable(int id)

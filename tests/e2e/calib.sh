@@ -8,7 +8,7 @@ cd "$TESTTMP" || exit 1
 
 # --- bad input, on shipped data ---
 out=$(evb -e "fit cdx to $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
-contains "$out" "cdx is not a parameter: fittable parameters are cda crr eta_m" \
+contains "$out" "cdx is not a parameter: fittable parameters are cda crr crr.per_degc eta_m" \
     "unknown parameter refused with the fittable list"
 out=$(evb -e "fit sprocket to $srcdir/data/logs/leafspy_2025-06-29_2109.csv" 2>&1)
 contains "$out" "sprocket cannot be fitted: fittable parameters are cda" \
@@ -35,6 +35,11 @@ printf 'time=time_s\nspeed=speed_mps\nspeed.unit=m/s\n' > xdg/evbench/logformats
 out=$(XDG_DATA_HOME="$PWD/xdg" evb -e "fit cda to $srcdir/data/cycles/udds.csv" 2>&1)
 contains "$out" "udds has no battery power (neither a power column nor voltage and current): nothing to compare the model with" \
     "a log without battery channels refused with why"
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "set crr.per_degc 0.8; run log $srcdir/data/cycles/udds.csv" 2>&1)
+contains "$out" "road load: the log has no ambient temperature: crr and rho as set" \
+    "run log with crr.per_degc on a log without ambient says crr is as set"
+out=$(evb -e "set crr.per_degc 3" 2>&1)
+contains "$out" "crr.per_degc" "crr.per_degc beyond 2 % per degC refused"
 out=$(XDG_DATA_HOME="$PWD/xdg" evb -e "aux fit $srcdir/data/cycles/udds.csv" 2>&1)
 contains "$out" "udds has no auxiliary (heater + A/C) power channel" \
     "aux fit on a log without aux power refused"
@@ -193,6 +198,69 @@ for t in $trips; do
 	near "$err" 0 $lim "loss model, public road load: run log Trip$t ($what): $err % within $lim %"
 	echo "# loss model Trip$t energy_err_pct $err"
 done
+
+# --- the road load at the logged ambient temperature ---
+# rho.source ambient (dry air at the logged temperature and the standard pressure
+# at the logged elevation: 1.23 kg/m^3 at -3 degC, 1.09 at 31 degC, against the
+# fixed 1.13) and crr.per_degc 0.8 (UN R117 Annex 6's temperature correction for
+# passenger-car tyres, from crr.t_ref 25 degC) halve the trips' energy errors, but
+# the drag area stays at 0.48, far below the public 0.69, and fitting the
+# temperature coefficient drives it to its bound (2 %/degC, beyond the literature's
+# 0.5-1): the winter trips need more road load than cold air and cold tyres give.
+# These pin what the physical model says, so a change is seen; the preset keeps
+# the fixed rho and a temperature-free crr (its notes give these numbers).
+phys='set rho.source ambient; set crr.per_degc 0.8'
+nres=11
+out=$(evb -e "$public; $phys; fit cda crr eta_m regen_eff aux_power to $fitset; result cda; result cda_se; result crr; result crr_se; result eta_m; result aux_power; result aux_power_se; result rms_kW; result applied; result TripA01.energy_err_pct; result TripB37.energy_err_pct" 2>&1)
+near "$(r 1)" 0.4849 0.0005 "ambient road load: cda 0.485 +- $(r 2) m^2, still below the public 0.69"
+ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { exit !(0.69 - x > 4 * s) }')" \
+    "ambient road load: the public 0.69 m^2 is more than 4 SE away"
+near "$(r 3)" 0.01150 0.00005 "ambient road load: crr 0.0115 +- $(r 4) at 25 degC"
+near "$(r 5)" 0.8189 0.0005 "ambient road load: eta_m 0.819"
+near "$(r 6)" 790.6 3 "ambient road load: aux_power 791 +- $(r 7) W"
+near "$(r 8)" 4.303 0.002 "ambient road load: residual 4.30 kW rms (fixed rho, no tyre term: 4.42)"
+same "$(r 9)" 0 "ambient road load: not applied (aux_power SE over 50 %)"
+near "$(r 10)" 1.58 0.05 "ambient road load: A01 energy error +1.6 % (fixed: +7.9)"
+near "$(r 11)" -4.17 0.05 "ambient road load: B37 energy error -4.2 % (fixed: -8.4)"
+out=$(evb -e "$public; $phys; fit cda crr crr.per_degc eta_m regen_eff aux_power to $fitset apply=no; result crr.per_degc" 2>&1)
+contains "$out" "crr.per_degc stopped at its bound" \
+    "fitting crr.per_degc: the data want more than 2 %/degC (literature 0.5-1), said"
+same "$(echo "$out" | tail -1)" 2 "fitting crr.per_degc: at its upper bound 2 %/degC"
+# Road load alone per season (drivetrain and aux_power held at the fit above and
+# the logs' standstill 500 W): at the same 25 degC reference the winter crr is
+# still twice the summer one.
+fixed='set eta_m 0.82; set regen_eff 0.91; set aux_power 500 W'
+out=$(evb -e "$public; $phys; $fixed; fit cda crr to $shared/TripA01.csv $shared/TripA32.csv apply=no; result crr" 2>&1)
+sc=$(echo "$out" | tail -1)
+out=$(evb -e "$public; $phys; $fixed; fit cda crr to $shared/TripB32.csv $shared/TripB37.csv apply=no; result crr" 2>&1)
+wc_=$(echo "$out" | tail -1)
+near "$sc" 0.00738 0.00005 "ambient road load, summer: crr(25 degC) 0.0074"
+near "$wc_" 0.01564 0.00005 "ambient road load, winter: crr(25 degC) 0.0156"
+ok "$(awk -v s="$sc" -v w="$wc_" 'BEGIN { exit !(w > 2 * s) }')" \
+    "ambient road load: winter crr over twice summer's after the tyre correction"
+# Held out with the ambient road load applied: every trip but B13 within 5 %.
+errs=$(evb -e "$public; $phys; fit cda crr eta_m regen_eff aux_power to $fitset apply=yes$runs" 2>&1 | grep -E '^[-+]?[0-9.]+(e[-+]?[0-9]+)?$' | tail -8)
+same "$(echo "$errs" | wc -l | tr -d ' ')" 8 "run log gives a number for each of the 8 trips"
+i=0
+for t in $trips; do
+	i=$((i + 1))
+	err=$(echo "$errs" | sed -n "${i}p")
+	case $t in
+	B13) lim=40; what="held out (2.8 km)" ;;
+	A01|A32|B32|B37) lim=5; what=fitted ;;
+	*) lim=5; what="held out" ;;
+	esac
+	near "$err" 0 $lim "ambient road load: run log Trip$t ($what): $err % within $lim %"
+	echo "# ambient road load Trip$t energy_err_pct $err"
+done
+# The defaults change nothing: explicitly fixed rho and crr.per_degc 0 give the
+# same bits as the preset.
+a=$(evb -e "vehicle use i3-tum; run log $shared/TripB37.csv; result energy_kWh")
+b=$(evb -e "vehicle use i3-tum; set rho.source fixed; set crr.per_degc 0; run log $shared/TripB37.csv; result energy_kWh")
+same "$b" "$a" "rho.source fixed and crr.per_degc 0: run log bit-identical"
+c=$(evb -e "vehicle use i3-tum; $phys; run log $shared/TripB37.csv; result energy_kWh")
+ok "$(awk -v a="$a" -v c="$c" 'BEGIN { exit !(c > a * 1.01) }')" \
+    "run log B37 at -3 degC with the ambient road load uses more energy ($c against $a kWh)"
 
 # City-only: one short trip cannot pin both drag and rolling resistance.
 out=$(evb -e "$public; fit cda crr to $shared/TripB13.csv apply=no; result identifiable" 2>&1)

@@ -139,7 +139,7 @@ contains "$out" "warning: log a (format sedanlog) and 1 more come from vehicle s
 # fit completes the fittable parameters and "to", then files and logs; its LOG
 # arguments go through the central pattern expansion (a glob of any length).
 out=$("$EVBENCH" --complete='fit c')
-same "$(echo $out)" "cda crr" "fit c<Tab>: the fittable parameters"
+same "$(echo $out)" "cda crr crr.per_degc" "fit c<Tab>: the fittable parameters"
 out=$("$EVBENCH" --complete='fit ')
 contains "$(echo $out)" "aux.t_comfort mass loss_kc loss_ki loss_kw loss_c to apply=" "fit <Tab>: every fittable parameter, and to"
 case "$out" in *"(files)"*|*rho*) false ;; *) true ;; esac
