@@ -231,6 +231,35 @@ params_plot_size(const char *v, int *w, int *h, struct ev_err *err)
 	    "(e.g. 900x600), got \"%s\"", v);
 }
 
+/*
+ * ocv_curve is one cell's open-circuit voltage: above 0 V, not above 5 V (no cell
+ * chemistry reaches it, but a pack's voltage typed in by mistake does, and would
+ * multiply every voltage and power by cells_series), at SOCs in 0..100 %, and not
+ * falling as the SOC rises.
+ */
+static int
+ocv_check(const struct ev_curve *c, struct ev_err *err)
+{
+	int i;
+
+	for (i = 0; i < c->n; i++) {
+		if (c->x[i] < 0 || c->x[i] > 100)
+			return ev_err_set(err, "ocv_curve: SOC %g %% is outside 0..100 %%", c->x[i]);
+		if (!(c->y[i] > 0))
+			return ev_err_set(err, "ocv_curve: %g V at %g %%: a cell's open-circuit "
+			    "voltage is above 0 V", c->y[i], c->x[i]);
+		if (c->y[i] > 5)
+			return ev_err_set(err, "ocv_curve: %g V at %g %% is above 5 V: the table is "
+			    "one cell's open-circuit voltage (the pack's is cells_series times it)",
+			    c->y[i], c->x[i]);
+		if (i > 0 && c->y[i] < c->y[i - 1])
+			return ev_err_set(err, "ocv_curve: the voltage falls from %g V at %g %% to "
+			    "%g V at %g %%; a cell's open-circuit voltage rises with its state of "
+			    "charge", c->y[i - 1], c->x[i - 1], c->y[i], c->x[i]);
+	}
+	return 0;
+}
+
 int
 params_set(struct ev_params *p, int id, const char *value, const char *unit,
     struct ev_err *err)
@@ -257,6 +286,8 @@ params_set(struct ev_params *p, int id, const char *value, const char *unit,
 			ev_err_prefix(err, "%s", d->name);
 			return -1;
 		}
+		if (id == P_OCV_CURVE && ocv_check(&c, err) != 0)
+			return -1;
 		free(p->s[id]);
 		p->s[id] = xstrdup(value);
 		return 0;

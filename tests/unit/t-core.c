@@ -105,6 +105,22 @@ test_params(void)
 	ok(params_set(&p, param_find("integrator"), "rk4", NULL, &e) == -1, "params: unknown choice refused");
 	ok(params_set(&p, param_find("ocv_curve"), "50:3 0:2", NULL, &e) == -1,
 	    "params: curve with decreasing x refused");
+	/* ocv_curve is one cell's: a pack voltage typed in would scale every power. */
+	ok(params_set(&p, param_find("ocv_curve"), "0:87 100:102", NULL, &e) == -1 &&
+	    strstr(e.msg, "87 V at 0 % is above 5 V") != NULL, "params: pack voltage as cell OCV refused: %s",
+	    e.msg);
+	ok(params_set(&p, param_find("ocv_curve"), "0:3.4 100:2.9", NULL, &e) == -1 &&
+	    strstr(e.msg, "falls from 3.4 V at 0 % to 2.9 V at 100 %") != NULL,
+	    "params: OCV falling with SOC refused: %s", e.msg);
+	ok(params_set(&p, param_find("ocv_curve"), "0:-3 100:4", NULL, &e) == -1,
+	    "params: negative OCV refused");
+	ok(params_set(&p, param_find("ocv_curve"), "0:3 120:4", NULL, &e) == -1,
+	    "params: SOC above 100 per cent refused");
+	ok(strcmp(p.s[P_OCV_CURVE], param_table[P_OCV_CURVE].sdef) == 0,
+	    "params: refused OCV tables changed nothing");
+	ok(params_set(&p, param_find("ocv_curve"), "0:3 50:3 100:5", NULL, &e) == 0,
+	    "params: a flat stretch and 5 V accepted");
+	params_set(&p, param_find("ocv_curve"), param_table[P_OCV_CURVE].sdef, NULL, &e);
 	ok(params_set(&p, param_find("wind"), "10", "m/s", &e) == 0, "params: wind 10 m/s");
 	params_format(&p, P_WIND, buf, sizeof buf);
 	is_str(buf, "36 km/h", "params: wind shown in km/h");
