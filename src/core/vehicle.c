@@ -36,6 +36,10 @@ ev_vehicle_init(struct ev_vehicle *v, const struct ev_params *p, struct ev_err *
 	v->r_b = v->k_series / v->l_parallel * v->r_cell;	/* eq. 2.17 */
 	v->q_pack = par(p, P_CELL_CAPACITY) * v->l_parallel;
 	v->soc_min = par(p, P_SOC_MIN);
+	if (par(p, P_SOC_INIT) < v->soc_min)	/* the pack's usable energy would be negative */
+		return ev_err_set(err, "soc_init %g %% is below soc_min %g %%: a run cannot start "
+		    "below the lowest usable charge (set soc_init at or above soc_min)",
+		    par(p, P_SOC_INIT) * 100, v->soc_min * 100);
 	v->regen_eff = par(p, P_REGEN_EFF);
 	v->aux_w = par(p, P_AUX_POWER);
 	if (ev_curve_parse(p->s[P_OCV_CURVE], 0.01, 1, &v->ocv, err) != 0) {
