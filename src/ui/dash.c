@@ -144,20 +144,29 @@ draw_estimators(const struct dash_frame *f, int y, int x)
 	style_on(C_TRUE, A_BOLD);
 	mvprintw(y, x, "* %-10s %6.1f km", "true DTE", f->dte_true_km);
 	style_off(C_TRUE, A_BOLD);
-	mvprintw(y + 1, x, "  %-10s %6s    %6s", "estimator", "DTE", "error");
+	/*
+	 * The units in the header, not in every row, so that a row with the adaptive
+	 * regression's confidence (32 columns) fits beside the gauges at 80 columns.
+	 */
+	mvprintw(y + 1, x, "  %-10s %6s %7s", "estimator", "DTE km", "err km");
+	for (i = 0; i < f->nest; i++)
+		if (isfinite(f->conf_pct[i])) {
+			printw(" conf");
+			break;
+		}
 	for (i = 0; i < f->nest; i++) {
 		int bad = fabs(f->err_km[i]) > 10;
 
 		if (!f->shown[i])
 			style_on(C_DIM, A_DIM);
-		mvprintw(y + 2 + i, x, "%c %-10s %6.1f km ", '1' + i, f->label[i], f->dte_km[i]);
+		mvprintw(y + 2 + i, x, "%c %-10s %6.1f ", '1' + i, f->label[i], f->dte_km[i]);
 		if (f->shown[i])
 			style_on(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
-		printw("%+6.1f km", f->err_km[i]);
+		printw("%+7.1f", f->err_km[i]);
 		if (f->shown[i])
 			style_off(bad ? C_BAD : C_GOOD, bad ? A_STANDOUT : 0);
 		if (isfinite(f->conf_pct[i]))
-			printw(" conf %3.0f%%", f->conf_pct[i]);
+			printw(" %3.0f%%", f->conf_pct[i]);
 		if (!f->shown[i])
 			style_off(C_DIM, A_DIM);
 	}
@@ -335,9 +344,10 @@ draw(struct session *s, const struct dash_model *m, const char *msg,
 
 	erase();
 	if (COLS < MIN_W || LINES < MIN_H) {
-		mvprintw(0, 0, "terminal too small: %dx%d (the dashboard needs %dx%d)", COLS,
-		    LINES, MIN_W, MIN_H);
-		mvprintw(1, 0, "enlarge it, or press q");
+		/* Short lines: the terminal may be narrower than the sentence. */
+		mvprintw(0, 0, "terminal too small: %dx%d", COLS, LINES);
+		mvprintw(1, 0, "the dashboard needs %dx%d:", MIN_W, MIN_H);
+		mvprintw(2, 0, "enlarge it, or press q");
 		refresh();
 		return;
 	}

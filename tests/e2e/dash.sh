@@ -16,6 +16,9 @@ for e in "true DTE" "1 km" "running" "long-term" "blended" "regression"; do
 	screen | grep -qF "$e"; ok "shows $e"
 done
 screen | grep -q "DTE (km) versus distance"; ok "shows the strip chart"
+# At 80 columns the adaptive row still ends in its confidence (it was cut off).
+screen | grep -qE '6 adaptive +[0-9.]+ +[-+][0-9.]+ +[0-9]+%$'; ok "80 columns: the adaptive regression's confidence fits on its row"
+screen | grep -qE 'estimator +DTE km +err km conf$'; ok "the header names the units and the confidence column"
 T send-keys -t dash ' '
 wait_for "[paused]" 20; ok "space pauses"
 d1=$(field distance); sleep 0.5; d2=$(field distance)
@@ -37,8 +40,9 @@ T resize-window -t dash -x 100 -y 30
 # redrawn for the new size: a line wider than the old 80 columns
 wait_until 'screen | grep -q "^.\{81\}"' 20
 screen | grep -qF "evbench live DTE"; ok "survives a resize to 100x30"
-T resize-window -t dash -x 60 -y 15
+T resize-window -t dash -x 40 -y 15
 wait_for "terminal too small" 20; ok "says when the terminal is too small"
+screen | grep -qF "the dashboard needs 80x24"; ok "and what it needs, on a line of its own (not cut at 40 columns)"
 T resize-window -t dash -x 80 -y 24
 wait_for "true DTE" 20; ok "redraws when large enough again"
 T send-keys -t dash 'q'
