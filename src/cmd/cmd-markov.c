@@ -227,6 +227,9 @@ cmd_compare(struct session *s, const char *as)
 			if (d > maxdiff)
 				maxdiff = d;
 		}
+	if (rows == 0)	/* not an empty section that reads as "nothing differs" */
+		sess_out(s, "  none: no row has 100 transitions in this profile; compare a longer "
+		    "one (generate 300 km)\n");
 	run_set(r, "idle_frac_source", m->src.idle / m->src.samples, "");
 	run_set(r, "idle_frac_generated", g.idle / g.samples, "");
 	run_set(r, "microtrip_km_source", mean_or_zero(m->src.microtrip_m,

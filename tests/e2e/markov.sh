@@ -51,6 +51,11 @@ md=$(echo "$out" | tail -1)
 awk -v x="$md" 'BEGIN { exit !(x >= 0 && x < 0.1) }'; ok "markov compare: transition frequencies near the TPM ($md)"
 contains "$out" "mean micro-trip length km" "markov compare reports micro-trips"
 contains "$(evb -e 'markov compare' 2>&1)" "no generated profile to compare" "compare needs a profile"
+# A short profile has no row with 100 transitions: the section says so instead of
+# ending empty, and tpm_rows_compared is 0.
+out=$(evb -e "generate 30 km seed=2; markov compare; result tpm_rows_compared")
+contains "$out" "  none: no row has 100 transitions in this profile" "markov compare: a short profile's empty TPM section says why"
+same "$(echo "$out" | tail -n 1)" 0 "markov compare: no TPM row compared on 30 km"
 
 # Errors name what was expected.
 contains "$(evb -e "$B; generate 50" 2>&1)" "expected a distance with its unit" "generate 50 asks for a unit"
