@@ -1,6 +1,7 @@
 /* The units table and value parsing. */
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -286,6 +287,20 @@ parse_plain(const char *s, double *out)
 	return 0;
 }
 
+/* A decimal number (1e400) whose value is beyond a double: too large, not malformed. */
+static int
+decimal_overflows(const char *s)
+{
+	char *end;
+	double v;
+
+	for (const char *p = s; *p; p++)
+		if (isalpha((unsigned char)*p) && *p != 'e' && *p != 'E')
+			return 0;
+	v = strtod(s, &end);
+	return end != s && *end == '\0' && isinf(v);
+}
+
 int
 units_parse_number(const char *s, double *out, struct ev_err *err)
 {
@@ -334,6 +349,9 @@ units_parse_number(const char *s, double *out, struct ev_err *err)
 	}
 	if (strstr(s, "nan") || strstr(s, "NaN") || strstr(s, "inf") || strstr(s, "Inf"))
 		return ev_err_set(err, "\"%s\" is not a finite number", s);
+	if (decimal_overflows(s))
+		return ev_err_set(err, "\"%s\" is beyond the range of numbers (magnitude up "
+		    "to %.2g)", s, DBL_MAX);
 	return ev_err_set(err, "\"%s\" is not a number", s);
 }
 

@@ -94,6 +94,10 @@ test_params(void)
 	ok(params_set(&p, m, "-3", NULL, &e) == -1, "params: -3 kg refused");
 	is_str(e.msg, "mass: -3 kg is out of range [1, 100000] kg", "params: range message");
 	near(par(&p, P_MASS), 311, 0, "params: refused value changed nothing");
+	ok(params_set(&p, m, "1e400", NULL, &e) == -1 && strstr(e.msg, "\"1e400\" is beyond the "
+	    "range of numbers") != NULL, "params: 1e400 is out of range, not malformed: %s", e.msg);
+	ok(params_set(&p, m, "1e4x00", NULL, &e) == -1 && strstr(e.msg, "beyond") == NULL,
+	    "params: a malformed number is not called too large: %s", e.msg);
 	ok(params_set(&p, m, "1800", "lb", &e) == 0, "params: 1800 lb accepted");
 	near(par(&p, P_MASS), 816.46626, 1e-5, "params: stored in kg");
 	ok(params_set(&p, param_find("sprocket"), "53/16", NULL, &e) == 0 &&
