@@ -88,7 +88,7 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 	double amin = par(p, P_FT_ACCEL_MIN), v = 0, vmax = 0, pm_peak = 0;
 	double im_peak = 0, ib_peak = 0, v_noload, lo, avail_max = 0;
 	int semi = (int)par(p, P_INTEGRATOR) == PC_INTEGRATOR_SEMI_IMPLICIT, cl_steps = 0;
-	int overshoot = 0;	/* steps slowing down at full throttle: dt too coarse */
+	int slowed = 0;	/* steps slowing down at full throttle after the first second */
 	struct ev_vehicle veh;
 	struct ev_energy e;
 	struct ev_fstep f;
@@ -136,10 +136,10 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 		series_push(s_pd, pd / 1e3);
 		series_push(s_mode, f.mode);
 		cl_steps += f.mode == 1;
-		overshoot += v > 0 && a < -amin;
 		pm_peak = fmax(pm_peak, f.p_motor_out);
 		im_peak = fmax(im_peak, f.i_m);
 		ib_peak = fmax(ib_peak, f.i_b);
+		slowed += duration <= 0 && e.t > 1 && a < -amin;
 		if (e.t >= tmax - 1e-9 || (duration <= 0 && e.t > 1 && fabs(a) < amin) ||
 		    e.steps > MAX_STEPS)
 			break;
@@ -183,19 +183,31 @@ ev_run_fullthrottle(const struct ev_params *p, double duration, const char *titl
 		avail_max = fmax(avail_max, pm);
 	}
 	lo = ev_top_speed(&veh, v_noload, s, par(p, P_SOC_INIT), grade);
-	if (overshoot > 0) {
-		/*
-		 * At full throttle from rest the speed rises to the top speed and settles;
-		 * a step that slows down means the integration overshot it (dt too large
-		 * for the vehicle's time constant), and the run's end, times, distance and
-		 * energy would be artefacts of dt, not of the vehicle.
-		 */
+	/*
+	 * From rest at full throttle the speed rises to the top speed and settles,
+	 * stopping where |a| < fullthrottle.accel_min. A dt too large for the vehicle's
+	 * time constant either overshoots the top speed (dt 2 s: 144 km/h against 140)
+	 * or steps over that window from a > accel_min to a < -accel_min, and the run
+	 * then slows on as the pack's voltage falls, for minutes (dt 1 s: 196 s, eight
+	 * times the energy): its end, times, distance and energy would be artefacts of
+	 * dt, not of the vehicle. (A run of a given DURATION goes on past the top speed
+	 * and may slow down: that is not checked.)
+	 */
+	if (vmax > lo * 1.005 || slowed > 0) {
+		char why[160];
+
+		if (vmax > lo * 1.005)
+			snprintf(why, sizeof why, "the speed overshoots the top speed (%.1f km/h "
+			    "against %.1f km/h)", vmax * KMH, lo * KMH);
+		else
+			snprintf(why, sizeof why, "the speed passed the top speed without the "
+			    "acceleration settling within fullthrottle.accel_min (%d steps slowed "
+			    "down)", slowed);
 		ev_vehicle_free(&veh);
 		run_free(r);
-		return ev_err_set(err, "dt %g s is too coarse for the full-throttle run: the "
-		    "speed overshoots the top speed and oscillates (%d steps slowed down at "
-		    "full throttle), so its times, distance and energy would depend on dt; "
-		    "set a smaller dt (0.05 s is the default)", dt, overshoot);
+		return ev_err_set(err, "dt %g s is too coarse for the full-throttle run: %s, so "
+		    "its times, distance and energy would depend on dt; set a smaller dt (0.05 s "
+		    "is the default)", dt, why);
 	}
 	run_set(r, "vmax_kmh", vmax * KMH, "km/h");
 	run_set(r, "vmax_curve_kmh", lo * KMH, "km/h");

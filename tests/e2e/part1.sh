@@ -100,8 +100,10 @@ out=$(evb -e 'course flat 10; size 900 km/h' 2>&1)
 contains "$out" "needs more than" "an unreachable target says so"
 out=$(evb -e 'sweep sprocket 3 4 0 run fullthrottle' 2>&1)
 contains "$out" "STEP must be non-zero" "sweep with step 0"
-out=$(evb -e 'sweep sprocket 3 60 1 run fullthrottle' 2>&1)
-contains "$out" "out of range" "sweep past a bound names it"
+# (constspeed: full throttle at the default dt refuses sprockets from about 19 on,
+# where one step overshoots the top speed; see tests/bad-input/fullthrottle-*.evb)
+out=$(evb -e 'course flat 1; sweep sprocket 3 60 1 run constspeed 50 km/h' 2>&1)
+contains "$out" "sprocket: 51 is out of range [0.1, 50]" "sweep past a bound names it"
 out=$(evb -e 'course flat 0' 2>&1)
 contains "$out" "expected a length > 0" "flat course of zero length"
 out=$(evb -e 'course flat 10; run constpower 0.5 kW' 2>&1)
