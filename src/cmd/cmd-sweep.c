@@ -510,16 +510,29 @@ run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
 	return 0;
 }
 
-/* The same, counted for the progress line (the runs inside are not: one phase). */
+/*
+ * The same, counted for the progress line (the runs inside are not: one phase), on
+ * a scratch copy of the stored runs: each point stores its run under the command's
+ * name (size, fullthrottle), which would replace the user's own run of that name
+ * with the last point's, a run whose numbers belong to parameter values no longer
+ * set. The points still see every stored run; afterwards the store is as it was.
+ */
 static int
 run_points(struct session *s, char **argv, const struct sweep_spec *sp,
     struct sweep_data *sd)
 {
+	struct ev_runs user = s->runs;
+	size_t i;
 	int rc;
 
+	memset(&s->runs, 0, sizeof s->runs);
+	for (i = 0; i < user.n; i++)	/* (each point starts with no last run) */
+		runs_put(&s->runs, run_dup(user.v[i]));
 	ev_progress_begin("points", (uint64_t)sd->npt);
 	rc = run_each_point(s, argv, sp, sd);
 	ev_progress_end();
+	runs_free(&s->runs);
+	s->runs = user;
 	return rc;
 }
 
@@ -593,8 +606,10 @@ const struct cmd_entry cmd_sweep_entry = {
 	    "a result. The run \"sweep\" (kind sweep) keeps a series per parameter and per\n"
 	    "result (NaN where a point lacks it: plots skip those points and say how\n"
 	    "many, export writes empty cells), and the results rows and swept_params;\n"
-	    "the parameters get their old values back afterwards. plot sweep draws it;\n"
-	    "over a grid, plot RESULT vs P1 from sweep draws a line per value of P2.",
+	    "the parameters get their old values back afterwards, and the stored runs\n"
+	    "are as they were (the points' own runs are not kept, and a run of the\n"
+	    "command's name, e.g. size, is not replaced). plot sweep draws it; over a\n"
+	    "grid, plot RESULT vs P1 from sweep draws a line per value of P2.",
 	.minargs = 5, .maxargs = -1,
 	.complete = { "@param", "", "", "" },
 	.exec = cmd_sweep_exec,

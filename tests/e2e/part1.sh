@@ -47,6 +47,15 @@ contains "$out" "sweep [last] (sweep)" "sweep stores a run of kind sweep"
 contains "$out" "sprocket[3] vmax_kmh[3]" "one series per swept value and per result"
 same "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; show sprocket' | tail -1)" \
     "sprocket 3.3125" "sweep restores the parameter"
+# ... and the stored runs: a point's run (size, under the command's name) does not
+# replace the user's own run of that name with the last point's numbers.
+out=$(evb -e 'size 137 km/h; sweep mass 250 400 50 size 137 km/h show energy_mean_kWh' \
+    -e 'result energy_mean_kWh from size; runs')
+near "$(echo "$out" | grep -E '^[0-9.]+$' | tail -1)" 13.83821217 1e-8 \
+    "after a sweep of size, the run size is still the user's (mass 311 kg, not 400)"
+same "$(echo "$out" | grep -c '^size (size)')" 1 "one run size: the user's"
+same "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; runs' | grep -c '^fullthrottle')" 0 \
+    "a sweep leaves no run of its points behind"
 v1=$(evb -e 'set sprocket 3.5; run fullthrottle; result vmax_kmh')
 evb -e 'sweep sprocket 3 4 0.5 run fullthrottle to sw.csv' > /dev/null
 near "$(awk -F, 'NR == 3 && $1 == 3.5 { print $2 }' sw.csv)" "$v1" 1e-6 \

@@ -15,7 +15,7 @@ same "$(sed -n 1p s.csv)" "sprocket,t_0_60mph_s (s)" "export: the header"
 near "$(awk -F, '$1 == 4 { print $2 }' s.csv)" "$t4" 1e-9 "export: the point equals the single run"
 same "$(awk -F, 'NR > 1 && $2 == "" { n++ } END { print n + 0 }' s.csv)" "3" \
     "export: empty cells where 60 mph is not reached"
-evb -e "$sw; export s2.csv t v from fullthrottle" > /dev/null
+evb -e "$sw; run fullthrottle; export s2.csv t v from fullthrottle" > /dev/null
 [ "$(wc -l < s2.csv)" -gt 100 ] && ! grep -q ',$\|,,' s2.csv; ok "export of a run without gaps: no empty cells"
 # The figure's script and data (no gnuplot needed): NaN rows that gnuplot skips.
 evb -e "$sw; plot t_0_60mph_s vs sprocket from sweep to a.gp"
