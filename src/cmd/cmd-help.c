@@ -189,7 +189,7 @@ cmd_help_exec(struct session *s, int argc, char **argv)
 		    "together: 5 degC, 5degC, temp=5degC, temp=5 degC:\n");
 		for (i = 0; (u = units_at(i)) != NULL; i++)
 			if (u->name[0] != '\0')
-				sess_out(s, "  %-10s %-20s %s\n", u->name,
+				sess_out(s, "  %-10s %-22s %s\n", u->name,
 				    units_quantity_name(u->q), u->desc);
 		return 0;
 	}

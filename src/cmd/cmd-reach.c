@@ -86,6 +86,9 @@ cmd_reach_run(struct session *s, const struct args *a)
 	o.n = (v = args_opt(a, "n")) ? (size_t)v->u : (size_t)par(&s->par, P_REACH_FUTURES);
 	o.max_dist = 1e7;	/* every future to its arrival level: the whole curve */
 	o.threads = (int)par(&s->par, P_THREADS);
+	if (!(o.noise_temp >= 0 && o.noise_temp <= 50))
+		return sess_error(s, "noise=%g degC: expected a temperature forecast error sd from "
+		    "0 to 50 degC", o.noise_temp);
 	if (o.n < 10 || o.n > 1000000)
 		return sess_error(s, "n: expected 10 to 1000000 futures, got %zu", o.n);
 	dte_session_seed(s, args_opt(a, "seed"), &seed);
@@ -130,8 +133,8 @@ static const struct cmd_opt reach_opts[] = {
 	  .what = "arrival level, % of the usable energy (default 0 %)" },
 	{ .key = "n", .meta = "N", .type = OPT_UINT,
 	  .what = "futures, 10 to 1000000 (default reach.futures)" },
-	{ .key = "noise", .meta = "T", .type = OPT_NUMBER, .lo = 0, .hi = 50,
-	  .what = "a temperature forecast error sd in degC (default reach.noise_temp)" },
+	{ .key = "noise", .meta = "T", .type = OPT_QUANTITY, .q = Q_TEMP_DIFF, .unit = "degC",
+	  .what = "temperature forecast error sd, 0 to 50 degC (default reach.noise_temp)" },
 	CMD_OPT_SEED,
 	CMD_OPT_END
 };

@@ -97,8 +97,14 @@ static const struct ev_unit unit_table[] = {
 	{ "W/degC", Q_POWER_PER_TEMP, 1, 0, "watt per degree Celsius" },
 	{ "kW/degC", Q_POWER_PER_TEMP, 1e3, 0, "kilowatt per degree Celsius" },
 	{ "W/K", Q_POWER_PER_TEMP, 1, 0, "watt per kelvin" },
+	{ "W/degF", Q_POWER_PER_TEMP, 9.0 / 5.0, 0, "watt per degree Fahrenheit" },
 	{ "rad", Q_ANGLE, 1, 0, "radian" },
 	{ "deg", Q_ANGLE, M_PI / 180, 0, "degree" },
+	{ "degC", Q_TEMP_DIFF, 1, 0, "degree Celsius (a difference)" },
+	{ "\xc2\xb0" "C", Q_TEMP_DIFF, 1, 0, "degree Celsius (a difference)" },
+	{ "K", Q_TEMP_DIFF, 1, 0, "kelvin (a difference)" },
+	{ "degF", Q_TEMP_DIFF, 5.0 / 9.0, 0, "degree Fahrenheit (a difference: 9 degF = 5 K)" },
+	{ "\xc2\xb0" "F", Q_TEMP_DIFF, 5.0 / 9.0, 0, "degree Fahrenheit (a difference: 9 degF = 5 K)" },
 };
 #define NUNITS (sizeof unit_table / sizeof unit_table[0])
 
@@ -107,7 +113,7 @@ static const char *quantity_names[Q_QUANTITY_COUNT] = {
 	"acceleration", "power", "energy", "charge", "current", "voltage",
 	"resistance", "force", "torque", "torque constant", "speed constant",
 	"temperature", "density", "moment of inertia", "angular speed",
-	"energy per distance", "power per degree", "angle",
+	"energy per distance", "power per degree", "angle", "temperature difference",
 };
 
 const struct ev_unit *

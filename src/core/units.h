@@ -36,6 +36,7 @@ enum ev_quantity {
 	Q_ENERGY_PER_DIST,
 	Q_POWER_PER_TEMP,
 	Q_ANGLE,	/* rad; the angle of a slope or a latitude */
+	Q_TEMP_DIFF,	/* a temperature difference or spread, K: no offset (5 degF = 2.78 K) */
 	Q_QUANTITY_COUNT
 };
 

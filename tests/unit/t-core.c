@@ -125,6 +125,18 @@ test_params(void)
 	ok(params_set(&p, param_find("ocv_curve"), "0:3 50:3 100:5", NULL, &e) == 0,
 	    "params: a flat stretch and 5 V accepted");
 	params_set(&p, param_find("ocv_curve"), param_table[P_OCV_CURVE].sdef, NULL, &e);
+	/* A spread or a slope in degF is a difference: 9 degF is 5 K, not -12.8 degC. */
+	ok(params_set(&p, param_find("dte.noise_temp"), "9", "degF", &e) == 0,
+	    "params: dte.noise_temp 9 degF accepted: %s", e.msg);
+	near(par(&p, P_DTE_NOISE_TEMP), 5, 1e-12, "params: a temperature spread of 9 degF is 5 degC");
+	ok(params_set(&p, param_find("reach.noise_temp"), "5", "K", &e) == 0 &&
+	    par(&p, P_REACH_NOISE_TEMP) == 5, "params: a spread of 5 K is 5 degC");
+	ok(params_set(&p, param_find("dte.temp_hi"), "72", "degF", &e) == 0,
+	    "params: dte.temp_hi 72 degF");
+	near(par(&p, P_DTE_TEMP_HI), 200.0 / 9, 1e-12, "params: a temperature of 72 degF is 22.2 degC");
+	ok(params_set(&p, param_find("aux.per_degc"), "60", "W/degF", &e) == 0,
+	    "params: aux.per_degc in W/degF");
+	near(par(&p, P_AUX_PER_DEGC), 108, 1e-12, "params: 60 W/degF is 108 W/degC");
 	ok(params_set(&p, param_find("wind"), "10", "m/s", &e) == 0, "params: wind 10 m/s");
 	params_format(&p, P_WIND, buf, sizeof buf);
 	is_str(buf, "36 km/h", "params: wind shown in km/h");
