@@ -187,6 +187,22 @@ ev_atomic_open(struct ev_atomic *a, const char *path, int dir, struct ev_err *er
 	a->slot = -1;
 	if (dying)
 		return ev_err_set(err, "%s: not written (terminating)", path);
+	/*
+	 * The file is written beside and renamed over PATH: over a device, a FIFO or
+	 * a socket (/dev/null, /dev/stdout, a named pipe) that would replace it with
+	 * a regular file, and as root in /dev break the system. Refuse instead.
+	 */
+	{
+		struct stat st;
+
+		if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+			return ev_err_set(err, "%s: is a directory, not a file", path);
+		if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+			return ev_err_set(err, "%s: not written: it is %s, and a file is written by "
+			    "replacing it (give the name of a file)", path, S_ISFIFO(st.st_mode) ?
+			    "a FIFO" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device" :
+			    S_ISSOCK(st.st_mode) ? "a socket" : "not a regular file");
+	}
 	for (tries = 0; tries < 100 && !made && e == EEXIST; tries++) {
 		char r[13];
 
