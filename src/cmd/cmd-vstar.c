@@ -31,7 +31,8 @@ cmd_vstar_run(struct session *s, const struct args *a)
 		aux = dte_aux_power(&c, temp);	/* the auxiliary model of Fig. 6.13 */
 		ev_vehicle_free(&c.veh);
 	}
-	to = (v = args_opt(a, "to")) ? v->v : fmax(5000, 2 * aux);
+	/* The default series reaches twice the load, within the 1000 kW that to= takes. */
+	to = (v = args_opt(a, "to")) ? v->v : fmin(fmax(5000, 2 * aux), 1e6);
 	step = (v = args_opt(a, "step")) ? v->v : to / 50;
 	if (!(to > 0 && to <= 1e6) || !(step > 0) || to / step > 10000)
 		return sess_error(s, "vstar: expected 0 < to <= 1000 kW and 0 < step with at most "
