@@ -373,6 +373,17 @@ draw(struct session *s, const struct dash_model *m, const char *msg,
 	draw_chart(m, chart_y, LINES - chart_y - 2, COLS);
 	if (plot_text != NULL)
 		draw_text_plot(plot_text);
+	if (msg && *msg && (int)strlen(msg) > COLS - 1) {
+		/* A long message (a plot error) takes the chart's axis line too. */
+		int cut = COLS - 1;
+
+		while (cut > COLS / 2 && msg[cut] != ' ')
+			cut--;
+		if (msg[cut] != ' ')
+			cut = COLS - 1;
+		mvprintw(LINES - 2, 0, "%-*.*s", COLS - 1, cut, msg);
+		msg += cut + (msg[cut] == ' ');
+	}
 	mvprintw(LINES - 1, 0, "%-*.*s", COLS - 1, COLS - 1, msg && *msg ? msg : m->dte ?
 	    "space pause  n step  N +1 km  +/- speed  a estimators  p plot  ? help  q quit" :
 	    "space pause  n step  N +1 km  +/- speed  p plot  ? help  q quit");

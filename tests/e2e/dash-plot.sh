@@ -62,4 +62,14 @@ contains "$(screen)" "Power vs speed" "p in the full-throttle view: its recipe"
 T send-keys -t dp 'q' 'quit' Enter
 wait_gone
 T kill-server 2> /dev/null
+# Without gnuplot the reason is longer than the 80-column status line: it wraps
+# onto the line above instead of losing its end ("or set EVBENCH_GNUPLOT)").
+T new-session -d -s dp -x 80 -y 24 "env -u DISPLAY -u WAYLAND_DISPLAY -u EVBENCH_GNUPLOT PATH=/nonexistent TERM=xterm HOME=$HOME EVBENCH_HISTFILE=/dev/null EVBENCH_DATADIR=$EVBENCH_DATADIR $EVBENCH -n -q -e 'run fullthrottle live'"
+wait_for "evbench live run" 100
+T send-keys -t dp ' ' 'p'
+wait_for "gnuplot not found" 50; ok "p without gnuplot says so"
+screen | grep -q '^EVBENCH_GNUPLOT)'; ok "the whole reason is shown, wrapped at a blank"
+T send-keys -t dp 'q'
+wait_gone
+T kill-server 2> /dev/null
 done_testing
