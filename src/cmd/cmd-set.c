@@ -13,6 +13,18 @@ cmd_set_exec(struct session *s, int argc, char **argv)
 		return sess_error(s, "unknown parameter \"%s\" (show all lists them)", argv[1]);
 	if (params_set(&s->par, id, argv[2], argc > 3 ? argv[3] : NULL, &s->err) != 0)
 		return sess_fail(s);
+	/*
+	 * A state of charge is in per cent, efficiencies (eta_d 0.95) are fractions: a
+	 * bare 0.9 for soc_init is 0.9 %, almost empty. Taken as written, with a note.
+	 */
+	if (argc == 3 && strstr(param_table[id].name, "soc") != NULL &&
+	    strcmp(param_table[id].unit, "%") == 0 &&
+	    strspn(argv[2], "0123456789.eE+-") == strlen(argv[2]) &&
+	    params_display(&s->par, id) > 0 && params_display(&s->par, id) <= 1)
+		sess_info(s, "note: %s %s is read as %g %% (a bare number is in per cent "
+		    "here); for %g %% write %g\n", param_table[id].name, argv[2],
+		    params_display(&s->par, id), 100 * params_display(&s->par, id),
+		    100 * params_display(&s->par, id));
 	return 0;
 }
 
@@ -23,7 +35,9 @@ const struct cmd_entry cmd_set_entry = {
 	.help = "VALUE may carry its unit (311kg, 150 km/h, 27:00, 53/16, 95 %); without\n"
 	    "one it is read in the parameter's display unit (see show). A unit of the\n"
 	    "wrong quantity, a malformed number or a value outside the bounds is refused\n"
-	    "and the parameter keeps its value. Tables are quoted: set ocv_curve \"0:3 100:3.4\".",
+	    "and the parameter keeps its value. Tables are quoted: set ocv_curve \"0:3 100:3.4\".\n"
+	    "A state of charge is in per cent (set soc_init 90), efficiencies are fractions\n"
+	    "(set eta_d 0.95 or 95 %): a bare soc value of 1 or less gets a note.",
 	.minargs = 2, .maxargs = 3,
 	.complete = { "@param", "", "@unit" },
 	.exec = cmd_set_exec,

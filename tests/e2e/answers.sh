@@ -224,4 +224,12 @@ contains "$(evb -e 'course flat 1; sweep sprocket 3 4 0.5 run fullthrottle show 
     "-q: a table still prints"
 contains "$("$EVBENCH" --help)" "no echo of a run's" "--help says what -q hides"
 
+# A state of charge is in per cent (efficiencies are fractions): a bare 0.9 is
+# taken as 0.9 %, with a note saying how to write 90 %; with a unit, no note.
+same "$(loud -e 'set soc_init 0.9; show soc_init' 2>&1 | tail -n 2)" "note: soc_init 0.9 is read as 0.9 % (a bare number is in per cent here); for 90 % write 90
+soc_init 0.9 %" "set soc_init 0.9: taken as written, with a note"
+same "$(loud -e 'set soc_min 0.9 %; set soc_init 90; set grade 0.5' 2>&1 | grep -c note)" "0" \
+    "no note with a unit, above 1 or for a grade"
+same "$(evb -e 'set soc_init 0.9' 2>&1)" "" "-q: no note"
+
 done_testing
