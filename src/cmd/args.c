@@ -169,7 +169,7 @@ args_parse_row(struct session *s, const struct cmd_entry *parent,
 		char *eq = strchr(argv[i], '=');
 
 		if ((e->flags & CMD_AS) && strcmp(argv[i], "as") == 0) {
-			if (i + 1 >= argc)
+			if (i + 1 >= argc || argv[i + 1][0] == '\0')
 				return sess_error(s, "\"as\" needs a name: ... as NAME");
 			a->as = argv[++i];
 			continue;
