@@ -140,6 +140,12 @@ parse_spec(struct session *s, int argc, char **argv, struct sweep_spec *sp)
 	if (sp->ncmd < 1)
 		return sess_error(s, "no command to sweep; usage: sweep NAME FROM TO STEP "
 		    "[NAME2 FROM2 TO2 STEP2] COMMAND... [show RESULT...] [to FILE.csv]");
+	/* sweep mass 250 350 50 kg size ...: the unit stood apart, where the command goes. */
+	if (cmd_find(argv[sp->cmd], 0, msg, sizeof msg) == NULL && units_find(argv[sp->cmd]) != NULL)
+		return sess_error(s, "\"%s\" after STEP is a unit, not a command: write it with "
+		    "each number (sweep %s %s%s %s%s %s%s COMMAND...)", argv[sp->cmd],
+		    argv[sp->cmd - 4], argv[sp->cmd - 3], argv[sp->cmd], argv[sp->cmd - 2],
+		    argv[sp->cmd], argv[sp->cmd - 1], argv[sp->cmd]);
 	if (strcmp(argv[sp->cmd], "sweep") == 0)
 		return sess_error(s, "a sweep cannot run another sweep (sweep two parameters "
 		    "at once: sweep P1 FROM TO STEP P2 FROM TO STEP COMMAND...)");

@@ -107,6 +107,10 @@ same "$rc" 1 "a missing motor map fails the run"
 contains "$out" "motor_map" "the error names motor_map"
 out=$(evb -e 'course flat 10; size 900 km/h' 2>&1)
 contains "$out" "needs more than" "an unreachable target says so"
+# A unit written apart after STEP is where the command goes: say so, and how.
+same "$(evb -e 'sweep mass 500 800 100 lb run fullthrottle' 2>&1)" \
+    '-e:1: sweep: "lb" after STEP is a unit, not a command: write it with each number (sweep mass 500lb 800lb 100lb COMMAND...)' \
+    "sweep with the unit apart: the fix, not 'unknown command'"
 out=$(evb -e 'sweep sprocket 3 4 0 run fullthrottle' 2>&1)
 contains "$out" "STEP must be non-zero" "sweep with step 0"
 # (constspeed: full throttle at the default dt refuses sprockets from about 19 on,
