@@ -32,8 +32,12 @@ budget_of(struct session *s, const struct args *a, struct lap_ctx *x, double *e)
 	const struct cmd_optval *o = args_opt(a, "energy");
 
 	*e = o != NULL ? o->v : lap_pack_energy(x);
+	if ((!(*e > 0) || !isfinite(*e)) && o != NULL)
+		return sess_error(s, "energy=%s: expected an energy budget > 0 (e.g. "
+		    "energy=9.8kWh)", o->text);
 	if (!(*e > 0) || !isfinite(*e))
-		return sess_error(s, "energy=: expected an energy budget > 0 (e.g. 9.8 kWh)");
+		return sess_error(s, "the pack holds no energy between soc_init and soc_min; "
+		    "give the budget: energy=E (e.g. energy=9.8kWh)");
 	return 0;
 }
 
