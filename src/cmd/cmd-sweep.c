@@ -141,6 +141,12 @@ parse_spec(struct session *s, int argc, char **argv, struct sweep_spec *sp)
 	if (sp->ncmd < 1)
 		return sess_error(s, "no command to sweep; usage: sweep NAME FROM TO STEP "
 		    "[NAME2 FROM2 TO2 STEP2] COMMAND... [show RESULT...] [to FILE.csv]");
+	/* sweep mass 250 350 50 kg size ...: the unit stood apart, where the command goes. */
+	if (cmd_find(argv[sp->cmd], 0, msg, sizeof msg) == NULL && units_find(argv[sp->cmd]) != NULL)
+		return sess_error(s, "\"%s\" after STEP is a unit, not a command: write it with "
+		    "each number (sweep %s %s%s %s%s %s%s COMMAND...)", argv[sp->cmd],
+		    argv[sp->cmd - 4], argv[sp->cmd - 3], argv[sp->cmd], argv[sp->cmd - 2],
+		    argv[sp->cmd], argv[sp->cmd - 1], argv[sp->cmd]);
 	if (strcmp(argv[sp->cmd], "sweep") == 0)
 		return sess_error(s, "a sweep cannot run another sweep (sweep two parameters "
 		    "at once: sweep P1 FROM TO STEP P2 FROM TO STEP COMMAND...)");
@@ -527,16 +533,29 @@ run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
 	return 0;
 }
 
-/* The same, counted for the progress line (the runs inside are not: one phase). */
+/*
+ * The same, counted for the progress line (the runs inside are not: one phase), on
+ * a scratch copy of the stored runs: each point stores its run under the command's
+ * name (size, fullthrottle), which would replace the user's own run of that name
+ * with the last point's, a run whose numbers belong to parameter values no longer
+ * set. The points still see every stored run; afterwards the store is as it was.
+ */
 static int
 run_points(struct session *s, char **argv, const struct sweep_spec *sp,
     struct sweep_data *sd)
 {
+	struct ev_runs user = s->runs;
+	size_t i;
 	int rc;
 
+	memset(&s->runs, 0, sizeof s->runs);
+	for (i = 0; i < user.n; i++)	/* (each point starts with no last run) */
+		runs_put(&s->runs, run_dup(user.v[i]));
 	ev_progress_begin("points", (uint64_t)sd->npt);
 	rc = run_each_point(s, argv, sp, sd);
 	ev_progress_end();
+	runs_free(&s->runs);
+	s->runs = user;
 	return rc;
 }
 
@@ -610,8 +629,10 @@ const struct cmd_entry cmd_sweep_entry = {
 	    "a result. The run \"sweep\" (kind sweep) keeps a series per parameter and per\n"
 	    "result (NaN where a point lacks it: plots skip those points and say how\n"
 	    "many, export writes empty cells), and the results rows and swept_params;\n"
-	    "the parameters get their old values back afterwards. plot sweep draws it;\n"
-	    "over a grid, plot RESULT vs P1 from sweep draws a line per value of P2.",
+	    "the parameters get their old values back afterwards, and the stored runs\n"
+	    "are as they were (the points' own runs are not kept, and a run of the\n"
+	    "command's name, e.g. size, is not replaced). plot sweep draws it; over a\n"
+	    "grid, plot RESULT vs P1 from sweep draws a line per value of P2.",
 	.minargs = 5, .maxargs = -1,
 	.complete = { "@param", "", "", "" },
 	.exec = cmd_sweep_exec,

@@ -1,6 +1,7 @@
 /* The units table and value parsing. */
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -96,11 +97,17 @@ static const struct ev_unit unit_table[] = {
 	{ "W/degC", Q_POWER_PER_TEMP, 1, 0, "watt per degree Celsius" },
 	{ "kW/degC", Q_POWER_PER_TEMP, 1e3, 0, "kilowatt per degree Celsius" },
 	{ "W/K", Q_POWER_PER_TEMP, 1, 0, "watt per kelvin" },
+	{ "W/degF", Q_POWER_PER_TEMP, 9.0 / 5.0, 0, "watt per degree Fahrenheit" },
 	{ "rad", Q_ANGLE, 1, 0, "radian" },
 	{ "deg", Q_ANGLE, M_PI / 180, 0, "degree" },
 	{ "W/Nm^2", Q_LOSS_COPPER, 1, 0, "watt per newton metre squared" },
 	{ "Ws/rad", Q_LOSS_IRON, 1, 0, "watt per radian per second" },
 	{ "Ws^3/rad^3", Q_LOSS_WINDAGE, 1, 0, "watt per (radian per second) cubed" },
+	{ "degC", Q_TEMP_DIFF, 1, 0, "degree Celsius (a difference)" },
+	{ "\xc2\xb0" "C", Q_TEMP_DIFF, 1, 0, "degree Celsius (a difference)" },
+	{ "K", Q_TEMP_DIFF, 1, 0, "kelvin (a difference)" },
+	{ "degF", Q_TEMP_DIFF, 5.0 / 9.0, 0, "degree Fahrenheit (a difference: 9 degF = 5 K)" },
+	{ "\xc2\xb0" "F", Q_TEMP_DIFF, 5.0 / 9.0, 0, "degree Fahrenheit (a difference: 9 degF = 5 K)" },
 };
 #define NUNITS (sizeof unit_table / sizeof unit_table[0])
 
@@ -111,6 +118,7 @@ static const char *quantity_names[Q_QUANTITY_COUNT] = {
 	"temperature", "density", "moment of inertia", "angular speed",
 	"energy per distance", "power per degree", "angle",
 	"copper-loss coefficient", "iron-loss coefficient", "windage-loss coefficient",
+	"temperature difference",
 };
 
 const struct ev_unit *
@@ -290,6 +298,20 @@ parse_plain(const char *s, double *out)
 	return 0;
 }
 
+/* A decimal number (1e400) whose value is beyond a double: too large, not malformed. */
+static int
+decimal_overflows(const char *s)
+{
+	char *end;
+	double v;
+
+	for (const char *p = s; *p; p++)
+		if (isalpha((unsigned char)*p) && *p != 'e' && *p != 'E')
+			return 0;
+	v = strtod(s, &end);
+	return end != s && *end == '\0' && isinf(v);
+}
+
 int
 units_parse_number(const char *s, double *out, struct ev_err *err)
 {
@@ -338,6 +360,9 @@ units_parse_number(const char *s, double *out, struct ev_err *err)
 	}
 	if (strstr(s, "nan") || strstr(s, "NaN") || strstr(s, "inf") || strstr(s, "Inf"))
 		return ev_err_set(err, "\"%s\" is not a finite number", s);
+	if (decimal_overflows(s))
+		return ev_err_set(err, "\"%s\" is beyond the range of numbers (magnitude up "
+		    "to %.2g)", s, DBL_MAX);
 	return ev_err_set(err, "\"%s\" is not a number", s);
 }
 

@@ -39,6 +39,7 @@ enum ev_quantity {
 	Q_LOSS_COPPER,	/* copper-loss coefficient, W / (N m)^2 */
 	Q_LOSS_IRON,	/* iron-loss coefficient, W / (rad/s) */
 	Q_LOSS_WINDAGE,	/* windage-loss coefficient, W / (rad/s)^3 */
+	Q_TEMP_DIFF,	/* a temperature difference or spread, K: no offset (5 degF = 2.78 K) */
 	Q_QUANTITY_COUNT
 };
 

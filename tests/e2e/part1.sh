@@ -47,6 +47,15 @@ contains "$out" "sweep [last] (sweep)" "sweep stores a run of kind sweep"
 contains "$out" "sprocket[3] vmax_kmh[3]" "one series per swept value and per result"
 same "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; show sprocket' | tail -1)" \
     "sprocket 3.3125" "sweep restores the parameter"
+# ... and the stored runs: a point's run (size, under the command's name) does not
+# replace the user's own run of that name with the last point's numbers.
+out=$(evb -e 'size 137 km/h; sweep mass 250 400 50 size 137 km/h show energy_mean_kWh' \
+    -e 'result energy_mean_kWh from size; runs')
+near "$(echo "$out" | grep -E '^[0-9.]+$' | tail -1)" 13.83821217 1e-8 \
+    "after a sweep of size, the run size is still the user's (mass 311 kg, not 400)"
+same "$(echo "$out" | grep -c '^size (size)')" 1 "one run size: the user's"
+same "$(evb -e 'sweep sprocket 3 4 0.5 run fullthrottle; runs' | grep -c '^fullthrottle')" 0 \
+    "a sweep leaves no run of its points behind"
 v1=$(evb -e 'set sprocket 3.5; run fullthrottle; result vmax_kmh')
 evb -e 'sweep sprocket 3 4 0.5 run fullthrottle to sw.csv' > /dev/null
 near "$(awk -F, 'NR == 3 && $1 == 3.5 { print $2 }' sw.csv)" "$v1" 1e-6 \
@@ -98,10 +107,16 @@ same "$rc" 1 "a missing motor map fails the run"
 contains "$out" "motor_map" "the error names motor_map"
 out=$(evb -e 'course flat 10; size 900 km/h' 2>&1)
 contains "$out" "needs more than" "an unreachable target says so"
+# A unit written apart after STEP is where the command goes: say so, and how.
+same "$(evb -e 'sweep mass 500 800 100 lb run fullthrottle' 2>&1)" \
+    '-e:1: sweep: "lb" after STEP is a unit, not a command: write it with each number (sweep mass 500lb 800lb 100lb COMMAND...)' \
+    "sweep with the unit apart: the fix, not 'unknown command'"
 out=$(evb -e 'sweep sprocket 3 4 0 run fullthrottle' 2>&1)
 contains "$out" "STEP must be non-zero" "sweep with step 0"
-out=$(evb -e 'sweep sprocket 3 60 1 run fullthrottle' 2>&1)
-contains "$out" "out of range" "sweep past a bound names it"
+# (constspeed: full throttle at the default dt refuses sprockets from about 19 on,
+# where one step overshoots the top speed; see tests/bad-input/fullthrottle-*.evb)
+out=$(evb -e 'course flat 1; sweep sprocket 3 60 1 run constspeed 50 km/h' 2>&1)
+contains "$out" "sprocket: 51 is out of range [0.1, 50]" "sweep past a bound names it"
 out=$(evb -e 'course flat 0' 2>&1)
 contains "$out" "expected a length > 0" "flat course of zero length"
 out=$(evb -e 'course flat 10; run constpower 0.5 kW' 2>&1)

@@ -94,6 +94,10 @@ test_params(void)
 	ok(params_set(&p, m, "-3", NULL, &e) == -1, "params: -3 kg refused");
 	is_str(e.msg, "mass: -3 kg is out of range [1, 100000] kg", "params: range message");
 	near(par(&p, P_MASS), 311, 0, "params: refused value changed nothing");
+	ok(params_set(&p, m, "1e400", NULL, &e) == -1 && strstr(e.msg, "\"1e400\" is beyond the "
+	    "range of numbers") != NULL, "params: 1e400 is out of range, not malformed: %s", e.msg);
+	ok(params_set(&p, m, "1e4x00", NULL, &e) == -1 && strstr(e.msg, "beyond") == NULL,
+	    "params: a malformed number is not called too large: %s", e.msg);
 	ok(params_set(&p, m, "1800", "lb", &e) == 0, "params: 1800 lb accepted");
 	near(par(&p, P_MASS), 816.46626, 1e-5, "params: stored in kg");
 	ok(params_set(&p, param_find("sprocket"), "53/16", NULL, &e) == 0 &&
@@ -105,6 +109,34 @@ test_params(void)
 	ok(params_set(&p, param_find("integrator"), "rk4", NULL, &e) == -1, "params: unknown choice refused");
 	ok(params_set(&p, param_find("ocv_curve"), "50:3 0:2", NULL, &e) == -1,
 	    "params: curve with decreasing x refused");
+	/* ocv_curve is one cell's: a pack voltage typed in would scale every power. */
+	ok(params_set(&p, param_find("ocv_curve"), "0:87 100:102", NULL, &e) == -1 &&
+	    strstr(e.msg, "87 V at 0 % is above 5 V") != NULL, "params: pack voltage as cell OCV refused: %s",
+	    e.msg);
+	ok(params_set(&p, param_find("ocv_curve"), "0:3.4 100:2.9", NULL, &e) == -1 &&
+	    strstr(e.msg, "falls from 3.4 V at 0 % to 2.9 V at 100 %") != NULL,
+	    "params: OCV falling with SOC refused: %s", e.msg);
+	ok(params_set(&p, param_find("ocv_curve"), "0:-3 100:4", NULL, &e) == -1,
+	    "params: negative OCV refused");
+	ok(params_set(&p, param_find("ocv_curve"), "0:3 120:4", NULL, &e) == -1,
+	    "params: SOC above 100 per cent refused");
+	ok(strcmp(p.s[P_OCV_CURVE], param_table[P_OCV_CURVE].sdef) == 0,
+	    "params: refused OCV tables changed nothing");
+	ok(params_set(&p, param_find("ocv_curve"), "0:3 50:3 100:5", NULL, &e) == 0,
+	    "params: a flat stretch and 5 V accepted");
+	params_set(&p, param_find("ocv_curve"), param_table[P_OCV_CURVE].sdef, NULL, &e);
+	/* A spread or a slope in degF is a difference: 9 degF is 5 K, not -12.8 degC. */
+	ok(params_set(&p, param_find("dte.noise_temp"), "9", "degF", &e) == 0,
+	    "params: dte.noise_temp 9 degF accepted: %s", e.msg);
+	near(par(&p, P_DTE_NOISE_TEMP), 5, 1e-12, "params: a temperature spread of 9 degF is 5 degC");
+	ok(params_set(&p, param_find("reach.noise_temp"), "5", "K", &e) == 0 &&
+	    par(&p, P_REACH_NOISE_TEMP) == 5, "params: a spread of 5 K is 5 degC");
+	ok(params_set(&p, param_find("dte.temp_hi"), "72", "degF", &e) == 0,
+	    "params: dte.temp_hi 72 degF");
+	near(par(&p, P_DTE_TEMP_HI), 200.0 / 9, 1e-12, "params: a temperature of 72 degF is 22.2 degC");
+	ok(params_set(&p, param_find("aux.per_degc"), "60", "W/degF", &e) == 0,
+	    "params: aux.per_degc in W/degF");
+	near(par(&p, P_AUX_PER_DEGC), 108, 1e-12, "params: 60 W/degF is 108 W/degC");
 	ok(params_set(&p, param_find("wind"), "10", "m/s", &e) == 0, "params: wind 10 m/s");
 	params_format(&p, P_WIND, buf, sizeof buf);
 	is_str(buf, "36 km/h", "params: wind shown in km/h");
