@@ -501,32 +501,62 @@ markov_gen_next(struct markov_gen *g, double *v, int *mode, int *segment, struct
 	return 0;
 }
 
+/*
+ * n samples at a time: what n calls of markov_gen_next return, with the snippet
+ * changes done here. The joins' bookkeeping of markov_gen_next_sample (struct
+ * markov_sample) is not wanted here, only its pending_join flag cleared. Within a
+ * run of one snippet, seg_elapsed grows by the run's length at once: it counts
+ * whole seconds from 0, so that is the same sum as adding 1 per sample.
+ */
 int
 markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
     struct ev_err *err)
 {
+	const struct markov_model *m = g->m;
 	int i = 0;
 
+	if (!g->started && n > 0) {
+		if (markov_gen_next(g, &v[0], &mode[0], &segment[0], err) != 0)
+			return 0;
+		i = 1;
+	}
 	while (i < n) {
-		const struct markov_snippet *s = &g->m->sn[g->cur];
+		const struct markov_snippet *s = &m->sn[g->cur];
+		const double *sv;
+		double sc;
+		int md, sg, end, j;
 
-		if (g->started && g->pos > 0 && g->pos < s->len) {
-			/* The rest of the current snippet, or what fits. */
-			const double *sv = g->m->v + s->off;
-			double sc = g->scale;
-			int end = g->pos + (n - i < s->len - g->pos ? n - i : s->len - g->pos);
-
-			for (; g->pos < end; g->pos++, i++) {
-				v[i] = sv[g->pos] * sc;
-				mode[i] = s->mode;
-				segment[i] = g->seg;
-				g->seg_elapsed += 1;
-			}
-			g->last = v[i - 1];
-		} else if (markov_gen_next(g, &v[i], &mode[i], &segment[i], err) != 0)
-			return i;
-		else
+		if (g->pos >= s->len) {
+			if (next_snippet(g, err) != 0)
+				return i;
+			s = &m->sn[g->cur];
+			g->pending_join = 0;	/* markov_gen_next_sample reports it at pos 0 */
+			/* Its first sample even if the snippet were empty, as next_sample does. */
+			v[i] = m->v[s->off] * g->scale;
+			mode[i] = s->mode;
+			segment[i] = g->seg;
+			g->pos = 1;
+			g->last = v[i];
+			g->seg_elapsed += 1;
 			i++;
+			continue;
+		}
+		/* The rest of the current snippet, or what fits. */
+		sv = m->v + s->off + g->pos;
+		sc = g->scale;
+		md = s->mode;
+		sg = g->seg;
+		end = n - i < s->len - g->pos ? n - i : s->len - g->pos;
+		for (j = 0; j < end; j++)
+			v[i + j] = sv[j] * sc;
+		for (j = 0; j < end; j++) {
+			mode[i + j] = md;
+			segment[i + j] = sg;
+		}
+		g->pos += end;
+		g->seg_elapsed += end;
+		i += end;
+		g->last = v[i - 1];
 	}
 	return n;
 }
