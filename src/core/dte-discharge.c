@@ -166,27 +166,26 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 	n = (int)ev_fast_run_steps(&c->veh, &ft, 0, ft.n, aux, tr->en.e_bn + e,
 	    tr->no_breakdown ? 0 : EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
 	    tr->record ? soc : NULL);
-	for (j = 0; j < n; j++) {
-		double de = pbn[j];
-
-		if (de > 0 && de >= e) {
-			tr->en = keep;
-			return 0;
-		}
-		e -= de;
-	}
-	e = *eb;
 	{
-		/* The running sums carried in registers: the same additions as row q - 1 + step. */
+		/*
+		 * The running sums carried in registers: the same additions as row q - 1 +
+		 * step. Written before knowing whether a step empties the battery: if one
+		 * does, nothing past row k is kept (the caller redoes the chunk exactly from
+		 * row k, which is untouched) and the energy sums are restored.
+		 */
 		double *restrict pt = tr->t + k + 1, *restrict px = tr->x + k + 1;
 		double *restrict pe = tr->eb + k + 1, *restrict pi = tr->idle + k + 1;
 		double *restrict pti = tr->tint + k + 1, idle_v = c->idle_v;
 		double st = tr->t[k], sx = tr->x[k], si = tr->idle[k], sti = tr->tint[k];
+		int empty = 0;
 
 		for (j = 0; j < n; j++) {
+			double de = pbn[j];
+
+			empty |= de > 0 && de >= e;
+			e -= de;
 			st = st + 1;
 			sx = sx + v[j];
-			e -= pbn[j];
 			si = si + (v[j] < idle_v ? 1 : 0);
 			sti = sti + temp;
 			pt[j] = st;
@@ -194,6 +193,10 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 			pe[j] = e;
 			pi[j] = si;
 			pti[j] = sti;
+		}
+		if (empty) {
+			tr->en = keep;
+			return 0;
 		}
 	}
 	if (tr->record)
