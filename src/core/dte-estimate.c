@@ -311,6 +311,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	struct dte_evalctx ec;
 	struct dte_fixed fx;
 	double xf = tr->x[tr->n - 1], next = 0, last_est[DTE_NEST], last_x = 0;
+	double last_km = 0;	/* floor(last_x / 1000), kept with last_x */
 	size_t k;
 	int j;
 
@@ -375,7 +376,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		struct dte_view view;
 		double p[DTE_NEST], plo[DTE_NEST], phi[DTE_NEST], conf[DTE_NEST];
 		double e, x, soc, y, truth, x4[DTE_NX];
-		double h0, sb, d80, d95, lo80, hi80, lo95, hi95, w;
+		double h0, sb, d80, d95, lo80, hi80, lo95, hi95, w, sq;
 		int third, km_mark;
 
 		/* The next point eval_dx on: skip the samples before it in one tight loop. */
@@ -416,16 +417,17 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			third = 2;
 		rec->n_third[third]++;
 		/* The first point of each new km: where the jitter compares the estimates. */
-		km_mark = k > 0 && floor(x / 1000) > floor(last_x / 1000);
+		km_mark = k > 0 && floor(x / 1000) > last_km;
 		/* Prediction interval of y from the residual spread at this SOC. */
 		sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
-		d80 = m->t80 * sb * sqrt(1 + h0);
-		d95 = m->t95 * sb * sqrt(1 + h0);
+		sq = sqrt(1 + h0);
+		d80 = m->t80 * sb * sq;
+		d95 = m->t95 * sb * sq;
 		lo80 = e / ((y + d80) * pt.plong);
 		hi80 = e / (dte_fmax(YHAT_MIN, y - d80) * pt.plong);
 		lo95 = e / ((y + d95) * pt.plong);
 		hi95 = e / (dte_fmax(YHAT_MIN, y - d95) * pt.plong);
-		w = fmin(o->eval_dx, xf - x);
+		w = dte_fmin(o->eval_dx, xf - x);
 		if (k == 0) {
 			dte_xvars_of(&pt, m->t_ref, NULL, &xv_true);
 			rec->xv = xv_true;
@@ -442,20 +444,23 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			rec->in95_dist += w;
 		for (j = 0; j < DTE_NEST; j++) {
 			double est = e / dte_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
+			int band = isfinite(plo[j]) && isfinite(phi[j]), in_band = 0;
 
-			double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
-			int band = isfinite(plo[j]) && isfinite(phi[j]);
+			if (band) {
+				double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
 
+				in_band = blo <= truth && truth <= bhi;
+			}
 			if (k == 0) {
 				rec->keyon[j] = er;
-				rec->cov80[j] = band ? blo <= truth && truth <= bhi : -1;
+				rec->cov80[j] = band ? in_band : -1;
 			} else if (km_mark) {
 				/* From km to km the estimate should fall by the distance driven. */
 				rec->jitter[j] += fabs(est - last_est[j] + (x - last_x));
 			}
 			if (k == 0 || km_mark)
 				last_est[j] = est;
-			if (band && blo <= truth && truth <= bhi)
+			if (in_band)
 				rec->cov80_dist[j] += w;
 			rec->abs_err[j][third] += fabs(er);
 			if (truth <= DTE_END_WINDOW && er > rec->worst_end[j])
@@ -479,6 +484,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		if (km_mark) {
 			rec->jitter_dx += x - last_x;
 			last_x = x;
+			last_km = floor(last_x / 1000);
 		}
 		if (run) {
 			series_push(s_x, x / 1e3);

@@ -58,6 +58,17 @@ dte_fmax(double a, double b)
 	return a;
 }
 
+/* fmin with glibc's semantics (minsd: the second when equal; a NaN loses), inline. */
+static inline double
+dte_fmin(double a, double b)
+{
+	if (a < b)
+		return a;
+	if (b <= a || !isnan(b))
+		return b;
+	return a;
+}
+
 /* The 10 % SOC bin of the regression's error statistics (0: 100-90 %). */
 int dte_soc_bin(double soc);
 /* Allocates a zeroed history of n points dx apart. */
