@@ -142,6 +142,18 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
 static double flat_zero[DTE_CHUNK];
 static double flat_one[DTE_CHUNK] = { [0 ... DTE_CHUNK - 1] = 1 };
 
+/* As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. */
+static inline void
+chunk_va(const double *restrict w, double *restrict v, double *restrict a, int m)
+{
+	int j;
+
+	for (j = 0; j < m; j++) {
+		v[j] = 0.5 * (w[j] + w[j + 1]);
+		a[j] = (w[j + 1] - w[j]) / 1;
+	}
+}
+
 static int
 dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
     const struct dte_chunk *ch, double aux, double *eb)
@@ -152,11 +164,11 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 	struct ev_energy keep = tr->en;
 	int j, n;
 
-	for (j = 0; j < ch->m; j++) {
-		/* As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. */
-		v[j] = 0.5 * (ch->w[j] + ch->w[j + 1]);
-		a[j] = (ch->w[j + 1] - ch->w[j]) / 1;
-	}
+	/* A whole chunk with its constant count, which the compiler vectorises. */
+	if (ch->m == DTE_CHUNK)
+		chunk_va(ch->w, v, a, DTE_CHUNK);
+	else
+		chunk_va(ch->w, v, a, ch->m);
 	ft.n = ft.cap = (size_t)ch->m;
 	ft.v = v;
 	ft.a = a;
@@ -235,6 +247,9 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 	ev_energy_start(&tr->en, 1);
 	tr->t[0] = tr->x[0] = tr->idle[0] = tr->tint[0] = 0;
 	tr->eb[0] = eb;
+	/* Modes and segments are only recorded: a fill need not write them otherwise. */
+	memset(ch.mode, 0, sizeof ch.mode);
+	memset(ch.seg, 0, sizeof ch.seg);
 	if (src->next(src->ctx, &ch.w[0], &ch.mode[0], &ch.seg[0], err) != 0)
 		return -1;
 	if (tr->record) {
@@ -257,7 +272,8 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 		trace_fit(tr, k);
 		ch.failed = 0;
 		if (src->fill != NULL) {
-			ch.m = src->fill(src->ctx, &ch.w[1], &ch.mode[1], &ch.seg[1], DTE_CHUNK, err);
+			ch.m = src->fill(src->ctx, &ch.w[1], tr->record ? &ch.mode[1] : NULL,
+			    tr->record ? &ch.seg[1] : NULL, DTE_CHUNK, err);
 			ch.failed = ch.m < DTE_CHUNK;
 		} else
 			for (ch.m = 0; ch.m < DTE_CHUNK; ch.m++)

@@ -506,7 +506,8 @@ markov_gen_next(struct markov_gen *g, double *v, int *mode, int *segment, struct
  * changes done here. The joins' bookkeeping of markov_gen_next_sample (struct
  * markov_sample) is not wanted here, only its pending_join flag cleared. Within a
  * run of one snippet, seg_elapsed grows by the run's length at once: it counts
- * whole seconds from 0, so that is the same sum as adding 1 per sample.
+ * whole seconds from 0, so that is the same sum as adding 1 per sample. mode and
+ * segment may be NULL (a caller that does not record them).
  */
 int
 markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
@@ -516,8 +517,14 @@ markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
 	int i = 0;
 
 	if (!g->started && n > 0) {
-		if (markov_gen_next(g, &v[0], &mode[0], &segment[0], err) != 0)
+		int md, sg;
+
+		if (markov_gen_next(g, &v[0], &md, &sg, err) != 0)
 			return 0;
+		if (mode)
+			mode[0] = md;
+		if (segment)
+			segment[0] = sg;
 		i = 1;
 	}
 	while (i < n) {
@@ -533,8 +540,10 @@ markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
 			g->pending_join = 0;	/* markov_gen_next_sample reports it at pos 0 */
 			/* Its first sample even if the snippet were empty, as next_sample does. */
 			v[i] = m->v[s->off] * g->scale;
-			mode[i] = s->mode;
-			segment[i] = g->seg;
+			if (mode)
+				mode[i] = s->mode;
+			if (segment)
+				segment[i] = g->seg;
 			g->pos = 1;
 			g->last = v[i];
 			g->seg_elapsed += 1;
@@ -549,10 +558,12 @@ markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
 		end = n - i < s->len - g->pos ? n - i : s->len - g->pos;
 		for (j = 0; j < end; j++)
 			v[i + j] = sv[j] * sc;
-		for (j = 0; j < end; j++) {
-			mode[i + j] = md;
-			segment[i + j] = sg;
-		}
+		if (mode)
+			for (j = 0; j < end; j++)
+				mode[i + j] = md;
+		if (segment)
+			for (j = 0; j < end; j++)
+				segment[i + j] = sg;
 		g->pos += end;
 		g->seg_elapsed += end;
 		i += end;

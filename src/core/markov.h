@@ -193,6 +193,7 @@ int markov_gen_next_sample(struct markov_gen *g, struct markov_sample *smp,
 /*
  * The next n samples at once, exactly as n calls of markov_gen_next (snippets are
  * copied a run at a time). Returns how many were written: n, or fewer with err set.
+ * mode and segment may be NULL when not wanted.
  */
 int markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
     struct ev_err *err);
