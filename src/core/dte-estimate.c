@@ -409,8 +409,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		h0 = ols_leverage(&m->fit, x4);
 		view.h_ols = h0;
 		/* Every estimator of the table (dte-estimators.def) at this point. */
-		for (j = 0; j < DTE_NEST; j++)
-			p[j] = dte_estimators[j].p_future(&view, &plo[j], &phi[j], &conf[j]);
+		dte_estimate_all(&view, p, plo, phi, conf);
 		truth = xf - x;						/* eq. 7.3 */
 		third = (int)(3 * x / xf);
 		if (third > 2)

@@ -121,6 +121,16 @@ const struct dte_estimator dte_estimators[DTE_NEST] = {
 };
 #undef DTE_EST
 
+void
+dte_estimate_all(const struct dte_view *v, double *p, double *lo80, double *hi80,
+    double *conf)
+{
+#define DTE_EST(id, name, label, summary, fn) \
+	p[DTE_##id] = fn(v, &lo80[DTE_##id], &hi80[DTE_##id], &conf[DTE_##id]);
+#include "dte-estimators.def"
+#undef DTE_EST
+}
+
 int
 dte_adapt_reset(struct dte_model *m, double lambda, double tol, int from_fit,
     struct ev_err *err)

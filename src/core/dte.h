@@ -27,7 +27,10 @@ struct dte_source {
 	    struct ev_err *err);
 	void (*close)(void *ctx);
 	void *ctx;
-	/* Optional: n samples at once as n calls of next; returns how many (< n: err). */
+	/*
+	 * Optional: n samples at once as n calls of next; returns how many (< n: err).
+	 * mode and segment are NULL when the discharge does not record them.
+	 */
 	int (*fill)(void *ctx, double *v_mps, int *mode, int *segment, int n,
 	    struct ev_err *err);
 };
@@ -255,6 +258,13 @@ struct dte_estimator {
 	double (*p_future)(const struct dte_view *v, double *lo80, double *hi80, double *conf);
 };
 extern const struct dte_estimator dte_estimators[DTE_NEST];
+/*
+ * Every estimator of the table at one point, as p[j] = dte_estimators[j].p_future(
+ * v, &lo80[j], &hi80[j], &conf[j]) for j in order, with the functions called directly
+ * (so inlined): the evaluation's per-point loop.
+ */
+void dte_estimate_all(const struct dte_view *v, double *p, double *lo80, double *hi80,
+    double *conf);
 
 /* The last stretch where an overestimate strands a driver (dte score), m. */
 #define DTE_END_WINDOW 20e3
