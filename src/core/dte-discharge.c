@@ -4,6 +4,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -115,6 +116,8 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
 	ev_energy_add(&tr->en, veh, &st, f, dx * f);
 	tr->t[k] = tr->t[k - 1] + f;
 	tr->x[k] = tr->x[k - 1] + dx * f;
+	if (!(dx * f >= 0))
+		tr->x_sorted = 0;
 	*eb = f < 1 || de >= *eb ? 0 : *eb - de;
 	tr->eb[k] = *eb;
 	tr->idle[k] = tr->idle[k - 1] + (idle ? f : 0);
@@ -142,16 +145,27 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
 static double flat_zero[DTE_CHUNK];
 static double flat_one[DTE_CHUNK] = { [0 ... DTE_CHUNK - 1] = 1 };
 
-/* As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. */
-static inline void
+/*
+ * As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. Returns
+ * whether some mean speed has its sign bit set (x may fall there: the trace is then
+ * not x_sorted; -0 counts too, which only costs the skipping). A NaN speed need not
+ * be caught: x, a running sum, stays NaN from there on, and no search passes a NaN.
+ */
+static inline int
 chunk_va(const double *restrict w, double *restrict v, double *restrict a, int m)
 {
+	uint64_t sign = 0;
 	int j;
 
 	for (j = 0; j < m; j++) {
+		uint64_t u;
+
 		v[j] = 0.5 * (w[j] + w[j + 1]);
 		a[j] = (w[j + 1] - w[j]) / 1;
+		memcpy(&u, &v[j], sizeof u);
+		sign |= u;
 	}
+	return (int)(sign >> 63);
 }
 
 static int
@@ -162,13 +176,13 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 	double pbn[DTE_CHUNK], soc[DTE_CHUNK], e = *eb, temp = tr->temp;
 	struct ev_fast_trace ft;
 	struct ev_energy keep = tr->en;
-	int j, n;
+	int j, n, falls;
 
 	/* A whole chunk with its constant count, which the compiler vectorises. */
 	if (ch->m == DTE_CHUNK)
-		chunk_va(ch->w, v, a, DTE_CHUNK);
+		falls = chunk_va(ch->w, v, a, DTE_CHUNK);
 	else
-		chunk_va(ch->w, v, a, ch->m);
+		falls = chunk_va(ch->w, v, a, ch->m);
 	ft.n = ft.cap = (size_t)ch->m;
 	ft.v = v;
 	ft.a = a;
@@ -210,6 +224,8 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 			tr->en = keep;
 			return 0;
 		}
+		if (falls)
+			tr->x_sorted = 0;
 	}
 	if (tr->record)
 		for (j = 0; j < n; j++) {
@@ -244,6 +260,7 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 	tr->e0 = eb = ev_pack_energy(veh, veh->soc_min, 1);
 	tr->temp = temp;
 	tr->city_frac = src->city_frac;
+	tr->x_sorted = 1;
 	ev_energy_start(&tr->en, 1);
 	tr->t[0] = tr->x[0] = tr->idle[0] = tr->tint[0] = 0;
 	tr->eb[0] = eb;

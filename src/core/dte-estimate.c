@@ -144,6 +144,10 @@ past_at(struct dte_evalctx *ec, struct dte_window *w, double s, struct dte_cum *
 		return;
 	}
 	k = w->cur;
+	/* With x sorted, x[k + 8] < s means the steps up to it would all be passed too. */
+	if (tr->x_sorted)
+		while (k + 8 < tr->n && tr->x[k + 8] < s)
+			k += 8;
 	while (k + 1 < tr->n && tr->x[k + 1] < s)
 		k++;
 	w->cur = k;
@@ -381,6 +385,9 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 
 		/* The next point eval_dx on: skip the samples before it in one tight loop. */
 		if (k > 0) {
+			if (tr->x_sorted)	/* as in past_at */
+				while (k + 8 < tr->n && tr->x[k + 8] < next)
+					k += 8;
 			while (k < tr->n && tr->x[k] < next)
 				k++;
 			if (k == tr->n)

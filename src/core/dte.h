@@ -110,6 +110,11 @@ struct dte_trace {
 	 * left incomplete. e_bn, soc and every array are the same bits either way.
 	 */
 	int no_breakdown;
+	/*
+	 * Set by dte_discharge when x never falls (every step's distance >= 0, no NaN),
+	 * so a search along x may skip ahead (the evaluation's cursors); 0 otherwise.
+	 */
+	int x_sorted;
 	double e0;		/* usable energy at the start, J */
 	double temp;		/* ambient, degC */
 	double city_frac;	/* of the source, when it says (else -1) */
