@@ -297,6 +297,8 @@ dte_opts_init(struct dte_opts *o, const struct ev_params *p)
 	o->series_cap = (size_t)par(p, P_DTE_SERIES_CAP);
 }
 
+#define EVAL_BLOCK 32	/* evaluation points per block */
+
 int
 dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
     const struct dte_trace *tr, const double *noise, struct dte_rec *rec,
@@ -374,145 +376,181 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			s_err[j] = run_series_find(run, name);
 		}
 	}
-	for (k = 0; k < tr->n; k++) {
-		struct dte_point pt;
-		struct dte_xvars xv, xv_true;
-		struct dte_view view;
-		double p[DTE_NEST], plo[DTE_NEST], phi[DTE_NEST], conf[DTE_NEST];
-		double e, x, soc, y, truth, x4[DTE_NX];
-		double h0, sb, d80, d95, lo80, hi80, lo95, hi95, w, sq;
-		int third, km_mark;
+	/*
+	 * The points in blocks of EVAL_BLOCK: first the indices, then each stage for the
+	 * whole block (window sums, explanatory variables, every estimator), then the
+	 * bookkeeping point by point in order. Each point's values are the same
+	 * operations as one point at a time and the sums run in the same order; the
+	 * stages' loops only let the processor overlap independent points (their
+	 * divisions and unpredictable scan ends) instead of waiting on one at a time.
+	 */
+	k = 0;
+	for (int first = 1, end = 0; !end;) {
+		size_t kk[EVAL_BLOCK];
+		struct dte_point pts[EVAL_BLOCK];
+		struct dte_view views[EVAL_BLOCK];
+		double ys[EVAL_BLOCK], hs[EVAL_BLOCK];
+		double P[EVAL_BLOCK][DTE_NEST], PLO[EVAL_BLOCK][DTE_NEST];
+		double PHI[EVAL_BLOCK][DTE_NEST], CONF[EVAL_BLOCK][DTE_NEST];
+		int nb = 0, i;
 
-		/* The next point eval_dx on: skip the samples before it in one tight loop. */
-		if (k > 0) {
-			if (tr->x_sorted)	/* as in past_at */
-				while (k + 8 < tr->n && tr->x[k + 8] < next)
-					k += 8;
-			while (k < tr->n && tr->x[k] < next)
-				k++;
-			if (k == tr->n)
+		while (nb < EVAL_BLOCK) {
+			double x;
+
+			/* The next point eval_dx on: skip the samples before it in one tight loop. */
+			if (!first) {
+				if (++k >= tr->n) {
+					end = 1;
+					break;
+				}
+				if (tr->x_sorted)	/* as in past_at */
+					while (k + 8 < tr->n && tr->x[k + 8] < next)
+						k += 8;
+				while (k < tr->n && tr->x[k] < next)
+					k++;
+				if (k == tr->n) {
+					end = 1;
+					break;
+				}
+			}
+			first = 0;
+			x = tr->x[k];
+			if (x >= xf) {
+				end = 1;
 				break;
-		}
-		e = tr->eb[k];
-		x = tr->x[k];
-		if (x >= xf)
-			break;
-		while (next <= x)
-			next += o->eval_dx;
-		dte_eval_point(&ec, k, &pt);
-		dte_xvars_of(&pt, m->t_ref, noise, &xv);
-		soc = 100 * e / tr->e0;
-		view.e = e;
-		view.e0 = tr->e0;
-		view.x = x;
-		view.soc = soc;
-		view.p1 = pt.p1;
-		view.plong = pt.plong;
-		view.pshort = pt.pshort;
-		view.xv = xv;
-		view.m = m;
-		view.fx = &fx;
-		y = dte_fmax(YHAT_MIN, yhat_of(m, &xv, x4));		/* eq. 8.6 */
-		h0 = ols_leverage(&m->fit, x4);
-		view.h_ols = h0;
-		/* Every estimator of the table (dte-estimators.def) at this point. */
-		dte_estimate_all(&view, p, plo, phi, conf);
-		truth = xf - x;						/* eq. 7.3 */
-		third = (int)(3 * x / xf);
-		if (third > 2)
-			third = 2;
-		rec->n_third[third]++;
-		/* The first point of each new km: where the jitter compares the estimates. */
-		km_mark = k > 0 && floor(x / 1000) > last_km;
-		/* Prediction interval of y from the residual spread at this SOC. */
-		sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
-		sq = sqrt(1 + h0);
-		d80 = m->t80 * sb * sq;
-		d95 = m->t95 * sb * sq;
-		lo80 = e / ((y + d80) * pt.plong);
-		hi80 = e / (dte_fmax(YHAT_MIN, y - d80) * pt.plong);
-		lo95 = e / ((y + d95) * pt.plong);
-		hi95 = e / (dte_fmax(YHAT_MIN, y - d95) * pt.plong);
-		w = dte_fmin(o->eval_dx, xf - x);
-		if (k == 0) {
-			dte_xvars_of(&pt, m->t_ref, NULL, &xv_true);
-			rec->xv = xv_true;
-			rec->yhat0 = y;
-			rec->conf0 = conf[DTE_ADAPT];
-			for (j = 0; j < DTE_NEST; j++)
-				rec->worst_end[j] = -INFINITY;
-			rec->in80 = lo80 <= truth && truth <= hi80;
-			rec->in95 = lo95 <= truth && truth <= hi95;
-		}
-		if (lo80 <= truth && truth <= hi80)
-			rec->in80_dist += w;
-		if (lo95 <= truth && truth <= hi95)
-			rec->in95_dist += w;
-		for (j = 0; j < DTE_NEST; j++) {
-			double est = e / dte_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
-			int band = isfinite(plo[j]) && isfinite(phi[j]), in_band = 0;
-
-			if (band) {
-				double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
-
-				in_band = blo <= truth && truth <= bhi;
 			}
+			while (next <= x)
+				next += o->eval_dx;
+			kk[nb++] = k;
+		}
+		for (i = 0; i < nb; i++)
+			dte_eval_point(&ec, kk[i], &pts[i]);
+		for (i = 0; i < nb; i++) {
+			struct dte_view *vw = &views[i];
+			double x4[DTE_NX], e = tr->eb[kk[i]];
+
+			dte_xvars_of(&pts[i], m->t_ref, noise, &vw->xv);
+			vw->e = e;
+			vw->e0 = tr->e0;
+			vw->x = tr->x[kk[i]];
+			vw->soc = 100 * e / tr->e0;
+			vw->p1 = pts[i].p1;
+			vw->plong = pts[i].plong;
+			vw->pshort = pts[i].pshort;
+			vw->m = m;
+			vw->fx = &fx;
+			ys[i] = dte_fmax(YHAT_MIN, yhat_of(m, &vw->xv, x4));	/* eq. 8.6 */
+			hs[i] = vw->h_ols = ols_leverage(&m->fit, x4);
+		}
+		/* Every estimator of the table (dte-estimators.def) at these points. */
+		for (i = 0; i < nb; i++)
+			dte_estimate_all(&views[i], P[i], PLO[i], PHI[i], CONF[i]);
+		for (i = 0; i < nb; i++) {
+			const struct dte_point *ptp = &pts[i];
+			const double *p = P[i], *plo = PLO[i], *phi = PHI[i], *conf = CONF[i];
+			struct dte_xvars xv_true;
+			double e = views[i].e, x = views[i].x, soc = views[i].soc, y = ys[i];
+			double h0 = hs[i], truth, sb, d80, d95, lo80, hi80, lo95, hi95, w, sq;
+			int third, km_mark;
+
+			k = kk[i];
+			truth = xf - x;						/* eq. 7.3 */
+			third = (int)(3 * x / xf);
+			if (third > 2)
+				third = 2;
+			rec->n_third[third]++;
+			/* The first point of each new km: where the jitter compares the estimates. */
+			km_mark = k > 0 && floor(x / 1000) > last_km;
+			/* Prediction interval of y from the residual spread at this SOC. */
+			sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
+			sq = sqrt(1 + h0);
+			d80 = m->t80 * sb * sq;
+			d95 = m->t95 * sb * sq;
+			lo80 = e / ((y + d80) * ptp->plong);
+			hi80 = e / (dte_fmax(YHAT_MIN, y - d80) * ptp->plong);
+			lo95 = e / ((y + d95) * ptp->plong);
+			hi95 = e / (dte_fmax(YHAT_MIN, y - d95) * ptp->plong);
+			w = dte_fmin(o->eval_dx, xf - x);
 			if (k == 0) {
-				rec->keyon[j] = er;
-				rec->cov80[j] = band ? in_band : -1;
-			} else if (km_mark) {
-				/* From km to km the estimate should fall by the distance driven. */
-				rec->jitter[j] += fabs(est - last_est[j] + (x - last_x));
+				dte_xvars_of(ptp, m->t_ref, NULL, &xv_true);
+				rec->xv = xv_true;
+				rec->yhat0 = y;
+				rec->conf0 = conf[DTE_ADAPT];
+				for (j = 0; j < DTE_NEST; j++)
+					rec->worst_end[j] = -INFINITY;
+				rec->in80 = lo80 <= truth && truth <= hi80;
+				rec->in95 = lo95 <= truth && truth <= hi95;
 			}
-			if (k == 0 || km_mark)
-				last_est[j] = est;
-			if (in_band)
-				rec->cov80_dist[j] += w;
-			rec->abs_err[j][third] += fabs(er);
-			if (truth <= DTE_END_WINDOW && er > rec->worst_end[j])
-				rec->worst_end[j] = er;
-			if (er > o->strand) {
-				rec->strand[j] = 1;
-				rec->strand_dist[j] += w;
+			if (lo80 <= truth && truth <= hi80)
+				rec->in80_dist += w;
+			if (lo95 <= truth && truth <= hi95)
+				rec->in95_dist += w;
+			for (j = 0; j < DTE_NEST; j++) {
+				double est = e / dte_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
+				int band = isfinite(plo[j]) && isfinite(phi[j]), in_band = 0;
+
+				if (band) {
+					double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
+
+					in_band = blo <= truth && truth <= bhi;
+				}
+				if (k == 0) {
+					rec->keyon[j] = er;
+					rec->cov80[j] = band ? in_band : -1;
+				} else if (km_mark) {
+					/* From km to km the estimate should fall by the distance driven. */
+					rec->jitter[j] += fabs(est - last_est[j] + (x - last_x));
+				}
+				if (k == 0 || km_mark)
+					last_est[j] = est;
+				if (in_band)
+					rec->cov80_dist[j] += w;
+				rec->abs_err[j][third] += fabs(er);
+				if (truth <= DTE_END_WINDOW && er > rec->worst_end[j])
+					rec->worst_end[j] = er;
+				if (er > o->strand) {
+					rec->strand[j] = 1;
+					rec->strand_dist[j] += w;
+				}
+				if (er > 0) {						/* 9.1 */
+					rec->over[j][third] += er;
+					rec->n_over[j][third]++;
+				} else if (er < 0) {					/* 9.2 */
+					rec->under[j][third] += er;
+					rec->n_under[j][third]++;
+				}
+				if (run) {
+					series_push(s_est[j], est / 1e3);
+					series_push(s_err[j], er / 1e3);
+				}
 			}
-			if (er > 0) {						/* 9.1 */
-				rec->over[j][third] += er;
-				rec->n_over[j][third]++;
-			} else if (er < 0) {					/* 9.2 */
-				rec->under[j][third] += er;
-				rec->n_under[j][third]++;
+			if (km_mark) {
+				rec->jitter_dx += x - last_x;
+				last_x = x;
+				last_km = floor(last_x / 1000);
 			}
 			if (run) {
-				series_push(s_est[j], est / 1e3);
-				series_push(s_err[j], er / 1e3);
+				series_push(s_x, x / 1e3);
+				series_push(s_conf, 100 * conf[DTE_ADAPT]);
+				series_push(s_alo, isfinite(phi[DTE_ADAPT]) ? e / phi[DTE_ADAPT] / 1e3 : NAN);
+				series_push(s_ahi, isfinite(plo[DTE_ADAPT]) ? e / plo[DTE_ADAPT] / 1e3 : NAN);
+				series_push(s_true, truth / 1e3);
+				series_push(s_lo80, lo80 / 1e3);
+				series_push(s_hi80, hi80 / 1e3);
+				series_push(s_lo95, lo95 / 1e3);
+				series_push(s_hi95, hi95 / 1e3);
 			}
-		}
-		if (km_mark) {
-			rec->jitter_dx += x - last_x;
-			last_x = x;
-			last_km = floor(last_x / 1000);
-		}
-		if (run) {
-			series_push(s_x, x / 1e3);
-			series_push(s_conf, 100 * conf[DTE_ADAPT]);
-			series_push(s_alo, isfinite(phi[DTE_ADAPT]) ? e / phi[DTE_ADAPT] / 1e3 : NAN);
-			series_push(s_ahi, isfinite(plo[DTE_ADAPT]) ? e / plo[DTE_ADAPT] / 1e3 : NAN);
-			series_push(s_true, truth / 1e3);
-			series_push(s_lo80, lo80 / 1e3);
-			series_push(s_hi80, hi80 / 1e3);
-			series_push(s_lo95, lo95 / 1e3);
-			series_push(s_hi95, hi95 / 1e3);
-		}
-		if (run && tr->record) {
-			series_push(s_rec[0], tr->t[k]);
-			series_push(s_rec[1], tr->v_s[k] * 3.6);
-			series_push(s_rec[2], soc);
-			series_push(s_rec[3], e / 3.6e6);
-			series_push(s_rec[4], tr->pb_s[k] / 1e3);
-			series_push(s_rec[5], tr->paux_s[k] / 1e3);
-			series_push(s_rec[6], tr->temp);
-			series_push(s_rec[7], tr->mode_s[k]);
-			series_push(s_rec[8], tr->seg_s[k]);
+			if (run && tr->record) {
+				series_push(s_rec[0], tr->t[k]);
+				series_push(s_rec[1], tr->v_s[k] * 3.6);
+				series_push(s_rec[2], soc);
+				series_push(s_rec[3], e / 3.6e6);
+				series_push(s_rec[4], tr->pb_s[k] / 1e3);
+				series_push(s_rec[5], tr->paux_s[k] / 1e3);
+				series_push(s_rec[6], tr->temp);
+				series_push(s_rec[7], tr->mode_s[k]);
+				series_push(s_rec[8], tr->seg_s[k]);
+			}
 		}
 	}
 	return 0;
