@@ -28,6 +28,20 @@ bisect(const double *e, size_t lo, size_t hi, double x)
 }
 
 /*
+ * The bucket of x > 0 among nb (the last one holds the rest): b = floor(x / W),
+ * so b W <= x < (b + 1) W below the last bucket. W is a power of two, so x / W is
+ * exact (x scaled) and so is its truncation: no rounding to correct. nb is at most
+ * ENTRY_BUCKETS_MAX, so int conversions (cheaper than size_t's) are exact.
+ */
+static inline size_t
+entry_bucket(double x, size_t nb)
+{
+	double q = x / ENTRY_BUCKET;
+
+	return q < (double)(int)nb ? (size_t)(int)q : nb - 1;
+}
+
+/*
  * First index in mode's list (sorted by entry speed) with entry >= x: the same
  * index as a bisection of the whole list, found within x's bucket. Bucket b holds
  * the positions [first[b], first[b + 1]), those with b * W <= entry < (b + 1) * W.
@@ -43,12 +57,7 @@ markov_lower_entry(const struct markov_gen_tables *t, int mode, double x)
 		return 0;
 	if (!(x > 0))	/* below the index (no speed is negative, but be exact) */
 		return bisect(e, 0, n, x);
-	b = x / ENTRY_BUCKET < (double)nb ? (size_t)(x / ENTRY_BUCKET) : nb - 1;
-	/* Rounding of the quotient: make b * W <= x <= (b + 1) * W exactly. */
-	while (b > 0 && (double)b * ENTRY_BUCKET > x)
-		b--;
-	while (b + 1 < nb && (double)(b + 1) * ENTRY_BUCKET < x)
-		b++;
+	b = entry_bucket(x, nb);
 	return bisect(e, f[b], b + 1 < nb ? f[b + 1] : n, x);
 }
 
@@ -270,12 +279,8 @@ markov_upper_entry(const struct markov_gen_tables *t, int mode, double x)
 		lo = 0;
 		hi = n;
 	} else {
-		b = x / ENTRY_BUCKET < (double)nb ? (size_t)(x / ENTRY_BUCKET) : nb - 1;
 		/* b * W <= x < (b + 1) * W, so the answer lies in [first[b], first[b + 1]]. */
-		while (b > 0 && (double)b * ENTRY_BUCKET > x)
-			b--;
-		while (b + 1 < nb && (double)(b + 1) * ENTRY_BUCKET <= x)
-			b++;
+		b = entry_bucket(x, nb);
 		lo = f[b];
 		hi = b + 1 < nb ? f[b + 1] : n;
 	}

@@ -29,7 +29,7 @@ struct gen_scan {
 	uint32_t follow;	/* as gen_ent.follow */
 };
 
-/* Width of the entry-speed index's buckets, m/s. */
+/* Width of the entry-speed index's buckets, m/s: a power of two (entry_bucket). */
 #define ENTRY_BUCKET 0.25
 #define ENTRY_BUCKETS_MAX 4096
 
