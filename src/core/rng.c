@@ -65,14 +65,20 @@ ev_rng_uniform(struct ev_rng *r)
 uint64_t
 ev_rng_below(struct ev_rng *r, uint64_t n)
 {
-	uint64_t lim, x;
+	uint64_t x, q;
 
 	if (n <= 1)
 		return 0;
-	lim = (uint64_t)-1 - ((uint64_t)-1) % n;
-	do
+	/*
+	 * Draws are rejected from L = the largest multiple of n <= 2^64 - 1 on, so that
+	 * every residue is equally likely. x >= L exactly when x's own multiple of n,
+	 * q = x - x % n, is L, that is when q > 2^64 - 1 - n: one division per draw
+	 * instead of two, the same draws and the same result.
+	 */
+	do {
 		x = ev_rng_u64(r);
-	while (x >= lim);
+		q = x - x % n;
+	} while (q > (uint64_t)-1 - n);
 	return x % n;
 }
 
