@@ -241,7 +241,7 @@ dte_xvars_of(const struct dte_point *pt, double t_ref, const double *noise, stru
 
 	if (noise) {
 		tf += noise[0];
-		idlef = fmin(100, dte_fmax(0, idlef + noise[1]));
+		idlef = dte_fmin(100, dte_fmax(0, idlef + noise[1]));
 		vf = dte_fmax(0, vf + noise[2]);
 	}
 	xv->dT = fabs(tf - t_ref) - fabs(pt->tp - t_ref);
