@@ -131,6 +131,29 @@ hist_at(const struct dte_hist *h, double s, struct dte_cum *c)
 	c->tint = h->tint[k] + f * (h->tint[k + 1] - h->tint[k]);
 }
 
+/*
+ * The first j >= k with !(x[j] < s), else n: what a scan one by one finds. With x
+ * sorted (non-decreasing; a NaN only in a tail, as a running sum), the j with x[j] < s
+ * are a prefix: skip 8 at a time while x[k + 8] < s, then halve the last 8 without
+ * branches, whose ends the processor could not predict.
+ */
+static inline size_t
+first_not_below(const double *x, size_t n, size_t k, double s, int sorted)
+{
+	if (sorted) {
+		while (k + 8 < n && x[k + 8] < s)
+			k += 8;
+		if (k + 8 < n) {	/* x[k + 8] >= s: the answer is in k .. k + 8 */
+			k += x[k + 4] < s ? 4 : 0;
+			k += x[k + 2] < s ? 2 : 0;
+			k += x[k + 1] < s ? 1 : 0;
+		}
+	}
+	while (k < n && x[k] < s)
+		k++;
+	return k;
+}
+
 /* Sums from the start of the history to s metres into the discharge (s may be < 0). */
 static void
 past_at(struct dte_evalctx *ec, struct dte_window *w, double s, struct dte_cum *c)
@@ -143,13 +166,8 @@ past_at(struct dte_evalctx *ec, struct dte_window *w, double s, struct dte_cum *
 		hist_at(ec->h, ec->hlen + s, c);
 		return;
 	}
-	k = w->cur;
-	/* With x sorted, x[k + 8] < s means the steps up to it would all be passed too. */
-	if (tr->x_sorted)
-		while (k + 8 < tr->n && tr->x[k + 8] < s)
-			k += 8;
-	while (k + 1 < tr->n && tr->x[k + 1] < s)
-		k++;
+	/* The last k >= cur with x[cur + 1 .. k] all < s, as a scan one by one. */
+	k = first_not_below(tr->x, tr->n, w->cur + 1, s, tr->x_sorted) - 1;
 	w->cur = k;
 	if (k + 1 >= tr->n) {
 		f = 0;
@@ -403,11 +421,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 					end = 1;
 					break;
 				}
-				if (tr->x_sorted)	/* as in past_at */
-					while (k + 8 < tr->n && tr->x[k + 8] < next)
-						k += 8;
-				while (k < tr->n && tr->x[k] < next)
-					k++;
+				k = first_not_below(tr->x, tr->n, k, next, tr->x_sorted);
 				if (k == tr->n) {
 					end = 1;
 					break;
