@@ -144,9 +144,9 @@ first_not_below(const double *x, size_t n, size_t k, double s, int sorted)
 		while (k + 8 < n && x[k + 8] < s)
 			k += 8;
 		if (k + 8 < n) {	/* x[k + 8] >= s: the answer is in k .. k + 8 */
-			k += x[k + 4] < s ? 4 : 0;
-			k += x[k + 2] < s ? 2 : 0;
-			k += x[k + 1] < s ? 1 : 0;
+			k += (size_t)(x[k + 4] < s) * 4;
+			k += (size_t)(x[k + 2] < s) * 2;
+			k += (size_t)(x[k + 1] < s);
 		}
 	}
 	while (k < n && x[k] < s)
