@@ -141,8 +141,11 @@ gen_fmax(double a, double b)
 	return a;
 }
 
-/* Windows at least this long are counted from the tables instead of listed. */
-#define CAND_COUNT_MIN 24
+/*
+ * Windows at least this long are counted from the tables instead of listed (the
+ * same count and draws either way; 8 took the fewest instructions of 4 ... 24).
+ */
+#define CAND_COUNT_MIN 8
 
 /*
  * Snippets of mode whose entry fits target within the tolerance and whose first step
