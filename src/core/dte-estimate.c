@@ -335,7 +335,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 	struct dte_evalctx ec;
 	struct dte_fixed fx;
 	double xf = tr->x[tr->n - 1], next = 0, last_est[DTE_NEST], last_x = 0;
-	double last_km = 0;	/* floor(last_x / 1000), kept with last_x */
+	double next_km = 1;	/* floor(last_x / 1000) + 1, kept with last_x */
 	size_t k;
 	int j;
 
@@ -474,7 +474,8 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 				third = 2;
 			rec->n_third[third]++;
 			/* The first point of each new km: where the jitter compares the estimates. */
-			km_mark = k > 0 && floor(x / 1000) > last_km;
+			/* floor(q) > L for an integer L is q >= L + 1 (and false for a NaN q). */
+			km_mark = k > 0 && x / 1000 >= next_km;
 			/* Prediction interval of y from the residual spread at this SOC. */
 			sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
 			sq = sqrt(1 + h0);
@@ -541,7 +542,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			if (km_mark) {
 				rec->jitter_dx += x - last_x;
 				last_x = x;
-				last_km = floor(last_x / 1000);
+				next_km = floor(last_x / 1000) + 1;
 			}
 			if (run) {
 				series_push(s_x, x / 1e3);
