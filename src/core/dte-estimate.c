@@ -169,6 +169,13 @@ past_at(struct dte_evalctx *ec, struct dte_window *w, double s, struct dte_cum *
 	/* The last k >= cur with x[cur + 1 .. k] all < s, as a scan one by one. */
 	k = first_not_below(tr->x, tr->n, w->cur + 1, s, tr->x_sorted) - 1;
 	w->cur = k;
+	/* The next point's window starts about eval_dx further: fetch its rows early. */
+	if (k + 24 < tr->n) {
+		__builtin_prefetch(tr->eb + k + 24);
+		__builtin_prefetch(tr->t + k + 24);
+		__builtin_prefetch(tr->idle + k + 24);
+		__builtin_prefetch(tr->tint + k + 24);
+	}
 	if (k + 1 >= tr->n) {
 		f = 0;
 	} else {
@@ -436,6 +443,11 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			while (next <= x)
 				next += o->eval_dx;
 			kk[nb++] = k;
+			/* Its rows are read a block later (window sums): fetch them now. */
+			__builtin_prefetch(tr->eb + k);
+			__builtin_prefetch(tr->t + k);
+			__builtin_prefetch(tr->idle + k);
+			__builtin_prefetch(tr->tint + k);
 		}
 		for (i = 0; i < nb; i++)
 			dte_eval_point(&ec, kk[i], &pts[i]);
