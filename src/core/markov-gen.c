@@ -61,7 +61,7 @@ struct markov_gen {
 	size_t ncand, capcand;
 	/* Candidates counted, not listed (find_cands' long windows): pick_cand finds one. */
 	int lazy, lazy_mode, lazy_want;
-	size_t lazy_lo;
+	size_t lazy_lo, lazy_end;
 };
 
 static int
@@ -181,6 +181,7 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 			g->lazy_mode = mode;
 			g->lazy_want = want;
 			g->lazy_lo = lo;
+			g->lazy_end = end;
 			g->ncand = len;
 			if (want > 0) {
 				const uint32_t *c = t->nfollow[mode - 1] + (size_t)(want - 1) * (n + 1);
@@ -203,27 +204,33 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 static size_t
 pick_cand(struct markov_gen *g)
 {
-	size_t r = ev_rng_below(g->rng, g->ncand), lo, hi, n;
+	size_t r = ev_rng_below(g->rng, g->ncand), lo, len, n;
 	const struct markov_gen_tables *t = g->t;
 	const uint32_t *c;
+	uint32_t c0;
 
 	if (!g->lazy)
 		return g->cand[r];
 	if (g->lazy_want <= 0)
 		return t->scan[g->lazy_mode - 1][g->lazy_lo + r].k;
-	/* The (r + 1)-th snippet from lazy_lo on that want can follow: c[j + 1] - c[lo] > r. */
+	/*
+	 * The (r + 1)-th snippet from lazy_lo on that want can follow: the first j with
+	 * c[j + 1] - c[lo] > r, which lies before lazy_end (r < the window's count). A
+	 * bisection without branches (the comparisons are unpredictable): the answer
+	 * stays in [lo, lo + len], and a false test at lo + half - 1 puts it past it.
+	 */
 	n = t->m->nby[g->lazy_mode - 1];
 	c = t->nfollow[g->lazy_mode - 1] + (size_t)(g->lazy_want - 1) * (n + 1);
 	lo = g->lazy_lo;
-	hi = n;
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	len = g->lazy_end - lo;
+	c0 = c[lo];
+	while (len > 1) {
+		size_t half = len / 2;
 
-		if (c[mid + 1] - c[g->lazy_lo] > r)
-			hi = mid;
-		else
-			lo = mid + 1;
+		lo += (size_t)(c[lo + half] - c0 <= r) * half;
+		len -= half;
 	}
+	lo += (size_t)(c[lo + 1] - c0 <= r);
 	return t->scan[g->lazy_mode - 1][lo].k;
 }
 
