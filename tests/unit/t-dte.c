@@ -389,6 +389,22 @@ main(void)
 	ok(run_get(r1, "keyon_abs_err_regr_km")->v < run_get(r1, "keyon_abs_err_blend_km")->v,
 	    "regression beats the blend at key-on (%.1f vs %.1f km)",
 	    run_get(r1, "keyon_abs_err_regr_km")->v, run_get(r1, "keyon_abs_err_blend_km")->v);
+	/* The evaluation's cursors skip ahead on a sorted x: the same record as scanning. */
+	{
+		struct dte_rec r_skip, r_scan;
+
+		ok(tr.x_sorted == 1, "a discharge's distance never falls (x_sorted)");
+		ok(dte_evaluate(&m, &o, &tr, NULL, &r_skip, NULL, &err) == 0,
+		    "evaluate the discharge, cursors skipping");
+		tr.x_sorted = 0;
+		ok(dte_evaluate(&m, &o, &tr, NULL, &r_scan, NULL, &err) == 0,
+		    "evaluate it again, cursors scanning one by one");
+		tr.x_sorted = 1;
+		ok(r_skip.n_third[0] + r_skip.n_third[1] + r_skip.n_third[2] > 1000 &&
+		    memcmp(&r_skip, &r_scan, sizeof r_skip) == 0,
+		    "skipping and scanning: the same record bit for bit (%d points)",
+		    r_skip.n_third[0] + r_skip.n_third[1] + r_skip.n_third[2]);
+	}
 	path = xasprintf("%s/t-dte-model.%d", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp",
 	    (int)getpid());
 	ok(dte_model_save(&m, path, &err) == 0, "save model");
