@@ -514,7 +514,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 				rec->in95_dist += w;
 			for (j = 0; j < DTE_NEST; j++) {
 				double est = e / dte_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
-				int band = isfinite(plo[j]) && isfinite(phi[j]), in_band = 0;
+				int band = isfinite(plo[j]) & isfinite(phi[j]), in_band = 0;
 
 				if (band) {
 					double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
