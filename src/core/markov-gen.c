@@ -322,20 +322,24 @@ static int
 draw_row_sum(struct ev_rng *rng, const double *row, const int *allow, double sum)
 {
 	double u;
-	int j, lastj = -1;
+	int j, lastj = -1, found = -1;
 
 	if (sum <= 0)
 		return -1;
+	/*
+	 * The first weighted mode where u, less the weights so far, falls below 0. The
+	 * loop runs on past it without branches on u (which a processor cannot guess):
+	 * u's values up to it are the same subtractions, and it is kept once found.
+	 */
 	u = ev_rng_uniform(rng) * sum;
 	for (j = 0; j < MARKOV_MODES; j++) {
-		if (!(allow == NULL || allow[j]) || row[j] <= 0)
-			continue;
-		lastj = j;
-		u -= row[j];
-		if (u < 0)
-			return j + 1;
+		int use = (allow == NULL || allow[j]) && !(row[j] <= 0);	/* as skipping <= 0 */
+
+		lastj = use ? j : lastj;
+		u -= use ? row[j] : 0;	/* u - 0 is u */
+		found = found < 0 && use && u < 0 ? j : found;
 	}
-	return lastj + 1;	/* rounding left u >= 0: the last allowed mode */
+	return (found >= 0 ? found : lastj) + 1;	/* rounding left u >= 0: the last one */
 }
 
 static int

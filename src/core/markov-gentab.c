@@ -12,19 +12,26 @@
 #include "markov-gentab.h"
 #include "xalloc.h"
 
-/* First index in e[lo, hi) (sorted) with e[i] >= x, else hi. */
+/*
+ * First index in e[lo, hi) (sorted) with e[i] >= x, else hi. Without branches on
+ * the comparisons (a processor cannot guess them): the answer stays in [lo, lo +
+ * len], e[lo + half - 1] < x puts it past lo + half - 1. On a sorted list that is
+ * the one index any bisection finds.
+ */
 static size_t
 bisect(const double *e, size_t lo, size_t hi, double x)
 {
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	size_t len = hi - lo;
 
-		if (e[mid] < x)
-			lo = mid + 1;
-		else
-			hi = mid;
+	if (len == 0)
+		return lo;
+	while (len > 1) {
+		size_t half = len / 2;
+
+		lo += (size_t)(e[lo + half - 1] < x) * half;
+		len -= half;
 	}
-	return lo;
+	return lo + (size_t)(e[lo] < x);
 }
 
 /*
@@ -270,7 +277,7 @@ size_t
 markov_upper_entry(const struct markov_gen_tables *t, int mode, double x)
 {
 	const double *e = t->entry[mode - 1];
-	size_t n = t->m->nby[mode - 1], nb = t->nbucket[mode - 1], b, lo, hi;
+	size_t n = t->m->nby[mode - 1], nb = t->nbucket[mode - 1], b, lo, hi, len;
 	const size_t *f = t->first[mode - 1];
 
 	if (n == 0 || x < e[0])
@@ -284,14 +291,16 @@ markov_upper_entry(const struct markov_gen_tables *t, int mode, double x)
 		lo = f[b];
 		hi = b + 1 < nb ? f[b + 1] : n;
 	}
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	/* First e[i] > x, without branches as bisect. */
+	if (lo == hi)
+		return lo;
+	len = hi - lo;
+	while (len > 1) {
+		size_t half = len / 2;
 
-		if (e[mid] <= x)
-			lo = mid + 1;
-		else
-			hi = mid;
+		lo += (size_t)(e[lo + half - 1] <= x) * half;
+		len -= half;
 	}
-	return lo;
+	return lo + (size_t)(e[lo] <= x);
 }
 
