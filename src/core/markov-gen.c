@@ -333,11 +333,18 @@ draw_row_sum(struct ev_rng *rng, const double *row, const int *allow, double sum
 	 */
 	u = ev_rng_uniform(rng) * sum;
 	for (j = 0; j < MARKOV_MODES; j++) {
-		int use = (allow == NULL || allow[j]) && !(row[j] <= 0);	/* as skipping <= 0 */
+		/* Used: allowed and not <= 0 (as before, a NaN weight is used). */
+		int use = !(row[j] <= 0) & (allow == NULL || allow[j] != 0), hit;
+		uint64_t bits, mask = -(uint64_t)use;
+		double w;
 
-		lastj = use ? j : lastj;
-		u -= use ? row[j] : 0;	/* u - 0 is u */
-		found = found < 0 && use && u < 0 ? j : found;
+		memcpy(&bits, &row[j], sizeof bits);
+		bits &= mask;
+		memcpy(&w, &bits, sizeof w);	/* row[j], or +0 when not used: u - 0 is u */
+		lastj += use * (j - lastj);
+		u -= w;
+		hit = (found < 0) & use & (u < 0);
+		found += hit * (j - found);
 	}
 	return (found >= 0 ? found : lastj) + 1;	/* rounding left u >= 0: the last one */
 }
