@@ -322,31 +322,20 @@ static int
 draw_row_sum(struct ev_rng *rng, const double *row, const int *allow, double sum)
 {
 	double u;
-	int j, lastj = -1, found = -1;
+	int j, lastj = -1;
 
 	if (sum <= 0)
 		return -1;
-	/*
-	 * The first weighted mode where u, less the weights so far, falls below 0. The
-	 * loop runs on past it without branches on u (which a processor cannot guess):
-	 * u's values up to it are the same subtractions, and it is kept once found.
-	 */
 	u = ev_rng_uniform(rng) * sum;
 	for (j = 0; j < MARKOV_MODES; j++) {
-		/* Used: allowed and not <= 0 (as before, a NaN weight is used). */
-		int use = !(row[j] <= 0) & (allow == NULL || allow[j] != 0), hit;
-		uint64_t bits, mask = -(uint64_t)use;
-		double w;
-
-		memcpy(&bits, &row[j], sizeof bits);
-		bits &= mask;
-		memcpy(&w, &bits, sizeof w);	/* row[j], or +0 when not used: u - 0 is u */
-		lastj += use * (j - lastj);
-		u -= w;
-		hit = (found < 0) & use & (u < 0);
-		found += hit * (j - found);
+		if (!(allow == NULL || allow[j]) || row[j] <= 0)
+			continue;
+		lastj = j;
+		u -= row[j];
+		if (u < 0)
+			return j + 1;
 	}
-	return (found >= 0 ? found : lastj) + 1;	/* rounding left u >= 0: the last one */
+	return lastj + 1;	/* rounding left u >= 0: the last allowed mode */
 }
 
 static int
