@@ -291,14 +291,6 @@ yhat_of(const struct dte_model *m, const struct dte_xvars *xv, double *x4)
 #define YHAT_MIN DTE_YHAT_MIN
 #define P_MIN DTE_P_MIN
 
-int
-dte_soc_bin(double soc)
-{
-	int b = (int)((100 - soc) / 10);
-
-	return b < 0 ? 0 : b >= DTE_NBINS ? DTE_NBINS - 1 : b;
-}
-
 void
 dte_opts_init(struct dte_opts *o, const struct ev_params *p)
 {
@@ -477,7 +469,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			struct dte_xvars xv_true;
 			double e = views[i].e, x = views[i].x, soc = views[i].soc, y = ys[i];
 			double h0 = hs[i], truth, sb, d80, d95, lo80, hi80, lo95, hi95, w, sq;
-			int third, km_mark;
+			int third, km_mark, bin;
 
 			k = kk[i];
 			truth = xf - x;						/* eq. 7.3 */
@@ -489,7 +481,8 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			/* floor(q) > L for an integer L is q >= L + 1 (and false for a NaN q). */
 			km_mark = k > 0 && x / 1000 >= next_km;
 			/* Prediction interval of y from the residual spread at this SOC. */
-			sb = m->n_bin[dte_soc_bin(soc)] > 0 ? m->s_bin[dte_soc_bin(soc)] : m->fit.rmse;
+			bin = dte_soc_bin(soc);
+			sb = m->n_bin[bin] > 0 ? m->s_bin[bin] : m->fit.rmse;
 			sq = sqrt(1 + h0);
 			d80 = m->t80 * sb * sq;
 			d95 = m->t95 * sb * sq;

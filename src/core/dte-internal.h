@@ -70,7 +70,14 @@ dte_fmin(double a, double b)
 }
 
 /* The 10 % SOC bin of the regression's error statistics (0: 100-90 %). */
-int dte_soc_bin(double soc);
+static inline int
+dte_soc_bin(double soc)
+{
+	int b = (int)((100 - soc) / 10);
+
+	return b < 0 ? 0 : b >= DTE_NBINS ? DTE_NBINS - 1 : b;
+}
+
 /* Allocates a zeroed history of n points dx apart. */
 void dte_hist_alloc(struct dte_hist *h, int n, double dx);
 
