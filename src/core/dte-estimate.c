@@ -406,7 +406,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 		size_t kk[EVAL_BLOCK];
 		struct dte_point pts[EVAL_BLOCK];
 		struct dte_view views[EVAL_BLOCK];
-		double ys[EVAL_BLOCK], hs[EVAL_BLOCK];
+		double ys[EVAL_BLOCK];
 		double P[EVAL_BLOCK][DTE_NEST], PLO[EVAL_BLOCK][DTE_NEST];
 		double PHI[EVAL_BLOCK][DTE_NEST], CONF[EVAL_BLOCK][DTE_NEST];
 		int nb = 0, i;
@@ -457,8 +457,14 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			vw->pshort = pts[i].pshort;
 			vw->m = m;
 			vw->fx = &fx;
-			ys[i] = dte_fmax(YHAT_MIN, yhat_of(m, &vw->xv, x4));	/* eq. 8.6 */
-			hs[i] = vw->h_ols = ols_leverage(&m->fit, x4);
+			/*
+			 * Eq. 8.6 as the regression estimator computed it: 0 + beta0 in
+			 * yhat_of can only differ from beta0 in the sign of a zero, which
+			 * the floor YHAT_MIN > 0 removes.
+			 */
+			ys[i] = vw->y_ols = dte_fmax(YHAT_MIN, yhat_of(m, &vw->xv, x4));
+			vw->h_ols = ols_leverage(&m->fit, x4);
+			vw->sq_ols = sqrt(1 + vw->h_ols);
 		}
 		/* Every estimator of the table (dte-estimators.def) at these points. */
 		for (i = 0; i < nb; i++)
@@ -468,7 +474,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			const double *p = P[i], *plo = PLO[i], *phi = PHI[i], *conf = CONF[i];
 			struct dte_xvars xv_true;
 			double e = views[i].e, x = views[i].x, soc = views[i].soc, y = ys[i];
-			double h0 = hs[i], truth, sb, d80, d95, lo80, hi80, lo95, hi95, w, sq;
+			double truth, sb, d80, d95, lo80, hi80, lo95, hi95, w, sq;
 			int third, km_mark, bin;
 
 			k = kk[i];
@@ -483,7 +489,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			/* Prediction interval of y from the residual spread at this SOC. */
 			bin = dte_soc_bin(soc);
 			sb = m->n_bin[bin] > 0 ? m->s_bin[bin] : m->fit.rmse;
-			sq = sqrt(1 + h0);
+			sq = views[i].sq_ols;	/* sqrt(1 + h_ols) */
 			d80 = m->t80 * sb * sq;
 			d95 = m->t95 * sb * sq;
 			lo80 = e / ((y + d80) * ptp->plong);

@@ -59,12 +59,12 @@ static double
 dte_est_regr(const struct dte_view *v, double *lo80, double *hi80, double *conf)
 {
 	const struct dte_model *m = v->m;
-	double x4[DTE_NX], y = dte_fmax(DTE_YHAT_MIN, factor(m->fit.beta, &v->xv, x4)), sb, d80;
+	double y = v->y_ols, sb, d80;	/* eq. 8.6 with the fit's beta, computed once */
 	int bin = dte_soc_bin(v->soc);
 
 	/* The 80 % prediction interval of y from the residual spread at this SOC. */
 	sb = m->n_bin[bin] > 0 ? m->s_bin[bin] : m->fit.rmse;
-	d80 = m->t80 * sb * sqrt(1 + v->h_ols);	/* the leverage of x4, computed once */
+	d80 = m->t80 * sb * v->sq_ols;	/* sqrt(1 + leverage of x), computed once */
 	*lo80 = dte_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
 	*hi80 = (y + d80) * v->plong;
 	*conf = NAN;

@@ -237,10 +237,11 @@ struct dte_view {
 	const struct dte_model *m;
 	/*
 	 * Computed once by the caller, not per estimator: the OLS leverage of the
-	 * point's x (ols_leverage of {1, dT, didle, dv}), and what the adaptive
-	 * regression gives at every point of an evaluation (dte_fixed_init).
+	 * point's x (ols_leverage of {1, dT, didle, dv}), the offline regression's
+	 * factor y (eq. 8.6, kept above DTE_YHAT_MIN), sqrt(1 + h_ols), and what the
+	 * adaptive regression gives at every point of an evaluation (dte_fixed_init).
 	 */
-	double h_ols;
+	double h_ols, y_ols, sq_ols;
 	const struct dte_fixed *fx;
 };
 
