@@ -4,6 +4,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,6 +114,8 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
 	ev_energy_add(&tr->en, veh, &st, f, dx * f);
 	tr->t[k] = tr->t[k - 1] + f;
 	tr->x[k] = tr->x[k - 1] + dx * f;
+	if (!(dx * f >= 0))
+		tr->x_sorted = 0;
 	*eb = f < 1 || de >= *eb ? 0 : *eb - de;
 	tr->eb[k] = *eb;
 	tr->idle[k] = tr->idle[k - 1] + (idle ? f : 0);
@@ -140,6 +143,29 @@ dte_step_exact(const struct dte_conf *c, struct dte_trace *tr, size_t k, double 
 static double flat_zero[DTE_CHUNK];
 static double flat_one[DTE_CHUNK] = { [0 ... DTE_CHUNK - 1] = 1 };
 
+/*
+ * As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. Returns
+ * whether some mean speed has its sign bit set (x may fall there: the trace is then
+ * not x_sorted; -0 counts too, which only costs the skipping). A NaN speed need not
+ * be caught: x, a running sum, stays NaN from there on, and no search passes a NaN.
+ */
+static inline int
+chunk_va(const double *restrict w, double *restrict v, double *restrict a, int m)
+{
+	uint64_t sign = 0;
+	int j;
+
+	for (j = 0; j < m; j++) {
+		uint64_t u;
+
+		v[j] = 0.5 * (w[j] + w[j + 1]);
+		a[j] = (w[j + 1] - w[j]) / 1;
+		memcpy(&u, &v[j], sizeof u);
+		sign |= u;
+	}
+	return (int)(sign >> 63);
+}
+
 static int
 dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
     const struct dte_chunk *ch, double aux, double *eb)
@@ -148,13 +174,13 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 	double pbn[DTE_CHUNK], soc[DTE_CHUNK], e = *eb, temp = tr->temp;
 	struct ev_fast_trace ft;
 	struct ev_energy keep = tr->en;
-	int j, n;
+	int j, n, falls;
 
-	for (j = 0; j < ch->m; j++) {
-		/* As ev_backward_interval on the flat: mean speed, dv / 1 s, sin 0, cos 1. */
-		v[j] = 0.5 * (ch->w[j] + ch->w[j + 1]);
-		a[j] = (ch->w[j + 1] - ch->w[j]) / 1;
-	}
+	/* A whole chunk with its constant count, which the compiler vectorises. */
+	if (ch->m == DTE_CHUNK)
+		falls = chunk_va(ch->w, v, a, DTE_CHUNK);
+	else
+		falls = chunk_va(ch->w, v, a, ch->m);
 	ft.n = ft.cap = (size_t)ch->m;
 	ft.v = v;
 	ft.a = a;
@@ -164,27 +190,26 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 	n = (int)ev_fast_run_steps(&c->veh, &ft, 0, ft.n, aux, tr->en.e_bn + e,
 	    tr->no_breakdown ? 0 : EV_FAST_BREAKDOWN, &tr->en, NULL, pbn,
 	    tr->record ? soc : NULL);
-	for (j = 0; j < n; j++) {
-		double de = pbn[j];
-
-		if (de > 0 && de >= e) {
-			tr->en = keep;
-			return 0;
-		}
-		e -= de;
-	}
-	e = *eb;
 	{
-		/* The running sums carried in registers: the same additions as row q - 1 + step. */
+		/*
+		 * The running sums carried in registers: the same additions as row q - 1 +
+		 * step. Written before knowing whether a step empties the battery: if one
+		 * does, nothing past row k is kept (the caller redoes the chunk exactly from
+		 * row k, which is untouched) and the energy sums are restored.
+		 */
 		double *restrict pt = tr->t + k + 1, *restrict px = tr->x + k + 1;
 		double *restrict pe = tr->eb + k + 1, *restrict pi = tr->idle + k + 1;
 		double *restrict pti = tr->tint + k + 1, idle_v = c->idle_v;
 		double st = tr->t[k], sx = tr->x[k], si = tr->idle[k], sti = tr->tint[k];
+		int empty = 0;
 
 		for (j = 0; j < n; j++) {
+			double de = pbn[j];
+
+			empty |= de > 0 && de >= e;
+			e -= de;
 			st = st + 1;
 			sx = sx + v[j];
-			e -= pbn[j];
 			si = si + (v[j] < idle_v ? 1 : 0);
 			sti = sti + temp;
 			pt[j] = st;
@@ -193,6 +218,12 @@ dte_chunk_fast(const struct dte_conf *c, struct dte_trace *tr, size_t k,
 			pi[j] = si;
 			pti[j] = sti;
 		}
+		if (empty) {
+			tr->en = keep;
+			return 0;
+		}
+		if (falls)
+			tr->x_sorted = 0;
 	}
 	if (tr->record)
 		for (j = 0; j < n; j++) {
@@ -227,9 +258,13 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 	tr->e0 = eb = ev_pack_energy(veh, veh->soc_min, 1);
 	tr->temp = temp;
 	tr->city_frac = src->city_frac;
+	tr->x_sorted = 1;
 	ev_energy_start(&tr->en, 1);
 	tr->t[0] = tr->x[0] = tr->idle[0] = tr->tint[0] = 0;
 	tr->eb[0] = eb;
+	/* Modes and segments are only recorded: a fill need not write them otherwise. */
+	memset(ch.mode, 0, sizeof ch.mode);
+	memset(ch.seg, 0, sizeof ch.seg);
 	if (src->next(src->ctx, &ch.w[0], &ch.mode[0], &ch.seg[0], err) != 0)
 		return -1;
 	if (tr->record) {
@@ -252,7 +287,8 @@ dte_discharge(const struct dte_conf *c, struct dte_source *src, double temp,
 		trace_fit(tr, k);
 		ch.failed = 0;
 		if (src->fill != NULL) {
-			ch.m = src->fill(src->ctx, &ch.w[1], &ch.mode[1], &ch.seg[1], DTE_CHUNK, err);
+			ch.m = src->fill(src->ctx, &ch.w[1], tr->record ? &ch.mode[1] : NULL,
+			    tr->record ? &ch.seg[1] : NULL, DTE_CHUNK, err);
 			ch.failed = ch.m < DTE_CHUNK;
 		} else
 			for (ch.m = 0; ch.m < DTE_CHUNK; ch.m++)

@@ -27,7 +27,10 @@ struct dte_source {
 	    struct ev_err *err);
 	void (*close)(void *ctx);
 	void *ctx;
-	/* Optional: n samples at once as n calls of next; returns how many (< n: err). */
+	/*
+	 * Optional: n samples at once as n calls of next; returns how many (< n: err).
+	 * mode and segment are NULL when the discharge does not record them.
+	 */
 	int (*fill)(void *ctx, double *v_mps, int *mode, int *segment, int n,
 	    struct ev_err *err);
 };
@@ -105,6 +108,11 @@ struct dte_trace {
 	 * left incomplete. e_bn, soc and every array are the same bits either way.
 	 */
 	int no_breakdown;
+	/*
+	 * Set by dte_discharge when x never falls (every step's distance >= 0, no NaN),
+	 * so a search along x may skip ahead (the evaluation's cursors); 0 otherwise.
+	 */
+	int x_sorted;
 	double e0;		/* usable energy at the start, J */
 	double temp;		/* ambient, degC */
 	double city_frac;	/* of the source, when it says (else -1) */
@@ -245,10 +253,11 @@ struct dte_view {
 	const struct dte_model *m;
 	/*
 	 * Computed once by the caller, not per estimator: the OLS leverage of the
-	 * point's x (ols_leverage of {1, dT, didle, dv}), and what the adaptive
-	 * regression gives at every point of an evaluation (dte_fixed_init).
+	 * point's x (ols_leverage of {1, dT, didle, dv}), the offline regression's
+	 * factor y (eq. 8.6, kept above DTE_YHAT_MIN), sqrt(1 + h_ols), and what the
+	 * adaptive regression gives at every point of an evaluation (dte_fixed_init).
 	 */
-	double h_ols;
+	double h_ols, y_ols, sq_ols;
 	const struct dte_fixed *fx;
 };
 
@@ -271,6 +280,13 @@ struct dte_estimator {
 	double (*p_future)(const struct dte_view *v, double *lo80, double *hi80, double *conf);
 };
 extern const struct dte_estimator dte_estimators[DTE_NEST];
+/*
+ * Every estimator of the table at one point, as p[j] = dte_estimators[j].p_future(
+ * v, &lo80[j], &hi80[j], &conf[j]) for j in order, with the functions called directly
+ * (so inlined): the evaluation's per-point loop.
+ */
+void dte_estimate_all(const struct dte_view *v, double *p, double *lo80, double *hi80,
+    double *conf);
 
 /* The last stretch where an overestimate strands a driver (dte score), m. */
 #define DTE_END_WINDOW 20e3

@@ -61,7 +61,7 @@ struct markov_gen {
 	size_t ncand, capcand;
 	/* Candidates counted, not listed (find_cands' long windows): pick_cand finds one. */
 	int lazy, lazy_mode, lazy_want;
-	size_t lazy_lo;
+	size_t lazy_lo, lazy_end;
 };
 
 static int
@@ -120,8 +120,32 @@ markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
 	*st = g->st;
 }
 
-/* Windows at least this long are counted from the tables instead of listed. */
-#define CAND_COUNT_MIN 24
+/* fmin and fmax as glibc's (minsd / maxsd; a NaN loses), inline instead of libm calls. */
+static inline double
+gen_fmin(double a, double b)
+{
+	if (a < b)
+		return a;
+	if (b <= a || !isnan(b))
+		return b;
+	return a;
+}
+
+static inline double
+gen_fmax(double a, double b)
+{
+	if (a > b)
+		return a;
+	if (b >= a || !isnan(b))
+		return b;
+	return a;
+}
+
+/*
+ * Windows at least this long are counted from the tables instead of listed (the
+ * same count and draws either way; 8 took the fewest instructions of 4 ... 24).
+ */
+#define CAND_COUNT_MIN 8
 
 /*
  * Snippets of mode whose entry fits target within the tolerance and whose first step
@@ -151,12 +175,13 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 		const double *mx = t->fmax[mode - 1] + (size_t)l * n;
 
 		h = (size_t)1 << l;
-		if (!(fabs(fmin(mn[lo], mn[end - h]) - last) > amax) &&
-		    !(fabs(fmax(mx[lo], mx[end - h]) - last) > amax)) {
+		if (!(fabs(gen_fmin(mn[lo], mn[end - h]) - last) > amax) &&
+		    !(fabs(gen_fmax(mx[lo], mx[end - h]) - last) > amax)) {
 			g->lazy = 1;
 			g->lazy_mode = mode;
 			g->lazy_want = want;
 			g->lazy_lo = lo;
+			g->lazy_end = end;
 			g->ncand = len;
 			if (want > 0) {
 				const uint32_t *c = t->nfollow[mode - 1] + (size_t)(want - 1) * (n + 1);
@@ -179,27 +204,33 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 static size_t
 pick_cand(struct markov_gen *g)
 {
-	size_t r = ev_rng_below(g->rng, g->ncand), lo, hi, n;
+	size_t r = ev_rng_below(g->rng, g->ncand), lo, len, n;
 	const struct markov_gen_tables *t = g->t;
 	const uint32_t *c;
+	uint32_t c0;
 
 	if (!g->lazy)
 		return g->cand[r];
 	if (g->lazy_want <= 0)
 		return t->scan[g->lazy_mode - 1][g->lazy_lo + r].k;
-	/* The (r + 1)-th snippet from lazy_lo on that want can follow: c[j + 1] - c[lo] > r. */
+	/*
+	 * The (r + 1)-th snippet from lazy_lo on that want can follow: the first j with
+	 * c[j + 1] - c[lo] > r, which lies before lazy_end (r < the window's count). A
+	 * bisection without branches (the comparisons are unpredictable): the answer
+	 * stays in [lo, lo + len], and a false test at lo + half - 1 puts it past it.
+	 */
 	n = t->m->nby[g->lazy_mode - 1];
 	c = t->nfollow[g->lazy_mode - 1] + (size_t)(g->lazy_want - 1) * (n + 1);
 	lo = g->lazy_lo;
-	hi = n;
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	len = g->lazy_end - lo;
+	c0 = c[lo];
+	while (len > 1) {
+		size_t half = len / 2;
 
-		if (c[mid + 1] - c[g->lazy_lo] > r)
-			hi = mid;
-		else
-			lo = mid + 1;
+		lo += (size_t)(c[lo + half] - c0 <= r) * half;
+		len -= half;
 	}
+	lo += (size_t)(c[lo + 1] - c0 <= r);
 	return t->scan[g->lazy_mode - 1][lo].k;
 }
 
@@ -501,32 +532,73 @@ markov_gen_next(struct markov_gen *g, double *v, int *mode, int *segment, struct
 	return 0;
 }
 
+/*
+ * n samples at a time: what n calls of markov_gen_next return, with the snippet
+ * changes done here. The joins' bookkeeping of markov_gen_next_sample (struct
+ * markov_sample) is not wanted here, only its pending_join flag cleared. Within a
+ * run of one snippet, seg_elapsed grows by the run's length at once: it counts
+ * whole seconds from 0, so that is the same sum as adding 1 per sample. mode and
+ * segment may be NULL (a caller that does not record them).
+ */
 int
 markov_gen_fill(struct markov_gen *g, double *v, int *mode, int *segment, int n,
     struct ev_err *err)
 {
+	const struct markov_model *m = g->m;
 	int i = 0;
 
+	if (!g->started && n > 0) {
+		int md, sg;
+
+		if (markov_gen_next(g, &v[0], &md, &sg, err) != 0)
+			return 0;
+		if (mode)
+			mode[0] = md;
+		if (segment)
+			segment[0] = sg;
+		i = 1;
+	}
 	while (i < n) {
-		const struct markov_snippet *s = &g->m->sn[g->cur];
+		const struct markov_snippet *s = &m->sn[g->cur];
+		const double *sv;
+		double sc;
+		int md, sg, end, j;
 
-		if (g->started && g->pos > 0 && g->pos < s->len) {
-			/* The rest of the current snippet, or what fits. */
-			const double *sv = g->m->v + s->off;
-			double sc = g->scale;
-			int end = g->pos + (n - i < s->len - g->pos ? n - i : s->len - g->pos);
-
-			for (; g->pos < end; g->pos++, i++) {
-				v[i] = sv[g->pos] * sc;
+		if (g->pos >= s->len) {
+			if (next_snippet(g, err) != 0)
+				return i;
+			s = &m->sn[g->cur];
+			g->pending_join = 0;	/* markov_gen_next_sample reports it at pos 0 */
+			/* Its first sample even if the snippet were empty, as next_sample does. */
+			v[i] = m->v[s->off] * g->scale;
+			if (mode)
 				mode[i] = s->mode;
+			if (segment)
 				segment[i] = g->seg;
-				g->seg_elapsed += 1;
-			}
-			g->last = v[i - 1];
-		} else if (markov_gen_next(g, &v[i], &mode[i], &segment[i], err) != 0)
-			return i;
-		else
+			g->pos = 1;
+			g->last = v[i];
+			g->seg_elapsed += 1;
 			i++;
+			continue;
+		}
+		/* The rest of the current snippet, or what fits. */
+		sv = m->v + s->off + g->pos;
+		sc = g->scale;
+		md = s->mode;
+		sg = g->seg;
+		end = n - i < s->len - g->pos ? n - i : s->len - g->pos;
+		for (j = 0; j < end; j++)
+			v[i + j] = sv[j] * sc;
+		if (mode)
+			for (j = 0; j < end; j++)
+				mode[i + j] = md;
+		if (segment)
+			for (j = 0; j < end; j++)
+				segment[i + j] = sg;
+		g->pos += end;
+		g->seg_elapsed += end;
+		i += end;
+		g->last = v[i - 1];
 	}
 	return n;
 }

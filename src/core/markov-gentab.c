@@ -12,19 +12,40 @@
 #include "markov-gentab.h"
 #include "xalloc.h"
 
-/* First index in e[lo, hi) (sorted) with e[i] >= x, else hi. */
+/*
+ * First index in e[lo, hi) (sorted) with e[i] >= x, else hi. Without branches on
+ * the comparisons (a processor cannot guess them): the answer stays in [lo, lo +
+ * len], e[lo + half - 1] < x puts it past lo + half - 1. On a sorted list that is
+ * the one index any bisection finds.
+ */
 static size_t
 bisect(const double *e, size_t lo, size_t hi, double x)
 {
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	size_t len = hi - lo;
 
-		if (e[mid] < x)
-			lo = mid + 1;
-		else
-			hi = mid;
+	if (len == 0)
+		return lo;
+	while (len > 1) {
+		size_t half = len / 2;
+
+		lo += (size_t)(e[lo + half - 1] < x) * half;
+		len -= half;
 	}
-	return lo;
+	return lo + (size_t)(e[lo] < x);
+}
+
+/*
+ * The bucket of x > 0 among nb (the last one holds the rest): b = floor(x / W),
+ * so b W <= x < (b + 1) W below the last bucket. W is a power of two, so x / W is
+ * exact (x scaled) and so is its truncation: no rounding to correct. nb is at most
+ * ENTRY_BUCKETS_MAX, so int conversions (cheaper than size_t's) are exact.
+ */
+static inline size_t
+entry_bucket(double x, size_t nb)
+{
+	double q = x / ENTRY_BUCKET;
+
+	return q < (double)(int)nb ? (size_t)(int)q : nb - 1;
 }
 
 /*
@@ -43,12 +64,7 @@ markov_lower_entry(const struct markov_gen_tables *t, int mode, double x)
 		return 0;
 	if (!(x > 0))	/* below the index (no speed is negative, but be exact) */
 		return bisect(e, 0, n, x);
-	b = x / ENTRY_BUCKET < (double)nb ? (size_t)(x / ENTRY_BUCKET) : nb - 1;
-	/* Rounding of the quotient: make b * W <= x <= (b + 1) * W exactly. */
-	while (b > 0 && (double)b * ENTRY_BUCKET > x)
-		b--;
-	while (b + 1 < nb && (double)(b + 1) * ENTRY_BUCKET < x)
-		b++;
+	b = entry_bucket(x, nb);
 	return bisect(e, f[b], b + 1 < nb ? f[b + 1] : n, x);
 }
 
@@ -261,7 +277,7 @@ size_t
 markov_upper_entry(const struct markov_gen_tables *t, int mode, double x)
 {
 	const double *e = t->entry[mode - 1];
-	size_t n = t->m->nby[mode - 1], nb = t->nbucket[mode - 1], b, lo, hi;
+	size_t n = t->m->nby[mode - 1], nb = t->nbucket[mode - 1], b, lo, hi, len;
 	const size_t *f = t->first[mode - 1];
 
 	if (n == 0 || x < e[0])
@@ -270,23 +286,21 @@ markov_upper_entry(const struct markov_gen_tables *t, int mode, double x)
 		lo = 0;
 		hi = n;
 	} else {
-		b = x / ENTRY_BUCKET < (double)nb ? (size_t)(x / ENTRY_BUCKET) : nb - 1;
 		/* b * W <= x < (b + 1) * W, so the answer lies in [first[b], first[b + 1]]. */
-		while (b > 0 && (double)b * ENTRY_BUCKET > x)
-			b--;
-		while (b + 1 < nb && (double)(b + 1) * ENTRY_BUCKET <= x)
-			b++;
+		b = entry_bucket(x, nb);
 		lo = f[b];
 		hi = b + 1 < nb ? f[b + 1] : n;
 	}
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
+	/* First e[i] > x, without branches as bisect. */
+	if (lo == hi)
+		return lo;
+	len = hi - lo;
+	while (len > 1) {
+		size_t half = len / 2;
 
-		if (e[mid] <= x)
-			lo = mid + 1;
-		else
-			hi = mid;
+		lo += (size_t)(e[lo + half - 1] <= x) * half;
+		len -= half;
 	}
-	return lo;
+	return lo + (size_t)(e[lo] <= x);
 }
 
