@@ -262,6 +262,76 @@ c=$(evb -e "vehicle use i3-tum; $phys; run log $shared/TripB37.csv; result energ
 ok "$(awk -v a="$a" -v c="$c" 'BEGIN { exit !(c > a * 1.01) }')" \
     "run log B37 at -3 degC with the ambient road load uses more energy ($c against $a kWh)"
 
+# --- per season: a summer calibration, and winter rolling resistance on top ---
+# Summer (A01 A32 fitted, A04 A17 held out) with the air density and tyre term of
+# the ambient road load and the copper-loss model (loss_ki and loss_kw 0: the data
+# cannot tell them from crr and cda, see above; aux_power the logs' standstill
+# 500 W, since a constant loss and aux_power are the same term): cda and crr come
+# out at the public values, but the two trips barely separate them (correlation
+# -0.91, crr SE 42 %), regen_eff goes to its bound, loss_kc is twice the four-trip
+# fit's, and the held-out summer trips come out worse than with the preset.
+cu='set motor_losses coefficients; set loss_kc 0.05; set loss_ki 0; set loss_kw 0; set loss_c 0; set aux_power 500 W'
+summer="$public; $phys; $cu; fit cda crr regen_eff loss_kc to $shared/TripA01.csv $shared/TripA32.csv apply=yes"
+nres=11
+out=$(evb -e "$summer; result cda; result cda_se; result crr; result crr_se; result regen_eff; result loss_kc; result loss_kc_se; result identifiable; result rms_kW; result TripA01.energy_err_pct; result TripA32.energy_err_pct" 2>&1)
+near "$(r 1)" 0.7349 0.0005 "summer: cda 0.735 +- $(r 2) m^2"
+ok "$(awk -v x="$(r 1)" -v s="$(r 2)" 'BEGIN { d = x - 0.69; exit !((d < 0 ? -d : d) < s) }')" \
+    "summer: the public 0.69 m^2 within one SE of the summer cda"
+near "$(r 3)" 0.007566 0.00003 "summer: crr 0.0076 +- $(r 4) at 25 degC (public 0.008)"
+ok "$(awk -v x="$(r 3)" -v s="$(r 4)" 'BEGIN { exit !(s > 0.4 * x) }')" \
+    "summer: crr SE over 40 % of the estimate: two summer trips hardly separate it from cda"
+same "$(r 5)" 1 "summer: regen_eff at its bound 1"
+near "$(r 6)" 0.9914 0.001 "summer: loss_kc 0.99 +- $(r 7) W/Nm^2 (four trips: 0.46)"
+same "$(r 8)" 0 "summer: identifiable 0 (regen_eff on its bound)"
+near "$(r 9)" 5.276 0.002 "summer: residual 5.28 kW rms"
+near "$(r 10)" -2.83 0.05 "summer: A01 energy error -2.8 %"
+near "$(r 11)" 1.00 0.05 "summer: A32 energy error +1.0 %"
+contains "$out" "correlations of 0.5 or more: cda/crr -0.91" "summer: cda and crr correlate -0.91, said"
+# Held out, and the winter trips with the summer set (nothing fitted on them).
+errs=$(evb -e "$summer$runs" 2>&1 | grep -E '^[-+]?[0-9.]+(e[-+]?[0-9]+)?$' | tail -8)
+same "$(echo "$errs" | wc -l | tr -d ' ')" 8 "summer set: run log gives a number for each of the 8 trips"
+i=0
+for t in $trips; do
+	i=$((i + 1))
+	err=$(echo "$errs" | sed -n "${i}p")
+	case $t in
+	A01) want=-2.64 ;; A04) want=-3.72 ;; A17) want=-9.39 ;; A32) want=1.15 ;;
+	B13) want=15.71 ;; B29) want=-2.97 ;; B32) want=-2.79 ;; B37) want=-14.45 ;;
+	esac
+	near "$err" "$want" 0.05 "summer set: run log Trip$t: $err % (pinned $want)"
+	echo "# summer set Trip$t energy_err_pct $err"
+done
+# Winter: cda and the drivetrain held at the summer fit, crr fitted on B32 B37
+# (B29 and B13 held out). It comes out 1.6 times the summer crr at the same 25 degC
+# reference, but the two winter trips disagree (+6.6 and -4.6 %), and the held-out
+# B29, which the summer set predicted to -3.0 %, comes out +6.4 %: only B37, the
+# coldest trip (-3.3 degC), needs the extra load. So no winter preset is shipped.
+nres=5
+out=$(evb -e "$summer; fit crr to $shared/TripB32.csv $shared/TripB37.csv apply=yes; result crr; result crr_se; result identifiable; result TripB32.energy_err_pct; result TripB37.energy_err_pct" 2>&1)
+near "$(r 1)" 0.011962 0.00003 "winter on the summer set: crr 0.0120 +- $(r 2) at 25 degC"
+same "$(r 3)" 1 "winter on the summer set: crr identifiable"
+ok "$(awk -v w="$(r 1)" -v ws="$(r 2)" 'BEGIN { exit !(w - 0.007566 > 2 * (ws + 0.003184)) }')" \
+    "winter crr $(r 1) above the summer 0.0076 by more than both SEs twice"
+near "$(r 4)" 6.64 0.05 "winter fit: B32 +6.6 %"
+near "$(r 5)" -4.64 0.05 "winter fit: B37 -4.6 %"
+errs=$(evb -e "$summer; fit crr to $shared/TripB32.csv $shared/TripB37.csv apply=yes$runs" 2>&1 | grep -E '^[-+]?[0-9.]+(e[-+]?[0-9]+)?$' | tail -4)
+near "$(echo "$errs" | sed -n 1p)" 28.37 0.05 "winter crr: held-out B13 +28 % (summer set +16 %)"
+near "$(echo "$errs" | sed -n 2p)" 6.37 0.05 "winter crr: held-out B29 +6.4 % (summer set -3.0 %)"
+ok "$(awk -v w="$(echo "$errs" | sed -n 2p)" 'BEGIN { exit !(w > 2.97) }')" \
+    "winter crr predicts held-out B29 worse than the summer set"
+# Trip by trip (crr alone fitted, the rest at the summer set): summer 0.0073-0.0117,
+# winter B29 0.0106, B32 0.0101 (inside the summer spread), B37 0.0141, B13 not
+# determined (2.8 km of city): the winter excess is one trip's.
+for t in $trips; do
+	c=$(evb -e "$summer; fit crr to $shared/Trip$t.csv apply=no; result crr" 2>&1 | tail -1)
+	case $t in
+	A01) want=0.011715 ;; A04) want=0.010024 ;; A17) want=0.009481 ;; A32) want=0.007298 ;;
+	B13) want=0.004466 ;; B29) want=0.010647 ;; B32) want=0.010146 ;; B37) want=0.014103 ;;
+	esac
+	near "$c" "$want" 0.00003 "crr of Trip$t alone on the summer set: $c"
+	echo "# summer set Trip$t crr alone $c"
+done
+
 # City-only: one short trip cannot pin both drag and rolling resistance.
 out=$(evb -e "$public; fit cda crr to $shared/TripB13.csv apply=no; result identifiable" 2>&1)
 contains "$out" "warning: crr stopped at its bound 0" "B13 alone: crr driven to its bound, said"
