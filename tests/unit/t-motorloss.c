@@ -11,18 +11,8 @@
 #include "fastloop.h"
 #include "params.h"
 #include "tap.h"
+#include "tparams.h"
 #include "vehicle.h"
-
-static void
-setp(struct ev_params *p, int id, const char *v)
-{
-	struct ev_err e;
-
-	if (params_set(p, id, v, NULL, &e) != 0) {
-		printf("Bail out! set %s %s: %s\n", param_table[id].name, v, e.msg);
-		exit(1);
-	}
-}
 
 /*
  * The default (ttzero2011) vehicle with a flat OCV and the loss model
@@ -122,7 +112,7 @@ test_steps(void)
 	setp(&p, P_LOSS_C, "0");
 	setp(&p, P_ETA_D, "1");
 	setp(&p, P_REGEN_EFF, "1");
-	ev_vehicle_init(&v, &p, &e);
+	vehicle(&p, &v);
 	ev_backward_eval(&v, 15, 1, 0.02, 0.5, 0, &s);
 	near_rel(s.p_elec, s.p_wheel, 1e-15, "lossless limit, traction: P_elec = P_wheel");
 	ev_backward_eval(&v, 15, -1.5, 0, 0.5, 0, &s);
@@ -148,8 +138,8 @@ test_constant_default(void)
 	params_copy(&q, &p);
 	setp(&q, P_LOSS_KC, "0.02");
 	setp(&q, P_LOSS_C, "150");
-	ev_vehicle_init(&v, &p, &e);
-	ev_vehicle_init(&w, &q, &e);
+	vehicle(&p, &v);
+	vehicle(&q, &w);
 	ev_backward_eval(&v, 20, 0.5, 0.05, 0.9, 100, &s);
 	ev_backward_eval(&w, 20, 0.5, 0.05, 0.9, 100, &t);
 	ok(memcmp(&s, &t, sizeof s) == 0, "constant: coefficients ignored, traction step identical");
@@ -179,11 +169,10 @@ test_fastloop_fallback(void)
 	struct ev_fast_stats st;
 	struct ev_energy fast, slow;
 	struct ev_bstep s;
-	struct ev_err e;
 	size_t i, n = 600;
 
 	loss_params(&p);
-	ev_vehicle_init(&v, &p, &e);
+	vehicle(&p, &v);
 	ev_fast_trace_init(&tr);
 	for (i = 0; i < n; i++) {
 		double v0 = 10 + 8 * sin(0.05 * i), v1 = 10 + 8 * sin(0.05 * (i + 1));

@@ -9,18 +9,8 @@
 #include "params.h"
 #include "results.h"
 #include "tap.h"
+#include "tparams.h"
 #include "vehicle.h"
-
-static void
-setp(struct ev_params *p, int id, const char *v)
-{
-	struct ev_err e;
-
-	if (params_set(p, id, v, NULL, &e) != 0) {
-		printf("# set %s %s: %s\n", param_table[id].name, v, e.msg);
-		exit(1);
-	}
-}
 
 static double
 res(const struct ev_run *r, const char *name)
@@ -115,13 +105,12 @@ test_forward_motor(void)
 	struct ev_params p;
 	struct ev_vehicle v;
 	struct ev_fstep f;
-	struct ev_err e;
 	double speeds[] = { 0, 10, 30, 39 }, emf;
 	int k;
 
 	params_init(&p);
 	setp(&p, P_OCV_CURVE, "0:3.3");
-	ev_vehicle_init(&v, &p, &e);
+	vehicle(&p, &v);
 	for (k = 0; k < 4; k++) {
 		ev_forward_motor(&v, speeds[k], 1, 0.9, &f);
 		emf = 53.0 / 16 * speeds[k] / 0.315 / (42 * 2 * M_PI / 60);
@@ -150,7 +139,7 @@ test_forward_motor(void)
 	 * 20 kW with I = 20e3 / (0.207 omega). At 5 m/s (5.9 kW) it is not reached.
 	 */
 	setp(&p, P_P_MOTOR_MAX, "20");
-	ev_vehicle_init(&v, &p, &e);
+	vehicle(&p, &v);
 	ev_forward_motor(&v, 20, 1, 0.9, &f);
 	ok(f.mode == 3, "p_motor_max 20 kW: at 20 m/s power-limited (mode 3)");
 	near_rel(f.i_m, 20e3 / (0.207 * 53.0 / 16 * 20 / 0.315), 1e-12,
@@ -176,7 +165,7 @@ test_forward_motor(void)
 	 * v = 0.99 314.16 0.315 / 3.3125 = 29.576 m/s: half the current, 270 A.
 	 */
 	setp(&p, P_MOTOR_RPM_MAX, "3000");
-	ev_vehicle_init(&v, &p, &e);
+	vehicle(&p, &v);
 	ev_forward_motor(&v, 0.99 * 3000 * 2 * M_PI / 60 * 0.315 / (53.0 / 16), 1, 0.9, &f);
 	ok(f.mode == 4, "motor_rpm_max 3000: at 99 %% of it speed-limited (mode 4)");
 	near(f.i_m, 270, 1e-6, "at 99 %% of the limit half of I_limit (%.6g A)", f.i_m);
@@ -193,7 +182,7 @@ test_forward_motor(void)
 	 */
 	setp(&p, P_MC_ALLON, "drop");
 	setp(&p, P_MC_VDROP, "1.5");
-	ev_vehicle_init(&v, &p, &e);
+	vehicle(&p, &v);
 	ev_forward_motor(&v, 39, 1, 0.9, &f);
 	ok(f.mode == 2, "drop: at 39 m/s voltage-limited");
 	near_rel(f.i_m, (99 - 1.5 - emf) / (0.01 + 0.0075), 1e-12,

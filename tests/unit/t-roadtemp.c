@@ -10,29 +10,8 @@
 
 #include "params.h"
 #include "tap.h"
+#include "tparams.h"
 #include "vehicle.h"
-
-static void
-setp(struct ev_params *p, int id, const char *v)
-{
-	struct ev_err e;
-
-	if (params_set(p, id, v, NULL, &e) != 0) {
-		printf("Bail out! set %s %s: %s\n", param_table[id].name, v, e.msg);
-		exit(1);
-	}
-}
-
-static void
-vehicle(struct ev_params *p, struct ev_vehicle *v)
-{
-	struct ev_err e;
-
-	if (ev_vehicle_init(v, p, &e) != 0) {
-		printf("Bail out! vehicle: %s\n", e.msg);
-		exit(1);
-	}
-}
 
 static void
 test_air_density(void)

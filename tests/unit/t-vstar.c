@@ -6,19 +6,9 @@
 #include "preset.h"
 #include "results.h"
 #include "tap.h"
+#include "tparams.h"
 #include "vstar.h"
 #include "xalloc.h"
-
-static void
-setp(struct ev_params *p, int id, const char *v)
-{
-	struct ev_err e;
-
-	if (params_set(p, id, v, NULL, &e) != 0) {
-		printf("# set %s %s: %s\n", param_table[id].name, v, e.msg);
-		exit(1);
-	}
-}
 
 /*
  * The closed form: drag and rolling only, a constant drivetrain efficiency eta
