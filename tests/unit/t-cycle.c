@@ -359,6 +359,23 @@ listen_cancel(void *arg, const char *unit, uint64_t done, uint64_t total)
 		ev_cancel();
 }
 
+/* Forgets what was heard and hands the progress line to sink. */
+static void
+listen_with(ev_progress_fn sink)
+{
+	memset(&heard, 0, sizeof heard);
+	ev_progress_sink(sink, NULL);
+}
+
+/* The default vehicle and a long 1 Hz trace of n rows, its progress heard by listen. */
+static void
+long_run(struct ev_params *p, struct col_data *c, size_t n, int hilly)
+{
+	params_init(p);
+	make_trace(n, 1, hilly, c);
+	listen_with(listen);
+}
+
 /*
  * The progress line of a long run cycle: one phase of "steps", counted per chunk up
  * to the trace's steps, closed on every way out (done, interrupted, refused).
@@ -372,10 +389,7 @@ test_progress(void)
 	struct ev_err err;
 	size_t n = 70000;
 
-	params_init(&p);
-	make_trace(n, 1, 0, &c);
-	memset(&heard, 0, sizeof heard);
-	ev_progress_sink(listen, NULL);
+	long_run(&p, &c, n, 0);
 	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) == 0, "progress: run");
 	ok(heard.opens == 1 && strcmp(heard.unit, "steps") == 0 && heard.total == n - 1,
 	    "progress: one phase of %llu steps (%d opened, unit %s)",
@@ -385,8 +399,7 @@ test_progress(void)
 	    (unsigned long long)heard.last, heard.adds);
 	ok(heard.closes == 1, "progress: closed once");
 	run_free(r);
-	memset(&heard, 0, sizeof heard);
-	ev_progress_sink(listen_cancel, NULL);
+	listen_with(listen_cancel);
 	r = NULL;
 	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && r == NULL &&
 	    strstr(err.msg, "interrupted") != NULL, "progress: an interrupted run fails");
@@ -397,8 +410,7 @@ test_progress(void)
 	col_data_free(&c);
 	/* Refused before it starts: no phase at all (nothing left open). */
 	make_trace(1, 1, 0, &c);
-	memset(&heard, 0, sizeof heard);
-	ev_progress_sink(listen, NULL);
+	listen_with(listen);
 	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && heard.opens == 0 &&
 	    heard.closes == 0, "progress: a refused trace opens no phase");
 	ev_progress_begin("probe", 1);
@@ -465,12 +477,9 @@ test_bad_rows(void)
 	struct ev_err err;
 	size_t n = 70000;
 
-	params_init(&p);
-	make_trace(n, 1, 1, &c);
+	long_run(&p, &c, n, 1);
 	c.v[COL_TIME][9000] = c.v[COL_TIME][8999];
 	c.v[COL_SPEED][50000] = 400;
-	memset(&heard, 0, sizeof heard);
-	ev_progress_sink(listen, NULL);
 	ok(ev_run_cycle(&p, &c, "t.csv", NULL, &r, &err) != 0 && r == NULL &&
 	    strcmp(err.msg, "t.csv:9002: time must increase") == 0,
 	    "a repeated time in the third chunk: %s", err.msg);
