@@ -21,6 +21,31 @@ read_log(const char *text, const char *fmt, struct ev_log *log, struct ev_err *e
 	return ev_log_read(text, strlen(text), "t.csv", &fs, fmt, log, e);
 }
 
+/*
+ * The checks every read opens with: it succeeded (the reason printed when not; on
+ * success the error is unset) and found format, the check named detected.
+ */
+static void
+read_as(int rc, const struct ev_log *log, const struct ev_err *e, const char *what,
+    const char *format, const char *detected)
+{
+	if (rc == 0)
+		ok(1, "%s read", what);
+	else
+		ok(0, "%s read (%s)", what, e->msg);
+	is_str(rc == 0 ? log->format : NULL, format, "%s", detected);
+}
+
+/* The log's distance and energy (trapezoids) against hand-computed values; into s. */
+static void
+summary_is(const struct ev_log *log, struct ev_log_summary *s, double dist, double dist_tol,
+    const char *dist_what, double energy, double energy_tol, const char *energy_what)
+{
+	ev_log_summarise(log, s);
+	near(s->distance_m, dist, dist_tol, "%s", dist_what);
+	near(s->energy_J, energy, energy_tol, "%s", energy_what);
+}
+
 /* 10 Hz TUM rows: ';', a latin1 degree sign, CRLF, current negative on discharge. */
 static void
 test_tum(void)
@@ -36,8 +61,8 @@ test_tum(void)
 	struct ev_log_summary s;
 	struct ev_err e;
 
-	ok(read_log(text, NULL, &log, &e) == 0, "TUM rows read (%s)", e.msg);
-	is_str(log.format, "tum-i3", "TUM format detected from the header");
+	read_as(read_log(text, NULL, &log, &e), &log, &e, "TUM rows", "tum-i3",
+	    "TUM format detected from the header");
 	is_str(log.vehicle, "i3-tum", "the TUM format declares its vehicle, the i3-tum preset");
 	ok(log.n == 3, "3 samples");
 	near(log.speed_mps[2], 20, 1e-12, "72 km/h is 20 m/s");
@@ -48,9 +73,8 @@ test_tum(void)
 	ok(isnan(log.soc[2]) && log.nempty[LOG_SOC] == 1, "empty SoC cell is NaN and counted");
 	near(log.ambient_C[2], 5, 1e-12, "ambient in degC");
 	ok(log.lineno[2] == 4, "line numbers kept");
-	ev_log_summarise(&log, &s);
-	near(s.distance_m, 0.1 * 10 + 0.1 * 15, 1e-9, "distance is the trapezoid of speed");
-	near(s.energy_J, 0.1 * 36e3 + 0.1 * 0.5 * (36e3 + 70e3), 1e-6, "energy trapezoid of V*I");
+	summary_is(&log, &s, 0.1 * 10 + 0.1 * 15, 1e-9, "distance is the trapezoid of speed",
+	    0.1 * 36e3 + 0.1 * 0.5 * (36e3 + 70e3), 1e-6, "energy trapezoid of V*I");
 	near(s.soc_start - s.soc_end, 0, 1e-12, "SoC window from non-empty cells");
 	ev_log_free(&log);
 }
@@ -66,8 +90,8 @@ test_leafspy(void)
 	struct ev_log log;
 	struct ev_err e;
 
-	ok(read_log(text, NULL, &log, &e) == 0, "LeafSpy rows read (%s)", e.msg);
-	is_str(log.format, "leafspy", "LeafSpy detected");
+	read_as(read_log(text, NULL, &log, &e), &log, &e, "LeafSpy rows", "leafspy",
+	    "LeafSpy detected");
 	near(log.t_s[1], 5, 1e-9, "dates across midnight: 5 s apart");
 	near(log.speed_mps[0], 60 * 0.44704, 1e-12, "mph to m/s");
 	near(log.elev_m[1], 1010 * 0.3048, 1e-9, "ft to m");
@@ -91,15 +115,14 @@ test_teslamate_ovms(void)
 	struct ev_log log;
 	struct ev_err e;
 
-	ok(read_log(tm, NULL, &log, &e) == 0, "TeslaMate rows read (%s)", e.msg);
-	is_str(log.format, "teslamate", "TeslaMate detected");
+	read_as(read_log(tm, NULL, &log, &e), &log, &e, "TeslaMate rows", "teslamate",
+	    "TeslaMate detected");
 	near(log.t_s[1], 15.5, 1e-9, "ISO 8601 dates with fractions");
 	near(log.batt_W[0], 12e3, 1e-9, "power kW, discharge positive");
 	ok(!log.power_from_vi && !(log.has & LOG_HAS(LOG_VOLT)), "no voltage column: power given");
 	near(log.soc[0], 0.79, 1e-12, "usable_battery_level preferred");
 	ev_log_free(&log);
-	ok(read_log(ov, NULL, &log, &e) == 0, "OVMS rows read (%s)", e.msg);
-	is_str(log.format, "ovms", "OVMS detected");
+	read_as(read_log(ov, NULL, &log, &e), &log, &e, "OVMS rows", "ovms", "OVMS detected");
 	near(log.batt_W[1], 398 * 60, 1e-9, "V*I when no power column");
 	ok(log.power_from_vi == 1, "power marked as derived");
 	ev_log_free(&log);
@@ -133,9 +156,8 @@ test_samples(const char *src)
 	struct ev_strbuf b = { 0 };
 	struct ev_err e;
 
-	ok(read_sample(src, "teslamate-drive.csv", &log, &e) == 0, "TeslaMate sample read (%s)",
-	    e.msg);
-	is_str(log.format, "teslamate", "TeslaMate detected from the export's header");
+	read_as(read_sample(src, "teslamate-drive.csv", &log, &e), &log, &e, "TeslaMate sample",
+	    "teslamate", "TeslaMate detected from the export's header");
 	ok(log.n == 9, "9 positions");
 	near(log.t_s[1], 5.5, 1e-9, "date 10:00:05.5 is 5.5 s after 10:00:00");
 	near(log.t_s[8], 40.25, 1e-9, "and 10:00:40.25 is 40.25 s");
@@ -148,18 +170,16 @@ test_samples(const char *src)
 	near(log.elev_m[3], 525, 1e-12, "elevation m");
 	near(log.soc[0], 0.79, 1e-12, "usable_battery_level 79 %% preferred to battery_level");
 	near(log.ambient_C[0], -2.5, 1e-12, "outside_temp degC");
-	ev_log_summarise(&log, &s);
-	near(s.distance_m, 297.5, 1e-9, "distance 297.5 m (trapezoid; the odometer column says "
-	    "0.2975 km too)");
-	near(s.energy_J, 415125, 1e-6, "energy 415.125 kJ from power, regeneration subtracted");
+	summary_is(&log, &s, 297.5, 1e-9, "distance 297.5 m (trapezoid; the odometer column says "
+	    "0.2975 km too)", 415125, 1e-6, "energy 415.125 kJ from power, regeneration subtracted");
 	ev_log_check(&log, &b);
 	ok(b.s && strstr(b.s, "speed: 2 empty cells read as 0") && strstr(b.s, "(lines 8, 16; the format says speed.empty=zero"),
 	    "log check lists the speeds read as 0 with their lines (%s)", b.s ? b.s : "");
 	sb_free(&b);
 	ev_log_free(&log);
 
-	ok(read_sample(src, "ovms-metrics.csv", &log, &e) == 0, "OVMS sample read (%s)", e.msg);
-	is_str(log.format, "ovms", "OVMS detected from the metric names");
+	read_as(read_sample(src, "ovms-metrics.csv", &log, &e), &log, &e, "OVMS sample", "ovms",
+	    "OVMS detected from the metric names");
 	ok(log.n == 6, "6 samples");
 	near(log.t_s[5], 50, 1e-9, "m.time.utc: Unix seconds, 50 s");
 	near(log.speed_mps[2], 20, 1e-12, "v.p.speed 72 km/h is 20 m/s");
@@ -171,9 +191,7 @@ test_samples(const char *src)
 	near(log.batt_W[4], -12.06e3, 1e-9, "v.b.power -12.06 kW while regenerating");
 	near(log.soc[1], 0.899, 1e-12, "v.b.soc 89.9 %%");
 	near(log.ambient_C[2], 10.6, 1e-12, "v.e.temp is the ambient (not v.e.cabintemp)");
-	ev_log_summarise(&log, &s);
-	near(s.distance_m, 600, 1e-9, "distance 600 m");
-	near(s.energy_J, 800200, 1e-6, "energy 800.2 kJ");
+	summary_is(&log, &s, 600, 1e-9, "distance 600 m", 800200, 1e-6, "energy 800.2 kJ");
 	ok(log.speed_was_empty == NULL, "no speed read as 0");
 	ev_log_free(&log);
 }
