@@ -102,24 +102,42 @@ split_to(struct session *s, const struct args *a, int *ids, int *np, int *first_
 	return 0;
 }
 
+/*
+ * key=WORD, one of words (NULL-ended): *v is vals[] of the word, dflt without the
+ * option; any other word is refused with the list ("apply=x: expected yes or no").
+ */
+static int
+word_opt(struct session *s, const struct args *a, const char *key,
+    const char *const *words, const int *vals, int dflt, int *v)
+{
+	const struct cmd_optval *o = args_opt(a, key);
+	char list[128];
+	size_t n = 0;
+	int i;
+
+	*v = dflt;
+	if (o == NULL)
+		return 0;
+	for (i = 0; words[i] != NULL; i++)
+		if (strcmp(o->text, words[i]) == 0) {
+			*v = vals[i];
+			return 0;
+		}
+	list[0] = '\0';
+	for (i = 0; words[i] != NULL && n < sizeof list; i++)
+		n += (size_t)snprintf(list + n, sizeof list - n, "%s%s",
+		    i == 0 ? "" : words[i + 1] != NULL ? ", " : " or ", words[i]);
+	return sess_error(s, "%s=%s: expected %s", key, o->text, list);
+}
+
 /* apply=yes|no; without it (-1) the fit is applied only when well determined. */
 static int
 apply_wanted(struct session *s, const struct args *a, int *apply)
 {
-	const struct cmd_optval *o = args_opt(a, "apply");
+	static const char *const words[] = { "yes", "no", NULL };
+	static const int vals[] = { 1, 0 };
 
-	*apply = -1;
-	if (o == NULL)
-		return 0;
-	if (strcmp(o->text, "yes") == 0) {
-		*apply = 1;
-		return 0;
-	}
-	if (strcmp(o->text, "no") == 0) {
-		*apply = 0;
-		return 0;
-	}
-	return sess_error(s, "apply=%s: expected yes or no", o->text);
+	return word_opt(s, a, "apply", words, vals, -1, apply);
 }
 
 #define FIT_MIN_WINDOWS_PER_PARAM 5
@@ -371,24 +389,14 @@ print_aux_model(struct session *s, struct ev_run *run, const char *tag,
 
 enum aux_set { AUX_SET_BEST, AUX_SET_V, AUX_SET_TWO };
 
-/* model=best|v|two-slope: which fitted model apply sets on the vehicle. */
+/* model=best|v|two-slope: which fitted model apply sets on the vehicle (an aux_set). */
 static int
-aux_model_wanted(struct session *s, const struct args *a, enum aux_set *m)
+aux_model_wanted(struct session *s, const struct args *a, int *m)
 {
-	const struct cmd_optval *o = args_opt(a, "model");
+	static const char *const words[] = { "best", "v", "two-slope", NULL };
+	static const int vals[] = { AUX_SET_BEST, AUX_SET_V, AUX_SET_TWO };
 
-	*m = AUX_SET_BEST;
-	if (o == NULL || strcmp(o->text, "best") == 0)
-		return 0;
-	if (strcmp(o->text, "v") == 0) {
-		*m = AUX_SET_V;
-		return 0;
-	}
-	if (strcmp(o->text, "two-slope") == 0) {
-		*m = AUX_SET_TWO;
-		return 0;
-	}
-	return sess_error(s, "model=%s: expected best, v or two-slope", o->text);
+	return word_opt(s, a, "model", words, vals, AUX_SET_BEST, m);
 }
 
 /*
@@ -433,8 +441,7 @@ aux_fit_cmd(struct session *s, const struct args *a)
 	struct ev_logaux pts = { 0 };
 	struct aux_fit af;
 	struct ev_run *run;
-	enum aux_set model;
-	int i, apply;
+	int i, apply, model;
 
 	if (apply_wanted(s, a, &apply) != 0 || aux_model_wanted(s, a, &model) != 0 ||
 	    get_logs(s, a->pos, a->npos, logs) != 0)
