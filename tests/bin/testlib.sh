@@ -33,4 +33,13 @@ skip() {
 	echo "ok $n - $1 # SKIP $2"
 }
 evb() { "$EVBENCH" -n -q "$@"; }
+# shared_root FILE: prints the first shared-data folder holding FILE, looked for in
+# $EVBENCH_SHARED, then beside the source ($srcdir/../shared, $srcdir/../../shared);
+# prints nothing (status 1) when none does, and the caller skips.
+shared_root() {
+	for _d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
+		if [ -n "$_d" ] && [ -r "$_d/$1" ]; then echo "$_d"; return 0; fi
+	done
+	return 1
+}
 done_testing() { echo "1..$n"; [ $fails -eq 0 ]; }

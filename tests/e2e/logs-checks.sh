@@ -57,10 +57,7 @@ contains "$out" "ambient 24.2 degC is outside the regression's training temperat
 contains "$out" "mean speed 102.7 km/h is far above the training profiles'" "replay: out-of-range speed named"
 same "$(echo "$out" | tail -2 | tr '\n' ' ')" "1 0 " "out_of_range 1, temp_assumed 0"
 
-shared=""
-for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
-	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs/bmw_i3_tum; break; fi
-done
+shared=$(shared_root data/logs/summary.csv) && shared=$shared/data/logs/bmw_i3_tum
 if [ -z "$shared" ]; then
 	skip "fit on TUM trips" "no shared data beside the source (set EVBENCH_SHARED)"
 	done_testing; exit

@@ -178,10 +178,7 @@ out=$(X -e 'log load mine.csv; run log mine; results')
 case "$out" in *vehicle_matches_log*) false ;; *) true ;; esac
 ok "run log: no vehicle_matches_log when the format declares none"
 
-shared=""
-for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
-	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs; break; fi
-done
+shared=$(shared_root data/logs/summary.csv) && shared=$shared/data/logs
 if [ -z "$shared" ]; then
 	skip "TUM trips reproduce summary.csv" "no shared data beside the source (set EVBENCH_SHARED)"
 	done_testing

@@ -18,10 +18,7 @@ same "$(echo "$out" | sed -n 3p)" 125 "at 125 kW peak"
 out=$(evb -e 'vehicle use sedan-ev; run fullthrottle; result vmax_kmh')
 near "$out" 151.13 0.05 "sedan-ev tops out at its 10390 rpm (151.5 km/h no-load)"
 
-shared=""
-for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
-	if [ -n "$d" ] && [ -r "$d/data/logs/summary.csv" ]; then shared=$d/data/logs/bmw_i3_tum; break; fi
-done
+shared=$(shared_root data/logs/summary.csv) && shared=$shared/data/logs/bmw_i3_tum
 if [ -z "$shared" ]; then
 	skip "i3-tum on the fast TUM trips" "no shared data beside the source (set EVBENCH_SHARED)"
 	done_testing

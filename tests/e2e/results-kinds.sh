@@ -8,10 +8,7 @@ same "$EVBENCH_CHECK_RESULTS" "1" "the suite checks results against their schema
 
 logs=$srcdir/data/logs
 leaf=$logs/leafspy_2025-06-29_2109.csv
-tum=""
-for d in "${EVBENCH_SHARED:-}" "$srcdir/../shared" "$srcdir/../../shared"; do
-	if [ -n "$d" ] && [ -r "$d/data/logs/bmw_i3_tum/TripA01.csv" ]; then tum=$d/data/logs/bmw_i3_tum; break; fi
-done
+tum=$(shared_root data/logs/bmw_i3_tum/TripA01.csv) && tum=$tum/data/logs/bmw_i3_tum
 printf 't_s,v_kmh\n0,0\n1,10\n2,20\n' > imp.csv
 dte='vehicle use sedan-ev; set dte.train_n 4'
 # KIND<TAB>a command that makes a run of it (the last run of the line).
