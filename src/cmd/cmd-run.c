@@ -245,14 +245,17 @@ static const struct cmd_entry run_sub[] = {
 	  .run = run_constspeed_run,
 	  .summary = "hold SPEED over the current course (backward-looking, Sec. 2.3)",
 	  .help = "Also gives the braking estimates of Sec. 2.5: avg_speed_braking_kmh\n"
-	    "(psi_speed) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit)." },
+	    "(psi_speed) and braking_ke_kWh (eq. 2.61, turns, turn_entry, turn_exit).\n"
+	    "A run with a step beyond p_motor_max or the pack's power is refused (where,\n"
+	    "and by how much): its energy would be that of a run held at those limits." },
 	{ .name = "constpower", .usage = "POWER [UNIT]", .minargs = 0, .maxargs = 2,
 	  .opts = run_opts, .flags = CMD_AS, .complete = { "", "@unit:power" },
 	  .run = run_constpower_run,
 	  .summary = "constant motor output power over the course (eqs. 2.53-2.55)",
 	  .help = "From start_speed; below the speed where POWER needs more than the\n"
 	    "controller's current limit the force is capped there. Also gives the braking\n"
-	    "estimates of Sec. 2.5: avg_speed_braking_kmh (psi_power) and braking_ke_kWh." },
+	    "estimates of Sec. 2.5: avg_speed_braking_kmh (psi_power) and braking_ke_kWh.\n"
+	    "POWER above p_motor_max, or a step beyond the pack's power, is refused." },
 	{ .name = "cycle", .usage = "FILE|NAME", .minargs = 1, .maxargs = 1,
 	  .opts = cycle_opts, .flags = CMD_AS, .complete = { "@cycle @file" },
 	  .run = run_cycle_run,

@@ -213,6 +213,16 @@ prepare(const struct ev_params *p, const struct course *c)
  */
 #define WALK_CHUNK (16 * EV_FAST_BLOCK)
 
+/*
+ * The first step of a run beyond the motor's power (p_motor_max) or the pack's
+ * (its current held at V_bn / 2 R_b), to say where and by how much when the run
+ * is refused.
+ */
+struct infeas {
+	int found, why;		/* why: EV_INFEASIBLE_MOTOR or EV_INFEASIBLE_BATTERY */
+	double x, v, grade, need, limit;	/* m, m/s, rise/run, W */
+};
+
 struct walk {
 	const struct ev_vehicle *veh;
 	const struct course *c;
@@ -225,6 +235,7 @@ struct walk {
 	double dx[WALK_CHUNK], vend[WALK_CHUNK], pbn[WALK_CHUNK], soc[WALK_CHUNK];
 	unsigned char mark[WALK_CHUNK];	/* WALK_FORCE: keep the row; WALK_TRACE: et_push */
 	double last_g, sb, cb;
+	struct infeas *inf;		/* NULL: not checked (size's bounds) */
 };
 
 #define WALK_FORCE 1
@@ -246,6 +257,34 @@ walk_init(struct walk *w, const struct ev_vehicle *veh, const struct course *c, 
 	w->last_g = NAN;
 	w->sb = 0;
 	w->cb = 1;
+	w->inf = NULL;
+}
+
+/* Notes step j of the chunk (at distance x from the start) if the vehicle cannot give it. */
+static void
+walk_check(struct walk *w, size_t j, double soc0, double x)
+{
+	const struct ev_fast_trace *f = &w->ft;
+	struct infeas *inf = w->inf;
+	struct ev_bstep st;
+
+	ev_backward_eval_trig(w->veh, f->v[j], f->a[j], f->sin_b[j], f->cos_b[j],
+	    j ? w->soc[j - 1] : soc0, w->veh->aux_w, &st);
+	if (!st.infeasible)
+		return;
+	inf->found = 1;
+	inf->x = x;
+	inf->v = f->v[j];
+	inf->grade = f->sin_b[j] / f->cos_b[j];
+	if (st.infeasible & EV_INFEASIBLE_BATTERY) {
+		inf->why = EV_INFEASIBLE_BATTERY;
+		inf->need = st.p_batt;
+		inf->limit = st.v_bn * st.v_bn / (4 * w->veh->r_b);
+	} else {
+		inf->why = EV_INFEASIBLE_MOTOR;
+		inf->need = st.p_motor_out;
+		inf->limit = w->veh->p_motor_max;
+	}
 }
 
 /* Evaluates the steps held and passes their rows on. */
@@ -254,6 +293,7 @@ walk_flush(struct walk *w)
 {
 	const struct ev_fast_trace *f = &w->ft;
 	double soc0 = w->e.soc;
+	long inf0 = w->e.infeasible;
 	size_t j;
 
 	ev_fast_run_steps(w->veh, f, 0, f->n, w->veh->aux_w, INFINITY, EV_FAST_BREAKDOWN,
@@ -262,6 +302,9 @@ walk_flush(struct walk *w)
 		struct ev_energy at;	/* the state after step j, for the rows */
 		int row;
 
+		/* The first step the kernel counted: where, and by how much. */
+		if (w->inf != NULL && !w->inf->found && w->e.infeasible > inf0)
+			walk_check(w, j, soc0, w->x);
 		w->t += f->dt[j];
 		w->x += w->dx[j];
 		w->e_bn += w->pbn[j] * f->dt[j];
@@ -327,7 +370,7 @@ walk_end(struct walk *w, struct ev_energy *e)
 static void
 sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
     const struct course *c, double v, struct ev_energy *e, struct bseries *bs,
-    struct etrace *tr, double *empty_x)
+    struct etrace *tr, double *empty_x, struct infeas *inf)
 {
 	double dt = par(p, P_DT);
 	struct walk *w = xmalloc(sizeof *w);
@@ -338,6 +381,7 @@ sim_constspeed(const struct ev_vehicle *veh, const struct ev_params *p,
 	bs_push(bs, e, v, c->zs[0], NULL, 1);
 	et_push(tr, e);
 	walk_init(w, veh, c, e->soc, bs, tr, empty_x);
+	w->inf = inf;
 	/* Ctrl-C stops the walk; the caller discards the partial run. */
 	for (k = 0; k + 1 < c->n && !ev_cancelled(); k++) {
 		double len = c->x[k + 1] - c->x[k], g = course_seg_grade(c, k);
@@ -375,7 +419,7 @@ cp_force(const struct ev_vehicle *veh, double power, double v)
 static int
 sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
     const struct course *c, double power, struct ev_energy *e, struct bseries *bs,
-    struct etrace *tr, double *empty_x, double *vmax)
+    struct etrace *tr, double *empty_x, double *vmax, struct infeas *inf)
 {
 	double dt = par(p, P_DT), len = course_length(c), v = par(p, P_START_SPEED);
 	double mass = veh->m + veh->m_w / 2;
@@ -389,6 +433,7 @@ sim_constpower(const struct ev_vehicle *veh, const struct ev_params *p,
 	if (w != NULL) {
 		*empty_x = -1;
 		walk_init(w, veh, c, e->soc, bs, tr, empty_x);
+		w->inf = inf;
 	}
 	*vmax = v;
 	bs_push(bs, e, v, c->zs[0], NULL, 1);
@@ -489,6 +534,30 @@ static const struct run_schema_row constpower_rows[] = {
 const struct run_schema ev_constpower_schema = { "constpower", "a run at constant "
 	"motor power (run constpower)", constpower_rows };
 
+/*
+ * A run with steps the vehicle cannot follow is refused: its energy would be that
+ * of the steps held at the motor's or pack's limit, not of the run asked for.
+ * Returns -1 with the count, the first such step and by how much, or 0.
+ */
+static int
+refuse_infeasible(const struct infeas *inf, const struct ev_energy *e, struct ev_err *err)
+{
+	if (e->infeasible == 0)
+		return 0;
+	ev_err_set(err, "this vehicle cannot give it: %ld of %ld steps ask more than the "
+	    "motor or pack can; the first at %.3f km (%.1f km/h, %.1f %% grade) needs ",
+	    e->infeasible, e->steps, inf->x / 1e3, inf->v * KMH, 100 * inf->grade);
+	if (inf->why == EV_INFEASIBLE_BATTERY)
+		ev_err_append(err, "%.4g kW of the pack, above the %.4g kW it can give "
+		    "(V_bn^2 / 4 R_b)", inf->need / 1e3, inf->limit / 1e3);
+	else
+		ev_err_append(err, "%.4g kW of the motor, above p_motor_max %.4g kW",
+		    inf->need / 1e3, inf->limit / 1e3);
+	ev_err_append(err, "; no energy is reported: it would be that of a run held at "
+	    "those limits, not of this one");
+	return -1;
+}
+
 int
 ev_run_constspeed(const struct ev_params *p, const struct course *c, double speed,
     const char *title, struct ev_run **out, struct ev_err *err)
@@ -497,6 +566,7 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	struct ev_energy e;
 	struct bseries bs;
 	struct ev_run *r;
+	struct infeas inf = { 0 };
 	double empty_x;
 	char *t;
 
@@ -511,11 +581,11 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	run_use_schema(r, &ev_constspeed_schema);
 	free(t);
 	bs_init(&bs, r, course_length(c));
-	sim_constspeed(&veh, p, c, speed, &e, &bs, NULL, &empty_x);
-	if (ev_cancelled()) {
+	sim_constspeed(&veh, p, c, speed, &e, &bs, NULL, &empty_x, &inf);
+	if (ev_cancelled() || refuse_infeasible(&inf, &e, err) != 0) {
 		run_free(r);
 		ev_vehicle_free(&veh);
-		return ev_err_set(err, "interrupted");
+		return ev_cancelled() ? ev_err_set(err, "interrupted") : -1;
 	}
 	run_set(r, "speed_kmh", speed * KMH, "km/h");
 	set_energy_results(r, &e);
@@ -539,12 +609,18 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 	struct ev_energy e;
 	struct bseries bs;
 	struct ev_run *r;
+	struct infeas inf = { 0 };
 	double empty_x, vmax;
+	int stalled;
 	char *t;
 
 	*out = NULL;
 	if (!(power > 0) || !isfinite(power))
 		return ev_err_set(err, "power: expected a motor power > 0");
+	/* Not a run of this vehicle: its energy would be of a force capped below POWER. */
+	if (power > par(p, P_P_MOTOR_MAX))
+		return ev_err_set(err, "power: %.4g kW is above the motor's p_motor_max %.4g kW",
+		    power / 1e3, par(p, P_P_MOTOR_MAX) / 1e3);
 	if (ev_vehicle_init(&veh, p, err) != 0)
 		return -1;
 	prepare(p, c);
@@ -553,10 +629,11 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 	run_use_schema(r, &ev_constpower_schema);
 	free(t);
 	bs_init(&bs, r, course_length(c));
-	if (sim_constpower(&veh, p, c, power, &e, &bs, NULL, &empty_x, &vmax) != 0) {
+	if ((stalled = sim_constpower(&veh, p, c, power, &e, &bs, NULL, &empty_x, &vmax,
+	    &inf) != 0) || refuse_infeasible(&inf, &e, err) != 0) {
 		if (ev_cancelled())
 			ev_err_set(err, "interrupted");
-		else
+		else if (stalled)
 			ev_err_set(err, "%.4g kW cannot move the vehicle at %.3f km (it stalls on a "
 		    "%.1f %% grade)", power / 1e3, e.x / 1e3,
 		    100 * course_seg_grade(c, course_segment(c, e.x)));
@@ -584,7 +661,7 @@ cp_avg(const struct ev_vehicle *veh, const struct ev_params *p, const struct cou
 	double vmax;
 
 	/* Only the average speed: no energy evaluation (empty_x NULL). */
-	if (sim_constpower(veh, p, c, power, &e, NULL, NULL, NULL, &vmax) != 0)
+	if (sim_constpower(veh, p, c, power, &e, NULL, NULL, NULL, &vmax, NULL) != 0)
 		return 0;
 	return e.t > 0 ? e.x / e.t : 0;
 }
@@ -697,8 +774,8 @@ ev_run_size(const struct ev_params *p, const struct course *c, double avg_b,
 			side = 1;
 		}
 	}
-	sim_constspeed(&veh, p, c, v_cs, &elo, NULL, &tlo, &empty_lo);
-	if (sim_constpower(&veh, p, c, pm, &ehi, NULL, &thi, &empty_hi, &vmax) != 0 ||
+	sim_constspeed(&veh, p, c, v_cs, &elo, NULL, &tlo, &empty_lo, NULL);
+	if (sim_constpower(&veh, p, c, pm, &ehi, NULL, &thi, &empty_hi, &vmax, NULL) != 0 ||
 	    ev_cancelled()) {
 		et_free(&tlo);
 		et_free(&thi);

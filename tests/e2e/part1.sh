@@ -84,11 +84,22 @@ printf 'torque_Nm,0,1000\n0,0.8,0.9\n10,0.8,0.9\n' > small.csv
 nout=$(evb -e 'course flat 5; set motor_map small.csv; run constspeed 80 km/h; result outside_map_steps')
 [ "$nout" -gt 0 ]; ok "a map too small is reported in outside_map_steps ($nout)"
 
-# A pack that cannot deliver: every step counted, no NaN (r_cell 200 mohm: R_b = 1 ohm,
-# at most V^2/4R = 2.6 kW at 102 V).
-out=$(evb -e 'course flat 5; set r_cell 200 mohm; run constspeed 150 km/h; results')
-contains "$out" "infeasible_steps 2400" "an undeliverable demand counts every step"
-case "$out" in *nan*|*inf\ *) false ;; *) true ;; esac; ok "no NaN from an infeasible pack"
+# A pack that cannot deliver (r_cell 200 mohm: R_b = 1 ohm, at most V^2/4R = 2.6 kW at
+# 102 V): refused, saying where and by how much, with no energy stored; the energy
+# summed with the current held at V/2R would fall as the speed rises.
+out=$(evb -e 'course flat 5; set r_cell 200 mohm; run constspeed 150 km/h; results' 2>&1)
+contains "$out" "run: this vehicle cannot give it: 2400 of 2400 steps ask more than the motor or pack can; the first at 0.000 km (150.0 km/h, 0.0 % grade) needs" \
+    "an undeliverable demand is refused, every step counted"
+contains "$out" "kW of the pack, above the 2.6" "the refusal names the pack's limit"
+case "$out" in *energy_kWh*|*nan*|*inf\ *) false ;; *) true ;; esac; ok "no energy and no NaN from an infeasible pack"
+# The brief's case: 1000 km/h over tt-mountain summed to less energy than 300 km/h.
+out=$(evb -q -e 'run constspeed 1000 km/h' -e 'result energy_kWh' 2>&1)
+contains "$out" "4858 of 4858 steps ask more than the motor or pack can" "1000 km/h is refused, even under -q"
+case "$out" in *[0-9].[0-9]*kWh*|25.5*) false ;; *) true ;; esac; ok "1000 km/h gives no energy_kWh"
+out=$(evb -q -e 'course flat 5; set p_motor_max 20 kW; run constspeed 150 km/h' 2>&1)
+contains "$out" "kW of the motor, above p_motor_max 20 kW" "a demand beyond p_motor_max is refused"
+same "$(evb -q -e 'run constspeed 100 km/h; result energy_kWh')" "5.66124282" \
+    "a run within the vehicle's limits keeps its energy"
 
 # Errors name what was expected.
 out=$(evb -e 'run constspeed' 2>&1)
