@@ -237,5 +237,8 @@ soc_init 0.9 %" "set soc_init 0.9: taken as written, with a note"
 same "$(loud -e 'set soc_min 0.9 %; set soc_init 90; set grade 0.5' 2>&1 | grep -c note)" "0" \
     "no note with a unit, above 1 or for a grade"
 same "$(evb -e 'set soc_init 0.9' 2>&1)" "" "-q: no note"
+out=$(evb -e 'help soc_init')
+contains "$out" "discharge, dte and reach always start from 100 %" "help soc_init names the runs that ignore it"
+case "$out" in *"every run"*) false ;; *) true ;; esac; ok "help soc_init no longer says every run"
 
 done_testing
