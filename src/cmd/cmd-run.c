@@ -167,7 +167,7 @@ run_course(struct session *s, const struct args *a, int speed)
 	struct ev_run *r = NULL;
 	struct course *c;
 	double v;
-	int i = 0;
+	int i = 0, rc;
 
 	if (check_live(s, a) != 0)
 		return -1;
@@ -178,9 +178,11 @@ run_course(struct session *s, const struct args *a, int speed)
 		return leftover(s, a, i, speed ? Q_SPEED : Q_POWER);
 	if ((c = design_course(s)) == NULL)
 		return -1;
-	if ((speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &s->err) :
-	    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &s->err)) != 0)
+	if ((rc = speed ? ev_run_constspeed(&s->par, c, v, sess_title(s), &r, &s->err) :
+	    ev_run_constpower(&s->par, c, v, sess_title(s), &r, &s->err)) != 0) {
+		s->refused = rc == EV_RUN_INFEASIBLE;
 		return sess_fail(s);
+	}
 	return finish_live(s, a, r, speed ? cs_names : cp_names, 10);
 }
 

@@ -512,8 +512,10 @@ run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
 			if (params_set_si(&s->par, sp->dim[k].id, dim_value(sp, k, p), &s->err) != 0)
 				return sess_fail(s);
 		s->runs.last = NULL;
+		s->refused = 0;
 		if (run_quiet(s, sp->ncmd, argv + sp->cmd) != 0) {
 			char at[128];
+			struct ev_run *gap;
 
 			snprintf(at, sizeof at, "%s = %g %s", sp->dim[0].d->name,
 			    params_display(&s->par, sp->dim[0].id), sp->dim[0].d->unit);
@@ -521,7 +523,15 @@ run_each_point(struct session *s, char **argv, const struct sweep_spec *sp,
 				snprintf(at + strlen(at), sizeof at - strlen(at), ", %s = %g %s",
 				    sp->dim[1].d->name, params_display(&s->par, sp->dim[1].id),
 				    sp->dim[1].d->unit);
-			return sess_fail_prefix(s, "at %s", at);
+			if (!s->refused)
+				return sess_fail_prefix(s, "at %s", at);
+			/* A run the vehicle cannot give: a gap, said why. */
+			sess_info(s, "note: at %s: a gap: %s\n", at, s->err.msg);
+			gap = run_new(argv[sp->cmd + 1], "");
+			keep_point(sd, p, gap);
+			run_free(gap);
+			s->refused = 0;
+			continue;
 		}
 		if ((res = s->runs.last) == NULL)
 			return sess_error(s, "\"%s\" stored no run to tabulate", argv[sp->cmd]);
@@ -619,7 +629,9 @@ const struct cmd_entry cmd_sweep_entry = {
 	    "the results named after show, or else the results that vary over the sweep\n"
 	    "(constants and round-off left out), as many as fit in 80 columns; a result\n"
 	    "some points lack (t_0_60mph_s where 60 mph is not reached) keeps its column,\n"
-	    "marked - there:\n"
+	    "marked - there; a point whose run the vehicle cannot give (run constspeed or\n"
+	    "constpower beyond p_motor_max or the pack's power) is such a gap, with a\n"
+	    "note saying why; any other error stops the sweep:\n"
 	    "  sweep sprocket 3 5 0.25 run fullthrottle show vmax_kmh t_0_100kmh_s\n"
 	    "  sweep sprocket 3 5 0.5 mass 250 350 50 run fullthrottle show vmax_kmh\n"
 	    "One result shown over a grid prints as a matrix (a row per value of the first\n"

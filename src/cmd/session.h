@@ -43,6 +43,7 @@ struct session {
 
 	int interactive;	/* reading a terminal: errors do not stop */
 	int quiet;		/* -q: no informational messages */
+	int refused;		/* the last run was one the vehicle cannot give (a sweep's gap) */
 	int quit;		/* `quit` was run */
 	int exit_code;
 

@@ -555,7 +555,7 @@ refuse_infeasible(const struct infeas *inf, const struct ev_energy *e, struct ev
 		    inf->need / 1e3, inf->limit / 1e3);
 	ev_err_append(err, "; no energy is reported: it would be that of a run held at "
 	    "those limits, not of this one");
-	return -1;
+	return EV_RUN_INFEASIBLE;
 }
 
 int
@@ -568,6 +568,7 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	struct ev_run *r;
 	struct infeas inf = { 0 };
 	double empty_x;
+	int rc = 0;
 	char *t;
 
 	*out = NULL;
@@ -582,10 +583,10 @@ ev_run_constspeed(const struct ev_params *p, const struct course *c, double spee
 	free(t);
 	bs_init(&bs, r, course_length(c));
 	sim_constspeed(&veh, p, c, speed, &e, &bs, NULL, &empty_x, &inf);
-	if (ev_cancelled() || refuse_infeasible(&inf, &e, err) != 0) {
+	if (ev_cancelled() || (rc = refuse_infeasible(&inf, &e, err)) != 0) {
 		run_free(r);
 		ev_vehicle_free(&veh);
-		return ev_cancelled() ? ev_err_set(err, "interrupted") : -1;
+		return ev_cancelled() ? ev_err_set(err, "interrupted") : rc;
 	}
 	run_set(r, "speed_kmh", speed * KMH, "km/h");
 	set_energy_results(r, &e);
@@ -611,7 +612,7 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 	struct ev_run *r;
 	struct infeas inf = { 0 };
 	double empty_x, vmax;
-	int stalled;
+	int stalled, rc = 0;
 	char *t;
 
 	*out = NULL;
@@ -630,7 +631,7 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 	free(t);
 	bs_init(&bs, r, course_length(c));
 	if ((stalled = sim_constpower(&veh, p, c, power, &e, &bs, NULL, &empty_x, &vmax,
-	    &inf) != 0) || refuse_infeasible(&inf, &e, err) != 0) {
+	    &inf) != 0) || (rc = refuse_infeasible(&inf, &e, err)) != 0) {
 		if (ev_cancelled())
 			ev_err_set(err, "interrupted");
 		else if (stalled)
@@ -639,7 +640,7 @@ ev_run_constpower(const struct ev_params *p, const struct course *c, double powe
 		    100 * course_seg_grade(c, course_segment(c, e.x)));
 		run_free(r);
 		ev_vehicle_free(&veh);
-		return -1;
+		return stalled || ev_cancelled() ? -1 : rc;
 	}
 	run_set(r, "motor_power_kW", power / 1e3, "kW");
 	set_energy_results(r, &e);

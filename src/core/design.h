@@ -23,6 +23,13 @@
 int ev_run_fullthrottle(const struct ev_params *p, double duration, const char *title,
     struct ev_run **out, struct ev_err *err);
 
+/*
+ * What ev_run_constspeed and ev_run_constpower return for a run the vehicle cannot
+ * give (a step beyond p_motor_max or the pack's power): refused, with err saying
+ * where and by how much; a sweep keeps such a point as a gap.
+ */
+#define EV_RUN_INFEASIBLE (-2)
+
 /* Constant speed (m/s) over the course (backward-looking, Sec. 2.3). */
 int ev_run_constspeed(const struct ev_params *p, const struct course *c, double speed,
     const char *title, struct ev_run **out, struct ev_err *err);

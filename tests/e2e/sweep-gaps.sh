@@ -53,4 +53,19 @@ same "$(evb -e "$grid; plot vmax_kmh vs energy_kWh from sweep" 2>&1 | tail -1)" 
 same "$(evb -e "$grid; plot vmax_kmh t_0_60mph_s vs sprocket from sweep" 2>&1 | tail -1)" \
     "-e:1: plot: run \"sweep\" is a grid over sprocket and mass: plot one result at a time (a line per value of the other parameter)" \
     "grid: two results at once refused"
+
+# A point the vehicle cannot give (pack power V^2/4R_b below the 26.3 kW of 150 km/h
+# from r_cell 30 mohm on) is a gap, said why, not an energy held at the pack's limit.
+sw='course flat 1; sweep r_cell 10 50 20 run constspeed 150 km/h show energy_kWh'
+e10=$(evb -e 'course flat 1; set r_cell 10 mohm; run constspeed 150 km/h; result energy_kWh')
+out=$("$EVBENCH" -n -e "$sw" 2>&1)
+near "$(echo "$out" | awk '$1 == 10 { print $2 }')" "$e10" 1e-4 "refused points: the feasible point equals the single run"
+same "$(echo "$out" | awk '$1 == 30 || $1 == 50 { print $2 }' | tr '\n' ' ')" "- - " \
+    "refused points are gaps (-), not energies"
+contains "$out" "note: at r_cell = 30 mohm: a gap: run: this vehicle cannot give it: 480 of 480 steps" \
+    "a gap says why"
+evb -e "$sw; export r.csv r_cell energy_kWh from sweep"
+same "$(awk -F, 'NR > 1 && $2 == "" { n++ } END { print n + 0 }' r.csv)" "2" "export: empty cells at the refused points"
+contains "$(evb -e 'course flat 1; sweep mass 200 300 100 run constspeed 0 km/h' 2>&1)" \
+    "sweep: at mass = 200 kg: run: speed: expected" "a bad argument still stops the sweep"
 done_testing
