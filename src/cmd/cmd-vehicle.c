@@ -49,8 +49,54 @@ load_vehicle(struct session *s, const char *path, const char *name)
 	params_free(&saved);
 	free(s->vehicle);
 	s->vehicle = xstrdup(name);
+	if (s->vehicle_par == NULL)
+		s->vehicle_par = xcalloc(1, sizeof *s->vehicle_par);
+	else
+		params_free(s->vehicle_par);
+	params_copy(s->vehicle_par, &s->par);
 	confirm_vehicle(s, path);
 	return 0;
+}
+
+/*
+ * The vehicle parameters set since the vehicle was loaded (or, before any, that
+ * differ from the defaults), as "mass (was 311 kg), sprocket (was 3.312)" in b;
+ * returns how many. Compared as vehicle save writes them, to the last digit.
+ */
+static int
+vehicle_changes(struct session *s, struct ev_strbuf *b)
+{
+	struct ev_params def, *ref = s->vehicle_par;
+	int i, n = 0;
+
+	if (ref == NULL) {
+		params_init(&def);
+		ref = &def;
+	}
+	for (i = 0; i < P__COUNT; i++) {
+		char *now, *was;
+
+		if (!(param_table[i].flags & PF_VEHICLE))
+			continue;
+		now = params_format_alloc(&s->par, i, 1);
+		was = params_format_alloc(ref, i, 1);
+		if (strcmp(now, was) != 0) {
+			char *shown = params_format_alloc(ref, i, 0);
+
+			/* A long value (a curve, a path) is named, not shown. */
+			if (strlen(shown) <= 40)
+				sb_printf(b, "%s%s (was %s)", n++ ? ", " : "", param_table[i].name,
+				    shown);
+			else
+				sb_printf(b, "%s%s", n++ ? ", " : "", param_table[i].name);
+			free(shown);
+		}
+		free(now);
+		free(was);
+	}
+	if (ref == &def)
+		params_free(&def);
+	return n;
 }
 
 /* Lists the presets of the user's folder, then the shipped ones, with the folder of
@@ -110,13 +156,21 @@ plain_text(const char *s)
 static int
 save_vehicle(struct session *s, const char *path)
 {
-	struct ev_strbuf b = { 0 };
+	struct ev_strbuf b = { 0 }, ch = { 0 };
 	char *name = plain_text(s->vehicle), *file = plain_text(path), *q = lex_quote(file);
 	int i, rc;
 
 	/* A name cannot end the comment line and smuggle a command into the script. */
-	sb_printf(&b, "# evbench vehicle \"%s\", written by vehicle save.\n"
-	    "# Load with: vehicle load %s\n", name, q);
+	if (vehicle_changes(s, &ch) > 0) {
+		char *what = plain_text(ch.s);
+
+		sb_printf(&b, "# evbench vehicle \"%s\", modified: %s; written by vehicle "
+		    "save.\n", name, what);
+		free(what);
+	} else
+		sb_printf(&b, "# evbench vehicle \"%s\", written by vehicle save.\n", name);
+	sb_printf(&b, "# Load with: vehicle load %s\n", q);
+	sb_free(&ch);
 	free(name);
 	free(file);
 	free(q);
@@ -145,9 +199,15 @@ show_vehicle(struct session *s)
 	struct ev_curve c;
 	double k = par(p, P_CELLS_SERIES), l = par(p, P_CELLS_PARALLEL);
 	double q = par(p, P_CELL_CAPACITY) * l, vmean, rpack, iw;
+	struct ev_strbuf ch = { 0 };
 	int i;
 
-	sess_out(s, "vehicle %s\n", s->vehicle);
+	/* Not the preset's name alone once its parameters were set: which differ. */
+	if (vehicle_changes(s, &ch) > 0)
+		sess_out(s, "vehicle %s, modified: %s\n", s->vehicle, ch.s);
+	else
+		sess_out(s, "vehicle %s\n", s->vehicle);
+	sb_free(&ch);
 	for (i = 0; i < P__COUNT; i++)
 		if (param_table[i].flags & PF_VEHICLE) {
 			char buf[1024];
@@ -249,6 +309,8 @@ const struct cmd_entry cmd_vehicle_entry = {
 	    "default, and sedan-ev). use and load first reset every vehicle parameter to\n"
 	    "its default, so a preset is complete by itself; a preset with an error leaves\n"
 	    "the previous vehicle intact. save writes a script that restores every vehicle\n"
-	    "parameter exactly. vehicle alone is vehicle show.",
+	    "parameter exactly. After set changes a vehicle parameter, show and save say\n"
+	    "the vehicle was modified and which parameters differ from what use or load\n"
+	    "gave (with the loaded value). vehicle alone is vehicle show.",
 	.sub = vehicle_sub, .defsub = "show",
 };

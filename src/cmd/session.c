@@ -71,6 +71,10 @@ sess_free(struct session *s)
 	params_free(&s->par);
 	runs_free(&s->runs);
 	free(s->vehicle);
+	if (s->vehicle_par != NULL) {
+		params_free(s->vehicle_par);
+		free(s->vehicle_par);
+	}
 	free(s->record_path);
 	sb_free(&s->record);
 	if (s->course != NULL) {

@@ -31,6 +31,7 @@ struct session {
 	uint64_t seed;
 	struct ev_runs runs;
 	char *vehicle;		/* name of the preset or file last loaded */
+	struct ev_params *vehicle_par;	/* the parameters as it loaded them (NULL: defaults) */
 
 	/* Recording: every successful command, rewritten atomically after each. */
 	char *record_path;

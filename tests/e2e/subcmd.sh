@@ -43,6 +43,19 @@ same "$(evb -e 'markov save a b' 2>&1)" "-e:1: markov: save: too many arguments;
 same "$(comp 'vehicle ')" "list use load save show " "vehicle <Tab> lists the sub-commands"
 same "$(comp 'vehicle use sed')" "sedan-ev sedan-ev-thesis " "vehicle use <Tab> completes presets"
 same "$(evb -e 'vehicle' | head -1)" "vehicle ttzero2011" "vehicle alone shows the vehicle"
+# Edits after a preset: show and save say it was modified, and what it was.
+same "$(evb -e 'vehicle use ttzero2011; set mass 1500 lb; vehicle show' | head -1)" \
+    "vehicle ttzero2011, modified: mass (was 311 kg)" "vehicle show after set: modified, with the preset's value"
+same "$(evb -e 'vehicle use sedan-ev; set sprocket 4; set mass 1500 lb; set mass 1613 kg; vehicle show' | head -1)" \
+    "vehicle sedan-ev, modified: sprocket (was 7.9377)" "a parameter set back to the preset's value is not listed"
+same "$(evb -e 'vehicle use ttzero2011; set mass 1500 lb; vehicle use ttzero2011; vehicle show' | head -1)" \
+    "vehicle ttzero2011" "loading the preset again: not modified"
+same "$(evb -e 'set ocv_curve "0:3 100:4"; vehicle show' | head -1)" \
+    "vehicle ttzero2011, modified: ocv_curve" "a long value is named, not shown"
+evb -e 'vehicle use ttzero2011; set mass 1500 lb; vehicle save mod.evb'
+same "$(head -1 mod.evb)" '# evbench vehicle "ttzero2011", modified: mass (was 311 kg); written by vehicle save.' \
+    "vehicle save: the header says it was modified"
+same "$(evb -e 'vehicle load mod.evb; vehicle show' | head -1)" "vehicle mod" "a saved vehicle loads as itself, unmodified"
 same "$(evb -e 'vehicle show extra' 2>&1)" "-e:1: vehicle: show: too many arguments; usage: vehicle show" "vehicle show takes no argument"
 same "$(evb -e 'vehicle use' 2>&1)" "-e:1: vehicle: use: too few arguments; usage: vehicle use NAME" "vehicle use needs a name"
 
