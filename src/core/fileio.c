@@ -181,6 +181,7 @@ int
 ev_atomic_open(struct ev_atomic *a, const char *path, int dir, struct ev_err *err)
 {
 	int tries, e = EEXIST, made = 0;
+	char *real = NULL;
 
 	memset(a, 0, sizeof *a);
 	a->fd = -1;
@@ -202,6 +203,23 @@ ev_atomic_open(struct ev_atomic *a, const char *path, int dir, struct ev_err *er
 			    "replacing it (give the name of a file)", path, S_ISFIFO(st.st_mode) ?
 			    "a FIFO" : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device" :
 			    S_ISSOCK(st.st_mode) ? "a socket" : "not a regular file");
+		/*
+		 * A symbolic link (a dotfile kept elsewhere): written through to the file
+		 * it names, the temporary beside that file, so the link stays a link.
+		 * Only a link of our own: one planted by another user (in /tmp, say) would
+		 * choose the file we overwrite. A link to nothing is refused: where it
+		 * points may not be meant to exist.
+		 */
+		if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode)) {
+			if (st.st_uid != geteuid())
+				return ev_err_set(err, "%s: not written: a symbolic link of another "
+				    "user (uid %lu) could choose what is overwritten; give the name of "
+				    "the file", path, (unsigned long)st.st_uid);
+			if ((real = realpath(path, NULL)) == NULL)
+				return ev_err_set(err, "%s: not written: a symbolic link to %s (%s)",
+				    path, "a missing file or folder", strerror(errno));
+			path = real;
+		}
 	}
 	for (tries = 0; tries < 100 && !made && e == EEXIST; tries++) {
 		char r[13];
@@ -226,7 +244,9 @@ ev_atomic_open(struct ev_atomic *a, const char *path, int dir, struct ev_err *er
 		free(a->tmp);
 		free(a->dir);
 		a->tmp = a->dir = NULL;
-		return ev_err_set(err, "%s: %s", path, strerror(e));
+		ev_err_set(err, "%s: %s", path, strerror(e));
+		free(real);
+		return -1;
 	}
 	{
 		size_t lt = strlen(a->tmp), ld = a->dir ? strlen(a->dir) : 0;
@@ -239,6 +259,7 @@ ev_atomic_open(struct ev_atomic *a, const char *path, int dir, struct ev_err *er
 			free(names);
 	}
 	a->path = xstrdup(path);
+	free(real);
 	return 0;
 }
 

@@ -3,7 +3,8 @@
 # fails with the reason, for results, shards and plots; SIGTERM, SIGHUP and SIGXFSZ
 # in the middle of a dte study out=F leave F absent and no F.tmp.*; results that
 # cannot be written to stdout (/dev/full, a closed pipe) stop with a message.
-# (Planted symlinks at the temporary name: tests/unit/t-security.)
+# A symbolic link is written through to its file. (Planted symlinks at the
+# temporary name: tests/unit/t-security.)
 . "$srcdir/tests/bin/testlib.sh"
 cd "$TESTTMP" || exit 1
 mkdir -p sec-aw && cd sec-aw || exit 1
@@ -19,6 +20,23 @@ same "$(stat -c %a r.csv)" "600" "rewriting a 0600 file keeps 0600"
 chmod 640 r.csv; evb -e 'vehicle save r.csv' 2> /dev/null
 same "$(stat -c %a r.csv)" "640" "vehicle save keeps 0640"
 same "$(tmps .)" "0" "no temporaries left"
+
+# A symbolic link is written through to its file (the temporary beside that file),
+# and stays a link; a link to nothing is refused and left as it was.
+mkdir -p kept && printf 'old\n' > kept/v.evb && chmod 640 kept/v.evb
+ln -s kept/v.evb link.evb && ln -s kept dirlink && ln -s dirlink/v.evb link2.evb
+evb -e 'set mass 400; vehicle save link.evb' 2> /dev/null
+[ -L link.evb ] && [ "$(readlink link.evb)" = kept/v.evb ]; ok "vehicle save to a link: the link stays a link"
+grep -q '^set mass 400 kg$' kept/v.evb; ok "vehicle save to a link: written to the file it names"
+same "$(stat -c %a kept/v.evb)" "640" "the target keeps its permission bits"
+evb -e 'set mass 500; export link2.evb' 2> /dev/null; evb -e 'set mass 500; vehicle save link2.evb' 2> /dev/null
+[ -L link2.evb ] && grep -q '^set mass 500 kg$' kept/v.evb; ok "a link through a linked folder: written through"
+same "$(tmps . kept)" "0" "no temporaries left beside the link or the target"
+ln -s nowhere/x.evb dangling.evb
+same "$(evb -e 'vehicle save dangling.evb' 2>&1)" \
+    "-e:1: vehicle: dangling.evb: not written: a symbolic link to a missing file or folder (No such file or directory)" \
+    "a link to nothing: refused with the reason"
+[ -L dangling.evb ] && [ ! -e nowhere ]; ok "a link to nothing is left as it was"
 
 # A full disk: the old file stays, the command fails with the reason.
 full=""

@@ -92,12 +92,24 @@ test_planted(void)
 	    "a planted regular file: written under another name");
 	ok(holds(in_dir("out.csv.tmp.PLANTEDfile0"), "someone else's\n"), "the planted file is not truncated");
 	unlink(in_dir("out.csv.tmp.PLANTEDfile0"));
-	/* A planted symlink at the target itself is replaced, never written through. */
+	/* Our own link at the target is written through; it stays a link. */
 	unlink(target);
-	ok(symlink(victim, target) == 0, "symlink planted at the target");
-	ok(ev_write_atomic(target, "x\n", 2, &err) == 0 && holds(victim, "precious\n"),
-	    "the rename replaces the link: its target is untouched");
-	ok(lstat(target, &st) == 0 && S_ISREG(st.st_mode), "the target is now a regular file");
+	ok(symlink(victim, target) == 0, "our own symlink at the target");
+	ok(ev_write_atomic(target, "x\n", 2, &err) == 0 && holds(victim, "x\n"),
+	    "written through to the file the link names");
+	ok(lstat(target, &st) == 0 && S_ISLNK(st.st_mode), "the link stays a link");
+	/* One planted by another user is refused: it would choose the file overwritten. */
+	put(victim, "precious\n");
+	if (geteuid() == 0 && lchown(target, 65534, 65534) == 0) {
+		ok(ev_write_atomic(target, "y\n", 2, &err) != 0 &&
+		    strstr(err.msg, "a symbolic link of another user (uid 65534)") != NULL,
+		    "another user's link at the target: refused (%s)", err.msg);
+		ok(holds(victim, "precious\n") && lstat(target, &st) == 0 && S_ISLNK(st.st_mode),
+		    "its target and the link are untouched");
+	} else {
+		ok(1, "# SKIP another user's link needs root to make");
+		ok(1, "# SKIP another user's link needs root to make");
+	}
 }
 
 static void
