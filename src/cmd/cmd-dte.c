@@ -18,25 +18,48 @@ static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle"
     "beta_speed" };
 static const char *const coef_unit[DTE_NX] = { "", "1/degC", "1/%", "1/(km/h)" };
 
+/* Fewer discharges than this: the regression's statistics are flagged. */
+#define DTE_MIN_DISCHARGES 20
+
 static void
 print_model(struct session *s, const struct dte_model *m)
 {
 	static const char *const label[DTE_NX] = { "(intercept)", "dT [degC]",
 	    "dt_idle [%]", "dv [km/h]" };
 	const struct ols_fit *f = &m->fit;
-	int j;
+	/*
+	 * The samples along one discharge share its temperature, driver and route:
+	 * not independent. With no more discharges than coefficients the standard
+	 * errors (and t, p) counted on the samples mean nothing: not shown.
+	 */
+	int nd = m->n_discharges, few = nd > 0 && nd <= DTE_NX, j;
 
 	sess_out(s, "%-14s %12s %12s %10s %10s\n", "coefficient", "estimate", "std error",
 	    "t", "p-value");
 	for (j = 0; j < DTE_NX; j++) {
 		char pv[32];
 
-		sess_out(s, "%-14s %12.6g %12.4g %10.4g %10s\n", label[j], f->beta[j],
-		    f->se[j], f->t[j], dte_pval_str(pv, sizeof pv, f->pval[j]));
+		if (few)
+			sess_out(s, "%-14s %12.6g %12s %10s %10s\n", label[j], f->beta[j], "-",
+			    "-", "-");
+		else
+			sess_out(s, "%-14s %12.6g %12.4g %10.4g %10s\n", label[j], f->beta[j],
+			    f->se[j], f->t[j], dte_pval_str(pv, sizeof pv, f->pval[j]));
 	}
 	sess_out(s, "observations %d, error df %d, RMSE %.5g, R^2 %.4f (adjusted %.4f)\n",
 	    f->n, f->df, f->rmse, f->r2, f->r2_adj);
-	{
+	if (few)
+		sess_out(s, "warning: the %d observations come from %d discharge%s, no more than "
+		    "the %d coefficients: samples along a discharge are not independent, so "
+		    "error df %d overstates what was learnt; no std errors, t or p-values "
+		    "(train on at least %d discharges, dte.train_n)\n", f->n, nd,
+		    nd == 1 ? "" : "s", DTE_NX, f->df, DTE_MIN_DISCHARGES);
+	else if (nd > 0 && nd < DTE_MIN_DISCHARGES)
+		sess_out(s, "warning: only %d discharges: samples along a discharge are not "
+		    "independent, so the std errors, t and p-values (error df %d counts "
+		    "samples) are optimistic; train on at least %d (dte.train_n)\n", nd, f->df,
+		    DTE_MIN_DISCHARGES);
+	if (!few) {
 		char pv[32];
 
 		sess_out(s, "F statistic vs constant model %.5g, p-value %s\n", f->f_stat,
@@ -662,7 +685,9 @@ static const struct cmd_entry dte_sub[] = {
 	    "N (dte.train_n) training discharges at random temperatures in LO:HI, sampled\n"
 	    "at every 1 % SOC; fits y = p_f/p_long = b0 + b1 dT + b2 dt_idle + b3 dv\n"
 	    "(eqs. 8.16-8.19) by Householder QR and prints the coefficient table (Tables\n"
-	    "8.2-8.3). Series: bin, count (residual histogram), cook.\n"
+	    "8.2-8.3). Series: bin, count (residual histogram), cook. The samples of a\n"
+	    "discharge are not independent: with at most 4 discharges (or trips) the table\n"
+	    "shows no std error, t or p-value, and below 20 a warning calls them optimistic.\n"
 	    "With dte.train_soc_min N the samples at SOC <= N % (where p_f spans a few\n"
 	    "hundred metres) are left out of the fit; the fit on all samples is reported\n"
 	    "too (results *_all). seeds=K trains again with seeds S+1..S+K-1 and reports\n"

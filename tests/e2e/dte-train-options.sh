@@ -32,4 +32,16 @@ evb -e "$v; dte train 4 seed=3 seeds=2.5" 2> err.txt
 contains "$(cat err.txt)" "seeds=2.5: expected a whole number of seeds" "seeds=2.5 is refused"
 evb -e "$v; set dte.train_soc_min 100" 2> err.txt
 contains "$(cat err.txt)" "out of range [0, 99]" "train_soc_min 100 % would leave nothing: refused"
+# Few discharges: their samples are not independent. With no more discharges than
+# the 4 coefficients no std error, t or p is shown; below 20 they are flagged.
+out=$(evb -e "$v; dte train 1 seed=3")
+contains "$out" "(intercept)        0.728205            -          -          -" "1 discharge: the estimate without std error, t, p"
+contains "$out" "warning: the 100 observations come from 1 discharge, no more than the 4 coefficients" \
+    "1 discharge: the warning says why"
+case "$out" in *"F statistic"*) false ;; *) true ;; esac; ok "1 discharge: no F test"
+out=$(evb -e "$v; dte train 8 seed=3")
+contains "$out" "warning: only 8 discharges: samples along a discharge are not independent" \
+    "8 discharges: the statistics are flagged as optimistic"
+case "$(evb -e "$v; dte train 20 seed=3")" in *warning*) false ;; *) true ;; esac
+ok "20 discharges: no warning"
 done_testing
