@@ -209,7 +209,8 @@ cmd_compare(struct session *s, const char *as)
 	sess_out(s, "%-28s %10.0f %10.0f\n", "complete micro-trips", m->src.microtrips,
 	    g.microtrips);
 	/* Empirical transition frequencies of the profile against the TPM in use. */
-	sess_out(s, "transitions vs TPM (rows with >= 100 transitions)\n");
+	sess_out(s, "transitions vs TPM (rows, by the mode they leave, with >= 100 "
+	    "transitions)\n");
 	for (k = 0; k < MARKOV_SEGMENTS; k++)
 		for (i = 0; i < MARKOV_MODES; i++) {
 			double n = 0, d = 0;
@@ -222,8 +223,9 @@ cmd_compare(struct session *s, const char *as)
 				if (fabs(ms->trans[k][i][j] / n - m->tpm[k][i][j]) > d)
 					d = fabs(ms->trans[k][i][j] / n - m->tpm[k][i][j]);
 			rows++;
-			sess_out(s, "  TPM %d row %2d: %6.0f transitions, max |freq - p| %.4f\n", k,
-			    i + 1, n, d);
+			/* TPMs by segment from 0, rows by mode from 1: as markov show names them. */
+			sess_out(s, "  TPM %d (%s), from mode %2d: %6.0f transitions, max |freq - p| "
+			    "%.4f\n", k, seg_name[k], i + 1, n, d);
 			if (d > maxdiff)
 				maxdiff = d;
 		}
@@ -353,7 +355,8 @@ static const struct cmd_entry markov_sub[] = {
 	  .run = markov_compare_run,
 	  .summary = "the last generated profile against the source traces",
 	  .help = "Speed and acceleration distributions, idle share, micro-trips and\n"
-	    "transition frequencies against the TPM." },
+	    "transition frequencies against the TPM, each row named by its TPM (0-3, as\n"
+	    "markov show) and the mode it leaves (from 1, as markov show)." },
 	{ .name = "write", .usage = "FILE", .minargs = 1, .maxargs = 1,
 	  .complete = { "@file" }, .run = markov_write_run,
 	  .summary = "save the last generated profile as a time_s,speed_mps drive cycle" },

@@ -60,6 +60,9 @@ out=$(evb -e "$B; generate 300 km seed=5 city=1 aggressive=1; markov compare; re
 md=$(echo "$out" | tail -1)
 awk -v x="$md" 'BEGIN { exit !(x >= 0 && x < 0.1) }'; ok "markov compare: transition frequencies near the TPM ($md)"
 contains "$out" "mean micro-trip length km" "markov compare reports micro-trips"
+contains "$out" "  TPM 0 (" "markov compare: a TPM by its segment number and name"
+echo "$out" | grep -q '^  TPM 0 ([a-z ]*), from mode  *[1-9][0-9]*: ' && ! echo "$out" | grep -q 'from mode  *0:'
+ok "markov compare: its rows by the mode they leave, from 1 as markov show numbers them"
 contains "$(evb -e 'markov compare' 2>&1)" "no generated profile to compare" "compare needs a profile"
 # A short profile has no row with 100 transitions: the section says so instead of
 # ending empty, and tpm_rows_compared is 0.
