@@ -12,6 +12,7 @@
 #include "dte-session.h"
 #include "frontend.h"
 #include "log-session.h"
+#include "results-fmt.h"
 
 static const char *const third_name[3] = { "start", "middle", "end" };
 
@@ -46,6 +47,7 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 	sess_out(s, "%-9s %9s %10s %9s %17s %17s %17s\n", "estimator", "key-on", "p_f err",
 	    "MAE", "start", "middle", "end");
 	for (j = 0; j < DTE_NEST; j++) {
+		char fk[16], fp[16], fm[16], fo[16], fu[16];
 		double mae = 0;
 
 		for (k = 0; k < 3; k++)
@@ -57,8 +59,10 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 		run_set(run, name, pf_err_pct(rec->x_f, rec->keyon[j]), "%");
 		snprintf(name, sizeof name, "mae_%s_km", dte_est_name[j]);
 		run_set(run, name, mae / 1e3, "km");
-		sess_out(s, "%-9s %9.3f %9.1f%% %9.3f", dte_est_name[j], rec->keyon[j] / 1e3,
-		    pf_err_pct(rec->x_f, rec->keyon[j]), mae / 1e3);
+		rfmt_fit(fk, 9, 3, 0, rec->keyon[j] / 1e3);
+		rfmt_fit(fp, 9, 1, 0, pf_err_pct(rec->x_f, rec->keyon[j]));
+		rfmt_fit(fm, 9, 3, 0, mae / 1e3);
+		sess_out(s, "%-9s %s %s%% %s", dte_est_name[j], fk, fp, fm);
 		for (k = 0; k < 3; k++) {
 			double ov = rec->n_over[j][k] ? rec->over[j][k] / rec->n_over[j][k] / 1e3 : 0;
 			double un = rec->n_under[j][k] ? rec->under[j][k] / rec->n_under[j][k] /
@@ -68,7 +72,9 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 			run_set(run, name, ov, "km");
 			snprintf(name, sizeof name, "under_%s_%s_km", dte_est_name[j], third_name[k]);
 			run_set(run, name, un, "km");
-			sess_out(s, "  %+7.3f/%+7.3f", ov, un);
+			rfmt_fit(fo, 7, 3, 1, ov);
+			rfmt_fit(fu, 7, 3, 1, un);
+			sess_out(s, "  %s/%s", fo, fu);
 		}
 		sess_out(s, "\n");
 	}

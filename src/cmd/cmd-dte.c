@@ -13,6 +13,7 @@
 #include "dte-session.h"
 #include "log-session.h"
 #include "clock.h"
+#include "results-fmt.h"
 
 static const char *const coef_name[DTE_NX] = { "beta0", "beta_temp", "beta_idle",
     "beta_speed" };
@@ -494,9 +495,12 @@ dte_run_run(struct session *s, const struct args *a)
 	    dte_seed_origin(s, args_opt(a, "seed")), rec.x_f / 1e3);
 	sess_out(s, "%-9s %9s %17s %17s %17s\n", "estimator", "key-on", "start", "middle", "end");
 	for (j = 0; j < DTE_NEST; j++) {
+		char fk[16], fo[16], fu[16];
+
 		snprintf(name, sizeof name, "keyon_err_%s_km", dte_est_name[j]);
 		run_set(run, name, rec.keyon[j] / 1e3, "km");
-		sess_out(s, "%-9s %9.2f", dte_est_name[j], rec.keyon[j] / 1e3);
+		rfmt_fit(fk, 9, 2, 0, rec.keyon[j] / 1e3);
+		sess_out(s, "%-9s %s", dte_est_name[j], fk);
 		for (k = 0; k < 3; k++) {
 			double ov = rec.n_over[j][k] ? rec.over[j][k] / rec.n_over[j][k] / 1e3 : 0;
 			double un = rec.n_under[j][k] ? rec.under[j][k] / rec.n_under[j][k] / 1e3 : 0;
@@ -505,7 +509,9 @@ dte_run_run(struct session *s, const struct args *a)
 			run_set(run, name, ov, "km");
 			snprintf(name, sizeof name, "under_%s_%s_km", dte_est_name[j], third[k]);
 			run_set(run, name, un, "km");
-			sess_out(s, "  %+7.2f/%+7.2f", ov, un);
+			rfmt_fit(fo, 7, 2, 1, ov);
+			rfmt_fit(fu, 7, 2, 1, un);
+			sess_out(s, "  %s/%s", fo, fu);
 		}
 		sess_out(s, "\n");
 	}

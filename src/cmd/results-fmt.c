@@ -249,3 +249,25 @@ rfmt_runs(struct ev_strbuf *b, struct ev_run *const *runs, size_t n, enum rfmt f
 		text_side_by_side(b, runs, n);
 	}
 }
+
+void
+rfmt_fit(char *buf, int width, int prec, int plus, double v)
+{
+	char t[64];
+	int d;
+
+	snprintf(t, sizeof t, plus ? "%+*.*f" : "%*.*f", width, prec, v);
+	if ((int)strlen(t) <= width) {
+		memcpy(buf, t, strlen(t) + 1);
+		return;
+	}
+	for (d = width; d >= 0; d--) {
+		snprintf(t, sizeof t, plus ? "%+*.*e" : "%*.*e", width, d, v);
+		if ((int)strlen(t) <= width) {
+			memcpy(buf, t, strlen(t) + 1);
+			return;
+		}
+	}
+	memset(buf, '#', (size_t)width);	/* no form fits: marked, never cut */
+	buf[width] = '\0';
+}

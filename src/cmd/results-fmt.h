@@ -26,6 +26,13 @@ void rfmt_runs(struct ev_strbuf *b, struct ev_run *const *runs, size_t n, enum r
 void rfmt_exact_num(struct ev_strbuf *b, double v);
 /* A CSV column header "NAME (UNIT)", or "NAME" without a unit: the form import reads. */
 void rfmt_csv_head(struct ev_strbuf *b, const char *name, const char *unit);
+/*
+ * v in exactly width characters for a table column: "%+*.{prec}f" (sign when
+ * plus) when it fits, else as many significant digits in e-notation as fit
+ * (an exploding estimate, +1.23e+05), so the columns stay aligned. buf holds at
+ * least width + 1 bytes (width below 32).
+ */
+void rfmt_fit(char *buf, int width, int prec, int plus, double v);
 /* A JSON string literal (quotes, backslashes and control characters escaped). */
 void rfmt_json_str(struct ev_strbuf *b, const char *s);
 

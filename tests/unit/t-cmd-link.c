@@ -11,6 +11,7 @@
 #include "columns.h"
 #include "frontend.h"
 #include "progress.h"
+#include "results-fmt.h"
 #include "script.h"
 #include "tap.h"
 
@@ -210,6 +211,22 @@ main(void)
 		setenv("EVBENCH_DATADIR", SRCDIR "/data", 1);
 	sess_init(&s);
 	s.quiet = 1;
+
+	/* Table cells keep their width: an exploding estimate in e-notation, not wider. */
+	{
+		char b[32];
+
+		rfmt_fit(b, 7, 2, 1, 31.468);
+		ok(strcmp(b, " +31.47") == 0, "rfmt_fit: a number that fits: %%+7.2f (\"%s\")", b);
+		rfmt_fit(b, 7, 2, 1, 123456.789);
+		ok(strlen(b) == 7, "rfmt_fit: 123456.789 in 7 characters (\"%s\")", b);
+		ok(strcmp(b, " +1e+05") == 0, "rfmt_fit: as many digits as fit (\"%s\")", b);
+		rfmt_fit(b, 9, 2, 0, -9.87654e12);
+		ok(strcmp(b, "-9.88e+12") == 0, "rfmt_fit: -9.87654e12 in 9 (\"%s\")", b);
+		rfmt_fit(b, 9, 2, 0, 1234567.5);
+		ok(strcmp(b, "1234567.50") != 0 && strcmp(b, "1.235e+06") == 0,
+		    "rfmt_fit: 1234567.5 in 9, not 10 (\"%s\")", b);
+	}
 
 	/* Without a front end, plots and live views are refused, not crashed. */
 	ok(script_run_line(&s, "run fullthrottle") == 0, "run fullthrottle without a front end");
