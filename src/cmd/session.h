@@ -31,6 +31,7 @@ struct session {
 	uint64_t seed;
 	struct ev_runs runs;
 	char *vehicle;		/* name of the preset or file last loaded */
+	struct ev_params *vehicle_par;	/* the parameters as it loaded them (NULL: defaults) */
 
 	/* Recording: every successful command, rewritten atomically after each. */
 	char *record_path;
@@ -43,6 +44,7 @@ struct session {
 
 	int interactive;	/* reading a terminal: errors do not stop */
 	int quiet;		/* -q: no informational messages */
+	int refused;		/* the last run was one the vehicle cannot give (a sweep's gap) */
 	int quit;		/* `quit` was run */
 	int exit_code;
 
