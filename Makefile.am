@@ -115,5 +115,17 @@ src/evbench-datadir: Makefile
 	$(AM_V_GEN)(cd '$(srcdir)/data' && pwd) > $@
 CLEANFILES += src/evbench-datadir
 
+# session.c is compiled with the installed data folder (-DEVBENCH_PKGDATADIR), and
+# make does not see a changed flag: this stamp holds the folder, is rewritten only
+# when it differs (./configure --prefix=... after a build, make prefix=... install),
+# and the object depends on it, so the installed program never looks in the old one.
+src/cmd/libevcmd_a-session.$(OBJEXT): src/evbench-pkgdatadir.stamp
+src/evbench-pkgdatadir.stamp: evbench-force
+	@echo '$(pkgdatadir)' > $@.tmp; \
+	if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+.PHONY: evbench-force
+evbench-force:
+CLEANFILES += src/evbench-pkgdatadir.stamp
+
 # The test runner leaves its log and summary in the build folder.
 DISTCLEANFILES = tests/test-suite.log tests/summary.txt
