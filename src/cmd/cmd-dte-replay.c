@@ -74,6 +74,25 @@ replay_results(struct session *s, struct ev_run *run, const struct dte_rec *rec,
 	}
 }
 
+/*
+ * A stretch that gave back energy (a descent with regeneration) leaves an estimate
+ * of the future consumption at 0 or below, mostly the 1 km average's: the DTE there
+ * is the energy over a floor of 1e-3 J/m, millions of km, and it swamps that
+ * estimator's MAE and over-estimates. Said, with where, rather than left as numbers.
+ */
+static void
+warn_unbounded(struct session *s, const struct dte_rec *rec)
+{
+	int j, n = rec->n_third[0] + rec->n_third[1] + rec->n_third[2];
+
+	for (j = 0; j < DTE_NEST; j++)
+		if (rec->n_floor[j] > 0)
+			sess_info(s, "warning: %s: at %d of %d points the estimated consumption "
+			    "was 0 or less (the stretch behind gave back energy): its DTE there "
+			    "is unbounded (the energy left over a floor of 1e-3 J/m), so its MAE "
+			    "and over-estimates mean nothing\n", dte_est_name[j], rec->n_floor[j], n);
+}
+
 #define SPEED_FAR_ABOVE 1.5	/* trip mean speed over the history's: outside training */
 
 /*
@@ -149,6 +168,7 @@ replay(struct session *s, const char *word, const char *as)
 	}
 	log_vehicle_check(s, &log, 1, run);
 	replay_results(s, run, &rec, log, tr.e0);
+	warn_unbounded(s, &rec);
 	warn_out_of_range(s, run, &st->model, log, &tr);
 	if (tr.x[tr.n - 1] < o.eval_dx * 3)
 		sess_info(s, "note: a %.2f km trip holds only %d evaluation points (dte.eval_dx "

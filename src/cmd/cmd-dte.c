@@ -720,7 +720,9 @@ static const struct cmd_entry dte_sub[] = {
 	    "its temperatures, mean speed over 1.5 x its profiles') is warned of:\n"
 	    "out_of_range 1. Trains with the defaults first if no model is trained. Warns,\n"
 	    "as run log does, when the log's format names another vehicle than the\n"
-	    "current one (result vehicle_matches_log)." },
+	    "current one (result vehicle_matches_log). Where a stretch gave energy back\n"
+	    "(a descent), an estimate of p_f can be 0 or less (mostly the 1 km average's):\n"
+	    "its DTE there is unbounded, and the points are counted in a warning." },
 	{ .name = "study", .usage = "N", .minargs = 1, .maxargs = 1, .opts = study_opts,
 	  .flags = CMD_AS, .run = dte_study_run,
 	  .summary = "N actual discharges: key-on error statistics (Ch. 9)",

@@ -446,6 +446,8 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
 			int band = isfinite(plo[j]) && isfinite(phi[j]);
 
+			if (!(p[j] > P_MIN))
+				rec->n_floor[j]++;
 			if (k == 0) {
 				rec->keyon[j] = er;
 				rec->cov80[j] = band ? blo <= truth && truth <= bhi : -1;

@@ -298,6 +298,9 @@ struct dte_rec {
 	int cov80[DTE_NEST];		/* key-on truth inside the 80 % band; -1: no band */
 	double cov80_dist[DTE_NEST];	/* m driven with the truth inside it */
 	double conf0;			/* the adaptive estimator's confidence at key-on */
+	/* Points where an estimator's p_f was DTE_P_MIN or less (a km that gave back
+	 * energy): its DTE there is e / DTE_P_MIN, a bound of no meaning. */
+	int n_floor[DTE_NEST];
 };
 
 /*

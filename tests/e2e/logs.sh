@@ -102,6 +102,19 @@ near "$(r 4)" 0 1e-9 "dte replay: 1 km average exact in the end third"
 near "$(r 6)" "$(awk -v e="$(r 5)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1) * 100 }')" 1e-6 \
     "dte replay: key-on p_f error from the key-on DTE error"
 same "$(r 7)" 20 "dte replay: 20 km"
+case "$out" in *"consumption was 0 or less"*) false ;; *) true ;; esac
+ok "dte replay: no unbounded-DTE warning on a trip that never gives energy back"
+# The same trip giving back 2 kW from 10 to 12 km (a regenerating descent): the
+# last km's energy is 0 or less from x = 10 + 5/7 km to 12 + 2/7 km, 15 of the
+# 200 points at 100 m, where the 1 km average's DTE is e / 1e-3 J/m. Said, not
+# left as a 2-million-km over-estimate without comment.
+awk 'BEGIN { print "secs,kph,watts"; for (i = 0; i <= 2000; i++)
+    print i ",36," ((i >= 1000 && i < 1200) ? -2000 : 5000) }' > regen.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e 'vehicle use sedan-ev; dte replay regen.csv' 2>&1)
+contains "$out" "warning: 1km: at 15 of 200 points the estimated consumption was 0 or less" \
+    "dte replay: the 1 km average's unbounded points are counted and warned"
+[ "$(echo "$out" | grep -c 'consumption was 0 or less')" = 1 ]
+ok "dte replay: only the 1 km average is warned of (the others stay positive)"
 
 # markov build takes logs: a loaded log by name, or a file a log format reads. The
 # LeafSpy trip's 5.2 s steps are gaps under markov.max_gap 10 s: one piece of its
