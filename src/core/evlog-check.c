@@ -221,7 +221,9 @@ check_frozen(const struct ev_log *log, int c, double dist, struct ev_strbuf *out
 /* Physical limits of each channel, SI. */
 static const double lim_lo[LOG__NCHAN] = { -450, 1, -2000, -600e3, 0, -500, -50 };
 static const double lim_hi[LOG__NCHAN] = { 9000, 1500, 2000, 600e3, 1.02, 20e3, 60 };
-static const char *const lim_unit[LOG__NCHAN] = { "m", "V", "A", "W", "", "W", "degC" };
+/* How the message shows them: in the units of log show (SoC in %, powers in kW). */
+static const double lim_show[LOG__NCHAN] = { 1, 1, 1, 1e-3, 100, 1e-3, 1 };
+static const char *const lim_unit[LOG__NCHAN] = { "m", "V", "A", "kW", "%", "kW", "degC" };
 
 static int
 check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_strbuf *out)
@@ -239,8 +241,9 @@ check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_str
 	}
 	if (n == 0)
 		return 0;
-	sb_printf(out, "%s: %zu value%s beyond %g to %g %s, up to %.6g (",
-	    ev_log_chan_name(c), n, n == 1 ? "" : "s", lim_lo[c], lim_hi[c], lim_unit[c], worst);
+	sb_printf(out, "%s: %zu value%s beyond %g to %g %s, up to %.6g %s (",
+	    ev_log_chan_name(c), n, n == 1 ? "" : "s", lim_lo[c] * lim_show[c],
+	    lim_hi[c] * lim_show[c], lim_unit[c], worst * lim_show[c], lim_unit[c]);
 	line_runs(log, flag, out);
 	sb_printf(out, ")\n");
 	return 1;

@@ -77,4 +77,14 @@ contains "$out" "warning: apply=yes: set although not well determined" "apply=ye
 same "$(echo "$out" | tail -2 | head -1)" 1 "applied 1"
 out=$(evb -e "vehicle use i3-tum; fit cda to $shared/TripA32.csv; result applied" 2>&1)
 same "$(echo "$out" | tail -1)" 1 "a well-determined fit (A32, 10 s windows) is applied"
+
+# A channel beyond its physical limits is named in the units log show prints: a SoC
+# logged 50 points too high (130 %) against 0 to 102 %, a power of 700 kW against
+# +-600 kW, not the fractions and watts the program keeps inside.
+printf 'time=t\nspeed=v\nspeed.unit=km/h\npower=p\npower.unit=kW\nsoc=s\nsoc.unit=%%\n' \
+    > xdg/evbench/logformats/tvps.evb
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 100; i++) print i ",50," (i == 7 ? 700 : 10) "," (130 - i / 10) }' > lim.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load lim.csv" 2>&1)
+contains "$out" "soc: 101 values beyond 0 to 102 %, up to 130 % (lines 2-102)" "a SoC beyond its limits is said in %"
+contains "$out" "power: 1 value beyond -600 to 600 kW, up to 700 kW (line 9)" "a power beyond its limits is said in kW"
 done_testing
