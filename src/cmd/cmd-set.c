@@ -4,6 +4,40 @@
 
 #include "cmd.h"
 
+/*
+ * Parameters read only under a choice of another: set while the other says
+ * otherwise, they change no number (a sweep of loss_c under constant losses
+ * prints one value), so the note names the switch.
+ */
+static const struct {
+	int id, when, choice;
+} read_only_under[] = {
+	{ P_LOSS_KC, P_MOTOR_LOSSES, PC_MOTOR_LOSSES_COEFFICIENTS },
+	{ P_LOSS_KI, P_MOTOR_LOSSES, PC_MOTOR_LOSSES_COEFFICIENTS },
+	{ P_LOSS_KW, P_MOTOR_LOSSES, PC_MOTOR_LOSSES_COEFFICIENTS },
+	{ P_LOSS_C, P_MOTOR_LOSSES, PC_MOTOR_LOSSES_COEFFICIENTS },
+	{ P_AUX_PER_DEGC_COOL, P_AUX_SHAPE, PC_AUX_SHAPE_TWO_SLOPE },
+};
+
+static void
+note_unread(struct session *s, int id)
+{
+	size_t i;
+	char now[64], need[64];
+
+	for (i = 0; i < sizeof read_only_under / sizeof read_only_under[0]; i++)
+		if (read_only_under[i].id == id &&
+		    par(&s->par, read_only_under[i].when) != read_only_under[i].choice) {
+			int w = read_only_under[i].when;
+
+			params_choice(w, read_only_under[i].choice, need, sizeof need);
+			params_choice(w, (int)par(&s->par, w), now, sizeof now);
+			sess_info(s, "note: %s is read only with %s %s (now %s): set %s %s\n",
+			    param_table[id].name, param_table[w].name, need, now,
+			    param_table[w].name, need);
+		}
+}
+
 static int
 cmd_set_exec(struct session *s, int argc, char **argv)
 {
@@ -25,6 +59,7 @@ cmd_set_exec(struct session *s, int argc, char **argv)
 		    "here); for %g %% write %g\n", param_table[id].name, argv[2],
 		    params_display(&s->par, id), 100 * params_display(&s->par, id),
 		    100 * params_display(&s->par, id));
+	note_unread(s, id);
 	return 0;
 }
 
@@ -37,7 +72,10 @@ const struct cmd_entry cmd_set_entry = {
 	    "wrong quantity, a malformed number or a value outside the bounds is refused\n"
 	    "and the parameter keeps its value. Tables are quoted: set ocv_curve \"0:3 100:3.4\".\n"
 	    "A state of charge is in per cent (set soc_init 90), efficiencies are fractions\n"
-	    "(set eta_d 0.95 or 95 %): a bare soc value of 1 or less gets a note.",
+	    "(set eta_d 0.95 or 95 %): a bare soc value of 1 or less gets a note. So does a\n"
+	    "parameter set while another's choice leaves it unread (loss_kc, loss_ki,\n"
+	    "loss_kw, loss_c need motor_losses coefficients; aux.per_degc_cool needs\n"
+	    "aux.shape two-slope).",
 	.minargs = 2, .maxargs = 3,
 	.complete = { "@param", "", "@unit" },
 	.exec = cmd_set_exec,

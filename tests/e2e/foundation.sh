@@ -89,4 +89,13 @@ rm "$XDG_CONFIG_HOME/evbench/init.evb"
 "$EVBENCH" --version | grep -q '^evbench '; ok "--version"
 "$EVBENCH" --bogus > /dev/null 2>&1; same $? 2 "unknown option exits 2"
 same "$(evb -e 'seed 42; seed')" "42" "seed sets and prints"
+# A parameter read only under another's choice is noted when set under the other
+# (a sweep of loss_c under constant losses prints one number), and not otherwise.
+out=$("$EVBENCH" -n -e 'set loss_c 200; set aux.per_degc_cool 30 W/degC' 2>&1)
+contains "$out" "note: loss_c is read only with motor_losses coefficients (now constant): set motor_losses coefficients" \
+    "set loss_c under constant losses names the switch"
+contains "$out" "note: aux.per_degc_cool is read only with aux.shape two-slope (now v)" \
+    "set aux.per_degc_cool under the v shape names the switch"
+out=$("$EVBENCH" -n -e 'set motor_losses coefficients; set loss_c 200; set aux.shape two-slope; set aux.per_degc_cool 30' 2>&1)
+same "$out" "" "no note once the switch reads them"
 done_testing
