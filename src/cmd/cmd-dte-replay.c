@@ -202,17 +202,27 @@ dte_log_traces(struct session *s, const char *list, double idle_v, double temp,
 {
 	char *buf = xstrdup(list), *save = NULL, *w;
 	struct dte_trace *tr = NULL;
-	const struct ev_log *log;
-	int n = 0, rc = 0;
+	const struct ev_log *log, **seen = NULL;
+	int n = 0, rc = 0, j;
 
 	for (w = strtok_r(buf, ",", &save); w != NULL && rc == 0; w = strtok_r(NULL, ",", &save)) {
 		tr = xrealloc(tr, sizeof *tr * (size_t)(n + 1));
+		seen = xrealloc(seen, sizeof *seen * (size_t)(n + 1));
 		memset(&tr[n], 0, sizeof tr[n]);
-		if ((log = log_session_get(s, w, &s->err)) == NULL ||
-		    dte_trace_from_log(log, idle_v, temp, &tr[n], &s->err) != 0)
+		seen[n] = log = log_session_get(s, w, &s->err);
+		/* A trip named twice would count its samples twice (smaller errors). */
+		for (j = 0; log != NULL && j < n; j++)
+			if (seen[j] == log) {
+				rc = sess_error(s, "%s is named twice (log %s): name each trip once",
+				    w, log->name);
+				break;
+			}
+		if (rc == 0 && (log == NULL ||
+		    dte_trace_from_log(log, idle_v, temp, &tr[n], &s->err) != 0))
 			rc = sess_fail(s);
 		n++;
 	}
+	free(seen);
 	free(buf);
 	if (rc != 0) {
 		dte_log_traces_free(tr, n);

@@ -176,6 +176,12 @@ contains "$out" "history= goes with logs=" "dte train: history= alone refused"
 out=$(X -e 'dte train 5 logs=sed.csv,sedb.csv,sedc.csv')
 contains "$out" "logs=: N, temps=, seed= and seeds= are for simulated training" \
     "dte train: logs= with N refused"
+# One trip named twice would count its samples twice (narrower standard errors).
+out=$(X -e 'log load sed.csv as s1; dte train logs=s1,sedb.csv,sed.csv')
+contains "$out" "sed.csv is named twice (log s1): name each trip once" \
+    "dte train logs=: a trip named twice is refused, by name and file alike"
+out=$(X -e 'dte train logs=sed.csv,sedb.csv,sedc.csv history=sedb.csv,sedb.csv')
+contains "$out" "sedb.csv is named twice" "dte train history=: likewise"
 out=$(X -e 'dte train logs=sed.csv,nosuch.csv,sedc.csv')
 contains "$out" "nosuch" "dte train logs=: a missing log named"
 # logs= and history= expand patterns like every file argument (args_expand_files).
