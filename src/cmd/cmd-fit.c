@@ -288,6 +288,8 @@ fit_run_cmd(struct session *s, const struct args *a)
 
 	if (split_to(s, a, ids, &np, &first) != 0 || apply_wanted(s, a, &apply) != 0)
 		return -1;
+	if (!(window_s >= 1 && window_s <= 600))
+		return sess_error(s, "window=%s: expected 1 s to 600 s (10 min)", wo->text);
 	nlog = a->npos - first;
 	if (get_logs(s, a->pos + first, nlog, logs) != 0 ||
 	    window_logs(s, logs, nlog, window_s, m) != 0)
@@ -299,7 +301,7 @@ fit_run_cmd(struct session *s, const struct args *a)
 		return sess_fail(s);
 	run = run_new("fit", s->vehicle);
 	run_use_schema(run, &fit_schema);
-	sess_out(s, "fit to %d trip%s, %zu windows of %.0f s: battery power residual %.2f kW "
+	sess_out(s, "fit to %d trip%s, %zu windows of %g s: battery power residual %.2f kW "
 	    "rms\n", nlog, nlog == 1 ? "" : "s", r.n, window_s, sqrt(r.s2) / 1e3);
 	log_vehicle_check(s, logs, nlog, run);
 	print_estimates(s, run, ids, &r);
@@ -502,8 +504,8 @@ aux_fit_cmd(struct session *s, const struct args *a)
 static const struct cmd_opt fit_opts[] = {
 	{ .key = "apply", .meta = "yes|no", .type = OPT_WORD, .complete = "yes|no",
 	  .what = "set the vehicle's parameters to the fit (default: only when well determined)" },
-	{ .key = "window", .meta = "S", .type = OPT_NUMBER, .lo = 1, .hi = 600,
-	  .what = "seconds of each compared window (default 10)" },
+	{ .key = "window", .meta = "S", .type = OPT_QUANTITY, .q = Q_TIME, .unit = "s",
+	  .what = "length of each compared window, 1 s to 10 min (default 10 s)" },
 	CMD_OPT_END
 };
 
