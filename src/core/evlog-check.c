@@ -159,6 +159,10 @@ check_speed_empty(const struct ev_log *log, struct ev_strbuf *out)
 	return 1;
 }
 
+/* How messages show a channel's values: in log show's units (SoC in %, powers in kW). */
+static const double lim_show[LOG__NCHAN] = { 1, 1, 1, 1e-3, 100, 1e-3, 1 };
+static const char *const lim_unit[LOG__NCHAN] = { "m", "V", "A", "kW", "%", "kW", "degC" };
+
 /* Distance covered between samples a and b, m. */
 static double
 moved(const struct ev_log *log, size_t a, size_t b)
@@ -213,17 +217,14 @@ check_frozen(const struct ev_log *log, int c, double dist, struct ev_strbuf *out
 		}
 	if (best < 30)
 		return 0;
-	sb_printf(out, "%s: frozen at %.6g for %.1f s (lines %zu-%zu)\n", ev_log_chan_name(c),
-	    y[bs], best, log->lineno[bs], log->lineno[be]);
+	sb_printf(out, "%s: frozen at %.6g %s for %.1f s (lines %zu-%zu)\n", ev_log_chan_name(c),
+	    y[bs] * lim_show[c], lim_unit[c], best, log->lineno[bs], log->lineno[be]);
 	return 1;
 }
 
 /* Physical limits of each channel, SI. */
 static const double lim_lo[LOG__NCHAN] = { -450, 1, -2000, -600e3, 0, -500, -50 };
 static const double lim_hi[LOG__NCHAN] = { 9000, 1500, 2000, 600e3, 1.02, 20e3, 60 };
-/* How the message shows them: in the units of log show (SoC in %, powers in kW). */
-static const double lim_show[LOG__NCHAN] = { 1, 1, 1, 1e-3, 100, 1e-3, 1 };
-static const char *const lim_unit[LOG__NCHAN] = { "m", "V", "A", "kW", "%", "kW", "degC" };
 
 static int
 check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_strbuf *out)

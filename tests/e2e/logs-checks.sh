@@ -87,6 +87,7 @@ awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 100; i++) print i ",50," (i == 7 
 out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load lim.csv" 2>&1)
 contains "$out" "soc: 101 values beyond 0 to 102 %, up to 130 % (lines 2-102)" "a SoC beyond its limits is said in %"
 contains "$out" "power: 1 value beyond -600 to 600 kW, up to 700 kW (line 9)" "a power beyond its limits is said in kW"
+contains "$out" "power: frozen at 10 kW for 92.0 s (lines 10-102)" "a frozen power is said in kW, as logged"
 # fit's window= is a time: window=1min compares the same 60 s windows as window=60,
 # and the summary prints 2.5 s as 2.5, not rounded to 2.
 w60=$(evb -e "vehicle use sedan-ev; fit cda to $leaf window=60 apply=no; result windows; result cda" 2>&1)
