@@ -141,6 +141,7 @@ int
 log_help_formats(struct session *s)
 {
 	const struct ev_logfmts *fs;
+	char *shipped, *user;
 	int i;
 
 	if ((fs = log_session_formats(s, &s->err)) == NULL)
@@ -149,8 +150,15 @@ log_help_formats(struct session *s)
 	    "not given):\n");
 	for (i = 0; i < fs->n; i++)
 		sess_out(s, "  %-10s %s\n", ev_logfmt_name(fs, i), ev_logfmt_desc(fs, i));
-	sess_out(s, "A format is a file NAME.evb in data/logformats (or logformats/ of the "
-	    "user's data\nfolder, which wins): KEY=VALUE lines naming the header cells:\n"
+	shipped = sess_datapath("logformats");
+	user = sess_userdatadir();
+	sess_out(s, "A format is a file NAME.evb in %s, or in %s/logformats\n"
+	    "(the user's, which wins; $XDG_DATA_HOME/evbench, else ~/.local/share/evbench):\n"
+	    "KEY=VALUE lines naming the header cells:\n", shipped,
+	    user ? user : "$XDG_DATA_HOME/evbench");
+	free(shipped);
+	free(user);
+	sess_out(s, "  description=TEXT (its line in this list)\n"
 	    "  time=Time [s]   time.kind=seconds|unix|iso8601|us-datetime\n"
 	    "  speed= elevation= voltage= current= power= soc= aux= ambient=\n"
 	    "  CHANNEL.unit=km/h   CHANNEL.scale=0.0001   current.sign=discharge-negative\n"

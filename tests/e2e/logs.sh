@@ -28,6 +28,11 @@ mkdir -p xdg/evbench/logformats
 printf 'description=my logger\ntime=secs\nspeed=kph\nspeed.unit=km/h\npower=watts\npower.unit=W\n' \
     > xdg/evbench/logformats/mine.evb
 printf 'secs,kph,watts\n0,36,1000\n10,36,3000\n' > mine.csv
+# help logs names both folders as they are here, and the description= key.
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'help logs')
+contains "$out" "or in $PWD/xdg/evbench/logformats" "help logs names the user's format folder"
+contains "$out" "description=TEXT" "help logs lists description="
+contains "$out" "  mine       my logger" "help logs lists the user's format by its description"
 out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'log show mine.csv' 2>&1)
 contains "$out" "format mine" "a user's format file is detected"
 near "$(val distance_km)" 0.1 1e-12 "user format: 10 m/s for 10 s"
