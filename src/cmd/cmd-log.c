@@ -166,7 +166,9 @@ log_help_formats(struct session *s)
 	    "  delimiter=;   encoding=latin1   detect=HEADER CELL (all must be present)\n"
 	    "  vehicle=i3-tum (the preset of the logged car: run log, dte replay and fit\n"
 	    "  warn when the current vehicle is another)\n"
-	    "A column may be spelled \"A|B\" (either), and aux may be a sum \"A + B\".\n"
+	    "A column may be spelled \"A|B\" (either), and aux may be a sum \"A + B\"; a\n"
+	    "named column the header lacks is warned of on load (a sum short of a term is\n"
+	    "no channel at all, not the terms present).\n"
 	    "Units not given are read from the header (\"Velocity [km/h]\").\n");
 	return 0;
 }

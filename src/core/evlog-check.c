@@ -381,8 +381,15 @@ ev_log_check(const struct ev_log *log, struct ev_strbuf *out)
 	struct ev_log_summary s;
 	int c, n = 0;
 
+	if (log->absent != NULL) {
+		const char *p;
+
+		sb_printf(out, "%s", log->absent);
+		for (p = log->absent; *p; p++)
+			n += *p == '\n';
+	}
 	if (log->n < 2)
-		return 0;
+		return n;
 	ev_log_summarise(log, &s);
 	flag = xcalloc(log->n, 1);
 	n += check_gaps(log, flag, out);

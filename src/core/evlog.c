@@ -294,9 +294,40 @@ slot_unit(const struct ev_logfmt *f, int slot, const char *cell, const struct ev
 	    lf_slot_key(slot), f->file);
 }
 
+/*
+ * A channel the format names whose column (or, for a sum, one of whose columns) the
+ * header lacks: said in *absent; a sum missing a term is left out rather than read
+ * as the part present (aux = heater alone when the A/C column is missing).
+ */
+static void
+note_absent(const struct lf_slot *sl, const struct lf_map *m, int i, const char *fmt,
+    struct ev_strbuf *absent)
+{
+	int j;
+
+	if (m->nfound[i] == 0) {
+		char *e = ev_escape_ctrl(sl->alt[0][0], 0);
+
+		sb_printf(absent, "%s: format %s names column \"%s\", not in the header: no %s "
+		    "channel\n", lf_slot_key(i), fmt, e, lf_slot_key(i));
+		free(e);
+		return;
+	}
+	for (j = 0; j < sl->nterms; j++)
+		if (m->col[i][j] < 0) {
+			char *e = ev_escape_ctrl(sl->alt[j][0], 0);
+
+			sb_printf(absent, "%s: the header has no \"%s\" of format %s's sum of %d "
+			    "columns: no %s channel (the rest of the sum alone would understate it)\n",
+			    lf_slot_key(i), e, fmt, sl->nterms, lf_slot_key(i));
+			free(e);
+			return;
+		}
+}
+
 static int
 map_columns(const struct ev_logfmt *f, const char *header, const char *name,
-    struct lf_map *m, struct ev_err *err)
+    struct lf_map *m, struct ev_strbuf *absent, struct ev_err *err)
 {
 	int n, i, j, rc = 0;
 	char **cells = header_cells(f, header, &n);
@@ -319,6 +350,11 @@ map_columns(const struct ev_logfmt *f, const char *header, const char *name,
 				if (c > m->maxcol)
 					m->maxcol = c;
 			}
+		}
+		if (i != LF_TIME && i != LF_SPEED && sl->nterms > 0 && m->nfound[i] < sl->nterms) {
+			note_absent(sl, m, i, f->name, absent);
+			m->nfound[i] = 0;
+			first = -1;
 		}
 		if (first < 0 && (i == LF_TIME || i == LF_SPEED)) {
 			char *e = ev_escape_ctrl(sl->nterms ? sl->alt[0][0] : "?", 0);
@@ -530,6 +566,7 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 	const struct ev_logfmt *f = NULL;
 	struct lf_lines L;
 	struct lf_map m;
+	struct ev_strbuf absent = { 0 };
 	char **hdr = NULL, **fields = NULL;
 	int nh = 0, rc = 0;
 	size_t i;
@@ -543,7 +580,7 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 	if (rc == 0)
 		rc = pick_format(fs, fmt, L.line[0], name, &f, err);
 	if (rc == 0)
-		rc = map_columns(f, L.line[0], name, &m, err);
+		rc = map_columns(f, L.line[0], name, &m, &absent, err);
 	if (rc == 0) {
 		hdr = header_cells(f, L.line[0], &nh);
 		fields = xmalloc(CSV_MAX_COLS * sizeof *fields);
@@ -561,7 +598,10 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 		snprintf(log->vehicle, sizeof log->vehicle, "%s", f->vehicle ? f->vehicle : "");
 		stem(name, log->name, sizeof log->name);
 		log->path = xstrdup(name);
+		log->absent = absent.s;
+		absent.s = NULL;
 	}
+	sb_free(&absent);
 	if (hdr)
 		cells_free(hdr, nh);
 	free(fields);
@@ -624,5 +664,6 @@ ev_log_free(struct ev_log *log)
 	free(log->nempty);
 	free(log->speed_was_empty);
 	free(log->path);
+	free(log->absent);
 	memset(log, 0, sizeof *log);
 }

@@ -55,6 +55,12 @@ struct ev_log {
 	 * read as 0 (log show lists their lines); NULL otherwise.
 	 */
 	unsigned char *speed_was_empty;
+	/*
+	 * Lines naming each channel the format gives that the header lacks (or lacks
+	 * a term of, for a sum: the channel is then left out), for ev_log_check;
+	 * NULL when none.
+	 */
+	char *absent;
 };
 
 /* A log format, as read from its .evb file. */

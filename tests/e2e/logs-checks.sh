@@ -96,4 +96,18 @@ same "$w1m" "$w60" "fit window=1min is window=60"
 same "$(echo "$w60" | tail -2 | head -1)" 80 "fit window=60 on the LeafSpy trip: 80 windows"
 out=$(evb -e "vehicle use sedan-ev; fit cda to $leaf window=2.5 apply=no" 2>&1)
 contains "$out" "windows of 2.5 s:" "fit window=2.5: the summary says 2.5 s"
+# A channel the format names but the header lacks is said on load; an aux sum
+# missing one of its terms is left out, not read as the heater alone (1.5 kW here).
+printf 'time=t\nspeed=v\nspeed.unit=km/h\npower=p\npower.unit=kW\naux=heat + ac\naux.unit=kW\nvoltage=volts\nvoltage.unit=V\n' \
+    > xdg/evbench/logformats/auxsum.evb
+awk 'BEGIN { print "t,v,p,heat"; for (i = 0; i <= 100; i++) print i ",50," 10 + i % 3 "," 1 + i % 2 }' > auxpart.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load auxpart.csv format=auxsum; log show" 2>&1)
+contains "$out" 'warning: auxpart: voltage: format auxsum names column "volts", not in the header: no voltage channel' \
+    "a named column the header lacks is said on load"
+contains "$out" 'warning: auxpart: aux: the header has no "ac" of format auxsum'"'"'s sum of 2 columns: no aux channel' \
+    "an aux sum missing a term is said on load"
+contains "$out" "aux_mean_kW          -    (no such channel)" "and is no channel, not the heater alone"
+contains "$out" 'artefact aux: the header has no "ac"' "log show lists it among the artefacts"
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load auxpart.csv format=auxsum; run log aux=log" 2>&1)
+contains "$out" "has no aux channel" "run log aux=log refuses it rather than take the part"
 done_testing
