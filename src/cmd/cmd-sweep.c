@@ -86,7 +86,9 @@ parse_dim(struct session *s, char **w, struct sweep_dim *dm, int second)
 		    dm->d->name);
 	if (units_parse(w[1], NULL, dm->d->q, dm->d->unit, &dm->from, &s->err) != 0 ||
 	    units_parse(w[2], NULL, dm->d->q, dm->d->unit, &to, &s->err) != 0 ||
-	    units_parse(w[3], NULL, dm->d->q, dm->d->unit, &dm->step, &s->err) != 0)
+	    /* A temperature's STEP is a difference: 10K or 18degF, not -263 degC. */
+	    units_parse(w[3], NULL, dm->d->q == Q_TEMP ? Q_TEMP_DIFF : dm->d->q, dm->d->unit,
+	    &dm->step, &s->err) != 0)
 		return sess_fail_prefix(s, "%s%sFROM TO STEP", second ? dm->d->name : "",
 		    second ? " " : "");
 	if (dm->step == 0 || (to - dm->from) * dm->step < 0)

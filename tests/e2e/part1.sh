@@ -113,6 +113,12 @@ same "$(evb -e 'sweep mass 500 800 100 lb run fullthrottle' 2>&1)" \
     "sweep with the unit apart: the fix, not 'unknown command'"
 out=$(evb -e 'sweep sprocket 3 4 0 run fullthrottle' 2>&1)
 contains "$out" "STEP must be non-zero" "sweep with step 0"
+# A temperature's STEP is a difference: 18 degF is 10 K, and 10K is 10 K, not the
+# absolute -7.8 or -263.15 degC (which would be refused as not leading to TO).
+out=$(evb -e 'vehicle use sedan-ev; sweep aux.t_comfort 32degF 68degF 18degF run cycle udds show e_aux_kWh' 2>&1)
+same "$(echo "$out" | awk 'NR > 1 { printf "%s ", $1 }')" "0 10 20 " "sweep 32degF 68degF 18degF: 0, 10, 20 degC"
+out=$(evb -e 'vehicle use sedan-ev; sweep aux.t_comfort 273.15K 293.15K 10K run cycle udds show e_aux_kWh' 2>&1)
+same "$(echo "$out" | awk 'NR > 1 { printf "%s ", $1 }')" "0 10 20 " "sweep 273.15K 293.15K 10K: 0, 10, 20 degC"
 # (constspeed: full throttle at the default dt refuses sprockets from about 19 on,
 # where one step overshoots the top speed; see tests/bad-input/fullthrottle-*.evb)
 out=$(evb -e 'course flat 1; sweep sprocket 3 60 1 run constspeed 50 km/h' 2>&1)
