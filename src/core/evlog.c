@@ -446,11 +446,26 @@ bad_cell(const char *name, size_t lineno, int col, const char *header, const cha
 /* One data row into sample i. */
 static int
 read_row(const struct ev_logfmt *f, const struct lf_map *m, char *line, size_t lineno,
-    char **hdr, char **fields, const char *name, struct ev_log *log, size_t i,
+    char **hdr, int nh, char **fields, const char *name, struct ev_log *log, size_t i,
     struct ev_err *err)
 {
 	int nf = split_fields(line, f->delim, fields, CSV_MAX_COLS), s, j;
 
+	/*
+	 * More cells than the header (but empty ones a logger leaves at the end): a
+	 * cell holding the delimiter, "1,5" in a comma file, has shifted every column
+	 * after it, so the row's values would land in the wrong channels.
+	 */
+	for (j = nh; j < nf; j++)
+		if (fields[j][strspn(fields[j], " \t")] != '\0') {
+			char dl[8] = "tab";
+
+			if (f->delim != '\t')
+				snprintf(dl, sizeof dl, "'%c'", f->delim);
+			return ev_err_set(err, "%s:%zu: %d fields, but the header has %d: a cell "
+			    "holding the delimiter %s (a decimal comma?) shifts the columns after "
+			    "it", name, lineno, nf, nh, dl);
+		}
 	if (nf <= m->maxcol)
 		return ev_err_set(err, "%s:%zu: %d fields, but column %d (\"%s\") is needed", name,
 		    lineno, nf, m->maxcol + 1, hdr[m->maxcol]);
@@ -587,7 +602,7 @@ ev_log_read(const char *text, size_t len, const char *name, const struct ev_logf
 		log->n = L.n - 1;
 		log_alloc(log, log->n);
 		for (i = 1; i < L.n && rc == 0; i++)
-			rc = read_row(f, &m, L.line[i], L.lineno[i], hdr, fields, name, log, i - 1,
+			rc = read_row(f, &m, L.line[i], L.lineno[i], hdr, nh, fields, name, log, i - 1,
 			    err);
 	}
 	if (rc == 0)

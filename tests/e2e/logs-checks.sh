@@ -110,4 +110,14 @@ contains "$out" "aux_mean_kW          -    (no such channel)" "and is no channel
 contains "$out" 'artefact aux: the header has no "ac"' "log show lists it among the artefacts"
 out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load auxpart.csv format=auxsum; run log aux=log" 2>&1)
 contains "$out" "has no aux channel" "run log aux=log refuses it rather than take the part"
+# A row with more cells than the header: "1,5" in a comma file shifts the columns
+# after it (here the SoC would be read as the power); refused with its line. Empty
+# cells a logger leaves at the end of its rows are not.
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50," (i == 7 ? "1,5" : "10") ",80" }' > shifted.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load shifted.csv format=tvps" 2>&1)
+contains "$out" "shifted.csv:9: 5 fields, but the header has 4: a cell holding the delimiter ',' (a decimal comma?)" \
+    "a row with a cell more than the header is refused, with its line"
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50,10,80,," }' > trailing.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load trailing.csv format=tvps; log show" 2>&1)
+contains "$out" "energy_kWh           0.0555556 kWh" "empty cells at the end of every row are not (10 kW for 20 s)"
 done_testing
