@@ -403,7 +403,9 @@ cell_value(const char *cell, int slot, enum lf_timekind kind, double *v)
 	*v = strtod(cell, &end);
 	while (isspace((unsigned char)*end))
 		end++;
-	return *end == '\0' && end != cell && isfinite(*v) ? 0 : -1;
+	/* strtod reads hexadecimal too: 0x10 is not a logger's 16, nor its 0. */
+	return *end == '\0' && end != cell && isfinite(*v) && strpbrk(cell, "xX") == NULL ?
+	    0 : -1;
 }
 
 static void

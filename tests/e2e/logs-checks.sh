@@ -120,4 +120,7 @@ contains "$out" "shifted.csv:9: 5 fields, but the header has 4: a cell holding t
 awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50,10,80,," }' > trailing.csv
 out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load trailing.csv format=tvps; log show" 2>&1)
 contains "$out" "energy_kWh           0.0555556 kWh" "empty cells at the end of every row are not (10 kW for 20 s)"
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50," (i == 7 ? "0x10" : "10") ",80" }' > hex.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load hex.csv format=tvps" 2>&1)
+contains "$out" 'hex.csv:9: column 3 ("p"): "0x10" is not a number' "a hexadecimal cell is not read as a number"
 done_testing
