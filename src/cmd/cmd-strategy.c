@@ -227,9 +227,12 @@ sprockets(struct session *s, const struct args *a)
 		series_push(st, o.feasible ? o.single.time : 0);
 		series_push(sc, o.feasible && !o.uncapped ? o.cap / 1e3 : 0);
 		series_push(se, o.feasible ? o.single.energy / 3.6e6 : 0);
-		if (o.feasible)
-			sess_out(s, "%g\t%.1f\t%.2f\t%.3f\n", z, o.single.time,
-			    o.uncapped ? 0 : o.cap / 1e3, o.single.energy / 3.6e6);
+		if (o.feasible && o.uncapped)	/* the series keeps 0, the table says it */
+			sess_out(s, "%g\t%.1f\tnone\t%.3f\n", z, o.single.time,
+			    o.single.energy / 3.6e6);
+		else if (o.feasible)
+			sess_out(s, "%g\t%.1f\t%.2f\t%.3f\n", z, o.single.time, o.cap / 1e3,
+			    o.single.energy / 3.6e6);
 		else
 			sess_out(s, "%g\tinfeasible (%.3f kWh missing)\n", z, o.missing / 3.6e6);
 		if (o.feasible && o.single.time < best_t) {
@@ -293,8 +296,12 @@ curve(struct session *s, const struct args *a)
 		series_push(s1, o.single.time);
 		series_push(s2, o.sectors.time);
 		series_push(sc, o.uncapped ? 0 : o.cap / 1e3);
-		sess_out(s, "%g\t%.1f\t%.1f\t%.2f\n", e / 3.6e6, o.single.time, o.sectors.time,
-		    o.uncapped ? 0 : o.cap / 1e3);
+		if (o.uncapped)
+			sess_out(s, "%g\t%.1f\t%.1f\tnone\n", e / 3.6e6, o.single.time,
+			    o.sectors.time);
+		else
+			sess_out(s, "%g\t%.1f\t%.1f\t%.2f\n", e / 3.6e6, o.single.time,
+			    o.sectors.time, o.cap / 1e3);
 	}
 	lap_ctx_free(x);
 	if (sb->n >= 2)
@@ -315,13 +322,16 @@ static const struct cmd_entry strategy_sub[] = {
 	{ .name = "sprocket", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 3,
 	  .opts = energy_opts, .flags = CMD_AS, .run = sprockets,
 	  .summary = "the single-cap strategy of each sprocket ratio, and the best one",
-	  .help = "Sprocket ratios FROM to TO by STEP (plot sprocket)." },
+	  .help = "Sprocket ratios FROM to TO by STEP (plot sprocket). A ratio whose\n"
+	    "full-power lap fits the budget needs no cap: its cap_kW is none (0 in the\n"
+	    "series)." },
 	{ .name = "curve", .usage = "FROM TO STEP", .minargs = 0, .maxargs = 6,
 	  .flags = CMD_AS, .complete = { "", "@unit:energy" }, .run = curve,
 	  .summary = "lap time against the energy budget, single and per-sector caps",
 	  .help = "Budgets FROM to TO by STEP in kWh (or with units: 5 kWh 10 kWh 1 kWh);\n"
 	    "results include s_per_kWh, the seconds one more kWh buys over the range\n"
-	    "(plot budget)." },
+	    "(plot budget). A budget the full-power lap fits needs no cap: cap_kW none\n"
+	    "(0 in the series)." },
 	CMD_SUB_END
 };
 

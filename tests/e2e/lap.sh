@@ -46,6 +46,18 @@ near "$(echo "$sp" | tail -n 2 | tail -n 1)" \
     "$(evb -e 'course flat 5; set sprocket 3; strategy; result time_single_s' | tail -n 1)" 1e-9 \
     "best_lap_time_s is the strategy's lap at that ratio"
 contains "$(cat sp.gp)" "Sweep of sprocket: ttzero2011 (run sprocket)" "plot sprocket draws it"
+# A ratio or budget whose full-power lap fits needs no cap: the tables say none, not
+# a cap of 0.00 kW (which would be no power at all); the series keeps 0.
+out=$(evb -e 'course flat 5; strategy sprocket 3 4 0.5 energy=50' 2>&1)
+same "$(echo "$out" | awk -F'\t' 'NR > 1 && NF == 4 { printf "%s ", $3 }')" "none none none " \
+    "strategy sprocket: an uncapped ratio's cap is none"
+out=$(evb -e 'course flat 5; strategy curve 0.3 0.9 0.3; export budget.csv' 2>&1)
+same "$(echo "$out" | awk -F'\t' '$1 == 0.9 { print $4 }')" "none" "strategy curve: a budget the full-power lap fits: none"
+awk -F'\t' '$1 == 0.3 { exit !($4 > 0) }' <<EOT
+$out
+EOT
+ok "strategy curve: a tight budget's cap is a number"
+same "$(tail -1 budget.csv | awk -F, '{ print $NF }')" "0" "the series keeps 0 for no cap"
 contains "$(evb -e 'course flat 5; strategy sprocket 3 4 0.5; plot sweep' 2>&1)" "plot: sweep: no sweep run" \
     "plot sweep is for sweep's runs"
 done_testing
