@@ -319,7 +319,8 @@ cmp_double(const void *a, const void *b)
 static int
 check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 {
-	double *dt = xmalloc(log->n * sizeof *dt), med, worst = 0;
+	double *dt = xmalloc(log->n * sizeof *dt), med, worst = 0, dist = 0, en = 0;
+	int power = (log->has & LOG_HAS(LOG_POWER)) != 0;
 	size_t i, n = 0;
 
 	for (i = 1; i < log->n; i++)
@@ -336,6 +337,10 @@ check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 			n++;
 			if (d > worst)
 				worst = d;
+			/* What the totals take across it: the trapezoid of ev_log_summarise. */
+			dist += 0.5 * (log->speed_mps[i] + log->speed_mps[i - 1]) * d;
+			if (power && isfinite(log->batt_W[i]) && isfinite(log->batt_W[i - 1]))
+				en += 0.5 * (log->batt_W[i] + log->batt_W[i - 1]) * d;
 		}
 	}
 	if (n == 0)
@@ -343,6 +348,13 @@ check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 	sb_printf(out, "time: %zu gap%s of more than %.3g s (the usual step is %.3g s), up to "
 	    "%.1f s, before ", n, n == 1 ? "" : "s", fmax(10 * med, 1), med, worst);
 	line_runs(log, flag, out);
+	if (dist >= 50) {
+		sb_printf(out, "; the distance across %s, %.3f km", n == 1 ? "it" : "them",
+		    dist / 1e3);
+		if (power)
+			sb_printf(out, " (and %.3f kWh)", en / 3.6e6);
+		sb_printf(out, ", is interpolated between %s ends", n == 1 ? "its" : "their");
+	}
 	sb_printf(out, "\n");
 	return 1;
 }

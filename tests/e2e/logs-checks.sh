@@ -123,4 +123,10 @@ contains "$out" "energy_kWh           0.0555556 kWh" "empty cells at the end of 
 awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50," (i == 7 ? "0x10" : "10") ",80" }' > hex.csv
 out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load hex.csv format=tvps" 2>&1)
 contains "$out" 'hex.csv:9: column 3 ("p"): "0x10" is not a number' "a hexadecimal cell is not read as a number"
+# A time gap is warned of with what the totals take across it: 600 s at 36 km/h and
+# 10 kW at both ends are 6 km and 10 kW x 600 s = 1.667 kWh, interpolated.
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 100; i++) print (i > 50 ? i + 599 : i) ",36,10,80" }' > gapped.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load gapped.csv format=tvps" 2>&1)
+contains "$out" "time: 1 gap of more than 10 s (the usual step is 1 s), up to 600.0 s, before line 53; the distance across it, 6.000 km (and 1.667 kWh), is interpolated between its ends" \
+    "a gap says the distance and energy interpolated across it"
 done_testing
