@@ -7,7 +7,8 @@
 /*
  * Parameters read only under a choice of another: set while the other says
  * otherwise, they change no number (a sweep of loss_c under constant losses
- * prints one value), so the note names the switch.
+ * prints one value), so the note names the switch. Only for a command typed or
+ * given with -e: a vehicle file or script may well set the switch a line later.
  */
 static const struct {
 	int id, when, choice;
@@ -25,6 +26,8 @@ note_unread(struct session *s, int id)
 	size_t i;
 	char now[64], need[64];
 
+	if (s->depth > 0)
+		return;
 	for (i = 0; i < sizeof read_only_under / sizeof read_only_under[0]; i++)
 		if (read_only_under[i].id == id &&
 		    par(&s->par, read_only_under[i].when) != read_only_under[i].choice) {
@@ -73,7 +76,7 @@ const struct cmd_entry cmd_set_entry = {
 	    "and the parameter keeps its value. Tables are quoted: set ocv_curve \"0:3 100:3.4\".\n"
 	    "A state of charge is in per cent (set soc_init 90), efficiencies are fractions\n"
 	    "(set eta_d 0.95 or 95 %): a bare soc value of 1 or less gets a note. So does a\n"
-	    "parameter set while another's choice leaves it unread (loss_kc, loss_ki,\n"
+	    "parameter typed or given with -e while another's choice leaves it unread (loss_kc, loss_ki,\n"
 	    "loss_kw, loss_c need motor_losses coefficients; aux.per_degc_cool needs\n"
 	    "aux.shape two-slope).",
 	.minargs = 2, .maxargs = 3,

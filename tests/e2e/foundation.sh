@@ -98,4 +98,7 @@ contains "$out" "note: aux.per_degc_cool is read only with aux.shape two-slope (
     "set aux.per_degc_cool under the v shape names the switch"
 out=$("$EVBENCH" -n -e 'set motor_losses coefficients; set loss_c 200; set aux.shape two-slope; set aux.per_degc_cool 30' 2>&1)
 same "$out" "" "no note once the switch reads them"
+printf 'set loss_c 200\nset motor_losses coefficients\n' > losses.evb
+same "$("$EVBENCH" -n -e 'vehicle load losses.evb' 2>&1 | grep -c 'read only with')" 0 \
+    "no note from a vehicle file that sets the switch a line later"
 done_testing
