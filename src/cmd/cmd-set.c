@@ -76,9 +76,9 @@ const struct cmd_entry cmd_set_entry = {
 	    "and the parameter keeps its value. Tables are quoted: set ocv_curve \"0:3 100:3.4\".\n"
 	    "A state of charge is in per cent (set soc_init 90), efficiencies are fractions\n"
 	    "(set eta_d 0.95 or 95 %): a bare soc value of 1 or less gets a note. So does a\n"
-	    "parameter typed or given with -e while another's choice leaves it unread (loss_kc, loss_ki,\n"
-	    "loss_kw, loss_c need motor_losses coefficients; aux.per_degc_cool needs\n"
-	    "aux.shape two-slope).",
+	    "parameter typed or given with -e while another's choice leaves it unread\n"
+	    "(loss_kc, loss_ki, loss_kw, loss_c need motor_losses coefficients;\n"
+	    "aux.per_degc_cool needs aux.shape two-slope).",
 	.minargs = 2, .maxargs = 3,
 	.complete = { "@param", "", "@unit" },
 	.exec = cmd_set_exec,
