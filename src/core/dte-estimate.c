@@ -520,6 +520,8 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 
 					in_band = blo <= truth && truth <= bhi;
 				}
+				if (!(p[j] > P_MIN))
+					rec->n_floor[j]++;
 				if (k == 0) {
 					rec->keyon[j] = er;
 					rec->cov80[j] = band ? in_band : -1;

@@ -159,6 +159,10 @@ check_speed_empty(const struct ev_log *log, struct ev_strbuf *out)
 	return 1;
 }
 
+/* How messages show a channel's values: in log show's units (SoC in %, powers in kW). */
+static const double lim_show[LOG__NCHAN] = { 1, 1, 1, 1e-3, 100, 1e-3, 1 };
+static const char *const lim_unit[LOG__NCHAN] = { "m", "V", "A", "kW", "%", "kW", "degC" };
+
 /* Distance covered between samples a and b, m. */
 static double
 moved(const struct ev_log *log, size_t a, size_t b)
@@ -213,15 +217,14 @@ check_frozen(const struct ev_log *log, int c, double dist, struct ev_strbuf *out
 		}
 	if (best < 30)
 		return 0;
-	sb_printf(out, "%s: frozen at %.6g for %.1f s (lines %zu-%zu)\n", ev_log_chan_name(c),
-	    y[bs], best, log->lineno[bs], log->lineno[be]);
+	sb_printf(out, "%s: frozen at %.6g %s for %.1f s (lines %zu-%zu)\n", ev_log_chan_name(c),
+	    y[bs] * lim_show[c], lim_unit[c], best, log->lineno[bs], log->lineno[be]);
 	return 1;
 }
 
 /* Physical limits of each channel, SI. */
 static const double lim_lo[LOG__NCHAN] = { -450, 1, -2000, -600e3, 0, -500, -50 };
 static const double lim_hi[LOG__NCHAN] = { 9000, 1500, 2000, 600e3, 1.02, 20e3, 60 };
-static const char *const lim_unit[LOG__NCHAN] = { "m", "V", "A", "W", "", "W", "degC" };
 
 static int
 check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_strbuf *out)
@@ -239,8 +242,9 @@ check_limits(const struct ev_log *log, int c, unsigned char *flag, struct ev_str
 	}
 	if (n == 0)
 		return 0;
-	sb_printf(out, "%s: %zu value%s beyond %g to %g %s, up to %.6g (",
-	    ev_log_chan_name(c), n, n == 1 ? "" : "s", lim_lo[c], lim_hi[c], lim_unit[c], worst);
+	sb_printf(out, "%s: %zu value%s beyond %g to %g %s, up to %.6g %s (",
+	    ev_log_chan_name(c), n, n == 1 ? "" : "s", lim_lo[c] * lim_show[c],
+	    lim_hi[c] * lim_show[c], lim_unit[c], worst * lim_show[c], lim_unit[c]);
 	line_runs(log, flag, out);
 	sb_printf(out, ")\n");
 	return 1;
@@ -315,7 +319,8 @@ cmp_double(const void *a, const void *b)
 static int
 check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 {
-	double *dt = xmalloc(log->n * sizeof *dt), med, worst = 0;
+	double *dt = xmalloc(log->n * sizeof *dt), med, worst = 0, dist = 0, en = 0;
+	int power = (log->has & LOG_HAS(LOG_POWER)) != 0;
 	size_t i, n = 0;
 
 	for (i = 1; i < log->n; i++)
@@ -332,6 +337,10 @@ check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 			n++;
 			if (d > worst)
 				worst = d;
+			/* What the totals take across it: the trapezoid of ev_log_summarise. */
+			dist += 0.5 * (log->speed_mps[i] + log->speed_mps[i - 1]) * d;
+			if (power && isfinite(log->batt_W[i]) && isfinite(log->batt_W[i - 1]))
+				en += 0.5 * (log->batt_W[i] + log->batt_W[i - 1]) * d;
 		}
 	}
 	if (n == 0)
@@ -339,6 +348,13 @@ check_gaps(const struct ev_log *log, unsigned char *flag, struct ev_strbuf *out)
 	sb_printf(out, "time: %zu gap%s of more than %.3g s (the usual step is %.3g s), up to "
 	    "%.1f s, before ", n, n == 1 ? "" : "s", fmax(10 * med, 1), med, worst);
 	line_runs(log, flag, out);
+	if (dist >= 50) {
+		sb_printf(out, "; the distance across %s, %.3f km", n == 1 ? "it" : "them",
+		    dist / 1e3);
+		if (power)
+			sb_printf(out, " (and %.3f kWh)", en / 3.6e6);
+		sb_printf(out, ", is interpolated between %s ends", n == 1 ? "its" : "their");
+	}
 	sb_printf(out, "\n");
 	return 1;
 }
@@ -377,8 +393,15 @@ ev_log_check(const struct ev_log *log, struct ev_strbuf *out)
 	struct ev_log_summary s;
 	int c, n = 0;
 
+	if (log->absent != NULL) {
+		const char *p;
+
+		sb_printf(out, "%s", log->absent);
+		for (p = log->absent; *p; p++)
+			n += *p == '\n';
+	}
 	if (log->n < 2)
-		return 0;
+		return n;
 	ev_log_summarise(log, &s);
 	flag = xcalloc(log->n, 1);
 	n += check_gaps(log, flag, out);

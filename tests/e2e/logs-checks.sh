@@ -74,4 +74,56 @@ contains "$out" "warning: apply=yes: set although not well determined" "apply=ye
 same "$(echo "$out" | tail -2 | head -1)" 1 "applied 1"
 out=$(evb -e "vehicle use i3-tum; fit cda to $shared/TripA32.csv; result applied" 2>&1)
 same "$(echo "$out" | tail -1)" 1 "a well-determined fit (A32, 10 s windows) is applied"
+
+# A channel beyond its physical limits is named in the units log show prints: a SoC
+# logged 50 points too high (130 %) against 0 to 102 %, a power of 700 kW against
+# +-600 kW, not the fractions and watts the program keeps inside.
+printf 'time=t\nspeed=v\nspeed.unit=km/h\npower=p\npower.unit=kW\nsoc=s\nsoc.unit=%%\n' \
+    > xdg/evbench/logformats/tvps.evb
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 100; i++) print i ",50," (i == 7 ? 700 : 10) "," (130 - i / 10) }' > lim.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load lim.csv" 2>&1)
+contains "$out" "soc: 101 values beyond 0 to 102 %, up to 130 % (lines 2-102)" "a SoC beyond its limits is said in %"
+contains "$out" "power: 1 value beyond -600 to 600 kW, up to 700 kW (line 9)" "a power beyond its limits is said in kW"
+contains "$out" "power: frozen at 10 kW for 92.0 s (lines 10-102)" "a frozen power is said in kW, as logged"
+# fit's window= is a time: window=1min compares the same 60 s windows as window=60,
+# and the summary prints 2.5 s as 2.5, not rounded to 2.
+w60=$(evb -e "vehicle use sedan-ev; fit cda to $leaf window=60 apply=no; result windows; result cda" 2>&1)
+w1m=$(evb -e "vehicle use sedan-ev; fit cda to $leaf window=1min apply=no; result windows; result cda" 2>&1)
+same "$w1m" "$w60" "fit window=1min is window=60"
+same "$(echo "$w60" | tail -2 | head -1)" 80 "fit window=60 on the LeafSpy trip: 80 windows"
+out=$(evb -e "vehicle use sedan-ev; fit cda to $leaf window=2.5 apply=no" 2>&1)
+contains "$out" "windows of 2.5 s:" "fit window=2.5: the summary says 2.5 s"
+# A channel the format names but the header lacks is said on load; an aux sum
+# missing one of its terms is left out, not read as the heater alone (1.5 kW here).
+printf 'time=t\nspeed=v\nspeed.unit=km/h\npower=p\npower.unit=kW\naux=heat + ac\naux.unit=kW\nvoltage=volts\nvoltage.unit=V\n' \
+    > xdg/evbench/logformats/auxsum.evb
+awk 'BEGIN { print "t,v,p,heat"; for (i = 0; i <= 100; i++) print i ",50," 10 + i % 3 "," 1 + i % 2 }' > auxpart.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load auxpart.csv format=auxsum; log show" 2>&1)
+contains "$out" 'warning: auxpart: voltage: format auxsum names column "volts", not in the header: no voltage channel' \
+    "a named column the header lacks is said on load"
+contains "$out" 'warning: auxpart: aux: the header has no "ac" of format auxsum'"'"'s sum of 2 columns: no aux channel' \
+    "an aux sum missing a term is said on load"
+contains "$out" "aux_mean_kW          -    (no such channel)" "and is no channel, not the heater alone"
+contains "$out" 'artefact aux: the header has no "ac"' "log show lists it among the artefacts"
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load auxpart.csv format=auxsum; run log aux=log" 2>&1)
+contains "$out" "has no aux channel" "run log aux=log refuses it rather than take the part"
+# A row with more cells than the header: "1,5" in a comma file shifts the columns
+# after it (here the SoC would be read as the power); refused with its line. Empty
+# cells a logger leaves at the end of its rows are not.
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50," (i == 7 ? "1,5" : "10") ",80" }' > shifted.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load shifted.csv format=tvps" 2>&1)
+contains "$out" "shifted.csv:9: 5 fields, but the header has 4: a cell holding the delimiter ',' (a decimal comma?)" \
+    "a row with a cell more than the header is refused, with its line"
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50,10,80,," }' > trailing.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load trailing.csv format=tvps; log show" 2>&1)
+contains "$out" "energy_kWh           0.0555556 kWh" "empty cells at the end of every row are not (10 kW for 20 s)"
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 20; i++) print i ",50," (i == 7 ? "0x10" : "10") ",80" }' > hex.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load hex.csv format=tvps" 2>&1)
+contains "$out" 'hex.csv:9: column 3 ("p"): "0x10" is not a number' "a hexadecimal cell is not read as a number"
+# A time gap is warned of with what the totals take across it: 600 s at 36 km/h and
+# 10 kW at both ends are 6 km and 10 kW x 600 s = 1.667 kWh, interpolated.
+awk 'BEGIN { print "t,v,p,s"; for (i = 0; i <= 100; i++) print (i > 50 ? i + 599 : i) ",36,10,80" }' > gapped.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e "log load gapped.csv format=tvps" 2>&1)
+contains "$out" "time: 1 gap of more than 10 s (the usual step is 1 s), up to 600.0 s, before line 53; the distance across it, 6.000 km (and 1.667 kWh), is interpolated between its ends" \
+    "a gap says the distance and energy interpolated across it"
 done_testing

@@ -28,6 +28,11 @@ mkdir -p xdg/evbench/logformats
 printf 'description=my logger\ntime=secs\nspeed=kph\nspeed.unit=km/h\npower=watts\npower.unit=W\n' \
     > xdg/evbench/logformats/mine.evb
 printf 'secs,kph,watts\n0,36,1000\n10,36,3000\n' > mine.csv
+# help logs names both folders as they are here, and the description= key.
+out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'help logs')
+contains "$out" "or in $PWD/xdg/evbench/logformats" "help logs names the user's format folder"
+contains "$out" "description=TEXT" "help logs lists description="
+contains "$out" "  mine       my logger" "help logs lists the user's format by its description"
 out=$(XDG_DATA_HOME="$PWD/xdg" evb -e 'log show mine.csv' 2>&1)
 contains "$out" "format mine" "a user's format file is detected"
 near "$(val distance_km)" 0.1 1e-12 "user format: 10 m/s for 10 s"
@@ -102,6 +107,19 @@ near "$(r 4)" 0 1e-9 "dte replay: 1 km average exact in the end third"
 near "$(r 6)" "$(awk -v e="$(r 5)" 'BEGIN { printf "%.10g", (20 / (20 + e) - 1) * 100 }')" 1e-6 \
     "dte replay: key-on p_f error from the key-on DTE error"
 same "$(r 7)" 20 "dte replay: 20 km"
+case "$out" in *"consumption was 0 or less"*) false ;; *) true ;; esac
+ok "dte replay: no unbounded-DTE warning on a trip that never gives energy back"
+# The same trip giving back 2 kW from 10 to 12 km (a regenerating descent): the
+# last km's energy is 0 or less from x = 10 + 5/7 km to 12 + 2/7 km, 15 of the
+# 200 points at 100 m, where the 1 km average's DTE is e / 1e-3 J/m. Said, not
+# left as a 2-million-km over-estimate without comment.
+awk 'BEGIN { print "secs,kph,watts"; for (i = 0; i <= 2000; i++)
+    print i ",36," ((i >= 1000 && i < 1200) ? -2000 : 5000) }' > regen.csv
+out=$(XDG_DATA_HOME="$PWD/xdg" "$EVBENCH" -n -e 'vehicle use sedan-ev; dte replay regen.csv' 2>&1)
+contains "$out" "warning: 1km: at 15 of 200 points the estimated consumption was 0 or less" \
+    "dte replay: the 1 km average's unbounded points are counted and warned"
+[ "$(echo "$out" | grep -c 'consumption was 0 or less')" = 1 ]
+ok "dte replay: only the 1 km average is warned of (the others stay positive)"
 
 # markov build takes logs: a loaded log by name, or a file a log format reads. The
 # LeafSpy trip's 5.2 s steps are gaps under markov.max_gap 10 s: one piece of its
@@ -163,6 +181,12 @@ contains "$out" "history= goes with logs=" "dte train: history= alone refused"
 out=$(X -e 'dte train 5 logs=sed.csv,sedb.csv,sedc.csv')
 contains "$out" "logs=: N, temps=, seed= and seeds= are for simulated training" \
     "dte train: logs= with N refused"
+# One trip named twice would count its samples twice (narrower standard errors).
+out=$(X -e 'log load sed.csv as s1; dte train logs=s1,sedb.csv,sed.csv')
+contains "$out" "sed.csv is named twice (log s1): name each trip once" \
+    "dte train logs=: a trip named twice is refused, by name and file alike"
+out=$(X -e 'dte train logs=sed.csv,sedb.csv,sedc.csv history=sedb.csv,sedb.csv')
+contains "$out" "sedb.csv is named twice" "dte train history=: likewise"
 out=$(X -e 'dte train logs=sed.csv,nosuch.csv,sedc.csv')
 contains "$out" "nosuch" "dte train logs=: a missing log named"
 # logs= and history= expand patterns like every file argument (args_expand_files).
