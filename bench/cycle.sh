@@ -16,8 +16,12 @@ steps=$(($(wc -l < "$tmp/trace.csv") - 1))
 bytes=$(wc -c < "$tmp/trace.csv")
 # sedan.params in evbench's terms (bench/peers/README.md: its eta_regen multiplies the
 # drive efficiencies again, its v_bn is a constant pack OCV, rho 1.2, g 9.81).
+# sedan.params has no motor, so the car starts from the sedan-ev preset's (80 kW): with
+# the default vehicle's race-bike motor, a tenth of the steps are beyond its full
+# throttle, which run cycle counts and the reference cannot. The energy is the same.
 awk -F'[=#]' '/=/ { gsub(/ /, "", $1); gsub(/ /, "", $2); k[$1] = $2 }
-    END { printf "set mass %s kg\nset wheel_mass %s kg\nset cda %s m^2\nset crr %s\n",
+    END { printf "vehicle use sedan-ev\n"
+      printf "set mass %s kg\nset wheel_mass %s kg\nset cda %s m^2\nset crr %s\n",
         k["mass_kg"], k["wheel_mass_kg"], k["cda_m2"], k["crr"]
       printf "set eta_mc %s\nset eta_m %s\nset eta_d %s\nset regen_eff %.6g\n",
         k["eta_mc"], k["eta_m"], k["eta_d"], k["eta_regen"] * k["eta_mc"] * k["eta_m"] * k["eta_d"]

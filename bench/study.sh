@@ -17,15 +17,24 @@ RUNS=${STUDY_RUNS:-3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 line() { printf '%-44s %14s %s\n' "$1" "$2" "$3"; }
+# data BIN: the data folder BIN is run with: a base build's own tree (its presets may
+# not know this build's parameters), else this build's.
+data() {
+	if [ "$1" != "$evb" ] && [ -d "$(dirname "$1")/../data/vehicles" ]; then
+		(cd "$(dirname "$1")/../data" && pwd)
+	else
+		echo "$EVBENCH_DATADIR"
+	fi
+}
 # model BIN: the path of BIN's own trained model (each build reads its own format)
 model() {
 	_m="$tmp/model-$(echo "$1" | cksum | cut -d' ' -f1).dte"
-	[ -f "$_m" ] || "$1" -n -q -e "vehicle use sedan-ev; dte train seed=1; dte save $_m" > /dev/null
+	[ -f "$_m" ] || EVBENCH_DATADIR=$(data "$1") "$1" -n -q -e "vehicle use sedan-ev; dte train seed=1; dte save $_m" > /dev/null
 	echo "$_m"
 }
 # run BIN THREADS N: sets cpu and wall (seconds) of one study on the saved model
 run() {
-	/usr/bin/time -f '%U %S %e' -o "$tmp/t" "$1" -n -q -e "vehicle use sedan-ev; set threads $2; dte load $(model "$1"); dte study $3 seed=42" > "$tmp/out" 2>&1 ||
+	EVBENCH_DATADIR=$(data "$1") /usr/bin/time -f '%U %S %e' -o "$tmp/t" "$1" -n -q -e "vehicle use sedan-ev; set threads $2; dte load $(model "$1"); dte study $3 seed=42" > "$tmp/out" 2>&1 ||
 		{ echo "failed: $1 dte study $3"; cat "$tmp/out"; exit 1; }
 	read -r u s wall < "$tmp/t"
 	cpu=$(awk -v u="$u" -v s="$s" 'BEGIN { print u + s }')
@@ -55,7 +64,7 @@ fi
 # callgrind BIN: instructions per discharge
 callgrind() {
 	for k in 20 120; do
-		valgrind --tool=callgrind --callgrind-out-file="$tmp/cg" "$1" -n -q -e "vehicle use sedan-ev; set threads 1; dte load $(model "$1"); dte study $k seed=42" 2> "$tmp/cgerr" > /dev/null
+		EVBENCH_DATADIR=$(data "$1") valgrind --tool=callgrind --callgrind-out-file="$tmp/cg" "$1" -n -q -e "vehicle use sedan-ev; set threads 1; dte load $(model "$1"); dte study $k seed=42" 2> "$tmp/cgerr" > /dev/null
 		sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$tmp/cgerr" > "$tmp/ir$k"
 	done
 	awk -v a="$(cat "$tmp/ir20")" -v b="$(cat "$tmp/ir120")" 'BEGIN { printf "%.3f\n", (b - a) / 100 / 1e6 }'

@@ -285,12 +285,11 @@ power_current(const struct ev_vehicle *veh, double omega)
  * last 2 % below the motor's speed limit, so a run at full throttle settles just
  * under it (a hard cut would make the speed chatter about the limit).
  */
-#define SPEED_BAND 0.02
 
 static double
 speed_current(const struct ev_vehicle *veh, double omega)
 {
-	double f = (veh->omega_max - omega) / (SPEED_BAND * veh->omega_max);
+	double f = (veh->omega_max - omega) / (EV_SPEED_BAND * veh->omega_max);
 
 	return f >= 1 ? INFINITY : f > 0 ? f * veh->i_limit : 0;
 }
@@ -346,40 +345,6 @@ ev_forward_motor(const struct ev_vehicle *veh, double v, double s, double soc,
 	o->tau_m = veh->k_tau * o->i_m;					/* 2.22 */
 	o->p_motor_out = o->tau_m * o->omega_m;
 	o->f_trac = veh->z * veh->eta_d * o->tau_m / veh->r_w;
-}
-
-int
-ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau)
-{
-	double omega, emf, r;
-
-	if (!(tau > 0) || !(v > 0))
-		return 0;
-	if (tau > veh->k_tau * veh->i_limit)
-		return 1;
-	omega = veh->z * v / veh->r_w;
-	if (tau * omega > veh->p_motor_max || omega > (1 - SPEED_BAND) * veh->omega_max)
-		return 1;
-	/* tau <= K_tau I_vl at the lowest OCV, multiplied out (allon_current). */
-	emf = omega / veh->k_theta;
-	if (veh->mc_drop) {
-		r = veh->r_b + veh->r_m;
-		return tau * r > veh->k_tau * (veh->v_bn_min - veh->mc_vdrop - emf);
-	}
-	r = veh->eta_mc * veh->r_b + veh->r_m;
-	return tau * r > veh->k_tau * (veh->eta_mc * veh->v_bn_min - emf);
-}
-
-double
-ev_backward_torque(const struct ev_vehicle *veh, double v, double a, double sin_b,
-    double cos_b)
-{
-	double va = v + veh->wind, f_aero, f_w;
-
-	/* The operations of ev_backward_eval_trig, in its order (2.3, 2.12). */
-	f_aero = 0.5 * veh->rho * veh->cda * va * fabs(va);
-	f_w = veh->m * a + f_aero + veh->m * veh->g * veh->crr * cos_b + veh->m * veh->g * sin_b;
-	return (veh->m_w / 2 * a + f_w) * veh->r_w / (veh->z * veh->eta_d);
 }
 
 int

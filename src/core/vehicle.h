@@ -7,9 +7,14 @@
 #ifndef EV_VEHICLE_H
 #define EV_VEHICLE_H
 
+#include <math.h>
+
 #include "curve.h"
 #include "err.h"
 #include "params.h"
+
+/* The speed limiter's band: the last 2 % below the motor speed limit (vehicle.c). */
+#define EV_SPEED_BAND 0.02
 
 struct ev_motor_map;	/* motormap.c: efficiency over torque x speed */
 
@@ -190,10 +195,42 @@ int ev_beyond_full_throttle(const struct ev_vehicle *veh, const struct ev_bstep 
  * full throttle at every state of charge (at the lowest pack OCV of the curve),
  * or is no drive torque; 1 when it may not be. And the motor torque tau_m of
  * ev_backward_eval_trig alone (N m).
+ * Inline: run cycle asks it of every step, and as calls they cost it a quarter of
+ * its time.
  */
-int ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau);
-double ev_backward_torque(const struct ev_vehicle *veh, double v, double a, double sin_b,
-    double cos_b);
+static inline int
+ev_may_pass_full_throttle(const struct ev_vehicle *veh, double v, double tau)
+{
+	double omega, emf, r;
+
+	if (!(tau > 0) || !(v > 0))
+		return 0;
+	if (tau > veh->k_tau * veh->i_limit)
+		return 1;
+	omega = veh->z * v / veh->r_w;
+	if (tau * omega > veh->p_motor_max || omega > (1 - EV_SPEED_BAND) * veh->omega_max)
+		return 1;
+	/* tau <= K_tau I_vl at the lowest OCV, multiplied out (allon_current). */
+	emf = omega / veh->k_theta;
+	if (veh->mc_drop) {
+		r = veh->r_b + veh->r_m;
+		return tau * r > veh->k_tau * (veh->v_bn_min - veh->mc_vdrop - emf);
+	}
+	r = veh->eta_mc * veh->r_b + veh->r_m;
+	return tau * r > veh->k_tau * (veh->eta_mc * veh->v_bn_min - emf);
+}
+
+static inline double
+ev_backward_torque(const struct ev_vehicle *veh, double v, double a, double sin_b,
+    double cos_b)
+{
+	double va = v + veh->wind, f_aero, f_w;
+
+	/* The operations of ev_backward_eval_trig, in its order (2.3, 2.12). */
+	f_aero = 0.5 * veh->rho * veh->cda * va * fabs(va);
+	f_w = veh->m * a + f_aero + veh->m * veh->g * veh->crr * cos_b + veh->m * veh->g * sin_b;
+	return (veh->m_w / 2 * a + f_w) * veh->r_w / (veh->z * veh->eta_d);
+}
 
 /*
  * Refuses DC-motor constants that cannot describe a motor: K_tau K_theta above 1
