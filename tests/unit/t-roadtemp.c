@@ -42,6 +42,7 @@ test_defaults_untouched(void)
 	ok(v.crr_per_degc == 0 && v.crr_t_ref == 25 && !v.rho_ambient,
 	    "defaults: 0 per degC, 25 degC, fixed");
 	ev_vehicle_free(&v);
+	params_free(&p);
 }
 
 static void
@@ -73,6 +74,7 @@ test_crr(void)
 	ev_vehicle_at_ambient(&v, 60, 0, &at);
 	ok(at.crr == 0, "crr not below 0");
 	ev_vehicle_free(&v);
+	params_free(&p);
 }
 
 static void
@@ -104,6 +106,7 @@ test_step(void)
 	ok(ev_vehicle_at_ambient(&v, -3, NAN, &at) == 1 && at.rho == v.rho,
 	    "no elevation: rho kept, crr still corrected");
 	ev_vehicle_free(&v);
+	params_free(&p);
 }
 
 int
