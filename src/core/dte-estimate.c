@@ -266,8 +266,8 @@ dte_xvars_of(const struct dte_point *pt, double t_ref, const double *noise, stru
 
 	if (noise) {
 		tf += noise[0];
-		idlef = dte_fmin(100, dte_fmax(0, idlef + noise[1]));
-		vf = dte_fmax(0, vf + noise[2]);
+		idlef = ev_fmin(100, ev_fmax(0, idlef + noise[1]));
+		vf = ev_fmax(0, vf + noise[2]);
 	}
 	xv->dT = fabs(tf - t_ref) - fabs(pt->tp - t_ref);
 	xv->didle = idlef - pt->idlep;
@@ -462,7 +462,7 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			 * yhat_of can only differ from beta0 in the sign of a zero, which
 			 * the floor YHAT_MIN > 0 removes.
 			 */
-			ys[i] = vw->y_ols = dte_fmax(YHAT_MIN, yhat_of(m, &vw->xv, x4));
+			ys[i] = vw->y_ols = ev_fmax(YHAT_MIN, yhat_of(m, &vw->xv, x4));
 			vw->h_ols = ols_leverage(&m->fit, x4);
 			vw->sq_ols = sqrt(1 + vw->h_ols);
 		}
@@ -493,10 +493,10 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			d80 = m->t80 * sb * sq;
 			d95 = m->t95 * sb * sq;
 			lo80 = e / ((y + d80) * ptp->plong);
-			hi80 = e / (dte_fmax(YHAT_MIN, y - d80) * ptp->plong);
+			hi80 = e / (ev_fmax(YHAT_MIN, y - d80) * ptp->plong);
 			lo95 = e / ((y + d95) * ptp->plong);
-			hi95 = e / (dte_fmax(YHAT_MIN, y - d95) * ptp->plong);
-			w = dte_fmin(o->eval_dx, xf - x);
+			hi95 = e / (ev_fmax(YHAT_MIN, y - d95) * ptp->plong);
+			w = ev_fmin(o->eval_dx, xf - x);
 			if (k == 0) {
 				dte_xvars_of(ptp, m->t_ref, NULL, &xv_true);
 				rec->xv = xv_true;
@@ -512,11 +512,11 @@ dte_evaluate(const struct dte_model *m, const struct dte_opts *o,
 			if (lo95 <= truth && truth <= hi95)
 				rec->in95_dist += w;
 			for (j = 0; j < DTE_NEST; j++) {
-				double est = e / dte_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
+				double est = e / ev_fmax(P_MIN, p[j]), er = est - truth;	/* 7.19, 7.9 */
 				int band = isfinite(plo[j]) & isfinite(phi[j]), in_band = 0;
 
 				if (band) {
-					double blo = e / dte_fmax(P_MIN, phi[j]), bhi = e / dte_fmax(P_MIN, plo[j]);
+					double blo = e / ev_fmax(P_MIN, phi[j]), bhi = e / ev_fmax(P_MIN, plo[j]);
 
 					in_band = blo <= truth && truth <= bhi;
 				}

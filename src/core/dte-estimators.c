@@ -65,7 +65,7 @@ dte_est_regr(const struct dte_view *v, double *lo80, double *hi80, double *conf)
 	/* The 80 % prediction interval of y from the residual spread at this SOC. */
 	sb = m->n_bin[bin] > 0 ? m->s_bin[bin] : m->fit.rmse;
 	d80 = m->t80 * sb * v->sq_ols;	/* sqrt(1 + leverage of x), computed once */
-	*lo80 = dte_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
+	*lo80 = ev_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
 	*hi80 = (y + d80) * v->plong;
 	*conf = NAN;
 	return y * v->plong;					/* eq. 8.1 */
@@ -85,12 +85,12 @@ dte_est_adapt(const struct dte_view *v, double *lo80, double *hi80, double *conf
 			*conf = 0;
 		return v->plong;
 	}
-	y = dte_fmax(DTE_YHAT_MIN, factor(fx->adapt_beta, &v->xv, x4));
+	y = ev_fmax(DTE_YHAT_MIN, factor(fx->adapt_beta, &v->xv, x4));
 	if (isfinite(fx->adapt_s2)) {
 		/* 80 %: the normal quantile 1.2816; the effective sample count is large. */
 		d80 = 1.2815515655446004 * sqrt(fx->adapt_s2 *
 		    (1 + rls_leverage_regular(&v->m->adapt, x4)));
-		*lo80 = dte_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
+		*lo80 = ev_fmax(DTE_YHAT_MIN, y - d80) * v->plong;
 		*hi80 = (y + d80) * v->plong;
 	} else
 		*lo80 = *hi80 = NAN;

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "dte.h"
+#include "fminmax.h"
 
 /* ---- the estimators' view of a discharge (dte-estimate.c; training reads it too) */
 
@@ -43,31 +44,6 @@ void dte_xvars_of(const struct dte_point *pt, double t_ref, const double *noise,
     struct dte_xvars *xv);
 #define DTE_YHAT_MIN 0.05	/* the adjustment factor is kept above this (eq. 8.5) */
 #define DTE_P_MIN 1e-3		/* J/m: a consumption estimate is kept above this */
-
-/*
- * fmax as glibc's x86-64 fmax computes it (maxsd: a > b ? a : b; a NaN gives
- * the other), inline: the libm call cost more than the estimators' arithmetic.
- */
-static inline double
-dte_fmax(double a, double b)
-{
-	if (a > b)
-		return a;
-	if (b >= a || !isnan(b))
-		return b;
-	return a;
-}
-
-/* fmin with glibc's semantics (minsd: the second when equal; a NaN loses), inline. */
-static inline double
-dte_fmin(double a, double b)
-{
-	if (a < b)
-		return a;
-	if (b <= a || !isnan(b))
-		return b;
-	return a;
-}
 
 /* The 10 % SOC bin of the regression's error statistics (0: 100-90 %). */
 static inline int

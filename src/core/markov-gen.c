@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fminmax.h"
 #include "markov-gentab.h"
 #include "xalloc.h"
 
@@ -120,27 +121,6 @@ markov_gen_get_stats(const struct markov_gen *g, struct markov_gen_stats *st)
 	*st = g->st;
 }
 
-/* fmin and fmax as glibc's (minsd / maxsd; a NaN loses), inline instead of libm calls. */
-static inline double
-gen_fmin(double a, double b)
-{
-	if (a < b)
-		return a;
-	if (b <= a || !isnan(b))
-		return b;
-	return a;
-}
-
-static inline double
-gen_fmax(double a, double b)
-{
-	if (a > b)
-		return a;
-	if (b >= a || !isnan(b))
-		return b;
-	return a;
-}
-
 /*
  * Windows at least this long are counted from the tables instead of listed (the
  * same count and draws either way; 8 took the fewest instructions of 4 ... 24).
@@ -175,8 +155,8 @@ find_cands(struct markov_gen *g, int mode, double target, int want)
 		const double *mx = t->fmax[mode - 1] + (size_t)l * n;
 
 		h = (size_t)1 << l;
-		if (!(fabs(gen_fmin(mn[lo], mn[end - h]) - last) > amax) &&
-		    !(fabs(gen_fmax(mx[lo], mx[end - h]) - last) > amax)) {
+		if (!(fabs(ev_fmin(mn[lo], mn[end - h]) - last) > amax) &&
+		    !(fabs(ev_fmax(mx[lo], mx[end - h]) - last) > amax)) {
 			g->lazy = 1;
 			g->lazy_mode = mode;
 			g->lazy_want = want;
